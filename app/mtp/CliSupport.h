@@ -1,0 +1,21 @@
+#pragma once
+// Helpers shared by the `mtp` subcommands: setup loading, JSON output in the C locale.
+
+#include <nlohmann/json.hpp>
+#include <string>
+
+#include "mtp/io/Setup.h"
+
+namespace mtp::cli {
+
+/// Thrown by a command for a usage error (exit status 2, message on stderr).
+struct UsageError : std::runtime_error {
+  using std::runtime_error::runtime_error;
+};
+
+/// The setup from `path`, or the default setup when `path` is empty. Throws ConfigError.
+Setup setupOrDefault(const std::string& path);
+/// Prints one JSON object on one line to stdout and flushes (JSON Lines).
+void printJsonLine(const nlohmann::json& j);
+
+}  // namespace mtp::cli

@@ -1,0 +1,1 @@
+mtp_core_library(NAME base)

@@ -1,0 +1,1 @@
+mtp_core_library(NAME geometry DEPS Eigen3::Eigen mtp::base)

@@ -1,0 +1,39 @@
+#pragma once
+// What the dynamic target looks like on the LCD (chapter 4, Fig 4.8 and 4.18; DESIGN.md default
+// cross-hairs layout). Placement (where it is on the LCD) is separate: TargetPlacement.
+
+#include <array>
+#include <string>
+#include <vector>
+
+namespace mtp {
+
+enum class TargetPattern { Crosshair, Checker };
+/// Table 4.1: white target on black background, or black on white.
+enum class TargetPolarity { WhiteOnBlack, BlackOnWhite };
+
+/// Layout of the target: pattern, polarity, reference elements and element intensities (0–255).
+struct TargetLayout {
+  TargetPattern pattern = TargetPattern::Crosshair;
+  TargetPolarity polarity = TargetPolarity::WhiteOnBlack;
+  /// Reference dots, LCD pixels (dx, dy) from the intersection pixel; default dX1 = 6, dX2 = 8, dY = 7.
+  std::vector<std::array<int, 2>> referenceElements{{-3, -3}, {3, -3}, {-4, 4}, {4, 4}};
+  int lineIntensity = 255;       ///< lit stripe / row level
+  int dotIntensity = 255;        ///< reference dot level
+  int backgroundIntensity = 0;   ///< background level (before polarity inversion)
+  bool operator==(const TargetLayout&) const = default;
+};
+
+/// Where the target sits on the LCD: the vertical line is absolute stripe `stripeIndex`
+/// (column = stripeIndex / 3, stripe = stripeIndex % 3), the horizontal line is LCD row `rowIndex`.
+/// For the checker the corner lies on the left edge of that stripe and the top edge of that row.
+struct TargetPlacement {
+  int stripeIndex = 0;
+  int rowIndex = 0;
+  bool operator==(const TargetPlacement&) const = default;
+};
+
+std::string toString(TargetPattern p);
+std::string toString(TargetPolarity p);
+
+}  // namespace mtp

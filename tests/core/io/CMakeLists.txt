@@ -1,0 +1,1 @@
+mtp_add_gtest(NAME io_tests SOURCES SetupLoaderTest.cpp DEPS mtp::io)
