@@ -28,11 +28,15 @@ function(mtp_core_library)
   add_library(mtp::${ARG_NAME} ALIAS ${target})
 endfunction()
 
-# mtp_add_gtest(NAME name SOURCES ... DEPS ...): one test executable, discovered by ctest.
+# mtp_add_gtest(NAME name [OWN_MAIN] SOURCES ... DEPS ... [PROPERTIES ...]): one test executable,
+# discovered by ctest (OWN_MAIN: the sources bring main(), e.g. to create a QApplication).
 function(mtp_add_gtest)
-  cmake_parse_arguments(ARG "" "NAME" "SOURCES;DEPS;PROPERTIES" ${ARGN})
+  cmake_parse_arguments(ARG "OWN_MAIN" "NAME" "SOURCES;DEPS;PROPERTIES" ${ARGN})
   add_executable(${ARG_NAME} ${ARG_SOURCES})
-  target_link_libraries(${ARG_NAME} PRIVATE ${ARG_DEPS} GTest::gtest GTest::gmock GTest::gtest_main)
+  target_link_libraries(${ARG_NAME} PRIVATE ${ARG_DEPS} GTest::gtest GTest::gmock)
+  if(NOT ARG_OWN_MAIN)
+    target_link_libraries(${ARG_NAME} PRIVATE GTest::gtest_main)
+  endif()
   target_compile_definitions(${ARG_NAME} PRIVATE
     MTP_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
     MTP_SHARED_DIR="${PROJECT_SOURCE_DIR}/../shared"
