@@ -1,0 +1,43 @@
+#pragma once
+// Reads a run file (.mtprun) strictly read-only: the file's bytes and mtime never change, so a
+// report can be made from a run that is still being written, or from an archived one.
+// Not thread-safe: one reader per thread.
+
+#include <filesystem>
+#include <memory>
+#include <vector>
+
+#include "mtp/base/Result.h"
+#include "mtp/io/RunRecords.h"
+
+namespace mtp {
+
+/// Read-only view of one .mtprun file.
+class RunFileReader {
+ public:
+  /// Opens `path` read-only. Errors (code, message naming the path):
+  /// "run_file_missing", "run_file_not_sqlite" (not a database / damaged header),
+  /// "run_file_foreign" (SQLite but not an MTP run), "run_file_newer" (schema too new),
+  /// "run_file_damaged" (corrupt pages, missing tables).
+  static Result<RunFileReader> open(const std::filesystem::path& path);
+
+  RunFileReader(RunFileReader&&) noexcept;
+  RunFileReader& operator=(RunFileReader&&) noexcept;
+  ~RunFileReader();
+
+  /// Status (Running only while the writing process is alive; else Interrupted), counts, times.
+  const RunSummary& summary() const;
+  const RunProvenance& provenance() const;
+  /// Time series in the order written. Error "run_file_damaged" when pages are unreadable.
+  Result<std::vector<TickRecord>> ticks() const;
+  Result<std::vector<FrameRecord>> frames() const;
+  Result<std::vector<TargetRecord>> targets() const;
+  Result<std::vector<EventRecord>> events() const;
+
+ private:
+  struct Impl;
+  explicit RunFileReader(std::unique_ptr<Impl> impl);
+  std::unique_ptr<Impl> impl_;
+};
+
+}  // namespace mtp

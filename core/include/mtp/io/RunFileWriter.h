@@ -1,0 +1,73 @@
+#pragma once
+// Writes one run file (.mtprun: SQLite, WAL mode) *during* a run.
+//
+// Threading: append*() may be called from any thread (control at 1 kHz, vision, host/display)
+// and never touch the disk: they move the record into an in-memory batch under a short mutex
+// (no I/O, no waiting on SQLite). A writer thread owned by this object wakes every
+// commit interval (default 50 ms, always ≤ 100 ms), takes the batch and inserts it in one
+// transaction, then commits. After a crash or kill -9, everything up to the last commit is
+// readable and the run reads as interrupted (status "running" + writer gone).
+// open()/flush()/finish() are for the thread that owns the writer; they block on the disk.
+
+#include <filesystem>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "mtp/base/Result.h"
+#include "mtp/io/RunRecords.h"
+
+namespace mtp {
+
+/// Options of a RunFileWriter.
+struct RunFileWriterOptions {
+  /// Time between commits in seconds (clamped to [0.001, 0.1]).
+  double commit_interval_s = 0.05;
+  /// Replace an existing file at the path (otherwise open() fails on an existing file).
+  bool overwrite = false;
+};
+
+/// Records one run into a new .mtprun file (schema RunFileWriter::kSchemaVersion).
+class RunFileWriter {
+ public:
+  /// Schema version written into the file (PRAGMA user_version); readers refuse newer ones.
+  static constexpr int kSchemaVersion = 1;
+  /// SQLite application_id of .mtprun files ('MTPR').
+  static constexpr int kApplicationId = 0x4D545052;
+
+  /// Creates `path`, writes the provenance with status running and starts the writer thread.
+  /// Errors: "run_file_exists", "run_file_open" (message names the path and the cause).
+  static Result<std::unique_ptr<RunFileWriter>> open(const std::filesystem::path& path,
+                                                     RunProvenance provenance,
+                                                     RunFileWriterOptions options = {});
+  ~RunFileWriter();  ///< Without finish(): flushes and leaves the run marked interrupted.
+  RunFileWriter(const RunFileWriter&) = delete;
+  RunFileWriter& operator=(const RunFileWriter&) = delete;
+
+  /// Queue records (any thread, non-blocking on disk).
+  void appendTick(const TickRecord& tick);
+  void appendTicks(const std::vector<TickRecord>& ticks);
+  void appendFrame(const FrameRecord& frame);
+  void appendFrames(const std::vector<FrameRecord>& frames);
+  void appendTarget(const TargetRecord& target);
+  void appendEvent(const EventRecord& event);
+  void appendEvent(double t_s, std::string kind, std::string text);
+
+  /// Blocks until every record queued so far is committed. Returns the first write error.
+  Status flush();
+  /// Flushes, writes the stop time and `status` (Success, Aborted or Failed) with `reason`,
+  /// checkpoints the WAL and closes the file (a finished file is one self-contained file).
+  /// Further appends are ignored. Calling it twice returns the first result.
+  Status finish(RunStatus status, const std::string& reason = "");
+
+  /// The provenance as written (uuid, host and start time filled in).
+  const RunProvenance& provenance() const;
+  const std::filesystem::path& path() const;
+
+ private:
+  struct Impl;
+  explicit RunFileWriter(std::unique_ptr<Impl> impl);
+  std::unique_ptr<Impl> impl_;
+};
+
+}  // namespace mtp

@@ -1,0 +1,72 @@
+// Run record value types: status names, NaN-aware equality, run-info JSON.
+#include "mtp/io/RunRecords.h"
+
+#include <array>
+#include <utility>
+
+namespace mtp {
+namespace {
+
+constexpr std::array<std::pair<RunStatus, const char*>, 5> kStatusNames{{
+    {RunStatus::Running, "running"},
+    {RunStatus::Success, "success"},
+    {RunStatus::Aborted, "aborted"},
+    {RunStatus::Failed, "failed"},
+    {RunStatus::Interrupted, "interrupted"},
+}};
+
+/// Equal, or both NaN ("not available" compares equal to itself).
+bool sameValue(double a, double b) { return a == b || (std::isnan(a) && std::isnan(b)); }
+
+}  // namespace
+
+std::string toString(RunStatus status) {
+  for (const auto& [s, name] : kStatusNames) {
+    if (s == status) return name;
+  }
+  return "interrupted";
+}
+
+bool parseRunStatus(const std::string& name, RunStatus& out) {
+  for (const auto& [s, n] : kStatusNames) {
+    if (name == n) {
+      out = s;
+      return true;
+    }
+  }
+  return false;
+}
+
+bool AxisTick::operator==(const AxisTick& o) const {
+  return reference_um == o.reference_um && model_um == o.model_um && measured_um == o.measured_um &&
+         correction_um == o.correction_um && voltage_v == o.voltage_v &&
+         encoder_counts == o.encoder_counts && sameValue(true_um, o.true_um);
+}
+
+bool FrameRecord::operator==(const FrameRecord& o) const {
+  return t_s == o.t_s && sameValue(ready_t_s, o.ready_t_s) && ok == o.ok && x_px == o.x_px &&
+         y_px == o.y_px && theta_rad == o.theta_rad && x_um == o.x_um && y_um == o.y_um &&
+         sameValue(quality, o.quality) && sameValue(residual_px, o.residual_px) &&
+         iterations == o.iterations && error == o.error;
+}
+
+nlohmann::json toJson(const RunSummary& s) {
+  nlohmann::json j;
+  j["status"] = toString(s.status);
+  j["samples"] = s.samples;
+  j["frames"] = s.frames;
+  j["start"] = s.start_utc;
+  j["stop"] = s.stop_utc.empty() ? nlohmann::json() : nlohmann::json(s.stop_utc);
+  j["path"] = s.path_name;
+  j["protocol"] = s.protocol;
+  j["uuid"] = s.uuid;
+  j["kind"] = s.kind;
+  j["file"] = s.file;
+  j["reason"] = s.reason;
+  j["targets"] = s.targets;
+  j["events"] = s.events;
+  j["schema"] = s.schema_version;
+  return j;
+}
+
+}  // namespace mtp
