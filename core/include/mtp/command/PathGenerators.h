@@ -1,0 +1,23 @@
+#pragma once
+// Built-in path plans (stage axes, µm, s). All start at the origin at t = 0.
+
+#include "mtp/command/PathPlan.h"
+
+namespace mtp {
+
+/// The hysteresis path of Fig 6.14 (our reconstruction, 471 points, ≈3 × 1.5 mm, closed loop).
+/// With i = 0..470 and φ = 2π·i/470:
+///   X(φ) = A·(1 − cos φ) / 2 · 2 − ... see PathGenerators.cpp for the exact formula;
+/// points are `dtS` apart.
+PathPlan hysteresisPath(double dtS = 0.01);
+/// Straight line from the origin to (dx, dy) at constant speed.
+PathPlan linePath(double dxUm, double dyUm, double speedUmS, double sampleDtS = 0.01);
+/// Full circle of radius r starting and ending at the origin (centre at (r, 0)).
+PathPlan circlePath(double radiusUm, double speedUmS, double sampleDtS = 0.01);
+/// Boustrophedon raster: `lines` passes of length `widthUm` along X, `pitchUm` apart in Y.
+PathPlan rasterPath(double widthUm, double pitchUm, int lines, double speedUmS, double sampleDtS = 0.01);
+/// Point-to-point moves at `speedUmS` through `targets` (µm), dwelling `dwellS` at each.
+PathPlan pointToPointPath(const std::vector<Pose2>& targets, double speedUmS, double dwellS,
+                          double sampleDtS = 0.01);
+
+}  // namespace mtp

@@ -1,0 +1,92 @@
+#pragma once
+// Everything that defines one closed-loop run (chapter 6): path, command protocol, vision model,
+// rates, latency, feedback source, predictor, stage errors, seed, controller and safety limits.
+// A value type: the CLI, the GUI and the calibration build one and hand it to the runtime.
+
+#include <array>
+#include <cstdint>
+#include <string>
+
+#include "mtp/command/PathLimits.h"
+#include "mtp/command/PathPlan.h"
+
+namespace mtp {
+
+/// Command issuing protocol (§ "Command Issuing Protocols").
+enum class CommandProtocol { Hybrid, DigitalCode };
+/// Where the measurement comes from: ideal (truth at the control rate, no delay, Fig 6.15),
+/// render (synthetic camera + the real estimator), model (truth + the estimator's noise).
+enum class VisionMode { Ideal, Render, Model };
+/// Position feedback of the loop: the vision measurement (MTP) or the axis encoders (conventional).
+enum class FeedbackSource { Vision, Encoder };
+/// Vision block threading: one thread reading the latest frame (LIFO, Fig 5.6) or a pool fed in
+/// order (FIFO, Fig 5.5).
+enum class VisionThreading { SingleLifo, PoolFifo };
+/// How the runtime is paced: virtual clock (deterministic, as fast as possible) or real threads.
+enum class Pacing { VirtualClock, RealTime };
+
+/// PID + lead-lag gains of one axis, in SI units of the loop (V per µm for X/Y, V per rad for θ).
+struct AxisGains {
+  double kp = 0.08;           ///< proportional gain, V/µm
+  double tiS = 0.0;           ///< integral time, s (0 = no integral action)
+  double tdS = 0.0;           ///< derivative time, s
+  double derivFilterS = 0.002;///< derivative first-order filter, s
+  double integralResetUm = 40;///< |error| above which the integrator is reset (ch. 6: 1 rad ≈ 40 µm)
+  double leadS = 0.0;         ///< lead-lag LL(s) = (lead·s + 1)/(lag·s + 1) (eq. 6.15); both 0 = off
+  double lagS = 0.0;
+  double velocityFeedforward = 1.0;  ///< fraction of the path velocity fed forward (0 = none)
+  bool operator==(const AxisGains&) const = default;
+};
+
+/// Controller parameters for X, Y, θ; may be changed while running (applied at a safe point).
+struct ControllerParams {
+  AxisGains x;
+  AxisGains y;
+  AxisGains theta{.kp = 20.0, .tiS = 0.0, .tdS = 0.0, .derivFilterS = 0.002, .integralResetUm = 1e9,
+                  .leadS = 0, .lagS = 0, .velocityFeedforward = 1.0};
+  double saturationV = 12.24;           ///< drive saturation, ±V (Fig 6.25)
+  bool encoderAidedModel = true;        ///< eq. 6.14: model frozen while the encoder does not move
+  bool operator==(const ControllerParams&) const = default;
+};
+
+/// Safety limits; a violation stops the run (drive to zero) and names the fault.
+struct SafetyLimits {
+  double followingErrorUm = 500;   ///< |feedback − command| allowed, µm (0 = off)
+  double visionLossS = 0.5;        ///< no valid estimate for this long → stop (0 = off); scaled up
+                                   ///< automatically to ≥ 3 vision periods + latency
+  PathLimits path;                 ///< travel / speed / acceleration, checked before the run and
+                                   ///< travel enforced during it
+  bool operator==(const SafetyLimits&) const = default;
+};
+
+/// One run. Rates in Hz, times in s.
+struct RunConfig {
+  PathPlan path;                                   ///< desired stage path (relative to the start)
+  CommandProtocol protocol = CommandProtocol::Hybrid;
+  VisionMode vision = VisionMode::Model;
+  double visionHz = 60.0;                          ///< f_V.B.
+  double latencyS = 0.0167;                        ///< exposure mid-time → measurement available
+  double targetHz = 0.0;                           ///< f_T.P.; 0 = 0.95·f_V.B. (eq. 6.12)
+  double controlHz = 1000.0;                       ///< f_c
+  FeedbackSource feedback = FeedbackSource::Vision;
+  bool predictor = true;                           ///< Smith predictor (eq. 5.12) on/off
+  bool geometricErrors = false;                    ///< simulated stage has its geometric errors
+  VisionThreading threading = VisionThreading::SingleLifo;
+  int visionThreads = 1;                           ///< pool size for PoolFifo
+  std::uint64_t seed = 1;
+  Pacing pacing = Pacing::VirtualClock;
+  ControllerParams controller;
+  SafetyLimits safety;
+  double settleS = 0.3;                 ///< after the path's end: time allowed to settle before completion
+  double maxDurationS = 0.0;            ///< hard stop on simulated time; 0 = automatic (generous)
+  double modelNoiseUm = 0.35;           ///< σ of the measurement noise for VisionMode::Model, µm
+  double modelNoiseRad = 2e-5;          ///< σ of θ noise for VisionMode::Model, rad
+  bool operator==(const RunConfig&) const = default;
+};
+
+/// "hybrid" / "digital-code" etc. (the CLI spellings).
+std::string toString(CommandProtocol p);
+std::string toString(VisionMode v);
+std::string toString(FeedbackSource f);
+
+}  // namespace mtp

@@ -1,0 +1,79 @@
+#pragma once
+// A closed-loop run on real threads (Fig 6.11): a control std::jthread at f_c (sleep_until on the
+// monotonic clock, SCHED_FIFO when permitted; late ticks are caught up so no tick is lost or doubled),
+// a vision std::jthread (camera → estimator, LIFO latest frame), and the host/display role that
+// updates the target at f_T.P. and announces when it is shown. All public methods are thread-safe and
+// non-blocking (commands are queued and applied by the control thread at the next tick boundary,
+// the safe point); the GUI drains ticks() / frames() at 30–60 Hz.
+
+#include <atomic>
+#include <memory>
+#include <mutex>
+#include <thread>
+#include <vector>
+
+#include "mtp/base/Result.h"
+#include "mtp/io/Setup.h"
+#include "mtp/runtime/FrameSample.h"
+#include "mtp/runtime/RunConfig.h"
+#include "mtp/runtime/RunProgress.h"
+#include "mtp/runtime/RunSummary.h"
+#include "mtp/runtime/SpscQueue.h"
+#include "mtp/runtime/TickSample.h"
+
+namespace mtp {
+
+class LoopCore;
+
+/// Axis index for jog and per-axis arrays: 0 = X, 1 = Y, 2 = θ.
+enum class Axis { X = 0, Y = 1, Theta = 2 };
+
+/// Owns one run; create → start → (pause/resume/jog/setController) → stop / eStop → summary.
+class RunSession {
+ public:
+  /// Validates the config (path limits, rates) and builds the loop; error names what is wrong.
+  static Result<std::unique_ptr<RunSession>> create(const Setup& setup, const RunConfig& config);
+  ~RunSession();
+  RunSession(const RunSession&) = delete;
+  RunSession& operator=(const RunSession&) = delete;
+
+  /// Starts the threads (pacing from config: RealTime = wall clock, VirtualClock = as fast as possible).
+  Status start();
+  void pause();
+  void resume();
+  /// Ends the run normally at the next tick (drive to zero), threads joined by wait()/destructor.
+  void stop();
+  /// Emergency stop: drive to zero immediately, latched until resetEStop().
+  void eStop();
+  /// Clears a latched e-stop (the run stays stopped; the stage may be jogged again).
+  void resetEStop();
+  /// New controller parameters, applied at the next tick boundary (integrators kept).
+  void setController(const ControllerParams& params);
+  /// Moves the commanded position of one axis by `deltaUm` (µm, or rad for θ) while paused or idle.
+  void jog(Axis axis, double delta);
+
+  /// True while the control thread runs.
+  bool running() const;
+  /// Blocks until the run ends (path done, stopped or faulted). Only for CLI / tests.
+  void wait();
+
+  /// Consumer side for the GUI (one consumer thread).
+  SpscQueue<TickSample>& ticks() { return ticks_; }
+  SpscQueue<FrameSample>& frames() { return frames_; }
+  /// Snapshot, any thread.
+  RunProgress progress() const;
+  /// Summary so far (final after wait()).
+  RunSummary summary() const;
+
+ private:
+  RunSession(const Setup& setup, const RunConfig& config, std::unique_ptr<LoopCore> core);
+  void controlThread(std::stop_token st);
+  void visionThread(std::stop_token st);
+
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+  SpscQueue<TickSample> ticks_{1 << 14};
+  SpscQueue<FrameSample> frames_{1 << 10};
+};
+
+}  // namespace mtp

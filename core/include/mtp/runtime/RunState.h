@@ -1,0 +1,20 @@
+#pragma once
+// State of a run and the named faults that stop one.
+
+#include <string>
+#include <vector>
+
+namespace mtp {
+
+/// Lifecycle of a run.
+enum class RunState { Idle, Running, Paused, Finished, Stopped, Faulted };
+
+/// Why a run was stopped by the safety layer (each named in the result).
+enum class Fault { EStop, FollowingError, VisionLoss, TravelLimit, PathLimits, Hardware };
+
+/// "idle", "running", ...
+std::string toString(RunState s);
+/// "e_stop", "following_error", "vision_loss", "travel_limit", "path_limits", "hardware".
+std::string toString(Fault f);
+
+}  // namespace mtp

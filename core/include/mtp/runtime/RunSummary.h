@@ -1,0 +1,33 @@
+#pragma once
+// Result of a finished run (the JSON summary of `mtp simulate`).
+
+#include <cstdint>
+#include <vector>
+
+#include "mtp/runtime/RunState.h"
+
+namespace mtp {
+
+/// Figures of merit of one run. Deviations: distance of the *true* stage position (geometric errors
+/// included) from the desired path polyline, µm.
+struct RunSummary {
+  double maxDevUm = 0;
+  double rmsDevUm = 0;
+  double completionS = 0;          ///< run time until the path end was reached and settled
+  bool completed = false;
+  double fTpHz = 0;                ///< measured target update rate
+  double fVbHz = 0;                ///< measured vision feedback rate
+  double predictorErrorRmsUm = 0;  ///< RMS of ē = x̄ − (x̂ + d̄) (eq. 6.16–6.18), planar, µm
+  int velocityStops = 0;           ///< times the stage stopped (< 5% of the path speed) mid-path
+  std::vector<Fault> faults;
+  RunState finalState = RunState::Idle;
+  std::uint64_t ticks = 0;
+  std::uint64_t frames = 0;        ///< measurements delivered
+  std::uint64_t codesDecoded = 0;  ///< digital code: frames whose code was read
+  std::uint64_t parityErrors = 0;  ///< digital code: frames rejected by parity
+  double jitterMedianUs = 0;       ///< real-time pacing only
+  double jitterMaxUs = 0;
+  bool operator==(const RunSummary&) const = default;
+};
+
+}  // namespace mtp
