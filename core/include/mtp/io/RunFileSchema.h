@@ -1,0 +1,86 @@
+#pragma once
+// The .mtprun file format, schema version 1 (SQLite 3; PRAGMA application_id = 'MTPR',
+// PRAGMA user_version = schema version; WAL while written, rollback-journal once finished).
+//
+//   run(id = 1, uuid, kind, protocol, path_name, program_version, git_hash, host, pid,
+//       simulated, start_utc, stop_utc, status, reason, profile, calibration_ids, parameters)
+//       — one row; profile/calibration_ids/parameters are JSON text; status is toString(RunStatus).
+//   ticks(seq, t_s, {x,y}_{reference_um, model_um, measured_um, correction_um, voltage_v,
+//         encoder_counts, true_um})
+//   frames(seq, t_s, ready_t_s, ok, x_px, y_px, theta_rad, x_um, y_um, quality, residual_px,
+//          iterations, error)
+//   targets(seq, t_s, stripe_index, row_index, x_um, y_um, theta_rad, fine_x_um, fine_y_um,
+//           offset_code)
+//   events(seq, t_s, kind, text)
+// seq is the order of writing. REAL columns hold NULL for NaN ("not available").
+// Internal to core/io: the writer and the reader share these helpers.
+
+#include <sqlite3.h>
+
+#include <cmath>
+#include <string>
+
+namespace mtp::runfile {
+
+/// DDL of schema version 1 (executed in the transaction that creates the file).
+inline constexpr const char* kSchemaSql = R"sql(
+CREATE TABLE run(
+  id INTEGER PRIMARY KEY CHECK (id = 1), uuid TEXT NOT NULL, kind TEXT NOT NULL,
+  protocol TEXT NOT NULL, path_name TEXT NOT NULL, program_version TEXT NOT NULL,
+  git_hash TEXT NOT NULL, host TEXT NOT NULL, pid INTEGER NOT NULL, simulated INTEGER NOT NULL,
+  start_utc TEXT NOT NULL, stop_utc TEXT, status TEXT NOT NULL, reason TEXT NOT NULL,
+  profile TEXT NOT NULL, calibration_ids TEXT NOT NULL, parameters TEXT NOT NULL);
+CREATE TABLE ticks(
+  seq INTEGER PRIMARY KEY, t_s REAL,
+  x_reference_um REAL, x_model_um REAL, x_measured_um REAL, x_correction_um REAL,
+  x_voltage_v REAL, x_encoder_counts INTEGER, x_true_um REAL,
+  y_reference_um REAL, y_model_um REAL, y_measured_um REAL, y_correction_um REAL,
+  y_voltage_v REAL, y_encoder_counts INTEGER, y_true_um REAL);
+CREATE TABLE frames(
+  seq INTEGER PRIMARY KEY, t_s REAL, ready_t_s REAL, ok INTEGER, x_px REAL, y_px REAL,
+  theta_rad REAL, x_um REAL, y_um REAL, quality REAL, residual_px REAL, iterations INTEGER,
+  error TEXT);
+CREATE TABLE targets(
+  seq INTEGER PRIMARY KEY, t_s REAL, stripe_index INTEGER, row_index INTEGER, x_um REAL,
+  y_um REAL, theta_rad REAL, fine_x_um REAL, fine_y_um REAL, offset_code INTEGER);
+CREATE TABLE events(seq INTEGER PRIMARY KEY, t_s REAL, kind TEXT, text TEXT);
+)sql";
+
+/// Binds a double; NaN becomes NULL (SQLite would do so silently; this makes it explicit).
+inline int bindReal(sqlite3_stmt* s, int i, double v) {
+  return std::isnan(v) ? sqlite3_bind_null(s, i) : sqlite3_bind_double(s, i, v);
+}
+/// Reads a REAL column; NULL reads as NaN.
+inline double columnReal(sqlite3_stmt* s, int i) {
+  return sqlite3_column_type(s, i) == SQLITE_NULL ? std::nan("") : sqlite3_column_double(s, i);
+}
+/// Reads a TEXT column; NULL reads as "".
+inline std::string columnText(sqlite3_stmt* s, int i) {
+  const auto* p = reinterpret_cast<const char*>(sqlite3_column_text(s, i));
+  return p ? std::string(p, static_cast<std::size_t>(sqlite3_column_bytes(s, i))) : std::string();
+}
+
+/// Owns a prepared statement.
+class Statement {
+ public:
+  Statement() = default;
+  Statement(sqlite3* db, const char* sql) { rc_ = sqlite3_prepare_v2(db, sql, -1, &s_, nullptr); }
+  ~Statement() { sqlite3_finalize(s_); }
+  Statement(Statement&& o) noexcept : s_(o.s_), rc_(o.rc_) { o.s_ = nullptr; }
+  Statement& operator=(Statement&& o) noexcept {
+    std::swap(s_, o.s_);
+    rc_ = o.rc_;
+    return *this;
+  }
+  Statement(const Statement&) = delete;
+  Statement& operator=(const Statement&) = delete;
+  bool ok() const { return rc_ == SQLITE_OK && s_ != nullptr; }
+  int prepareCode() const { return rc_; }
+  sqlite3_stmt* get() const { return s_; }
+
+ private:
+  sqlite3_stmt* s_ = nullptr;
+  int rc_ = SQLITE_ERROR;
+};
+
+}  // namespace mtp::runfile

@@ -1,0 +1,251 @@
+// RunFileReader: opens a .mtprun read-only, validates it is one, reads records in written order.
+#include "mtp/io/RunFileReader.h"
+
+#include <signal.h>
+#include <unistd.h>
+
+#include <array>
+#include <cerrno>
+#include <cstdio>
+
+#include "mtp/io/RunFileSchema.h"
+#include "mtp/io/RunFileWriter.h"
+
+namespace mtp {
+namespace {
+
+using runfile::columnReal;
+using runfile::columnText;
+using runfile::Statement;
+
+std::string thisHost() {
+  std::array<char, 256> buf{};
+  if (gethostname(buf.data(), buf.size() - 1) != 0) return "";
+  return buf.data();
+}
+
+/// The writing process is alive (same host, pid exists). A pid on another host is unknown: dead.
+bool writerAlive(const std::string& host, std::int64_t pid) {
+  if (pid <= 0 || host != thisHost()) return false;
+  return kill(static_cast<pid_t>(pid), 0) == 0 || errno == EPERM;
+}
+
+nlohmann::json parseJson(const std::string& text, nlohmann::json fallback) {
+  auto j = nlohmann::json::parse(text, nullptr, false);
+  return j.is_discarded() ? fallback : j;
+}
+
+}  // namespace
+
+struct RunFileReader::Impl {
+  std::filesystem::path path;
+  sqlite3* db = nullptr;
+  RunSummary summary;
+  RunProvenance provenance;
+  ~Impl() {
+    if (db) sqlite3_close(db);
+  }
+  Error damaged(const std::string& what) const {
+    return Error{"run_file_damaged", "run file '" + path.string() + "' is damaged (" + what + ": " +
+                                         (db ? sqlite3_errmsg(db) : "") + ")"};
+  }
+  /// Runs `sql`, calling row(stmt) per row. False on an SQLite error.
+  template <typename F>
+  bool query(const char* sql, F&& row) const {
+    Statement s(db, sql);
+    if (!s.ok()) return false;
+    int rc = SQLITE_ROW;
+    while ((rc = sqlite3_step(s.get())) == SQLITE_ROW) row(s.get());
+    return rc == SQLITE_DONE;
+  }
+};
+
+RunFileReader::RunFileReader(std::unique_ptr<Impl> impl) : impl_(std::move(impl)) {}
+RunFileReader::RunFileReader(RunFileReader&&) noexcept = default;
+RunFileReader& RunFileReader::operator=(RunFileReader&&) noexcept = default;
+RunFileReader::~RunFileReader() = default;
+
+Result<RunFileReader> RunFileReader::open(const std::filesystem::path& path) {
+  using R = Result<RunFileReader>;
+  const std::string name = "'" + path.string() + "'";
+  std::error_code ec;
+  if (!std::filesystem::is_regular_file(path, ec)) {
+    return R::fail("run_file_missing", "run file " + name + " does not exist or is not a regular file");
+  }
+  if (std::filesystem::file_size(path, ec) == 0) {
+    return R::fail("run_file_not_sqlite", name + " is not an MTP run file (empty file)");
+  }
+  auto impl = std::make_unique<Impl>();
+  impl->path = path;
+  if (sqlite3_open_v2(path.c_str(), &impl->db, SQLITE_OPEN_READONLY | SQLITE_OPEN_NOMUTEX, nullptr) != SQLITE_OK) {
+    return R::fail("run_file_not_sqlite", "cannot open run file " + name + ": " + sqlite3_errmsg(impl->db));
+  }
+  sqlite3_busy_timeout(impl->db, 2000);
+  std::int64_t appId = 0;
+  if (!impl->query("PRAGMA application_id", [&](sqlite3_stmt* s) { appId = sqlite3_column_int64(s, 0); })) {
+    const int code = sqlite3_errcode(impl->db);
+    if (code == SQLITE_NOTADB || code == SQLITE_CORRUPT) {
+      return R::fail("run_file_not_sqlite", name + " is not an MTP run file (not an SQLite database, or its header is damaged)");
+    }
+    return R::fail("run_file_not_sqlite", "cannot read run file " + name + ": " + sqlite3_errmsg(impl->db));
+  }
+  if (appId != RunFileWriter::kApplicationId) {
+    return R::fail("run_file_foreign", name + " is an SQLite database but not an MTP run file");
+  }
+  int version = 0;
+  impl->query("PRAGMA user_version", [&](sqlite3_stmt* s) { version = sqlite3_column_int(s, 0); });
+  if (version > RunFileWriter::kSchemaVersion) {
+    return R::fail("run_file_newer", "run file " + name + " has schema version " + std::to_string(version) +
+                                         "; this program reads up to version " +
+                                         std::to_string(RunFileWriter::kSchemaVersion) + " (update mtp)");
+  }
+  if (version < 1) return R::fail("run_file_damaged", "run file " + name + " has no schema version");
+
+  RunSummary& sum = impl->summary;
+  RunProvenance& p = impl->provenance;
+  sum.file = path.string();
+  sum.schema_version = version;
+  bool haveRun = false;
+  std::string status, host;
+  std::int64_t pid = 0;
+  const bool ok = impl->query(
+      "SELECT uuid, kind, protocol, path_name, program_version, git_hash, host, pid, simulated, start_utc,"
+      " stop_utc, status, reason, profile, calibration_ids, parameters FROM run WHERE id = 1",
+      [&](sqlite3_stmt* s) {
+        haveRun = true;
+        p.uuid = columnText(s, 0);
+        p.kind = columnText(s, 1);
+        p.protocol = columnText(s, 2);
+        p.path_name = columnText(s, 3);
+        p.program_version = columnText(s, 4);
+        p.git_hash = columnText(s, 5);
+        p.host = columnText(s, 6);
+        pid = sqlite3_column_int64(s, 7);
+        p.simulated = sqlite3_column_int(s, 8) != 0;
+        p.start_utc = columnText(s, 9);
+        sum.stop_utc = columnText(s, 10);
+        status = columnText(s, 11);
+        sum.reason = columnText(s, 12);
+        p.profile = parseJson(columnText(s, 13), nlohmann::json::object());
+        const auto ids = parseJson(columnText(s, 14), nlohmann::json::array());
+        if (ids.is_array()) {
+          for (const auto& id : ids) {
+            if (id.is_string()) p.calibration_ids.push_back(id.get<std::string>());
+          }
+        }
+        p.parameters = parseJson(columnText(s, 15), nlohmann::json::object());
+      });
+  if (!ok) return R(impl->damaged("run table unreadable"));
+  if (!haveRun) return R::fail("run_file_damaged", "run file " + name + " has no provenance row");
+  if (!parseRunStatus(status, sum.status)) {
+    return R::fail("run_file_damaged", "run file " + name + " has unknown status '" + status + "'");
+  }
+  if (sum.status == RunStatus::Running && !writerAlive(p.host, pid)) {
+    sum.status = RunStatus::Interrupted;
+    if (sum.reason.empty()) sum.reason = "the writing process ended without closing the run";
+  }
+  sum.uuid = p.uuid;
+  sum.kind = p.kind;
+  sum.protocol = p.protocol;
+  sum.path_name = p.path_name;
+  sum.start_utc = p.start_utc;
+  const std::array<std::pair<const char*, std::int64_t*>, 4> counts{{{"SELECT count(*) FROM ticks", &sum.samples},
+                                                                      {"SELECT count(*) FROM frames", &sum.frames},
+                                                                      {"SELECT count(*) FROM targets", &sum.targets},
+                                                                      {"SELECT count(*) FROM events", &sum.events}}};
+  for (const auto& [sql, out] : counts) {
+    if (!impl->query(sql, [&](sqlite3_stmt* s) { *out = sqlite3_column_int64(s, 0); })) {
+      return R(impl->damaged(std::string("cannot count: ") + sql));
+    }
+  }
+  return RunFileReader(std::move(impl));
+}
+
+const RunSummary& RunFileReader::summary() const { return impl_->summary; }
+const RunProvenance& RunFileReader::provenance() const { return impl_->provenance; }
+
+Result<std::vector<TickRecord>> RunFileReader::ticks() const {
+  std::vector<TickRecord> out;
+  out.reserve(static_cast<std::size_t>(impl_->summary.samples));
+  const bool ok = impl_->query(
+      "SELECT t_s, x_reference_um, x_model_um, x_measured_um, x_correction_um, x_voltage_v, x_encoder_counts,"
+      " x_true_um, y_reference_um, y_model_um, y_measured_um, y_correction_um, y_voltage_v, y_encoder_counts,"
+      " y_true_um FROM ticks ORDER BY seq",
+      [&](sqlite3_stmt* s) {
+        TickRecord t;
+        t.t_s = columnReal(s, 0);
+        for (int a = 0; a < 2; ++a) {
+          AxisTick& x = t.axis(a);
+          const int o = 1 + a * 7;
+          x.reference_um = columnReal(s, o);
+          x.model_um = columnReal(s, o + 1);
+          x.measured_um = columnReal(s, o + 2);
+          x.correction_um = columnReal(s, o + 3);
+          x.voltage_v = columnReal(s, o + 4);
+          x.encoder_counts = sqlite3_column_int64(s, o + 5);
+          x.true_um = columnReal(s, o + 6);
+        }
+        out.push_back(t);
+      });
+  if (!ok) return impl_->damaged("ticks unreadable");
+  return out;
+}
+
+Result<std::vector<FrameRecord>> RunFileReader::frames() const {
+  std::vector<FrameRecord> out;
+  out.reserve(static_cast<std::size_t>(impl_->summary.frames));
+  const bool ok = impl_->query(
+      "SELECT t_s, ready_t_s, ok, x_px, y_px, theta_rad, x_um, y_um, quality, residual_px, iterations, error"
+      " FROM frames ORDER BY seq",
+      [&](sqlite3_stmt* s) {
+        FrameRecord f;
+        f.t_s = columnReal(s, 0);
+        f.ready_t_s = columnReal(s, 1);
+        f.ok = sqlite3_column_int(s, 2) != 0;
+        f.x_px = columnReal(s, 3);
+        f.y_px = columnReal(s, 4);
+        f.theta_rad = columnReal(s, 5);
+        f.x_um = columnReal(s, 6);
+        f.y_um = columnReal(s, 7);
+        f.quality = columnReal(s, 8);
+        f.residual_px = columnReal(s, 9);
+        f.iterations = sqlite3_column_int(s, 10);
+        f.error = columnText(s, 11);
+        out.push_back(std::move(f));
+      });
+  if (!ok) return impl_->damaged("frames unreadable");
+  return out;
+}
+
+Result<std::vector<TargetRecord>> RunFileReader::targets() const {
+  std::vector<TargetRecord> out;
+  const bool ok = impl_->query(
+      "SELECT t_s, stripe_index, row_index, x_um, y_um, theta_rad, fine_x_um, fine_y_um, offset_code"
+      " FROM targets ORDER BY seq",
+      [&](sqlite3_stmt* s) {
+        TargetRecord t;
+        t.t_s = columnReal(s, 0);
+        t.stripe_index = sqlite3_column_int(s, 1);
+        t.row_index = sqlite3_column_int(s, 2);
+        t.x_um = columnReal(s, 3);
+        t.y_um = columnReal(s, 4);
+        t.theta_rad = columnReal(s, 5);
+        t.fine_x_um = columnReal(s, 6);
+        t.fine_y_um = columnReal(s, 7);
+        t.offset_code = sqlite3_column_int64(s, 8);
+        out.push_back(t);
+      });
+  if (!ok) return impl_->damaged("targets unreadable");
+  return out;
+}
+
+Result<std::vector<EventRecord>> RunFileReader::events() const {
+  std::vector<EventRecord> out;
+  const bool ok = impl_->query("SELECT t_s, kind, text FROM events ORDER BY seq", [&](sqlite3_stmt* s) {
+    out.push_back(EventRecord{columnReal(s, 0), columnText(s, 1), columnText(s, 2)});
+  });
+  if (!ok) return impl_->damaged("events unreadable");
+  return out;
+}
+
+}  // namespace mtp
