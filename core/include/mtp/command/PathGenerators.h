@@ -5,10 +5,12 @@
 
 namespace mtp {
 
-/// The hysteresis path of Fig 6.14 (our reconstruction, 471 points, ≈3 × 1.5 mm, closed loop).
-/// With i = 0..470 and φ = 2π·i/470:
-///   X(φ) = A·(1 − cos φ) / 2 · 2 − ... see PathGenerators.cpp for the exact formula;
-/// points are `dtS` apart.
+/// The hysteresis path of Fig 6.14 (our reconstruction: 471 points, 3 × 1.5 mm, closed loop).
+/// With i = 0..470, φ = 2π·i/470, H = −cos φ (sweeps −1 → 1 → −1), k = 2, h = 0.4:
+///   X = 1500·(1 − cos φ) µm                                  (0 … 3000 µm)
+///   M = tanh(k·(H − h·sin φ))    (lower branch while H rises, upper while it falls)
+///   Y = 1500·(M − M₀)/(2·tanh k) µm, M₀ = tanh(−k)          (0 … ≈1500 µm)
+/// θ = 0; points `dtS` apart (default 0.01 s → 4.7 s, peak speed ≈ 2.5 mm/s).
 PathPlan hysteresisPath(double dtS = 0.01);
 /// Straight line from the origin to (dx, dy) at constant speed.
 PathPlan linePath(double dxUm, double dyUm, double speedUmS, double sampleDtS = 0.01);

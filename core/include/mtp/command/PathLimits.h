@@ -11,7 +11,7 @@ struct PathLimits {
   double travelXUm = 25000;     ///< |x| allowed from the start, µm
   double travelYUm = 25000;
   double maxSpeedUmS = 5000;    ///< per-axis speed, µm/s
-  double maxAccelUmS2 = 200000; ///< per-axis acceleration, µm/s² (finite differences over the samples)
+  double maxAccelUmS2 = 2000000; ///< per-axis acceleration, µm/s² (finite differences over the samples)
   bool operator==(const PathLimits&) const = default;
 };
 
