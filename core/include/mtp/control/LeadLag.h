@@ -1,0 +1,41 @@
+#pragma once
+// Lead-lag compensator of eq. 6.15, LL(s) = K·(T_lead·s + 1)/(T_lag·s + 1), discretized with the
+// bilinear (Tustin) transform at dtS. Default: T_lead = 9.98e-4 s, T_lag = 3.005e-1 s, K = 1
+// (−3 dB near 3.3 rad/s, Fig 6.28). Fixed dtS; no allocation.
+
+#include <complex>
+
+namespace mtp {
+
+/// Lead-lag parameters (s).
+struct LeadLagParams {
+  double gain = 1.0;
+  double leadTimeS = 9.98e-4;
+  double lagTimeS = 3.005e-1;
+  double dtS = 0.001;
+  bool operator==(const LeadLagParams&) const = default;
+};
+
+/// A steppable lead-lag filter.
+class LeadLag {
+ public:
+  explicit LeadLag(const LeadLagParams& params = {});
+
+  /// One tick; returns the filtered output.
+  double step(double input);
+  /// Sets the filter to steady state with output (and input) `value`.
+  void reset(double value = 0.0);
+
+  /// Continuous LL(jω) of eq. 6.15.
+  std::complex<double> continuousResponse(double omegaRadS) const;
+  /// Discrete (Tustin) response H(e^{jωΔt}).
+  std::complex<double> discreteResponse(double omegaRadS) const;
+  const LeadLagParams& params() const { return params_; }
+
+ private:
+  LeadLagParams params_;
+  double b0_ = 0.0, b1_ = 0.0, a1_ = 0.0;  // y_n = b0·x_n + b1·x_{n−1} − a1·y_{n−1}
+  double lastIn_ = 0.0, lastOut_ = 0.0;
+};
+
+}  // namespace mtp
