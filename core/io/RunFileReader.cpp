@@ -40,7 +40,7 @@ nlohmann::json parseJson(const std::string& text, nlohmann::json fallback) {
 struct RunFileReader::Impl {
   std::filesystem::path path;
   sqlite3* db = nullptr;
-  RunSummary summary;
+  RunFileSummary summary;
   RunProvenance provenance;
   ~Impl() {
     if (db) sqlite3_close(db);
@@ -101,7 +101,7 @@ Result<RunFileReader> RunFileReader::open(const std::filesystem::path& path) {
   }
   if (version < 1) return R::fail("run_file_damaged", "run file " + name + " has no schema version");
 
-  RunSummary& sum = impl->summary;
+  RunFileSummary& sum = impl->summary;
   RunProvenance& p = impl->provenance;
   sum.file = path.string();
   sum.schema_version = version;
@@ -161,30 +161,28 @@ Result<RunFileReader> RunFileReader::open(const std::filesystem::path& path) {
   return RunFileReader(std::move(impl));
 }
 
-const RunSummary& RunFileReader::summary() const { return impl_->summary; }
+const RunFileSummary& RunFileReader::summary() const { return impl_->summary; }
 const RunProvenance& RunFileReader::provenance() const { return impl_->provenance; }
 
 Result<std::vector<TickRecord>> RunFileReader::ticks() const {
   std::vector<TickRecord> out;
   out.reserve(static_cast<std::size_t>(impl_->summary.samples));
-  const bool ok = impl_->query(
-      "SELECT t_s, x_reference_um, x_model_um, x_measured_um, x_correction_um, x_voltage_v, x_encoder_counts,"
-      " x_true_um, y_reference_um, y_model_um, y_measured_um, y_correction_um, y_voltage_v, y_encoder_counts,"
-      " y_true_um FROM ticks ORDER BY seq",
+  const std::string sql = std::string("SELECT ") + runfile::kTickColumns + " FROM ticks ORDER BY seq";
+  const bool ok = impl_->query(sql.c_str(),
       [&](sqlite3_stmt* s) {
         TickRecord t;
         t.t_s = columnReal(s, 0);
         for (int a = 0; a < 2; ++a) {
           AxisTick& x = t.axis(a);
-          const int o = 1 + a * 7;
-          x.reference_um = columnReal(s, o);
-          x.model_um = columnReal(s, o + 1);
-          x.measured_um = columnReal(s, o + 2);
-          x.correction_um = columnReal(s, o + 3);
-          x.voltage_v = columnReal(s, o + 4);
-          x.encoder_counts = sqlite3_column_int64(s, o + 5);
-          x.true_um = columnReal(s, o + 6);
+          int o = 1 + a * runfile::kTickAxisColumns;
+          for (double* v : {&x.desired_um, &x.reference_um, &x.model_um, &x.measured_um, &x.correction_um,
+                            &x.feedback_um, &x.voltage_v, &x.encoder_um, &x.true_um}) {
+            *v = columnReal(s, o++);
+          }
         }
+        t.theta_measured_rad = columnReal(s, 19);
+        t.theta_true_rad = columnReal(s, 20);
+        t.quality = columnReal(s, 21);
         out.push_back(t);
       });
   if (!ok) return impl_->damaged("ticks unreadable");

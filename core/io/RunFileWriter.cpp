@@ -73,10 +73,8 @@ struct Batch {
   }
 };
 
-constexpr const char* kInsertTick =
-    "INSERT INTO ticks(t_s, x_reference_um, x_model_um, x_measured_um, x_correction_um, x_voltage_v,"
-    " x_encoder_counts, x_true_um, y_reference_um, y_model_um, y_measured_um, y_correction_um, y_voltage_v,"
-    " y_encoder_counts, y_true_um) VALUES (?,?,?,?,?,?,?,?,?,?,?,?,?,?,?)";
+const std::string kInsertTick = std::string("INSERT INTO ticks(") + runfile::kTickColumns +
+                               ") VALUES (?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?)";
 constexpr const char* kInsertFrame =
     "INSERT INTO frames(t_s, ready_t_s, ok, x_px, y_px, theta_rad, x_um, y_um, quality, residual_px,"
     " iterations, error) VALUES (?,?,?,?,?,?,?,?,?,?,?,?)";
@@ -141,15 +139,15 @@ struct RunFileWriter::Impl {
       bindReal(s, 1, t.t_s);
       for (int a = 0; a < 2; ++a) {
         const AxisTick& x = t.axis(a);
-        const int o = 2 + a * 7;
-        bindReal(s, o, x.reference_um);
-        bindReal(s, o + 1, x.model_um);
-        bindReal(s, o + 2, x.measured_um);
-        bindReal(s, o + 3, x.correction_um);
-        bindReal(s, o + 4, x.voltage_v);
-        sqlite3_bind_int64(s, o + 5, x.encoder_counts);
-        bindReal(s, o + 6, x.true_um);
+        int o = 2 + a * runfile::kTickAxisColumns;
+        for (double v : {x.desired_um, x.reference_um, x.model_um, x.measured_um, x.correction_um, x.feedback_um,
+                         x.voltage_v, x.encoder_um, x.true_um}) {
+          bindReal(s, o++, v);
+        }
       }
+      bindReal(s, 20, t.theta_measured_rad);
+      bindReal(s, 21, t.theta_true_rad);
+      bindReal(s, 22, t.quality);
       ok = ok && step(s);
     }
     for (const auto& f : b.frames) {
@@ -299,7 +297,7 @@ Result<std::unique_ptr<RunFileWriter>> RunFileWriter::open(const std::filesystem
     if (sqlite3_step(s) != SQLITE_DONE) return R::fail("run_file_open", impl->dbError("cannot write provenance"));
   }
   if (!impl->exec("COMMIT", err)) return R::fail("run_file_open", "cannot create run file '" + path.string() + "': " + err);
-  impl->insTick = Statement(impl->db, kInsertTick);
+  impl->insTick = Statement(impl->db, kInsertTick.c_str());
   impl->insFrame = Statement(impl->db, kInsertFrame);
   impl->insTarget = Statement(impl->db, kInsertTarget);
   impl->insEvent = Statement(impl->db, kInsertEvent);

@@ -38,9 +38,16 @@ bool parseRunStatus(const std::string& name, RunStatus& out) {
 }
 
 bool AxisTick::operator==(const AxisTick& o) const {
-  return reference_um == o.reference_um && model_um == o.model_um && measured_um == o.measured_um &&
-         correction_um == o.correction_um && voltage_v == o.voltage_v &&
-         encoder_counts == o.encoder_counts && sameValue(true_um, o.true_um);
+  return sameValue(desired_um, o.desired_um) && sameValue(reference_um, o.reference_um) &&
+         sameValue(model_um, o.model_um) && sameValue(measured_um, o.measured_um) &&
+         sameValue(correction_um, o.correction_um) && sameValue(feedback_um, o.feedback_um) &&
+         sameValue(voltage_v, o.voltage_v) && sameValue(encoder_um, o.encoder_um) &&
+         sameValue(true_um, o.true_um);
+}
+
+bool TickRecord::operator==(const TickRecord& o) const {
+  return sameValue(t_s, o.t_s) && x == o.x && y == o.y && sameValue(theta_measured_rad, o.theta_measured_rad) &&
+         sameValue(theta_true_rad, o.theta_true_rad) && sameValue(quality, o.quality);
 }
 
 bool FrameRecord::operator==(const FrameRecord& o) const {
@@ -50,7 +57,7 @@ bool FrameRecord::operator==(const FrameRecord& o) const {
          iterations == o.iterations && error == o.error;
 }
 
-nlohmann::json toJson(const RunSummary& s) {
+nlohmann::json toJson(const RunFileSummary& s) {
   nlohmann::json j;
   j["status"] = toString(s.status);
   j["samples"] = s.samples;

@@ -53,9 +53,14 @@ TickRecord tick(int i, std::mt19937& rng) {
     x.measured_um = n(rng);
     x.correction_um = n(rng);
     x.voltage_v = n(rng) / 10;
-    x.encoder_counts = i * 7 - 3 + a;
+    x.encoder_um = i * 0.7 - 3 + a;
+    x.desired_um = n(rng);
+    x.feedback_um = n(rng);
     x.true_um = (i % 3 == 0) ? kRunNotAvailable : n(rng);
   }
+  t.theta_measured_rad = n(rng) * 1e-4;
+  t.theta_true_rad = (i % 2 == 0) ? kRunNotAvailable : n(rng) * 1e-4;
+  t.quality = 0.5;
   return t;
 }
 
@@ -112,7 +117,7 @@ TEST(RunFile, RoundTripKeepsEveryRecordIdentical) {
 
   auto r = RunFileReader::open(path);
   ASSERT_TRUE(r.ok()) << r.error().message;
-  const RunSummary& s = r->summary();
+  const RunFileSummary& s = r->summary();
   EXPECT_EQ(s.status, RunStatus::Aborted);
   EXPECT_EQ(s.reason, "operator stop");
   EXPECT_EQ(s.samples, 3000);

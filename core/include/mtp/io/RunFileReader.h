@@ -26,7 +26,7 @@ class RunFileReader {
   ~RunFileReader();
 
   /// Status (Running only while the writing process is alive; else Interrupted), counts, times.
-  const RunSummary& summary() const;
+  const RunFileSummary& summary() const;
   const RunProvenance& provenance() const;
   /// Time series in the order written. Error "run_file_damaged" when pages are unreadable.
   Result<std::vector<TickRecord>> ticks() const;

@@ -5,8 +5,8 @@
 //   run(id = 1, uuid, kind, protocol, path_name, program_version, git_hash, host, pid,
 //       simulated, start_utc, stop_utc, status, reason, profile, calibration_ids, parameters)
 //       — one row; profile/calibration_ids/parameters are JSON text; status is toString(RunStatus).
-//   ticks(seq, t_s, {x,y}_{reference_um, model_um, measured_um, correction_um, voltage_v,
-//         encoder_counts, true_um})
+//   ticks(seq, t_s, {x,y}_{desired_um, reference_um, model_um, measured_um, correction_um,
+//         feedback_um, voltage_v, encoder_um, true_um}, theta_measured_rad, theta_true_rad, quality)
 //   frames(seq, t_s, ready_t_s, ok, x_px, y_px, theta_rad, x_um, y_um, quality, residual_px,
 //          iterations, error)
 //   targets(seq, t_s, stripe_index, row_index, x_um, y_um, theta_rad, fine_x_um, fine_y_um,
@@ -32,10 +32,11 @@ CREATE TABLE run(
   profile TEXT NOT NULL, calibration_ids TEXT NOT NULL, parameters TEXT NOT NULL);
 CREATE TABLE ticks(
   seq INTEGER PRIMARY KEY, t_s REAL,
-  x_reference_um REAL, x_model_um REAL, x_measured_um REAL, x_correction_um REAL,
-  x_voltage_v REAL, x_encoder_counts INTEGER, x_true_um REAL,
-  y_reference_um REAL, y_model_um REAL, y_measured_um REAL, y_correction_um REAL,
-  y_voltage_v REAL, y_encoder_counts INTEGER, y_true_um REAL);
+  x_desired_um REAL, x_reference_um REAL, x_model_um REAL, x_measured_um REAL,
+  x_correction_um REAL, x_feedback_um REAL, x_voltage_v REAL, x_encoder_um REAL, x_true_um REAL,
+  y_desired_um REAL, y_reference_um REAL, y_model_um REAL, y_measured_um REAL,
+  y_correction_um REAL, y_feedback_um REAL, y_voltage_v REAL, y_encoder_um REAL, y_true_um REAL,
+  theta_measured_rad REAL, theta_true_rad REAL, quality REAL);
 CREATE TABLE frames(
   seq INTEGER PRIMARY KEY, t_s REAL, ready_t_s REAL, ok INTEGER, x_px REAL, y_px REAL,
   theta_rad REAL, x_um REAL, y_um REAL, quality REAL, residual_px REAL, iterations INTEGER,
@@ -45,6 +46,11 @@ CREATE TABLE targets(
   y_um REAL, theta_rad REAL, fine_x_um REAL, fine_y_um REAL, offset_code INTEGER);
 CREATE TABLE events(seq INTEGER PRIMARY KEY, t_s REAL, kind TEXT, text TEXT);
 )sql";
+
+/// Columns of `ticks` in the order the writer binds and the reader reads them (22).
+inline constexpr const char* kTickColumns =
+    "t_s, x_desired_um, x_reference_um, x_model_um, x_measured_um, x_correction_um, x_feedback_um, x_voltage_v, x_encoder_um, x_true_um, y_desired_um, y_reference_um, y_model_um, y_measured_um, y_correction_um, y_feedback_um, y_voltage_v, y_encoder_um, y_true_um, theta_measured_rad, theta_true_rad, quality";
+inline constexpr int kTickAxisColumns = 9;  ///< Per-axis columns, X block then Y block.
 
 /// Binds a double; NaN becomes NULL (SQLite would do so silently; this makes it explicit).
 inline int bindReal(sqlite3_stmt* s, int i, double v) {

@@ -55,26 +55,32 @@ struct RunProvenance {
   bool operator==(const RunProvenance&) const = default;
 };
 
-/// One control-loop sample of one axis (units: µm, V, encoder counts).
+/// One control-loop sample of one stage axis (units: µm, V). Maps 1:1 from runtime's
+/// TickSample (desired, reference, model, measured, correction, feedback, voltage, encoder, truth).
 struct AxisTick {
-  double reference_um = 0;   ///< Desired position (the path) at this tick.
-  double model_um = 0;       ///< Smith-predictor model output (undelayed).
-  double measured_um = 0;    ///< Last vision measurement held by the loop (delayed, intermittent).
-  double correction_um = 0;  ///< Predictor correcting factor d̄ (eq. 6.11/6.14).
-  double voltage_v = 0;      ///< Motor command after saturation.
-  std::int64_t encoder_counts = 0;
-  double true_um = kRunNotAvailable;  ///< Simulation ground truth; NaN on hardware.
+  double desired_um = 0;     ///< Path point being commanded (stage axes).
+  double reference_um = 0;   ///< Loop reference for x̄ (hybrid: target − command).
+  double model_um = 0;       ///< Smith-predictor model output x̂ (undelayed).
+  double measured_um = 0;    ///< Last vision measurement x̄ held by the loop (delayed, intermittent).
+  double correction_um = 0;  ///< Predictor correcting factor d̄ = x̄ − x̂ (eq. 6.11/6.14).
+  double feedback_um = 0;    ///< Feedback used by the controller ŝ = x̂ + d̄ (or encoder).
+  double voltage_v = 0;      ///< Drive output after saturation.
+  double encoder_um = 0;     ///< Encoder-derived axis position.
+  double true_um = kRunNotAvailable;  ///< Simulation ground truth (geometric errors included); NaN on hardware.
   bool operator==(const AxisTick& o) const;  ///< NaN == NaN for true_um.
 };
 
-/// One control tick (1 kHz): both stage axes X and Y at one instant.
+/// One control tick (1 kHz): both stage axes X and Y at one instant, plus θ as measured.
 struct TickRecord {
   double t_s = 0;
   AxisTick x;
   AxisTick y;
+  double theta_measured_rad = 0;
+  double theta_true_rad = kRunNotAvailable;  ///< Simulation ground truth; NaN on hardware.
+  double quality = 0;  ///< Quality of the latest estimate (0 none … 1 good).
   const AxisTick& axis(int i) const { return i == 0 ? x : y; }
   AxisTick& axis(int i) { return i == 0 ? x : y; }
-  bool operator==(const TickRecord&) const = default;
+  bool operator==(const TickRecord& o) const;  ///< NaN == NaN.
 };
 
 /// One camera frame and its estimate: exposure mid-time, pose in image (px, rad) and LCD (µm).
@@ -98,7 +104,7 @@ struct TargetRecord {
   int row_index = 0;              ///< Horizontal line: LCD pixel row.
   double x_um = 0, y_um = 0;      ///< Commanded target position on the LCD (µm, DESIGN.md frame).
   double theta_rad = 0;
-  double fine_x_um = 0, fine_y_um = 0;  ///< Sub-stripe remainder carried by the protocol.
+  double fine_x_um = 0, fine_y_um = 0;  ///< TargetPlacement::codeOffset{X,Y}Um (eq. 6.3).
   std::int64_t offset_code = -1;        ///< Embedded offset code value; −1 when none.
   bool operator==(const TargetRecord&) const = default;
 };
@@ -113,7 +119,7 @@ struct EventRecord {
 };
 
 /// What `mtp run-info` prints: the run at a glance.
-struct RunSummary {
+struct RunFileSummary {
   std::string file;  ///< The run file's path as opened.
   std::string uuid;
   std::string kind;
@@ -128,12 +134,12 @@ struct RunSummary {
   std::int64_t targets = 0;
   std::int64_t events = 0;
   int schema_version = 0;
-  bool operator==(const RunSummary&) const = default;
+  bool operator==(const RunFileSummary&) const = default;
 };
 
 /// `summary` as the JSON object of `mtp run-info`: status, samples, frames, start, stop (null
 /// when never finished), path (the motion path/test name, = path_name), protocol, uuid, plus
 /// file, kind, reason, targets, events, schema.
-nlohmann::json toJson(const RunSummary& summary);
+nlohmann::json toJson(const RunFileSummary& summary);
 
 }  // namespace mtp
