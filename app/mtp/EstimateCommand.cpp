@@ -1,0 +1,89 @@
+// `mtp estimate [--method crosshair|checker] [--setup SETUP.json] [--dissertation] IMAGE...`:
+// one JSON object per image (JSON Lines, input order), issue 3's contract.
+#include <chrono>
+#include <opencv2/core.hpp>
+
+#include "CliSupport.h"
+#include "CommandRegistry.h"
+#include "mtp/vision/FrameInput.h"
+#include "mtp/vision/PoseEstimator.h"
+
+namespace mtp::cli {
+namespace {
+
+struct EstimateArgs {
+  std::string setup;
+  std::string method;
+  bool dissertation = false;
+  bool noDots = false;
+  std::vector<std::string> images;
+};
+
+nlohmann::json qualityJson(const EstimateQuality& q) {
+  return {{"points_line1", q.pointsLine1},       {"points_line2", q.pointsLine2},
+          {"rejected_points", q.rejectedPoints}, {"residual_rms_px", q.residualRmsPx},
+          {"newton_iterations", q.newtonIterations}, {"converged", q.converged},
+          {"dots_found", q.dotsFound},           {"dot_residual_px", q.dotResidualPx},
+          {"line_width_px1", q.lineWidthPx1},    {"line_width_px2", q.lineWidthPx2},
+          {"contrast_dn", q.contrastDn},         {"noise_dn", q.noiseDn}};
+}
+
+Runner setup(CLI::App& sub) {
+  auto a = std::make_shared<EstimateArgs>();
+  sub.add_option("--setup", a->setup, "setup or profile JSON (default: built-in default setup)");
+  sub.add_option("--method", a->method, "crosshair (Method 1) or checker (Method 2); default: the setup's pattern")
+      ->check(CLI::IsMember({"crosshair", "checker"}));
+  sub.add_flag("--dissertation", a->dissertation, "run the dissertation's method literally (for comparison)");
+  sub.add_flag("--no-dots", a->noDots, "do not measure the reference dots");
+  sub.add_option("IMAGE", a->images, "image files")->required();
+  return [a] {
+    const Setup s = setupOrDefault(a->setup);
+    EstimatorConfig cfg{s.camera, s.lcd, s.target, {}};
+    const bool checker = a->method.empty() ? s.target.pattern == TargetPattern::Checker : a->method == "checker";
+    cfg.options.method = checker ? EstimatorMethod::Checker : EstimatorMethod::Crosshair;
+    cfg.options.dissertationMethod = a->dissertation;
+    cfg.options.measureDots = !a->noDots;
+    PoseEstimator estimator(cfg);
+    for (const std::string& file : a->images) {
+      nlohmann::json out{{"file", file}};
+      auto img = readGray8(file);
+      if (!img.ok()) {
+        out["ok"] = false;
+        out["error"] = img.error().code;
+        out["message"] = img.error().message;
+        printJsonLine(out);
+        continue;
+      }
+      const auto t0 = std::chrono::steady_clock::now();
+      auto r = estimator.estimate(*img);
+      const double ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+      if (!r.ok()) {
+        out["ok"] = false;
+        out["error"] = r.error().code;
+        out["message"] = r.error().message;
+        out["time_ms"] = ms;
+        printJsonLine(out);
+        continue;
+      }
+      out["ok"] = true;
+      out["x_px"] = r->xPx;
+      out["y_px"] = r->yPx;
+      out["theta_rad"] = r->thetaRad;
+      out["theta_absolute"] = r->thetaAbsolute;
+      out["inv_magnification"] = r->invMagnification;
+      if (r->dotsMeasured) out["lcd_pitch_v_um"] = r->lcdPitchVUm;
+      out["dots_measured"] = r->dotsMeasured;
+      out["x_um"] = r->xUm;
+      out["y_um"] = r->yUm;
+      out["quality"] = qualityJson(r->quality);
+      out["time_ms"] = ms;
+      printJsonLine(out);
+    }
+    return 0;
+  };
+}
+
+const bool kRegistered = registerCommand({"estimate", "Estimate the target pose in image files (JSON Lines)", &setup});
+
+}  // namespace
+}  // namespace mtp::cli

@@ -1,0 +1,42 @@
+#pragma once
+// MTP Method 1 (chapter 4, "Cross-Hairs Target Identification through Newton-Raphson Method").
+// Thread: one instance per thread (it keeps buffers and the previous frame's ROI).
+
+#include <Eigen/Core>
+#include <opencv2/core/mat.hpp>
+#include <optional>
+#include <vector>
+
+#include "mtp/base/Result.h"
+#include "mtp/vision/EstimateOverlay.h"
+#include "mtp/vision/EstimatorConfig.h"
+#include "mtp/vision/PoseEstimate.h"
+
+namespace mtp {
+
+/// Cross-hairs + reference dots → (x, y, θ) px, absolute θ, M⁻¹ and V.
+class CrosshairEstimator {
+ public:
+  explicit CrosshairEstimator(EstimatorConfig config);
+
+  /// Estimates the pose in an 8-bit monochrome frame (CV_8UC1). Errors (code): "bad_format",
+  /// "too_small", "too_large", "saturated", "no_target", "one_line", "line_too_wide",
+  /// "intersection_outside", "fit_failed". `overlay` (optional) receives lines, points, dots.
+  Result<PoseEstimate> estimate(const cv::Mat& gray8, EstimateOverlay* overlay = nullptr);
+
+  /// Forgets the previous frame (ROI tracking starts from the full frame again).
+  void reset() { previous_.reset(); }
+  const EstimatorConfig& config() const { return config_; }
+
+ private:
+  Result<PoseEstimate> estimateImproved(const cv::Mat& img, EstimateOverlay* overlay);
+  Result<PoseEstimate> estimateDissertation(const cv::Mat& img, EstimateOverlay* overlay);
+
+  EstimatorConfig config_;
+  cv::Mat inverted_;
+  cv::Mat transposed_;
+  std::vector<Eigen::Vector2d> points_;
+  std::optional<Eigen::Vector2d> previous_;
+};
+
+}  // namespace mtp

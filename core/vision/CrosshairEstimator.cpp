@@ -1,0 +1,513 @@
+#include "mtp/vision/CrosshairEstimator.h"
+
+#include <Eigen/Dense>
+#include <algorithm>
+#include <cmath>
+#include <numbers>
+#include <opencv2/core.hpp>
+
+#include "mtp/geometry/Pose2.h"
+#include "mtp/vision/Centroid.h"
+#include "mtp/vision/CoarseLines.h"
+#include "mtp/vision/FrameStatistics.h"
+#include "mtp/vision/PerpendicularLineFit.h"
+#include "mtp/vision/ReferenceDots.h"
+
+namespace mtp {
+namespace {
+
+constexpr double kPi = std::numbers::pi;
+
+Result<PoseEstimate> fail(const char* code, std::string message) {
+  return Result<PoseEstimate>::fail(code, std::move(message));
+}
+
+// Expected geometry of the target in the image, from the setup (nominal magnification).
+struct Expected {
+  double sPx = 1;        // LCD µm per image px (nominal)
+  double widthX = 1;     // lit row height (the LCD-X line's width), px
+  double widthY = 1;     // lit stripe width (the LCD-Y line's width), px
+  double maxWidth = 1;   // widest line allowed incl. magnification tolerance, px
+  double dotRegion = 0;  // along-line half-length that may hold reference dots, px
+  double dotClearance = 1e9;  // perpendicular distance below which a band may touch a dot, px
+};
+
+Expected expectedGeometry(const EstimatorConfig& c) {
+  Expected e;
+  e.sPx = c.camera.umPerPx();
+  const double tol = c.options.magnificationTolerance;
+  e.widthX = c.lcd.rowFill * c.lcd.pitchVUm / e.sPx;
+  e.widthY = c.lcd.stripeFill * c.lcd.stripePitchUm() / e.sPx;
+  e.maxWidth = std::max(e.widthX, e.widthY) * (1 + tol);
+  if (!c.layout.referenceElements.empty()) {
+    double along = 0, perp = 1e9;
+    for (const auto& d : c.layout.referenceElements) {
+      const double ax = std::abs(d[0]) * c.lcd.pitchHUm, ay = std::abs(d[1]) * c.lcd.pitchVUm;
+      along = std::max({along, ax, ay});
+      perp = std::min({perp, ax, ay});
+    }
+    const double cell = std::max(c.lcd.pitchHUm, c.lcd.pitchVUm);
+    e.dotRegion = (along + cell) * (1 + tol) / e.sPx + 2 * c.options.maxBlurSigmaPx;
+    e.dotClearance = (perp - 0.5 * cell) / (1 + tol) / e.sPx - 2 * c.options.maxBlurSigmaPx;
+  }
+  return e;
+}
+
+// Bright runs along one row/column → centroid points (eq. 4.10 over the run ± 2 px).
+void scanRuns(const std::uint8_t* data, std::ptrdiff_t stride, int len, double thr, double bg, int maxRun,
+              double fixed, bool alongU, int offset, std::vector<Eigen::Vector2d>& out, int& wideRuns) {
+  int i = 0;
+  while (i < len) {
+    if (data[i * stride] <= thr) { ++i; continue; }
+    const int start = i;
+    while (i < len && data[i * stride] > thr) ++i;
+    const int end = i;
+    if (end - start > maxRun) { ++wideRuns; continue; }
+    if (start == 0 || end == len) continue;  // touches the border: centroid would be biased
+    const int b = std::max(0, start - 2), e = std::min(len, end + 2);
+    const double c = intensityCentroid(data, stride, b, e, bg);
+    if (!std::isfinite(c)) continue;
+    out.push_back(alongU ? Eigen::Vector2d(c + offset, fixed) : Eigen::Vector2d(fixed, c + offset));
+  }
+}
+
+struct Bin {
+  double w = 0, wa = 0, wd = 0, wdd = 0;
+  int count = 0;
+  bool clipped = false;
+};
+
+// A line n·(p − o) = c with unit direction t, band half-width h, and the along-line interval
+// |t·(p − o)| < exclusion left out (the other line and the dots).
+struct BandLine {
+  Eigen::Vector2d t, n;
+  double c = 0, h = 5, exclusion = 0;
+};
+
+struct BinPoint {
+  double a, d, w;
+};
+
+// Accumulates the background-subtracted pixels of the band |d| ≤ h into bins of length `binLen`
+// along the line: each bin then gives the intensity centroid across the line (eq. 4.10 in 2D).
+void accumulateBand(const cv::Mat& img, const Eigen::Vector2d& o, const BandLine& L, double bg, double binLen,
+                    double aMax, std::vector<Bin>& bins) {
+  const int nb = static_cast<int>(2 * aMax / binLen) + 2;
+  bins.assign(nb, Bin{});
+  const bool rows = std::abs(L.n.x()) >= std::abs(L.n.y());
+  const int outer = rows ? img.rows : img.cols;
+  const int innerMax = rows ? img.cols - 1 : img.rows - 1;
+  const double nIn = rows ? L.n.x() : L.n.y();
+  const double nOut = rows ? L.n.y() : L.n.x();
+  const double oIn = rows ? o.x() : o.y();
+  const double oOut = rows ? o.y() : o.x();
+  const std::size_t step = img.step[0];
+  const std::uint8_t* base = img.ptr<std::uint8_t>(0);
+  for (int k = 0; k < outer; ++k) {
+    const double qo = k - oOut;
+    const double m0 = (L.c - L.h - nOut * qo) / nIn, m1 = (L.c + L.h - nOut * qo) / nIn;
+    int lo = static_cast<int>(std::ceil(std::min(m0, m1) + oIn));
+    int hi = static_cast<int>(std::floor(std::max(m0, m1) + oIn));
+    const bool clipped = lo < 0 || hi > innerMax;
+    lo = std::max(lo, 0);
+    hi = std::min(hi, innerMax);
+    for (int j = lo; j <= hi; ++j) {
+      const double qi = j - oIn;
+      const double qx = rows ? qi : qo, qy = rows ? qo : qi;
+      const double d = L.n.x() * qx + L.n.y() * qy - L.c;
+      if (std::abs(d) > L.h) continue;
+      const double a = L.t.x() * qx + L.t.y() * qy;
+      const int bi = static_cast<int>((a + aMax) / binLen);
+      if (bi < 0 || bi >= nb) continue;
+      Bin& b = bins[bi];
+      if (clipped) b.clipped = true;
+      if (std::abs(a) < L.exclusion) continue;
+      const std::uint8_t px = rows ? base[k * step + j] : base[j * step + k];
+      const double w = px - bg;
+      b.w += w;
+      b.wa += w * a;
+      b.wd += w * d;
+      b.wdd += w * d * d;
+      ++b.count;
+    }
+  }
+}
+
+// Bins → points (ā, d̄, W); drops clipped, sparse and faint bins.
+void binPoints(const std::vector<Bin>& bins, double expectCount, std::vector<BinPoint>& out, double& sumW,
+               double& sumWdd, double& sumWd) {
+  out.clear();
+  sumW = sumWdd = sumWd = 0;
+  std::vector<double> ws;
+  for (const Bin& b : bins)
+    if (!b.clipped && b.count >= 0.6 * expectCount && b.w > 0) ws.push_back(b.w);
+  if (ws.empty()) return;
+  std::nth_element(ws.begin(), ws.begin() + ws.size() / 2, ws.end());
+  const double med = ws[ws.size() / 2];
+  for (const Bin& b : bins) {
+    if (b.clipped || b.count < 0.6 * expectCount || !(b.w > 0.25 * med)) continue;
+    out.push_back({b.wa / b.w, b.wd / b.w, b.w});
+    sumW += b.w;
+    sumWdd += b.wdd;
+    sumWd += b.wd;
+  }
+}
+
+}  // namespace
+
+CrosshairEstimator::CrosshairEstimator(EstimatorConfig config) : config_(std::move(config)) {}
+
+Result<PoseEstimate> CrosshairEstimator::estimate(const cv::Mat& gray8, EstimateOverlay* overlay) {
+  const auto& opt = config_.options;
+  if (gray8.empty()) return fail("bad_format", "empty frame");
+  if (gray8.type() != CV_8UC1) return fail("bad_format", "frame is not 8-bit single-channel (convert with toGray8)");
+  if (gray8.cols < opt.minSidePx || gray8.rows < opt.minSidePx)
+    return fail("too_small", "frame " + std::to_string(gray8.cols) + "x" + std::to_string(gray8.rows) +
+                                 " is smaller than " + std::to_string(opt.minSidePx) + " px per side");
+  if (static_cast<long long>(gray8.cols) * gray8.rows > opt.maxPixels)
+    return fail("too_large", "frame has more than " + std::to_string(opt.maxPixels) + " pixels");
+  const cv::Mat* img = &gray8;
+  if (config_.layout.polarity == TargetPolarity::BlackOnWhite) {
+    cv::bitwise_not(gray8, inverted_);
+    img = &inverted_;
+  }
+  if (overlay) overlay->clear();
+  auto r = opt.dissertationMethod ? estimateDissertation(*img, overlay) : estimateImproved(*img, overlay);
+  if (r.ok()) previous_ = Eigen::Vector2d(r->xPx, r->yPx);
+  else previous_.reset();
+  return r;
+}
+
+namespace {
+
+// Shared front end: frame statistics, thresholds and coarse perpendicular lines.
+struct FrontEnd {
+  FrameStatistics stats;
+  double threshold = 0;
+  CoarseLinePair coarse;
+  Eigen::Vector2d x0;
+};
+
+Result<FrontEnd> frontEnd(const cv::Mat& img, const EstimatorConfig& cfg, const Expected& ex,
+                          const std::optional<Eigen::Vector2d>& previous, std::vector<Eigen::Vector2d>& pts) {
+  const auto& opt = cfg.options;
+  FrontEnd f;
+  f.stats = measureFrame(img);
+  if (f.stats.saturatedFraction > 0.5 || f.stats.background >= 250)
+    return Result<FrontEnd>::fail("saturated", "frame is saturated (background at the top of the range)");
+  const double contrast = f.stats.high - f.stats.background;
+  if (contrast < std::max(15.0, 8.0 * f.stats.noise))
+    return Result<FrontEnd>::fail("no_target", "no target: contrast " + std::to_string(static_cast<int>(contrast)) +
+                                                   " DN against noise " + std::to_string(f.stats.noise) + " DN");
+  f.threshold = f.stats.background + std::max(6.0 * f.stats.noise, 0.3 * contrast);
+  const int maxRun = static_cast<int>(std::ceil(1.5 * (ex.maxWidth + 4 * opt.maxBlurSigmaPx)));
+  cv::Rect roi(0, 0, img.cols, img.rows);
+  if (opt.trackRoi && previous) {
+    const int h = static_cast<int>(opt.roiHalfSizePx);
+    roi = cv::Rect(static_cast<int>(previous->x()) - h, static_cast<int>(previous->y()) - h, 2 * h, 2 * h) & roi;
+  }
+  for (int attempt = 0; attempt < 2; ++attempt) {
+    pts.clear();
+    int wide = 0;
+    const int rowStep = std::max(2, roi.height / 160), colStep = std::max(2, roi.width / 160);
+    for (int v = roi.y; v < roi.y + roi.height; v += rowStep)
+      scanRuns(img.ptr<std::uint8_t>(v) + roi.x, 1, roi.width, f.threshold, f.stats.background, maxRun, v, true,
+               roi.x, pts, wide);
+    for (int u = roi.x; u < roi.x + roi.width; u += colStep)
+      scanRuns(img.ptr<std::uint8_t>(roi.y) + u, static_cast<std::ptrdiff_t>(img.step[0]), roi.height, f.threshold,
+               f.stats.background, maxRun, u, false, roi.y, pts, wide);
+    const double minExtent = 0.2 * std::min(roi.width, roi.height);
+    auto c = findPerpendicularLines(pts, 2.0, 12, minExtent);
+    if (c.ok()) {
+      f.coarse = std::move(c.value());
+      f.x0 = f.coarse.intersection();
+      if (!(f.x0.x() >= -0.5 && f.x0.x() <= img.cols - 0.5 && f.x0.y() >= -0.5 && f.x0.y() <= img.rows - 0.5))
+        return Result<FrontEnd>::fail("intersection_outside", "the lines intersect outside the image");
+      return f;
+    }
+    const bool full = roi.width == img.cols && roi.height == img.rows;
+    if (!full) {
+      roi = cv::Rect(0, 0, img.cols, img.rows);
+      continue;
+    }
+    if (c.error().code == "no_target" && wide >= 12)
+      return Result<FrontEnd>::fail("line_too_wide", "bright bands are wider than the setup's lines allow");
+    return Result<FrontEnd>::fail(c.error().code, c.error().message);
+  }
+  return Result<FrontEnd>::fail("no_target", "no cross-hairs found");
+}
+
+// Fills θ (absolute with dots), M⁻¹, V, µm coordinates. θ_x: direction of the LCD-X line.
+void finishPose(const cv::Mat& img, const EstimatorConfig& cfg, const FrontEnd& f, PoseEstimate& pe,
+                double thetaX, bool lineIdentityKnown, double blurSigma, const ImageLine& lx, const ImageLine& ly,
+                double hx, double hy, EstimateOverlay* overlay) {
+  const auto& opt = cfg.options;
+  pe.invMagnification = cfg.camera.invMagnification;
+  pe.lcdPitchVUm = cfg.lcd.pitchVUm;
+  pe.thetaRad = wrapPeriod(thetaX, kPi / 2);
+  pe.thetaAbsolute = false;
+  if (opt.measureDots && !cfg.layout.referenceElements.empty()) {
+    DotSearchContext ctx{cfg.camera, cfg.lcd, cfg.layout, opt.magnificationTolerance, f.stats.background,
+                         f.threshold, blurSigma, lx, ly, hx, hy};
+    std::vector<double> cands;
+    if (lineIdentityKnown) cands = {thetaX, thetaX + kPi};
+    else cands = {thetaX, thetaX + kPi / 2, thetaX + kPi, thetaX - kPi / 2};
+    auto dots = findReferenceDots(img, Eigen::Vector2d(pe.xPx, pe.yPx), cands, ctx);
+    if (dots.ok() && dots->runnerUpResidualPx > 2.0 * dots->residualPx) {
+      pe.thetaRad = dots->theta;
+      pe.thetaAbsolute = true;
+      pe.quality.dotsFound = static_cast<int>(dots->centroids.size());
+      pe.quality.dotResidualPx = dots->residualPx;
+      auto mag = solveMagnification(dots->centroids, dots->theta, cfg.camera, cfg.lcd, cfg.layout, opt.dissertationMethod);
+      if (mag.ok()) {
+        pe.dotsMeasured = true;
+        pe.invMagnification = mag->invMagnification;
+        pe.lcdPitchVUm = mag->pitchVUm;
+      }
+      if (overlay) overlay->dots = dots->centroids;
+    }
+  }
+  const double s = cfg.camera.pixelUm * pe.invMagnification;
+  const Eigen::Vector2d rel = rotation(-pe.thetaRad) * (Eigen::Vector2d(pe.xPx, pe.yPx) - cfg.camera.principalPoint()) * s;
+  pe.xUm = rel.x();
+  pe.yUm = rel.y();
+  pe.quality.contrastDn = f.stats.high - f.stats.background;
+  pe.quality.noiseDn = f.stats.noise;
+}
+
+}  // namespace
+
+Result<PoseEstimate> CrosshairEstimator::estimateImproved(const cv::Mat& img, EstimateOverlay* overlay) {
+  const auto& opt = config_.options;
+  const Expected ex = expectedGeometry(config_);
+  auto fe = frontEnd(img, config_, ex, previous_, points_);
+  if (!fe.ok()) return fail(fe.error().code.c_str(), fe.error().message);
+  const FrontEnd& f = *fe;
+
+  // Refinement in a frame centred on the current intersection: line A has direction θ,
+  // line B = A rotated by +90°. Each pass: band centroids per bin, then the joint
+  // perpendicular-constrained least squares d̄ = Δc + δ·ā (small rotation δ, eq. 4.11 linearised).
+  double theta = std::atan2(f.coarse.a.direction.y(), f.coarse.a.direction.x());
+  Eigen::Vector2d x0 = f.x0;
+  const double h0 = 0.5 * ex.maxWidth + 3 * opt.maxBlurSigmaPx + 1;
+  double hA = h0, hB = h0, sdA = 0, sdB = 0;
+  const double binLen = 4.0;
+  const double aMax = std::hypot(img.cols, img.rows) + 2;
+  std::vector<Bin> binsA, binsB;
+  std::vector<BinPoint> ptsA, ptsB;
+  PoseEstimate pe;
+  int passes = 0, rejected = 0;
+  bool converged = false;
+  double rms = 0;
+  std::vector<char> keepA, keepB;
+  for (int pass = 0; pass < std::max(1, opt.refinePasses); ++pass) {
+    passes = pass + 1;
+    const Eigen::Vector2d tA(std::cos(theta), std::sin(theta)), tB(-tA.y(), tA.x());
+    BandLine la{tA, tB, 0, hA, 0}, lb{tB, -tA, 0, hB, 0};
+    la.exclusion = hB + 1.5;
+    lb.exclusion = hA + 1.5;
+    if (hA >= ex.dotClearance) la.exclusion = std::max(la.exclusion, ex.dotRegion);
+    if (hB >= ex.dotClearance) lb.exclusion = std::max(lb.exclusion, ex.dotRegion);
+    accumulateBand(img, x0, la, f.stats.background, binLen, aMax, binsA);
+    accumulateBand(img, x0, lb, f.stats.background, binLen, aMax, binsB);
+    double swA, swddA, swdA, swB, swddB, swdB;
+    binPoints(binsA, 2 * hA * binLen, ptsA, swA, swddA, swdA);
+    binPoints(binsB, 2 * hB * binLen, ptsB, swB, swddB, swdB);
+    if (ptsA.size() < 6 || ptsB.size() < 6)
+      return fail("one_line", "too little of one line is visible for the fit");
+    sdA = std::sqrt(std::max(0.0, swddA / swA - std::pow(swdA / swA, 2)));
+    sdB = std::sqrt(std::max(0.0, swddB / swB - std::pow(swdB / swB, 2)));
+    keepA.assign(ptsA.size(), 1);
+    keepB.assign(ptsB.size(), 1);
+    Eigen::Vector3d sol = Eigen::Vector3d::Zero();
+    for (int round = 0; round < 2; ++round) {
+      Eigen::Matrix3d ata = Eigen::Matrix3d::Zero();
+      Eigen::Vector3d aty = Eigen::Vector3d::Zero();
+      auto addPts = [&](const std::vector<BinPoint>& ps, const std::vector<char>& keep, int which) {
+        for (std::size_t i = 0; i < ps.size(); ++i) {
+          if (!keep[i]) continue;
+          Eigen::Vector3d row(which == 0 ? 1.0 : 0.0, which == 1 ? 1.0 : 0.0, ps[i].a);
+          ata += ps[i].w * row * row.transpose();
+          aty += ps[i].w * row * ps[i].d;
+        }
+      };
+      addPts(ptsA, keepA, 0);
+      addPts(ptsB, keepB, 1);
+      sol = ata.ldlt().solve(aty);
+      if (!sol.allFinite()) return fail("fit_failed", "line fit is degenerate");
+      // Residuals, robust scale, outlier rejection (bins hit by distractors, dust, dead pixels).
+      std::vector<double> res;
+      double ss = 0, sw = 0;
+      auto collect = [&](const std::vector<BinPoint>& ps, const std::vector<char>& keep, double c) {
+        for (std::size_t i = 0; i < ps.size(); ++i) {
+          if (!keep[i]) continue;
+          const double r = ps[i].d - c - sol[2] * ps[i].a;
+          res.push_back(std::abs(r));
+          ss += ps[i].w * r * r;
+          sw += ps[i].w;
+        }
+      };
+      collect(ptsA, keepA, sol[0]);
+      collect(ptsB, keepB, sol[1]);
+      rms = std::sqrt(ss / sw);
+      if (round == 1) break;
+      std::nth_element(res.begin(), res.begin() + res.size() / 2, res.end());
+      const double cut = std::max(0.05, 5.0 * 1.4826 * res[res.size() / 2]);
+      auto reject = [&](const std::vector<BinPoint>& ps, std::vector<char>& keep, double c) {
+        for (std::size_t i = 0; i < ps.size(); ++i)
+          if (std::abs(ps[i].d - c - sol[2] * ps[i].a) > cut) { keep[i] = 0; ++rejected; }
+      };
+      reject(ptsA, keepA, sol[0]);
+      reject(ptsB, keepB, sol[1]);
+    }
+    // Apply: rotate by δ, move the intersection to the new lines' crossing.
+    const double delta = sol[2];
+    theta += delta;
+    const Eigen::Vector2d nA(-std::sin(theta), std::cos(theta)), nB(-std::cos(theta), -std::sin(theta));
+    x0 += sol[0] * nA + sol[1] * nB;
+    hA = std::clamp(3.5 * sdA + 1.0, 2.5, h0);
+    hB = std::clamp(3.5 * sdB + 1.0, 2.5, h0);
+    converged = std::abs(delta) < 1e-7 && std::abs(sol[0]) < 1e-4 && std::abs(sol[1]) < 1e-4;
+    if (converged && pass >= 1) break;
+    if (pass < opt.refinePasses - 1) rejected = 0;
+  }
+  if (!(x0.x() >= -0.5 && x0.x() <= img.cols - 0.5 && x0.y() >= -0.5 && x0.y() <= img.rows - 0.5))
+    return fail("intersection_outside", "the lines intersect outside the image");
+
+  // Which line is the lit row (LCD X) and which the lit stripe (LCD Y): their widths.
+  const double pix2 = 1.0 / 12.0, blur2 = opt.maxBlurSigmaPx * opt.maxBlurSigmaPx;
+  const double tol = 1 + opt.magnificationTolerance;
+  const double maxSdX = std::sqrt(std::pow(ex.widthX * tol, 2) / 12 + blur2 + pix2);
+  const double maxSdY = std::sqrt(std::pow(ex.widthY * tol, 2) / 12 + blur2 + pix2);
+  bool aIsX = sdA >= sdB;
+  const bool distinct = std::max(ex.widthX, ex.widthY) > 1.3 * std::min(ex.widthX, ex.widthY) &&
+                        std::max(sdA, sdB) > 1.08 * std::min(sdA, sdB);
+  if (ex.widthX < ex.widthY) aIsX = !aIsX;
+  const double sdX = aIsX ? sdA : sdB, sdY = aIsX ? sdB : sdA;
+  if (sdX > 1.5 * std::max(maxSdX, maxSdY) || sdY > 1.5 * std::max(maxSdX, maxSdY))
+    return fail("line_too_wide", "lines are far wider than the setup allows (σ " + std::to_string(std::max(sdX, sdY)) +
+                                     " px)");
+  // Blur estimate from the narrower line: σ² = sd² − w²/12 − 1/12.
+  const double blur = std::sqrt(std::max(0.25, sdY * sdY - ex.widthY * ex.widthY / 12 - pix2));
+
+  pe.xPx = x0.x();
+  pe.yPx = x0.y();
+  pe.quality.pointsLine1 = static_cast<int>(std::count(aIsX ? keepA.begin() : keepB.begin(), aIsX ? keepA.end() : keepB.end(), 1));
+  pe.quality.pointsLine2 = static_cast<int>(std::count(aIsX ? keepB.begin() : keepA.begin(), aIsX ? keepB.end() : keepA.end(), 1));
+  pe.quality.rejectedPoints = rejected;
+  pe.quality.residualRmsPx = rms;
+  pe.quality.newtonIterations = passes;
+  pe.quality.converged = converged;
+  pe.quality.lineWidthPx1 = sdX;
+  pe.quality.lineWidthPx2 = sdY;
+  const Eigen::Vector2d tA(std::cos(theta), std::sin(theta)), tB(-tA.y(), tA.x());
+  const ImageLine lineA{x0, tA}, lineB{x0, tB};
+  const double thetaX = aIsX ? theta : theta + kPi / 2;
+  if (overlay) {
+    overlay->line1 = aIsX ? lineA : lineB;
+    overlay->line2 = aIsX ? lineB : lineA;
+    overlay->intersection = x0;
+    overlay->exclusionRadiusPx = hA + 1.5;
+    auto toImg = [&](const std::vector<BinPoint>& ps, const std::vector<char>& keep, const Eigen::Vector2d& t,
+                     const Eigen::Vector2d& n, std::vector<Eigen::Vector2d>& out) {
+      for (std::size_t i = 0; i < ps.size(); ++i)
+        (keep[i] ? out : overlay->rejected).push_back(x0 + ps[i].a * t + ps[i].d * n);
+    };
+    toImg(ptsA, keepA, tA, tB, aIsX ? overlay->points1 : overlay->points2);
+    toImg(ptsB, keepB, tB, -tA, aIsX ? overlay->points2 : overlay->points1);
+  }
+  finishPose(img, config_, f, pe, thetaX, distinct, blur, aIsX ? lineA : lineB, aIsX ? lineB : lineA,
+             (aIsX ? hA : hB) + 1, (aIsX ? hB : hA) + 1, overlay);
+  return pe;
+}
+
+Result<PoseEstimate> CrosshairEstimator::estimateDissertation(const cv::Mat& img, EstimateOverlay* overlay) {
+  const auto& opt = config_.options;
+  const Expected ex = expectedGeometry(config_);
+  auto fe = frontEnd(img, config_, ex, previous_, points_);
+  if (!fe.ok()) return fail(fe.error().code.c_str(), fe.error().message);
+  const FrontEnd& f = *fe;
+  // Remark 4.1: low-intensity threshold slightly above the noise of the black regions.
+  const double noiseThr = opt.noiseThresholdDn >= 0 ? f.stats.background + opt.noiseThresholdDn
+                                                    : f.stats.background + std::max(4.0 * f.stats.noise, 3.0);
+  const double peakMin = f.stats.background + 0.5 * (f.stats.high - f.stats.background);
+  const int maxRun = static_cast<int>(std::ceil(1.5 * (ex.maxWidth + 4 * opt.maxBlurSigmaPx)));
+  // Early θ̂ from the coarse lines decides which transitions are searched (20°/70° rule).
+  const double thA = wrapPeriod(std::atan2(f.coarse.a.direction.y(), f.coarse.a.direction.x()), kPi / 2);
+  const double absDeg = std::abs(thA) * 180 / kPi;
+  const bool both = absDeg <= 20 || absDeg >= 70;
+  const double excl = std::max(ex.dotRegion, 2 * ex.maxWidth + 6);
+  std::vector<Eigen::Vector2d> ds1, ds2;  // DS1: line a, DS2: line b
+  auto classify = [&](const Eigen::Vector2d& p) {
+    if ((p - f.x0).norm() < excl) return;  // neighbourhood of the intersection
+    const double da = std::abs(f.coarse.a.distance(p)), db = std::abs(f.coarse.b.distance(p));
+    if (da < 2.0 && da < db) ds1.push_back(p);
+    else if (db < 2.0) ds2.push_back(p);
+  };
+  // Transitions of interest: runs above the noise threshold reaching the bright level; centroid
+  // of eq. 4.10 over the run's pixels above the threshold.
+  auto scan = [&](const std::uint8_t* data, std::ptrdiff_t stride, int len, int fixed, bool alongU) {
+    int i = 0;
+    while (i < len) {
+      if (data[i * stride] <= noiseThr) { ++i; continue; }
+      const int start = i;
+      int peak = 0;
+      while (i < len && data[i * stride] > noiseThr) peak = std::max<int>(peak, data[i++ * stride]);
+      if (i - start > maxRun || peak < peakMin || start == 0 || i == len) continue;
+      const double c = thresholdedCentroid(data, stride, start, i, noiseThr);
+      if (std::isfinite(c)) classify(alongU ? Eigen::Vector2d(c, fixed) : Eigen::Vector2d(fixed, c));
+    }
+  };
+  for (int v = 0; v < img.rows; ++v) scan(img.ptr<std::uint8_t>(v), 1, img.cols, v, true);
+  if (both)
+    for (int u = 0; u < img.cols; ++u)
+      scan(img.ptr<std::uint8_t>(0) + u, static_cast<std::ptrdiff_t>(img.step[0]), img.rows, u, false);
+  if (ds1.size() < 6 || ds2.size() < 6) return fail("one_line", "too few transition points on one of the lines");
+  // Eq. 4.11 needs finite slopes ±1-ish: express the points in a frame rotated so that the lines
+  // lie at ±45° (a rotation does not change the problem; it keeps y = a0 + a1·x well posed).
+  const double rot = kPi / 4 - thA;
+  const Eigen::Matrix2d r = rotation(rot);
+  LineSums s1, s2;
+  for (const auto& p : ds1) { const Eigen::Vector2d q = r * (p - f.x0); s1.add(q.x(), q.y()); }
+  for (const auto& p : ds2) { const Eigen::Vector2d q = r * (p - f.x0); s2.add(q.x(), q.y()); }
+  const PerpendicularLineFit fit = fitPerpendicularLines(s1, s2, opt.maxNewtonIterations, opt.newtonEpsilon);
+  if (!fit.valid) return fail("fit_failed", "line fit is degenerate");
+  const Eigen::Vector2d xq = fit.intersection();
+  const Eigen::Vector2d x0 = f.x0 + rotation(-rot) * xq;
+  if (!x0.allFinite() || !(x0.x() >= -0.5 && x0.x() <= img.cols - 0.5 && x0.y() >= -0.5 && x0.y() <= img.rows - 0.5))
+    return fail("intersection_outside", "the lines intersect outside the image");
+  const double slope = fit.converged ? fit.a1 : fit.m1;
+  const double thetaA = std::atan(slope) - rot;  // DS1 direction in the image
+  double ss = 0;
+  for (const auto& p : ds1) { const Eigen::Vector2d q = r * (p - f.x0); ss += std::pow((q.y() - (fit.converged ? fit.a0 + fit.a1 * q.x() : fit.b1 + fit.m1 * q.x())) / std::sqrt(1 + slope * slope), 2); }
+  for (const auto& p : ds2) {
+    const Eigen::Vector2d q = r * (p - f.x0);
+    const double m2 = fit.converged ? -1.0 / fit.a1 : fit.m2, b2 = fit.converged ? fit.a2 : fit.b2;
+    ss += std::pow((q.y() - (b2 + m2 * q.x())) / std::sqrt(1 + m2 * m2), 2);
+  }
+  PoseEstimate pe;
+  pe.xPx = x0.x();
+  pe.yPx = x0.y();
+  pe.quality.residualRmsPx = std::sqrt(ss / static_cast<double>(ds1.size() + ds2.size()));
+  pe.quality.newtonIterations = fit.iterations;
+  pe.quality.converged = fit.converged;
+  // Which of DS1/DS2 is the lit row: the mean run width is not kept here, so use the coarse
+  // widths only through the dots (θ candidates every π/2).
+  pe.quality.pointsLine1 = static_cast<int>(ds1.size());
+  pe.quality.pointsLine2 = static_cast<int>(ds2.size());
+  const Eigen::Vector2d tA(std::cos(thetaA), std::sin(thetaA)), tB(-tA.y(), tA.x());
+  const ImageLine la{x0, tA}, lb{x0, tB};
+  if (overlay) {
+    overlay->line1 = la;
+    overlay->line2 = lb;
+    overlay->points1 = ds1;
+    overlay->points2 = ds2;
+    overlay->intersection = x0;
+    overlay->exclusionRadiusPx = excl;
+  }
+  const double h = 0.5 * ex.maxWidth + 2 * opt.maxBlurSigmaPx + 1;
+  finishPose(img, config_, f, pe, thetaA, false, 1.0, la, lb, h, h, overlay);
+  return pe;
+}
+
+}  // namespace mtp

@@ -1,0 +1,20 @@
+# libFuzzer targets (configure with -DMTP_BUILD_FUZZERS=ON and clang, see the "fuzz" preset).
+# Run e.g. `build-fuzz/tests/fuzz/fuzz_setup_parser -max_total_time=300 corpus/`.
+if(NOT CMAKE_CXX_COMPILER_ID MATCHES "Clang")
+  message(WARNING "MTP_BUILD_FUZZERS needs clang; fuzz targets skipped")
+  return()
+endif()
+
+function(mtp_add_fuzzer name source)
+  add_executable(${name} ${source})
+  target_compile_options(${name} PRIVATE -fsanitize=fuzzer,address,undefined -fno-omit-frame-pointer)
+  target_link_options(${name} PRIVATE -fsanitize=fuzzer,address,undefined)
+  target_link_libraries(${name} PRIVATE ${ARGN})
+  mtp_target_defaults(${name})
+endfunction()
+
+mtp_add_fuzzer(fuzz_setup_parser SetupParserFuzzer.cpp mtp::io)
+if(TARGET mtp_vision AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/EstimatorFrameFuzzer.cpp)
+  mtp_add_fuzzer(fuzz_estimator_image EstimatorImageFuzzer.cpp mtp::vision opencv_imgcodecs)
+  mtp_add_fuzzer(fuzz_estimator_frame EstimatorFrameFuzzer.cpp mtp::vision)
+endif()
