@@ -6,6 +6,8 @@
 #include <string>
 #include <vector>
 
+#include "mtp/target/OffsetCode.h"
+
 namespace mtp {
 
 enum class TargetPattern { Crosshair, Checker };
@@ -13,6 +15,10 @@ enum class TargetPattern { Crosshair, Checker };
 enum class TargetPolarity { WhiteOnBlack, BlackOnWhite };
 
 /// Layout of the target: pattern, polarity, reference elements and element intensities (0–255).
+/// Cross-hairs: vertical line = one lit stripe column over the whole LCD height, horizontal line =
+/// one lit pixel row over the whole width, dots = single lit pixels. Checker (2×2): the top-left
+/// and bottom-right quadrants are lit up to the LCD edges; its reference dots (if any) are drawn
+/// inverted with respect to the quadrant they fall in.
 struct TargetLayout {
   TargetPattern pattern = TargetPattern::Crosshair;
   TargetPolarity polarity = TargetPolarity::WhiteOnBlack;
@@ -21,6 +27,8 @@ struct TargetLayout {
   int lineIntensity = 255;       ///< lit stripe / row level
   int dotIntensity = 255;        ///< reference dot level
   int backgroundIntensity = 0;   ///< background level (before polarity inversion)
+  /// Embedded offset code (chapter 6); drawn when offsetCode.enabled, cross-hairs only.
+  OffsetCodeLayout offsetCode;
   bool operator==(const TargetLayout&) const = default;
 };
 
@@ -30,6 +38,9 @@ struct TargetLayout {
 struct TargetPlacement {
   int stripeIndex = 0;
   int rowIndex = 0;
+  /// Fine offset carried by the embedded code (eq. 6.3), µm, quantised by encodeOffset().
+  double codeOffsetXUm = 0;
+  double codeOffsetYUm = 0;
   bool operator==(const TargetPlacement&) const = default;
 };
 
