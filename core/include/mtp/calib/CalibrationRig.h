@@ -1,0 +1,101 @@
+#pragma once
+// The hardware a calibration works on: the stage drive, the camera and the target sink (core/hw
+// interfaces; simulated or real), the profile in use, the control period, the e-stop latch and the
+// travel allowed. Procedures never touch the hardware except through a rig; drive() refuses while
+// the e-stop is latched and then stops the stage.
+// Threads: the worker that runs the procedure calls everything; engageEStop()/eStopEngaged() may be
+// called from any thread (the GUI's stop button).
+
+#include <array>
+#include <atomic>
+#include <cstdint>
+#include <functional>
+#include <memory>
+
+#include "mtp/base/Result.h"
+#include "mtp/hw/Camera.h"
+#include "mtp/hw/StageDriver.h"
+#include "mtp/hw/TargetSink.h"
+#include "mtp/io/Setup.h"
+#include "mtp/target/TargetLayout.h"
+
+namespace mtp {
+
+/// How the rig's time advances: simulation (advance the plant, virtual clock) or real time.
+enum class RigPacing { Simulated, RealTime };
+
+/// Travel the calibration may use, relative to the position at preflight (stage axes).
+struct RigTravel {
+  double xUm = 2000;
+  double yUm = 2000;
+  double thetaRad = 7.0;  ///< rotary camera mount: a full turn and some
+  bool operator==(const RigTravel&) const = default;
+};
+
+/// Hardware + profile + clock of one calibration session (see the file comment).
+class CalibrationRig {
+ public:
+  /// `stage`, `camera`, `target` may be null when a procedure does not need them (it then fails
+  /// its preflight with a clear message). Not owned.
+  CalibrationRig(Setup setup, StageDriver* stage, Camera* camera, TargetSink* target,
+                 RigPacing pacing = RigPacing::Simulated, double controlPeriodS = 0.001);
+
+  const Setup& setup() const { return setup_; }
+  StageDriver* stage() const { return stage_; }
+  Camera* camera() const { return camera_; }
+  TargetSink* targetSink() const { return target_; }
+  double controlPeriodS() const { return periodS_; }
+  RigPacing pacing() const { return pacing_; }
+  RigTravel& travel() { return travel_; }
+  const RigTravel& travel() const { return travel_; }
+
+  /// One control period: simulation advances the plant by the period, real time sleeps until the
+  /// next period boundary.
+  void tick();
+  /// Monotonic time of the rig, ns (virtual time in simulation).
+  std::int64_t nowNs() const { return nowNs_; }
+
+  /// Sets drive voltages (clamped to the profile's saturation by the caller); refuses with
+  /// "estop" while the e-stop is latched (and stops the stage), "no_stage" without a stage.
+  Status drive(const std::array<double, 3>& volts);
+  /// Drive 0 on every axis, immediately.
+  void stop();
+  /// Encoder readout; zeros without a stage.
+  StageReadout read() const;
+
+  /// Shows the target at `placement` with the current layout; returns when it is visible.
+  Result<std::int64_t> showTarget(const TargetPlacement& placement);
+  /// Changes the layout (polarity) of the displayed target; "unsupported" when the sink cannot.
+  Status setLayout(const TargetLayout& layout);
+  const TargetLayout& layout() const { return layout_; }
+  /// The hook that applies a layout change to the sink (the simulated rig / the target window).
+  void setLayoutHook(std::function<Status(const TargetLayout&)> hook) { layoutHook_ = std::move(hook); }
+  /// Captures one frame at the current time.
+  Result<CameraFrame> capture();
+
+  /// Latches the e-stop (any thread): the next drive() stops the stage.
+  void engageEStop() { eStop_->store(true); }
+  /// Clears the latch (worker thread, on an explicit user action).
+  void resetEStop() { eStop_->store(false); }
+  bool eStopEngaged() const { return eStop_->load(); }
+
+  /// Centre placement on the LCD (the vertical line on the middle stripe, middle row).
+  TargetPlacement centrePlacement() const;
+
+ private:
+  Setup setup_;
+  StageDriver* stage_;
+  Camera* camera_;
+  TargetSink* target_;
+  RigPacing pacing_;
+  double periodS_;
+  RigTravel travel_;
+  std::int64_t nowNs_ = 0;
+  std::int64_t realStartNs_ = 0;
+  std::uint64_t targetSequence_ = 0;
+  TargetLayout layout_;
+  std::function<Status(const TargetLayout&)> layoutHook_;
+  std::shared_ptr<std::atomic<bool>> eStop_ = std::make_shared<std::atomic<bool>>(false);
+};
+
+}  // namespace mtp
