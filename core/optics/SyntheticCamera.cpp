@@ -135,29 +135,6 @@ Result<RenderedFrame> SyntheticCamera::render(const LcdImage& img, const CameraP
   const double leak = st.blackLeak;
   const double litScale = (1.0 - leak) / 255.0;
 
-  auto integrate = [&](int u, int v) -> float {
-    const double ps = (A(0, 0) * u + A(0, 1) * v + b0.x()) * invStripe;
-    const double pr = (A(1, 0) * u + A(1, 1) * v + b0.y()) * invRow;
-    double sum = 0;
-    for (std::size_t j = 0; j < offS.size(); ++j) {
-      const double fs = ps + offS[j], fr = pr + offR[j];
-      if (!(fs >= 0 && fr >= 0 && fs < nStripes && fr < nRows)) continue;  // off the LCD: no light
-      const int s = static_cast<int>(fs), r = static_cast<int>(fr);
-      const int col = s / 3, k = s - 3 * col;
-      const int level = img.rgb.ptr<uchar>(r)[3 * col + chan[k]];
-      if (level == 0) {
-        sum += leak;
-        continue;
-      }
-      const double cxv = std::clamp((hwS - std::abs(fs - s - 0.5)) / rampS + 0.5, 0.0, 1.0);
-      const double cyv = std::clamp((hwR - std::abs(fr - r - 0.5)) / rampR + 0.5, 0.0, 1.0);
-      double e = cxv * cyv * st.stripeWeights[chan[k]] * level * litScale;
-      if (st.lcdMura > 0 && e > 0) e *= muraFactor(st.muraSeed, col, r, k, st.lcdMura);
-      sum += leak + e;
-    }
-    return static_cast<float>(sum / static_cast<double>(offS.size()));
-  };
-
   emission_.create(H, W, CV_32F);
   emission_.setTo(cv::Scalar(leak));
   // Visible LCD window (cells), with a margin for the footprint and blur.
@@ -170,18 +147,58 @@ Result<RenderedFrame> SyntheticCamera::render(const LcdImage& img, const CameraP
     minR = std::min(minR, p.y() * invRow), maxR = std::max(maxR, p.y() * invRow);
   }
   const bool insideLcd = minS >= 0 && minR >= 0 && maxS < nStripes && maxR < nRows;
+  const bool windowExists = maxS >= 0 && maxR >= 0 && minS < nStripes && minR < nRows;
   const int c0 = std::clamp(static_cast<int>(std::floor(minS / 3)), 0, lcd.columns - 1);
   const int c1 = std::clamp(static_cast<int>(std::floor(maxS / 3)), 0, lcd.columns - 1);
   const int r0 = std::clamp(static_cast<int>(std::floor(minR)), 0, nRows - 1);
   const int r1 = std::clamp(static_cast<int>(std::floor(maxR)), 0, nRows - 1);
+  // Per-frame emission table of the window's stripes: (1 − leak)·weight·mura·level/255.
+  const int s0 = 3 * c0, nS = 3 * (c1 - c0 + 1), nR = r1 - r0 + 1;
+  table_.assign(windowExists ? static_cast<std::size_t>(nS) * nR : 0, 0.0f);
   long lit = 0;
-  const bool windowExists = maxS >= 0 && maxR >= 0 && minS < nStripes && minR < nRows;
   if (windowExists)
     for (int r = r0; r <= r1; ++r) {
       const cv::Vec3b* row = img.rgb.ptr<cv::Vec3b>(r);
-      for (int c = c0; c <= c1; ++c) lit += (row[c][0] | row[c][1] | row[c][2]) != 0;
+      float* t = table_.data() + static_cast<std::size_t>(r - r0) * nS;
+      for (int c = c0; c <= c1; ++c) {
+        const bool any = (row[c][0] | row[c][1] | row[c][2]) != 0;
+        lit += any;
+        if (!any) continue;
+        for (int k = 0; k < 3; ++k) {
+          const int level = row[c][chan[k]];
+          if (level == 0) continue;
+          double e = st.stripeWeights[chan[k]] * level * litScale;
+          if (st.lcdMura > 0) e *= muraFactor(st.muraSeed, c, r, k, st.lcdMura);
+          t[3 * (c - c0) + k] = static_cast<float>(e);
+        }
+      }
     }
-  const long cells = windowExists ? static_cast<long>(r1 - r0 + 1) * (c1 - c0 + 1) : 0;
+  // Sample offsets relative to the window origin are added to the pixel's window coordinates.
+  const float fHwS = static_cast<float>(hwS), fHwR = static_cast<float>(hwR);
+  const float fInvRampS = static_cast<float>(1.0 / rampS), fInvRampR = static_cast<float>(1.0 / rampR);
+  const float fNS = windowExists ? static_cast<float>(nS) : 0.0f, fNR = windowExists ? static_cast<float>(nR) : 0.0f;
+  std::vector<float> offSf(offS.begin(), offS.end()), offRf(offR.begin(), offR.end());
+  const float invCount = 1.0f / static_cast<float>(offS.size());
+  const float fLeak = static_cast<float>(leak);
+
+  // Inside the LCD every sample lies in the window (2 px margin ≥ half a footprint): no bounds check.
+  auto integrate = [&](int u, int v) -> float {
+    const float ps = static_cast<float>((A(0, 0) * u + A(0, 1) * v + b0.x()) * invStripe - s0);
+    const float pr = static_cast<float>((A(1, 0) * u + A(1, 1) * v + b0.y()) * invRow - r0);
+    float sum = 0;
+    for (std::size_t j = 0; j < offSf.size(); ++j) {
+      const float fs = ps + offSf[j], fr = pr + offRf[j];
+      if (!insideLcd && !(fs >= 0 && fr >= 0 && fs < fNS && fr < fNR)) continue;  // off the LCD: no light
+      const int si = static_cast<int>(fs), ri = static_cast<int>(fr);
+      const float t = table_[static_cast<std::size_t>(ri) * nS + si];
+      const float cxv = std::clamp((fHwS - std::abs(fs - si - 0.5f)) * fInvRampS + 0.5f, 0.0f, 1.0f);
+      const float cyv = std::clamp((fHwR - std::abs(fr - ri - 0.5f)) * fInvRampR + 0.5f, 0.0f, 1.0f);
+      sum += fLeak + t * cxv * cyv;
+    }
+    return sum * invCount;
+  };
+
+  const long cells = windowExists ? static_cast<long>(nR) * (c1 - c0 + 1) : 0;
   const bool dense = !insideLcd || lit * 4 > cells;
   int bu0 = W, bu1 = -1, bv0 = H, bv1 = -1;  // bounding box of integrated pixels
   if (dense) {

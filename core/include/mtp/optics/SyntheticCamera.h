@@ -76,6 +76,7 @@ class SyntheticCamera {
   cv::Mat emission_;  // CV_32F scratch: integrated emission E
   cv::Mat noise_;     // CV_32F scratch: standard normal samples
   cv::Mat mask_;      // CV_8U scratch: pixels to integrate
+  std::vector<float> table_;  // per-frame stripe emission of the visible LCD window
   bool cacheValid_ = false;
   LcdGeometry cachedLcd_;
   TargetShot cachedShot_;
