@@ -12,11 +12,12 @@
 #include "mtp/vision/FrameStatistics.h"
 #include "mtp/vision/PerpendicularLineFit.h"
 #include "mtp/vision/ReferenceDots.h"
+#include "EstimatorInternals.h"
 
 namespace mtp {
 namespace {
 
-constexpr double kPi = std::numbers::pi;
+using namespace detail;
 
 Result<PoseEstimate> fail(const char* code, std::string message) {
   return Result<PoseEstimate>::fail(code, std::move(message));
@@ -68,88 +69,6 @@ void scanRuns(const std::uint8_t* data, std::ptrdiff_t stride, int len, double t
     const double c = intensityCentroid(data, stride, b, e, bg);
     if (!std::isfinite(c)) continue;
     out.push_back(alongU ? Eigen::Vector2d(c + offset, fixed) : Eigen::Vector2d(fixed, c + offset));
-  }
-}
-
-struct Bin {
-  double w = 0, wa = 0, wd = 0, wdd = 0;
-  int count = 0;
-  bool clipped = false;
-};
-
-// A line n·(p − o) = c with unit direction t, band half-width h, and the along-line interval
-// |t·(p − o)| < exclusion left out (the other line and the dots).
-struct BandLine {
-  Eigen::Vector2d t, n;
-  double c = 0, h = 5, exclusion = 0;
-};
-
-struct BinPoint {
-  double a, d, w;
-};
-
-// Accumulates the background-subtracted pixels of the band |d| ≤ h into bins of length `binLen`
-// along the line: each bin then gives the intensity centroid across the line (eq. 4.10 in 2D).
-void accumulateBand(const cv::Mat& img, const Eigen::Vector2d& o, const BandLine& L, double bg, double binLen,
-                    double aMax, std::vector<Bin>& bins) {
-  const int nb = static_cast<int>(2 * aMax / binLen) + 2;
-  bins.assign(nb, Bin{});
-  const bool rows = std::abs(L.n.x()) >= std::abs(L.n.y());
-  const int outer = rows ? img.rows : img.cols;
-  const int innerMax = rows ? img.cols - 1 : img.rows - 1;
-  const double nIn = rows ? L.n.x() : L.n.y();
-  const double nOut = rows ? L.n.y() : L.n.x();
-  const double oIn = rows ? o.x() : o.y();
-  const double oOut = rows ? o.y() : o.x();
-  const std::size_t step = img.step[0];
-  const std::uint8_t* base = img.ptr<std::uint8_t>(0);
-  for (int k = 0; k < outer; ++k) {
-    const double qo = k - oOut;
-    const double m0 = (L.c - L.h - nOut * qo) / nIn, m1 = (L.c + L.h - nOut * qo) / nIn;
-    int lo = static_cast<int>(std::ceil(std::min(m0, m1) + oIn));
-    int hi = static_cast<int>(std::floor(std::max(m0, m1) + oIn));
-    const bool clipped = lo < 0 || hi > innerMax;
-    lo = std::max(lo, 0);
-    hi = std::min(hi, innerMax);
-    for (int j = lo; j <= hi; ++j) {
-      const double qi = j - oIn;
-      const double qx = rows ? qi : qo, qy = rows ? qo : qi;
-      const double d = L.n.x() * qx + L.n.y() * qy - L.c;
-      if (std::abs(d) > L.h) continue;
-      const double a = L.t.x() * qx + L.t.y() * qy;
-      const int bi = static_cast<int>((a + aMax) / binLen);
-      if (bi < 0 || bi >= nb) continue;
-      Bin& b = bins[bi];
-      if (clipped) b.clipped = true;
-      if (std::abs(a) < L.exclusion) continue;
-      const std::uint8_t px = rows ? base[k * step + j] : base[j * step + k];
-      const double w = px - bg;
-      b.w += w;
-      b.wa += w * a;
-      b.wd += w * d;
-      b.wdd += w * d * d;
-      ++b.count;
-    }
-  }
-}
-
-// Bins → points (ā, d̄, W); drops clipped, sparse and faint bins.
-void binPoints(const std::vector<Bin>& bins, double expectCount, std::vector<BinPoint>& out, double& sumW,
-               double& sumWdd, double& sumWd) {
-  out.clear();
-  sumW = sumWdd = sumWd = 0;
-  std::vector<double> ws;
-  for (const Bin& b : bins)
-    if (!b.clipped && b.count >= 0.6 * expectCount && b.w > 0) ws.push_back(b.w);
-  if (ws.empty()) return;
-  std::nth_element(ws.begin(), ws.begin() + ws.size() / 2, ws.end());
-  const double med = ws[ws.size() / 2];
-  for (const Bin& b : bins) {
-    if (b.clipped || b.count < 0.6 * expectCount || !(b.w > 0.25 * med)) continue;
-    out.push_back({b.wa / b.w, b.wd / b.w, b.w});
-    sumW += b.w;
-    sumWdd += b.wdd;
-    sumWd += b.wd;
   }
 }
 
@@ -296,81 +215,40 @@ Result<PoseEstimate> CrosshairEstimator::estimateImproved(const cv::Mat& img, Es
   std::vector<Bin> binsA, binsB;
   std::vector<BinPoint> ptsA, ptsB;
   PoseEstimate pe;
-  int passes = 0, rejected = 0;
+  int passes = 0;
   bool converged = false;
-  double rms = 0;
-  std::vector<char> keepA, keepB;
+  JointFit jf;
+  const double bg = f.stats.background;
+  auto weight = [&img, bg](int u, int v) { return img.ptr<std::uint8_t>(v)[u] - bg; };
   for (int pass = 0; pass < std::max(1, opt.refinePasses); ++pass) {
     passes = pass + 1;
     const Eigen::Vector2d tA(std::cos(theta), std::sin(theta)), tB(-tA.y(), tA.x());
-    BandLine la{tA, tB, 0, hA, 0}, lb{tB, -tA, 0, hB, 0};
-    la.exclusion = hB + 1.5;
-    lb.exclusion = hA + 1.5;
+    BandLine la{tA, tB, 0, hA, hB + 1.5}, lb{tB, -tA, 0, hB, hA + 1.5};
     if (hA >= ex.dotClearance) la.exclusion = std::max(la.exclusion, ex.dotRegion);
     if (hB >= ex.dotClearance) lb.exclusion = std::max(lb.exclusion, ex.dotRegion);
-    accumulateBand(img, x0, la, f.stats.background, binLen, aMax, binsA);
-    accumulateBand(img, x0, lb, f.stats.background, binLen, aMax, binsB);
-    double swA, swddA, swdA, swB, swddB, swdB;
-    binPoints(binsA, 2 * hA * binLen, ptsA, swA, swddA, swdA);
-    binPoints(binsB, 2 * hB * binLen, ptsB, swB, swddB, swdB);
-    if (ptsA.size() < 6 || ptsB.size() < 6)
-      return fail("one_line", "too little of one line is visible for the fit");
-    sdA = std::sqrt(std::max(0.0, swddA / swA - std::pow(swdA / swA, 2)));
-    sdB = std::sqrt(std::max(0.0, swddB / swB - std::pow(swdB / swB, 2)));
-    keepA.assign(ptsA.size(), 1);
-    keepB.assign(ptsB.size(), 1);
-    Eigen::Vector3d sol = Eigen::Vector3d::Zero();
-    for (int round = 0; round < 2; ++round) {
-      Eigen::Matrix3d ata = Eigen::Matrix3d::Zero();
-      Eigen::Vector3d aty = Eigen::Vector3d::Zero();
-      auto addPts = [&](const std::vector<BinPoint>& ps, const std::vector<char>& keep, int which) {
-        for (std::size_t i = 0; i < ps.size(); ++i) {
-          if (!keep[i]) continue;
-          Eigen::Vector3d row(which == 0 ? 1.0 : 0.0, which == 1 ? 1.0 : 0.0, ps[i].a);
-          ata += ps[i].w * row * row.transpose();
-          aty += ps[i].w * row * ps[i].d;
-        }
-      };
-      addPts(ptsA, keepA, 0);
-      addPts(ptsB, keepB, 1);
-      sol = ata.ldlt().solve(aty);
-      if (!sol.allFinite()) return fail("fit_failed", "line fit is degenerate");
-      // Residuals, robust scale, outlier rejection (bins hit by distractors, dust, dead pixels).
-      std::vector<double> res;
-      double ss = 0, sw = 0;
-      auto collect = [&](const std::vector<BinPoint>& ps, const std::vector<char>& keep, double c) {
-        for (std::size_t i = 0; i < ps.size(); ++i) {
-          if (!keep[i]) continue;
-          const double r = ps[i].d - c - sol[2] * ps[i].a;
-          res.push_back(std::abs(r));
-          ss += ps[i].w * r * r;
-          sw += ps[i].w;
-        }
-      };
-      collect(ptsA, keepA, sol[0]);
-      collect(ptsB, keepB, sol[1]);
-      rms = std::sqrt(ss / sw);
-      if (round == 1) break;
-      std::nth_element(res.begin(), res.begin() + res.size() / 2, res.end());
-      const double cut = std::max(0.05, 5.0 * 1.4826 * res[res.size() / 2]);
-      auto reject = [&](const std::vector<BinPoint>& ps, std::vector<char>& keep, double c) {
-        for (std::size_t i = 0; i < ps.size(); ++i)
-          if (std::abs(ps[i].d - c - sol[2] * ps[i].a) > cut) { keep[i] = 0; ++rejected; }
-      };
-      reject(ptsA, keepA, sol[0]);
-      reject(ptsB, keepB, sol[1]);
-    }
+    accumulateBand(img.cols, img.rows, x0, la, binLen, aMax, binsA, weight);
+    accumulateBand(img.cols, img.rows, x0, lb, binLen, aMax, binsB, weight);
+    const BandSums sa = binPoints(binsA, 2 * hA * binLen, ptsA);
+    const BandSums sb = binPoints(binsB, 2 * hB * binLen, ptsB);
+    if (ptsA.size() < 6 || ptsB.size() < 6) return fail("one_line", "too little of one line is visible for the fit");
+    sdA = sa.sd();
+    sdB = sb.sd();
+    jf = jointPerpendicularFit(ptsA, ptsB);
+    if (!jf.ok) return fail("fit_failed", "line fit is degenerate");
     // Apply: rotate by δ, move the intersection to the new lines' crossing.
-    const double delta = sol[2];
+    const double delta = jf.sol[2];
     theta += delta;
     const Eigen::Vector2d nA(-std::sin(theta), std::cos(theta)), nB(-std::cos(theta), -std::sin(theta));
-    x0 += sol[0] * nA + sol[1] * nB;
+    x0 += jf.sol[0] * nA + jf.sol[1] * nB;
     hA = std::clamp(3.5 * sdA + 1.0, 2.5, h0);
     hB = std::clamp(3.5 * sdB + 1.0, 2.5, h0);
-    converged = std::abs(delta) < 1e-7 && std::abs(sol[0]) < 1e-4 && std::abs(sol[1]) < 1e-4;
+    converged = std::abs(delta) < 1e-7 && std::abs(jf.sol[0]) < 1e-4 && std::abs(jf.sol[1]) < 1e-4;
     if (converged && pass >= 1) break;
-    if (pass < opt.refinePasses - 1) rejected = 0;
   }
+  const std::vector<char>& keepA = jf.keepA;
+  const std::vector<char>& keepB = jf.keepB;
+  const double rms = jf.rms;
+  const int rejected = jf.rejected;
   if (!(x0.x() >= -0.5 && x0.x() <= img.cols - 0.5 && x0.y() >= -0.5 && x0.y() <= img.rows - 0.5))
     return fail("intersection_outside", "the lines intersect outside the image");
 
@@ -463,34 +341,17 @@ Result<PoseEstimate> CrosshairEstimator::estimateDissertation(const cv::Mat& img
     for (int u = 0; u < img.cols; ++u)
       scan(img.ptr<std::uint8_t>(0) + u, static_cast<std::ptrdiff_t>(img.step[0]), img.rows, u, false);
   if (ds1.size() < 6 || ds2.size() < 6) return fail("one_line", "too few transition points on one of the lines");
-  // Eq. 4.11 needs finite slopes ±1-ish: express the points in a frame rotated so that the lines
-  // lie at ±45° (a rotation does not change the problem; it keeps y = a0 + a1·x well posed).
-  const double rot = kPi / 4 - thA;
-  const Eigen::Matrix2d r = rotation(rot);
-  LineSums s1, s2;
-  for (const auto& p : ds1) { const Eigen::Vector2d q = r * (p - f.x0); s1.add(q.x(), q.y()); }
-  for (const auto& p : ds2) { const Eigen::Vector2d q = r * (p - f.x0); s2.add(q.x(), q.y()); }
-  const PerpendicularLineFit fit = fitPerpendicularLines(s1, s2, opt.maxNewtonIterations, opt.newtonEpsilon);
-  if (!fit.valid) return fail("fit_failed", "line fit is degenerate");
-  const Eigen::Vector2d xq = fit.intersection();
-  const Eigen::Vector2d x0 = f.x0 + rotation(-rot) * xq;
-  if (!x0.allFinite() || !(x0.x() >= -0.5 && x0.x() <= img.cols - 0.5 && x0.y() >= -0.5 && x0.y() <= img.rows - 0.5))
-    return fail("intersection_outside", "the lines intersect outside the image");
-  const double slope = fit.converged ? fit.a1 : fit.m1;
-  const double thetaA = std::atan(slope) - rot;  // DS1 direction in the image
-  double ss = 0;
-  for (const auto& p : ds1) { const Eigen::Vector2d q = r * (p - f.x0); ss += std::pow((q.y() - (fit.converged ? fit.a0 + fit.a1 * q.x() : fit.b1 + fit.m1 * q.x())) / std::sqrt(1 + slope * slope), 2); }
-  for (const auto& p : ds2) {
-    const Eigen::Vector2d q = r * (p - f.x0);
-    const double m2 = fit.converged ? -1.0 / fit.a1 : fit.m2, b2 = fit.converged ? fit.a2 : fit.b2;
-    ss += std::pow((q.y() - (b2 + m2 * q.x())) / std::sqrt(1 + m2 * m2), 2);
-  }
+  const DissertationLines dl = fitDissertationLines(ds1, ds2, thA, f.x0, opt.maxNewtonIterations, opt.newtonEpsilon);
+  if (!dl.valid) return fail("fit_failed", "line fit is degenerate");
+  const Eigen::Vector2d x0 = dl.intersection;
+  if (!insideImage(x0, img.cols, img.rows)) return fail("intersection_outside", "the lines intersect outside the image");
+  const double thetaA = dl.thetaA;
   PoseEstimate pe;
   pe.xPx = x0.x();
   pe.yPx = x0.y();
-  pe.quality.residualRmsPx = std::sqrt(ss / static_cast<double>(ds1.size() + ds2.size()));
-  pe.quality.newtonIterations = fit.iterations;
-  pe.quality.converged = fit.converged;
+  pe.quality.residualRmsPx = dl.rmsPx;
+  pe.quality.newtonIterations = dl.iterations;
+  pe.quality.converged = dl.converged;
   // Which of DS1/DS2 is the lit row: the mean run width is not kept here, so use the coarse
   // widths only through the dots (θ candidates every π/2).
   pe.quality.pointsLine1 = static_cast<int>(ds1.size());

@@ -1,0 +1,213 @@
+#pragma once
+// Private helpers shared by CrosshairEstimator and CheckerEstimator (not a public header).
+
+#include <Eigen/Dense>
+#include <algorithm>
+#include <cmath>
+#include <numbers>
+#include <opencv2/core.hpp>
+#include <vector>
+
+#include "mtp/geometry/Pose2.h"
+#include "mtp/vision/PerpendicularLineFit.h"
+
+namespace mtp::detail {
+
+inline constexpr double kPi = std::numbers::pi;
+
+/// Per-bin sums along a line: Σw, Σw·a, Σw·d, Σw·d², pixel count, touched the image border.
+struct Bin {
+  double w = 0, wa = 0, wd = 0, wdd = 0;
+  int count = 0;
+  bool clipped = false;
+};
+
+/// Line n·(p − o) = c with unit direction t (n = t rotated +90°), band half-width h; the
+/// along-line interval |t·(p − o)| < exclusion is left out (the other line, dots, the corner).
+struct BandLine {
+  Eigen::Vector2d t, n;
+  double c = 0, h = 5, exclusion = 0;
+};
+
+/// One bin's centroid across the line (ā, d̄) and its weight.
+struct BinPoint {
+  double a, d, w;
+};
+
+inline bool insideImage(const Eigen::Vector2d& p, int cols, int rows) {
+  return p.allFinite() && p.x() >= -0.5 && p.x() <= cols - 0.5 && p.y() >= -0.5 && p.y() <= rows - 0.5;
+}
+
+/// Accumulates weight(u, v, a, d) of the pixels of the band |d| ≤ h into bins of `binLen` along
+/// the line (the 2-D form of eq. 4.10: each bin gives the weighted centroid across the line).
+template <typename WeightFn>
+void accumulateBand(int cols, int rows, const Eigen::Vector2d& o, const BandLine& L, double binLen, double aMax,
+                    std::vector<Bin>& bins, WeightFn&& weight) {
+  const int nb = static_cast<int>(2 * aMax / binLen) + 2;
+  bins.assign(nb, Bin{});
+  const bool byRows = std::abs(L.n.x()) >= std::abs(L.n.y());
+  const int outer = byRows ? rows : cols;
+  const int innerMax = byRows ? cols - 1 : rows - 1;
+  const double nIn = byRows ? L.n.x() : L.n.y();
+  const double nOut = byRows ? L.n.y() : L.n.x();
+  const double oIn = byRows ? o.x() : o.y();
+  const double oOut = byRows ? o.y() : o.x();
+  for (int k = 0; k < outer; ++k) {
+    const double qo = k - oOut;
+    const double m0 = (L.c - L.h - nOut * qo) / nIn, m1 = (L.c + L.h - nOut * qo) / nIn;
+    int lo = static_cast<int>(std::ceil(std::min(m0, m1) + oIn));
+    int hi = static_cast<int>(std::floor(std::max(m0, m1) + oIn));
+    const bool clipped = lo < 1 || hi > innerMax - 1;
+    lo = std::max(lo, 0);
+    hi = std::min(hi, innerMax);
+    for (int j = lo; j <= hi; ++j) {
+      const double qi = j - oIn;
+      const double qx = byRows ? qi : qo, qy = byRows ? qo : qi;
+      const double d = L.n.x() * qx + L.n.y() * qy - L.c;
+      if (std::abs(d) > L.h) continue;
+      const double a = L.t.x() * qx + L.t.y() * qy;
+      const int bi = static_cast<int>((a + aMax) / binLen);
+      if (bi < 0 || bi >= nb) continue;
+      Bin& b = bins[bi];
+      if (clipped) b.clipped = true;
+      if (std::abs(a) < L.exclusion) continue;
+      const int u = byRows ? j : k, v = byRows ? k : j;
+      const double w = weight(u, v);
+      b.w += w;
+      b.wa += w * a;
+      b.wd += w * d;
+      b.wdd += w * d * d;
+      ++b.count;
+    }
+  }
+}
+
+/// Sums over the accepted bins (for the profile width).
+struct BandSums {
+  double w = 0, wd = 0, wdd = 0;
+  double sd() const { return w > 0 ? std::sqrt(std::max(0.0, wdd / w - (wd / w) * (wd / w))) : 0.0; }
+};
+
+/// Bins → points (ā, d̄, |W|); drops clipped, sparse and faint bins. With `signedWeights` the
+/// bin's weight sign is taken out (checker: the lit side flips at the corner).
+inline BandSums binPoints(const std::vector<Bin>& bins, double expectCount, std::vector<BinPoint>& out,
+                          bool signedWeights = false) {
+  out.clear();
+  BandSums s;
+  std::vector<double> ws;
+  auto mag = [&](const Bin& b) { return signedWeights ? std::abs(b.w) : b.w; };
+  for (const Bin& b : bins)
+    if (!b.clipped && b.count >= 0.6 * expectCount && mag(b) > 0) ws.push_back(mag(b));
+  if (ws.empty()) return s;
+  std::nth_element(ws.begin(), ws.begin() + ws.size() / 2, ws.end());
+  const double med = ws[ws.size() / 2];
+  for (const Bin& b : bins) {
+    if (b.clipped || b.count < 0.6 * expectCount || !(mag(b) > 0.25 * med)) continue;
+    out.push_back({b.wa / b.w, b.wd / b.w, mag(b)});
+    const double sg = b.w < 0 ? -1.0 : 1.0;
+    s.w += sg * b.w;
+    s.wd += sg * b.wd;
+    s.wdd += sg * b.wdd;
+  }
+  return s;
+}
+
+/// Joint perpendicular-constrained weighted LS of both lines' bin points, linearised about the
+/// current lines: d̄ = Δc_line + δ·ā (δ: common small rotation, eq. 4.11 with the constraint
+/// built in). One round of outlier rejection (5 robust σ, at least 0.05 px).
+struct JointFit {
+  Eigen::Vector3d sol = Eigen::Vector3d::Zero();  // Δc_A, Δc_B, δ
+  double rms = 0;
+  int rejected = 0;
+  std::vector<char> keepA, keepB;
+  bool ok = false;
+};
+
+inline JointFit jointPerpendicularFit(const std::vector<BinPoint>& ptsA, const std::vector<BinPoint>& ptsB) {
+  JointFit f;
+  f.keepA.assign(ptsA.size(), 1);
+  f.keepB.assign(ptsB.size(), 1);
+  for (int round = 0; round < 2; ++round) {
+    Eigen::Matrix3d ata = Eigen::Matrix3d::Zero();
+    Eigen::Vector3d aty = Eigen::Vector3d::Zero();
+    auto add = [&](const std::vector<BinPoint>& ps, const std::vector<char>& keep, int which) {
+      for (std::size_t i = 0; i < ps.size(); ++i) {
+        if (!keep[i]) continue;
+        const Eigen::Vector3d row(which == 0 ? 1.0 : 0.0, which == 1 ? 1.0 : 0.0, ps[i].a);
+        ata.noalias() += ps[i].w * row * row.transpose();
+        aty.noalias() += ps[i].w * ps[i].d * row;
+      }
+    };
+    add(ptsA, f.keepA, 0);
+    add(ptsB, f.keepB, 1);
+    f.sol = ata.ldlt().solve(aty);
+    if (!f.sol.allFinite()) return f;
+    std::vector<double> res;
+    double ss = 0, sw = 0;
+    auto collect = [&](const std::vector<BinPoint>& ps, const std::vector<char>& keep, double c) {
+      for (std::size_t i = 0; i < ps.size(); ++i) {
+        if (!keep[i]) continue;
+        const double r = ps[i].d - c - f.sol[2] * ps[i].a;
+        res.push_back(std::abs(r));
+        ss += ps[i].w * r * r;
+        sw += ps[i].w;
+      }
+    };
+    collect(ptsA, f.keepA, f.sol[0]);
+    collect(ptsB, f.keepB, f.sol[1]);
+    f.rms = std::sqrt(ss / sw);
+    if (round == 1 || res.empty()) break;
+    std::nth_element(res.begin(), res.begin() + res.size() / 2, res.end());
+    const double cut = std::max(0.05, 5.0 * 1.4826 * res[res.size() / 2]);
+    auto reject = [&](const std::vector<BinPoint>& ps, std::vector<char>& keep, double c) {
+      for (std::size_t i = 0; i < ps.size(); ++i)
+        if (std::abs(ps[i].d - c - f.sol[2] * ps[i].a) > cut) {
+          keep[i] = 0;
+          ++f.rejected;
+        }
+    };
+    reject(ptsA, f.keepA, f.sol[0]);
+    reject(ptsB, f.keepB, f.sol[1]);
+  }
+  f.ok = true;
+  return f;
+}
+
+/// The dissertation's step 2 on two point sets: eq. 4.11 fitted by fitPerpendicularLines in a
+/// frame rotated so the lines lie near ±45° (a rotation leaves the problem unchanged and keeps
+/// y = a0 + a1·x well posed for any θ); θ_A is DS1's direction in the image.
+struct DissertationLines {
+  Eigen::Vector2d intersection = Eigen::Vector2d::Zero();
+  double thetaA = 0;
+  double rmsPx = 0;
+  int iterations = 0;
+  bool converged = false;
+  bool valid = false;
+};
+
+inline DissertationLines fitDissertationLines(const std::vector<Eigen::Vector2d>& ds1,
+                                              const std::vector<Eigen::Vector2d>& ds2, double thetaGuess,
+                                              const Eigen::Vector2d& origin, int maxIterations, double epsilon) {
+  DissertationLines out;
+  const double rot = kPi / 4 - thetaGuess;
+  const Eigen::Matrix2d r = rotation(rot);
+  LineSums s1, s2;
+  for (const auto& p : ds1) { const Eigen::Vector2d q = r * (p - origin); s1.add(q.x(), q.y()); }
+  for (const auto& p : ds2) { const Eigen::Vector2d q = r * (p - origin); s2.add(q.x(), q.y()); }
+  const PerpendicularLineFit fit = fitPerpendicularLines(s1, s2, maxIterations, epsilon);
+  if (!fit.valid) return out;
+  out.intersection = origin + rotation(-rot) * fit.intersection();
+  const double m1 = fit.converged ? fit.a1 : fit.m1, b1 = fit.converged ? fit.a0 : fit.b1;
+  const double m2 = fit.converged ? -1.0 / fit.a1 : fit.m2, b2 = fit.converged ? fit.a2 : fit.b2;
+  out.thetaA = std::atan(m1) - rot;
+  double ss = 0;
+  for (const auto& p : ds1) { const Eigen::Vector2d q = r * (p - origin); ss += std::pow(q.y() - b1 - m1 * q.x(), 2) / (1 + m1 * m1); }
+  for (const auto& p : ds2) { const Eigen::Vector2d q = r * (p - origin); ss += std::pow(q.y() - b2 - m2 * q.x(), 2) / (1 + m2 * m2); }
+  out.rmsPx = std::sqrt(ss / static_cast<double>(std::max<std::size_t>(1, ds1.size() + ds2.size())));
+  out.iterations = fit.iterations;
+  out.converged = fit.converged;
+  out.valid = out.intersection.allFinite();
+  return out;
+}
+
+}  // namespace mtp::detail
