@@ -152,7 +152,8 @@ void displacement() {
   ASSERT_TRUE(w->finish(RunStatus::Success).ok());
 }
 
-/// ISO 230-2 style: 5 targets on X and Y, 2 bidirectional cycles, 40 ms move + 60 ms dwell.
+/// ISO 230-2 style: 5 targets on X and Y, 2 bidirectional cycles with 150 µm overshoot at the
+/// reversals, 40 ms move + 60 ms dwell per position.
 void pointToPoint() {
   auto p = base("point_to_point", "p2p-5x2", 4);
   p.parameters = {{"targets_um", {0, 500, 1000, 1500, 2000}}, {"cycles", 2}};
@@ -161,10 +162,10 @@ void pointToPoint() {
   std::normal_distribution<double> n(0.0, 0.4);
   std::vector<double> seq;
   for (int c = 0; c < 2; ++c) {
-    for (double v : {0.0, 500.0, 1000.0, 1500.0, 2000.0}) seq.push_back(v);
-    for (double v : {2000.0, 1500.0, 1000.0, 500.0, 0.0}) seq.push_back(v);
+    for (double v : {0.0, 500.0, 1000.0, 1500.0, 2000.0, 2150.0}) seq.push_back(v);
+    for (double v : {2000.0, 1500.0, 1000.0, 500.0, 0.0, -150.0}) seq.push_back(v);
   }
-  double prev = -200.0;
+  double prev = -200.0, prevErrX = 0, prevErrY = 0;
   int i = 0;
   for (std::size_t s = 0; s < seq.size(); ++s) {
     const double target = seq[s];
@@ -173,13 +174,13 @@ void pointToPoint() {
     for (int j = 0; j < 100; ++j, ++i) {
       TickRecord k;
       k.t_s = i * 1e-3;
-      const double f = std::min(1.0, j / 40.0);
+      const double f = std::min(1.0, (j + 1) / 40.0);
       const double d = prev + (target - prev) * f;
       for (int a = 0; a < 2; ++a) {
         AxisTick& x = k.axis(a);
         x.desired_um = d;
         x.reference_um = d;
-        x.true_um = d + (a == 0 ? errX : errY) * f;
+        x.true_um = d + (a == 0 ? prevErrX * (1 - f) + errX * f : prevErrY * (1 - f) + errY * f);
         x.measured_um = x.true_um + 0.1 * n(rng);
         x.model_um = x.true_um;
         x.feedback_um = x.measured_um;
@@ -189,6 +190,8 @@ void pointToPoint() {
       w->appendTick(k);
     }
     prev = target;
+    prevErrX = errX;
+    prevErrY = errY;
   }
   ASSERT_TRUE(w->finish(RunStatus::Success).ok());
 }
@@ -231,7 +234,7 @@ TEST(RunFixtures, FixturesOpenWithTheirKindAndStatus) {
   for (const Expect& e : {Expect{"trajectory.mtprun", "trajectory", RunStatus::Success, 2201, 65},
                           Expect{"resolution.mtprun", "resolution", RunStatus::Success, 0, 100},
                           Expect{"displacement.mtprun", "displacement", RunStatus::Success, 0, 110},
-                          Expect{"point_to_point.mtprun", "point_to_point", RunStatus::Success, 2000, 0},
+                          Expect{"point_to_point.mtprun", "point_to_point", RunStatus::Success, 2400, 0},
                           Expect{"interrupted.mtprun", "trajectory", RunStatus::Interrupted, 300, 0}}) {
     auto r = RunFileReader::open(kDir / e.file);
     ASSERT_TRUE(r.ok()) << e.file << ": " << r.error().message;

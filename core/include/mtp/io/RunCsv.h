@@ -1,0 +1,23 @@
+#pragma once
+// CSV export of a run file's time series at full rate. Every header names the quantity and its
+// unit ("x_desired [µm]"); numbers are C locale, shortest round-trip; NaN is an empty cell.
+
+#include <ostream>
+#include <string>
+
+#include "mtp/base/Result.h"
+#include "mtp/io/RunFileReader.h"
+
+namespace mtp {
+
+/// Tables a run exports to CSV.
+enum class RunCsvTable { Auto, Ticks, Frames, Targets, Events };
+
+/// Parses "auto", "ticks", "frames", "targets", "events"; false otherwise.
+bool parseRunCsvTable(const std::string& name, RunCsvTable& out);
+
+/// Writes `table` of `run` as CSV to `out`. Auto: ticks when the run has any, else frames.
+/// Returns the number of data rows written, or the reader's error.
+Result<long long> writeRunCsv(const RunFileReader& run, RunCsvTable table, std::ostream& out);
+
+}  // namespace mtp

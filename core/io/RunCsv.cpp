@@ -1,0 +1,108 @@
+// CSV export of run time series (units in every header, C locale numbers).
+#include "mtp/io/RunCsv.h"
+
+#include "mtp/io/RunReport.h"
+
+namespace mtp {
+namespace {
+
+/// Quotes a text cell when it holds a separator, quote or line break (RFC 4180).
+std::string csvText(const std::string& s) {
+  if (s.find_first_of(",\"\r\n") == std::string::npos) return s;
+  std::string q = "\"";
+  for (char c : s) {
+    if (c == '"') q += '"';
+    q += c;
+  }
+  return q + '"';
+}
+
+}  // namespace
+
+bool parseRunCsvTable(const std::string& name, RunCsvTable& out) {
+  if (name == "auto") out = RunCsvTable::Auto;
+  else if (name == "ticks") out = RunCsvTable::Ticks;
+  else if (name == "frames") out = RunCsvTable::Frames;
+  else if (name == "targets") out = RunCsvTable::Targets;
+  else if (name == "events") out = RunCsvTable::Events;
+  else return false;
+  return true;
+}
+
+Result<long long> writeRunCsv(const RunFileReader& run, RunCsvTable table, std::ostream& out) {
+  if (table == RunCsvTable::Auto) table = run.summary().samples > 0 ? RunCsvTable::Ticks : RunCsvTable::Frames;
+  long long rows = 0;
+  auto num = [&](double v) { out << ',' << formatExact(v); };
+  switch (table) {
+    case RunCsvTable::Ticks: {
+      auto ticks = run.ticks();
+      if (!ticks.ok()) return ticks.error();
+      out << "t [s]";
+      for (const char* a : {"x", "y"}) {
+        for (const char* q : {"desired [µm]", "reference [µm]", "model [µm]", "measured [µm]", "correction [µm]",
+                              "feedback [µm]", "voltage [V]", "encoder [µm]", "true [µm]"}) {
+          out << ',' << a << '_' << q;
+        }
+      }
+      out << ",theta_measured [rad],theta_true [rad],quality [1]\n";
+      for (const TickRecord& t : *ticks) {
+        out << formatExact(t.t_s);
+        for (int a = 0; a < 2; ++a) {
+          const AxisTick& x = t.axis(a);
+          for (double v : {x.desired_um, x.reference_um, x.model_um, x.measured_um, x.correction_um, x.feedback_um,
+                           x.voltage_v, x.encoder_um, x.true_um}) {
+            num(v);
+          }
+        }
+        num(t.theta_measured_rad);
+        num(t.theta_true_rad);
+        num(t.quality);
+        out << '\n';
+        ++rows;
+      }
+      break;
+    }
+    case RunCsvTable::Frames: {
+      auto frames = run.frames();
+      if (!frames.ok()) return frames.error();
+      out << "t [s],ready_t [s],ok [bool],x [px],y [px],theta [rad],x [µm],y [µm],quality [1],residual [px],"
+             "iterations [count],error [code]\n";
+      for (const FrameRecord& f : *frames) {
+        out << formatExact(f.t_s);
+        num(f.ready_t_s);
+        out << ',' << (f.ok ? 1 : 0);
+        for (double v : {f.x_px, f.y_px, f.theta_rad, f.x_um, f.y_um, f.quality, f.residual_px}) num(v);
+        out << ',' << f.iterations << ',' << csvText(f.error) << '\n';
+        ++rows;
+      }
+      break;
+    }
+    case RunCsvTable::Targets: {
+      auto targets = run.targets();
+      if (!targets.ok()) return targets.error();
+      out << "t [s],stripe_index [stripe],row_index [row],x [µm],y [µm],theta [rad],fine_x [µm],fine_y [µm],"
+             "offset_code [code]\n";
+      for (const TargetRecord& t : *targets) {
+        out << formatExact(t.t_s) << ',' << t.stripe_index << ',' << t.row_index;
+        for (double v : {t.x_um, t.y_um, t.theta_rad, t.fine_x_um, t.fine_y_um}) num(v);
+        out << ',' << t.offset_code << '\n';
+        ++rows;
+      }
+      break;
+    }
+    case RunCsvTable::Events:
+    case RunCsvTable::Auto: {
+      auto events = run.events();
+      if (!events.ok()) return events.error();
+      out << "t [s],kind [name],text [text]\n";
+      for (const EventRecord& e : *events) {
+        out << formatExact(e.t_s) << ',' << csvText(e.kind) << ',' << csvText(e.text) << '\n';
+        ++rows;
+      }
+      break;
+    }
+  }
+  return rows;
+}
+
+}  // namespace mtp
