@@ -1,4 +1,5 @@
 # widgets: Qt6 Widgets of the workbench. One class per file; headers in include/mtp/widgets/.
+set(CMAKE_AUTOMOC ON)  # Qt meta-object code for this folder only (core and its tests need none)
 file(GLOB MTP_WIDGET_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/*.cpp)
 file(GLOB MTP_WIDGET_HEADERS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/include/mtp/widgets/*.h)
 add_library(mtp_widgets STATIC ${MTP_WIDGET_SOURCES} ${MTP_WIDGET_HEADERS})
