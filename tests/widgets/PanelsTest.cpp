@@ -1,0 +1,179 @@
+// Live plots (ring buffer in seconds, pause, export of the visible range), run panel, parameters, jog.
+#include <gtest/gtest.h>
+
+#include <qcustomplot.h>
+
+#include <QDoubleSpinBox>
+#include <QFile>
+#include <QPushButton>
+#include <QSignalSpy>
+#include <QTemporaryDir>
+#include <QTest>
+
+#include "mtp/widgets/JogPanel.h"
+#include "mtp/widgets/ParametersPanel.h"
+#include "mtp/widgets/PathPlot.h"
+#include "mtp/widgets/RunPanel.h"
+#include "mtp/widgets/TimePlot.h"
+
+namespace {
+mtp::RunProgress inState(mtp::RunState s) {
+  mtp::RunProgress p;
+  p.state = s;
+  return p;
+}
+}  // namespace
+
+TEST(TimePlot, KeepsOnlyTheLastWindowSecondsAndExportsTheVisibleRange) {
+  mtp::TimePlot plot("v", "µm/s");
+  const int a = plot.addSeries("a", Qt::blue);
+  const int b = plot.addSeries("b", Qt::red);
+  plot.setWindowS(2.0);
+  for (int i = 0; i <= 500; ++i) {  // 5 s at 100 Hz
+    plot.append(a, i * 0.01, i);
+    if (i % 2 == 0) plot.append(b, i * 0.01, -i);
+  }
+  plot.refresh();
+  // 2 s window: samples from t = 3.00 s on (201 of a, 101 of b).
+  EXPECT_EQ(plot.pointCount(), 201 + 101);
+  EXPECT_NEAR(plot.plot()->xAxis->range().lower, 3.0, 1e-9);
+  plot.plot()->xAxis->setRange(4.0, 4.1);
+  const QStringList lines = plot.visibleCsv().trimmed().split('\n');
+  ASSERT_EQ(lines.size(), 1 + 11);  // header + t = 4.00 … 4.10
+  EXPECT_TRUE(lines[0].startsWith("t_s,a [µm/s],b [µm/s]"));
+  EXPECT_EQ(lines[1], "4,400,-400");
+  EXPECT_EQ(lines[2], "4.01,401,");
+
+  QTemporaryDir dir;
+  ASSERT_TRUE(dir.isValid());
+  EXPECT_TRUE(plot.exportTo(dir.filePath("v.csv")));
+  EXPECT_TRUE(plot.exportTo(dir.filePath("v.png")));
+  EXPECT_GT(QFile(dir.filePath("v.png")).size(), 1000);
+  QString error;
+  EXPECT_FALSE(plot.exportTo(dir.filePath("v.bmpx"), &error));
+  EXPECT_TRUE(error.contains("unknown export format"));
+}
+
+TEST(TimePlot, PauseDropsSamplesAndClearEmpties) {
+  mtp::TimePlot plot("u", "V");
+  const int s = plot.addSeries("u", Qt::blue);
+  plot.append(s, 0.0, 1.0);
+  plot.setPaused(true);
+  plot.append(s, 0.1, 2.0);
+  EXPECT_EQ(plot.pointCount(), 1);
+  plot.setPaused(false);
+  plot.append(s, 0.2, 3.0);
+  EXPECT_EQ(plot.pointCount(), 2);
+  plot.clear();
+  EXPECT_EQ(plot.pointCount(), 0);
+}
+
+TEST(PathPlot, HoldsDesiredPathAndTrimsLiveCurves) {
+  mtp::PathPlot plot;
+  plot.setDesiredPath({{0, 0}, {100, 0}, {100, 50}});
+  plot.setWindowS(1.0);
+  for (int i = 0; i < 300; ++i) plot.appendActual(i * 0.01, i, 0.5 * i);
+  plot.refresh();
+  EXPECT_EQ(plot.desiredCount(), 3);
+  EXPECT_NEAR(plot.pointCount(), 3 + 100, 1);  // 1 s of 100 Hz samples (boundary sample either way)
+  plot.clear();
+  EXPECT_EQ(plot.pointCount(), 3);  // clear keeps the plan
+  EXPECT_TRUE(plot.visibleCsv().startsWith("series,t_s,x_um,y_um"));
+}
+
+TEST(RunPanel, BuiltinsLoadAndBadFilesAreRefusedWithTheirLine) {
+  mtp::RunPanel panel;
+  EXPECT_EQ(panel.path().points.size(), 471u);  // hysteresis by default (Fig 6.14 reconstruction)
+  EXPECT_TRUE(panel.pathWithinLimits());
+  for (const QString& name : mtp::RunPanel::builtinPaths()) EXPECT_TRUE(panel.selectPath(name)) << name.toStdString();
+  QTemporaryDir dir;
+  const QString bad = dir.filePath("bad.csv");
+  {
+    QFile f(bad);
+    ASSERT_TRUE(f.open(QIODevice::WriteOnly));
+    f.write("t_s,x_um,y_um\n0,0,0\n0.1,abc,3\n");
+  }
+  EXPECT_FALSE(panel.selectPath(bad));
+  auto* start = panel.findChild<QPushButton*>("startButton");
+  ASSERT_NE(start, nullptr);
+  EXPECT_FALSE(start->isEnabled());
+  // A path beyond the travel limit is flagged and cannot be started.
+  const QString far = dir.filePath("far.csv");
+  {
+    QFile f(far);
+    ASSERT_TRUE(f.open(QIODevice::WriteOnly));
+    f.write("t_s,x_um,y_um\n0,0,0\n100,40000,0\n");
+  }
+  EXPECT_TRUE(panel.selectPath(far));
+  EXPECT_FALSE(panel.pathWithinLimits());
+  EXPECT_FALSE(start->isEnabled());
+  EXPECT_TRUE(panel.selectPath("line"));
+  EXPECT_TRUE(start->isEnabled());
+  EXPECT_EQ(panel.config().pacing, mtp::Pacing::RealTime);
+}
+
+TEST(RunPanel, EStopButtonStaysEnabledAndLatches) {
+  mtp::RunPanel panel;
+  QSignalSpy eStop(&panel, &mtp::RunPanel::eStopRequested);
+  auto* button = panel.findChild<QPushButton*>("eStopButton");
+  auto* reset = panel.findChild<QPushButton*>("resetEStopButton");
+  ASSERT_TRUE(button && reset);
+  panel.showProgress(inState(mtp::RunState::Running));
+  EXPECT_TRUE(button->isEnabled());
+  QTest::mouseClick(button, Qt::LeftButton);
+  EXPECT_EQ(eStop.count(), 1);
+  panel.setEStopLatched(true);
+  panel.showProgress(inState(mtp::RunState::Stopped));
+  EXPECT_TRUE(button->isEnabled());
+  EXPECT_TRUE(reset->isEnabled());
+  EXPECT_FALSE(panel.findChild<QPushButton*>("startButton")->isEnabled());
+  panel.setEStopLatched(false);
+  EXPECT_TRUE(panel.findChild<QPushButton*>("startButton")->isEnabled());
+}
+
+TEST(ParametersPanel, RoundTripsControllerParamsWithinRanges) {
+  mtp::ParametersPanel panel;
+  mtp::ControllerParams p;
+  p.x.kp = 0.25;
+  p.y.tdS = 3.0;     // Fig 6.30: Td = 0.05 min
+  p.x.lagS = 0.3;    // lag 0.005 min
+  p.saturationV = 10.0;
+  p.encoderAidedModel = false;
+  p.x.integralResetUm = 55;  // not shown; carried through
+  panel.setParams(p);
+  EXPECT_EQ(panel.params(), p);
+  QSignalSpy apply(&panel, &mtp::ParametersPanel::applyRequested);
+  auto* kp = panel.findChild<QDoubleSpinBox*>("kpX");
+  ASSERT_NE(kp, nullptr);
+  kp->setValue(5000);  // beyond the range: clamped
+  EXPECT_LE(kp->value(), 1000.0);
+  kp->setValue(0.5);
+  QTest::mouseClick(panel.findChild<QPushButton*>("applyParameters"), Qt::LeftButton);
+  ASSERT_EQ(apply.count(), 1);
+  EXPECT_DOUBLE_EQ(apply.first().first().value<mtp::ControllerParams>().x.kp, 0.5);
+}
+
+TEST(JogPanel, MovesWhileHeldAndStopsOnRelease) {
+  mtp::JogPanel jog;
+  jog.setStepUm(10.0);
+  std::vector<std::pair<mtp::Axis, double>> moves;
+  QObject::connect(&jog, &mtp::JogPanel::jogRequested, [&](mtp::Axis a, double d) { moves.emplace_back(a, d); });
+  auto* xPlus = jog.findChild<QPushButton*>("jogXPlus");
+  ASSERT_NE(xPlus, nullptr);
+  QTest::mousePress(xPlus, Qt::LeftButton);
+  EXPECT_TRUE(jog.isHolding());
+  QTest::qWait(1000 / mtp::JogPanel::kRepeatHz * 3 + 20);
+  QTest::mouseRelease(xPlus, Qt::LeftButton);
+  EXPECT_FALSE(jog.isHolding());
+  const size_t held = moves.size();
+  EXPECT_GE(held, 2u);
+  for (const auto& [axis, d] : moves) {
+    EXPECT_EQ(axis, mtp::Axis::X);
+    EXPECT_DOUBLE_EQ(d, 10.0);
+  }
+  QTest::qWait(150);
+  EXPECT_EQ(moves.size(), held) << "no moves after release";
+  jog.setEnabled(false);
+  QTest::mousePress(jog.findChild<QPushButton*>("jogYMinus"), Qt::LeftButton);
+  EXPECT_FALSE(jog.isHolding());
+}

@@ -1,0 +1,88 @@
+#pragma once
+// Run panel: profile, path (built-ins or a CSV / G-code file, with a preview and the limits check),
+// protocol, vision mode and rate, latency; start / pause / resume / stop; progress and ETA; and the
+// e-stop (always enabled, latched until reset). Builds the RunConfig the runtime gets. GUI thread.
+
+#include <QWidget>
+#include <optional>
+
+#include "mtp/command/PathPlan.h"
+#include "mtp/runtime/RunConfig.h"
+#include "mtp/runtime/RunProgress.h"
+
+class QComboBox;
+class QDoubleSpinBox;
+class QLabel;
+class QLineEdit;
+class QProgressBar;
+class QPushButton;
+class QCustomPlot;
+
+namespace mtp {
+
+/// Run set-up and run control.
+class RunPanel : public QWidget {
+  Q_OBJECT
+ public:
+  explicit RunPanel(QWidget* parent = nullptr);
+
+  /// Built-in path names offered in the list.
+  static QStringList builtinPaths();
+  /// The plan of a built-in ("hysteresis", "line", "circle", "raster", "point-to-point"), or an error.
+  static Result<PathPlan> builtinPath(const QString& name);
+
+  /// Selects a built-in by name or loads a CSV / G-code file; updates the preview and limits check.
+  /// False (and the error shown) when the name is unknown or the file does not parse.
+  bool selectPath(const QString& nameOrFile);
+  const PathPlan& path() const { return path_; }
+  /// Result of checkPathLimits for the current path against `limits`.
+  bool pathWithinLimits() const { return limitsOk_; }
+  void setLimits(const PathLimits& limits);
+
+  /// The run configuration from the fields (path, protocol, vision, rates; controller left default).
+  RunConfig config() const;
+  void setProfileName(const QString& name);
+
+  /// Reflects the run's state: enables/disables buttons, progress, ETA.
+  void showProgress(const RunProgress& progress);
+  /// Latched e-stop display (button text, reset enabled).
+  void setEStopLatched(bool latched);
+
+ signals:
+  void startRequested();
+  void pauseRequested();
+  void resumeRequested();
+  void stopRequested();
+  void eStopRequested();
+  void resetEStopRequested();
+  void loadProfileRequested();
+  void pathChanged(const mtp::PathPlan& plan);
+
+ private:
+  void updatePreview();
+  void browsePath();
+
+  QLineEdit* profile_;
+  QComboBox* pathCombo_;
+  QLabel* pathInfo_;
+  QCustomPlot* preview_;
+  QComboBox* protocol_;
+  QComboBox* vision_;
+  QDoubleSpinBox* visionHz_;
+  QDoubleSpinBox* latencyMs_;
+  QPushButton* start_;
+  QPushButton* pause_;
+  QPushButton* stop_;
+  QPushButton* eStop_;
+  QPushButton* resetEStop_;
+  QProgressBar* progress_;
+  QLabel* eta_;
+  PathPlan path_;
+  PathLimits limits_;
+  bool limitsOk_ = false;
+  bool latched_ = false;
+  RunState state_ = RunState::Idle;
+  RunProgress last_;
+};
+
+}  // namespace mtp

@@ -1,0 +1,35 @@
+#pragma once
+// Status-bar content: SIMULATION / HARDWARE badge, control rate and tick jitter, camera fps, vision
+// rate f_V.B., f_T.P./f_V.B. (eq. 6.12 wants it below 1), run state and the active calibration.
+// GUI thread.
+
+#include <QWidget>
+
+#include "mtp/runtime/RunProgress.h"
+
+class QLabel;
+
+namespace mtp {
+
+/// Row of status labels fed from RunProgress snapshots.
+class RunStatusWidget : public QWidget {
+  Q_OBJECT
+ public:
+  explicit RunStatusWidget(QWidget* parent = nullptr);
+  void setSimulation(bool simulation);
+  void setCalibration(const QString& text);
+  void showProgress(const RunProgress& p);
+  /// Current texts (for tests and the screenshot description).
+  QString text() const;
+
+ private:
+  QLabel* mode_;
+  QLabel* control_;
+  QLabel* camera_;
+  QLabel* vision_;
+  QLabel* ratio_;
+  QLabel* state_;
+  QLabel* calibration_;
+};
+
+}  // namespace mtp

@@ -1,0 +1,88 @@
+#include "mtp/widgets/LivePlot.h"
+
+#include <qcustomplot.h>
+
+#include <QFile>
+#include <QFileDialog>
+#include <QFileInfo>
+#include <QHBoxLayout>
+#include <QLabel>
+#include <QMessageBox>
+#include <QTextStream>
+#include <QToolButton>
+#include <QVBoxLayout>
+
+namespace mtp {
+
+LivePlot::LivePlot(const QString& title, QWidget* parent) : QWidget(parent) {
+  plot_ = new QCustomPlot(this);
+  plot_->setInteractions(QCP::iRangeDrag | QCP::iRangeZoom);
+  plot_->setNoAntialiasingOnDrag(true);
+  plot_->legend->setVisible(true);
+  plot_->legend->setFont(QFont(font().family(), 8));
+  plot_->setMinimumSize(200, 140);
+
+  auto* titleLabel = new QLabel(QStringLiteral("<b>%1</b>").arg(title), this);
+  pauseButton_ = new QToolButton(this);
+  pauseButton_->setText(tr("Pause"));
+  pauseButton_->setCheckable(true);
+  auto* clearButton = new QToolButton(this);
+  clearButton->setText(tr("Clear"));
+  auto* exportButton = new QToolButton(this);
+  exportButton->setText(tr("Export…"));
+  connect(pauseButton_, &QToolButton::toggled, this, &LivePlot::setPaused);
+  connect(clearButton, &QToolButton::clicked, this, [this] { clear(); plot_->replot(); });
+  connect(exportButton, &QToolButton::clicked, this, &LivePlot::exportDialog);
+
+  auto* bar = new QHBoxLayout;
+  bar->setContentsMargins(0, 0, 0, 0);
+  bar->addWidget(titleLabel);
+  bar->addStretch(1);
+  bar->addWidget(pauseButton_);
+  bar->addWidget(clearButton);
+  bar->addWidget(exportButton);
+  auto* layout = new QVBoxLayout(this);
+  layout->setContentsMargins(2, 2, 2, 2);
+  layout->setSpacing(1);
+  layout->addLayout(bar);
+  layout->addWidget(plot_, 1);
+}
+
+void LivePlot::setPaused(bool paused) {
+  paused_ = paused;
+  if (pauseButton_->isChecked() != paused) pauseButton_->setChecked(paused);
+  pauseButton_->setText(paused ? tr("Resume") : tr("Pause"));
+}
+
+void LivePlot::setWindowS(double seconds) { windowS_ = seconds > 0 ? seconds : windowS_; }
+
+bool LivePlot::exportTo(const QString& file, QString* error) const {
+  const QString suffix = QFileInfo(file).suffix().toLower();
+  bool ok = false;
+  if (suffix == "png") {
+    ok = plot_->savePng(file, 0, 0, 2.0);
+  } else if (suffix == "pdf") {
+    ok = plot_->savePdf(file);
+  } else if (suffix == "csv") {
+    QFile f(file);
+    if (f.open(QIODevice::WriteOnly | QIODevice::Truncate | QIODevice::Text)) {
+      QTextStream(&f) << visibleCsv();
+      ok = f.error() == QFile::NoError;
+    }
+  } else {
+    if (error) *error = tr("unknown export format '%1' (use .png, .pdf or .csv)").arg(suffix);
+    return false;
+  }
+  if (!ok && error) *error = tr("could not write %1").arg(file);
+  return ok;
+}
+
+void LivePlot::exportDialog() {
+  const QString file = QFileDialog::getSaveFileName(this, tr("Export visible range"), QString(),
+                                                    tr("PNG image (*.png);;PDF (*.pdf);;CSV (*.csv)"));
+  if (file.isEmpty()) return;
+  QString error;
+  if (!exportTo(file, &error)) QMessageBox::warning(this, tr("Export"), error);
+}
+
+}  // namespace mtp

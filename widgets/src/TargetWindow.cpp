@@ -1,0 +1,82 @@
+#include "mtp/widgets/TargetWindow.h"
+
+#include <QGuiApplication>
+#include <QKeyEvent>
+#include <QPainter>
+#include <QWindow>
+
+namespace mtp {
+
+TargetWindow::TargetWindow(QWidget* parent) : QWidget(parent, Qt::Window | Qt::FramelessWindowHint) {
+  setObjectName("targetWindow");
+  setWindowTitle(tr("MTP target"));
+  setAttribute(Qt::WA_OpaquePaintEvent);
+  setAttribute(Qt::WA_NoSystemBackground);
+  setCursor(Qt::BlankCursor);
+  connect(qGuiApp, &QGuiApplication::screenRemoved, this, &TargetWindow::onScreenRemoved);
+}
+
+void TargetWindow::showOn(QScreen* screen) {
+  if (!screen) screen = QGuiApplication::primaryScreen();
+  screen_ = screen;
+  if (isVisible()) hide();
+  setScreen(screen);
+  setGeometry(screen->geometry());
+  showFullScreen();
+  if (windowHandle()) windowHandle()->setScreen(screen);
+}
+
+void TargetWindow::setTargetImage(const QImage& image) {
+  image_ = image;
+  newImage_ = true;
+  update();
+}
+
+void TargetWindow::setBlank(bool blank) {
+  blank_ = blank;
+  update();
+}
+
+void TargetWindow::paintEvent(QPaintEvent*) {
+  QPainter p(this);
+  p.fillRect(rect(), Qt::black);
+  // Logical → device scale of this paint (the screen's devicePixelRatio, or a render target's):
+  // undo it so that one image pixel lands on exactly one device pixel, without smoothing.
+  lastDpr_ = p.deviceTransform().m11();
+  if (!blank_ && !image_.isNull() && lastDpr_ > 0) {
+    p.setWorldTransform(QTransform::fromScale(1.0 / lastDpr_, 1.0 / lastDpr_));
+    p.setRenderHint(QPainter::SmoothPixmapTransform, false);
+    p.drawImage(QPointF(0, 0), image_);
+  }
+  ++paintCount_;
+  if (newImage_) {
+    newImage_ = false;
+    emit imagePainted();
+  }
+}
+
+void TargetWindow::keyPressEvent(QKeyEvent* e) {
+  if (e->key() == Qt::Key_B) {
+    setBlank(!blank_);
+  } else {
+    QWidget::keyPressEvent(e);
+  }
+}
+
+void TargetWindow::onScreenRemoved(QScreen* screen) {
+  if (screen != screen_.data() && screen_) return;
+  const QString lost = screen ? screen->name() : tr("(unknown)");
+  QScreen* fallback = nullptr;
+  for (QScreen* s : QGuiApplication::screens()) {
+    if (s != screen) { fallback = QGuiApplication::primaryScreen() != screen ? QGuiApplication::primaryScreen() : s; break; }
+  }
+  screen_ = fallback;
+  if (fallback && isVisible()) {
+    setScreen(fallback);
+    setGeometry(fallback->geometry());
+    showFullScreen();
+  }
+  emit screenLost(lost, fallback);
+}
+
+}  // namespace mtp
