@@ -1,6 +1,10 @@
 # `mtp`: the command-line tool. Each subcommand is one *Command.cpp file in this folder that
 # registers itself (CommandRegistry); adding a command adds a file, nothing else.
 file(GLOB MTP_CLI_COMMANDS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*Command.cpp)
+# `mtp report` draws with QCustomPlot (mtp_widgets): only when the GUI is built.
+if(NOT MTP_BUILD_GUI)
+  list(FILTER MTP_CLI_COMMANDS EXCLUDE REGEX "/ReportCommand\\.cpp$")
+endif()
 add_executable(mtp main.cpp CommandRegistry.cpp CliSupport.cpp ${MTP_CLI_COMMANDS})
 target_include_directories(mtp PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_compile_definitions(mtp PRIVATE MTP_VERSION="${PROJECT_VERSION}" MTP_GIT_HASH="${MTP_GIT_HASH}")
@@ -11,5 +15,8 @@ foreach(area IN LISTS MTP_CORE_AREAS)
   endif()
 endforeach()
 target_link_libraries(mtp PRIVATE ${MTP_CLI_LIBS} CLI11::CLI11 opencv_imgcodecs)
+if(MTP_BUILD_GUI)
+  target_link_libraries(mtp PRIVATE mtp_widgets)
+endif()
 mtp_target_defaults(mtp)
 install(TARGETS mtp RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
