@@ -21,6 +21,8 @@ constexpr const char* kPoseHelp = R"(POSE.json keys (all optional unless marked;
   pattern                  "crosshair" | "checker" (default: the setup's target.pattern)
   theta_rad                angle of the LCD +X axis in the image, from +u towards +v (0)
   offset_u_px, offset_v_px reference point lands at image centre + offset (0, 0)
+  camera_T_um              [x, y]: instead of the offsets, fix the camera: this LCD point (um)
+                           lands on the image centre (a still camera, target moved on the LCD)
   seed                     temporal noise seed (0); same seed, same frame
   polarity                 "white_on_black" | "black_on_white" (setup's)
   ref_elements             draw the setup's reference dots (true)
@@ -132,7 +134,14 @@ Runner setup(CLI::App& sub) {
     Result<LcdImage> image = rasterizeTarget(lcd, shot.layout, shot.placement);
     if (!image) throw ConfigError("", image.error().message);
     SyntheticCamera camera(cam, rs);
-    Result<RenderedFrame> frame = camera.render(*image, SyntheticCamera::shotPose(cam, lcd, shot), seed);
+    CameraPose pose = SyntheticCamera::shotPose(cam, lcd, shot);
+    if (p.has("camera_T_um")) {
+      const nlohmann::json& t = p.raw("camera_T_um");
+      if (!t.is_array() || t.size() != 2 || !t[0].is_number() || !t[1].is_number())
+        throw ConfigError("camera_T_um", "expected [x_um, y_um], two numbers");
+      pose = CameraPose{shot.thetaRad, t[0].get<double>(), t[1].get<double>()};
+    }
+    Result<RenderedFrame> frame = camera.render(*image, pose, seed);
     if (!frame) throw ConfigError("", frame.error().message);
 
     const std::filesystem::path png(*outPath);
