@@ -1,0 +1,61 @@
+// `mtp margins`: one JSON object with the margins; usage errors exit 2 with a message.
+#include <gtest/gtest.h>
+#include <sys/wait.h>
+
+#include <array>
+#include <cstdio>
+#include <nlohmann/json.hpp>
+#include <string>
+
+namespace {
+
+struct Output {
+  int status = -1;
+  std::string out;
+};
+
+Output runMtp(const std::string& args) {
+  Output o;
+  const std::string cmd = std::string(MTP_CLI) + " " + args + " 2>&1";
+  FILE* p = popen(cmd.c_str(), "r");
+  if (!p) return o;
+  std::array<char, 4096> buf{};
+  std::size_t n = 0;
+  while ((n = fread(buf.data(), 1, buf.size(), p)) > 0) o.out.append(buf.data(), n);
+  const int st = pclose(p);
+  o.status = WIFEXITED(st) ? WEXITSTATUS(st) : -1;
+  return o;
+}
+
+}  // namespace
+
+TEST(MarginsCommand, PrintsReferenceMarginsForDelayedPlant) {
+  // Reference: tests/core/analysis/margins_reference.py (K = 0.01, T = 0.25 s).
+  const Output o = runMtp("margins --num 38620 --den 1,88,0 --kp 0.01 --delay 0.25");
+  ASSERT_EQ(o.status, 0) << o.out;
+  const auto j = nlohmann::json::parse(o.out);
+  EXPECT_NEAR(j.at("gain_crossover_rad_s").get<double>(), 4.383202482, 1e-6);
+  EXPECT_NEAR(j.at("phase_margin_deg").get<double>(), 24.36375353, 1e-5);
+  EXPECT_NEAR(j.at("phase_crossover_rad_s").get<double>(), 6.010408551, 1e-6);
+  EXPECT_NEAR(j.at("gain_margin_db").get<double>(), 2.751700238, 1e-5);
+}
+
+TEST(MarginsCommand, NullWhereThereIsNoPhaseCrossover) {
+  const Output o = runMtp("margins --num 38620 --den 1,88,0");
+  ASSERT_EQ(o.status, 0) << o.out;
+  const auto j = nlohmann::json::parse(o.out);
+  EXPECT_NEAR(j.at("phase_margin_deg").get<double>(), 25.20977124, 1e-5);
+  EXPECT_TRUE(j.at("phase_crossover_rad_s").is_null());
+  EXPECT_TRUE(j.at("gain_margin_db").is_null());
+}
+
+TEST(MarginsCommand, BadCoefficientsAreUsageErrors) {
+  Output o = runMtp("margins --num 1,x --den 1,1");
+  EXPECT_EQ(o.status, 2);
+  EXPECT_NE(o.out.find("'x' is not a number"), std::string::npos) << o.out;
+  o = runMtp("margins --num 1 --den 0,0");
+  EXPECT_EQ(o.status, 2);
+  EXPECT_NE(o.out.find("denominator"), std::string::npos) << o.out;
+  o = runMtp("margins --num 1 --den 1,1 --delay -1");
+  EXPECT_EQ(o.status, 2);
+}
