@@ -24,10 +24,11 @@ namespace mtp {
 /// How the rig's time advances: simulation (advance the plant, virtual clock) or real time.
 enum class RigPacing { Simulated, RealTime };
 
-/// Travel the calibration may use, relative to the position at preflight (stage axes).
+/// Travel the calibration may use, relative to the position at preflight (stage axes). The rig
+/// takes X/Y from the profile's "safety.travel_x_um"/"travel_y_um" when present.
 struct RigTravel {
-  double xUm = 2000;
-  double yUm = 2000;
+  double xUm = 10000;
+  double yUm = 10000;
   double thetaRad = 7.0;  ///< rotary camera mount: a full turn and some
   bool operator==(const RigTravel&) const = default;
 };

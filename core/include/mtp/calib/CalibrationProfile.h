@@ -1,0 +1,29 @@
+#pragma once
+// From a finished calibration to the profile and the records: the calibration record (date, id,
+// values, justifying figures), accepting it into a profile document (the previous calibration stays
+// restorable, io/ProfileCalibration.h) and the run file of the session (io/RunFileWriter).
+
+#include <filesystem>
+#include <string>
+
+#include "mtp/base/Result.h"
+#include "mtp/calib/CalibrationReport.h"
+#include "mtp/io/ProfileCalibration.h"
+#include "mtp/io/Setup.h"
+
+namespace mtp {
+
+/// The record for `report` (id and date are filled by applyCalibration()).
+CalibrationRecord makeCalibrationRecord(const CalibrationReport& report, const std::string& source, bool simulated);
+
+/// Applies `report` to `doc` (migrated to the current schema first). Error "nothing_to_save" for a
+/// check that proposes no values, else applyCalibration()'s errors.
+Result<CalibrationRecord> acceptCalibration(nlohmann::json& doc, const CalibrationReport& report,
+                                            const std::string& source, bool simulated);
+
+/// Writes a run file (kind "calibration", path_name = report.kind) with the profile, the result as
+/// parameters and the summary lines as events. Errors from RunFileWriter.
+Status writeCalibrationRun(const std::filesystem::path& file, const CalibrationReport& report, const Setup& setup,
+                           bool simulated, const std::string& programVersion, const std::string& gitHash);
+
+}  // namespace mtp
