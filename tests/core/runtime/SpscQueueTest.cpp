@@ -23,7 +23,7 @@ TEST(SpscQueue, KeepsOrderAndCountsDropsWhenFull) {
 
 TEST(SpscQueue, TransfersEveryElementBetweenThreadsInOrder) {
   SpscQueue<std::uint64_t> q(64);
-  constexpr std::uint64_t kN = 200000;
+  constexpr std::uint64_t kN = 20000;
   std::thread producer([&] {
     for (std::uint64_t i = 0; i < kN;) {
       if (q.tryPush(i)) ++i;

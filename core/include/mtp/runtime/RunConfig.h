@@ -28,8 +28,8 @@ enum class Pacing { VirtualClock, RealTime };
 /// PID + lead-lag gains of one axis, in SI units of the loop (V per µm for X/Y, V per rad for θ).
 struct AxisGains {
   double kp = 0.08;           ///< proportional gain, V/µm
-  double tiS = 0.0;           ///< integral time, s (0 = no integral action)
-  double tdS = 0.0;           ///< derivative time, s
+  double tiS = 0.05;          ///< integral time, s (0 = no integral action)
+  double tdS = 0.005;         ///< derivative time, s
   double derivFilterS = 0.002;///< derivative first-order filter, s
   double integralResetUm = 40;///< |error| above which the integrator is reset (ch. 6: 1 rad ≈ 40 µm)
   double leadS = 0.0;         ///< lead-lag LL(s) = (lead·s + 1)/(lag·s + 1) (eq. 6.15); both 0 = off
@@ -45,13 +45,13 @@ struct ControllerParams {
   AxisGains theta{.kp = 20.0, .tiS = 0.0, .tdS = 0.0, .derivFilterS = 0.002, .integralResetUm = 1e9,
                   .leadS = 0, .lagS = 0, .velocityFeedforward = 1.0};
   double saturationV = 12.24;           ///< drive saturation, ±V (Fig 6.25)
-  bool encoderAidedModel = true;        ///< eq. 6.14: model frozen while the encoder does not move
+  bool encoderAidedModel = false;       ///< eq. 6.14: model frozen while the encoder does not move (use with friction)
   bool operator==(const ControllerParams&) const = default;
 };
 
 /// Safety limits; a violation stops the run (drive to zero) and names the fault.
 struct SafetyLimits {
-  double followingErrorUm = 500;   ///< |feedback − command| allowed, µm (0 = off)
+  double followingErrorUm = 1000;  ///< |feedback − command| allowed, µm (0 = off)
   double visionLossS = 0.5;        ///< no valid estimate for this long → stop (0 = off); scaled up
                                    ///< automatically to ≥ 3 vision periods + latency
   PathLimits path;                 ///< travel / speed / acceleration, checked before the run and
@@ -81,6 +81,8 @@ struct RunConfig {
   double maxDurationS = 0.0;            ///< hard stop on simulated time; 0 = automatic (generous)
   double modelNoiseUm = 0.35;           ///< σ of the measurement noise for VisionMode::Model, µm
   double modelNoiseRad = 2e-5;          ///< σ of θ noise for VisionMode::Model, rad
+  double visionFailAfterS = 0.0;        ///< fault injection (simulation): no valid estimate from this
+                                        ///< run time on (0 = never), for watchdog tests
   bool operator==(const RunConfig&) const = default;
 };
 

@@ -1,0 +1,237 @@
+// `mtp simulate`: one closed-loop run of chapter 6 on the built-in simulation (virtual clock, or
+// paced by the wall clock with --realtime). Last stdout line: the JSON summary.
+#include <chrono>
+#include <fstream>
+#include <iomanip>
+#include <iostream>
+
+#include "CliSupport.h"
+#include "CommandRegistry.h"
+#include "mtp/command/PathGenerators.h"
+#include "mtp/command/PathLoader.h"
+#include "mtp/io/RunFileWriter.h"
+#include "mtp/runtime/RunConfigProfile.h"
+#include "mtp/runtime/RunSession.h"
+#include "mtp/runtime/Simulation.h"
+
+namespace mtp::cli {
+namespace {
+
+struct Options {
+  std::string path = "hysteresis";
+  std::string protocol = "hybrid";
+  std::string vision = "model";
+  double visionHz = 60;
+  double latencyMs = 16.7;
+  double targetHz = 0;
+  std::string feedback = "vision";
+  std::string geometric = "off";
+  std::string predictor = "on";
+  std::uint64_t seed = 1;
+  bool realtime = false;
+  std::string profile;
+  std::string out;
+  std::string threading = "lifo";
+};
+
+PathPlan resolvePath(const std::string& p) {
+  if (p == "hysteresis") return hysteresisPath();
+  if (p == "line") return linePath(2000, 1000, 1000);
+  if (p == "circle") return circlePath(1000, 1500);
+  if (p == "raster") return rasterPath(2000, 300, 5, 1500);
+  auto loaded = loadPathFile(p);
+  if (!loaded.ok()) throw UsageError(loaded.error().message);
+  return std::move(loaded).value();
+}
+
+nlohmann::json summaryJson(const RunSummary& s, const RunConfig& cfg) {
+  nlohmann::json faults = nlohmann::json::array();
+  for (Fault f : s.faults) faults.push_back(toString(f));
+  nlohmann::json j = {{"max_dev_um", s.maxDevUm},
+                      {"rms_dev_um", s.rmsDevUm},
+                      {"completion_s", s.completionS},
+                      {"completed", s.completed},
+                      {"f_tp_hz", s.fTpHz},
+                      {"f_vb_hz", s.fVbHz},
+                      {"predictor_error_rms_um", s.predictorErrorRmsUm},
+                      {"velocity_stops", s.velocityStops},
+                      {"faults", faults},
+                      {"state", toString(s.finalState)},
+                      {"ticks", s.ticks},
+                      {"frames", s.frames},
+                      {"protocol", toString(cfg.protocol)},
+                      {"vision", toString(cfg.vision)},
+                      {"feedback", toString(cfg.feedback)},
+                      {"predictor", cfg.predictor},
+                      {"geometric_errors", cfg.geometricErrors},
+                      {"seed", cfg.seed}};
+  if (cfg.protocol == CommandProtocol::DigitalCode) {
+    j["codes_decoded"] = s.codesDecoded;
+    j["parity_errors"] = s.parityErrors;
+  }
+  if (cfg.pacing == Pacing::RealTime) {
+    j["jitter_median_us"] = s.jitterMedianUs;
+    j["jitter_max_us"] = s.jitterMaxUs;
+  }
+  return j;
+}
+
+TickRecord toRecord(const TickSample& s, std::int64_t t0) {
+  TickRecord r;
+  r.t_s = static_cast<double>(s.tNs - t0) * 1e-9;
+  const double d[2] = {s.desired.x, s.desired.y}, ref[2] = {s.reference.x, s.reference.y},
+               mo[2] = {s.model.x, s.model.y}, me[2] = {s.measured.x, s.measured.y},
+               co[2] = {s.correction.x, s.correction.y}, fb[2] = {s.feedback.x, s.feedback.y},
+               tr[2] = {s.truth.x, s.truth.y};
+  for (int a = 0; a < 2; ++a) {
+    AxisTick& x = r.axis(a);
+    x.desired_um = d[a];
+    x.reference_um = ref[a];
+    x.model_um = mo[a];
+    x.measured_um = me[a];
+    x.correction_um = co[a];
+    x.feedback_um = fb[a];
+    x.voltage_v = s.voltage[static_cast<std::size_t>(a)];
+    x.encoder_um = s.encoder[static_cast<std::size_t>(a)];
+    x.true_um = tr[a];
+  }
+  r.theta_measured_rad = s.measured.theta;
+  r.theta_true_rad = s.truth.theta;
+  r.quality = s.quality;
+  return r;
+}
+
+Runner setup(CLI::App& sub) {
+  auto o = std::make_shared<Options>();
+  sub.add_option("--path", o->path, "hysteresis|line|circle|raster|FILE (.csv t_s,x_um,y_um[,theta_rad] or G-code)");
+  sub.add_option("--protocol", o->protocol, "hybrid|digital-code")->check(CLI::IsMember({"hybrid", "digital-code"}));
+  sub.add_option("--vision", o->vision, "ideal|render|model")->check(CLI::IsMember({"ideal", "render", "model"}));
+  sub.add_option("--vision-hz", o->visionHz, "vision block rate f_V.B., Hz")->check(CLI::PositiveNumber);
+  sub.add_option("--latency-ms", o->latencyMs, "exposure → measurement latency, ms")->check(CLI::NonNegativeNumber);
+  sub.add_option("--target-hz", o->targetHz, "target update rate f_T.P., Hz (default 0.95·f_V.B., eq. 6.12)")
+      ->check(CLI::NonNegativeNumber);
+  sub.add_option("--feedback", o->feedback, "vision|encoder")->check(CLI::IsMember({"vision", "encoder"}));
+  sub.add_option("--geometric-errors", o->geometric, "on|off")->check(CLI::IsMember({"on", "off"}));
+  sub.add_option("--predictor", o->predictor, "on|off")->check(CLI::IsMember({"on", "off"}));
+  sub.add_option("--vision-threads", o->threading, "lifo (one thread, latest frame) | fifo (pool, every frame)")
+      ->check(CLI::IsMember({"lifo", "fifo"}));
+  sub.add_option("--seed", o->seed, "random seed");
+  sub.add_flag("--realtime", o->realtime, "pace with the wall clock (real threads)");
+  sub.add_option("--profile", o->profile, "profile JSON (default: built-in default)");
+  sub.add_option("--out", o->out, "time series: RUN.mtprun (run file) or FILE.csv");
+  return [o] {
+    const Setup s = setupOrDefault(o->profile);
+    RunConfig cfg = applyProfile(s);
+    cfg.path = resolvePath(o->path);
+    cfg.protocol = o->protocol == "hybrid" ? CommandProtocol::Hybrid : CommandProtocol::DigitalCode;
+    cfg.vision = o->vision == "ideal" ? VisionMode::Ideal : (o->vision == "render" ? VisionMode::Render : VisionMode::Model);
+    cfg.visionHz = o->visionHz;
+    cfg.latencyS = o->latencyMs * 1e-3;
+    cfg.targetHz = o->targetHz;
+    cfg.feedback = o->feedback == "vision" ? FeedbackSource::Vision : FeedbackSource::Encoder;
+    cfg.geometricErrors = o->geometric == "on";
+    cfg.predictor = o->predictor == "on";
+    cfg.threading = o->threading == "lifo" ? VisionThreading::SingleLifo : VisionThreading::PoolFifo;
+    cfg.seed = o->seed;
+    cfg.pacing = o->realtime ? Pacing::RealTime : Pacing::VirtualClock;
+
+    // Time series output.
+    std::unique_ptr<RunFileWriter> writer;
+    std::ofstream csv;
+    const bool runFile = o->out.size() > 7 && o->out.substr(o->out.size() - 7) == ".mtprun";
+    if (!o->out.empty()) {
+      if (runFile) {
+        RunProvenance prov;
+        prov.program_version = MTP_VERSION;
+        prov.git_hash = MTP_GIT_HASH;
+        prov.kind = "trajectory";
+        prov.protocol = toString(cfg.protocol);
+        prov.path_name = cfg.path.name;
+        prov.profile = toJson(s);
+        prov.parameters = {{"vision", o->vision}, {"vision_hz", o->visionHz}, {"latency_ms", o->latencyMs},
+                           {"feedback", o->feedback}, {"predictor", o->predictor}, {"geometric_errors", o->geometric},
+                           {"seed", o->seed}, {"target_hz", o->targetHz}};
+        prov.simulated = true;
+        auto w = RunFileWriter::open(o->out, prov, RunFileWriterOptions{0.05, true});
+        if (!w.ok()) throw std::runtime_error(w.error().message);
+        writer = std::move(w).value();
+      } else {
+        csv.open(o->out);
+        if (!csv) throw std::runtime_error("cannot write '" + o->out + "'");
+        csv << "t_s,desired_x_um,desired_y_um,ref_x_um,ref_y_um,model_x_um,model_y_um,measured_x_um,measured_y_um,"
+               "correction_x_um,correction_y_um,feedback_x_um,feedback_y_um,true_x_um,true_y_um,true_theta_rad,"
+               "volt_x,volt_y,encoder_x_um,encoder_y_um,stripe,row\n";
+        csv << std::setprecision(9);
+      }
+    }
+    std::int64_t t0 = -1;
+    auto onTick = [&](const TickSample& t) {
+      if (t0 < 0) t0 = t.tNs;
+      if (writer) writer->appendTick(toRecord(t, t0));
+      if (csv.is_open())
+        csv << static_cast<double>(t.tNs - t0) * 1e-9 << ',' << t.desired.x << ',' << t.desired.y << ','
+            << t.reference.x << ',' << t.reference.y << ',' << t.model.x << ',' << t.model.y << ','
+            << t.measured.x << ',' << t.measured.y << ',' << t.correction.x << ',' << t.correction.y << ','
+            << t.feedback.x << ',' << t.feedback.y << ',' << t.truth.x << ',' << t.truth.y << ','
+            << t.truth.theta << ',' << t.voltage[0] << ',' << t.voltage[1] << ',' << t.encoder[0] << ','
+            << t.encoder[1] << ',' << t.target.stripeIndex << ',' << t.target.rowIndex << '\n';
+    };
+    auto onFrame = [&](const FrameSample& f) {
+      if (!writer) return;
+      FrameRecord r;
+      r.t_s = static_cast<double>(f.exposureMidNs - std::max<std::int64_t>(t0, 0)) * 1e-9;
+      r.ready_t_s = static_cast<double>(f.readyNs - std::max<std::int64_t>(t0, 0)) * 1e-9;
+      r.ok = f.valid;
+      r.x_um = f.measured.x;
+      r.y_um = f.measured.y;
+      r.theta_rad = f.measured.theta;
+      r.quality = f.quality;
+      if (!f.valid) r.error = f.parityError ? "parity_error" : "estimate_failed";
+      writer->appendFrame(r);
+    };
+
+    RunSummary summary;
+    if (cfg.pacing == Pacing::VirtualClock) {
+      auto r = runSimulation(s, cfg, SimulationObservers{onTick, onFrame, {}});
+      if (!r.ok()) throw UsageError(r.error().message);
+      summary = *r;
+    } else {
+      auto session = RunSession::create(s, cfg);
+      if (!session.ok()) throw UsageError(session.error().message);
+      RunSession& rs = **session;
+      if (Status st = rs.start(); !st.ok()) throw std::runtime_error(st.error().message);
+      std::vector<TickSample> ticks;
+      std::vector<FrameSample> frames;
+      auto drain = [&] {
+        ticks.clear();
+        frames.clear();
+        rs.ticks().drain(ticks);
+        rs.frames().drain(frames);
+        for (const auto& t : ticks) onTick(t);
+        for (const auto& f : frames) onFrame(f);
+      };
+      while (rs.running()) {
+        std::this_thread::sleep_for(std::chrono::milliseconds(20));
+        drain();
+      }
+      rs.wait();
+      drain();
+      summary = rs.summary();
+    }
+    if (writer) {
+      const RunStatus st = summary.completed ? RunStatus::Success
+                                             : (summary.faults.empty() ? RunStatus::Aborted : RunStatus::Failed);
+      std::string reason;
+      for (Fault f : summary.faults) reason += (reason.empty() ? "" : ",") + toString(f);
+      writer->appendEvent(summary.completionS, "info", summaryJson(summary, cfg).dump());
+      if (Status fs = writer->finish(st, reason); !fs.ok()) throw std::runtime_error(fs.error().message);
+    }
+    printJsonLine(summaryJson(summary, cfg));
+    return summary.faults.empty() ? 0 : 1;
+  };
+}
+
+const bool kRegistered = registerCommand({"simulate", "Closed-loop MTP run on the simulated stage (chapter 6)", &setup});
+
+}  // namespace
+}  // namespace mtp::cli

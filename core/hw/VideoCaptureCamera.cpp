@@ -1,0 +1,43 @@
+#include "mtp/hw/VideoCaptureCamera.h"
+
+#include <chrono>
+#include <opencv2/imgproc.hpp>
+#include <opencv2/videoio.hpp>
+
+namespace mtp {
+
+VideoCaptureCamera::VideoCaptureCamera(std::unique_ptr<cv::VideoCapture> cap, std::string source, double exposureS)
+    : cap_(std::move(cap)), source_(std::move(source)), exposureS_(exposureS) {}
+
+VideoCaptureCamera::~VideoCaptureCamera() = default;
+
+Result<std::unique_ptr<VideoCaptureCamera>> VideoCaptureCamera::open(const std::string& source, double exposureS) {
+  auto cap = std::make_unique<cv::VideoCapture>();
+  bool isIndex = !source.empty() && source.find_first_not_of("0123456789") == std::string::npos;
+  bool ok = false;
+  try {
+    ok = isIndex ? cap->open(std::stoi(source)) : cap->open(source);
+  } catch (const cv::Exception&) {
+    ok = false;
+  }
+  if (!ok || !cap->isOpened())
+    return Error{"camera_open", "cannot open camera '" + source + "' (no such device, stream or file)"};
+  return std::unique_ptr<VideoCaptureCamera>(new VideoCaptureCamera(std::move(cap), source, exposureS));
+}
+
+Result<CameraFrame> VideoCaptureCamera::capture(std::int64_t /*exposureMidNs*/) {
+  cv::Mat frame;
+  if (!cap_->read(frame) || frame.empty()) return Error{"camera_end", "no more frames from '" + source_ + "'"};
+  const auto now = std::chrono::duration_cast<std::chrono::nanoseconds>(
+                       std::chrono::steady_clock::now().time_since_epoch()).count();
+  CameraFrame f;
+  if (frame.channels() == 3) cv::cvtColor(frame, f.gray, cv::COLOR_BGR2GRAY);
+  else if (frame.channels() == 4) cv::cvtColor(frame, f.gray, cv::COLOR_BGRA2GRAY);
+  else f.gray = frame;
+  if (f.gray.depth() != CV_8U) f.gray.convertTo(f.gray, CV_8U);
+  f.exposureMidNs = now - static_cast<std::int64_t>(exposureS_ * 0.5e9);
+  f.index = index_++;
+  return f;
+}
+
+}  // namespace mtp

@@ -1,0 +1,27 @@
+#pragma once
+// Runs a closed loop on the virtual clock (deterministic, as fast as the CPU allows): what tests,
+// `mtp simulate` and calibration use. Same seed and config → identical summary.
+
+#include <functional>
+
+#include "mtp/base/Result.h"
+#include "mtp/io/Setup.h"
+#include "mtp/runtime/FrameSample.h"
+#include "mtp/runtime/RunConfig.h"
+#include "mtp/runtime/RunSummary.h"
+#include "mtp/runtime/TickSample.h"
+
+namespace mtp {
+
+/// Optional observers of a simulated run (called on the caller's thread).
+struct SimulationObservers {
+  std::function<void(const TickSample&)> tick;
+  std::function<void(const FrameSample&)> frame;
+  /// Called every tick with the tick index; return true to e-stop the run (tests, Ctrl-C).
+  std::function<bool(std::uint64_t)> eStopAt;
+};
+
+/// Runs `config` to completion on the virtual clock. Errors: configuration / path limits.
+Result<RunSummary> runSimulation(const Setup& setup, const RunConfig& config, const SimulationObservers& obs = {});
+
+}  // namespace mtp

@@ -1,0 +1,196 @@
+#include "mtp/runtime/RunSession.h"
+
+#include <pthread.h>
+#include <sched.h>
+
+#include <algorithm>
+#include <chrono>
+#include <functional>
+
+#include "mtp/runtime/LoopCore.h"
+
+namespace mtp {
+namespace {
+
+std::int64_t monoNs() {
+  return std::chrono::duration_cast<std::chrono::nanoseconds>(std::chrono::steady_clock::now().time_since_epoch())
+      .count();
+}
+
+}  // namespace
+
+struct RunSession::Impl {
+  Setup setup;
+  RunConfig config;
+  std::unique_ptr<LoopCore> core;
+  std::jthread control;
+  std::jthread vision;
+  std::atomic<bool> running{false};
+  std::atomic<bool> started{false};
+
+  std::mutex cmdMutex;                            // guards cmds (short critical sections only)
+  std::vector<std::function<void(LoopCore&)>> cmds;
+
+  mutable std::mutex snapMutex;                   // guards the snapshots below
+  RunProgress progress;
+  RunSummary summary;
+  std::vector<double> latenessUs;                 // control thread only
+  bool realtimePriority = false;
+
+  void post(std::function<void(LoopCore&)> f) {
+    std::lock_guard<std::mutex> lock(cmdMutex);
+    cmds.push_back(std::move(f));
+  }
+};
+
+RunSession::RunSession(const Setup& setup, const RunConfig& config, std::unique_ptr<LoopCore> core)
+    : impl_(std::make_unique<Impl>()) {
+  impl_->setup = setup;
+  impl_->config = config;
+  impl_->core = std::move(core);
+}
+
+RunSession::~RunSession() {
+  if (impl_) {
+    impl_->control.request_stop();
+    impl_->vision.request_stop();
+    if (impl_->control.joinable()) impl_->control.join();
+    if (impl_->vision.joinable()) impl_->vision.join();
+  }
+}
+
+Result<std::unique_ptr<RunSession>> RunSession::create(const Setup& setup, const RunConfig& config) {
+  // Real-time pacing runs the vision role on its own thread (except ideal vision: every tick, inline).
+  const bool inlineVision = config.pacing == Pacing::VirtualClock || config.vision == VisionMode::Ideal;
+  auto core = LoopCore::create(setup, config, inlineVision);
+  if (!core.ok()) return core.error();
+  return std::unique_ptr<RunSession>(new RunSession(setup, config, std::move(core).value()));
+}
+
+Status RunSession::start() {
+  if (impl_->started.exchange(true)) return Error{"already_started", "the run was already started"};
+  impl_->running = true;
+  LoopCore& core = *impl_->core;
+  core.onTick([this](const TickSample& s) { ticks_.tryPush(s); });
+  core.onFrame([this](const FrameSample& f) { frames_.tryPush(f); });
+  const bool threadedVision = !(impl_->config.pacing == Pacing::VirtualClock || impl_->config.vision == VisionMode::Ideal);
+  if (impl_->config.pacing == Pacing::RealTime) core.setStartNs(monoNs());
+  impl_->control = std::jthread([this](std::stop_token st) { controlThread(st); });
+  if (threadedVision) impl_->vision = std::jthread([this](std::stop_token st) { visionThread(st); });
+  if (impl_->config.pacing == Pacing::RealTime) {
+    sched_param sp{};
+    sp.sched_priority = 80;
+    impl_->realtimePriority = pthread_setschedparam(impl_->control.native_handle(), SCHED_FIFO, &sp) == 0;
+  }
+  return Ok{};
+}
+
+void RunSession::controlThread(std::stop_token st) {
+  Impl& m = *impl_;
+  LoopCore& core = *m.core;
+  const bool realtime = m.config.pacing == Pacing::RealTime;
+  m.latenessUs.reserve(1 << 20);
+  auto publish = [&] {
+    RunProgress p = core.progress();
+    RunSummary s = core.summary();
+    if (!m.latenessUs.empty()) {
+      std::vector<double> v = m.latenessUs;
+      const auto mid = v.begin() + static_cast<std::ptrdiff_t>(v.size() / 2);
+      std::nth_element(v.begin(), mid, v.end());
+      p.jitterMedianUs = *mid;
+      const auto p99 = v.begin() + static_cast<std::ptrdiff_t>(std::min(v.size() - 1, v.size() * 99 / 100));
+      std::nth_element(v.begin(), p99, v.end());
+      p.jitterP99Us = *p99;
+      p.jitterMaxUs = *std::max_element(v.begin(), v.end());
+      s.jitterMedianUs = p.jitterMedianUs;
+      s.jitterMaxUs = p.jitterMaxUs;
+      if (p.elapsedS > 0) p.controlRateHz = static_cast<double>(p.ticks) / p.elapsedS;
+    }
+    p.droppedSamples = ticks_.dropped();
+    std::lock_guard<std::mutex> lock(m.snapMutex);
+    m.progress = p;
+    m.summary = s;
+  };
+  std::uint64_t n = 0;
+  while (!st.stop_requested() && !core.done()) {
+    {
+      std::lock_guard<std::mutex> lock(m.cmdMutex);  // the safe point: between two ticks
+      for (auto& c : m.cmds) c(core);
+      m.cmds.clear();
+    }
+    if (realtime) {
+      const std::int64_t due = core.nowNs();
+      std::int64_t now = monoNs();
+      if (now < due) {
+        std::this_thread::sleep_until(std::chrono::steady_clock::time_point(std::chrono::nanoseconds(due)));
+        now = monoNs();
+      }
+      // Lateness of this tick against its schedule; a late loop runs the missed ticks back to back
+      // (each tick exactly once, on the schedule's time base).
+      if (m.latenessUs.size() < m.latenessUs.capacity()) m.latenessUs.push_back(static_cast<double>(now - due) * 1e-3);
+    }
+    core.tick();
+    if (++n % 200 == 0) publish();
+  }
+  publish();
+  m.running = false;
+}
+
+void RunSession::visionThread(std::stop_token st) {
+  Impl& m = *impl_;
+  VisionWorker worker = m.core->makeWorker();
+  const bool lifo = m.config.threading == VisionThreading::SingleLifo;
+  const std::int64_t latNs = static_cast<std::int64_t>(m.config.latencyS * 1e9);
+  std::vector<FrameJob> batch;
+  while (!st.stop_requested() && m.running) {
+    batch.clear();
+    m.core->jobs().drain(batch);
+    if (batch.empty()) {
+      std::this_thread::sleep_for(std::chrono::microseconds(200));
+      continue;
+    }
+    // LIFO (Fig 5.6): only the latest frame is processed, older ones are lost; FIFO: all, in order.
+    const std::size_t first = lifo ? batch.size() - 1 : 0;
+    for (std::size_t i = first; i < batch.size(); ++i) {
+      FrameSample f = worker.process(batch[i]);
+      const std::int64_t ready = batch[i].exposureMidNs + latNs;
+      while (!st.stop_requested() && monoNs() < ready)
+        std::this_thread::sleep_until(std::chrono::steady_clock::time_point(std::chrono::nanoseconds(ready)));
+      f.readyNs = std::max(ready, monoNs());
+      m.core->results().tryPush(f);
+    }
+  }
+}
+
+void RunSession::pause() { impl_->post([](LoopCore& c) { c.pause(); }); }
+void RunSession::resume() { impl_->post([](LoopCore& c) { c.resume(); }); }
+void RunSession::stop() { impl_->post([](LoopCore& c) { c.stop(); }); }
+void RunSession::eStop() { impl_->post([](LoopCore& c) { c.eStop(); }); }
+void RunSession::resetEStop() { impl_->post([](LoopCore& c) { c.resetEStop(); }); }
+void RunSession::setController(const ControllerParams& p) { impl_->post([p](LoopCore& c) { c.setController(p); }); }
+void RunSession::jog(Axis axis, double delta) {
+  impl_->post([axis, delta](LoopCore& c) { c.jog(static_cast<int>(axis), delta); });
+}
+
+bool RunSession::running() const { return impl_->running; }
+
+void RunSession::wait() {
+  if (impl_->control.joinable()) impl_->control.join();
+  impl_->running = false;
+  if (impl_->vision.joinable()) {
+    impl_->vision.request_stop();
+    impl_->vision.join();
+  }
+}
+
+RunProgress RunSession::progress() const {
+  std::lock_guard<std::mutex> lock(impl_->snapMutex);
+  return impl_->progress;
+}
+
+RunSummary RunSession::summary() const {
+  std::lock_guard<std::mutex> lock(impl_->snapMutex);
+  return impl_->summary;
+}
+
+}  // namespace mtp
