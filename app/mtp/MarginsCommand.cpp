@@ -23,7 +23,8 @@ std::vector<double> parseCoefficients(const std::string& text, const std::string
     const double v = std::strtod(begin, &end);
     while (end && *end == ' ') ++end;
     if (item.empty() || end == begin || *end != '\0' || errno == ERANGE || !std::isfinite(v))
-      throw UsageError(what + ": '" + item + "' is not a number (expected comma-separated coefficients, highest power first)");
+      throw UsageError(what + ": '" + item +
+                       "' is not a number (expected comma-separated coefficients, highest power first)");
     out.push_back(v);
     if (comma == std::string::npos) break;
     pos = comma + 1;
@@ -60,8 +61,8 @@ Runner setup(CLI::App& sub) {
   };
 }
 
-const bool kRegistered = registerCommand(
-    {"margins", "Gain/phase margins of K·N(s)/D(s)·exp(-sT), exact delay", &setup});
+const bool kRegistered =
+    registerCommand({"margins", "Gain/phase margins of K·N(s)/D(s)·exp(-sT), exact delay", &setup});
 
 }  // namespace
 }  // namespace mtp::cli

@@ -20,7 +20,8 @@ Runner setup(CLI::App& sub) {
   sub.add_option("--amplitude", *amplitude, "chirp amplitude, V (default 5)");
   return [=] {
     if (!*simulate) throw UsageError("only --simulate is supported (identifying hardware needs a stage driver)");
-    if (*friction != "on" && *friction != "off") throw UsageError("--friction must be 'on' or 'off', got '" + *friction + "'");
+    if (*friction != "on" && *friction != "off")
+      throw UsageError("--friction must be 'on' or 'off', got '" + *friction + "'");
     if (!std::isfinite(*amplitude) || *amplitude <= 0 || *amplitude > kDriveSaturationV)
       throw UsageError("--amplitude must be in (0, 12.24] V");
     AxisPlantParams plant;
@@ -55,8 +56,8 @@ Runner setup(CLI::App& sub) {
   };
 }
 
-const bool kRegistered = registerCommand(
-    {"sysid", "ARX(2,1) identification from the dissertation's chirp (simulated axis)", &setup});
+const bool kRegistered =
+    registerCommand({"sysid", "ARX(2,1) identification from the dissertation's chirp (simulated axis)", &setup});
 
 }  // namespace
 }  // namespace mtp::cli

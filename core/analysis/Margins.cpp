@@ -18,7 +18,10 @@ double bisect(F&& sideOf, double lo, double hi) {
   const bool left = sideOf(lo);
   for (int i = 0; i < 200 && hi - lo > 1e-15 * hi; ++i) {
     const double mid = 0.5 * (lo + hi);
-    if (sideOf(mid) == left) lo = mid; else hi = mid;
+    if (sideOf(mid) == left)
+      lo = mid;
+    else
+      hi = mid;
   }
   return 0.5 * (lo + hi);
 }

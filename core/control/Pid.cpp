@@ -31,9 +31,11 @@ double Pid::step(double error) {
   const PidParams& p = params_;
   const double h = p.dtS;
 
-  // Derivative of the error, backward difference, first-order low-pass (τ_f): d_n = d_{n−1} + h/(τ_f + h)·(raw − d_{n−1}).
+  // Derivative of the error, backward difference, first-order low-pass (τ_f): d_n = d_{n−1} + h/(τ_f + h)·(raw −
+  // d_{n−1}).
   const double raw = hasLast_ ? p.kd * (error - lastError_) / h : 0.0;
-  derivativeV_ = p.derivativeFilterTauS > 0 ? derivativeV_ + h / (p.derivativeFilterTauS + h) * (raw - derivativeV_) : raw;
+  derivativeV_ =
+      p.derivativeFilterTauS > 0 ? derivativeV_ + h / (p.derivativeFilterTauS + h) * (raw - derivativeV_) : raw;
   lastError_ = error;
   hasLast_ = true;
 

@@ -68,7 +68,10 @@ Result<double> SmithPredictor::modelAt(std::int64_t timeNs) const {
   int lo = 0, hi = count_ - 1;  // invariant: at(lo).t ≤ t < at(hi).t
   while (hi - lo > 1) {
     const int mid = (lo + hi) / 2;
-    if (at(mid).timeNs <= timeNs) lo = mid; else hi = mid;
+    if (at(mid).timeNs <= timeNs)
+      lo = mid;
+    else
+      hi = mid;
   }
   const Sample& a = at(lo);
   const Sample& b = at(hi);

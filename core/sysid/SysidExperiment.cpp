@@ -34,11 +34,11 @@ Result<SysidReport> runSysidExperiment(const AxisPlantParams& plant, const Sysid
   const double dt = plant.dtS;
 
   SysidReport rep;
-  rep.plantArx = plant.model.kind == PlantModelKind::Arx && std::abs(plant.model.arx.dtS - dt) < 1e-12
-                     ? plant.model.arx
-                     : arxFromMotor(plant.model.kind == PlantModelKind::Arx ? motorFromArx(plant.model.arx)
-                                                                            : plant.model.motor,
-                                    dt);
+  rep.plantArx =
+      plant.model.kind == PlantModelKind::Arx && std::abs(plant.model.arx.dtS - dt) < 1e-12
+          ? plant.model.arx
+          : arxFromMotor(plant.model.kind == PlantModelKind::Arx ? motorFromArx(plant.model.arx) : plant.model.motor,
+                         dt);
 
   const std::vector<double> chirp = chirpSignal(options.chirp, dt);
   record(plant, unit(rng) * count, chirp, rep.input, rep.output, &rep.maxAbsAngleRad);
@@ -47,8 +47,7 @@ Result<SysidReport> runSysidExperiment(const AxisPlantParams& plant, const Sysid
   if (!est) return est.error();
   rep.estimated = *est;
   const std::span<const double> uc(rep.input), yc(rep.output);
-  rep.estimationFitPercent =
-      fitPercent(yc.subspan(2), simulateArx(rep.estimated, uc.subspan(2), yc[1], yc[0]));
+  rep.estimationFitPercent = fitPercent(yc.subspan(2), simulateArx(rep.estimated, uc.subspan(2), yc[1], yc[0]));
 
   // Held-out record: seeded multisine, six tones log-uniform in [0.5, 20] Hz, peak ≤ chirp amplitude.
   std::vector<double> freq(6), phase(6);
@@ -59,7 +58,8 @@ Result<SysidReport> runSysidExperiment(const AxisPlantParams& plant, const Sysid
   std::vector<double> uv(static_cast<std::size_t>(std::llround(options.validationS / dt)));
   for (std::size_t n = 0; n < uv.size(); ++n) {
     double s = 0.0;
-    for (std::size_t k = 0; k < 6; ++k) s += std::sin(2.0 * std::numbers::pi * freq[k] * static_cast<double>(n + 1) * dt + phase[k]);
+    for (std::size_t k = 0; k < 6; ++k)
+      s += std::sin(2.0 * std::numbers::pi * freq[k] * static_cast<double>(n + 1) * dt + phase[k]);
     uv[n] = options.chirp.amplitudeV * s / 6.0;
   }
   std::vector<double> uval, yval;

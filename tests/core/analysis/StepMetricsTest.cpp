@@ -28,7 +28,8 @@ TEST(StepMetrics, MatchSecondOrderClosedForm) {
   const StepMetrics m = computeStepMetrics(y, dt, 1.0);
   const double wd = so.wn * std::sqrt(1 - so.zeta * so.zeta);
   EXPECT_NEAR(m.peakTimeS, std::numbers::pi / wd, 2 * dt);
-  EXPECT_NEAR(m.overshootPercent, 100.0 * std::exp(-std::numbers::pi * so.zeta / std::sqrt(1 - so.zeta * so.zeta)), 1e-4);
+  EXPECT_NEAR(m.overshootPercent, 100.0 * std::exp(-std::numbers::pi * so.zeta / std::sqrt(1 - so.zeta * so.zeta)),
+              1e-4);
   EXPECT_NEAR(m.finalValue, 1.0, 1e-3);
   // 2 % settling lies below the envelope bound −ln(0.02·√(1−ζ²))/(ζω_n).
   EXPECT_LT(m.settlingTimeS, -std::log(0.02 * std::sqrt(1 - so.zeta * so.zeta)) / (so.zeta * so.wn));
@@ -54,7 +55,8 @@ TEST(StepMetrics, ProportionalLoopOnPlantFollowsEq65) {
   }
   EXPECT_LT(maxErr, 5e-3);
   const StepMetrics m = computeStepMetrics(y, p.dtS, ref);
-  EXPECT_NEAR(m.overshootPercent, 100.0 * std::exp(-std::numbers::pi * so.zeta / std::sqrt(1 - so.zeta * so.zeta)), 0.5);
+  EXPECT_NEAR(m.overshootPercent, 100.0 * std::exp(-std::numbers::pi * so.zeta / std::sqrt(1 - so.zeta * so.zeta)),
+              0.5);
 }
 
 TEST(StepMetrics, UnsettledRecordReportsNaN) {

@@ -33,8 +33,8 @@ TEST(TransferFunction, LoopPiecesMatchTheirDefinitions) {
   EXPECT_NEAR(std::abs(evaluate(pidTransferFunction(pid), w) - c), 0.0, 1e-9);
   const LeadLagParams ll;
   EXPECT_NEAR(std::abs(evaluate(leadLagTransferFunction(ll), w) - LeadLag(ll).continuousResponse(w)), 0.0, 1e-14);
-  const TransferFunction loop = series(series(pidTransferFunction(pid), leadLagTransferFunction(ll)),
-                                       plantTransferFunction(MotorParams{}));
+  const TransferFunction loop =
+      series(series(pidTransferFunction(pid), leadLagTransferFunction(ll)), plantTransferFunction(MotorParams{}));
   const std::complex<double> g = kLcamUmPerRad * 970.6 / (s * s + 88.0 * s);
   EXPECT_NEAR(std::abs(evaluate(loop, w) / (c * LeadLag(ll).continuousResponse(w) * g) - 1.0), 0.0, 1e-12);
 }

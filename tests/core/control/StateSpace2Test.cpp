@@ -33,7 +33,8 @@ TEST(StateSpace2, ZohMatchesContinuousStepResponseExactly) {
     x = ss.a * x + ss.b * 2.0;
     const double t = n * 0.001;
     // θ(t) = Vβ/α·[t − (1 − e^{−αt})/α], ω(t) = Vβ/α·(1 − e^{−αt}) for a step V from rest.
-    const double theta = 2.0 * m.betaRadPerS2PerV / m.alphaPerS * (t - (1.0 - std::exp(-m.alphaPerS * t)) / m.alphaPerS);
+    const double theta =
+        2.0 * m.betaRadPerS2PerV / m.alphaPerS * (t - (1.0 - std::exp(-m.alphaPerS * t)) / m.alphaPerS);
     const double omega = 2.0 * m.betaRadPerS2PerV / m.alphaPerS * (1.0 - std::exp(-m.alphaPerS * t));
     ASSERT_NEAR(x(0), theta, 1e-9 * (1 + std::abs(theta))) << "n=" << n;
     ASSERT_NEAR(x(1), omega, 1e-9 * (1 + std::abs(omega))) << "n=" << n;

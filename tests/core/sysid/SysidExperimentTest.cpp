@@ -103,7 +103,8 @@ TEST(SysidExperiment, ChirpThroughPlantMatchesGoldenFile) {
   now << "# n,u_V,encoder_counts (chirp through the default axis, seed 1)\n";
   for (std::size_t n = 0; n < r->output.size(); n += 250)
     now << n << ',' << r->input[n] << ',' << std::llround(r->output[n] / count) << '\n';
-  now << "a1," << r->estimated.a1 << "\na2," << r->estimated.a2 << "\nb0," << r->estimated.b0 << "\nfit," << r->fitPercent << '\n';
+  now << "a1," << r->estimated.a1 << "\na2," << r->estimated.a2 << "\nb0," << r->estimated.b0 << "\nfit,"
+      << r->fitPercent << '\n';
   const std::string path = std::string(MTP_SOURCE_DIR) + "/tests/fixtures/sysid/chirp_default_axis.csv";
   if (std::getenv("MTP_REGEN_GOLDEN")) {
     std::ofstream(path) << now.str();
@@ -118,7 +119,8 @@ TEST(SysidExperiment, ChirpThroughPlantMatchesGoldenFile) {
   while (std::getline(in, line)) {
     ASSERT_TRUE(std::getline(cur, curLine)) << "golden file longer than output";
     ++lines;
-    if (line.rfind("a1,", 0) == 0 || line.rfind("a2,", 0) == 0 || line.rfind("b0,", 0) == 0 || line.rfind("fit,", 0) == 0) {
+    if (line.rfind("a1,", 0) == 0 || line.rfind("a2,", 0) == 0 || line.rfind("b0,", 0) == 0 ||
+        line.rfind("fit,", 0) == 0) {
       const double g = std::stod(line.substr(line.find(',') + 1));
       const double c = std::stod(curLine.substr(curLine.find(',') + 1));
       EXPECT_NEAR(c, g, 1e-6 * std::abs(g)) << line;

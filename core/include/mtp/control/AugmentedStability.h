@@ -14,7 +14,7 @@ namespace mtp {
 struct AugmentedStability {
   std::array<std::complex<double>, 2> eigenvalues{};
   double spectralRadius = 0.0;
-  bool stable = false;   ///< spectralRadius < 1
+  bool stable = false;  ///< spectralRadius < 1
   bool operator==(const AugmentedStability&) const = default;
 };
 

@@ -8,10 +8,10 @@ namespace mtp {
 /// Friction parameters in volts of drive (the linear model's own damping is not included here).
 struct FrictionParams {
   bool enabled = false;
-  double breakawayV = 1.25;            ///< V_S: static friction / breakaway threshold (dissertation: 1.25 V)
-  double coulombV = 1.0;               ///< V_C: kinetic (Coulomb) friction
-  double viscousVPerRadS = 0.0;        ///< k_v: extra viscous term, V per rad/s
-  double stribeckVelocityRadS = 0.5;   ///< ω_S: Stribeck velocity, rad/s
+  double breakawayV = 1.25;           ///< V_S: static friction / breakaway threshold (dissertation: 1.25 V)
+  double coulombV = 1.0;              ///< V_C: kinetic (Coulomb) friction
+  double viscousVPerRadS = 0.0;       ///< k_v: extra viscous term, V per rad/s
+  double stribeckVelocityRadS = 0.5;  ///< ω_S: Stribeck velocity, rad/s
   bool operator==(const FrictionParams&) const = default;
 };
 

@@ -21,19 +21,19 @@ struct ArxParams {
 
 /// Continuous second-order motor θ(s)/V(s) = β/(s² + α·s) (eq. 5.5 normalised by RJ).
 struct MotorParams {
-  double alphaPerS = 88.0;            ///< α = (Rb + KbKt)/(RJ), 1/s
-  double betaRadPerS2PerV = 970.6;    ///< β = Kt/(RJ), rad/(s²·V)
+  double alphaPerS = 88.0;          ///< α = (Rb + KbKt)/(RJ), 1/s
+  double betaRadPerS2PerV = 970.6;  ///< β = Kt/(RJ), rad/(s²·V)
   bool operator==(const MotorParams&) const = default;
 };
 
 /// Physical DC-motor parameters of eq. 5.3 / Table 5.1 (SI units).
 struct DcMotorParams {
-  double resistanceOhm = 1.0;       ///< R
-  double inductanceH = 0.0;         ///< L (neglected by eq. 5.5)
-  double inertiaKgM2 = 1.0;         ///< J
-  double dampingNmS = 0.0;          ///< b
-  double torqueConstNmPerA = 1.0;   ///< K_t
-  double backEmfConstVS = 1.0;      ///< K_b
+  double resistanceOhm = 1.0;      ///< R
+  double inductanceH = 0.0;        ///< L (neglected by eq. 5.5)
+  double inertiaKgM2 = 1.0;        ///< J
+  double dampingNmS = 0.0;         ///< b
+  double torqueConstNmPerA = 1.0;  ///< K_t
+  double backEmfConstVS = 1.0;     ///< K_b
   bool operator==(const DcMotorParams&) const = default;
 };
 
@@ -50,8 +50,8 @@ enum class PlantModelKind { Arx, Continuous };
 /// A linear per-axis motor model, angle out (rad) per volt in.
 struct PlantModel {
   PlantModelKind kind = PlantModelKind::Arx;
-  ArxParams arx;          ///< used when kind == Arx
-  MotorParams motor;      ///< used when kind == Continuous
+  ArxParams arx;      ///< used when kind == Arx
+  MotorParams motor;  ///< used when kind == Continuous
   bool operator==(const PlantModel&) const = default;
 };
 

@@ -11,13 +11,13 @@ namespace mtp {
 
 /// Parallel-form gains and limits. Defaults: Fig 6.30 (Kc = 5, Ti = 0.01 min, Td = 0.05 min) at 1 kHz.
 struct PidParams {
-  double kp = 5.0;                          ///< V per error unit
-  double ki = 5.0 / 0.6;                    ///< V per (error unit·s) = Kc/Ti
-  double kd = 5.0 * 3.0;                    ///< V per (error unit/s) = Kc·Td
-  double derivativeFilterTauS = 0.002;      ///< low-pass on the derivative term; 0 = raw backward difference
-  double outputLimitV = kDriveSaturationV;  ///< |u| ≤ this
+  double kp = 5.0;                              ///< V per error unit
+  double ki = 5.0 / 0.6;                        ///< V per (error unit·s) = Kc/Ti
+  double kd = 5.0 * 3.0;                        ///< V per (error unit/s) = Kc·Td
+  double derivativeFilterTauS = 0.002;          ///< low-pass on the derivative term; 0 = raw backward difference
+  double outputLimitV = kDriveSaturationV;      ///< |u| ≤ this
   double integratorLimitV = kDriveSaturationV;  ///< |ki·∫e| ≤ this
-  double resetThreshold = kLcamUmPerRad;    ///< integral cleared while |e| > this (1 rad ≈ 40 µm); 0 = off
+  double resetThreshold = kLcamUmPerRad;        ///< integral cleared while |e| > this (1 rad ≈ 40 µm); 0 = off
   double dtS = 0.001;
   bool operator==(const PidParams&) const = default;
 
@@ -36,9 +36,9 @@ class Pid {
   /// Clears integral, derivative memory and flags.
   void reset();
 
-  bool saturated() const { return saturated_; }   ///< last output was clamped
-  double output() const { return output_; }       ///< last (saturated) output, V
-  double integralV() const { return integralV_; } ///< current ki·∫e term, V
+  bool saturated() const { return saturated_; }    ///< last output was clamped
+  double output() const { return output_; }        ///< last (saturated) output, V
+  double integralV() const { return integralV_; }  ///< current ki·∫e term, V
   const PidParams& params() const { return params_; }
 
  private:

@@ -25,12 +25,12 @@ enum class PredictorVariant { Linear, FrictionThreshold, EncoderAided };
 
 /// Predictor parameters.
 struct SmithPredictorParams {
-  PlantModel model;                            ///< Ĝ (default: ARX eq. 5.10)
-  double dtS = 0.001;                          ///< controller period
-  double outputPerRad = kLcamUmPerRad;         ///< x̂ = outputPerRad·θ̂ (µm for a leadscrew axis)
+  PlantModel model;                     ///< Ĝ (default: ARX eq. 5.10)
+  double dtS = 0.001;                   ///< controller period
+  double outputPerRad = kLcamUmPerRad;  ///< x̂ = outputPerRad·θ̂ (µm for a leadscrew axis)
   PredictorVariant variant = PredictorVariant::Linear;
-  double frictionThresholdV = 1.25;            ///< FrictionThreshold variant
-  int historyTicks = 4096;                     ///< ring buffer length (≥ 2); exposures older than this fail
+  double frictionThresholdV = 1.25;  ///< FrictionThreshold variant
+  int historyTicks = 4096;           ///< ring buffer length (≥ 2); exposures older than this fail
   bool operator==(const SmithPredictorParams&) const = default;
 };
 
@@ -54,8 +54,8 @@ class SmithPredictor {
   void reset();
 
   double modelOutput() const { return params_.outputPerRad * x_(0); }  ///< x̂
-  double correction() const { return correction_; }                   ///< d̄
-  double feedback() const { return modelOutput() + correction_; }     ///< ŝ = x̂ + d̄
+  double correction() const { return correction_; }                    ///< d̄
+  double feedback() const { return modelOutput() + correction_; }      ///< ŝ = x̂ + d̄
   bool hasMeasurement() const { return hasMeasurement_; }
   const StateSpace2& discreteModel() const { return ss_; }
   /// Eq. 5.14-5.15 for a proportional loop gain through this model.

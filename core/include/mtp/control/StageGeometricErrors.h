@@ -10,16 +10,16 @@ namespace mtp {
 
 /// Error parameters (µm, rad, s). Each axis: e(x) = A·sin(2πx/P + φ) + c·x + drift(t).
 struct StageGeometricErrors {
-  double pitchAmplitudeXUm = 0.0;      ///< periodic leadscrew error amplitude, X
-  double pitchAmplitudeYUm = 0.0;      ///< periodic leadscrew error amplitude, Y
-  double pitchPeriodUm = 250.0;        ///< one leadscrew revolution = 2π·L_CAM = 250 µm
+  double pitchAmplitudeXUm = 0.0;  ///< periodic leadscrew error amplitude, X
+  double pitchAmplitudeYUm = 0.0;  ///< periodic leadscrew error amplitude, Y
+  double pitchPeriodUm = 250.0;    ///< one leadscrew revolution = 2π·L_CAM = 250 µm
   double pitchPhaseRad = 0.0;
-  double cumulativeXPpm = 0.0;         ///< cumulative lead error, X (1 ppm = 1 µm per m)
-  double cumulativeYPpm = 0.0;         ///< cumulative lead error, Y
-  double squarenessRad = 0.0;          ///< Y axis leans towards +X by this angle (x += y·sin γ)
-  double thermalDriftXUm = 0.0;        ///< final thermal offset X: d(t) = D·(1 − e^{−t/τ})
-  double thermalDriftYUm = 0.0;        ///< final thermal offset Y
-  double thermalTimeConstantS = 600.0; ///< τ of the thermal drift
+  double cumulativeXPpm = 0.0;          ///< cumulative lead error, X (1 ppm = 1 µm per m)
+  double cumulativeYPpm = 0.0;          ///< cumulative lead error, Y
+  double squarenessRad = 0.0;           ///< Y axis leans towards +X by this angle (x += y·sin γ)
+  double thermalDriftXUm = 0.0;         ///< final thermal offset X: d(t) = D·(1 − e^{−t/τ})
+  double thermalDriftYUm = 0.0;         ///< final thermal offset Y
+  double thermalTimeConstantS = 600.0;  ///< τ of the thermal drift
   bool operator==(const StageGeometricErrors&) const = default;
 
   /// Small, plausible values for a leadscrew table: 1.5 µm periodic, 50 ppm cumulative X / 30 ppm Y,

@@ -14,7 +14,7 @@ namespace mtp {
 
 /// How to estimate.
 struct ArxEstimatorOptions {
-  int instrumentalIterations = 2;   ///< 0 = plain least squares
+  int instrumentalIterations = 2;  ///< 0 = plain least squares
   bool operator==(const ArxEstimatorOptions&) const = default;
 };
 
@@ -31,9 +31,9 @@ double fitPercent(std::span<const double> measured, std::span<const double> simu
 
 /// Fig 5.12: error between plant and model step responses.
 struct StepErrorReport {
-  double maxAbsError = 0.0;        ///< max |e| over the record
-  double finalAbsError = 0.0;      ///< |e| at the end
-  double finalGrowthPerS = 0.0;    ///< mean d|e|/dt over the last 20 % of the record
+  double maxAbsError = 0.0;      ///< max |e| over the record
+  double finalAbsError = 0.0;    ///< |e| at the end
+  double finalGrowthPerS = 0.0;  ///< mean d|e|/dt over the last 20 % of the record
   bool operator==(const StepErrorReport&) const = default;
 };
 /// Compares equal-length plant and model responses sampled at dtS.

@@ -17,8 +17,8 @@ namespace mtp {
 /// Options of the experiment.
 struct SysidExperimentOptions {
   ChirpParams chirp;
-  double validationS = 10.0;       ///< length of the held-out record
-  std::uint64_t seed = 1;          ///< initial sub-count shaft angle and the validation multisine
+  double validationS = 10.0;  ///< length of the held-out record
+  std::uint64_t seed = 1;     ///< initial sub-count shaft angle and the validation multisine
   ArxEstimatorOptions estimator;
   bool operator==(const SysidExperimentOptions&) const = default;
 };
@@ -26,13 +26,13 @@ struct SysidExperimentOptions {
 /// What came out.
 struct SysidReport {
   ArxParams estimated;
-  ArxParams plantArx;              ///< the plant's own ARX (exact for an ARX plant; eq. 5.9 for a continuous one)
-  double fitPercent = 0.0;         ///< held-out validation fit (free run)
+  ArxParams plantArx;                 ///< the plant's own ARX (exact for an ARX plant; eq. 5.9 for a continuous one)
+  double fitPercent = 0.0;            ///< held-out validation fit (free run)
   double estimationFitPercent = 0.0;  ///< free-run fit on the chirp record itself
-  int samples = 0;                 ///< chirp samples used
-  double maxAbsAngleRad = 0.0;     ///< largest |θ| reached during the chirp
-  std::vector<double> input;       ///< chirp u_n, V
-  std::vector<double> output;      ///< encoder angle θ_n, rad
+  int samples = 0;                    ///< chirp samples used
+  double maxAbsAngleRad = 0.0;        ///< largest |θ| reached during the chirp
+  std::vector<double> input;          ///< chirp u_n, V
+  std::vector<double> output;         ///< encoder angle θ_n, rad
 };
 
 /// Runs the experiment; fails when the estimator does.
