@@ -1,5 +1,6 @@
 // `mtp render --setup SETUP.json --pose POSE.json --out FRAME.png`: renders one synthetic camera
 // frame of the target (SyntheticCamera) and writes FRAME.png plus FRAME.json with the ground truth.
+#include <cctype>
 #include <filesystem>
 #include <fstream>
 #include <opencv2/imgcodecs.hpp>
@@ -147,6 +148,15 @@ Runner setup(CLI::App& sub) {
     const std::filesystem::path png(*outPath);
     std::filesystem::path json = png;
     json.replace_extension(".json");
+    std::string ext = png.extension().string();
+    for (char& ch : ext) ch = static_cast<char>(std::tolower(static_cast<unsigned char>(ch)));
+    if (ext != ".png" && ext != ".pgm" && ext != ".bmp" && ext != ".tif" && ext != ".tiff")
+      throw UsageError("--out must name a .png, .pgm, .bmp or .tif file, got '" + png.string() + "'");
+    for (const std::string* in : {posePath.get(), setupPath.get()}) {
+      std::error_code ec;
+      if (!in->empty() && std::filesystem::equivalent(json, *in, ec))
+        throw UsageError("the ground truth '" + json.string() + "' would overwrite the input '" + *in + "'");
+    }
     bool written = false;
     try {
       written = cv::imwrite(png.string(), frame->gray);

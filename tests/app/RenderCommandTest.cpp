@@ -125,6 +125,14 @@ TEST(RenderCommand, BadInputGetsAClearErrorNamingTheKey) {
   EXPECT_EQ(o.status, 1);
   EXPECT_NE(o.out.find("cannot write"), std::string::npos) << o.out;
 
+  // FRAME.json beside FRAME.png must never overwrite the pose file.
+  o = runMtp("render --pose " + (dir / "ok.json").string() + " --out " + (dir / "ok.png").string());
+  EXPECT_EQ(o.status, 2);
+  EXPECT_NE(o.out.find("overwrite"), std::string::npos) << o.out;
+  EXPECT_EQ(readJson(dir / "ok.json")["stripe_index"], 1920);
+  o = runMtp("render --pose " + (dir / "ok.json").string() + " --out " + (dir / "x.txt").string());
+  EXPECT_EQ(o.status, 2);
+
   o = runMtp("render --help");
   EXPECT_EQ(o.status, 0);
   EXPECT_NE(o.out.find("psf_sigma_px"), std::string::npos);
