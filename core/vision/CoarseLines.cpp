@@ -66,7 +66,7 @@ Result<CoarseLinePair> findPerpendicularLines(std::span<const Eigen::Vector2d> p
   // Line a: RANSAC over point pairs.
   int bestCount = 0;
   ImageLine best;
-  const int iterations = 120;
+  const int iterations = 80;
   for (int it = 0; it < iterations; ++it) {
     const int i = pick(rng), j = pick(rng);
     const Eigen::Vector2d d = pts[j] - pts[i];
@@ -77,7 +77,7 @@ Result<CoarseLinePair> findPerpendicularLines(std::span<const Eigen::Vector2d> p
     if (count > bestCount) {
       bestCount = count;
       best = l;
-      if (count > 0.6 * n) break;
+      if (count > 0.45 * n) break;
     }
   }
   if (bestCount < minPoints) return Result<CoarseLinePair>::fail("no_target", "no straight line of bright transitions found");

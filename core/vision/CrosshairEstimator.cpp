@@ -57,11 +57,12 @@ Expected expectedGeometry(const EstimatorConfig& c) {
 // Bright runs along one row/column → centroid points (eq. 4.10 over the run ± 2 px).
 void scanRuns(const std::uint8_t* data, std::ptrdiff_t stride, int len, double thr, double bg, int maxRun,
               double fixed, bool alongU, int offset, std::vector<Eigen::Vector2d>& out, int& wideRuns) {
+  const int t = static_cast<int>(std::floor(thr));  // pixel > thr  ⇔  pixel > ⌊thr⌋ for integers
   int i = 0;
   while (i < len) {
-    if (data[i * stride] <= thr) { ++i; continue; }
+    if (data[i * stride] <= t) { ++i; continue; }
     const int start = i;
-    while (i < len && data[i * stride] > thr) ++i;
+    while (i < len && data[i * stride] > t) ++i;
     const int end = i;
     if (end - start > maxRun) { ++wideRuns; continue; }
     if (start == 0 || end == len) continue;  // touches the border: centroid would be biased
@@ -128,7 +129,7 @@ Result<FrontEnd> frontEnd(const cv::Mat& img, const EstimatorConfig& cfg, const 
   for (int attempt = 0; attempt < 2; ++attempt) {
     pts.clear();
     int wide = 0;
-    const int rowStep = std::max(2, roi.height / 160), colStep = std::max(2, roi.width / 160);
+    const int rowStep = std::max(2, roi.height / 96), colStep = std::max(2, roi.width / 96);
     for (int v = roi.y; v < roi.y + roi.height; v += rowStep)
       scanRuns(img.ptr<std::uint8_t>(v) + roi.x, 1, roi.width, f.threshold, f.stats.background, maxRun, v, true,
                roi.x, pts, wide);
@@ -208,7 +209,7 @@ Result<PoseEstimate> CrosshairEstimator::estimateImproved(const cv::Mat& img, Es
   // perpendicular-constrained least squares d̄ = Δc + δ·ā (small rotation δ, eq. 4.11 linearised).
   double theta = std::atan2(f.coarse.a.direction.y(), f.coarse.a.direction.x());
   Eigen::Vector2d x0 = f.x0;
-  const double h0 = 0.5 * ex.maxWidth + 3 * opt.maxBlurSigmaPx + 1;
+  const double h0 = 0.5 * ex.maxWidth + 2.5 * opt.maxBlurSigmaPx + 1;
   double hA = h0, hB = h0, sdA = 0, sdB = 0;
   const double binLen = 4.0;
   const double aMax = std::hypot(img.cols, img.rows) + 2;

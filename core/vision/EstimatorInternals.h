@@ -52,6 +52,7 @@ void accumulateBand(int cols, int rows, const Eigen::Vector2d& o, const BandLine
   const double nOut = byRows ? L.n.y() : L.n.x();
   const double oIn = byRows ? o.x() : o.y();
   const double oOut = byRows ? o.y() : o.x();
+  const double invBin = 1.0 / binLen;
   for (int k = 0; k < outer; ++k) {
     const double qo = k - oOut;
     const double m0 = (L.c - L.h - nOut * qo) / nIn, m1 = (L.c + L.h - nOut * qo) / nIn;
@@ -60,23 +61,26 @@ void accumulateBand(int cols, int rows, const Eigen::Vector2d& o, const BandLine
     const bool clipped = lo < 1 || hi > innerMax - 1;
     lo = std::max(lo, 0);
     hi = std::min(hi, innerMax);
-    for (int j = lo; j <= hi; ++j) {
-      const double qi = j - oIn;
-      const double qx = byRows ? qi : qo, qy = byRows ? qo : qi;
-      const double d = L.n.x() * qx + L.n.y() * qy - L.c;
+    if (lo > hi) continue;
+    // d and a are affine in the inner index: step them instead of recomputing.
+    const double qi0 = lo - oIn;
+    const double qx0 = byRows ? qi0 : qo, qy0 = byRows ? qo : qi0;
+    double d = L.n.x() * qx0 + L.n.y() * qy0 - L.c;
+    double a = L.t.x() * qx0 + L.t.y() * qy0;
+    const double dd = byRows ? L.n.x() : L.n.y(), da = byRows ? L.t.x() : L.t.y();
+    for (int j = lo; j <= hi; ++j, d += dd, a += da) {
       if (std::abs(d) > L.h) continue;
-      const double a = L.t.x() * qx + L.t.y() * qy;
-      const int bi = static_cast<int>((a + aMax) / binLen);
+      const int bi = static_cast<int>((a + aMax) * invBin);
       if (bi < 0 || bi >= nb) continue;
       Bin& b = bins[bi];
-      if (clipped) b.clipped = true;
+      b.clipped |= clipped;
       if (std::abs(a) < L.exclusion) continue;
-      const int u = byRows ? j : k, v = byRows ? k : j;
-      const double w = weight(u, v);
+      const double w = byRows ? weight(j, k) : weight(k, j);
+      const double wd = w * d;
       b.w += w;
       b.wa += w * a;
-      b.wd += w * d;
-      b.wdd += w * d * d;
+      b.wd += wd;
+      b.wdd += wd * d;
       ++b.count;
     }
   }

@@ -12,7 +12,7 @@ FrameStatistics measureFrame(const cv::Mat& gray8, const cv::Rect& roiIn) {
   const cv::Rect roi = roiIn.area() > 0 ? (roiIn & cv::Rect(0, 0, gray8.cols, gray8.rows)) : cv::Rect(0, 0, gray8.cols, gray8.rows);
   if (roi.area() <= 0) return s;
   // Sub-sample large frames: the statistics are robust and this keeps the pass cheap.
-  const int step = roi.area() > 100000 ? 2 : 1;
+  const int step = roi.area() > 200000 ? 4 : (roi.area() > 50000 ? 2 : 1);
   std::array<std::uint32_t, 256> hist{};
   std::uint64_t total = 0;
   for (int v = roi.y; v < roi.y + roi.height; v += step) {

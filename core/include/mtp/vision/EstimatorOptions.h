@@ -20,7 +20,7 @@ struct EstimatorOptions {
   int maxNewtonIterations = 50;
   double newtonEpsilon = 1e-12;
   /// Improved method: refinement passes (band moments + perpendicular-constrained fit).
-  int refinePasses = 4;
+  int refinePasses = 3;
   /// Find the reference dots (absolute θ, M⁻¹ and V, eq. 4.31-4.36).
   bool measureDots = true;
   /// Largest optics blur (Gaussian σ, px) a valid frame may have; wider lines are refused.
