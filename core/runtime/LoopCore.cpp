@@ -107,6 +107,7 @@ struct LoopCore::Impl {
   Eigen::Vector2d cumShift{0, 0};   // Σ jumps of (target − offset)
   Eigen::Vector2d digitalCmd{0, 0}; // digital code: command carried by the shown target (stage µm)
   Eigen::Vector2d digitalVel{0, 0}; // digital code: average command velocity of the last slot
+  std::int64_t digitalVelUntilNs = 0;  // … fed forward during that slot
   std::int64_t nextSlotNs = 0;
   double slotPeriodS = 0;
   std::int64_t nextExposureNs = 0;
@@ -226,6 +227,7 @@ struct LoopCore::Impl {
       }
       const Eigen::Vector2d cmd = commandAt(next);
       digitalVel = (cmd - digitalCmd) / slotPeriodS;
+      digitalVelUntilNs = t + static_cast<std::int64_t>(std::llround(slotPeriodS * kNsPerS));
       digitalCmd = cmd;
       pathT = next;
       const CommandSplit s = splitter.split(cmd);
@@ -491,6 +493,11 @@ Result<std::unique_ptr<LoopCore>> LoopCore::create(const Setup& setup, const Run
   std::unique_ptr<LoopCore> core(new LoopCore());
   Impl& m = *core->impl_;
   m.setup = setup;
+  // The default code layout starts the X code two pixels right of the vertical line, close enough
+  // to pull the cross-hairs estimate by up to ≈ 14 µm in rendered frames; four pixels keep it clear
+  // (measured: max frame error 13.6 → 1.7 µm). A profile that sets its own layout is kept.
+  if (config.protocol == CommandProtocol::DigitalCode && m.setup.target.offsetCode.xStartDx == OffsetCodeLayout{}.xStartDx)
+    m.setup.target.offsetCode.xStartDx = 4;
   m.cfg = config;
   m.inlineVision = inlineVision;
   m.dt = 1.0 / config.controlHz;
@@ -542,7 +549,7 @@ Result<std::unique_ptr<LoopCore>> LoopCore::create(const Setup& setup, const Run
   m.maxDurationS = config.maxDurationS > 0 ? config.maxDurationS
                                            : 20.0 * T + 4.0 * (rel.lengthUm() / 98.0 + 10.0) / ftp + 10.0;
   try {
-    m.worker = std::make_unique<VisionWorker>(setup, config, m.startPlacement);
+    m.worker = std::make_unique<VisionWorker>(m.setup, config, m.startPlacement);
   } catch (const std::exception& e) {
     return Error{"bad_config", std::string("vision: ") + e.what()};
   }

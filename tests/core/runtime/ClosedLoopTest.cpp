@@ -121,3 +121,28 @@ TEST(Safety, TravelLimitsAreCheckedBeforeTheRun) {
 
 }  // namespace
 }  // namespace mtp
+
+namespace mtp {
+namespace {
+
+TEST(ClosedLoopRender, RenderedFramesAndRealEstimatorKeepFiveMicrons) {
+  RunConfig c = config(VisionMode::Render, 60, 0.0167, linePath(300, 150, 1500));
+  const RunSummary s = run(c);
+  EXPECT_TRUE(s.completed);
+  EXPECT_GT(s.frames, 10u);
+  EXPECT_LE(s.maxDevUm, 5.0);
+}
+
+TEST(ClosedLoopRender, DigitalCodeIsDecodedFromRenderedFrames) {
+  RunConfig c = config(VisionMode::Render, 60, 0.0167, linePath(400, 300, 800));
+  c.protocol = CommandProtocol::DigitalCode;
+  const RunSummary s = run(c);
+  EXPECT_TRUE(s.completed);
+  EXPECT_EQ(s.codesDecoded, s.frames);
+  EXPECT_GT(s.codesDecoded, 10u);
+  EXPECT_EQ(s.parityErrors, 0u);
+  EXPECT_LE(s.maxDevUm, 10.0);
+}
+
+}  // namespace
+}  // namespace mtp
