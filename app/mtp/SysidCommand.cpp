@@ -48,6 +48,9 @@ Runner setup(CLI::App& sub) {
     out["dt_s"] = r->estimated.dtS;
     out["samples"] = r->samples;
     out["max_abs_angle_rad"] = r->maxAbsAngleRad;
+    out["step_error"] = {{"max_abs_rad", r->stepError.maxAbsError},
+                         {"final_abs_rad", r->stepError.finalAbsError},
+                         {"final_growth_rad_per_s", r->stepError.finalGrowthPerS}};
     out["friction"] = *friction;
     out["seed"] = *seed;
     out["amplitude_v"] = *amplitude;

@@ -66,6 +66,13 @@ Result<SysidReport> runSysidExperiment(const AxisPlantParams& plant, const Sysid
   record(plant, unit(rng) * count, uv, uval, yval, nullptr);
   const std::span<const double> uvs(uval), yvs(yval);
   rep.fitPercent = fitPercent(yvs.subspan(2), simulateArx(rep.estimated, uvs.subspan(2), yvs[1], yvs[0]));
+
+  // Fig 5.12: V_in = 5 V for 5 s on the plant and on the model.
+  const std::vector<double> step(static_cast<std::size_t>(std::llround(5.0 / dt)), 5.0);
+  std::vector<double> us, ys;
+  record(plant, 0.0, step, us, ys, nullptr);
+  const std::span<const double> uss(us), yss(ys);
+  rep.stepError = stepErrorBound(yss.subspan(2), simulateArx(rep.estimated, uss.subspan(2), yss[1], yss[0]), dt);
   return rep;
 }
 

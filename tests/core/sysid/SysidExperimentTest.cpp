@@ -33,6 +33,8 @@ TEST(SysidExperiment, RecoversPlantWithinOnePercentWithoutFriction) {
     EXPECT_LT(relErr(r->estimated.b0, r->plantArx.b0), 0.01);
     EXPECT_GE(r->fitPercent, 95.0);
     EXPECT_EQ(r->samples, 30002);
+    // Fig 5.12 with a near-exact model: after 5 s at 5 V (≈ 270 rad) the error is < 0.1 %.
+    EXPECT_LT(r->stepError.maxAbsError, 0.27);
   }
 }
 
@@ -55,6 +57,8 @@ TEST(SysidExperiment, FrictionBiasesTheLinearModel) {
   // the free-run validation drifts far off.
   EXPECT_LT(r->estimated.a2, r->plantArx.a2 * 0.99);
   EXPECT_LT(r->fitPercent, 95.0);
+  // At 5 V the axis runs far above breakaway; the step error grows with the velocity mismatch.
+  EXPECT_GT(r->stepError.maxAbsError, 1.0);
 }
 
 TEST(ArxEstimator, RejectsBadInput) {

@@ -31,6 +31,7 @@ struct SysidReport {
   double estimationFitPercent = 0.0;  ///< free-run fit on the chirp record itself
   int samples = 0;                    ///< chirp samples used
   double maxAbsAngleRad = 0.0;        ///< largest |θ| reached during the chirp
+  StepErrorReport stepError;          ///< Fig 5.12: 5 V step for 5 s, plant (encoder) vs identified model
   std::vector<double> input;          ///< chirp u_n, V
   std::vector<double> output;         ///< encoder angle θ_n, rad
 };
