@@ -1,0 +1,178 @@
+// `mtp calibrate magnification|friction|sysid|camera-target|coaxial --simulate [--seed N]
+//  [--truth-inv-magnification X] [--truth-breakaway-v V] [--profile P] [--save] [--run-file F]`:
+// runs a calibration procedure of core/calib (the same code the wizards run) on the simulated
+// bench whose truth the options set, and prints one JSON object as the last stdout line. --save
+// writes the result into the profile P with date, calibration id and the justifying figures; the
+// previous calibration stays restorable (`--restore KIND` undoes the active one).
+#include <cmath>
+#include <iostream>
+
+#include "CliSupport.h"
+#include "CommandRegistry.h"
+#include "mtp/calib/CalibrationFactory.h"
+#include "mtp/calib/CalibrationProfile.h"
+#include "mtp/calib/CalibrationRunner.h"
+#include "mtp/calib/SimulatedRig.h"
+#include "mtp/io/ProfileFile.h"
+
+namespace mtp::cli {
+namespace {
+
+struct Args {
+  std::string kind;
+  bool simulate = false;
+  std::uint64_t seed = 1;
+  double truthInvM = 0;
+  double truthBreakawayV = 0;
+  std::vector<double> truthAxisOffsetPx;
+  std::string friction;
+  int frames = 0;
+  int repeats = 0;
+  std::string axis = "x";
+  std::string profile;
+  bool save = false;
+  std::string runFile;
+  std::string restore;
+  bool progress = false;
+};
+
+std::string canonicalKind(std::string k) {
+  for (auto& c : k)
+    if (c == '-') c = '_';
+  return k;
+}
+
+int restoreCalibration(const Args& a) {
+  if (a.profile.empty()) throw UsageError("--restore needs --profile P (the profile to change)");
+  LoadedProfile p = loadProfile(a.profile);
+  nlohmann::json doc = p.setup.document;
+  auto r = restorePreviousCalibration(doc, canonicalKind(a.restore));
+  if (!r) {
+    printJsonLine({{"ok", false}, {"error", r.error().code}, {"message", r.error().message}});
+    return 1;
+  }
+  saveProfile(a.profile, doc);
+  const auto active = activeCalibrations(doc);
+  const auto it = active.find(r->kind);
+  printJsonLine({{"ok", true},
+                 {"restored_kind", r->kind},
+                 {"withdrawn_id", r->id},
+                 {"active_id", it == active.end() ? nlohmann::json(nullptr) : nlohmann::json(it->second)},
+                 {"profile", a.profile}});
+  return 0;
+}
+
+int run(const Args& a) {
+  if (!a.restore.empty()) return restoreCalibration(a);
+  const std::string kind = canonicalKind(a.kind);
+  if (kind.empty()) throw UsageError("name the calibration: magnification, friction, sysid, camera-target or coaxial");
+  const auto kinds = calibrationKinds();
+  if (std::find(kinds.begin(), kinds.end(), kind) == kinds.end())
+    throw UsageError("unknown calibration '" + a.kind + "' (magnification, friction, sysid, camera-target, coaxial)");
+  if (!a.simulate)
+    throw UsageError("only --simulate is supported here (calibrating hardware needs a stage driver and camera; use the wizards)");
+  if (a.save && a.profile.empty()) throw UsageError("--save needs --profile P (the profile file to write)");
+  if (a.truthInvM != 0 && !(a.truthInvM > 0 && std::isfinite(a.truthInvM)))
+    throw UsageError("--truth-inv-magnification must be > 0");
+  if (a.truthBreakawayV != 0 && !(a.truthBreakawayV > 0 && a.truthBreakawayV < 12))
+    throw UsageError("--truth-breakaway-v must be in (0, 12) V");
+  if (!a.friction.empty() && a.friction != "on" && a.friction != "off")
+    throw UsageError("--friction must be 'on' or 'off', got '" + a.friction + "'");
+  if (a.axis != "x" && a.axis != "y") throw UsageError("--axis must be x or y");
+  if (!a.truthAxisOffsetPx.empty() && a.truthAxisOffsetPx.size() != 2)
+    throw UsageError("--truth-axis-offset-px takes two numbers: U V");
+
+  const LoadedProfile profile = a.profile.empty() ? defaultProfile() : loadProfile(a.profile);
+  SimulationTruth truth;
+  truth.seed = a.seed;
+  truth.invMagnification = a.truthInvM;
+  if (a.truthBreakawayV > 0) truth.breakawayV = a.truthBreakawayV;
+  // Friction: on for the friction calibration; off for identification unless asked (as `mtp sysid`).
+  truth.friction = a.friction.empty() ? kind != "sysid" : a.friction == "on";
+  if (kind == "friction" && !truth.friction) throw UsageError("the friction calibration needs --friction on");
+  if (a.truthAxisOffsetPx.size() == 2) truth.rotationAxisOffsetPx = {a.truthAxisOffsetPx[0], a.truthAxisOffsetPx[1]};
+  SimulatedRig sim(profile.setup, truth);
+
+  CalibrationSettings settings;
+  settings.frames = a.frames;
+  settings.repeats = a.repeats;
+  settings.axis = a.axis == "x" ? 0 : 1;
+  auto procedure = makeCalibration(kind, sim.rig(), settings);
+  RunnerOptions ro;
+  if (a.progress) {
+    ro.progressEvery = 200;
+    ro.onProgress = [](const RunnerProgress& p) {
+      std::cerr << "\r" << static_cast<int>(p.fraction * 100) << " % " << p.phase << "        " << std::flush;
+    };
+  }
+  auto report = runCalibration(*procedure, std::stop_token{}, ro);
+  if (a.progress) std::cerr << "\n";
+  if (!report) {
+    printJsonLine({{"ok", false}, {"kind", kind}, {"error", report.error().code}, {"message", report.error().message}});
+    return 1;
+  }
+  nlohmann::json out = report->result;
+  out["ok"] = true;
+  out["kind"] = kind;
+  out["simulated"] = true;
+  out["seed"] = a.seed;
+  out["truth"] = {{"inv_magnification", sim.trueInvMagnification()},
+                  {"lcd_pitch_v_um", sim.truePitchVUm()},
+                  {"friction", truth.friction},
+                  {"breakaway_v", truth.breakawayV},
+                  {"rotation_axis_offset_px", {truth.rotationAxisOffsetPx.x(), truth.rotationAxisOffsetPx.y()}},
+                  {"arx", {{"a1", sim.stageParams().x.model.arx.a1},
+                           {"a2", sim.stageParams().x.model.arx.a2},
+                           {"b0", sim.stageParams().x.model.arx.b0}}}};
+  out["summary"] = report->summary;
+  if (profile.migration.migrated()) out["profile_migrated_from"] = profile.migration.fromVersion;
+  if (!a.runFile.empty()) {
+    auto s = writeCalibrationRun(a.runFile, *report, profile.setup, true, MTP_VERSION, MTP_GIT_HASH);
+    if (!s) {
+      printJsonLine({{"ok", false}, {"kind", kind}, {"error", s.error().code}, {"message", s.error().message}});
+      return 1;
+    }
+    out["run_file"] = a.runFile;
+  }
+  if (a.save) {
+    nlohmann::json doc = profile.setup.document;
+    auto rec = acceptCalibration(doc, *report, "mtp calibrate --simulate", true);
+    if (!rec) {
+      printJsonLine({{"ok", false}, {"kind", kind}, {"error", rec.error().code}, {"message", rec.error().message}});
+      return 1;
+    }
+    saveProfile(a.profile, doc);
+    out["calibration_id"] = rec->id;
+    out["replaces"] = rec->replaces.empty() ? nlohmann::json(nullptr) : nlohmann::json(rec->replaces);
+    out["profile"] = a.profile;
+  }
+  printJsonLine(out);
+  return 0;
+}
+
+Runner setup(CLI::App& sub) {
+  auto a = std::make_shared<Args>();
+  sub.add_option("KIND", a->kind, "magnification | friction | sysid | camera-target | coaxial");
+  sub.add_flag("--simulate", a->simulate, "run on the built-in simulation (required here)");
+  sub.add_option("--seed", a->seed, "seed of the simulated frames / initial state (default 1)");
+  sub.add_option("--truth-inv-magnification", a->truthInvM, "simulated true M⁻¹ (default: the profile's)");
+  sub.add_option("--truth-breakaway-v", a->truthBreakawayV, "simulated static friction of X and Y, V (default 1.25)");
+  sub.add_option("--truth-axis-offset-px", a->truthAxisOffsetPx, "coaxial: simulated rotation axis offset U V, px")
+      ->expected(2);
+  sub.add_option("--friction", a->friction, "simulated friction on|off (default: on, off for sysid)");
+  sub.add_option("--frames", a->frames, "magnification: frames for eq. 4.36 (default 50)");
+  sub.add_option("--repeats", a->repeats, "friction: ramps per axis and direction (default 5)");
+  sub.add_option("--axis", a->axis, "sysid: axis x|y (default x)");
+  sub.add_option("--profile", a->profile, "profile JSON to start from (and to write with --save)");
+  sub.add_flag("--save", a->save, "write the result into --profile (date, id, figures; previous kept restorable)");
+  sub.add_option("--restore", a->restore, "undo the active calibration of KIND in --profile (no measurement)");
+  sub.add_option("--run-file", a->runFile, "also record the session into this run file (.mtprun)");
+  sub.add_flag("--progress", a->progress, "progress on stderr");
+  return [a] { return run(*a); };
+}
+
+const bool kRegistered = registerCommand(
+    {"calibrate", "Calibrate magnification, friction threshold, ARX model, camera/target or coaxiality", &setup});
+
+}  // namespace
+}  // namespace mtp::cli
