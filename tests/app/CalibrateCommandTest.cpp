@@ -1,0 +1,120 @@
+// `mtp calibrate`: the headless calibrations on the simulated truth; --save writes a calibration
+// record into the profile and --restore brings the previous one back; usage errors exit 2.
+#include <gtest/gtest.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <array>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <sstream>
+#include <string>
+
+namespace {
+
+struct Output {
+  int status = -1;
+  std::string out;  // stdout only
+  nlohmann::json last;
+};
+
+Output runMtp(const std::string& args) {
+  Output o;
+  const std::string cmd = std::string(MTP_CLI) + " " + args + " 2>/dev/null";
+  FILE* p = popen(cmd.c_str(), "r");
+  if (!p) return o;
+  std::array<char, 4096> buf{};
+  std::size_t n = 0;
+  while ((n = fread(buf.data(), 1, buf.size(), p)) > 0) o.out.append(buf.data(), n);
+  const int st = pclose(p);
+  o.status = WIFEXITED(st) ? WEXITSTATUS(st) : -1;
+  std::istringstream in(o.out);
+  std::string line, lastLine;
+  while (std::getline(in, line))
+    if (!line.empty()) lastLine = line;
+  if (!lastLine.empty()) o.last = nlohmann::json::parse(lastLine, nullptr, false);
+  return o;
+}
+
+std::filesystem::path tempProfile(const std::string& name) {
+  const auto dir = std::filesystem::temp_directory_path() / ("mtp-calibrate-test-" + std::to_string(::getpid()));
+  std::filesystem::create_directories(dir);
+  const auto file = dir / name;
+  std::filesystem::copy_file(std::filesystem::path(MTP_SOURCE_DIR) / "resources/profiles/default.json", file,
+                             std::filesystem::copy_options::overwrite_existing);
+  return file;
+}
+
+nlohmann::json readJson(const std::filesystem::path& f) {
+  std::ifstream in(f);
+  return nlohmann::json::parse(in);
+}
+
+}  // namespace
+
+TEST(CalibrateCommand, MagnificationFindsTheSimulatedTruth) {
+  const Output o = runMtp("calibrate magnification --simulate --seed 3 --frames 20 --truth-inv-magnification 7.9");
+  ASSERT_EQ(o.status, 0) << o.out;
+  ASSERT_TRUE(o.last.is_object()) << o.out;
+  EXPECT_NEAR(o.last.at("inv_magnification").get<double>() / 7.9, 1.0, 1e-3);
+  EXPECT_TRUE(o.last.at("lcd_pitch_v_um").is_number());
+  EXPECT_TRUE(o.last.at("sigma_rel").is_number());
+  EXPECT_EQ(o.last.at("frames").get<int>(), 20);
+}
+
+TEST(CalibrateCommand, FrictionReportsAllFourDirections) {
+  const Output o = runMtp("calibrate friction --simulate --repeats 2 --truth-breakaway-v 1.5");
+  ASSERT_EQ(o.status, 0) << o.out;
+  for (const char* k : {"x+", "x-", "y+", "y-"}) {
+    EXPECT_NEAR(o.last.at("threshold_v").at(k).get<double>() / 1.5, 1.0, 0.05) << k;
+    EXPECT_TRUE(o.last.at("sigma_v").at(k).is_number()) << k;
+  }
+}
+
+TEST(CalibrateCommand, SysidSaveWritesARecordAndRestoreUndoesIt) {
+  const auto profile = tempProfile("sysid.json");
+  const Output o = runMtp("calibrate sysid --simulate --profile " + profile.string() + " --save");
+  ASSERT_EQ(o.status, 0) << o.out;
+  for (const char* k : {"a1", "a2", "b0", "fit_percent"}) EXPECT_TRUE(o.last.at(k).is_number()) << k;
+  EXPECT_NEAR(o.last.at("a1").get<double>() / -1.91913, 1.0, 0.01);
+  EXPECT_NEAR(o.last.at("b0").get<double>() / 0.000892098, 1.0, 0.01);
+  const std::string id = o.last.at("calibration_id").get<std::string>();
+  const auto doc = readJson(profile);
+  EXPECT_EQ(doc.at("schema_version").get<int>(), 2);
+  EXPECT_EQ(doc.at("calibrations").at("active").at("sysid").get<std::string>(), id);
+  EXPECT_TRUE(doc.at("stage").at("x").at("arx").at("a1").is_number());
+  const auto& rec = doc.at("calibrations").at("history").at(0);
+  EXPECT_FALSE(rec.at("date_utc").get<std::string>().empty());
+  EXPECT_TRUE(rec.at("figures").at("fit_percent").is_number());
+
+  const Output r = runMtp("calibrate --restore sysid --profile " + profile.string());
+  ASSERT_EQ(r.status, 0) << r.out;
+  EXPECT_EQ(r.last.at("withdrawn_id").get<std::string>(), id);
+  const auto back = readJson(profile);
+  EXPECT_FALSE(back.contains("stage") && back["stage"].contains("x") && back["stage"]["x"].contains("arx"));
+  EXPECT_TRUE(back.at("calibrations").at("active").empty());
+  std::filesystem::remove_all(profile.parent_path());
+}
+
+TEST(CalibrateCommand, UsageAndProfileErrorsExitTwo) {
+  EXPECT_EQ(runMtp("calibrate magnification").status, 2) << "needs --simulate";
+  EXPECT_EQ(runMtp("calibrate wobble --simulate").status, 2);
+  EXPECT_EQ(runMtp("calibrate friction --simulate --save").status, 2) << "--save needs --profile";
+  const auto profile = tempProfile("newer.json");
+  auto doc = readJson(profile);
+  doc["schema_version"] = 99;
+  std::ofstream(profile) << doc.dump();
+  const std::string cmd = std::string(MTP_CLI) + " calibrate magnification --simulate --profile " + profile.string() + " 2>&1";
+  FILE* p = popen(cmd.c_str(), "r");
+  ASSERT_NE(p, nullptr);
+  std::string all;
+  std::array<char, 1024> buf{};
+  std::size_t n = 0;
+  while ((n = fread(buf.data(), 1, buf.size(), p)) > 0) all.append(buf.data(), n);
+  const int st = pclose(p);
+  EXPECT_EQ(WEXITSTATUS(st), 2);
+  EXPECT_NE(all.find("newer"), std::string::npos) << all;
+  std::filesystem::remove_all(profile.parent_path());
+}
