@@ -11,6 +11,7 @@
 #include "mtp/io/RunCsv.h"
 #include "mtp/io/RunFileReader.h"
 #include "mtp/io/RunReport.h"
+#include "mtp/widgets/ReportBuilder.h"
 #include "mtp/widgets/ReportRenderer.h"
 
 namespace mtp::cli {

@@ -14,6 +14,7 @@
 #include <fstream>
 
 #include "mtp/io/RunCsv.h"
+#include "mtp/widgets/ReportBuilder.h"
 
 namespace mtp {
 namespace {
@@ -55,17 +56,30 @@ void setupPlot(QCustomPlot& cp, const ReportPlot& p, int w, int h, double fontSc
       bars->setBrush(QColor(c.red(), c.green(), c.blue(), 140));
       bars->setName(q(s.name));
     } else {
-      QCPGraph* g = cp.addGraph();
-      g->setData(x, y);
       QPen pen(c, 1.2 * fontScale);
       if (s.style == ReportSeries::Style::DashedLine) pen.setStyle(Qt::DashLine);
-      g->setPen(pen);
-      if (s.style == ReportSeries::Style::Points) {
-        g->setLineStyle(QCPGraph::lsNone);
-        g->setScatterStyle(QCPScatterStyle(QCPScatterStyle::ssCircle, c, 3.5 * fontScale));
+      const bool monotonic = std::is_sorted(s.x.begin(), s.x.end());
+      QCPAbstractPlottable* pl = nullptr;
+      if (monotonic) {
+        QCPGraph* g = cp.addGraph();
+        g->setData(x, y, true);
+        if (s.style == ReportSeries::Style::Points) {
+          g->setLineStyle(QCPGraph::lsNone);
+          g->setScatterStyle(QCPScatterStyle(QCPScatterStyle::ssCircle, c, 3.5 * fontScale));
+        }
+        pl = g;
+      } else {  // parametric (paths): keep the order of the points
+        auto* curve = new QCPCurve(cp.xAxis, cp.yAxis);
+        curve->setData(x, y);
+        if (s.style == ReportSeries::Style::Points) {
+          curve->setLineStyle(QCPCurve::lsNone);
+          curve->setScatterStyle(QCPScatterStyle(QCPScatterStyle::ssCircle, c, 3.5 * fontScale));
+        }
+        pl = curve;
       }
-      g->setName(q(s.name));
-      if (s.name.empty()) g->removeFromLegend();
+      pl->setPen(pen);
+      pl->setName(q(s.name));
+      if (s.name.empty()) pl->removeFromLegend();
     }
     any = true;
   }
@@ -101,13 +115,12 @@ void setupPlot(QCustomPlot& cp, const ReportPlot& p, int w, int h, double fontSc
   cp.replot();
   if (p.equal_axes) {
     cp.xAxis->setScaleRatio(cp.yAxis, 1.0);
-    if (cp.yAxis->range().size() < cp.yAxis->range().size()) cp.yAxis->setScaleRatio(cp.xAxis, 1.0);
     // Make sure both data ranges stay visible: widen whichever axis is too short.
     double xr = 0, yr = 0;
-    for (int i = 0; i < cp.graphCount(); ++i) {
+    for (int i = 0; i < cp.plottableCount(); ++i) {
       bool ok = false;
-      const QCPRange gx = cp.graph(i)->getKeyRange(ok);
-      const QCPRange gy = cp.graph(i)->getValueRange(ok);
+      const QCPRange gx = cp.plottable(i)->getKeyRange(ok);
+      const QCPRange gy = cp.plottable(i)->getValueRange(ok);
       xr = std::max(xr, gx.size());
       yr = std::max(yr, gy.size());
     }

@@ -1,6 +1,7 @@
 #pragma once
 // The measurement report of one run as plain data (sections of text, tables and plot series),
-// built from a run file by buildRunReport() and drawn by widgets' ReportRenderer (PDF/HTML) —
+// built from a run file by widgets' buildRunReport() (ReportBuilder.h: it uses the analysis
+// statistics) and drawn by widgets' ReportRenderer (PDF/HTML) —
 // the same model for `mtp report` and the GUI's File → Export report. Numbers are formatted in
 // the C locale (std::to_chars) whatever the process locale; units sit in every column header
 // and axis label (µm, s, V, rad).
@@ -8,8 +9,6 @@
 #include <string>
 #include <vector>
 
-#include "mtp/base/Result.h"
-#include "mtp/io/RunFileReader.h"
 
 namespace mtp {
 
@@ -73,13 +72,6 @@ struct RunReport {
   std::vector<ReportSection> sections;
   bool operator==(const RunReport&) const = default;
 };
-
-/// Builds the report of `run` by its kind: trajectory (Fig 6.30: path, largest deviations,
-/// velocity, predictor error, deviation statistics, controller settings), resolution (Table 4.5,
-/// Fig 4.15–4.17: 6σ, normal probability plots, distributions), displacement (Tables 4.2/4.3,
-/// Fig 4.13: steps and regression), point_to_point (ISO 230-2 accuracy, repeatability, reversal
-/// per axis); other kinds get provenance and time series. Errors: the reader's read errors.
-Result<RunReport> buildRunReport(const RunFileReader& run);
 
 /// `v` with `decimals` digits after the point, C locale; "n/a" for NaN.
 std::string formatFixed(double v, int decimals);

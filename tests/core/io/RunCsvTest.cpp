@@ -1,0 +1,60 @@
+// CSV export of the fixture run files; C-locale number formatting of reports.
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <sstream>
+
+#include "mtp/io/RunCsv.h"
+#include "mtp/io/RunReport.h"
+
+namespace fs = std::filesystem;
+using namespace mtp;
+
+namespace {
+
+RunFileReader fixture(const std::string& name) {
+  auto r = RunFileReader::open(fs::path(MTP_SOURCE_DIR) / "tests/fixtures/runs" / name);
+  EXPECT_TRUE(r.ok()) << name;
+  return std::move(*r);
+}
+
+}  // namespace
+
+TEST(RunCsv, NumbersAreCLocale) {
+  EXPECT_EQ(formatFixed(-0.0001, 2), "0.00");
+  EXPECT_EQ(formatFixed(1234.5678, 2), "1234.57");
+  EXPECT_EQ(formatFixed(std::nan(""), 2), "n/a");
+  EXPECT_EQ(formatExact(0.1), "0.1");
+}
+
+TEST(RunCsv, HeadersCarryUnitsAndRowsRoundTrip) {
+  auto run = fixture("trajectory.mtprun");
+  std::ostringstream out;
+  auto rows = writeRunCsv(run, RunCsvTable::Auto, out);
+  ASSERT_TRUE(rows.ok());
+  EXPECT_EQ(*rows, 2201);
+  std::istringstream in(out.str());
+  std::string header, first;
+  std::getline(in, header);
+  std::getline(in, first);
+  std::stringstream hs(header);
+  std::string col;
+  int cols = 0;
+  while (std::getline(hs, col, ',')) {
+    ++cols;
+    EXPECT_NE(col.find('['), std::string::npos) << "unit missing in header '" << col << "'";
+  }
+  EXPECT_EQ(cols, 22);
+  EXPECT_EQ(first.rfind("0,", 0), 0u);
+  const auto ticks = *run.ticks();
+  std::stringstream fs(first);
+  std::getline(fs, col, ',');
+  std::getline(fs, col, ',');
+  EXPECT_EQ(std::stod(col), ticks[0].x.desired_um);
+
+  std::ostringstream frames;
+  auto fr = writeRunCsv(fixture("resolution.mtprun"), RunCsvTable::Auto, frames);
+  ASSERT_TRUE(fr.ok());
+  EXPECT_EQ(*fr, 100);
+  EXPECT_EQ(frames.str().rfind("t [s],ready_t [s],ok [bool]", 0), 0u);
+}
