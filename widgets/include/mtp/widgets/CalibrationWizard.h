@@ -1,0 +1,158 @@
+#pragma once
+// The calibration wizard frame shared by every calibration (QWizard): Preflight → Measure →
+// Results. The side panel shows each step's state (to do / running / done / failed). Preflight
+// runs the procedure's checks (target visible, travel free, e-stop reset) before any motion; Next
+// is only enabled when they pass. Measure runs the procedure off the GUI thread with a progress
+// bar; Cancel (or Back, or closing) stops it and the stage (drive 0). Results shows mean ± σ lines
+// and the procedure's plots (QCustomPlot); Accept writes the result into the profile (date, id,
+// figures; previous calibration restorable) and Retry measures again. Leaving a page and coming
+// back restarts that step cleanly.
+// Open it from the main window: `auto* w = new MagnificationWizard(rig, profileDoc, profilePath,
+// this); w->setAttribute(Qt::WA_DeleteOnClose); w->show();` (or CalibrationWizard::simulated(...)
+// for the built-in simulation) and connect calibrationAccepted to reload the profile.
+
+#include <QString>
+#include <QWizard>
+#include <memory>
+#include <nlohmann/json.hpp>
+#include <optional>
+#include <string>
+
+#include "mtp/calib/CalibrationFactory.h"
+#include "mtp/calib/CalibrationRig.h"
+#include "mtp/calib/SimulatedRig.h"
+#include "mtp/io/ProfileCalibration.h"
+
+class QLabel;
+class QListWidget;
+class QProgressBar;
+class QTabWidget;
+class QPlainTextEdit;
+
+namespace mtp {
+
+class CalibrationWorker;
+
+/// State of one wizard step, as the side panel shows it.
+enum class CalibrationStepState { ToDo, Running, Done, Failed };
+
+/// The shared calibration wizard (see the file comment).
+class CalibrationWizard : public QWizard {
+  Q_OBJECT
+ public:
+  enum Page { PreflightPage = 0, MeasurePage = 1, ResultsPage = 2 };
+
+  /// `rig` (not owned) must outlive the wizard and is used only by its worker thread while a job
+  /// runs. `profile` is the document Accept extends; `profilePath` ("" = none) is where it is saved.
+  CalibrationWizard(std::string kind, CalibrationRig& rig, nlohmann::json profile, QString profilePath = {},
+                    CalibrationSettings settings = {}, QWidget* parent = nullptr);
+  /// A wizard on the built-in simulation (it owns the simulated bench).
+  static CalibrationWizard* simulated(std::string kind, const Setup& setup, const SimulationTruth& truth = {},
+                                      QString profilePath = {}, CalibrationSettings settings = {},
+                                      QWidget* parent = nullptr);
+  ~CalibrationWizard() override;
+
+  const std::string& kind() const { return kind_; }
+  CalibrationStepState stepState(Page page) const { return states_[page]; }
+  /// The profile document (with the accepted calibration after Accept).
+  const nlohmann::json& profileDocument() const { return profile_; }
+  /// The record written by Accept.
+  const std::optional<CalibrationRecord>& acceptedRecord() const { return accepted_; }
+  /// The last finished report (valid on the results page).
+  const std::optional<CalibrationReport>& report() const { return report_; }
+  CalibrationRig& rig() { return rig_; }
+  /// The simulated bench when made by simulated(), else nullptr.
+  SimulatedRig* simulation() { return ownedSim_.get(); }
+  /// True while the preflight or the measurement runs on the worker thread.
+  bool busy() const;
+  /// Blocks until the running job has finished and its result is shown (tests).
+  void waitIdle();
+  /// Stops a running measurement (what the Cancel button does before closing).
+  void cancelMeasurement();
+
+ signals:
+  /// Accept wrote calibration `id` (and saved the profile when a path was given).
+  void calibrationAccepted(const QString& id);
+
+ protected:
+  void initializePage(int id) override;
+  void cleanupPage(int id) override;
+  bool validateCurrentPage() override;
+  void reject() override;
+  void done(int result) override;
+
+ private:
+  void setState(Page page, CalibrationStepState s);
+  void startPreflight();
+  void onPreflightDone();
+  void startMeasurement();
+  void onRunDone(bool ok);
+  void showResults();
+  void retry();
+  bool acceptResult();
+
+  std::string kind_;
+  CalibrationRig& rig_;
+  std::unique_ptr<SimulatedRig> ownedSim_;
+  nlohmann::json profile_;
+  QString profilePath_;
+  CalibrationSettings settings_;
+  std::unique_ptr<CalibrationProcedure> procedure_;
+  CalibrationWorker* worker_ = nullptr;
+  CalibrationStepState states_[3] = {CalibrationStepState::ToDo, CalibrationStepState::ToDo, CalibrationStepState::ToDo};
+  bool preflightOk_ = false;
+  bool measured_ = false;
+  bool closing_ = false;
+  std::optional<CalibrationReport> report_;
+  std::optional<CalibrationRecord> accepted_;
+
+  QListWidget* steps_ = nullptr;
+  QListWidget* checks_ = nullptr;
+  QLabel* preflightStatus_ = nullptr;
+  QProgressBar* progress_ = nullptr;
+  QLabel* phase_ = nullptr;
+  QLabel* measureStatus_ = nullptr;
+  QPlainTextEdit* summary_ = nullptr;
+  QTabWidget* plots_ = nullptr;
+  QLabel* resultStatus_ = nullptr;
+
+  friend class CalibrationWizardPage;
+};
+
+/// Camera & target check (exposure, contrast eq. 4.8, focus).
+class CameraTargetWizard : public CalibrationWizard {
+  Q_OBJECT
+ public:
+  CameraTargetWizard(CalibrationRig& rig, nlohmann::json profile, QString profilePath = {}, QWidget* parent = nullptr)
+      : CalibrationWizard("camera_target", rig, std::move(profile), std::move(profilePath), {}, parent) {}
+};
+/// Optical magnification (reference dots, eq. 4.36, stepped cross-check).
+class MagnificationWizard : public CalibrationWizard {
+  Q_OBJECT
+ public:
+  MagnificationWizard(CalibrationRig& rig, nlohmann::json profile, QString profilePath = {}, QWidget* parent = nullptr)
+      : CalibrationWizard("magnification", rig, std::move(profile), std::move(profilePath), {}, parent) {}
+};
+/// Friction threshold (breakaway voltage per axis and direction).
+class FrictionWizard : public CalibrationWizard {
+  Q_OBJECT
+ public:
+  FrictionWizard(CalibrationRig& rig, nlohmann::json profile, QString profilePath = {}, QWidget* parent = nullptr)
+      : CalibrationWizard("friction", rig, std::move(profile), std::move(profilePath), {}, parent) {}
+};
+/// System identification (chirp, ARX, Bode with margins).
+class SysidWizard : public CalibrationWizard {
+  Q_OBJECT
+ public:
+  SysidWizard(CalibrationRig& rig, nlohmann::json profile, QString profilePath = {}, QWidget* parent = nullptr)
+      : CalibrationWizard("sysid", rig, std::move(profile), std::move(profilePath), {}, parent) {}
+};
+/// Principal point / coaxial check (Fig 4.2).
+class CoaxialWizard : public CalibrationWizard {
+  Q_OBJECT
+ public:
+  CoaxialWizard(CalibrationRig& rig, nlohmann::json profile, QString profilePath = {}, QWidget* parent = nullptr)
+      : CalibrationWizard("coaxial", rig, std::move(profile), std::move(profilePath), {}, parent) {}
+};
+
+}  // namespace mtp

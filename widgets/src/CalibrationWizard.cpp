@@ -1,0 +1,386 @@
+#include "mtp/widgets/CalibrationWizard.h"
+
+#include <QAbstractButton>
+#include <QHBoxLayout>
+#include <QLabel>
+#include <QListWidget>
+#include <QPlainTextEdit>
+#include <QProgressBar>
+#include <QTabWidget>
+#include <QTimer>
+#include <QVBoxLayout>
+#include <functional>
+#include <qcustomplot.h>
+
+#include "mtp/calib/CalibrationProfile.h"
+#include "mtp/calib/CalibrationRunner.h"
+#include "mtp/io/ConfigError.h"
+#include "mtp/io/ProfileFile.h"
+#include "mtp/widgets/CalibrationWorker.h"
+
+namespace mtp {
+
+/// A wizard page whose completeness is decided by the wizard.
+class CalibrationWizardPage : public QWizardPage {
+ public:
+  explicit CalibrationWizardPage(std::function<bool()> complete) : complete_(std::move(complete)) {}
+  bool isComplete() const override { return complete_(); }
+  void refresh() { emit completeChanged(); }
+
+ private:
+  std::function<bool()> complete_;
+};
+
+namespace {
+
+const char* stateText(CalibrationStepState s) {
+  switch (s) {
+    case CalibrationStepState::ToDo: return "to do";
+    case CalibrationStepState::Running: return "running";
+    case CalibrationStepState::Done: return "done";
+    case CalibrationStepState::Failed: return "failed";
+  }
+  return "";
+}
+QColor stateColor(CalibrationStepState s) {
+  switch (s) {
+    case CalibrationStepState::ToDo: return QColor(120, 120, 120);
+    case CalibrationStepState::Running: return QColor(30, 110, 220);
+    case CalibrationStepState::Done: return QColor(20, 150, 60);
+    case CalibrationStepState::Failed: return QColor(200, 40, 40);
+  }
+  return {};
+}
+QString titleFor(const std::string& kind) {
+  if (kind == "camera_target") return QObject::tr("Camera & target");
+  if (kind == "magnification") return QObject::tr("Optical magnification");
+  if (kind == "friction") return QObject::tr("Friction threshold");
+  if (kind == "sysid") return QObject::tr("System identification");
+  if (kind == "coaxial") return QObject::tr("Principal point / coaxial check");
+  return QString::fromStdString(kind);
+}
+
+QCustomPlot* makePlot(const CalibrationPlot& p) {
+  auto* plot = new QCustomPlot;
+  plot->setMinimumSize(420, 260);
+  plot->plotLayout()->insertRow(0);
+  plot->plotLayout()->addElement(0, 0, new QCPTextElement(plot, QString::fromStdString(p.title)));
+  plot->xAxis->setLabel(QString::fromStdString(p.xLabel));
+  plot->yAxis->setLabel(QString::fromStdString(p.yLabel));
+  if (p.logX) {
+    plot->xAxis->setScaleType(QCPAxis::stLogarithmic);
+    plot->xAxis->setTicker(QSharedPointer<QCPAxisTickerLog>(new QCPAxisTickerLog));
+  }
+  static const QColor kColors[] = {QColor(31, 119, 180), QColor(255, 127, 14), QColor(44, 160, 44),
+                                   QColor(214, 39, 40), QColor(148, 103, 189)};
+  int i = 0;
+  for (const auto& s : p.series) {
+    auto* c = new QCPCurve(plot->xAxis, plot->yAxis);
+    QVector<double> x(s.x.begin(), s.x.end()), y(s.y.begin(), s.y.end());
+    c->setData(x, y);
+    c->setName(QString::fromStdString(s.name));
+    const QColor col = kColors[i++ % 5];
+    c->setPen(QPen(col, 1.6));
+    if (s.scatter) {
+      c->setLineStyle(QCPCurve::lsNone);
+      c->setScatterStyle(QCPScatterStyle(QCPScatterStyle::ssDisc, col, col, 6));
+    }
+  }
+  plot->legend->setVisible(p.series.size() > 1);
+  plot->rescaleAxes();
+  for (QCPAxis* ax : {plot->xAxis, plot->yAxis}) {
+    if (ax->scaleType() == QCPAxis::stLogarithmic) continue;
+    const QCPRange r = ax->range();
+    const double pad = r.size() > 0 ? 0.06 * r.size() : 1.0;
+    ax->setRange(r.lower - pad, r.upper + pad);
+  }
+  plot->replot();
+  return plot;
+}
+
+}  // namespace
+
+CalibrationWizard::CalibrationWizard(std::string kind, CalibrationRig& rig, nlohmann::json profile, QString profilePath,
+                                     CalibrationSettings settings, QWidget* parent)
+    : QWizard(parent),
+      kind_(std::move(kind)),
+      rig_(rig),
+      profile_(std::move(profile)),
+      profilePath_(std::move(profilePath)),
+      settings_(settings) {
+  procedure_ = makeCalibration(kind_, rig_, settings_);
+  worker_ = new CalibrationWorker(this);
+  setWindowTitle(tr("Calibration — %1").arg(titleFor(kind_)));
+  setWizardStyle(QWizard::ClassicStyle);
+  setOption(QWizard::NoBackButtonOnStartPage, true);
+  setOption(QWizard::HaveCustomButton1, true);
+  setButtonText(QWizard::CustomButton1, tr("Retry"));
+  setButtonText(QWizard::FinishButton, tr("Accept"));
+  setMinimumSize(900, 620);
+
+  // Side panel: the steps and their state.
+  steps_ = new QListWidget;
+  steps_->setFixedWidth(190);
+  steps_->setFocusPolicy(Qt::NoFocus);
+  for (const char* s : {"1  Preflight", "2  Measure", "3  Results"}) steps_->addItem(QString::fromUtf8(s));
+  setSideWidget(steps_);
+
+  // Preflight page.
+  auto* pre = new CalibrationWizardPage([this] { return preflightOk_ && !worker_->busy(); });
+  pre->setTitle(tr("%1 — preflight").arg(titleFor(kind_)));
+  pre->setSubTitle(procedure_ ? QString::fromStdString(procedure_->title()) : tr("unknown calibration"));
+  auto* pl = new QVBoxLayout(pre);
+  auto* intro = new QLabel(tr("Nothing moves until every check below passes. Cancel stops the stage at any time."));
+  intro->setWordWrap(true);
+  pl->addWidget(intro);
+  checks_ = new QListWidget;
+  pl->addWidget(checks_, 1);
+  preflightStatus_ = new QLabel;
+  preflightStatus_->setWordWrap(true);
+  pl->addWidget(preflightStatus_);
+  setPage(PreflightPage, pre);
+
+  // Measure page.
+  auto* meas = new CalibrationWizardPage([this] { return measured_ && !worker_->busy(); });
+  meas->setTitle(tr("%1 — measuring").arg(titleFor(kind_)));
+  meas->setSubTitle(tr("The work runs off the GUI thread; Cancel or Back stops it and sets the drive to 0."));
+  auto* ml = new QVBoxLayout(meas);
+  progress_ = new QProgressBar;
+  progress_->setRange(0, 1000);
+  phase_ = new QLabel(tr("to do"));
+  measureStatus_ = new QLabel;
+  measureStatus_->setWordWrap(true);
+  ml->addWidget(progress_);
+  ml->addWidget(phase_);
+  ml->addWidget(measureStatus_);
+  ml->addStretch(1);
+  setPage(MeasurePage, meas);
+
+  // Results page.
+  auto* res = new CalibrationWizardPage([this] { return report_.has_value(); });
+  res->setTitle(tr("%1 — results").arg(titleFor(kind_)));
+  res->setSubTitle(tr("Accept writes the result into the profile (the previous calibration stays restorable); "
+                      "Retry measures again."));
+  res->setFinalPage(true);
+  auto* rl = new QVBoxLayout(res);
+  summary_ = new QPlainTextEdit;
+  summary_->setReadOnly(true);
+  summary_->setMaximumHeight(130);
+  plots_ = new QTabWidget;
+  resultStatus_ = new QLabel;
+  resultStatus_->setWordWrap(true);
+  rl->addWidget(summary_);
+  rl->addWidget(plots_, 1);
+  rl->addWidget(resultStatus_);
+  setPage(ResultsPage, res);
+
+  connect(worker_, &CalibrationWorker::preflightDone, this, &CalibrationWizard::onPreflightDone);
+  connect(worker_, &CalibrationWorker::runDone, this, &CalibrationWizard::onRunDone);
+  connect(worker_, &CalibrationWorker::progress, this, [this](double f, const QString& phase) {
+    progress_->setValue(static_cast<int>(f * 1000));
+    phase_->setText(phase);
+  });
+  connect(this, &QWizard::customButtonClicked, this, [this](int which) {
+    if (which == QWizard::CustomButton1) retry();
+  });
+  connect(this, &QWizard::currentIdChanged, this, [this](int id) {
+    if (auto* b = button(QWizard::CustomButton1)) b->setVisible(id == ResultsPage);
+  });
+  for (Page p : {PreflightPage, MeasurePage, ResultsPage}) setState(p, CalibrationStepState::ToDo);
+}
+
+CalibrationWizard* CalibrationWizard::simulated(std::string kind, const Setup& setup, const SimulationTruth& truth,
+                                                QString profilePath, CalibrationSettings settings, QWidget* parent) {
+  auto sim = std::make_unique<SimulatedRig>(setup, truth);
+  auto* w = new CalibrationWizard(std::move(kind), sim->rig(), setup.document, std::move(profilePath), settings, parent);
+  w->ownedSim_ = std::move(sim);
+  w->setWindowTitle(w->windowTitle() + tr(" (simulation)"));
+  return w;
+}
+
+CalibrationWizard::~CalibrationWizard() {
+  worker_->cancel();
+  worker_->waitIdle();
+  rig_.stop();
+}
+
+bool CalibrationWizard::busy() const { return worker_->busy(); }
+
+void CalibrationWizard::waitIdle() { worker_->waitIdle(); }
+
+void CalibrationWizard::cancelMeasurement() {
+  worker_->cancel();
+  worker_->waitIdle();
+  rig_.stop();
+}
+
+void CalibrationWizard::setState(Page page, CalibrationStepState s) {
+  states_[page] = s;
+  if (QListWidgetItem* it = steps_->item(page)) {
+    static const char* kNames[] = {"1  Preflight", "2  Measure", "3  Results"};
+    it->setText(QString::fromUtf8(kNames[page]) + QStringLiteral("\n     ") + tr(stateText(s)));
+    it->setForeground(stateColor(s));
+  }
+}
+
+void CalibrationWizard::initializePage(int id) {
+  closing_ = false;
+  QWizard::initializePage(id);
+  if (id == PreflightPage) startPreflight();
+  if (id == MeasurePage) startMeasurement();
+  if (id == ResultsPage) showResults();
+}
+
+void CalibrationWizard::cleanupPage(int id) {
+  // Back: the page being left is reset; the page returned to restarts cleanly. (Not when closing.)
+  if (closing_) {
+    cancelMeasurement();
+    QWizard::cleanupPage(id);
+    return;
+  }
+  if (id == MeasurePage) {
+    cancelMeasurement();
+    measured_ = false;
+    setState(MeasurePage, CalibrationStepState::ToDo);
+    progress_->setValue(0);
+    phase_->setText(tr("to do"));
+    QTimer::singleShot(0, this, [this] { startPreflight(); });
+  }
+  if (id == ResultsPage) {
+    report_.reset();
+    setState(ResultsPage, CalibrationStepState::ToDo);
+    QTimer::singleShot(0, this, [this] { startMeasurement(); });
+  }
+  QWizard::cleanupPage(id);
+}
+
+void CalibrationWizard::startPreflight() {
+  if (!procedure_) {
+    preflightStatus_->setText(tr("Unknown calibration '%1'.").arg(QString::fromStdString(kind_)));
+    setState(PreflightPage, CalibrationStepState::Failed);
+    return;
+  }
+  if (worker_->busy()) return;
+  preflightOk_ = false;
+  checks_->clear();
+  preflightStatus_->setText(tr("Checking…"));
+  setState(PreflightPage, CalibrationStepState::Running);
+  worker_->startPreflight(procedure_.get());
+  static_cast<CalibrationWizardPage*>(page(PreflightPage))->refresh();
+}
+
+void CalibrationWizard::onPreflightDone() {
+  checks_->clear();
+  for (const auto& c : worker_->checks()) {
+    auto* it = new QListWidgetItem(QString::fromUtf8(c.ok ? "✔  " : "✘  ") + QString::fromStdString(c.name) + " — " +
+                                   QString::fromStdString(c.message));
+    it->setForeground(c.ok ? QColor(20, 150, 60) : QColor(200, 40, 40));
+    checks_->addItem(it);
+  }
+  const std::string failed = failedChecks(worker_->checks());
+  preflightOk_ = failed.empty() && !worker_->checks().empty();
+  preflightStatus_->setText(preflightOk_ ? tr("All checks passed: Next starts the measurement.")
+                                         : tr("Fix the failing checks, then go Back and Next to check again."));
+  setState(PreflightPage, preflightOk_ ? CalibrationStepState::Done : CalibrationStepState::Failed);
+  static_cast<CalibrationWizardPage*>(page(PreflightPage))->refresh();
+}
+
+void CalibrationWizard::startMeasurement() {
+  if (!procedure_ || worker_->busy()) return;
+  measured_ = false;
+  report_.reset();
+  progress_->setValue(0);
+  phase_->setText(tr("starting…"));
+  measureStatus_->clear();
+  setState(MeasurePage, CalibrationStepState::Running);
+  worker_->startRun(procedure_.get());
+  static_cast<CalibrationWizardPage*>(page(MeasurePage))->refresh();
+}
+
+void CalibrationWizard::onRunDone(bool ok) {
+  const auto& r = worker_->result();
+  if (ok && r && r->ok()) {
+    report_ = r->value();
+    measured_ = true;
+    progress_->setValue(1000);
+    phase_->setText(tr("done"));
+    measureStatus_->setText(tr("Finished: Next shows the results."));
+    setState(MeasurePage, CalibrationStepState::Done);
+  } else {
+    measured_ = false;
+    const QString why = r && !r->ok() ? QString::fromStdString(r->error().code + ": " + r->error().message) : tr("failed");
+    measureStatus_->setText(tr("Stopped — %1. The stage is stopped (drive 0). Back restarts from the preflight.").arg(why));
+    setState(MeasurePage, CalibrationStepState::Failed);
+  }
+  static_cast<CalibrationWizardPage*>(page(MeasurePage))->refresh();
+}
+
+void CalibrationWizard::showResults() {
+  summary_->clear();
+  while (plots_->count() > 0) {
+    QWidget* w = plots_->widget(0);
+    plots_->removeTab(0);
+    delete w;
+  }
+  if (!report_) return;
+  QStringList lines;
+  for (const auto& l : report_->summary) lines << QString::fromStdString(l);
+  summary_->setPlainText(lines.join('\n'));
+  for (const auto& p : report_->plots) plots_->addTab(makePlot(p), QString::fromStdString(p.title));
+  resultStatus_->setText(report_->profileValues.empty()
+                             ? tr("A check: Accept records nothing in the profile.")
+                             : tr("Accept writes: %1").arg(QString::fromStdString(report_->profileValues.dump())));
+  setState(ResultsPage, CalibrationStepState::Running);
+  static_cast<CalibrationWizardPage*>(page(ResultsPage))->refresh();
+}
+
+void CalibrationWizard::retry() {
+  if (currentId() != ResultsPage) return;
+  back();  // cleanupPage(ResultsPage) restarts the measurement
+}
+
+bool CalibrationWizard::acceptResult() {
+  if (!report_) return false;
+  if (report_->profileValues.empty()) {
+    setState(ResultsPage, CalibrationStepState::Done);
+    return true;
+  }
+  nlohmann::json doc = profile_;
+  try {
+    auto rec = acceptCalibration(doc, *report_, "wizard", rig_.pacing() == RigPacing::Simulated);
+    if (!rec) {
+      resultStatus_->setText(tr("Not saved: %1").arg(QString::fromStdString(rec.error().message)));
+      setState(ResultsPage, CalibrationStepState::Failed);
+      return false;
+    }
+    if (!profilePath_.isEmpty()) saveProfile(profilePath_.toStdString(), doc);
+    profile_ = std::move(doc);
+    accepted_ = *rec;
+  } catch (const ConfigError& e) {
+    resultStatus_->setText(tr("Not saved: %1").arg(QString::fromUtf8(e.what())));
+    setState(ResultsPage, CalibrationStepState::Failed);
+    return false;
+  }
+  setState(ResultsPage, CalibrationStepState::Done);
+  emit calibrationAccepted(QString::fromStdString(accepted_->id));
+  return true;
+}
+
+bool CalibrationWizard::validateCurrentPage() {
+  if (currentId() == ResultsPage) return acceptResult();
+  return QWizard::validateCurrentPage();
+}
+
+void CalibrationWizard::reject() {
+  closing_ = true;
+  cancelMeasurement();  // Cancel always leaves the hardware safe
+  QWizard::reject();
+}
+
+void CalibrationWizard::done(int result) {
+  closing_ = true;
+  if (result != QDialog::Accepted) cancelMeasurement();
+  QWizard::done(result);
+}
+
+}  // namespace mtp
