@@ -27,7 +27,7 @@ double muraFactor(std::uint64_t seed, int col, int row, int k, double sigma) {
 }
 
 Status checkSettings(const RenderSettings& s) {
-  const bool ok = s.supersample >= 1 && s.supersample <= 16 && std::isfinite(s.psfSigmaPx) && s.psfSigmaPx >= 0 &&
+  const bool ok = s.supersample >= 1 && s.supersample <= 16 && s.blurGrid >= 1 && std::isfinite(s.psfSigmaPx) && s.psfSigmaPx >= 0 &&
                   s.psfSigmaPx <= 50 && std::isfinite(s.gainDn) && s.gainDn >= 0 && std::isfinite(s.blackDn) &&
                   std::isfinite(s.readNoiseDn) && s.readNoiseDn >= 0 && std::isfinite(s.shotDnPerE) &&
                   s.shotDnPerE >= 0 && s.blackLeak >= 0 && s.blackLeak <= 1 && s.vignetting >= 0 &&
@@ -118,15 +118,18 @@ Result<RenderedFrame> SyntheticCamera::render(const LcdImage& img, const CameraP
   const double stripeUm = lcd.stripePitchUm(), rowUm = lcd.pitchVUm;
   const double invStripe = 1.0 / stripeUm, invRow = 1.0 / rowUm;
   const int nStripes = 3 * lcd.columns, nRows = lcd.rows;
-  // Sample offsets in stripe / row units, and the box-filter ramps (see the file comment).
+  // The footprint is integrated on a grid K× finer than the pixels (K = blurGrid ≤ S), blurred
+  // there and binned K×K: the PSF acts before the pixel integration, as in the optics, so narrow
+  // lines keep no pixel-phase centroid bias. Each fine cell takes Sf × Sf samples (K·Sf ≥ S).
+  const int K = std::clamp(settings_.blurGrid, 1, S), Sf = (S + K - 1) / K;
   std::vector<double> offS, offR;
-  for (int j = 0; j < S; ++j)
-    for (int i = 0; i < S; ++i) {
-      const Eigen::Vector2d d = A * Eigen::Vector2d((i + 0.5) / S - 0.5, (j + 0.5) / S - 0.5);
+  for (int j = 0; j < Sf; ++j)
+    for (int i = 0; i < Sf; ++i) {
+      const Eigen::Vector2d d = A * Eigen::Vector2d(((i + 0.5) / Sf - 0.5) / K, ((j + 0.5) / Sf - 0.5) / K);
       offS.push_back(d.x() * invStripe);
       offR.push_back(d.y() * invRow);
     }
-  const double sampleUm = camera_.umPerPx() / S;
+  const double sampleUm = camera_.umPerPx() / (K * Sf);
   const double rampS = std::max(std::min(sampleUm * invStripe, 1.0 - lcd.stripeFill), 1e-9);
   const double rampR = std::max(std::min(sampleUm * invRow, 1.0 - lcd.rowFill), 1e-9);
   const double hwS = lcd.stripeFill / 2, hwR = lcd.rowFill / 2;
@@ -135,8 +138,9 @@ Result<RenderedFrame> SyntheticCamera::render(const LcdImage& img, const CameraP
   const double leak = st.blackLeak;
   const double litScale = (1.0 - leak) / 255.0;
 
-  emission_.create(H, W, CV_32F);
-  emission_.setTo(cv::Scalar(leak));
+  const int FW = W * K, FH = H * K;
+  fine_.create(FH, FW, CV_32F);
+  fine_.setTo(cv::Scalar(leak));
   // Visible LCD window (cells), with a margin for the footprint and blur.
   const double marginPx = 2.0;
   double minS = 1e300, maxS = -1e300, minR = 1e300, maxR = -1e300;
@@ -182,7 +186,9 @@ Result<RenderedFrame> SyntheticCamera::render(const LcdImage& img, const CameraP
   const float fLeak = static_cast<float>(leak);
 
   // Inside the LCD every sample lies in the window (2 px margin ≥ half a footprint): no bounds check.
-  auto integrate = [&](int u, int v) -> float {
+  // Fine cell (fu, fv) has its centre at pixel coordinates ((fu + 0.5)/K − 0.5, (fv + 0.5)/K − 0.5).
+  auto integrate = [&](int fu, int fv) -> float {
+    const double u = (fu + 0.5) / K - 0.5, v = (fv + 0.5) / K - 0.5;
     const float ps = static_cast<float>((A(0, 0) * u + A(0, 1) * v + b0.x()) * invStripe - s0);
     const float pr = static_cast<float>((A(1, 0) * u + A(1, 1) * v + b0.y()) * invRow - r0);
     float sum = 0;
@@ -202,9 +208,9 @@ Result<RenderedFrame> SyntheticCamera::render(const LcdImage& img, const CameraP
   const bool dense = !insideLcd || lit * 4 > cells;
   int bu0 = W, bu1 = -1, bv0 = H, bv1 = -1;  // bounding box of integrated pixels
   if (dense) {
-    for (int v = 0; v < H; ++v) {
-      float* e = emission_.ptr<float>(v);
-      for (int u = 0; u < W; ++u) e[u] = integrate(u, v);
+    for (int fv = 0; fv < FH; ++fv) {
+      float* e = fine_.ptr<float>(fv);
+      for (int fu = 0; fu < FW; ++fu) e[fu] = integrate(fu, fv);
     }
     bu0 = 0, bu1 = W - 1, bv0 = 0, bv1 = H - 1;
   } else if (lit > 0) {
@@ -235,20 +241,29 @@ Result<RenderedFrame> SyntheticCamera::render(const LcdImage& img, const CameraP
     }
     for (int v = bv0; v <= bv1; ++v) {
       const uchar* m = mask_.ptr<uchar>(v);
-      float* e = emission_.ptr<float>(v);
-      for (int u = bu0; u <= bu1; ++u)
-        if (m[u]) e[u] = integrate(u, v);
+      for (int j = 0; j < K; ++j) {
+        float* e = fine_.ptr<float>(v * K + j);
+        for (int u = bu0; u <= bu1; ++u)
+          if (m[u])
+            for (int i = 0; i < K; ++i) e[u * K + i] = integrate(u * K + i, v * K + j);
+      }
     }
   }
-  // Optics blur (box ⊛ PSF); outside the integrated box the emission is the constant leak.
+  // Optics blur on the fine grid; outside the integrated box the emission is the constant leak.
   if (st.psfSigmaPx > 0 && bu1 >= bu0) {
-    const int rad = std::max(1, static_cast<int>(std::ceil(3.5 * st.psfSigmaPx)));
-    const cv::Rect roi = cv::Rect(bu0 - rad, bv0 - rad, bu1 - bu0 + 1 + 2 * rad, bv1 - bv0 + 1 + 2 * rad) &
-                         cv::Rect(0, 0, W, H);
-    cv::Mat view = emission_(roi);
-    cv::GaussianBlur(view, view, cv::Size(2 * rad + 1, 2 * rad + 1), st.psfSigmaPx, st.psfSigmaPx,
-                     cv::BORDER_REPLICATE);
+    const double sigmaFine = st.psfSigmaPx * K;
+    const int rad = std::max(1, static_cast<int>(std::ceil(3.5 * sigmaFine)));
+    const cv::Rect roi = cv::Rect(bu0 * K - rad, bv0 * K - rad, (bu1 - bu0 + 1) * K + 2 * rad,
+                                  (bv1 - bv0 + 1) * K + 2 * rad) &
+                         cv::Rect(0, 0, FW, FH);
+    cv::Mat view = fine_(roi);
+    cv::GaussianBlur(view, view, cv::Size(2 * rad + 1, 2 * rad + 1), sigmaFine, sigmaFine, cv::BORDER_REPLICATE);
   }
+  // Pixel integration: K×K block means of the fine grid.
+  if (K == 1)
+    fine_.copyTo(emission_);
+  else
+    cv::resize(fine_, emission_, cv::Size(W, H), 0, 0, cv::INTER_AREA);
 
   RenderedFrame out;
   out.pose = pose;

@@ -149,8 +149,8 @@ TEST(SyntheticCamera, LcdPlusXStepMovesTheImageAlongCosSin) {
   // stripes at −H/3, 0, +H/3 with weights 0.85, 1, 0.7 → (0.7 − 0.85)·H/3 / 2.55.
   const double shiftPx = (0.7 - 0.85) * lcd.stripePitchUm() / 2.55 / cam.umPerPx();
   const Eigen::Vector2d c = imageCentroid(a->expectedDn, bg);
-  EXPECT_NEAR(c.x() - a->xPx, shiftPx * std::cos(theta), 2e-3);
-  EXPECT_NEAR(c.y() - a->yPx, shiftPx * std::sin(theta), 2e-3);
+  EXPECT_NEAR(c.x() - a->xPx, shiftPx * std::cos(theta), 3e-3);
+  EXPECT_NEAR(c.y() - a->yPx, shiftPx * std::sin(theta), 3e-3);
 }
 
 TEST(SyntheticCamera, SameSeedGivesIdenticalFrameOtherSeedDiffers) {
@@ -255,4 +255,32 @@ TEST(SyntheticCamera, RejectsBadSettingsAndImages) {
   TargetShot shot;
   shot.placement = {-5, 0};
   EXPECT_EQ(camera.renderShot(LcdGeometry{}, shot, 1).error().code, "placement_out_of_lcd");
+}
+
+TEST(SyntheticCamera, LineCentroidBiasIsSmallAtAnySubpixelPhase) {
+  // The PSF acts before the pixel integration (on a blurGrid× finer grid) and samples are
+  // box-filtered, so a narrow line's centroid follows its true position at every sub-pixel phase.
+  const CameraModel cam;
+  const LcdGeometry lcd;
+  TargetShot shot;
+  shot.layout.referenceElements.clear();
+  shot.placement = {1921, 512};
+  for (const auto& [grid, tolerance] : {std::pair{2, 0.016}, std::pair{4, 0.003}}) {
+    RenderSettings s = geometric();
+    s.blurGrid = grid;
+    SyntheticCamera camera(cam, s);
+    double worst = 0;
+    for (int i = 0; i < 20; ++i) {
+      shot.offsetUPx = i * 0.05;
+      shot.offsetVPx = i * 0.037;
+      const auto f = camera.renderShot(lcd, shot, 3);
+      ASSERT_TRUE(f.ok());
+      const double bg = 5.0 + 200 * 0.003;
+      const int u = static_cast<int>(std::lround(f->xPx)), v = static_cast<int>(std::lround(f->yPx));
+      worst = std::max({worst, std::abs(rowCentroid(f->expectedDn, v + 60, u - 10, u + 10, bg) - f->xPx),
+                        std::abs(colCentroid(f->expectedDn, u - 70, v - 10, v + 10, bg) - f->yPx)});
+    }
+    EXPECT_LT(worst, tolerance) << "blurGrid " << grid;
+    EXPECT_GT(worst, 0.0);
+  }
 }

@@ -26,6 +26,11 @@ struct RenderSettings {
   std::uint64_t prnuSeed = 1;     ///< seed of the PRNU pattern (fixed per sensor)
   double lcdMura = 0.02;          ///< σ of the per-stripe LCD brightness factor (fixed per panel)
   std::uint64_t muraSeed = 1;     ///< seed of the mura pattern
+  /// K: the PSF acts on a grid K× finer than the pixels, before the pixel integration (clamped to
+  /// 1…S). Worst line-centroid bias over sub-pixel phases (1.8 px wide line, σ 0.8, S 4): K = 1
+  /// 0.038 px, K = 2 0.014 px, K = S 0.0024 px; cost ≈ 3.5 / 6.7 / 23 ms per 640×480 cross-hairs frame.
+  /// Default 1 (blur after pixel integration, fastest; the frames other tests were tuned on).
+  int blurGrid = 1;
   bool keepExpected = false;      ///< also return the noiseless expected level (CV_32F) in RenderedFrame
 
   /// No noise, no PRNU, no mura, no vignetting (for geometric tests).

@@ -9,7 +9,9 @@
 // the emission of the stripe cell under it, box-filtered over the sample's own size (linear ramps
 // at the aperture edges, width min(sample size, black-matrix gap)), so a line's rendered position
 // varies continuously with its true position instead of in 1/S-pixel steps. The blur is applied
-// to the integrated image on the pixel grid (box ⊛ PSF); symmetric, so it keeps centroids.
+// on a grid K = RenderSettings::blurGrid times finer than the pixels (default 1), before the pixel
+// integration (K×K binning), as in the optics; this keeps the pixel-phase bias of a narrow line's
+// centroid small (see blurGrid for numbers).
 // Speed: only pixels near lit cells are integrated when the visible target is sparse (the dark
 // background is one constant level before noise); dense targets (checker, black-on-white) integrate
 // every pixel. Thread: one instance per thread (render() reuses internal buffers).
@@ -73,7 +75,8 @@ class SyntheticCamera {
   CameraModel camera_;
   RenderSettings settings_;
   cv::Mat gainMap_;   // CV_32F: gain · vignetting · PRNU per pixel
-  cv::Mat emission_;  // CV_32F scratch: integrated emission E
+  cv::Mat fine_;      // CV_32F scratch: emission integrated on the K× finer grid
+  cv::Mat emission_;  // CV_32F scratch: integrated emission E per pixel
   cv::Mat noise_;     // CV_32F scratch: standard normal samples
   cv::Mat mask_;      // CV_8U scratch: pixels to integrate
   std::vector<float> table_;  // per-frame stripe emission of the visible LCD window
