@@ -431,7 +431,10 @@ void LoopCore::Impl::step() {
   const double sp = std::hypot(truth.x - prevTruth.x, truth.y - prevTruth.y) / dt;
   speedFilt += (sp - speedFilt) * 0.1;
   prevTruth = truth;
-  if (pathT > 0 && pathT < T && state == RunState::Running) {
+  // Only where the plan itself moves (> 20 % of its mean speed): the plan's own slow turns are not stops.
+  const PathPoint pa = path.sample(pathT), pb = path.sample(pathT + 0.01);
+  const double planSpeed = std::hypot(pb.xUm - pa.xUm, pb.yUm - pa.yUm) / 0.01;
+  if (pathT > 0 && pathT < T && state == RunState::Running && planSpeed > 0.2 * meanPathSpeed) {
     if (moving && speedFilt < 0.05 * meanPathSpeed) {
       ++velocityStops;
       moving = false;

@@ -162,6 +162,10 @@ void RunSession::visionThread(std::stop_token st) {
   }
 }
 
+void RunSession::setTargetSink(TargetSink* sink) {
+  if (!impl_->started) impl_->core->setTargetSink(sink);
+}
+
 void RunSession::pause() { impl_->post([](LoopCore& c) { c.pause(); }); }
 void RunSession::resume() { impl_->post([](LoopCore& c) { c.resume(); }); }
 void RunSession::stop() { impl_->post([](LoopCore& c) { c.stop(); }); }

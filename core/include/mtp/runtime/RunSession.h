@@ -24,6 +24,7 @@
 namespace mtp {
 
 class LoopCore;
+class TargetSink;
 
 /// Axis index for jog and per-axis arrays: 0 = X, 1 = Y, 2 = θ.
 enum class Axis { X = 0, Y = 1, Theta = 2 };
@@ -36,6 +37,10 @@ class RunSession {
   ~RunSession();
   RunSession(const RunSession&) = delete;
   RunSession& operator=(const RunSession&) = delete;
+
+  /// Where shown targets go (e.g. the GUI's target window); call before start(). show() is called
+  /// on the control thread and must not block (queue the state, paint on the GUI thread). Not owned.
+  void setTargetSink(TargetSink* sink);
 
   /// Starts the threads (pacing from config: RealTime = wall clock, VirtualClock = as fast as possible).
   Status start();

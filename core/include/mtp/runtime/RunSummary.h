@@ -18,7 +18,8 @@ struct RunSummary {
   double fTpHz = 0;                ///< measured target update rate
   double fVbHz = 0;                ///< measured vision feedback rate
   double predictorErrorRmsUm = 0;  ///< RMS of ē = x̄ − (x̂ + d̄) (eq. 6.16–6.18), planar, µm
-  int velocityStops = 0;           ///< times the stage stopped (< 5% of the path speed) mid-path
+  int velocityStops = 0;           ///< times the stage stopped (speed < 5 % of the plan's mean speed)
+                                   ///< where the plan moves (> 20 % of its mean speed), Fig 6.16 (b)
   std::vector<Fault> faults;
   RunState finalState = RunState::Idle;
   std::uint64_t ticks = 0;

@@ -1,0 +1,102 @@
+// `mtp simulate`: last stdout line is the JSON summary; same seed → identical summary; usage and
+// path errors exit 2 with a message; --out writes CSV or a run file.
+#include <gtest/gtest.h>
+#include <sys/wait.h>
+
+#include <array>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <sstream>
+#include <string>
+
+namespace {
+
+struct Output {
+  int status = -1;
+  std::string out;
+  std::string err;
+  nlohmann::json last;
+};
+
+Output runMtp(const std::string& args) {
+  Output o;
+  const std::string errFile = (std::filesystem::temp_directory_path() / "mtp-simulate-test.err").string();
+  const std::string cmd = std::string(MTP_CLI) + " simulate " + args + " 2>" + errFile;
+  FILE* p = popen(cmd.c_str(), "r");
+  if (!p) return o;
+  std::array<char, 4096> buf{};
+  std::size_t n = 0;
+  while ((n = fread(buf.data(), 1, buf.size(), p)) > 0) o.out.append(buf.data(), n);
+  const int st = pclose(p);
+  o.status = WIFEXITED(st) ? WEXITSTATUS(st) : -1;
+  std::ifstream ef(errFile);
+  std::stringstream es;
+  es << ef.rdbuf();
+  o.err = es.str();
+  std::istringstream in(o.out);
+  std::string line, lastLine;
+  while (std::getline(in, line))
+    if (!line.empty()) lastLine = line;
+  if (!lastLine.empty()) o.last = nlohmann::json::parse(lastLine, nullptr, false);
+  return o;
+}
+
+TEST(SimulateCommand, PrintsTheSummaryWithAllKeysAndIsReproducible) {
+  const Output a = runMtp("--path line --vision model --seed 3");
+  ASSERT_EQ(a.status, 0) << a.err;
+  ASSERT_TRUE(a.last.is_object());
+  for (const char* k : {"max_dev_um", "rms_dev_um", "completion_s", "f_tp_hz", "f_vb_hz", "predictor_error_rms_um",
+                        "velocity_stops", "faults"})
+    EXPECT_TRUE(a.last.contains(k)) << k;
+  EXPECT_TRUE(a.last["faults"].empty());
+  EXPECT_LE(a.last["max_dev_um"].get<double>(), 5.0);
+  const Output b = runMtp("--path line --vision model --seed 3");
+  EXPECT_EQ(a.last.dump(), b.last.dump());
+}
+
+TEST(SimulateCommand, EncoderFeedbackShowsTheGeometricErrors) {
+  const Output v = runMtp("--path line --vision model --geometric-errors on");
+  const Output e = runMtp("--path line --vision model --geometric-errors on --feedback encoder");
+  ASSERT_EQ(v.status, 0) << v.err;
+  ASSERT_EQ(e.status, 0) << e.err;
+  EXPECT_GT(e.last["max_dev_um"].get<double>(), 2 * v.last["max_dev_um"].get<double>());
+}
+
+TEST(SimulateCommand, BadPathFileAndOptionsExitTwoWithAMessage) {
+  const auto dir = std::filesystem::temp_directory_path() / "mtp-simulate-test";
+  std::filesystem::create_directories(dir);
+  const auto bad = dir / "bad.csv";
+  std::ofstream(bad) << "t_s,x_um,y_um\n0,0,0\n0.1,oops,0\n";
+  Output o = runMtp("--path " + bad.string());
+  EXPECT_EQ(o.status, 2);
+  EXPECT_NE(o.err.find("line 3"), std::string::npos) << o.err;
+  o = runMtp("--path /nonexistent/path.csv");
+  EXPECT_EQ(o.status, 2);
+  EXPECT_NE(o.err.find("cannot read"), std::string::npos) << o.err;
+  o = runMtp("--vision nonsense");
+  EXPECT_EQ(o.status, 2);
+}
+
+TEST(SimulateCommand, WritesCsvAndRunFile) {
+  const auto dir = std::filesystem::temp_directory_path() / "mtp-simulate-test";
+  std::filesystem::create_directories(dir);
+  const auto csv = dir / "run.csv";
+  const auto run = dir / "run.mtprun";
+  std::filesystem::remove(csv);
+  std::filesystem::remove(run);
+  Output o = runMtp("--path line --vision model --out " + csv.string());
+  ASSERT_EQ(o.status, 0) << o.err;
+  std::ifstream f(csv);
+  std::string header, row;
+  std::getline(f, header);
+  std::getline(f, row);
+  EXPECT_EQ(header.rfind("t_s,desired_x_um", 0), 0u);
+  EXPECT_FALSE(row.empty());
+  o = runMtp("--path line --vision model --out " + run.string());
+  ASSERT_EQ(o.status, 0) << o.err;
+  EXPECT_GT(std::filesystem::file_size(run), 4096u);
+}
+
+}  // namespace
