@@ -31,6 +31,8 @@ constexpr const char* kPoseHelp = R"(POSE.json keys (all optional unless marked;
   code_offset_x_um, code_offset_y_um   draw the embedded offset code (chapter 6) carrying them
   supersample (4)          S x S samples per CCD pixel (area integration)
   psf_sigma_px (0.8)       Gaussian optics blur
+  blur_grid (1)            apply the blur on a K x finer grid before pixel integration (1..supersample;
+                           2 or supersample cut a narrow line's sub-pixel centroid bias, cost more)
   gain_dn (400)            DN of a pixel fully covered by a lit aperture of weight 1
   black_dn (5), read_noise_dn (3), shot_dn_per_e (0.25: shot variance = this x signal DN)
   stripe_weights ([0.85, 1.0, 0.7])  monochrome response x brightness of R, G, B
@@ -114,6 +116,7 @@ Runner setup(CLI::App& sub) {
     RenderSettings rs = p.boolean("noiseless", false) ? RenderSettings::noiseless() : RenderSettings{};
     rs.supersample = static_cast<int>(p.inRange("supersample", 1, 16, rs.supersample));
     rs.psfSigmaPx = p.inRange("psf_sigma_px", 0, 50, rs.psfSigmaPx);
+    rs.blurGrid = static_cast<int>(p.inRange("blur_grid", 1, 16, rs.blurGrid));
     rs.gainDn = p.inRange("gain_dn", 0, 1e6, rs.gainDn);
     rs.blackDn = p.inRange("black_dn", -255, 255, rs.blackDn);
     rs.readNoiseDn = p.inRange("read_noise_dn", 0, 255, rs.readNoiseDn);
@@ -172,7 +175,7 @@ Runner setup(CLI::App& sub) {
     params["stripe_weights"] = rs.stripeWeights, params["black_leak"] = rs.blackLeak;
     params["psf_sigma_px"] = rs.psfSigmaPx, params["gain_dn"] = rs.gainDn, params["black_dn"] = rs.blackDn;
     params["read_noise_dn"] = rs.readNoiseDn, params["shot_dn_per_e"] = rs.shotDnPerE;
-    params["supersample"] = rs.supersample, params["pattern"] = pattern, params["polarity"] = pol;
+    params["supersample"] = rs.supersample, params["blur_grid"] = rs.blurGrid, params["pattern"] = pattern, params["polarity"] = pol;
     params["stripe_index"] = shot.placement.stripeIndex, params["row_index"] = shot.placement.rowIndex;
     params["theta_rad"] = shot.thetaRad, params["offset_u_px"] = shot.offsetUPx, params["offset_v_px"] = shot.offsetVPx;
     params["ref_elements"] = !shot.layout.referenceElements.empty(), params["seed"] = seed;
