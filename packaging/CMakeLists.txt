@@ -15,6 +15,13 @@ set(CPACK_PACKAGING_INSTALL_PREFIX "/usr")
 set(CPACK_DEBIAN_PACKAGE_SECTION "science")
 set(CPACK_DEBIAN_FILE_NAME DEB-DEFAULT)
 set(CPACK_DEBIAN_PACKAGE_SHLIBDEPS ON)
-set(CPACK_DEBIAN_PACKAGE_DEPENDS "qt6-qpa-plugins")
+# Shared-library dependencies come from dpkg-shlibdeps; these are loaded at run time as plugins
+# (platform plugins, the SVG icon engine for the window/desktop icon).
+set(CPACK_DEBIAN_PACKAGE_DEPENDS "qt6-qpa-plugins, libqt6svg6")
+set(CPACK_DEBIAN_PACKAGE_RECOMMENDS "xvfb, xauth")
+set(CPACK_DEBIAN_PACKAGE_DESCRIPTION "${PROJECT_DESCRIPTION}
+ MTP Workbench (mtp-workbench, GUI) and the mtp command-line tool: camera-measured pose of a
+ dynamic LCD target, a 1 kHz position loop with a Smith predictor, calibration and reports;
+ a built-in simulation runs everything without hardware.")
 set(CPACK_STRIP_FILES ON)
 include(CPack)

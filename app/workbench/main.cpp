@@ -1,10 +1,19 @@
 // mtp-workbench: the GUI. Refuses politely when there is no display to open.
+//   mtp-workbench [--profile P] [--autorun PATH] [--exit-after S] [--screenshot FILE]
+// --autorun starts a run on PATH (a built-in name or a CSV / G-code file) once the window is up;
+// --exit-after quits with status 0 after S seconds (grabbing the window to --screenshot first).
 #include <QApplication>
+#include <QCommandLineParser>
+#include <QIcon>
+#include <QPixmap>
+#include <QTimer>
 #include <clocale>
 #include <cstdlib>
 #include <iostream>
 
 #include "mtp/widgets/MainWindow.h"
+#include "mtp/widgets/RunPanel.h"
+#include "mtp/widgets/RunStatusWidget.h"
 
 namespace {
 bool haveDisplay() {
@@ -28,7 +37,77 @@ int main(int argc, char** argv) {
   QApplication::setOrganizationName("MTP");
   QApplication::setApplicationName("MTP Workbench");
   QApplication::setApplicationVersion(MTP_VERSION);
+  QApplication::setWindowIcon(QIcon(":/icons/mtp-workbench.svg"));
+
+  QCommandLineParser cli;
+  cli.setApplicationDescription("MTP Workbench: vision-based XYθ positioning through a dynamic LCD target");
+  cli.addHelpOption();
+  cli.addVersionOption();
+  const QCommandLineOption profile("profile", "Profile JSON to load.", "P");
+  const QCommandLineOption autorun("autorun", "Start a run on PATH (built-in name or CSV/G-code file).", "PATH");
+  const QCommandLineOption exitAfter("exit-after", "Quit with status 0 after S seconds.", "S");
+  const QCommandLineOption screenshot("screenshot", "Grab the main window to FILE before quitting.", "FILE");
+  cli.addOptions({profile, autorun, exitAfter, screenshot});
+  cli.process(app);
+
   mtp::MainWindow window;
+  if (cli.isSet(profile)) {
+    QString error;
+    if (!window.loadProfile(cli.value(profile), &error)) {
+      std::cerr << "mtp-workbench: " << error.toStdString() << "\n";
+      return 2;
+    }
+  }
   window.show();
+
+  if (cli.isSet(autorun)) {
+    const QString path = cli.value(autorun);
+    if (!window.runPanel()->selectPath(path)) {
+      std::cerr << "mtp-workbench: --autorun " << path.toStdString() << ": path refused\n";
+      return 2;
+    }
+    QTimer::singleShot(300, &window, [&window] {
+      QString error;
+      if (!window.startRun(&error)) {
+        std::cerr << "mtp-workbench: run refused: " << error.toStdString() << "\n";
+        QApplication::exit(1);
+      }
+    });
+  }
+  if (cli.isSet(exitAfter)) {
+    bool ok = false;
+    const double seconds = cli.value(exitAfter).toDouble(&ok);
+    if (!ok || seconds < 0) {
+      std::cerr << "mtp-workbench: --exit-after needs a number of seconds, got '" << cli.value(exitAfter).toStdString()
+                << "'\n";
+      return 2;
+    }
+    const QString shot = cli.value(screenshot);
+    QTimer::singleShot(int(seconds * 1000), &window, [&window, shot] {
+      std::cout << "status: " << window.statusWidget()->text().toStdString() << "\n";
+      if (window.lastSummary()) {
+        const auto& s = *window.lastSummary();
+        std::cout << "last run: completed " << (s.completed ? "yes" : "no") << ", max_dev_um " << s.maxDevUm
+                  << ", rms_dev_um " << s.rmsDevUm << ", completion_s " << s.completionS
+                  << ", predictor_error_rms_um " << s.predictorErrorRmsUm << " (plotted ē: "
+                  << window.plottedPredictorErrorRmsUm() << ")\n";
+        std::cout << "gui: " << window.runRepaintRateHz() << " plot repaints/s during the run, "
+                  << window.monitorFrames() << " camera-view frames\n";
+      }
+      if (!shot.isEmpty()) {
+        if (!window.grab().save(shot)) {
+          std::cerr << "mtp-workbench: could not write screenshot " << shot.toStdString() << "\n";
+          QApplication::exit(1);
+          return;
+        }
+        std::cout << "screenshot: " << shot.toStdString() << "\n";
+      }
+      window.close();
+      QApplication::exit(0);
+    });
+  } else if (cli.isSet(screenshot)) {
+    std::cerr << "mtp-workbench: --screenshot needs --exit-after S\n";
+    return 2;
+  }
   return QApplication::exec();
 }

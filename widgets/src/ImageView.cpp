@@ -40,6 +40,13 @@ void ImageView::fitToWindow() {
   update();
 }
 
+void ImageView::centerOn(QPointF imagePx, double zoom) {
+  zoom_ = std::clamp(zoom, 0.05, 64.0);
+  fitted_ = false;
+  origin_ = imagePx + QPointF(0.5, 0.5) - QPointF(width(), height()) / (2.0 * zoom_);
+  update();
+}
+
 void ImageView::setZoom(double zoom, QPointF anchorWidget) {
   zoom = std::clamp(zoom, 0.05, 64.0);
   // Keep the image point under the anchor fixed. origin_ is in edge coordinates (centre − 0.5).
@@ -106,6 +113,7 @@ void ImageView::paintOverlay(QPainter& p) const {
 void ImageView::wheelEvent(QWheelEvent* e) {
   const double steps = e->angleDelta().y() / 120.0;
   setZoom(zoom_ * std::pow(1.25, steps), e->position());
+  userMoved_ = true;
   e->accept();
 }
 
@@ -121,6 +129,7 @@ void ImageView::mouseMoveEvent(QMouseEvent* e) {
   if (dragging_) {
     origin_ = dragOrigin_ - QPointF(e->pos() - dragStart_) / zoom_;
     fitted_ = false;
+    userMoved_ = true;
     update();
   }
   const QPointF ip = toImage(e->position());
@@ -132,7 +141,10 @@ void ImageView::mouseMoveEvent(QMouseEvent* e) {
 
 void ImageView::mouseReleaseEvent(QMouseEvent*) { dragging_ = false; }
 
-void ImageView::mouseDoubleClickEvent(QMouseEvent*) { fitToWindow(); }
+void ImageView::mouseDoubleClickEvent(QMouseEvent*) {
+  userMoved_ = false;
+  fitToWindow();
+}
 
 void ImageView::resizeEvent(QResizeEvent*) {
   if (fitted_) fitToWindow();

@@ -18,6 +18,9 @@ LivePlot::LivePlot(const QString& title, QWidget* parent) : QWidget(parent) {
   plot_ = new QCustomPlot(this);
   plot_->setInteractions(QCP::iRangeDrag | QCP::iRangeZoom);
   plot_->setNoAntialiasingOnDrag(true);
+  // Live plots repaint 30×/s while a run streams in: fast polylines, no antialiasing of the data.
+  plot_->setPlottingHints(QCP::phFastPolylines | QCP::phCacheLabels);
+  plot_->setNotAntialiasedElements(QCP::aePlottables);
   plot_->legend->setVisible(true);
   plot_->legend->setFont(QFont(font().family(), 8));
   plot_->setMinimumSize(200, 140);

@@ -1,31 +1,452 @@
 #include "mtp/widgets/MainWindow.h"
 
+#include <qcustomplot.h>
+
+#include <QAction>
+#include <QApplication>
 #include <QCloseEvent>
-#include <QLabel>
+#include <QDockWidget>
+#include <QFileDialog>
+#include <QFileInfo>
+#include <QGridLayout>
+#include <QKeySequence>
+#include <QMenuBar>
+#include <QMessageBox>
 #include <QSettings>
+#include <QShortcut>
 #include <QStatusBar>
+#include <QTimer>
+#include <QVBoxLayout>
+#include <chrono>
+#include <cmath>
+
+#include "mtp/io/ConfigError.h"
+#include "mtp/io/ProfileCalibration.h"
+#include "mtp/io/ProfileFile.h"
+#include "mtp/target/TargetRasterizer.h"
+#include "mtp/widgets/CameraMonitor.h"
+#include "mtp/widgets/CameraPanel.h"
+#include "mtp/widgets/ImageView.h"
+#include "mtp/widgets/JogPanel.h"
+#include "mtp/widgets/ParametersPanel.h"
+#include "mtp/widgets/PathPlot.h"
+#include "mtp/widgets/RunController.h"
+#include "mtp/widgets/RunPanel.h"
+#include "mtp/widgets/RunStatusWidget.h"
+#include "mtp/widgets/ScreenChooser.h"
+#include "mtp/widgets/TargetWindow.h"
+#include "mtp/widgets/TimePlot.h"
 
 namespace mtp {
+
+namespace {
+
+/// Plot decimation: one plotted sample per 10 ms of loop time (100 Hz of the 1 kHz ticks).
+constexpr std::int64_t kPlotStepNs = 10'000'000;
+/// Camera-monitor frames requested at most this often (100 ms of loop time: 10 Hz).
+constexpr std::int64_t kMonitorStepNs = 100'000'000;
+/// Target preview zoom (screen px per LCD px) around the target.
+constexpr double kPreviewZoom = 4.0;
+
+/// The runtime's start target (LoopCore: the cross-hairs near the LCD centre, under the principal
+/// point at the start). TickSample positions are relative to it.
+TargetPlacement startTarget(const LcdGeometry& lcd) {
+  TargetPlacement p;
+  p.stripeIndex = 3 * (lcd.columns / 2) + 1;
+  p.rowIndex = lcd.rows / 2;
+  return p;
+}
+
+QImage toQImage(const LcdImage& lcd) {
+  // LcdImage::rgb is R, G, B byte order, i.e. QImage::Format_RGB888; deep copy (the Mat goes away).
+  return QImage(lcd.rgb.data, lcd.rgb.cols, lcd.rgb.rows, int(lcd.rgb.step), QImage::Format_RGB888).copy();
+}
+
+}  // namespace
 
 MainWindow::MainWindow(QWidget* parent) : QMainWindow(parent) {
   setWindowTitle(tr("MTP Workbench"));
   setObjectName("MainWindow");
-  auto* centre = new QLabel(tr("MTP Workbench — simulation"), this);
-  centre->setAlignment(Qt::AlignCenter);
+  setDockOptions(QMainWindow::AnimatedDocks | QMainWindow::AllowTabbedDocks);
+
+  controller_ = new RunController(defaultProfile().setup, this);
+  profileName_ = tr("built-in default");
+
+  // Centre: the four live plots.
+  auto* centre = new QWidget(this);
+  auto* grid = new QGridLayout(centre);
+  grid->setContentsMargins(2, 2, 2, 2);
+  pathPlot_ = new PathPlot(centre);
+  pathPlot_->setObjectName("pathPlot");
+  velocityPlot_ = new TimePlot(tr("Velocity"), tr("v [µm/s]"), centre);
+  velocityPlot_->setObjectName("velocityPlot");
+  velocityPlot_->addSeries(tr("v_x actual"), QColor(20, 90, 220));
+  velocityPlot_->addSeries(tr("v_y actual"), QColor(200, 40, 40));
+  velocityPlot_->addSeries(tr("v_x desired"), QColor(20, 90, 220), true);
+  velocityPlot_->addSeries(tr("v_y desired"), QColor(200, 40, 40), true);
+  predictorPlot_ = new TimePlot(tr("Predictor error (eq. 6.16–6.18)"), tr("[µm]"), centre);
+  predictorPlot_->setObjectName("predictorPlot");
+  predictorPlot_->addSeries(tr("d̄_x correction"), QColor(20, 90, 220));
+  predictorPlot_->addSeries(tr("d̄_y correction"), QColor(200, 40, 40));
+  predictorPlot_->addSeries(tr("ē_x true (simulation)"), QColor(20, 90, 220), true);
+  predictorPlot_->addSeries(tr("ē_y true (simulation)"), QColor(200, 40, 40), true);
+  voltagePlot_ = new TimePlot(tr("Control voltage"), tr("u [V]"), centre);
+  voltagePlot_->setObjectName("voltagePlot");
+  voltagePlot_->addSeries(tr("u_x"), QColor(20, 90, 220));
+  voltagePlot_->addSeries(tr("u_y"), QColor(200, 40, 40));
+  voltagePlot_->addSeries(tr("u_θ"), QColor(30, 150, 30));
+  for (LivePlot* p : std::initializer_list<LivePlot*>{pathPlot_, velocityPlot_, predictorPlot_, voltagePlot_})
+    p->setWindowS(kPlotWindowS);
+  connect(velocityPlot_->plot(), &QCustomPlot::afterReplot, this, [this] {
+    ++replotCount_;
+    if (controller_->active()) ++activeReplots_;
+  });
+  grid->addWidget(pathPlot_, 0, 0);
+  grid->addWidget(velocityPlot_, 0, 1);
+  grid->addWidget(predictorPlot_, 1, 0);
+  grid->addWidget(voltagePlot_, 1, 1);
   setCentralWidget(centre);
-  modeBadge_ = new QLabel(tr(" SIMULATION "), this);
-  modeBadge_->setObjectName("modeBadge");
-  modeBadge_->setStyleSheet("QLabel { background: #d98c00; color: black; font-weight: bold; }");
-  statusBar()->addPermanentWidget(modeBadge_);
-  resize(1280, 800);
+
+  targetWindow_ = new TargetWindow(nullptr);
+  buildDocks();
+  buildMenus();
+
+  status_ = new RunStatusWidget(this);
+  status_->setObjectName("runStatus");
+  statusBar()->addPermanentWidget(status_, 1);
+
+  // E-stop: Esc anywhere in the application (also over the target window), always enabled.
+  auto* eStop = new QShortcut(QKeySequence(Qt::Key_Escape), this);
+  eStop->setContext(Qt::ApplicationShortcut);
+  connect(eStop, &QShortcut::activated, controller_, &RunController::eStop);
+
+  connect(controller_, &RunController::ticksDrained, this, &MainWindow::onTicks);
+  connect(controller_, &RunController::framesDrained, this, &MainWindow::onFrames);
+  connect(controller_, &RunController::progressChanged, this, &MainWindow::onProgress);
+  connect(controller_, &RunController::runEnded, this, &MainWindow::onRunEnded);
+  connect(controller_, &RunController::message, this, [this](const QString& m) { statusBar()->showMessage(m, 8000); });
+  connect(controller_, &RunController::eStopChanged, runPanel_, &RunPanel::setEStopLatched);
+  connect(targetWindow_, &TargetWindow::screenLost, this, [this](const QString& lost, QScreen* fallback) {
+    const QString m = fallback ? tr("target screen '%1' disappeared — target window moved to '%2'")
+                                     .arg(lost, fallback->name())
+                               : tr("target screen '%1' disappeared — no screen left for the target").arg(lost);
+    statusBar()->showMessage(m, 15000);
+    QMessageBox::warning(this, tr("Target screen"), m);
+  });
+
+  refreshTimer_ = new QTimer(this);
+  refreshTimer_->setInterval(1000 / kPlotHz);
+  connect(refreshTimer_, &QTimer::timeout, this, &MainWindow::refreshPlots);
+  refreshTimer_->start();
+
+  applySetup();
+  resize(1560, 960);
   QSettings settings;
   restoreGeometry(settings.value("mainWindow/geometry").toByteArray());
   restoreState(settings.value("mainWindow/state").toByteArray());
 }
 
-MainWindow::~MainWindow() = default;
+MainWindow::~MainWindow() { delete targetWindow_; }
+
+void MainWindow::buildDocks() {
+  auto dock = [this](const QString& title, const char* name, QWidget* w, Qt::DockWidgetArea area) {
+    auto* d = new QDockWidget(title, this);
+    d->setObjectName(name);
+    d->setWidget(w);
+    addDockWidget(area, d);
+    return d;
+  };
+  runPanel_ = new RunPanel(this);
+  parameters_ = new ParametersPanel(this);
+  jog_ = new JogPanel(this);
+  camera_ = new CameraPanel(this);
+  auto* targetBox = new QWidget(this);
+  auto* targetLayout = new QVBoxLayout(targetBox);
+  targetLayout->setContentsMargins(2, 2, 2, 2);
+  screens_ = new ScreenChooser(targetBox);
+  targetPreview_ = new ImageView(targetBox);
+  targetPreview_->setObjectName("targetPreview");
+  targetLayout->addWidget(screens_);
+  targetLayout->addWidget(targetPreview_, 1);
+
+  auto* runDock = dock(tr("Run"), "runDock", runPanel_, Qt::LeftDockWidgetArea);
+  auto* paramDock = dock(tr("Parameters"), "parametersDock", parameters_, Qt::LeftDockWidgetArea);
+  auto* jogDock = dock(tr("Jog"), "jogDock", jog_, Qt::LeftDockWidgetArea);
+  tabifyDockWidget(runDock, paramDock);
+  tabifyDockWidget(paramDock, jogDock);
+  runDock->raise();
+  auto* camDock = dock(tr("Camera"), "cameraDock", camera_, Qt::RightDockWidgetArea);
+  auto* targetDock = dock(tr("Target"), "targetDock", targetBox, Qt::RightDockWidgetArea);
+  splitDockWidget(camDock, targetDock, Qt::Vertical);
+
+  connect(runPanel_, &RunPanel::startRequested, this, [this] {
+    QString error;
+    if (!startRun(&error)) QMessageBox::warning(this, tr("Start"), error);
+  });
+  connect(runPanel_, &RunPanel::pauseRequested, controller_, &RunController::pause);
+  connect(runPanel_, &RunPanel::resumeRequested, controller_, &RunController::resume);
+  connect(runPanel_, &RunPanel::stopRequested, controller_, &RunController::stop);
+  connect(runPanel_, &RunPanel::eStopRequested, controller_, &RunController::eStop);
+  connect(runPanel_, &RunPanel::resetEStopRequested, controller_, &RunController::resetEStop);
+  connect(runPanel_, &RunPanel::loadProfileRequested, this, &MainWindow::chooseProfile);
+  connect(runPanel_, &RunPanel::pathChanged, this, [this](const PathPlan& plan) {
+    std::vector<QPointF> pts;
+    pts.reserve(plan.points.size());
+    for (const PathPoint& p : plan.points) pts.emplace_back(p.xUm, p.yUm);
+    pathPlot_->setDesiredPath(pts);
+  });
+  // The run panel built its default path before the connection: push it once.
+  emit runPanel_->pathChanged(runPanel_->path());
+
+  connect(parameters_, &ParametersPanel::applyRequested, this, [this](const ControllerParams& p) {
+    controller_->setController(p);
+    parameters_->setStatus(controller_->hasSession() ? tr("sent to the loop (applied at the next tick)")
+                                                     : tr("stored; used by the next run"));
+  });
+  connect(jog_, &JogPanel::jogRequested, this, [this](Axis axis, double delta) {
+    const Status s = controller_->jog(axis, delta);
+    if (!s) statusBar()->showMessage(QString::fromStdString(s.error().message), 4000);
+  });
+  connect(screens_, &ScreenChooser::showTargetRequested, targetWindow_, &TargetWindow::showOn);
+  connect(screens_, &ScreenChooser::hideTargetRequested, targetWindow_, &QWidget::hide);
+}
+
+void MainWindow::buildMenus() {
+  QMenu* file = menuBar()->addMenu(tr("&File"));
+  file->addAction(tr("Load &profile…"), this, &MainWindow::chooseProfile);
+  file->addAction(tr("Export &plots…"), this, &MainWindow::exportAllPlots);
+  file->addSeparator();
+  file->addAction(tr("&Quit"), QKeySequence::Quit, this, &QWidget::close);
+  QMenu* run = menuBar()->addMenu(tr("&Run"));
+  run->addAction(tr("&Start"), this, [this] {
+    QString error;
+    if (!startRun(&error)) QMessageBox::warning(this, tr("Start"), error);
+  });
+  run->addAction(tr("&Pause"), controller_, &RunController::pause);
+  run->addAction(tr("&Resume"), controller_, &RunController::resume);
+  run->addAction(tr("S&top"), controller_, &RunController::stop);
+  run->addAction(tr("&E-stop (Esc)"), controller_, &RunController::eStop);
+  run->addAction(tr("Reset e-stop"), controller_, &RunController::resetEStop);
+  QMenu* view = menuBar()->addMenu(tr("&View"));
+  for (QDockWidget* d : findChildren<QDockWidget*>()) view->addAction(d->toggleViewAction());
+  view->addSeparator();
+  view->addAction(tr("Identify screens"), this, [this] { screens_->identify(); });
+}
+
+const Setup& MainWindow::setup() const { return controller_->setup(); }
+
+bool MainWindow::loadProfile(const QString& file, QString* error) {
+  try {
+    LoadedProfile loaded = mtp::loadProfile(std::filesystem::path(file.toStdString()));
+    controller_->setSetup(loaded.setup);
+    profileName_ = QFileInfo(file).fileName();
+    applySetup();
+    return true;
+  } catch (const ConfigError& e) {
+    if (error) *error = tr("profile %1 refused: %2").arg(file, QString::fromUtf8(e.what()));
+    return false;
+  }
+}
+
+void MainWindow::applySetup() {
+  runPanel_->setProfileName(profileName_);
+  QString cal;
+  try {
+    cal = QString::fromStdString(calibrationStatusText(setup().document));
+  } catch (const ConfigError& e) {
+    cal = tr("calibrations unreadable: %1").arg(QString::fromUtf8(e.what()));
+  }
+  status_->setCalibration(cal);
+  status_->setSimulation(true);
+  // Idle target: the cross-hairs at the LCD centre, so the window and preview show something real.
+  const LcdGeometry& lcd = setup().lcd;
+  displayLayout_ = setup().target;
+  shownTarget_.reset();
+  const TargetPlacement idle = startTarget(lcd);
+  showTarget(idle);
+  // The camera at rest: the start target under the principal point.
+  startPlacement_ = idle;
+  restartMonitor();
+  TickSample atRest;
+  atRest.target = idle;
+  submitMonitor(atRest);
+}
+
+void MainWindow::chooseProfile() {
+  const QString file = QFileDialog::getOpenFileName(this, tr("Load profile"), QString(), tr("Profiles (*.json)"));
+  if (file.isEmpty()) return;
+  QString error;
+  if (!loadProfile(file, &error)) QMessageBox::warning(this, tr("Profile"), error);
+}
+
+bool MainWindow::startRun(QString* error) {
+  RunConfig config = runPanel_->config();
+  config.predictor = parameters_->predictor();
+  runConfig_ = config;
+  displayLayout_ = setup().target;
+  displayLayout_.offsetCode.enabled = config.protocol == CommandProtocol::DigitalCode;
+  shownTarget_.reset();
+  restartMonitor();
+  pathPlot_->clear();
+  velocityPlot_->clear();
+  predictorPlot_->clear();
+  voltagePlot_->clear();
+  haveRunStart_ = false;
+  haveLastPlotted_ = false;
+  firstTargetUm_.reset();
+  eSum2_ = 0;
+  eCount_ = 0;
+  activeReplots_ = 0;
+  activeWallS_ = 0;
+  const Status s = controller_->start(config);
+  if (!s) {
+    if (error) *error = QString::fromStdString(s.error().message);
+    statusBar()->showMessage(tr("start refused: %1").arg(QString::fromStdString(s.error().message)), 10000);
+    return false;
+  }
+  jog_->setEnabled(false);
+  return true;
+}
+
+void MainWindow::onTicks(const std::vector<TickSample>& ticks) {
+  if (ticks.empty()) return;
+  if (!haveRunStart_) {
+    runStartNs_ = ticks.front().tNs;
+    haveRunStart_ = true;
+  }
+  if (!firstTargetUm_) {
+    startPlacement_ = startTarget(setup().lcd);
+    firstTargetUm_ = targetReferenceUm(setup().lcd, setup().target.pattern, startPlacement_);
+  }
+  const Eigen::Vector2d ref0 = *firstTargetUm_;
+  const Eigen::Vector2d ref = targetReferenceUm(setup().lcd, setup().target.pattern, ticks.back().target);
+  for (const TickSample& t : ticks) {
+    if (haveLastPlotted_ && t.tNs - lastPlotted_.tNs < kPlotStepNs) continue;
+    const double tS = double(t.tNs - runStartNs_) * 1e-9;
+    pathPlot_->appendActual(tS, t.truth.x, t.truth.y);
+    if (haveLastPlotted_) {
+      const double dt = double(t.tNs - lastPlotted_.tNs) * 1e-9;
+      velocityPlot_->append(0, tS, (t.truth.x - lastPlotted_.truth.x) / dt);
+      velocityPlot_->append(1, tS, (t.truth.y - lastPlotted_.truth.y) / dt);
+      velocityPlot_->append(2, tS, (t.desired.x - lastPlotted_.desired.x) / dt);
+      velocityPlot_->append(3, tS, (t.desired.y - lastPlotted_.desired.y) / dt);
+    }
+    predictorPlot_->append(0, tS, t.correction.x);
+    predictorPlot_->append(1, tS, t.correction.y);
+    if (runConfig_.feedback == FeedbackSource::Vision) {
+      // eq. 6.16–6.18: ē = s − ŝ, with the true relative position s = x̄ = x_target − x_stage (eq. 6.1,
+      // minus the code offset for the digital-code protocol) from the simulation's truth.
+      const Eigen::Vector2d target = targetReferenceUm(setup().lcd, setup().target.pattern, t.target) - ref0;
+      const double ex = target.x() - t.target.codeOffsetXUm - t.truth.x - t.feedback.x;
+      const double ey = target.y() - t.target.codeOffsetYUm - t.truth.y - t.feedback.y;
+      predictorPlot_->append(2, tS, ex);
+      predictorPlot_->append(3, tS, ey);
+      eSum2_ += ex * ex + ey * ey;
+      ++eCount_;
+    }
+    voltagePlot_->append(0, tS, t.voltage[0]);
+    voltagePlot_->append(1, tS, t.voltage[1]);
+    voltagePlot_->append(2, tS, t.voltage[2]);
+    lastPlotted_ = t;
+    haveLastPlotted_ = true;
+  }
+  const double tS = double(ticks.back().tNs - runStartNs_) * 1e-9;
+  const Eigen::Vector2d rel = ref - *firstTargetUm_;
+  pathPlot_->appendTarget(tS, rel.x(), rel.y());
+  showTarget(ticks.back().target);
+  submitMonitor(ticks.back());
+}
+
+void MainWindow::onFrames(const std::vector<FrameSample>&) {}
+
+long long MainWindow::monitorFrames() const { return camera_->framesShown(); }
+
+void MainWindow::restartMonitor() {
+  monitor_ = std::make_unique<CameraMonitor>(setup(), displayLayout_);
+  connect(monitor_.get(), &CameraMonitor::frameReady, camera_, &CameraPanel::showFrame);
+  lastMonitorNs_ = 0;
+}
+
+void MainWindow::submitMonitor(const TickSample& t) {
+  if (!monitor_ || (lastMonitorNs_ != 0 && t.tNs - lastMonitorNs_ < kMonitorStepNs)) return;
+  lastMonitorNs_ = t.tNs;
+  monitor_->submit(MonitorScene{.truth = t.truth, .shown = t.target, .start = startPlacement_, .exposureNs = t.tNs});
+}
+
+void MainWindow::showTarget(const TargetPlacement& placement) {
+  if (shownTarget_ && *shownTarget_ == placement) return;
+  auto lcd = rasterizeTarget(setup().lcd, displayLayout_, placement);
+  if (!lcd) {
+    statusBar()->showMessage(tr("target: %1").arg(QString::fromStdString(lcd.error().message)), 5000);
+    return;
+  }
+  shownTarget_ = placement;
+  const QImage image = toQImage(*lcd);
+  targetWindow_->setTargetImage(image);
+  targetPreview_->setImage(image);
+  if (!targetPreview_->userMoved()) {
+    const Eigen::Vector2d ref = targetReferenceUm(setup().lcd, displayLayout_.pattern, placement);
+    targetPreview_->centerOn(QPointF(ref.x() / setup().lcd.pitchHUm - 0.5, ref.y() / setup().lcd.pitchVUm - 0.5),
+                             kPreviewZoom);
+  }
+}
+
+void MainWindow::onProgress(const RunProgress& p) {
+  runPanel_->showProgress(p);
+  status_->showProgress(p);
+  const bool active = p.state == RunState::Running;
+  jog_->setEnabled(!active);
+}
+
+void MainWindow::onRunEnded(const RunSummary& s) {
+  lastSummary_ = s;
+  jog_->setEnabled(true);
+  QString faults;
+  for (const Fault f : s.faults) faults += QString::fromStdString(toString(f)) + ' ';
+  statusBar()->showMessage(tr("run %1: max dev %2 µm, rms %3 µm, %4 s%5")
+                               .arg(QString::fromStdString(toString(s.finalState)))
+                               .arg(s.maxDevUm, 0, 'f', 2)
+                               .arg(s.rmsDevUm, 0, 'f', 2)
+                               .arg(s.completionS, 0, 'f', 1)
+                               .arg(faults.isEmpty() ? QString() : tr(", faults: %1").arg(faults.trimmed())),
+                           0);
+}
+
+double MainWindow::runRepaintRateHz() const { return activeWallS_ > 0 ? activeReplots_ / activeWallS_ : 0.0; }
+
+double MainWindow::plottedPredictorErrorRmsUm() const { return eCount_ ? std::sqrt(eSum2_ / double(eCount_)) : 0.0; }
+
+void MainWindow::refreshPlots() {
+  ++refreshCount_;
+  const std::int64_t now = std::chrono::duration_cast<std::chrono::nanoseconds>(
+                               std::chrono::steady_clock::now().time_since_epoch()).count();
+  if (controller_->active() && lastRefreshWallNs_ != 0) activeWallS_ += double(now - lastRefreshWallNs_) * 1e-9;
+  lastRefreshWallNs_ = now;
+  pathPlot_->refresh();
+  velocityPlot_->refresh();
+  predictorPlot_->refresh();
+  voltagePlot_->refresh();
+}
+
+void MainWindow::exportAllPlots() {
+  const QString dir = QFileDialog::getExistingDirectory(this, tr("Export plots to"));
+  if (dir.isEmpty()) return;
+  QStringList failed;
+  const std::pair<LivePlot*, const char*> plots[] = {
+      {pathPlot_, "path"}, {velocityPlot_, "velocity"}, {predictorPlot_, "predictor_error"}, {voltagePlot_, "voltage"}};
+  for (const auto& [plot, name] : plots) {
+    for (const char* ext : {"png", "pdf", "csv"}) {
+      const QString file = QStringLiteral("%1/%2.%3").arg(dir, QString::fromLatin1(name), QString::fromLatin1(ext));
+      if (!plot->exportTo(file)) failed << file;
+    }
+  }
+  if (!failed.isEmpty()) QMessageBox::warning(this, tr("Export"), tr("could not write:\n%1").arg(failed.join('\n')));
+  else statusBar()->showMessage(tr("plots exported to %1").arg(dir), 6000);
+}
 
 void MainWindow::closeEvent(QCloseEvent* event) {
+  controller_->stop();
+  targetWindow_->close();
   QSettings settings;
   settings.setValue("mainWindow/geometry", saveGeometry());
   settings.setValue("mainWindow/state", saveState());

@@ -11,12 +11,11 @@ PathPlot::PathPlot(QWidget* parent) : LivePlot(tr("XY path"), parent) {
   plot_->yAxis->setLabel(tr("y [µm]"));
   desired_ = new QCPCurve(plot_->xAxis, plot_->yAxis);
   desired_->setName(tr("desired"));
-  desired_->setPen(QPen(QColor(150, 150, 150), 1.0, Qt::DashLine));
+  desired_->setPen(QPen(QColor(120, 120, 120, 140), 5.0));
   target_ = new QCPCurve(plot_->xAxis, plot_->yAxis);
   target_->setName(tr("target on LCD"));
-  target_->setPen(QPen(QColor(230, 150, 0), 1.0));
-  target_->setLineStyle(QCPCurve::lsNone);
-  target_->setScatterStyle(QCPScatterStyle(QCPScatterStyle::ssDot, QColor(230, 150, 0), 3));
+  target_->setPen(QPen(QColor(230, 140, 0), 1.0));
+  target_->setScatterStyle(QCPScatterStyle(QCPScatterStyle::ssCircle, QColor(230, 140, 0), 3));
   actual_ = new QCPCurve(plot_->xAxis, plot_->yAxis);
   actual_->setName(tr("actual"));
   actual_->setPen(QPen(QColor(20, 90, 220), 1.5));

@@ -26,6 +26,10 @@ class ImageView : public QWidget {
   double zoom() const { return zoom_; }
   void setZoom(double zoom, QPointF anchorWidget);
   void fitToWindow();
+  /// Shows image point `imagePx` at the widget centre with `zoom` (stops following the window size).
+  void centerOn(QPointF imagePx, double zoom);
+  /// True once the user zoomed or panned by hand (owners then stop re-centring).
+  bool userMoved() const { return userMoved_; }
   /// Widget position → image coordinates (px, pixel centres at integers).
   QPointF toImage(QPointF widgetPos) const;
   QPointF toWidget(QPointF imagePos) const;
@@ -56,6 +60,7 @@ class ImageView : public QWidget {
   QPoint dragStart_;
   QPointF dragOrigin_;
   bool dragging_ = false;
+  bool userMoved_ = false;
 };
 
 }  // namespace mtp

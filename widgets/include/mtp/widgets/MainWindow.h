@@ -1,25 +1,135 @@
 #pragma once
-// The workbench main window: docks for the camera view, plots, run panel and parameters
-// (issue "workbench GUI"). GUI thread only: it paints and reacts; workers do the rest.
+// The workbench main window (issue "workbench GUI"): plots in the centre; docks for the camera view,
+// the target preview + screen chooser, the run panel, parameters and jog; the status bar with the
+// SIMULATION/HARDWARE badge and rates. GUI thread only: it paints and reacts; the runtime's threads
+// do the work (DESIGN.md "Threads and time"). Geometry and dock state persist through QSettings.
 
 #include <QMainWindow>
+#include <QString>
+#include <cstdint>
+#include <memory>
+#include <optional>
 
-class QLabel;
+#include "mtp/io/Setup.h"
+#include "mtp/runtime/FrameSample.h"
+#include "mtp/runtime/RunConfig.h"
+#include "mtp/runtime/RunProgress.h"
+#include "mtp/runtime/RunSummary.h"
+#include "mtp/runtime/TickSample.h"
 
 namespace mtp {
 
-/// Top-level window of mtp-workbench; geometry and dock state persist through QSettings.
+class CameraMonitor;
+class CameraPanel;
+class ImageView;
+class JogPanel;
+class ParametersPanel;
+class PathPlot;
+class RunController;
+class RunPanel;
+class RunStatusWidget;
+class ScreenChooser;
+class TargetWindow;
+class TimePlot;
+
+/// Top-level window of mtp-workbench.
 class MainWindow : public QMainWindow {
   Q_OBJECT
  public:
+  /// Plot refresh rate while a run is active (the GUI drains at RunController::kDrainHz).
+  static constexpr int kPlotHz = 30;
+  /// Plot history kept, s.
+  static constexpr double kPlotWindowS = 60.0;
+
   explicit MainWindow(QWidget* parent = nullptr);
   ~MainWindow() override;
+
+  /// Loads a profile (schema migration + validation); false and a message box-free error in
+  /// `error` when it is refused (the previous profile stays active).
+  bool loadProfile(const QString& file, QString* error = nullptr);
+  const Setup& setup() const;
+  /// Starts a run with the run panel's configuration; false + `error` when refused.
+  bool startRun(QString* error = nullptr);
+
+  RunController* controller() const { return controller_; }
+  RunPanel* runPanel() const { return runPanel_; }
+  ParametersPanel* parametersPanel() const { return parameters_; }
+  JogPanel* jogPanel() const { return jog_; }
+  PathPlot* pathPlot() const { return pathPlot_; }
+  TimePlot* velocityPlot() const { return velocityPlot_; }
+  TimePlot* predictorPlot() const { return predictorPlot_; }
+  TimePlot* voltagePlot() const { return voltagePlot_; }
+  CameraPanel* cameraPanel() const { return camera_; }
+  TargetWindow* targetWindow() const { return targetWindow_; }
+  ScreenChooser* screenChooser() const { return screens_; }
+  RunStatusWidget* statusWidget() const { return status_; }
+  /// Summary of the last finished run (empty before the first).
+  const std::optional<RunSummary>& lastSummary() const { return lastSummary_; }
+  /// GUI repaint ticks counted by the refresh timer (for the ≥ 30 repaints/s check).
+  long long refreshCount() const { return refreshCount_; }
+  /// Replots of the velocity plot actually painted (≥ 30/s during a run is the target).
+  long long replotCount() const { return replotCount_; }
+  /// Velocity-plot replots per wall-clock second while the last run was active.
+  double runRepaintRateHz() const;
+  /// RMS of the plotted true predictor error ē (eq. 6.16–6.18), planar, µm (0 before a run).
+  double plottedPredictorErrorRmsUm() const;
+  /// Camera-monitor frames shown in the camera dock.
+  long long monitorFrames() const;
 
  protected:
   void closeEvent(QCloseEvent* event) override;
 
  private:
-  QLabel* modeBadge_ = nullptr;
+  void buildDocks();
+  void buildMenus();
+  void onTicks(const std::vector<TickSample>& ticks);
+  void onFrames(const std::vector<FrameSample>& frames);
+  void onProgress(const RunProgress& progress);
+  void onRunEnded(const RunSummary& summary);
+  void refreshPlots();
+  void showTarget(const TargetPlacement& placement);
+  void applySetup();
+  void chooseProfile();
+  void exportAllPlots();
+  void restartMonitor();
+  void submitMonitor(const TickSample& t);
+
+  RunController* controller_ = nullptr;
+  RunPanel* runPanel_ = nullptr;
+  ParametersPanel* parameters_ = nullptr;
+  JogPanel* jog_ = nullptr;
+  PathPlot* pathPlot_ = nullptr;
+  TimePlot* velocityPlot_ = nullptr;
+  TimePlot* predictorPlot_ = nullptr;
+  TimePlot* voltagePlot_ = nullptr;
+  CameraPanel* camera_ = nullptr;
+  ImageView* targetPreview_ = nullptr;
+  ScreenChooser* screens_ = nullptr;
+  TargetWindow* targetWindow_ = nullptr;
+  RunStatusWidget* status_ = nullptr;
+  class QTimer* refreshTimer_ = nullptr;
+
+  QString profileName_;
+  std::int64_t runStartNs_ = 0;
+  bool haveRunStart_ = false;
+  std::int64_t lastPlotNs_ = 0;
+  TickSample lastPlotted_;
+  bool haveLastPlotted_ = false;
+  std::optional<TargetPlacement> shownTarget_;
+  std::optional<Eigen::Vector2d> firstTargetUm_;
+  std::optional<RunSummary> lastSummary_;
+  long long refreshCount_ = 0;
+  long long replotCount_ = 0;
+  long long activeReplots_ = 0;
+  double activeWallS_ = 0;
+  std::int64_t lastRefreshWallNs_ = 0;
+  double eSum2_ = 0;
+  long long eCount_ = 0;
+  std::unique_ptr<CameraMonitor> monitor_;
+  TargetLayout displayLayout_;      ///< layout as drawn (offset code on for the digital-code protocol)
+  RunConfig runConfig_;             ///< configuration of the current / last run
+  TargetPlacement startPlacement_;  ///< target at the start of the run (under the principal point)
+  std::int64_t lastMonitorNs_ = 0;
 };
 
 }  // namespace mtp

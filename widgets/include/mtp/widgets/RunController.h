@@ -1,0 +1,72 @@
+#pragma once
+// GUI-side owner of one RunSession (core/runtime). The session's own threads run the 1 kHz control
+// loop and the vision role; this object only forwards commands (all non-blocking, applied by the
+// runtime at its next tick boundary) and drains the session's SPSC queues kDrainHz times a second
+// on the GUI thread, handing the samples to the widgets as signals. Lives on the GUI thread.
+
+#include <QObject>
+#include <QTimer>
+#include <memory>
+#include <vector>
+
+#include "mtp/io/Setup.h"
+#include "mtp/runtime/RunSession.h"
+
+namespace mtp {
+
+/// Start / pause / resume / stop / e-stop / parameters / jog, and the 50 Hz drain of a RunSession.
+class RunController : public QObject {
+  Q_OBJECT
+ public:
+  static constexpr int kDrainHz = 50;
+
+  explicit RunController(const Setup& setup, QObject* parent = nullptr);
+  ~RunController() override;
+
+  void setSetup(const Setup& setup);
+  const Setup& setup() const { return setup_; }
+
+  /// Creates and starts a session; error (and nothing started) when the config is refused or the
+  /// e-stop is latched.
+  Status start(const RunConfig& config);
+  void pause();
+  void resume();
+  void stop();
+  /// Emergency stop: forwarded immediately; latched (start refused) until resetEStop().
+  void eStop();
+  void resetEStop();
+  bool eStopLatched() const { return eStopLatched_; }
+  /// New controller parameters; reaches the loop at its next tick (the safe point).
+  void setController(const ControllerParams& params);
+  const ControllerParams& controller() const { return controller_; }
+  /// Jog one axis (µm, rad for θ); refused while a run is active.
+  Status jog(Axis axis, double delta);
+
+  bool hasSession() const { return session_ != nullptr; }
+  bool active() const;
+  RunProgress progress() const { return progress_; }
+  RunSession* session() const { return session_.get(); }
+  /// Drains the queues once (the timer calls this; tests may too).
+  void drain();
+
+ signals:
+  void ticksDrained(const std::vector<mtp::TickSample>& ticks);
+  void framesDrained(const std::vector<mtp::FrameSample>& frames);
+  void progressChanged(const mtp::RunProgress& progress);
+  void runEnded(const mtp::RunSummary& summary);
+  void eStopChanged(bool latched);
+  void message(const QString& text);
+
+ private:
+  Setup setup_;
+  ControllerParams controller_;
+  std::unique_ptr<RunSession> session_;
+  QTimer drainTimer_;
+  RunProgress progress_;
+  bool eStopLatched_ = false;
+  bool endReported_ = true;
+  std::vector<TickSample> tickBuf_;
+  std::vector<FrameSample> frameBuf_;
+};
+
+}  // namespace mtp
