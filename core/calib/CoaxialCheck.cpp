@@ -237,6 +237,7 @@ Result<CalibrationReport> CoaxialCheck::makeReport() const {
   axis.x.push_back(fit->centre.x());
   axis.y.push_back(fit->centre.y());
   plot.series = {meas, circ, axis, ppS};
+  plot.equalAspect = true;
   r.plots.push_back(plot);
   r.profileValues["optics.rotation_axis_offset_px"] = {off.x(), off.y()};
   r.figures = r.result;

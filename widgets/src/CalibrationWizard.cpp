@@ -9,6 +9,8 @@
 #include <QTabWidget>
 #include <QTimer>
 #include <QVBoxLayout>
+#include <algorithm>
+#include <cmath>
 #include <functional>
 #include <qcustomplot.h>
 
@@ -93,6 +95,19 @@ QCustomPlot* makePlot(const CalibrationPlot& p) {
     const QCPRange r = ax->range();
     const double pad = r.size() > 0 ? 0.06 * r.size() : 1.0;
     ax->setRange(r.lower - pad, r.upper + pad);
+  }
+  if (p.equalAspect) {
+    // Same units per pixel on both axes: widen whichever axis is more compressed, about its centre.
+    QObject::connect(plot, &QCustomPlot::afterLayout, plot, [plot] {
+      const QRect r = plot->axisRect()->rect();
+      if (r.width() <= 0 || r.height() <= 0) return;
+      const double ux = plot->xAxis->range().size() / r.width();
+      const double uy = plot->yAxis->range().size() / r.height();
+      QCPAxis* widen = ux < uy ? plot->xAxis : plot->yAxis;
+      const double units = std::max(ux, uy) * (ux < uy ? r.width() : r.height());
+      const double c = widen->range().center();
+      if (std::abs(widen->range().size() - units) > 1e-9 * units) widen->setRange(c - units / 2, c + units / 2);
+    });
   }
   plot->replot();
   return plot;
@@ -330,7 +345,7 @@ void CalibrationWizard::showResults() {
   resultStatus_->setText(report_->profileValues.empty()
                              ? tr("A check: Accept records nothing in the profile.")
                              : tr("Accept writes: %1").arg(QString::fromStdString(report_->profileValues.dump())));
-  setState(ResultsPage, CalibrationStepState::Running);
+  setState(ResultsPage, CalibrationStepState::ToDo);  // awaiting Accept / Retry
   static_cast<CalibrationWizardPage*>(page(ResultsPage))->refresh();
 }
 

@@ -25,6 +25,7 @@ struct CalibrationPlot {
   std::string yLabel;
   std::vector<PlotSeries> series;
   bool logX = false;
+  bool equalAspect = false;  ///< same units per pixel on both axes (e.g. an image-plane circle)
   bool operator==(const CalibrationPlot&) const = default;
 };
 
