@@ -100,3 +100,51 @@ TEST(RunInfoCommand, RejectsDamagedAndForeignFiles) {
   EXPECT_EQ(b.status, 2);
   EXPECT_NE(b.out.find("does not exist"), std::string::npos) << b.out;
 }
+
+#include <sstream>
+
+#include "mtp/io/RunFileReader.h"
+
+TEST(RunInfoCommand, SimulateRunReopensWithTheSameData) {
+  const fs::path dir = tempDir();
+  const fs::path run = dir / "sim.mtprun";
+  const fs::path csv = dir / "sim.csv";
+  fs::remove(run);
+  // The virtual clock is deterministic: the same seed gives the same run in both outputs.
+  const Output a = runMtp("simulate --path line --seed 3 --out " + run.string());
+  ASSERT_EQ(a.status, 0) << a.out;
+  const Output b = runMtp("simulate --path line --seed 3 --out " + csv.string());
+  ASSERT_EQ(b.status, 0) << b.out;
+  const auto summary = nlohmann::json::parse(a.out.substr(a.out.rfind('{', a.out.find("\"ticks\""))));
+  auto reader = mtp::RunFileReader::open(run);
+  ASSERT_TRUE(reader.ok()) << reader.error().message;
+  EXPECT_EQ(reader->summary().status, mtp::RunStatus::Success);
+  EXPECT_EQ(reader->summary().samples, summary["ticks"].get<std::int64_t>());
+  EXPECT_EQ(reader->summary().frames, summary["frames"].get<std::int64_t>());
+  EXPECT_EQ(reader->summary().path_name, "line");
+  const auto ticks = *reader->ticks();
+  std::ifstream in(csv);
+  std::string line;
+  std::getline(in, line);  // header
+  std::size_t i = 0;
+  auto near = [](double a, double b) { return std::abs(a - b) <= 1e-6 + 1e-8 * std::abs(b); };
+  while (std::getline(in, line) && i < ticks.size()) {
+    std::vector<double> v;
+    std::stringstream ss(line);
+    std::string c;
+    while (std::getline(ss, c, ',')) v.push_back(std::stod(c));
+    ASSERT_GE(v.size(), 20u);
+    const mtp::TickRecord& t = ticks[i];
+    // CSV columns: t, desired x/y, ref x/y, model x/y, measured x/y, correction x/y, feedback x/y,
+    // true x/y/θ, volt x/y, encoder x/y (9 significant digits).
+    const double rec[] = {t.t_s,           t.x.desired_um,    t.y.desired_um,    t.x.reference_um,  t.y.reference_um,
+                          t.x.model_um,    t.y.model_um,      t.x.measured_um,   t.y.measured_um,   t.x.correction_um,
+                          t.y.correction_um, t.x.feedback_um, t.y.feedback_um,   t.x.true_um,       t.y.true_um,
+                          t.theta_true_rad, t.x.voltage_v,    t.y.voltage_v,     t.x.encoder_um,    t.y.encoder_um};
+    for (std::size_t k = 0; k < 20; ++k) {
+      ASSERT_TRUE(near(rec[k], v[k])) << "tick " << i << " column " << k << ": " << rec[k] << " vs " << v[k];
+    }
+    ++i;
+  }
+  EXPECT_EQ(i, ticks.size()) << "every tick of the CSV run is in the run file";
+}

@@ -95,6 +95,12 @@ void setupPlot(QCustomPlot& cp, const ReportPlot& p, int w, int h, double fontSc
       cp.yAxis->setRange(0, *std::max_element(s.y.begin(), s.y.end()) * 1.15);
     }
   }
+  // Marker lines (LSL/USL) stay inside the visible range.
+  for (const ReportLine& l : p.vlines) {
+    const QCPRange r = cp.xAxis->range();
+    const double pad = r.size() * 0.04;
+    cp.xAxis->setRange(std::min(r.lower, l.x - pad), std::max(r.upper, l.x + pad));
+  }
   for (const ReportLine& l : p.vlines) {
     auto* line = new QCPItemStraightLine(&cp);
     line->point1->setCoords(l.x, 0);
