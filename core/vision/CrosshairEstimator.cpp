@@ -19,6 +19,11 @@ namespace {
 
 using namespace detail;
 
+// Band half-width = kBandSigmas · (profile σ) + margin: wide enough to hold the line, narrow enough to keep
+// background noise (which enters the centroid weighted by its distance) out.
+constexpr double kBandSigmas = 2.0;
+constexpr double kBandMarginPx = 0.5;
+
 Result<PoseEstimate> fail(const char* code, std::string message) {
   return Result<PoseEstimate>::fail(code, std::move(message));
 }
@@ -241,9 +246,9 @@ Result<PoseEstimate> CrosshairEstimator::estimateImproved(const cv::Mat& img, Es
     theta += delta;
     const Eigen::Vector2d nA(-std::sin(theta), std::cos(theta)), nB(-std::cos(theta), -std::sin(theta));
     x0 += jf.sol[0] * nA + jf.sol[1] * nB;
-    hA = std::clamp(3.5 * sdA + 1.0, 2.5, h0);
-    hB = std::clamp(3.5 * sdB + 1.0, 2.5, h0);
-    converged = std::abs(delta) < 1e-7 && std::abs(jf.sol[0]) < 1e-4 && std::abs(jf.sol[1]) < 1e-4;
+    hA = std::clamp(kBandSigmas * sdA + kBandMarginPx, 2.5, h0);
+    hB = std::clamp(kBandSigmas * sdB + kBandMarginPx, 2.5, h0);
+    converged = std::abs(delta) < 1e-5 && std::abs(jf.sol[0]) < 2e-3 && std::abs(jf.sol[1]) < 2e-3;
     if (converged && pass >= 1) break;
   }
   const std::vector<char>& keepA = jf.keepA;

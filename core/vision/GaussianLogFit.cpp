@@ -25,7 +25,7 @@ Result<GaussianFit> fitGaussianLog(std::span<const double> x, std::span<const do
   }
   const Eigen::Vector3d abc = ata.ldlt().solve(aty);
   const double a = abc[0], b = abc[1], c = abc[2];
-  if (!(c < 0) || !std::isfinite(a) || !std::isfinite(b))
+  if (!(c < -1e-9) || !std::isfinite(a) || !std::isfinite(b))
     return Result<GaussianFit>::fail("bad_profile", "log-parabola is not concave: no Gaussian peak");
   GaussianFit g;  // eq. C.4
   g.sigma = std::sqrt(-1.0 / (2.0 * c));
