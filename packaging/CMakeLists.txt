@@ -19,9 +19,8 @@ set(CPACK_DEBIAN_PACKAGE_SHLIBDEPS ON)
 # (platform plugins, the SVG icon engine for the window/desktop icon).
 set(CPACK_DEBIAN_PACKAGE_DEPENDS "qt6-qpa-plugins, libqt6svg6")
 set(CPACK_DEBIAN_PACKAGE_RECOMMENDS "xvfb, xauth")
-set(CPACK_DEBIAN_PACKAGE_DESCRIPTION "${PROJECT_DESCRIPTION}
- MTP Workbench (mtp-workbench, GUI) and the mtp command-line tool: camera-measured pose of a
- dynamic LCD target, a 1 kHz position loop with a Smith predictor, calibration and reports;
- a built-in simulation runs everything without hardware.")
+set(CPACK_PACKAGE_DESCRIPTION "MTP Workbench (mtp-workbench, GUI) and the mtp command-line tool: camera-measured pose of a
+dynamic LCD target, a 1 kHz position loop with a Smith predictor, calibration and reports;
+a built-in simulation runs everything without hardware.")
 set(CPACK_STRIP_FILES ON)
 include(CPack)
