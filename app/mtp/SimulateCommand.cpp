@@ -9,8 +9,8 @@
 #include "CommandRegistry.h"
 #include "mtp/command/PathGenerators.h"
 #include "mtp/command/PathLoader.h"
-#include "mtp/io/RunFileWriter.h"
 #include "mtp/runtime/RunConfigProfile.h"
+#include "mtp/runtime/RunRecorder.h"
 #include "mtp/runtime/RunSession.h"
 #include "mtp/runtime/Simulation.h"
 
@@ -76,31 +76,6 @@ nlohmann::json summaryJson(const RunSummary& s, const RunConfig& cfg) {
   return j;
 }
 
-TickRecord toRecord(const TickSample& s, std::int64_t t0) {
-  TickRecord r;
-  r.t_s = static_cast<double>(s.tNs - t0) * 1e-9;
-  const double d[2] = {s.desired.x, s.desired.y}, ref[2] = {s.reference.x, s.reference.y},
-               mo[2] = {s.model.x, s.model.y}, me[2] = {s.measured.x, s.measured.y},
-               co[2] = {s.correction.x, s.correction.y}, fb[2] = {s.feedback.x, s.feedback.y},
-               tr[2] = {s.truth.x, s.truth.y};
-  for (int a = 0; a < 2; ++a) {
-    AxisTick& x = r.axis(a);
-    x.desired_um = d[a];
-    x.reference_um = ref[a];
-    x.model_um = mo[a];
-    x.measured_um = me[a];
-    x.correction_um = co[a];
-    x.feedback_um = fb[a];
-    x.voltage_v = s.voltage[static_cast<std::size_t>(a)];
-    x.encoder_um = s.encoder[static_cast<std::size_t>(a)];
-    x.true_um = tr[a];
-  }
-  r.theta_measured_rad = s.measured.theta;
-  r.theta_true_rad = s.truth.theta;
-  r.quality = s.quality;
-  return r;
-}
-
 Runner setup(CLI::App& sub) {
   auto o = std::make_shared<Options>();
   sub.add_option("--path", o->path, "hysteresis|line|circle|raster|FILE (.csv t_s,x_um,y_um[,theta_rad] or G-code)");
@@ -135,26 +110,19 @@ Runner setup(CLI::App& sub) {
     cfg.seed = o->seed;
     cfg.pacing = o->realtime ? Pacing::RealTime : Pacing::VirtualClock;
 
-    // Time series output.
-    std::unique_ptr<RunFileWriter> writer;
+    // Time series output: a run file through RunRecorder, or a CSV.
+    std::unique_ptr<RunRecorder> recorder;
     std::ofstream csv;
     const bool runFile = o->out.size() > 7 && o->out.substr(o->out.size() - 7) == ".mtprun";
     if (!o->out.empty()) {
       if (runFile) {
-        RunProvenance prov;
-        prov.program_version = MTP_VERSION;
-        prov.git_hash = MTP_GIT_HASH;
-        prov.kind = "trajectory";
-        prov.protocol = toString(cfg.protocol);
-        prov.path_name = cfg.path.name;
-        prov.profile = toJson(s);
-        prov.parameters = {{"vision", o->vision}, {"vision_hz", o->visionHz}, {"latency_ms", o->latencyMs},
-                           {"feedback", o->feedback}, {"predictor", o->predictor}, {"geometric_errors", o->geometric},
-                           {"seed", o->seed}, {"target_hz", o->targetHz}};
-        prov.simulated = true;
-        auto w = RunFileWriter::open(o->out, prov, RunFileWriterOptions{0.05, true});
-        if (!w.ok()) throw std::runtime_error(w.error().message);
-        writer = std::move(w).value();
+        const nlohmann::json params = {{"vision", o->vision},       {"vision_hz", o->visionHz},
+                                       {"latency_ms", o->latencyMs}, {"feedback", o->feedback},
+                                       {"predictor", o->predictor},  {"geometric_errors", o->geometric},
+                                       {"seed", o->seed},            {"target_hz", o->targetHz}};
+        auto r = RunRecorder::open(o->out, s, cfg, MTP_VERSION, MTP_GIT_HASH, params);
+        if (!r.ok()) throw std::runtime_error(r.error().message);
+        recorder = std::move(r).value();
       } else {
         csv.open(o->out);
         if (!csv) throw std::runtime_error("cannot write '" + o->out + "'");
@@ -167,7 +135,7 @@ Runner setup(CLI::App& sub) {
     std::int64_t t0 = -1;
     auto onTick = [&](const TickSample& t) {
       if (t0 < 0) t0 = t.tNs;
-      if (writer) writer->appendTick(toRecord(t, t0));
+      if (recorder) recorder->onTick(t);
       if (csv.is_open())
         csv << static_cast<double>(t.tNs - t0) * 1e-9 << ',' << t.desired.x << ',' << t.desired.y << ','
             << t.reference.x << ',' << t.reference.y << ',' << t.model.x << ',' << t.model.y << ','
@@ -177,17 +145,7 @@ Runner setup(CLI::App& sub) {
             << t.encoder[1] << ',' << t.target.stripeIndex << ',' << t.target.rowIndex << '\n';
     };
     auto onFrame = [&](const FrameSample& f) {
-      if (!writer) return;
-      FrameRecord r;
-      r.t_s = static_cast<double>(f.exposureMidNs - std::max<std::int64_t>(t0, 0)) * 1e-9;
-      r.ready_t_s = static_cast<double>(f.readyNs - std::max<std::int64_t>(t0, 0)) * 1e-9;
-      r.ok = f.valid;
-      r.x_um = f.measured.x;
-      r.y_um = f.measured.y;
-      r.theta_rad = f.measured.theta;
-      r.quality = f.quality;
-      if (!f.valid) r.error = f.parityError ? "parity_error" : "estimate_failed";
-      writer->appendFrame(r);
+      if (recorder) recorder->onFrame(f);
     };
 
     RunSummary summary;
@@ -218,13 +176,9 @@ Runner setup(CLI::App& sub) {
       drain();
       summary = rs.summary();
     }
-    if (writer) {
-      const RunStatus st = summary.completed ? RunStatus::Success
-                                             : (summary.faults.empty() ? RunStatus::Aborted : RunStatus::Failed);
-      std::string reason;
-      for (Fault f : summary.faults) reason += (reason.empty() ? "" : ",") + toString(f);
-      writer->appendEvent(summary.completionS, "info", summaryJson(summary, cfg).dump());
-      if (Status fs = writer->finish(st, reason); !fs.ok()) throw std::runtime_error(fs.error().message);
+    if (recorder) {
+      if (Status fs = recorder->finish(summary, summaryJson(summary, cfg)); !fs.ok())
+        throw std::runtime_error(fs.error().message);
     }
     printJsonLine(summaryJson(summary, cfg));
     return summary.faults.empty() ? 0 : 1;

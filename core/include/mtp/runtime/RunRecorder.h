@@ -1,0 +1,56 @@
+#pragma once
+// Records one closed-loop run into a run file (.mtprun, core/io RunFileWriter): every control tick,
+// every frame and the closing status. The same recorder serves `mtp simulate --out` and GUI runs.
+// Threads: onTick/onFrame may be called from any one thread (they only queue records; the writer's
+// own thread commits at least every 100 ms); finish() once, after the last sample.
+
+#include <cstdint>
+#include <filesystem>
+#include <memory>
+#include <string>
+
+#include "mtp/base/Result.h"
+#include "mtp/io/RunFileWriter.h"
+#include "mtp/io/Setup.h"
+#include "mtp/runtime/FrameSample.h"
+#include "mtp/runtime/RunConfig.h"
+#include "mtp/runtime/RunSummary.h"
+#include "mtp/runtime/TickSample.h"
+
+namespace mtp {
+
+/// Maps runtime samples to run-file records; times are seconds from the first tick.
+class RunRecorder {
+ public:
+  /// Opens `path` for a trajectory run of `cfg` with profile `setup`; `version`/`gitHash` are the
+  /// program's. `parameters` lands in the provenance as given.
+  static Result<std::unique_ptr<RunRecorder>> open(const std::filesystem::path& path, const Setup& setup,
+                                                   const RunConfig& cfg, const std::string& version,
+                                                   const std::string& gitHash, nlohmann::json parameters = {},
+                                                   bool overwrite = true);
+
+  void onTick(const TickSample& t);
+  void onFrame(const FrameSample& f);
+  /// An event ("estop", "parameter_change", "fault", …) at the time of the last tick.
+  void onEvent(const std::string& kind, const std::string& text);
+  /// Success when the path completed, failed (reason = the faults) or aborted otherwise;
+  /// `summaryJson` is stored as the closing event.
+  Status finish(const RunSummary& summary, const nlohmann::json& summaryJson);
+
+  /// The run-file record of tick `s` (t_s from `t0Ns`).
+  static TickRecord toRecord(const TickSample& s, std::int64_t t0Ns);
+  /// The run-file record of frame `f` (times from `t0Ns`).
+  static FrameRecord toRecord(const FrameSample& f, std::int64_t t0Ns);
+
+ private:
+  RunRecorder(std::unique_ptr<RunFileWriter> writer, const Setup& setup)
+      : writer_(std::move(writer)), lcd_(setup.lcd), pattern_(setup.target.pattern) {}
+  std::unique_ptr<RunFileWriter> writer_;
+  LcdGeometry lcd_;
+  TargetPattern pattern_;
+  std::int64_t t0Ns_ = -1;
+  double lastTS_ = 0;
+  TargetPlacement lastTarget_{-1, -1};
+};
+
+}  // namespace mtp
