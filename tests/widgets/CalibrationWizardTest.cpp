@@ -82,7 +82,9 @@ TEST(CalibrationWizard, EachWizardRunsToAcceptOnTheSimulation) {
 }
 
 TEST(CalibrationWizard, CancelMidMeasurementLeavesTheStageStopped) {
-  std::unique_ptr<CalibrationWizard> w(CalibrationWizard::simulated("friction", defaultSetup()));
+  CalibrationSettings many;
+  many.repeats = 200;  // ~40× the default run, so Cancel lands mid-measurement even on an idle machine
+  std::unique_ptr<CalibrationWizard> w(CalibrationWizard::simulated("friction", defaultSetup(), {}, {}, many));
   w->show();
   settle(*w);
   ASSERT_TRUE(nextEnabled(*w));

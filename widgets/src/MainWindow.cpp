@@ -24,12 +24,14 @@
 #include "mtp/io/ProfileCalibration.h"
 #include "mtp/io/ProfileFile.h"
 #include "mtp/target/TargetRasterizer.h"
+#include "mtp/widgets/CalibrationWizard.h"
 #include "mtp/widgets/CameraMonitor.h"
 #include "mtp/widgets/CameraPanel.h"
 #include "mtp/widgets/ImageView.h"
 #include "mtp/widgets/JogPanel.h"
 #include "mtp/widgets/ParametersPanel.h"
 #include "mtp/widgets/PathPlot.h"
+#include "mtp/widgets/ReportRenderer.h"
 #include "mtp/widgets/RunController.h"
 #include "mtp/widgets/RunPanel.h"
 #include "mtp/widgets/RunStatusWidget.h"
@@ -215,6 +217,23 @@ void MainWindow::buildMenus() {
   QMenu* file = menuBar()->addMenu(tr("&File"));
   file->addAction(tr("Load &profile…"), this, &MainWindow::chooseProfile);
   file->addAction(tr("Export &plots…"), this, &MainWindow::exportAllPlots);
+  file->addAction(tr("Export &report…"), this, [this] {
+    // A report of a recorded run (the last one by default): PDF, HTML or CSV by the file's suffix.
+    const QString run = QFileDialog::getOpenFileName(this, tr("Run file"),
+                                                     controller_->lastRunFile().isEmpty() ? controller_->runDirectory()
+                                                                                          : controller_->lastRunFile(),
+                                                     tr("MTP runs (*.mtprun)"));
+    if (run.isEmpty()) return;
+    const QString out = QFileDialog::getSaveFileName(this, tr("Export report"), QFileInfo(run).completeBaseName() + ".pdf",
+                                                     tr("PDF (*.pdf);;HTML (*.html);;CSV time series (*.csv)"));
+    if (out.isEmpty()) return;
+    const QString format = QFileInfo(out).suffix().toLower();
+    const Status st = ReportRenderer::exportRun(run, format.isEmpty() ? QStringLiteral("pdf") : format, out);
+    if (!st.ok())
+      QMessageBox::warning(this, tr("Export report"), QString::fromStdString(st.error().message));
+    else
+      statusBar()->showMessage(tr("report written: %1").arg(out), 8000);
+  });
   file->addSeparator();
   file->addAction(tr("&Quit"), QKeySequence::Quit, this, &QWidget::close);
   QMenu* run = menuBar()->addMenu(tr("&Run"));
@@ -227,6 +246,28 @@ void MainWindow::buildMenus() {
   run->addAction(tr("S&top"), controller_, &RunController::stop);
   run->addAction(tr("&E-stop (Esc)"), controller_, &RunController::eStop);
   run->addAction(tr("Reset e-stop"), controller_, &RunController::resetEStop);
+  QMenu* calib = menuBar()->addMenu(tr("&Calibration"));
+  const std::pair<const char*, QString> kinds[] = {{"camera_target", tr("&Camera && target…")},
+                                                   {"magnification", tr("&Magnification…")},
+                                                   {"friction", tr("&Friction threshold…")},
+                                                   {"sysid", tr("&System identification…")},
+                                                   {"coaxial", tr("&Principal point / coaxial check…")}};
+  for (const auto& [kind, label] : kinds) {
+    calib->addAction(label, this, [this, k = std::string(kind)] {
+      if (controller_->active()) {
+        QMessageBox::information(this, tr("Calibration"), tr("Stop the run before calibrating."));
+        return;
+      }
+      // On the built-in simulation (the only rig without hardware), on the current profile.
+      auto* w = CalibrationWizard::simulated(k, setup(), {}, profilePath_, {}, this);
+      w->setAttribute(Qt::WA_DeleteOnClose);
+      connect(w, &CalibrationWizard::calibrationAccepted, this, [this](const QString& id) {
+        if (!profilePath_.isEmpty()) loadProfile(profilePath_, nullptr);
+        statusBar()->showMessage(tr("calibration %1 accepted").arg(id), 8000);
+      });
+      w->show();
+    });
+  }
   QMenu* view = menuBar()->addMenu(tr("&View"));
   for (QDockWidget* d : findChildren<QDockWidget*>()) view->addAction(d->toggleViewAction());
   view->addSeparator();
@@ -240,6 +281,7 @@ bool MainWindow::loadProfile(const QString& file, QString* error) {
     LoadedProfile loaded = mtp::loadProfile(std::filesystem::path(file.toStdString()));
     controller_->setSetup(loaded.setup);
     profileName_ = QFileInfo(file).fileName();
+    profilePath_ = file;
     applySetup();
     return true;
   } catch (const ConfigError& e) {

@@ -1,12 +1,19 @@
 #include "mtp/widgets/RunController.h"
 
+#include <QDateTime>
+#include <QDir>
+#include <QStandardPaths>
+
 namespace mtp {
 
 namespace {
 bool isActive(RunState s) { return s == RunState::Running || s == RunState::Paused; }
 }  // namespace
 
-RunController::RunController(const Setup& setup, QObject* parent) : QObject(parent), setup_(setup) {
+RunController::RunController(const Setup& setup, QObject* parent)
+    : QObject(parent),
+      setup_(setup),
+      runDir_(QStandardPaths::writableLocation(QStandardPaths::AppDataLocation) + QStringLiteral("/runs")) {
   drainTimer_.setInterval(1000 / kDrainHz);
   connect(&drainTimer_, &QTimer::timeout, this, &RunController::drain);
   drainTimer_.start();
@@ -16,7 +23,29 @@ RunController::RunController(const Setup& setup, QObject* parent) : QObject(pare
 
 // The session's destructor requests its threads to stop and joins them (a stopped or e-stopped
 // session may keep its control thread alive for jogging, so wait() is not used here).
-RunController::~RunController() { session_.reset(); }
+RunController::~RunController() {
+  if (session_) session_->stop();
+  session_.reset();
+  finishRecording();  // a run still going when the window closes is recorded as aborted
+}
+
+namespace {
+nlohmann::json summaryJson(const RunSummary& s) {
+  nlohmann::json faults = nlohmann::json::array();
+  for (Fault f : s.faults) faults.push_back(toString(f));
+  return {{"max_dev_um", s.maxDevUm},        {"rms_dev_um", s.rmsDevUm}, {"completion_s", s.completionS},
+          {"completed", s.completed},        {"f_tp_hz", s.fTpHz},       {"f_vb_hz", s.fVbHz},
+          {"predictor_error_rms_um", s.predictorErrorRmsUm},               {"faults", faults}};
+}
+}  // namespace
+
+void RunController::finishRecording() {
+  if (!recorder_) return;
+  const RunSummary summary = session_ ? session_->summary() : RunSummary{};
+  if (Status st = recorder_->finish(summary, summaryJson(summary)); !st.ok())
+    emit message(tr("run file %1: %2").arg(runFile_, QString::fromStdString(st.error().message)));
+  recorder_.reset();
+}
 
 void RunController::setSetup(const Setup& setup) { setup_ = setup; }
 
@@ -27,18 +56,28 @@ Status RunController::start(const RunConfig& configIn) {
   if (active()) return Status::fail("run_active", "a run is already active");
   if (session_) {
     drain();
+    finishRecording();
     session_.reset();
   }
   RunConfig config = configIn;
   config.controller = controller_;
   auto created = RunSession::create(setup_, config);
   if (!created) return created.error();
+  // Every run is recorded (nothing lost): no run without its run file.
+  if (!QDir().mkpath(runDir_)) return Status::fail("run_file", "cannot create the run folder " + runDir_.toStdString());
+  const QString file = runDir_ + QStringLiteral("/run-%1.mtprun")
+                                     .arg(QDateTime::currentDateTimeUtc().toString(QStringLiteral("yyyyMMdd-HHmmss-zzz")));
+  auto rec = RunRecorder::open(file.toStdString(), setup_, config, MTP_VERSION, MTP_GIT_HASH, {}, false);
+  if (!rec) return rec.error();
   session_ = std::move(created.value());
   const Status started = session_->start();
   if (!started) {
     session_.reset();
+    (void)rec.value()->finish(RunSummary{}, nlohmann::json{{"error", started.error().message}});
     return started;
   }
+  recorder_ = std::move(rec.value());
+  runFile_ = file;
   endReported_ = false;
   progress_ = session_->progress();
   emit progressChanged(progress_);
@@ -60,6 +99,7 @@ void RunController::stop() {
 
 void RunController::eStop() {
   if (session_) session_->eStop();
+  if (recorder_) recorder_->onEvent("estop", "operator e-stop");
   if (!eStopLatched_) {
     eStopLatched_ = true;
     emit eStopChanged(true);
@@ -79,6 +119,7 @@ void RunController::resetEStop() {
 void RunController::setController(const ControllerParams& params) {
   controller_ = params;
   if (session_) session_->setController(params);
+  if (recorder_) recorder_->onEvent("parameter_change", "controller parameters changed");
 }
 
 Status RunController::jog(Axis axis, double delta) {
@@ -95,6 +136,10 @@ void RunController::drain() {
   frameBuf_.clear();
   session_->ticks().drain(tickBuf_);
   session_->frames().drain(frameBuf_);
+  if (recorder_) {
+    for (const TickSample& t : tickBuf_) recorder_->onTick(t);
+    for (const FrameSample& f : frameBuf_) recorder_->onFrame(f);
+  }
   if (!tickBuf_.empty()) emit ticksDrained(tickBuf_);
   if (!frameBuf_.empty()) emit framesDrained(frameBuf_);
   const RunProgress p = session_->progress();
@@ -105,6 +150,7 @@ void RunController::drain() {
   // Ended: finished, stopped or faulted (an e-stopped session keeps its control thread for jogging).
   if (!endReported_ && !isActive(p.state) && p.state != RunState::Idle) {
     endReported_ = true;
+    finishRecording();
     emit runEnded(session_->summary());
   }
 }

@@ -110,6 +110,7 @@ class MainWindow : public QMainWindow {
   class QTimer* refreshTimer_ = nullptr;
 
   QString profileName_;
+  QString profilePath_;  ///< file of the loaded profile ("" = built-in default); calibrations save into it
   std::int64_t runStartNs_ = 0;
   bool haveRunStart_ = false;
   std::int64_t lastPlotNs_ = 0;

@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "mtp/io/Setup.h"
+#include "mtp/runtime/RunRecorder.h"
 #include "mtp/runtime/RunSession.h"
 
 namespace mtp {
@@ -26,8 +27,14 @@ class RunController : public QObject {
   void setSetup(const Setup& setup);
   const Setup& setup() const { return setup_; }
 
-  /// Creates and starts a session; error (and nothing started) when the config is refused or the
-  /// e-stop is latched.
+  /// Folder every run is recorded into (a .mtprun per run; default: the app data folder's "runs").
+  void setRunDirectory(const QString& dir) { runDir_ = dir; }
+  const QString& runDirectory() const { return runDir_; }
+  /// Run file of the current or last run ("" before the first).
+  const QString& lastRunFile() const { return runFile_; }
+
+  /// Creates, records and starts a session; error (and nothing started) when the config is refused,
+  /// the run file cannot be created or the e-stop is latched.
   Status start(const RunConfig& config);
   void pause();
   void resume();
@@ -58,9 +65,14 @@ class RunController : public QObject {
   void message(const QString& text);
 
  private:
+  void finishRecording();
+
   Setup setup_;
   ControllerParams controller_;
   std::unique_ptr<RunSession> session_;
+  std::unique_ptr<RunRecorder> recorder_;
+  QString runDir_;
+  QString runFile_;
   QTimer drainTimer_;
   RunProgress progress_;
   bool eStopLatched_ = false;
