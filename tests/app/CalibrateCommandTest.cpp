@@ -1,7 +1,8 @@
 // `mtp calibrate`: the headless calibrations on the simulated truth; --save writes a calibration
 // record into the profile and --restore brings the previous one back; usage errors exit 2.
 #include <gtest/gtest.h>
-#include <sys/wait.h>
+
+#include "CliRun.h"
 #include <unistd.h>
 
 #include <array>
@@ -12,31 +13,11 @@
 #include <sstream>
 #include <string>
 
+using cli_test::Output;
+
 namespace {
 
-struct Output {
-  int status = -1;
-  std::string out;  // stdout only
-  nlohmann::json last;
-};
-
-Output runMtp(const std::string& args) {
-  Output o;
-  const std::string cmd = std::string(MTP_CLI) + " " + args + " 2>/dev/null";
-  FILE* p = popen(cmd.c_str(), "r");
-  if (!p) return o;
-  std::array<char, 4096> buf{};
-  std::size_t n = 0;
-  while ((n = fread(buf.data(), 1, buf.size(), p)) > 0) o.out.append(buf.data(), n);
-  const int st = pclose(p);
-  o.status = WIFEXITED(st) ? WEXITSTATUS(st) : -1;
-  std::istringstream in(o.out);
-  std::string line, lastLine;
-  while (std::getline(in, line))
-    if (!line.empty()) lastLine = line;
-  if (!lastLine.empty()) o.last = nlohmann::json::parse(lastLine, nullptr, false);
-  return o;
-}
+Output runMtp(const std::string& args) { return cli_test::runMtp(args, "2>/dev/null"); }
 
 std::filesystem::path tempProfile(const std::string& name) {
   const auto dir = std::filesystem::temp_directory_path() / ("mtp-calibrate-test-" + std::to_string(::getpid()));

@@ -1,33 +1,15 @@
 // `mtp margins`: one JSON object with the margins; usage errors exit 2 with a message.
 #include <gtest/gtest.h>
-#include <sys/wait.h>
+
+#include "CliRun.h"
 
 #include <array>
 #include <cstdio>
 #include <nlohmann/json.hpp>
 #include <string>
 
-namespace {
-
-struct Output {
-  int status = -1;
-  std::string out;
-};
-
-Output runMtp(const std::string& args) {
-  Output o;
-  const std::string cmd = std::string(MTP_CLI) + " " + args + " 2>&1";
-  FILE* p = popen(cmd.c_str(), "r");
-  if (!p) return o;
-  std::array<char, 4096> buf{};
-  std::size_t n = 0;
-  while ((n = fread(buf.data(), 1, buf.size(), p)) > 0) o.out.append(buf.data(), n);
-  const int st = pclose(p);
-  o.status = WIFEXITED(st) ? WEXITSTATUS(st) : -1;
-  return o;
-}
-
-}  // namespace
+using cli_test::Output;
+using cli_test::runMtp;
 
 TEST(MarginsCommand, PrintsReferenceMarginsForDelayedPlant) {
   // Reference: tests/core/analysis/margins_reference.py (K = 0.01, T = 0.25 s).

@@ -1,5 +1,7 @@
 // `mtp run-info`: one JSON object per run file; clear errors for damaged or foreign files.
 #include <gtest/gtest.h>
+
+#include "CliRun.h"
 #include <unistd.h>
 
 #include <array>
@@ -12,26 +14,12 @@
 
 namespace fs = std::filesystem;
 
+using cli_test::Output;
+using cli_test::runMtp;
+
 namespace {
 
-struct Output {
-  int status = -1;
-  std::string out;
-};
 
-/// Runs `mtp ARGS` (stderr merged into the output).
-Output runMtp(const std::string& args) {
-  Output o;
-  const std::string cmd = std::string(MTP_CLI) + " " + args + " 2>&1";
-  FILE* p = popen(cmd.c_str(), "r");
-  if (!p) return o;
-  std::array<char, 4096> buf{};
-  std::size_t n = 0;
-  while ((n = fread(buf.data(), 1, buf.size(), p)) > 0) o.out.append(buf.data(), n);
-  const int st = pclose(p);
-  o.status = WIFEXITED(st) ? WEXITSTATUS(st) : -1;
-  return o;
-}
 
 fs::path tempDir() {
   const fs::path d = fs::temp_directory_path() / ("mtp-runinfo-test-" + std::to_string(getpid()));

@@ -1,6 +1,7 @@
 // `mtp sysid --simulate`: ARX(2,1) from the simulated chirp as one JSON object.
 #include <gtest/gtest.h>
-#include <sys/wait.h>
+
+#include "CliRun.h"
 
 #include <array>
 #include <cmath>
@@ -8,27 +9,8 @@
 #include <nlohmann/json.hpp>
 #include <string>
 
-namespace {
-
-struct Output {
-  int status = -1;
-  std::string out;
-};
-
-Output runMtp(const std::string& args) {
-  Output o;
-  const std::string cmd = std::string(MTP_CLI) + " " + args + " 2>&1";
-  FILE* p = popen(cmd.c_str(), "r");
-  if (!p) return o;
-  std::array<char, 4096> buf{};
-  std::size_t n = 0;
-  while ((n = fread(buf.data(), 1, buf.size(), p)) > 0) o.out.append(buf.data(), n);
-  const int st = pclose(p);
-  o.status = WIFEXITED(st) ? WEXITSTATUS(st) : -1;
-  return o;
-}
-
-}  // namespace
+using cli_test::Output;
+using cli_test::runMtp;
 
 TEST(SysidCommand, RecoversDefaultPlantWithoutFriction) {
   const Output o = runMtp("sysid --simulate --friction off --seed 3");
