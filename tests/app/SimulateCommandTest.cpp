@@ -1,6 +1,7 @@
 // `mtp simulate`: last stdout line is the JSON summary; same seed → identical summary; usage and
 // path errors exit 2 with a message; --out writes CSV or a run file.
 #include <gtest/gtest.h>
+#include <unistd.h>
 #include <sys/wait.h>
 
 #include <array>
@@ -22,7 +23,11 @@ struct Output {
 
 Output runMtp(const std::string& args) {
   Output o;
-  const std::string errFile = (std::filesystem::temp_directory_path() / "mtp-simulate-test.err").string();
+  // One stderr file per call and process: ctest runs these tests in parallel processes.
+  static int calls = 0;
+  const std::string errFile = (std::filesystem::temp_directory_path() /
+                               ("mtp-simulate-test-" + std::to_string(::getpid()) + "-" + std::to_string(++calls) + ".err"))
+                                  .string();
   const std::string cmd = std::string(MTP_CLI) + " simulate " + args + " 2>" + errFile;
   FILE* p = popen(cmd.c_str(), "r");
   if (!p) return o;
@@ -35,6 +40,7 @@ Output runMtp(const std::string& args) {
   std::stringstream es;
   es << ef.rdbuf();
   o.err = es.str();
+  std::filesystem::remove(errFile);
   std::istringstream in(o.out);
   std::string line, lastLine;
   while (std::getline(in, line))
