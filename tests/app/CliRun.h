@@ -1,10 +1,16 @@
 #pragma once
-// Runs the built `mtp` (MTP_CLI) as a child process for the CLI integration tests.
+// Runs the built `mtp` (MTP_CLI) or another shell command as a child process for the CLI
+// integration tests. Each call is independent: ctest runs these tests in parallel processes, so any
+// temporary file is unique per process and per call.
 
 #include <sys/wait.h>
+#include <unistd.h>
 
 #include <array>
+#include <atomic>
 #include <cstdio>
+#include <filesystem>
+#include <fstream>
 #include <nlohmann/json.hpp>
 #include <sstream>
 #include <string>
@@ -15,13 +21,13 @@ namespace cli_test {
 struct Output {
   int status = -1;
   std::string out;
+  std::string err;      ///< stderr, only filled by runMtpSplit
   nlohmann::json last;  ///< last non-empty output line parsed as JSON (discarded value when not JSON)
 };
 
-/// `mtp ARGS REDIRECT`: by default stderr is merged into `out`; "2>/dev/null" keeps stdout only.
-inline Output runMtp(const std::string& args, const std::string& redirect = "2>&1") {
+/// `/bin/sh -c CMD`; stdout (and whatever CMD redirects into it) into `out`.
+inline Output runShell(const std::string& cmd) {
   Output o;
-  const std::string cmd = std::string(MTP_CLI) + " " + args + " " + redirect;
   FILE* p = popen(cmd.c_str(), "r");
   if (!p) return o;
   std::array<char, 4096> buf{};
@@ -34,6 +40,27 @@ inline Output runMtp(const std::string& args, const std::string& redirect = "2>&
   while (std::getline(in, line))
     if (!line.empty()) lastLine = line;
   if (!lastLine.empty()) o.last = nlohmann::json::parse(lastLine, nullptr, false);
+  return o;
+}
+
+/// `mtp ARGS REDIRECT`: by default stderr is merged into `out`; "2>/dev/null" keeps stdout only.
+inline Output runMtp(const std::string& args, const std::string& redirect = "2>&1") {
+  return runShell(std::string(MTP_CLI) + " " + args + " " + redirect);
+}
+
+/// `mtp ARGS` with stdout in `out` and stderr in `err`, kept apart.
+inline Output runMtpSplit(const std::string& args) {
+  static std::atomic<int> calls{0};
+  const std::filesystem::path errFile =
+      std::filesystem::temp_directory_path() /
+      ("mtp-cli-test-" + std::to_string(::getpid()) + "-" + std::to_string(++calls) + ".err");
+  Output o = runMtp(args, "2>'" + errFile.string() + "'");
+  std::ifstream ef(errFile);
+  std::stringstream es;
+  es << ef.rdbuf();
+  o.err = es.str();
+  std::error_code ec;
+  std::filesystem::remove(errFile, ec);
   return o;
 }
 

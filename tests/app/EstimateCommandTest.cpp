@@ -1,8 +1,8 @@
 // `mtp estimate` as a child process: JSON Lines contract, input order, exit codes.
 #include <gtest/gtest.h>
 
-#include <array>
-#include <cstdio>
+#include "CliRun.h"
+
 #include <filesystem>
 #include <nlohmann/json.hpp>
 #include <sstream>
@@ -11,22 +11,7 @@
 
 namespace {
 
-struct CliRun {
-  int status = -1;
-  std::string out;
-};
-
-CliRun run(const std::string& args) {
-  CliRun r;
-  const std::string cmd = std::string(MTP_CLI) + " " + args + " 2>/dev/null";
-  FILE* p = popen(cmd.c_str(), "r");
-  if (!p) return r;
-  std::array<char, 4096> buf{};
-  while (fgets(buf.data(), buf.size(), p)) r.out += buf.data();
-  const int st = pclose(p);
-  r.status = WIFEXITED(st) ? WEXITSTATUS(st) : -1;
-  return r;
-}
+cli_test::Output run(const std::string& args) { return cli_test::runMtp(args, "2>/dev/null"); }
 
 std::vector<nlohmann::json> lines(const std::string& s) {
   std::vector<nlohmann::json> v;
@@ -42,7 +27,7 @@ TEST(EstimateCommand, PrintsOneObjectPerImageInInputOrder) {
   if (!std::filesystem::exists(kData)) GTEST_SKIP() << "no shared data";
   const auto a = (kData / "crosshair/crosshair_003.png").string(), b = (kData / "bad/black.png").string(),
              c = (kData / "crosshair/crosshair_001.png").string(), missing = std::string("/nonexistent/frame.png");
-  const CliRun r = run("estimate --setup " + (kData / "crosshair/setup.json").string() + " " + a + " " + b + " " + c + " " + missing);
+  const cli_test::Output r = run("estimate --setup " + (kData / "crosshair/setup.json").string() + " " + a + " " + b + " " + c + " " + missing);
   EXPECT_EQ(r.status, 0);
   const auto v = lines(r.out);
   ASSERT_EQ(v.size(), 4u);
@@ -63,7 +48,7 @@ TEST(EstimateCommand, PrintsOneObjectPerImageInInputOrder) {
 
 TEST(EstimateCommand, CheckerMethodAndUsageErrors) {
   if (!std::filesystem::exists(kData)) GTEST_SKIP() << "no shared data";
-  const CliRun r = run("estimate --method checker " + (kData / "checker/checker_000.png").string());
+  const cli_test::Output r = run("estimate --method checker " + (kData / "checker/checker_000.png").string());
   EXPECT_EQ(r.status, 0);
   const auto v = lines(r.out);
   ASSERT_EQ(v.size(), 1u);

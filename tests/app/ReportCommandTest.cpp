@@ -2,8 +2,8 @@
 #include <gtest/gtest.h>
 #include <unistd.h>
 
-#include <array>
-#include <cstdio>
+#include "CliRun.h"
+
 #include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
@@ -13,24 +13,10 @@ namespace fs = std::filesystem;
 
 namespace {
 
-struct Output {
-  int status = -1;
-  std::string out;
-};
+using cli_test::Output;
 
-Output run(const std::string& cmd) {
-  Output o;
-  FILE* p = popen((cmd + " 2>&1").c_str(), "r");
-  if (!p) return o;
-  std::array<char, 4096> buf{};
-  std::size_t n = 0;
-  while ((n = fread(buf.data(), 1, buf.size(), p)) > 0) o.out.append(buf.data(), n);
-  const int st = pclose(p);
-  o.status = WIFEXITED(st) ? WEXITSTATUS(st) : -1;
-  return o;
-}
-
-Output mtp(const std::string& args) { return run(std::string(MTP_CLI) + " " + args); }
+Output run(const std::string& cmd) { return cli_test::runShell(cmd + " 2>&1"); }
+Output mtp(const std::string& args) { return cli_test::runMtp(args); }
 
 fs::path tempDir() {
   const fs::path d = fs::temp_directory_path() / ("mtp-report-cli-" + std::to_string(getpid()));

@@ -1,11 +1,8 @@
 // `mtp simulate`: last stdout line is the JSON summary; same seed → identical summary; usage and
 // path errors exit 2 with a message; --out writes CSV or a run file.
 #include <gtest/gtest.h>
-#include <unistd.h>
-#include <sys/wait.h>
+#include "CliRun.h"
 
-#include <array>
-#include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
@@ -14,40 +11,9 @@
 
 namespace {
 
-struct Output {
-  int status = -1;
-  std::string out;
-  std::string err;
-  nlohmann::json last;
-};
+using cli_test::Output;
 
-Output runMtp(const std::string& args) {
-  Output o;
-  // One stderr file per call and process: ctest runs these tests in parallel processes.
-  static int calls = 0;
-  const std::string errFile = (std::filesystem::temp_directory_path() /
-                               ("mtp-simulate-test-" + std::to_string(::getpid()) + "-" + std::to_string(++calls) + ".err"))
-                                  .string();
-  const std::string cmd = std::string(MTP_CLI) + " simulate " + args + " 2>" + errFile;
-  FILE* p = popen(cmd.c_str(), "r");
-  if (!p) return o;
-  std::array<char, 4096> buf{};
-  std::size_t n = 0;
-  while ((n = fread(buf.data(), 1, buf.size(), p)) > 0) o.out.append(buf.data(), n);
-  const int st = pclose(p);
-  o.status = WIFEXITED(st) ? WEXITSTATUS(st) : -1;
-  std::ifstream ef(errFile);
-  std::stringstream es;
-  es << ef.rdbuf();
-  o.err = es.str();
-  std::filesystem::remove(errFile);
-  std::istringstream in(o.out);
-  std::string line, lastLine;
-  while (std::getline(in, line))
-    if (!line.empty()) lastLine = line;
-  if (!lastLine.empty()) o.last = nlohmann::json::parse(lastLine, nullptr, false);
-  return o;
-}
+Output runMtp(const std::string& args) { return cli_test::runMtpSplit("simulate " + args); }
 
 TEST(SimulateCommand, PrintsTheSummaryWithAllKeysAndIsReproducible) {
   const Output a = runMtp("--path line --vision model --seed 3");
