@@ -1,10 +1,62 @@
 #include "mtp/io/Setup.h"
 
+#include <algorithm>
 #include <fstream>
+#include <iterator>
 
 #include "mtp/io/JsonFields.h"
 
 namespace mtp {
+namespace {
+
+// "target.offset_code" (embedded digital code, chapter 6, Table 6.1; layout in target/OffsetCode.h):
+// {"enabled", "x_start_dx", "x_start_dy", "y_start_dx", "y_start_dy" (whole LCD pixels from the
+// intersection pixel), "x_word_bits", "y_word_bits", "step_um" (µm per code unit), "intensity"
+// (0-255)}; every key optional, absent keys keep the defaults. The step must leave at least one
+// code per axis (step < stripe pitch H/3 and < V).
+OffsetCodeLayout readOffsetCode(const JsonFields& target, const LcdGeometry& lcd) {
+  OffsetCodeLayout c;
+  if (!target.has("offset_code")) return c;
+  const JsonFields o = target.object("offset_code");
+  static const char* const kKeys[] = {"enabled",     "x_start_dx",  "x_start_dy", "y_start_dx", "y_start_dy",
+                                      "x_word_bits", "y_word_bits", "step_um",    "intensity"};
+  for (auto it = o.json().begin(); it != o.json().end(); ++it) {
+    if (std::none_of(std::begin(kKeys), std::end(kKeys), [&](const char* k) { return it.key() == k; }))
+      throw ConfigError(o.keyPath(it.key()), "unknown offset-code key (known: enabled, x_start_dx, x_start_dy, "
+                                             "y_start_dx, y_start_dy, x_word_bits, y_word_bits, step_um, intensity)");
+  }
+  auto cell = [&](const char* key, int fallback) {
+    if (!o.has(key)) return fallback;
+    const int v = o.integer(key);
+    if (v < -64 || v > 64) throw ConfigError(o.keyPath(key), "expected a whole number of LCD pixels in [-64, 64], got " + std::to_string(v));
+    return v;
+  };
+  auto bits = [&](const char* key, int fallback) {
+    if (!o.has(key)) return fallback;
+    const int v = o.integer(key);
+    if (v < 1 || v > 16) throw ConfigError(o.keyPath(key), "expected 1 to 16 word bits, got " + std::to_string(v));
+    return v;
+  };
+  c.enabled = o.boolean("enabled", c.enabled);
+  c.xStartDx = cell("x_start_dx", c.xStartDx);
+  c.xStartDy = cell("x_start_dy", c.xStartDy);
+  c.yStartDx = cell("y_start_dx", c.yStartDx);
+  c.yStartDy = cell("y_start_dy", c.yStartDy);
+  c.xWordBits = bits("x_word_bits", c.xWordBits);
+  c.yWordBits = bits("y_word_bits", c.yWordBits);
+  c.stepUm = o.positive("step_um", c.stepUm);
+  if (c.stepUm >= lcd.stripePitchUm() || c.stepUm >= lcd.pitchVUm)
+    throw ConfigError(o.keyPath("step_um"), "must be smaller than the stripe pitch (H/3) and the row pitch V, so "
+                                            "that at least one code exists per axis");
+  if (o.has("intensity")) {
+    const int v = o.integer("intensity");
+    if (v < 0 || v > 255) throw ConfigError(o.keyPath("intensity"), "expected a level 0-255, got " + std::to_string(v));
+    c.intensity = v;
+  }
+  return c;
+}
+
+}  // namespace
 
 Setup parseSetup(const nlohmann::json& doc) {
   const JsonFields root(doc, "");
@@ -56,6 +108,7 @@ Setup parseSetup(const nlohmann::json& doc) {
   } else if (s.target.pattern == TargetPattern::Crosshair) {
     s.target.referenceElements = TargetLayout{}.referenceElements;
   }
+  s.target.offsetCode = readOffsetCode(target, s.lcd);
   return s;
 }
 
@@ -90,6 +143,14 @@ nlohmann::json toJson(const Setup& s) {
   nlohmann::json refs = nlohmann::json::array();
   for (const auto& r : s.target.referenceElements) refs.push_back({r[0], r[1]});
   doc["target"]["reference_elements"] = refs;
+  const OffsetCodeLayout& c = s.target.offsetCode;
+  if (!(c == OffsetCodeLayout{}) || doc["target"].contains("offset_code")) {
+    doc["target"]["offset_code"] = {{"enabled", c.enabled},         {"x_start_dx", c.xStartDx},
+                                    {"x_start_dy", c.xStartDy},     {"y_start_dx", c.yStartDx},
+                                    {"y_start_dy", c.yStartDy},     {"x_word_bits", c.xWordBits},
+                                    {"y_word_bits", c.yWordBits},   {"step_um", c.stepUm},
+                                    {"intensity", c.intensity}};
+  }
   return doc;
 }
 

@@ -4,6 +4,7 @@
 
 #include <filesystem>
 #include <fstream>
+#include <unistd.h>
 
 #include "mtp/io/ConfigError.h"
 
@@ -100,8 +101,65 @@ TEST(SetupLoader, ImpossibleValuesAreNamed) {
 
 TEST(SetupLoader, UnreadableAndMalformedFilesAreRefused) {
   EXPECT_THROW(loadSetup("/nonexistent/setup.json"), ConfigError);
-  const auto tmp = std::filesystem::temp_directory_path() / "mtp_setup_malformed.json";
+  const auto tmp = std::filesystem::temp_directory_path() /
+                   ("mtp_setup_malformed_" + std::to_string(::getpid()) + ".json");  // ctest runs in parallel
   std::ofstream(tmp) << "{\"camera\": ";
   EXPECT_THROW(loadSetup(tmp), ConfigError);
   std::filesystem::remove(tmp);
+}
+
+TEST(SetupLoader, ReadsTheOffsetCodeLayout) {
+  EXPECT_EQ(parseSetup(validDoc()).target.offsetCode, OffsetCodeLayout{}) << "absent: the defaults";
+  json d = validDoc();
+  d["target"]["offset_code"] = {{"enabled", true}, {"x_start_dx", 4},  {"x_start_dy", -8},   {"y_start_dx", -9},
+                                {"y_start_dy", 3},  {"x_word_bits", 6}, {"y_word_bits", 8}, {"step_um", 1.5},
+                                {"intensity", 200}};
+  const mtp::Setup s = parseSetup(d);
+  const OffsetCodeLayout& c = s.target.offsetCode;
+  EXPECT_TRUE(c.enabled);
+  EXPECT_EQ(c.xStartDx, 4);
+  EXPECT_EQ(c.xStartDy, -8);
+  EXPECT_EQ(c.yStartDx, -9);
+  EXPECT_EQ(c.yStartDy, 3);
+  EXPECT_EQ(c.xWordBits, 6);
+  EXPECT_EQ(c.yWordBits, 8);
+  EXPECT_DOUBLE_EQ(c.stepUm, 1.5);
+  EXPECT_EQ(c.intensity, 200);
+  // The layout drives what is drawn: the X start marker sits in column x_start_dx.
+  auto word = encodeOffset(30.0, 60.0, s.lcd, c);
+  ASSERT_TRUE(word.ok()) << word.error().message;
+  EXPECT_EQ(word->xCode, 20);  // 30 µm / 1.5 µm
+  for (const OffsetCodeCell& cell : offsetCodeCells(*word, c)) {
+    if (cell.axis == OffsetCodeAxis::X && cell.role == OffsetCodeRole::Start) {
+      EXPECT_EQ(cell.dx, 4);
+    }
+  }
+  // Round trip through toJson, and a partial object keeps the other defaults.
+  EXPECT_EQ(parseSetup(toJson(s)).target.offsetCode, c);
+  d = validDoc();
+  d["target"]["offset_code"] = {{"x_start_dx", 4}};
+  OffsetCodeLayout expected;
+  expected.xStartDx = 4;
+  EXPECT_EQ(parseSetup(d).target.offsetCode, expected);
+  EXPECT_EQ(parseSetup(toJson(parseSetup(d))).target.offsetCode, expected);
+}
+
+TEST(SetupLoader, BadOffsetCodeValuesAreNamed) {
+  const std::pair<json, std::string> cases[] = {
+      {json("on"), "target.offset_code"},
+      {json{{"enabled", "yes"}}, "target.offset_code.enabled"},
+      {json{{"x_start_dx", 2.5}}, "target.offset_code.x_start_dx"},
+      {json{{"y_start_dy", 1000}}, "target.offset_code.y_start_dy"},
+      {json{{"x_word_bits", 0}}, "target.offset_code.x_word_bits"},
+      {json{{"y_word_bits", 40}}, "target.offset_code.y_word_bits"},
+      {json{{"step_um", -3}}, "target.offset_code.step_um"},
+      {json{{"step_um", 98.0}}, "target.offset_code.step_um"},  // not below the stripe pitch 294/3
+      {json{{"intensity", 300}}, "target.offset_code.intensity"},
+      {json{{"stepum", 3}}, "target.offset_code.stepum"},  // a misspelt key is not silently ignored
+  };
+  for (const auto& [value, key] : cases) {
+    json d = validDoc();
+    d["target"]["offset_code"] = value;
+    EXPECT_EQ(errorKey(d), key) << value.dump();
+  }
 }

@@ -1,6 +1,8 @@
 #pragma once
 // The optical setup (DESIGN.md "Contracts": camera, lcd, optics, target) as read from a setup or
-// profile JSON. Unknown keys are kept in `document` and written back unchanged.
+// profile JSON. Unknown keys are kept in `document` and written back unchanged. Besides the
+// DESIGN.md contract keys, "target.offset_code" sets the embedded offset code's layout
+// (OffsetCodeLayout: enabled, x/y_start_dx/dy, x/y_word_bits, step_um, intensity; Table 6.1).
 
 #include <filesystem>
 #include <nlohmann/json.hpp>
