@@ -519,18 +519,26 @@ Result<std::unique_ptr<LoopCore>> LoopCore::create(const Setup& setup, const Run
     }
   }
   m.stage = std::make_unique<SimulatedStageDriver>(sp);
-  const MotorParams mp = motorFromArx(sp.x.model.arx);
+  // The controller's knowledge of the plant (velocity feed-forward and Ĝ) is the configured,
+  // possibly calibrated, model; the simulated plant above keeps its own parameters.
+  const MotorParams mp = motorFromArx(config.model.x);
   m.kvUmPerSPerV = sp.x.outputPerRad * mp.betaRadPerS2PerV / mp.alphaPerS;
-  m.kvRadPerSPerV = sp.theta.outputPerRad * mp.betaRadPerS2PerV / mp.alphaPerS;
+  const MotorParams mpTheta = motorFromArx(sp.x.model.arx);
+  m.kvRadPerSPerV = sp.theta.outputPerRad * mpTheta.betaRadPerS2PerV / mpTheta.alphaPerS;
 
   const AxisGains* gains[3] = {&config.controller.x, &config.controller.y, &config.controller.theta};
   for (int a = 0; a < 3; ++a) {
     SmithPredictorParams pp;
-    pp.model = a < 2 ? sp.x.model : sp.theta.model;
+    pp.model = sp.theta.model;
+    if (a < 2) pp.model = PlantModel{PlantModelKind::Arx, a == 0 ? config.model.x : config.model.y, {}};
     pp.dtS = m.dt;
     // X/Y: the model output is the axis position (x̄ = x_target − x_offset − x̂_pos); θ: the angle.
     pp.outputPerRad = a < 2 ? sp.x.outputPerRad : sp.theta.outputPerRad;
-    pp.variant = config.controller.encoderAidedModel ? PredictorVariant::EncoderAided : PredictorVariant::Linear;
+    // The friction threshold is calibrated for X and Y only; θ keeps the linear model.
+    pp.variant = config.controller.encoderAidedModel ? PredictorVariant::EncoderAided
+                 : a < 2                              ? config.model.variant
+                                                      : PredictorVariant::Linear;
+    pp.frictionThresholdV = config.model.frictionThresholdV;
     const double maxDelay = config.latencyS + 2.0 / std::max(config.visionHz, 0.01) + 1.0;
     pp.historyTicks = static_cast<int>(std::min(2e6, std::max(4096.0, maxDelay * config.controlHz)));
     m.ax[a].predictor = SmithPredictor(pp);

@@ -1,9 +1,31 @@
 #include "mtp/runtime/RunConfigProfile.h"
 
+#include <cmath>
+
 #include "mtp/io/JsonFields.h"
 
 namespace mtp {
 namespace {
+
+// "stage.<axis>.arx": {"a1", "a2", "b0", "dt_s"} as the sysid calibration writes it (eq. 5.8:
+// a1, a2 dimensionless, b0 in rad/V per sample, dt_s in s). Absent keys keep `model`'s value. The
+// model must be the motor of eq. 5.9 (α, β > 0): 0 < a2 < 1 and b0 > 0; a1 ≈ −1 − a2 is not
+// enforced (a fitted a1 is free) but must lie in [−3, 0].
+void readArx(const JsonFields& stage, const std::string& axis, ArxParams& model) {
+  if (!stage.has(axis)) return;
+  const JsonFields a = stage.object(axis);
+  if (!a.has("arx")) return;
+  const JsonFields arx = a.object("arx");
+  ArxParams m = model;
+  m.a1 = arx.inRange("a1", -3.0, 0.0, m.a1);
+  m.a2 = arx.number("a2", m.a2);
+  if (!(m.a2 > 0 && m.a2 < 1))
+    throw ConfigError(arx.keyPath("a2"), "must lie in (0, 1) for a motor model (eq. 5.9: a2 = 1/(1 + αΔt)), found " +
+                                             std::to_string(m.a2));
+  m.b0 = arx.positive("b0", m.b0);
+  m.dtS = arx.inRange("dt_s", 1e-6, 1.0, m.dtS);
+  model = m;
+}
 
 void readGains(const JsonFields& c, const std::string& key, AxisGains& g) {
   if (!c.has(key)) return;
@@ -28,6 +50,27 @@ RunConfig applyProfile(const Setup& setup, RunConfig cfg) {
   readGains(c, "x", cfg.controller.x);
   readGains(c, "y", cfg.controller.y);
   readGains(c, "theta", cfg.controller.theta);
+  // The controller's model Ĝ (calibrated by sysid and friction, see the header).
+  const JsonFields stage = root.object("stage", true);
+  readArx(stage, "x", cfg.model.x);
+  readArx(stage, "y", cfg.model.y);
+  const bool hasThreshold = c.has("friction_threshold_v");
+  if (hasThreshold) {
+    const double v = c.number("friction_threshold_v");
+    if (!(v > 0 && v < cfg.controller.saturationV))
+      throw ConfigError(c.keyPath("friction_threshold_v"),
+                        "must lie in (0, saturation_v = " + std::to_string(cfg.controller.saturationV) + ") V, found " +
+                            std::to_string(v));
+    cfg.model.frictionThresholdV = v;
+  }
+  const std::string variant =
+      c.choice("predictor_model", {"linear", "friction_threshold", "encoder_aided"},
+               cfg.controller.encoderAidedModel ? "encoder_aided" : hasThreshold ? "friction_threshold" : "linear");
+  cfg.model.variant = variant == "friction_threshold" ? PredictorVariant::FrictionThreshold
+                      : variant == "encoder_aided"    ? PredictorVariant::EncoderAided
+                                                      : PredictorVariant::Linear;
+  // encoder_aided_model stays the switch the loop reads; predictor_model may set or clear it.
+  if (c.has("predictor_model")) cfg.controller.encoderAidedModel = variant == "encoder_aided";
   const JsonFields s = root.object("safety", true);
   cfg.safety.followingErrorUm = s.inRange("following_error_um", 0, 1e9, cfg.safety.followingErrorUm);
   cfg.safety.visionLossS = s.inRange("vision_loss_s", 0, 1e6, cfg.safety.visionLossS);

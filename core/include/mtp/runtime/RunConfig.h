@@ -9,6 +9,8 @@
 
 #include "mtp/command/PathLimits.h"
 #include "mtp/command/PathPlan.h"
+#include "mtp/control/MotorModel.h"
+#include "mtp/control/SmithPredictor.h"
 
 namespace mtp {
 
@@ -49,6 +51,18 @@ struct ControllerParams {
   bool operator==(const ControllerParams&) const = default;
 };
 
+/// The controller's model of the stage: Ĝ of the Smith predictor (eq. 5.12) per stage axis and its
+/// low-speed variant (§ "Modeling and Operation at Low Speeds", Fig 6.22). Calibrations write it into
+/// the profile (stage.x|y.arx, controller.friction_threshold_v; RunConfigProfile.h reads it back).
+/// Fixed for a run. The simulated plant is not changed by it (that is the simulation's truth).
+struct PredictorModel {
+  ArxParams x;  ///< ARX(2,1) eq. 5.8 at its own dtS (eq. 5.10 by default); other periods via eq. 5.9
+  ArxParams y;
+  PredictorVariant variant = PredictorVariant::Linear;  ///< ControllerParams::encoderAidedModel overrides
+  double frictionThresholdV = 1.25;                      ///< V_th of the FrictionThreshold variant, V
+  bool operator==(const PredictorModel&) const = default;
+};
+
 /// Safety limits; a violation stops the run (drive to zero) and names the fault.
 struct SafetyLimits {
   double followingErrorUm = 1000;  ///< |feedback − command| allowed, µm (0 = off)
@@ -76,6 +90,7 @@ struct RunConfig {
   std::uint64_t seed = 1;
   Pacing pacing = Pacing::VirtualClock;
   ControllerParams controller;
+  PredictorModel model;                            ///< the controller's plant model Ĝ (calibrated)
   SafetyLimits safety;
   double settleS = 0.3;                 ///< after the path's end: time allowed to settle before completion
   double maxDurationS = 0.0;            ///< hard stop on simulated time; 0 = automatic (generous)
@@ -83,6 +98,10 @@ struct RunConfig {
   double modelNoiseRad = 2e-5;          ///< σ of θ noise for VisionMode::Model, rad
   double visionFailAfterS = 0.0;        ///< fault injection (simulation): no valid estimate from this
                                         ///< run time on (0 = never), for watchdog tests
+  std::string cameraSource;             ///< hardware camera for render vision (hw/CameraSource.h:
+                                        ///< device index, URL, video file, frame folder); "" = the
+                                        ///< synthetic camera. RunSession opens it; the stage stays simulated.
+  double cameraExposureS = 0.0;         ///< that camera's exposure time, s (mid-exposure stamp)
   bool operator==(const RunConfig&) const = default;
 };
 

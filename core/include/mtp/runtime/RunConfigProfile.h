@@ -1,9 +1,16 @@
 #pragma once
 // Reads the run-related sections of a profile into a RunConfig (configuration boundary: throws
 // ConfigError naming the dotted key). All keys optional; absent keys keep RunConfig's defaults.
-//   "controller": {"saturation_v", "encoder_aided_model",
+// The calibrated values reach the loop here: the sysid calibration's stage.x|y.arx become the
+// Smith predictor's model Ĝ (RunConfig::model), the friction calibration's
+// controller.friction_threshold_v its threshold V_th; with a threshold and no predictor_model the
+// predictor uses the friction-threshold variant (§ "Modeling and Operation at Low Speeds"),
+// encoder_aided_model = true still selects the encoder-aided one (eq. 6.14).
+//   "controller": {"saturation_v", "encoder_aided_model", "friction_threshold_v" (V, in (0, saturation_v)),
+//                  "predictor_model": "linear" | "friction_threshold" | "encoder_aided",
 //                  "x"|"y"|"theta": {"kp", "ti_s", "td_s", "derivative_filter_s", "integral_reset_um",
 //                                     "lead_s", "lag_s", "velocity_feedforward"}}
+//   "stage": {"x"|"y": {"arx": {"a1", "a2", "b0", "dt_s"}}}   (eq. 5.8; 0 < a2 < 1, b0 > 0, dt_s in s)
 //   "safety": {"following_error_um", "vision_loss_s", "travel_x_um", "travel_y_um",
 //              "max_speed_um_s", "max_accel_um_s2"}
 
@@ -12,7 +19,7 @@
 
 namespace mtp {
 
-/// `base` with the profile's "controller" and "safety" sections applied.
+/// `base` with the profile's "controller", "stage" (motor model) and "safety" sections applied.
 RunConfig applyProfile(const Setup& setup, RunConfig base = {});
 
 }  // namespace mtp
