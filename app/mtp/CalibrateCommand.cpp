@@ -3,14 +3,18 @@
 // runs a calibration procedure of core/calib (the same code the wizards run) on the simulated
 // bench whose truth the options set, and prints one JSON object as the last stdout line. --save
 // writes the result into the profile P with date, calibration id and the justifying figures; the
-// previous calibration stays restorable (`--restore KIND` undoes the active one).
+// previous calibration stays restorable (`--restore KIND` undoes the active one). --run-file
+// records the session (CalibrationRunFile, the wizards' code path): opened before anything moves,
+// closed with the result or with the failure / cancellation.
 #include <cmath>
 #include <iostream>
+#include <optional>
 
 #include "CliSupport.h"
 #include "CommandRegistry.h"
 #include "mtp/calib/CalibrationFactory.h"
 #include "mtp/calib/CalibrationProfile.h"
+#include "mtp/calib/CalibrationRunFile.h"
 #include "mtp/calib/CalibrationRunner.h"
 #include "mtp/calib/SimulatedRig.h"
 #include "mtp/io/ProfileFile.h"
@@ -98,17 +102,37 @@ int run(const Args& a) {
   settings.repeats = a.repeats;
   settings.axis = a.axis == "x" ? 0 : 1;
   auto procedure = makeCalibration(kind, sim.rig(), settings);
-  RunnerOptions ro;
-  if (a.progress) {
-    ro.progressEvery = 200;
-    ro.onProgress = [](const RunnerProgress& p) {
-      std::cerr << "\r" << static_cast<int>(p.fraction * 100) << " % " << p.phase << "        " << std::flush;
-    };
+  std::optional<CalibrationRunFile> runFile;
+  if (!a.runFile.empty()) {
+    CalibrationRunInfo info{kind, true, "mtp calibrate --simulate", MTP_VERSION, MTP_GIT_HASH,
+                            calibrationSettingsJson(settings)};
+    info.settings["seed"] = a.seed;
+    auto f = CalibrationRunFile::open(a.runFile, info, profile.setup, true);
+    if (!f) {
+      printJsonLine({{"ok", false}, {"kind", kind}, {"error", f.error().code}, {"message", f.error().message}});
+      return 1;
+    }
+    runFile.emplace(std::move(*f));
   }
+  RunnerOptions ro;
+  ro.progressEvery = 200;
+  ro.onProgress = [&](const RunnerProgress& p) {
+    if (runFile) runFile->phase(p.phase);
+    if (a.progress)
+      std::cerr << "\r" << static_cast<int>(p.fraction * 100) << " % " << p.phase << "        " << std::flush;
+  };
   auto report = runCalibration(*procedure, std::stop_token{}, ro);
   if (a.progress) std::cerr << "\n";
+  if (runFile) {
+    if (auto s = runFile->record(report); !s) {
+      printJsonLine({{"ok", false}, {"kind", kind}, {"error", s.error().code}, {"message", s.error().message}});
+      return 1;
+    }
+  }
   if (!report) {
-    printJsonLine({{"ok", false}, {"kind", kind}, {"error", report.error().code}, {"message", report.error().message}});
+    nlohmann::json fail{{"ok", false}, {"kind", kind}, {"error", report.error().code}, {"message", report.error().message}};
+    if (!a.runFile.empty()) fail["run_file"] = a.runFile;
+    printJsonLine(fail);
     return 1;
   }
   nlohmann::json out = report->result;
@@ -126,14 +150,7 @@ int run(const Args& a) {
                            {"b0", sim.stageParams().x.model.arx.b0}}}};
   out["summary"] = report->summary;
   if (profile.migration.migrated()) out["profile_migrated_from"] = profile.migration.fromVersion;
-  if (!a.runFile.empty()) {
-    auto s = writeCalibrationRun(a.runFile, *report, profile.setup, true, MTP_VERSION, MTP_GIT_HASH);
-    if (!s) {
-      printJsonLine({{"ok", false}, {"kind", kind}, {"error", s.error().code}, {"message", s.error().message}});
-      return 1;
-    }
-    out["run_file"] = a.runFile;
-  }
+  if (!a.runFile.empty()) out["run_file"] = a.runFile;
   if (a.save) {
     nlohmann::json doc = profile.setup.document;
     auto rec = acceptCalibration(doc, *report, "mtp calibrate --simulate", true);

@@ -102,6 +102,7 @@ struct RunFileWriter::Impl {
   bool closed = false;              // guarded by m (after finish: appends ignored)
   Status firstError = Ok{};         // guarded by m
   std::optional<Status> finishResult;
+  std::optional<nlohmann::json> finalParameters;  // owner thread
   std::thread thread;
 
   ~Impl() {
@@ -345,6 +346,10 @@ void RunFileWriter::appendEvent(double t_s, std::string kind, std::string text) 
   appendEvent(EventRecord{t_s, std::move(kind), std::move(text)});
 }
 
+void RunFileWriter::setFinalParameters(nlohmann::json parameters) {
+  if (!impl_->finishResult) impl_->finalParameters = std::move(parameters);
+}
+
 Status RunFileWriter::flush() {
   std::unique_lock lock(impl_->m);
   if (impl_->finishResult) return *impl_->finishResult;
@@ -363,6 +368,16 @@ Status RunFileWriter::finish(RunStatus status, const std::string& reason) {
   impl_->stopThread();  // drains everything queued before `closed`
   Status result = impl_->firstError;
   if (status == RunStatus::Running || status == RunStatus::Interrupted) status = RunStatus::Failed;
+  if (impl_->finalParameters) {
+    Statement up(impl_->db, "UPDATE run SET parameters = ? WHERE id = 1");
+    const std::string params = impl_->finalParameters->dump();
+    if (!up.ok() || sqlite3_bind_text(up.get(), 1, params.c_str(), -1, SQLITE_TRANSIENT) != SQLITE_OK ||
+        sqlite3_step(up.get()) != SQLITE_DONE) {
+      if (result.ok()) result = Status::fail("run_file_write", impl_->dbError("update parameters"));
+    } else {
+      impl_->provenance.parameters = *impl_->finalParameters;
+    }
+  }
   Status st = impl_->setStatus(status, reason, true);
   if (result.ok() && !st.ok()) result = st;
   impl_->insTick = {};

@@ -99,3 +99,33 @@ TEST(CalibrateCommand, UsageAndProfileErrorsExitTwo) {
   EXPECT_NE(all.find("newer"), std::string::npos) << all;
   std::filesystem::remove_all(profile.parent_path());
 }
+
+TEST(CalibrateCommand, RunFileRecordsTheSession) {
+  const auto dir = std::filesystem::temp_directory_path() / ("mtp-calibrate-run-" + std::to_string(::getpid()));
+  std::filesystem::create_directories(dir);
+  const std::string file = (dir / "friction.mtprun").string();
+  const Output o = runMtp("calibrate friction --simulate --repeats 1 --truth-breakaway-v 1.5 --run-file " + file);
+  ASSERT_EQ(o.status, 0) << o.out;
+  EXPECT_EQ(o.last.at("run_file"), file);
+  const Output info = runMtp("run-info " + file);
+  ASSERT_EQ(info.status, 0) << info.out;
+  EXPECT_EQ(info.last.at("status"), "success");
+  EXPECT_EQ(info.last.at("kind"), "calibration");
+  EXPECT_EQ(info.last.at("path"), "friction");
+  // The events carry the phases and the result; the parameters the headline numbers.
+  const std::string csv = (dir / "events.csv").string();
+  ASSERT_EQ(runMtp("report " + file + " --format csv --table events --out " + csv).status, 0);
+  std::ifstream in(csv);
+  std::stringstream s;
+  s << in.rdbuf();
+  EXPECT_NE(s.str().find("calibration_result"), std::string::npos);
+  EXPECT_NE(s.str().find(",phase,"), std::string::npos);
+  const std::string html = (dir / "report.html").string();
+  ASSERT_EQ(runMtp("report " + file + " --format html --out " + html).status, 0);
+  std::ifstream hin(html);
+  std::stringstream h;
+  h << hin.rdbuf();
+  EXPECT_NE(h.str().find("proposed_threshold_v"), std::string::npos) << "the result is in the run parameters";
+  std::error_code ec;
+  std::filesystem::remove_all(dir, ec);
+}

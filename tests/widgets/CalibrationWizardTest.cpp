@@ -1,15 +1,24 @@
 // The calibration wizards offscreen on the simulation: each runs to Accept, Cancel mid-way leaves
 // the stage stopped, Back/Next restarts cleanly. With MTP_SCREENSHOT_DIR set, each wizard's
 // results page is saved as a PNG (run under xvfb-run with QT_QPA_PLATFORM=xcb for real screenshots).
+// Every session is recorded into a run file (tests use a run folder unique per process).
 #include <gtest/gtest.h>
+
+#include <unistd.h>
 
 #include <QAbstractButton>
 #include <QApplication>
 #include <QDir>
+#include <QFileInfo>
+#include <QLabel>
 #include <QPixmap>
+#include <QStandardPaths>
 #include <chrono>
+#include <filesystem>
+#include <fstream>
 #include <thread>
 
+#include "mtp/io/RunFileReader.h"
 #include "mtp/widgets/CalibrationWizard.h"
 
 using namespace mtp;
@@ -23,6 +32,30 @@ CalibrationSettings quick() {
   s.angles = 4;
   s.crossCheck = true;
   return s;
+}
+
+/// A run folder of this test process (ctest runs test binaries in parallel); removed by the caller.
+QString runDir(const std::string& test) {
+  const auto d = std::filesystem::temp_directory_path() /
+                 ("mtp-wizard-runs-" + std::to_string(::getpid()) + "-" + test);
+  std::error_code ec;
+  std::filesystem::remove_all(d, ec);
+  return QString::fromStdString(d.string());
+}
+
+/// The wizard on the simulation, recording into `dir`.
+std::unique_ptr<CalibrationWizard> simulated(const std::string& kind, const QString& dir, const SimulationTruth& truth,
+                                             const CalibrationSettings& settings) {
+  std::unique_ptr<CalibrationWizard> w(CalibrationWizard::simulated(kind, defaultSetup(), truth, {}, settings));
+  w->setRunDirectory(dir);
+  return w;
+}
+
+/// Text of every label of the wizard's current page.
+QString pageText(CalibrationWizard& w) {
+  QString t;
+  for (QLabel* l : w.currentPage()->findChildren<QLabel*>()) t += l->text() + "\n";
+  return t;
 }
 
 void settle(CalibrationWizard& w) {
@@ -50,12 +83,13 @@ void screenshot(CalibrationWizard& w, const std::string& name) {
 }  // namespace
 
 TEST(CalibrationWizard, EachWizardRunsToAcceptOnTheSimulation) {
+  const QString dir = runDir("accept");
   for (const std::string kind : {"camera_target", "magnification", "friction", "sysid", "coaxial"}) {
     SimulationTruth truth;
     truth.invMagnification = 7.9;
     truth.friction = kind != "sysid";
     truth.rotationAxisOffsetPx = {3.0, -2.0};
-    std::unique_ptr<CalibrationWizard> w(CalibrationWizard::simulated(kind, defaultSetup(), truth, {}, quick()));
+    std::unique_ptr<CalibrationWizard> w = simulated(kind, dir, truth, quick());
     w->show();
     settle(*w);
     ASSERT_EQ(w->currentId(), CalibrationWizard::PreflightPage) << kind;
@@ -78,13 +112,17 @@ TEST(CalibrationWizard, EachWizardRunsToAcceptOnTheSimulation) {
     EXPECT_EQ(w->result(), QDialog::Accepted) << kind;
     ASSERT_TRUE(w->acceptedRecord().has_value()) << kind;
     EXPECT_EQ(activeCalibration(w->profileDocument(), kind)->id, w->acceptedRecord()->id) << kind;
+    EXPECT_TRUE(QFileInfo::exists(w->lastRunFile())) << kind;
   }
+  EXPECT_EQ(QDir(dir).entryList({"*.mtprun"}, QDir::Files).size(), 5) << "one run file per session";
+  QDir(dir).removeRecursively();
 }
 
 TEST(CalibrationWizard, CancelMidMeasurementLeavesTheStageStopped) {
   CalibrationSettings many;
   many.repeats = 200;  // ~40× the default run, so Cancel lands mid-measurement even on an idle machine
-  std::unique_ptr<CalibrationWizard> w(CalibrationWizard::simulated("friction", defaultSetup(), {}, {}, many));
+  const QString dir = runDir("cancel");
+  std::unique_ptr<CalibrationWizard> w = simulated("friction", dir, {}, many);
   w->show();
   settle(*w);
   ASSERT_TRUE(nextEnabled(*w));
@@ -100,10 +138,19 @@ TEST(CalibrationWizard, CancelMidMeasurementLeavesTheStageStopped) {
   EXPECT_EQ(w->simulation()->plant().axisX().appliedVolts(), 0.0);
   EXPECT_EQ(w->simulation()->plant().axisY().appliedVolts(), 0.0);
   EXPECT_FALSE(w->acceptedRecord().has_value());
+  // The cancelled session is recorded too: status aborted, with the reason.
+  auto run = RunFileReader::open(w->lastRunFile().toStdString());
+  ASSERT_TRUE(run.ok()) << "'" << w->lastRunFile().toStdString() << "': " << run.error().message;
+  EXPECT_EQ(run->summary().status, RunStatus::Aborted);
+  EXPECT_NE(run->summary().reason.find("cancelled"), std::string::npos) << run->summary().reason;
+  EXPECT_EQ(run->summary().path_name, "friction");
+  w.reset();
+  QDir(dir).removeRecursively();
 }
 
 TEST(CalibrationWizard, BackAndRetryRestartCleanly) {
-  std::unique_ptr<CalibrationWizard> w(CalibrationWizard::simulated("magnification", defaultSetup(), {}, {}, quick()));
+  const QString dir = runDir("retry");
+  std::unique_ptr<CalibrationWizard> w = simulated("magnification", dir, {}, quick());
   w->show();
   settle(*w);
   w->next();
@@ -127,4 +174,75 @@ TEST(CalibrationWizard, BackAndRetryRestartCleanly) {
   settle(*w);
   ASSERT_TRUE(w->report().has_value());
   EXPECT_NEAR(w->report()->result["inv_magnification"].get<double>() / 7.6641, 1.0, 2e-3);
+  // Three sessions (the one left by Back, the first measurement, the Retry), three run files.
+  EXPECT_EQ(QDir(dir).entryList({"*.mtprun"}, QDir::Files).size(), 3);
+  w.reset();
+  QDir(dir).removeRecursively();
+}
+
+TEST(CalibrationWizard, RecordsTheSessionAndSaysWhere) {
+  const QString dir = runDir("record");
+  {
+    std::unique_ptr<CalibrationWizard> w(CalibrationWizard::simulated("friction", defaultSetup(), {}, {}, quick()));
+    EXPECT_EQ(w->runDirectory(),
+              QStandardPaths::writableLocation(QStandardPaths::AppDataLocation) + "/runs") << "default: as GUI runs";
+  }
+  SimulationTruth truth;
+  truth.breakawayV = 1.4;
+  std::unique_ptr<CalibrationWizard> w = simulated("friction", dir, truth, quick());
+  w->show();
+  settle(*w);
+  w->next();
+  settle(*w);
+  ASSERT_EQ(w->stepState(CalibrationWizard::MeasurePage), CalibrationStepState::Done);
+  w->next();
+  settle(*w);
+  ASSERT_EQ(w->currentId(), CalibrationWizard::ResultsPage);
+  const QString file = w->lastRunFile();
+  ASSERT_FALSE(file.isEmpty());
+  EXPECT_TRUE(file.startsWith(dir + "/calibration-friction-")) << file.toStdString();
+  EXPECT_TRUE(pageText(*w).contains("Session recorded in " + file)) << pageText(*w).toStdString();
+
+  auto run = RunFileReader::open(file.toStdString());
+  ASSERT_TRUE(run.ok()) << run.error().message;
+  EXPECT_EQ(run->summary().kind, "calibration");
+  EXPECT_EQ(run->summary().path_name, "friction");
+  EXPECT_EQ(run->summary().status, RunStatus::Success);
+  const RunProvenance& p = run->provenance();
+  EXPECT_TRUE(p.simulated);
+  EXPECT_EQ(p.parameters["source"], "wizard");
+  EXPECT_EQ(p.parameters["settings"]["repeats"], 1);
+  ASSERT_TRUE(w->report().has_value());
+  EXPECT_EQ(p.parameters["proposed_threshold_v"], w->report()->result["proposed_threshold_v"]);
+  EXPECT_NEAR(p.parameters["proposed_threshold_v"].get<double>(), 1.4, 0.07);
+  EXPECT_EQ(p.profile["lcd"]["pitch_h_um"], 294.0);
+  auto events = run->events();
+  ASSERT_TRUE(events.ok());
+  bool result = false, phase = false;
+  for (const auto& e : *events) {
+    result = result || e.kind == "calibration_result";
+    phase = phase || e.kind == "phase";
+  }
+  EXPECT_TRUE(result);
+  EXPECT_TRUE(phase);
+  w.reset();
+  QDir(dir).removeRecursively();
+}
+
+TEST(CalibrationWizard, UnwritableRunFolderRefusesToMeasure) {
+  const QString dir = runDir("unwritable");
+  std::filesystem::create_directories(dir.toStdString());
+  const QString blocker = dir + "/file";
+  { std::ofstream(blocker.toStdString()) << "x"; }
+  std::unique_ptr<CalibrationWizard> w = simulated("magnification", blocker + "/runs", {}, quick());  // under a file
+  w->show();
+  settle(*w);
+  w->next();
+  settle(*w);
+  EXPECT_EQ(w->stepState(CalibrationWizard::MeasurePage), CalibrationStepState::Failed);
+  EXPECT_TRUE(pageText(*w).contains("every session is recorded")) << pageText(*w).toStdString();
+  w->rig().tick();
+  EXPECT_EQ(w->simulation()->plant().axisX().appliedVolts(), 0.0);
+  w.reset();
+  QDir(dir).removeRecursively();
 }

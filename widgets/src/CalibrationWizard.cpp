@@ -1,6 +1,8 @@
 #include "mtp/widgets/CalibrationWizard.h"
 
 #include <QAbstractButton>
+#include <QDir>
+#include <QStandardPaths>
 #include <QHBoxLayout>
 #include <QLabel>
 #include <QListWidget>
@@ -15,6 +17,7 @@
 #include <qcustomplot.h>
 
 #include "mtp/calib/CalibrationProfile.h"
+#include "mtp/calib/CalibrationRunFile.h"
 #include "mtp/calib/CalibrationRunner.h"
 #include "mtp/io/ConfigError.h"
 #include "mtp/io/ProfileFile.h"
@@ -122,6 +125,7 @@ CalibrationWizard::CalibrationWizard(std::string kind, CalibrationRig& rig, nloh
       rig_(rig),
       profile_(std::move(profile)),
       profilePath_(std::move(profilePath)),
+      runDir_(QStandardPaths::writableLocation(QStandardPaths::AppDataLocation) + QStringLiteral("/runs")),
       settings_(settings) {
   procedure_ = makeCalibration(kind_, rig_, settings_);
   worker_ = new CalibrationWorker(this);
@@ -229,6 +233,14 @@ void CalibrationWizard::cancelMeasurement() {
   rig_.stop();
 }
 
+QString CalibrationWizard::lastRunFile() const { return worker_->runFile(); }
+
+QString CalibrationWizard::recordedText() const {
+  if (!worker_->runFileError().isEmpty()) return tr("Not recorded: %1").arg(worker_->runFileError());
+  if (worker_->runFile().isEmpty()) return {};
+  return tr("Session recorded in %1").arg(worker_->runFile());
+}
+
 void CalibrationWizard::setState(Page page, CalibrationStepState s) {
   states_[page] = s;
   if (QListWidgetItem* it = steps_->item(page)) {
@@ -308,7 +320,20 @@ void CalibrationWizard::startMeasurement() {
   phase_->setText(tr("starting…"));
   measureStatus_->clear();
   setState(MeasurePage, CalibrationStepState::Running);
-  worker_->startRun(procedure_.get());
+  // Every session is recorded: the run file is opened by the worker before anything moves.
+  if (!QDir().mkpath(runDir_)) {
+    measureStatus_->setText(tr("Cannot create the run folder %1: nothing measured (every session is recorded).")
+                                .arg(runDir_));
+    setState(MeasurePage, CalibrationStepState::Failed);
+    return;
+  }
+  CalibrationRecording rec;
+  rec.file = calibrationRunFileName(runDir_.toStdString(), kind_);
+  rec.info = CalibrationRunInfo{kind_, rig_.pacing() == RigPacing::Simulated, "wizard", MTP_VERSION, MTP_GIT_HASH,
+                                calibrationSettingsJson(settings_)};
+  rec.setup = rig_.setup();
+  if (profile_.is_object()) rec.setup.document = profile_;  // the profile as the wizard holds it (with its records)
+  worker_->startRun(procedure_.get(), std::move(rec));
   static_cast<CalibrationWizardPage*>(page(MeasurePage))->refresh();
 }
 
@@ -324,7 +349,8 @@ void CalibrationWizard::onRunDone(bool ok) {
   } else {
     measured_ = false;
     const QString why = r && !r->ok() ? QString::fromStdString(r->error().code + ": " + r->error().message) : tr("failed");
-    measureStatus_->setText(tr("Stopped — %1. The stage is stopped (drive 0). Back restarts from the preflight.").arg(why));
+    measureStatus_->setText(tr("Stopped — %1. The stage is stopped (drive 0). Back restarts from the preflight.").arg(why) +
+                            QStringLiteral("\n") + recordedText());
     setState(MeasurePage, CalibrationStepState::Failed);
   }
   static_cast<CalibrationWizardPage*>(page(MeasurePage))->refresh();
@@ -342,9 +368,10 @@ void CalibrationWizard::showResults() {
   for (const auto& l : report_->summary) lines << QString::fromStdString(l);
   summary_->setPlainText(lines.join('\n'));
   for (const auto& p : report_->plots) plots_->addTab(makePlot(p), QString::fromStdString(p.title));
-  resultStatus_->setText(report_->profileValues.empty()
-                             ? tr("A check: Accept records nothing in the profile.")
-                             : tr("Accept writes: %1").arg(QString::fromStdString(report_->profileValues.dump())));
+  resultStatus_->setText((report_->profileValues.empty()
+                              ? tr("A check: Accept records nothing in the profile.")
+                              : tr("Accept writes: %1").arg(QString::fromStdString(report_->profileValues.dump()))) +
+                         QStringLiteral("\n") + recordedText());
   setState(ResultsPage, CalibrationStepState::ToDo);  // awaiting Accept / Retry
   static_cast<CalibrationWizardPage*>(page(ResultsPage))->refresh();
 }

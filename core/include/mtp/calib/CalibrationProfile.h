@@ -1,9 +1,8 @@
 #pragma once
 // From a finished calibration to the profile and the records: the calibration record (date, id,
 // values, justifying figures), accepting it into a profile document (the previous calibration stays
-// restorable, io/ProfileCalibration.h) and the run file of the session (io/RunFileWriter).
+// restorable, io/ProfileCalibration.h). The session's run file: CalibrationRunFile.h.
 
-#include <filesystem>
 #include <string>
 
 #include "mtp/base/Result.h"
@@ -20,10 +19,5 @@ CalibrationRecord makeCalibrationRecord(const CalibrationReport& report, const s
 /// check that proposes no values, else applyCalibration()'s errors.
 Result<CalibrationRecord> acceptCalibration(nlohmann::json& doc, const CalibrationReport& report,
                                             const std::string& source, bool simulated);
-
-/// Writes a run file (kind "calibration", path_name = report.kind) with the profile, the result as
-/// parameters and the summary lines as events. Errors from RunFileWriter.
-Status writeCalibrationRun(const std::filesystem::path& file, const CalibrationReport& report, const Setup& setup,
-                           bool simulated, const std::string& programVersion, const std::string& gitHash);
 
 }  // namespace mtp

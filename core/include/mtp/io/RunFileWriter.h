@@ -53,6 +53,11 @@ class RunFileWriter {
   void appendEvent(const EventRecord& event);
   void appendEvent(double t_s, std::string kind, std::string text);
 
+  /// Parameters known only at the end of the run (e.g. a calibration's result): they replace the
+  /// provenance's parameters when finish() is called (not before, so an interrupted run keeps the
+  /// ones it was opened with). Owner thread.
+  void setFinalParameters(nlohmann::json parameters);
+
   /// Blocks until every record queued so far is committed. Returns the first write error.
   Status flush();
   /// Flushes, writes the stop time and `status` (Success, Aborted or Failed) with `reason`,

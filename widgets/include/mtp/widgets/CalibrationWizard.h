@@ -6,7 +6,9 @@
 // bar; Cancel (or Back, or closing) stops it and the stage (drive 0). Results shows mean ± σ lines
 // and the procedure's plots (QCustomPlot); Accept writes the result into the profile (date, id,
 // figures; previous calibration restorable) and Retry measures again. Leaving a page and coming
-// back restarts that step cleanly.
+// back restarts that step cleanly. Every measurement (session) is recorded into a run file in the
+// run folder (default: the app data folder's runs/, as GUI runs), finished, failed or cancelled
+// (CalibrationRunFile, as `mtp calibrate --run-file`); the results page says where.
 // Open it from the main window: `auto* w = new MagnificationWizard(rig, profileDoc, profilePath,
 // this); w->setAttribute(Qt::WA_DeleteOnClose); w->show();` (or CalibrationWizard::simulated(...)
 // for the built-in simulation) and connect calibrationAccepted to reload the profile.
@@ -69,6 +71,12 @@ class CalibrationWizard : public QWizard {
   void waitIdle();
   /// Stops a running measurement (what the Cancel button does before closing).
   void cancelMeasurement();
+  /// Folder the sessions are recorded in (created when needed); default
+  /// QStandardPaths::AppDataLocation + "/runs". Takes effect at the next measurement.
+  void setRunDirectory(const QString& dir) { runDir_ = dir; }
+  const QString& runDirectory() const { return runDir_; }
+  /// Run file of the last finished measurement ("" before any).
+  QString lastRunFile() const;
 
  signals:
   /// Accept wrote calibration `id` (and saved the profile when a path was given).
@@ -90,12 +98,15 @@ class CalibrationWizard : public QWizard {
   void showResults();
   void retry();
   bool acceptResult();
+  /// "Recorded in FILE." (or why not) for the last finished measurement.
+  QString recordedText() const;
 
   std::string kind_;
   CalibrationRig& rig_;
   std::unique_ptr<SimulatedRig> ownedSim_;
   nlohmann::json profile_;
   QString profilePath_;
+  QString runDir_;
   CalibrationSettings settings_;
   std::unique_ptr<CalibrationProcedure> procedure_;
   CalibrationWorker* worker_ = nullptr;
