@@ -6,12 +6,24 @@
 //    from step 0 against k·step (µm): regression slope, r and maximum deviation (Tables 4.2-4.4).
 // Positions are converted to LCD µm with the sample's mean M⁻¹ (from the dots when measured) and
 // mean θ, as the dissertation does ("averaged from all samples").
+// --out RUN.mtprun records the test as a run file (kind "resolution", or "displacement" with
+// --series) that `mtp report` renders as Table 4.5 / Fig 4.15-4.17, or Tables 4.2/4.3 / Fig 4.13:
+// one frame record per input image (t_s = its input index, images carry no exposure time; the
+// LCD µm position in the sample's mean frame as above; failed images with their error code), for a
+// series one target record per step (the known displacement along the axis, from its first frame
+// on), the profile and its calibration ids, the options and the printed result (parameters and a
+// "stats_result" event). Recording is opt-in, as for `mtp simulate --out`: the images already are
+// the measurement, and re-running the statistics over them should not pile up run files.
 #include <cmath>
+#include <filesystem>
+#include <functional>
 
 #include "CliSupport.h"
 #include "CommandRegistry.h"
 #include "mtp/analysis/Statistics.h"
 #include "mtp/geometry/Pose2.h"
+#include "mtp/io/ProfileCalibration.h"
+#include "mtp/io/RunFileWriter.h"
 #include "mtp/vision/FrameInput.h"
 #include "mtp/vision/PoseEstimator.h"
 
@@ -22,8 +34,96 @@ struct StatsArgs {
   std::string setup, method, series;
   int perStep = 0;
   double stepUm = 0;
+  std::string out;
+  bool overwrite = false;
   std::vector<std::string> images;
 };
+
+/// One input image: its estimate (when ok) or why it failed.
+struct Frame {
+  bool ok = false;
+  PoseEstimate e;
+  std::string error;
+};
+
+/// Writes the run file of one `mtp stats` call (see the file comment). `lcdUm` maps an estimate to
+/// LCD µm in the sample's mean frame, `thetaRad` to θ unwrapped about the sample mean (as the
+/// statistics use them); `result` is the JSON printed on stdout.
+Status recordStatsRun(const StatsArgs& a, const Setup& s, const std::vector<Frame>& frames,
+                      const std::function<Eigen::Vector2d(const PoseEstimate&)>& lcdUm,
+                      const std::function<double(const PoseEstimate&)>& thetaRad, const nlohmann::json& result,
+                      double stepUm, double direction) {
+  const bool series = !a.series.empty();
+  RunProvenance p;
+  p.program_version = MTP_VERSION;
+  p.git_hash = MTP_GIT_HASH;
+  p.kind = series ? "displacement" : "resolution";
+  p.protocol = "offline frames";
+  p.path_name = series ? "displacement-" + a.series + "-" + std::to_string((frames.size() + a.perStep - 1) / a.perStep) +
+                             "x" + std::to_string(a.perStep)
+                       : "resolution-" + std::to_string(frames.size());
+  p.profile = toJson(s);
+  try {
+    p.calibration_ids = activeCalibrationIds(s.document);
+  } catch (const std::exception&) {
+    // a profile without calibration records has none
+  }
+  p.simulated = false;  // frames from files: what made them is not known here
+  nlohmann::json par{{"source", "mtp stats"},
+                     {"setup", a.setup.empty() ? std::string("(built-in default)") : a.setup},
+                     {"method", a.method.empty() ? std::string("(setup pattern)") : a.method},
+                     {"images", a.images},
+                     {"time_base", "t_s = input index of the image (files carry no exposure time)"}};
+  for (const char* k : {"inv_magnification", "inv_magnification_from_dots", "lcd_um_per_px", "ok", "n"})
+    if (result.contains(k)) par[k] = result[k];
+  if (series) {
+    par["axis"] = a.series;
+    par["per_step"] = a.perStep;
+    par["step_um"] = stepUm;
+    par["direction"] = direction;
+    par["pitch_um"] = a.series == "x" ? s.lcd.pitchHUm : s.lcd.pitchVUm;  // LCD pixel pitch of the axis
+  }
+  p.parameters = par;
+  RunFileWriterOptions o;
+  o.overwrite = a.overwrite;
+  auto w = RunFileWriter::open(a.out, p, o);
+  if (!w) return w.error();
+  std::vector<FrameRecord> records;
+  records.reserve(frames.size());
+  for (std::size_t i = 0; i < frames.size(); ++i) {
+    FrameRecord r;
+    r.t_s = static_cast<double>(i);
+    r.ok = frames[i].ok;
+    if (r.ok) {
+      const PoseEstimate& e = frames[i].e;
+      const Eigen::Vector2d um = lcdUm(e);
+      r.x_px = e.xPx;
+      r.y_px = e.yPx;
+      r.theta_rad = thetaRad(e);
+      r.x_um = um.x();
+      r.y_um = um.y();
+      r.quality = e.quality.converged ? 1.0 : 0.5;
+      r.residual_px = e.quality.residualRmsPx;
+      r.iterations = e.quality.newtonIterations;
+    } else {
+      r.error = frames[i].error;
+    }
+    records.push_back(std::move(r));
+  }
+  (*w)->appendFrames(records);
+  if (series) {
+    for (std::size_t k = 0; k * a.perStep < frames.size(); ++k) {
+      TargetRecord t;
+      t.t_s = static_cast<double>(k * a.perStep);
+      (a.series == "x" ? t.x_um : t.y_um) = direction * static_cast<double>(k) * stepUm;
+      t.offset_code = -1;
+      (*w)->appendTarget(t);
+    }
+  }
+  (*w)->appendEvent(static_cast<double>(frames.size()), "stats_result", result.dump());
+  const bool ok = !result.contains("error");
+  return (*w)->finish(ok ? RunStatus::Success : RunStatus::Failed, ok ? "" : result["error"].get<std::string>());
+}
 
 nlohmann::json describeJson(const std::vector<double>& v) {
   auto s = describeSample(v);
@@ -43,8 +143,17 @@ Runner setup(CLI::App& sub) {
   sub.add_option("--per-step", a->perStep, "frames per step of the series (input order)")->check(CLI::PositiveNumber);
   sub.add_option("--step-um", a->stepUm, "known step, LCD µm (default: one stripe H/3 for x, one row V for y)")
       ->check(CLI::PositiveNumber);
+  sub.add_option("--out", a->out, "also record the test into this run file (.mtprun) for `mtp report`");
+  sub.add_flag("--overwrite", a->overwrite, "replace an existing --out file");
   sub.add_option("IMAGE", a->images, "image files")->required();
   return [a] {
+    if (!a->out.empty()) {
+      std::error_code ec;
+      if (std::filesystem::exists(a->out, ec) && !a->overwrite)
+        throw UsageError("--out '" + a->out + "' exists (add --overwrite to replace it)");
+      for (const std::string& img : a->images)
+        if (std::filesystem::equivalent(img, a->out, ec)) throw UsageError("--out must not be one of the images");
+    }
     if (!a->series.empty() && a->perStep <= 0) throw UsageError("--series needs --per-step N");
     if (!a->series.empty() && static_cast<int>(a->images.size()) < 2 * a->perStep)
       throw UsageError("--series needs at least two steps of --per-step frames");
@@ -53,10 +162,6 @@ Runner setup(CLI::App& sub) {
     const bool checker = a->method.empty() ? s.target.pattern == TargetPattern::Checker : a->method == "checker";
     cfg.options.method = checker ? EstimatorMethod::Checker : EstimatorMethod::Crosshair;
     PoseEstimator estimator(cfg);
-    struct Frame {
-      bool ok = false;
-      PoseEstimate e;
-    };
     std::vector<Frame> frames;
     nlohmann::json failed = nlohmann::json::array();
     double magSum = 0, thetaS = 0, thetaC = 0;
@@ -76,27 +181,49 @@ Runner setup(CLI::App& sub) {
           thetaS += std::sin(per * r->thetaRad);
           thetaC += std::cos(per * r->thetaRad);
         } else {
+          f.error = r.error().code;
           failed.push_back({{"file", file}, {"error", r.error().code}, {"message", r.error().message}});
         }
       } else {
+        f.error = img.error().code;
         failed.push_back({{"file", file}, {"error", img.error().code}, {"message", img.error().message}});
       }
       frames.push_back(f);
     }
     nlohmann::json out{{"n", frames.size()}, {"ok", okN}, {"failed", failed}};
-    if (okN < 2) {
-      out["error"] = "too_few_estimates";
-      printJsonLine(out);
-      return 1;
-    }
-    const bool absolute = std::all_of(frames.begin(), frames.end(), [](const Frame& f) { return !f.ok || f.e.thetaAbsolute; });
-    const double thetaMean = std::atan2(thetaS, thetaC) / (absolute ? 1.0 : 4.0);
-    const double invMag = magN > 0 ? magSum / magN : s.camera.invMagnification;
-    const double um = s.camera.pixelUm * invMag;
-    const Eigen::Matrix2d toLcd = rotation(-thetaMean) * um;
+    Eigen::Matrix2d toLcd = Eigen::Matrix2d::Identity();
     auto lcdOf = [&](const PoseEstimate& e) {
       return Eigen::Vector2d(toLcd * (Eigen::Vector2d(e.xPx, e.yPx) - s.camera.principalPoint()));
     };
+    double thetaMean = 0;
+    bool absolute = true;
+    auto thetaOf = [&](const PoseEstimate& e) {
+      return thetaMean + wrapPeriod(e.thetaRad - thetaMean, absolute ? 2 * std::numbers::pi : std::numbers::pi / 2);
+    };
+    double step = 0, direction = 1;
+    // Prints the result (last stdout line) after recording the run when --out is given.
+    auto finish = [&](int rc) {
+      if (!a->out.empty()) {
+        const Status st = recordStatsRun(*a, s, frames, lcdOf, thetaOf, out, step, direction);
+        if (!st.ok()) {
+          out["run_file_error"] = st.error().message;
+          printJsonLine(out);
+          return 1;
+        }
+        out["run_file"] = a->out;
+      }
+      printJsonLine(out);
+      return rc;
+    };
+    if (okN < 2) {
+      out["error"] = "too_few_estimates";
+      return finish(1);
+    }
+    absolute = std::all_of(frames.begin(), frames.end(), [](const Frame& f) { return !f.ok || f.e.thetaAbsolute; });
+    thetaMean = std::atan2(thetaS, thetaC) / (absolute ? 1.0 : 4.0);
+    const double invMag = magN > 0 ? magSum / magN : s.camera.invMagnification;
+    const double um = s.camera.pixelUm * invMag;
+    toLcd = rotation(-thetaMean) * um;
     out["inv_magnification"] = invMag;
     out["inv_magnification_from_dots"] = magN > 0;
     out["lcd_um_per_px"] = um;
@@ -107,15 +234,14 @@ Runner setup(CLI::App& sub) {
         const Eigen::Vector2d p = lcdOf(f.e);
         xs.push_back(p.x());
         ys.push_back(p.y());
-        ts.push_back(thetaMean + wrapPeriod(f.e.thetaRad - thetaMean, absolute ? 2 * std::numbers::pi : std::numbers::pi / 2));
+        ts.push_back(thetaOf(f.e));
       }
       out["x_um"] = describeJson(xs);
       out["y_um"] = describeJson(ys);
       out["theta_rad"] = describeJson(ts);
-      printJsonLine(out);
-      return 0;
+      return finish(0);
     }
-    const double step = a->stepUm > 0 ? a->stepUm : (a->series == "x" ? s.lcd.stripePitchUm() : s.lcd.pitchVUm);
+    step = a->stepUm > 0 ? a->stepUm : (a->series == "x" ? s.lcd.stripePitchUm() : s.lcd.pitchVUm);
     std::vector<Eigen::Vector2d> means;
     for (std::size_t k = 0; k * a->perStep < frames.size(); ++k) {
       Eigen::Vector2d m = Eigen::Vector2d::Zero();
@@ -125,11 +251,14 @@ Runner setup(CLI::App& sub) {
       if (n == 0) {
         out["error"] = "step_without_estimate";
         out["step"] = k;
-        printJsonLine(out);
-        return 1;
+        return finish(1);
       }
       means.push_back(m / n);
     }
+    // Direction of the stepping along the axis (the regression uses the distance, the run file the
+    // signed known position).
+    const double along = a->series == "x" ? (means.back() - means.front()).x() : (means.back() - means.front()).y();
+    direction = along < 0 ? -1.0 : 1.0;
     std::vector<double> known, measured;
     nlohmann::json steps = nlohmann::json::array();
     for (std::size_t k = 0; k < means.size(); ++k) {
@@ -150,8 +279,7 @@ Runner setup(CLI::App& sub) {
     } else {
       out["error"] = r.error().code;
     }
-    printJsonLine(out);
-    return 0;
+    return finish(0);  // a degenerate regression is reported in "error" (and the run file marks it failed)
   };
 }
 

@@ -1,28 +1,73 @@
-// `mtp stats` as a child process: static resolution and displacement series of chapter 4.
+// `mtp stats` as a child process: static resolution and displacement series of chapter 4, and
+// their run files (--out) read back by `mtp run-info` and `mtp report`.
 #include <gtest/gtest.h>
 
-#include <array>
-#include <cstdio>
+#include <unistd.h>
+
+#include <algorithm>
+#include <cmath>
 #include <filesystem>
+#include <fstream>
 #include <nlohmann/json.hpp>
+#include <sstream>
 #include <string>
+#include <vector>
+
+#include "CliRun.h"
 
 namespace {
 
-struct CliRun {
-  int status = -1;
-  std::string out;
+cli_test::Output run(const std::string& args) { return cli_test::runMtp(args, "2>/dev/null"); }
+
+/// A folder of this test process (ctest runs tests in parallel), removed at the end of the test.
+struct TempDir {
+  std::filesystem::path path;
+  explicit TempDir(const std::string& name)
+      : path(std::filesystem::temp_directory_path() / ("mtp-stats-test-" + std::to_string(::getpid()) + "-" + name)) {
+    std::filesystem::remove_all(path);
+    std::filesystem::create_directories(path);
+  }
+  ~TempDir() {
+    std::error_code ec;
+    std::filesystem::remove_all(path, ec);
+  }
+  std::string operator/(const std::string& f) const { return (path / f).string(); }
 };
 
-CliRun run(const std::string& args) {
-  CliRun r;
-  FILE* p = popen((std::string(MTP_CLI) + " " + args + " 2>/dev/null").c_str(), "r");
-  if (!p) return r;
-  std::array<char, 4096> buf{};
-  while (fgets(buf.data(), buf.size(), p)) r.out += buf.data();
-  const int st = pclose(p);
-  r.status = WIFEXITED(st) ? WEXITSTATUS(st) : -1;
-  return r;
+std::string slurp(const std::string& file) {
+  std::ifstream in(file);
+  std::stringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+/// Column `header` of a CSV written by `mtp report --format csv` (numbers; empty cells skipped).
+std::vector<double> csvColumn(const std::string& csv, const std::string& header) {
+  std::istringstream in(csv);
+  std::string line;
+  std::getline(in, line);
+  std::vector<std::string> cols;
+  std::stringstream hs(line);
+  for (std::string c; std::getline(hs, c, ',');) cols.push_back(c);
+  const auto it = std::find(cols.begin(), cols.end(), header);
+  EXPECT_NE(it, cols.end()) << header << " in " << line;
+  const std::size_t k = static_cast<std::size_t>(it - cols.begin());
+  std::vector<double> v;
+  while (std::getline(in, line)) {
+    std::stringstream ls(line);
+    std::string cell;
+    for (std::size_t i = 0; i <= k && std::getline(ls, cell, ','); ++i) {}
+    if (!cell.empty()) v.push_back(std::stod(cell));
+  }
+  return v;
+}
+
+double sampleStd(const std::vector<double>& v) {
+  double m = 0, s = 0;
+  for (double x : v) m += x;
+  m /= static_cast<double>(v.size());
+  for (double x : v) s += (x - m) * (x - m);
+  return std::sqrt(s / static_cast<double>(v.size() - 1));
 }
 
 const std::filesystem::path kSeries = std::filesystem::path(MTP_SHARED_DIR) / "data/estimation/series";
@@ -45,9 +90,9 @@ std::string frames(const std::string& prefix, int steps) {
 
 TEST(StatsCommand, StaticSampleGivesSixSigmaAndNormalPlot) {
   if (!std::filesystem::exists(kSeries)) GTEST_SKIP() << "no shared data";
-  const CliRun r = run("stats --setup " + (kSeries / "setup.json").string() + frames("x", 1));
+  const cli_test::Output r = run("stats --setup " + (kSeries / "setup.json").string() + frames("x", 1));
   ASSERT_EQ(r.status, 0) << r.out;
-  const auto j = nlohmann::json::parse(r.out);
+  const auto& j = r.last;
   EXPECT_EQ(j["ok"], 5);
   for (const char* k : {"x_um", "y_um", "theta_rad"}) {
     ASSERT_TRUE(j.contains(k));
@@ -59,15 +104,104 @@ TEST(StatsCommand, StaticSampleGivesSixSigmaAndNormalPlot) {
 
 TEST(StatsCommand, DisplacementSeriesRegression) {
   if (!std::filesystem::exists(kSeries)) GTEST_SKIP() << "no shared data";
-  const CliRun r = run("stats --series x --per-step 5" + frames("x", 10));
+  const cli_test::Output r = run("stats --series x --per-step 5" + frames("x", 10));
   ASSERT_EQ(r.status, 0) << r.out;
-  const auto j = nlohmann::json::parse(r.out);
+  const auto& j = r.last;
   EXPECT_EQ(j["steps"].size(), 10u);
   EXPECT_NEAR(j["slope"].get<double>(), 1.0, 0.005);
   EXPECT_GT(j["r"].get<double>(), 0.9999);
   EXPECT_LT(j["max_dev_um"].get<double>(), 1.0);
   EXPECT_EQ(j["step_um"], 98.0);
   EXPECT_EQ(run("stats --series x" + frames("x", 2)).status, 2);  // --per-step missing
+}
+
+TEST(StatsCommand, StaticSampleIsRecordedForRunInfoAndReport) {
+  if (!std::filesystem::exists(kSeries)) GTEST_SKIP() << "no shared data";
+  const TempDir dir("static");
+  const std::string runFile = dir / "resolution.mtprun";
+  const cli_test::Output r = run("stats --setup " + (kSeries / "setup.json").string() + frames("x", 1) + " --out " + runFile);
+  ASSERT_EQ(r.status, 0) << r.out;
+  EXPECT_EQ(r.last["run_file"], runFile);
+
+  const cli_test::Output info = run("run-info " + runFile);
+  ASSERT_EQ(info.status, 0) << info.out;
+  EXPECT_EQ(info.last["status"], "success");
+  EXPECT_EQ(info.last["kind"], "resolution");
+  EXPECT_EQ(info.last["frames"], 5);
+  EXPECT_EQ(info.last["samples"], 0);
+  EXPECT_EQ(info.last["path"], "resolution-5");
+  EXPECT_EQ(info.last["protocol"], "offline frames");
+  EXPECT_FALSE(info.last["stop"].is_null());
+
+  // The per-frame estimates are the statistics' sample: σ of the CSV's x column is the printed σ.
+  const std::string csv = dir / "frames.csv";
+  const cli_test::Output rep = run("report " + runFile + " --format csv --out " + csv);
+  ASSERT_EQ(rep.status, 0) << rep.out;
+  EXPECT_EQ(rep.last["rows"], 5);
+  const std::string text = slurp(csv);
+  const std::vector<double> xs = csvColumn(text, "x [µm]"), ys = csvColumn(text, "y [µm]");
+  ASSERT_EQ(xs.size(), 5u);
+  EXPECT_NEAR(sampleStd(xs), r.last["x_um"]["std"].get<double>(), 1e-9);
+  EXPECT_NEAR(sampleStd(ys), r.last["y_um"]["std"].get<double>(), 1e-9);
+  EXPECT_NEAR(sampleStd(csvColumn(text, "theta [rad]")), r.last["theta_rad"]["std"].get<double>(), 1e-12);
+
+  // The resolution report (Table 4.5) renders from it.
+  const std::string html = dir / "report.html";
+  const cli_test::Output page = run("report " + runFile + " --format html --out " + html);
+  ASSERT_EQ(page.status, 0) << page.out;
+  const std::string h = slurp(html);
+  EXPECT_NE(h.find("Resolution test report"), std::string::npos);
+  EXPECT_NE(h.find("Table 4.5"), std::string::npos);
+  EXPECT_NE(h.find("5 valid frames, 0 failed"), std::string::npos);
+
+  // An existing run file is not replaced unless asked.
+  EXPECT_EQ(run("stats --setup " + (kSeries / "setup.json").string() + frames("x", 1) + " --out " + runFile).status, 2);
+  EXPECT_EQ(run("stats --setup " + (kSeries / "setup.json").string() + frames("x", 1) + " --out " + runFile +
+                " --overwrite").status,
+            0);
+}
+
+TEST(StatsCommand, DisplacementSeriesIsRecordedWithItsSteps) {
+  if (!std::filesystem::exists(kSeries)) GTEST_SKIP() << "no shared data";
+  const TempDir dir("series");
+  const std::string runFile = dir / "displacement.mtprun";
+  const cli_test::Output r = run("stats --series x --per-step 5" + frames("x", 10) + " --out " + runFile);
+  ASSERT_EQ(r.status, 0) << r.out;
+  const cli_test::Output info = run("run-info " + runFile);
+  EXPECT_EQ(info.last["kind"], "displacement");
+  EXPECT_EQ(info.last["frames"], 50);
+  EXPECT_EQ(info.last["targets"], 10);
+  EXPECT_EQ(info.last["path"], "displacement-x-10x5");
+
+  const std::string csv = dir / "targets.csv";
+  const cli_test::Output rep = run("report " + runFile + " --format csv --table targets --out " + csv);
+  ASSERT_EQ(rep.status, 0) << rep.out;
+  const std::vector<double> known = csvColumn(slurp(csv), "x [µm]");
+  ASSERT_EQ(known.size(), 10u);
+  EXPECT_DOUBLE_EQ(std::abs(known[9] - known[0]), 9 * 98.0);
+
+  // The displacement report (Table 4.2, Fig 4.13) finds the ten steps and the regression.
+  const std::string html = dir / "report.html";
+  ASSERT_EQ(run("report " + runFile + " --format html --out " + html).status, 0);
+  const std::string h = slurp(html);
+  EXPECT_NE(h.find("Displacement test along LCD X"), std::string::npos);
+  EXPECT_NE(h.find("Table 4.2"), std::string::npos);
+  EXPECT_NE(h.find("Regression of measured on known displacement"), std::string::npos);
+}
+
+TEST(StatsCommand, FailedTestIsRecordedAsFailed) {
+  const TempDir dir("failed");
+  const std::string runFile = dir / "bad.mtprun";
+  const std::string junk = dir / "junk.png";
+  std::ofstream(junk) << "not an image";
+  const cli_test::Output r = run("stats " + junk + " " + junk + " --out " + runFile);
+  EXPECT_EQ(r.status, 1) << r.out;
+  EXPECT_EQ(r.last["error"], "too_few_estimates");
+  const cli_test::Output info = run("run-info " + runFile);
+  ASSERT_EQ(info.status, 0) << info.out;
+  EXPECT_EQ(info.last["status"], "failed");
+  EXPECT_EQ(info.last["frames"], 2);
+  EXPECT_NE(info.last["reason"].get<std::string>().find("too_few_estimates"), std::string::npos);
 }
 
 }  // namespace
