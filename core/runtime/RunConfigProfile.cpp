@@ -54,8 +54,7 @@ RunConfig applyProfile(const Setup& setup, RunConfig cfg) {
   const JsonFields stage = root.object("stage", true);
   readArx(stage, "x", cfg.model.x);
   readArx(stage, "y", cfg.model.y);
-  const bool hasThreshold = c.has("friction_threshold_v");
-  if (hasThreshold) {
+  if (c.has("friction_threshold_v")) {
     const double v = c.number("friction_threshold_v");
     if (!(v > 0 && v < cfg.controller.saturationV))
       throw ConfigError(c.keyPath("friction_threshold_v"),
@@ -63,9 +62,14 @@ RunConfig applyProfile(const Setup& setup, RunConfig cfg) {
                             std::to_string(v));
     cfg.model.frictionThresholdV = v;
   }
-  const std::string variant =
-      c.choice("predictor_model", {"linear", "friction_threshold", "encoder_aided"},
-               cfg.controller.encoderAidedModel ? "encoder_aided" : hasThreshold ? "friction_threshold" : "linear");
+  // The variant is a controller choice, not implied by a calibrated threshold: against the
+  // simulated plant (no friction) the threshold model holds x̂ while the table moves (hysteresis
+  // path, model vision: max deviation 1.07 → 17.2 µm), and the dissertation found it insufficient
+  // on its own (Fig 6.22).
+  const std::string variant = c.choice("predictor_model", {"linear", "friction_threshold", "encoder_aided"},
+                                       cfg.controller.encoderAidedModel ? "encoder_aided"
+                                       : cfg.model.variant == PredictorVariant::FrictionThreshold ? "friction_threshold"
+                                                                                                   : "linear");
   cfg.model.variant = variant == "friction_threshold" ? PredictorVariant::FrictionThreshold
                       : variant == "encoder_aided"    ? PredictorVariant::EncoderAided
                                                       : PredictorVariant::Linear;

@@ -112,23 +112,34 @@ TEST(RunConfigProfile, ArxAtAnotherSamplePeriodIsAccepted) {
   EXPECT_LT(sameMotor, 0.1 * otherMotor) << sameMotor << " vs " << otherMotor << " µm";
 }
 
-TEST(RunConfigProfile, FrictionCalibrationSetsTheThresholdModel) {
+TEST(RunConfigProfile, FrictionCalibrationSetsTheThresholdOfTheThresholdModel) {
   const mtp::Setup s = calibratedSetup({{"controller.friction_threshold_v", 2.5}}, "friction");
-  const RunConfig c = applyProfile(s, lineRun());
-  EXPECT_DOUBLE_EQ(c.model.frictionThresholdV, 2.5);
-  EXPECT_EQ(c.model.variant, PredictorVariant::FrictionThreshold);
-  // Below 2.5 V the model is held (the table does not move): at ≈ 1.3 V x̂ differs from the linear model.
-  EXPECT_GT(maxDifference(modelTrace(lineRun()), modelTrace(c)), 1.0);
-
-  // predictor_model overrides the automatic choice; encoder_aided_model still selects eq. 6.14.
-  nlohmann::json doc = s.document;
-  doc["controller"]["predictor_model"] = "linear";
-  const RunConfig linear = applyProfile(parseSetup(doc));
-  EXPECT_EQ(linear.model.variant, PredictorVariant::Linear);
+  const RunConfig linear = applyProfile(s, lineRun());
   EXPECT_DOUBLE_EQ(linear.model.frictionThresholdV, 2.5);
+  EXPECT_EQ(linear.model.variant, PredictorVariant::Linear) << "a threshold alone does not switch the model";
+
+  // With the friction-threshold model selected the calibrated V_th is the one the loop uses: below
+  // 2.5 V the model is held (the table does not move), so at ≈ 1.3 V x̂ differs from the linear
+  // model, and from the same model with the nominal 1.25 V threshold.
+  nlohmann::json doc = s.document;
+  doc["controller"]["predictor_model"] = "friction_threshold";
+  const RunConfig c = applyProfile(parseSetup(doc), lineRun());
+  EXPECT_EQ(c.model.variant, PredictorVariant::FrictionThreshold);
+  EXPECT_DOUBLE_EQ(c.model.frictionThresholdV, 2.5);
+  RunConfig nominalThreshold = lineRun();
+  nominalThreshold.model.variant = PredictorVariant::FrictionThreshold;
+  const auto calibrated = modelTrace(c);
+  EXPECT_GT(maxDifference(modelTrace(lineRun()), calibrated), 1.0);
+  EXPECT_GT(maxDifference(modelTrace(nominalThreshold), calibrated), 1.0);
+
+  // encoder_aided_model still selects eq. 6.14; predictor_model may clear it.
   doc["controller"].erase("predictor_model");
   doc["controller"]["encoder_aided_model"] = true;
   EXPECT_EQ(applyProfile(parseSetup(doc)).model.variant, PredictorVariant::EncoderAided);
+  doc["controller"]["predictor_model"] = "linear";
+  const RunConfig cleared = applyProfile(parseSetup(doc));
+  EXPECT_EQ(cleared.model.variant, PredictorVariant::Linear);
+  EXPECT_FALSE(cleared.controller.encoderAidedModel);
 }
 
 TEST(RunConfigProfile, BadCalibratedValuesAreNamed) {

@@ -3,9 +3,10 @@
 // ConfigError naming the dotted key). All keys optional; absent keys keep RunConfig's defaults.
 // The calibrated values reach the loop here: the sysid calibration's stage.x|y.arx become the
 // Smith predictor's model Ĝ (RunConfig::model), the friction calibration's
-// controller.friction_threshold_v its threshold V_th; with a threshold and no predictor_model the
-// predictor uses the friction-threshold variant (§ "Modeling and Operation at Low Speeds"),
-// encoder_aided_model = true still selects the encoder-aided one (eq. 6.14).
+// controller.friction_threshold_v the threshold V_th of its friction-threshold variant
+// (§ "Modeling and Operation at Low Speeds", Fig 6.22), which controller.predictor_model =
+// "friction_threshold" selects (default: the base config's variant; encoder_aided_model = true
+// selects the encoder-aided one, eq. 6.14). A threshold alone does not switch the variant.
 //   "controller": {"saturation_v", "encoder_aided_model", "friction_threshold_v" (V, in (0, saturation_v)),
 //                  "predictor_model": "linear" | "friction_threshold" | "encoder_aided",
 //                  "x"|"y"|"theta": {"kp", "ti_s", "td_s", "derivative_filter_s", "integral_reset_um",
