@@ -6,6 +6,7 @@
 
 #include "mtp/io/ConfigError.h"
 #include "mtp/io/ProfileCalibration.h"
+#include "mtp/io/ProfileHardware.h"
 
 namespace mtp {
 
@@ -14,6 +15,7 @@ LoadedProfile parseProfile(nlohmann::json doc) {
   p.migration = migrateProfile(doc);
   (void)calibrationHistory(doc);  // validates; throws ConfigError naming the key
   (void)activeCalibrations(doc);
+  (void)hardwareConfig(doc);  // "hardware" section syntax
   p.setup = parseSetup(doc);
   return p;
 }

@@ -8,6 +8,7 @@
 #include "mtp/control/LeadLag.h"
 #include "mtp/control/Pid.h"
 #include "mtp/control/SmithPredictor.h"
+#include "mtp/hw/Camera.h"
 #include "mtp/hw/SimulatedStageDriver.h"
 #include "mtp/hw/TargetSink.h"
 #include "mtp/io/JsonFields.h"
@@ -115,6 +116,7 @@ struct LoopCore::Impl {
   std::deque<Pending> pending;      // inline vision: frames waiting for their ready time
   std::deque<FrameJob> jobShift;    // threaded: shift at exposure by job index (not needed inline)
   std::unique_ptr<VisionWorker> worker;
+  std::unique_ptr<Camera> threadCamera;  // for the vision thread's worker (makeWorker)
   SpscQueue<FrameJob> jobQ{256};
   SpscQueue<FrameSample> resQ{256};
   std::int64_t lastValidNs = 0;
@@ -296,8 +298,13 @@ struct LoopCore::Impl {
     }
     FrameSample f;
     while (resQ.tryPop(f)) {
+      // Shift at the latest job exposed at or before the frame (a hardware camera stamps its own
+      // exposure time, later than the job's request).
       Eigen::Vector2d shift = cumShift;
-      while (!jobShift.empty() && jobShift.front().exposureMidNs < f.exposureMidNs) jobShift.pop_front();
+      while (!jobShift.empty() && jobShift.front().exposureMidNs < f.exposureMidNs) {
+        shift = jobShift.front().shiftAtExposure;
+        jobShift.pop_front();
+      }
       if (!jobShift.empty() && jobShift.front().exposureMidNs == f.exposureMidNs) {
         shift = jobShift.front().shiftAtExposure;
         jobShift.pop_front();
@@ -587,7 +594,9 @@ void LoopCore::tick() {
 
 bool LoopCore::done() const {
   const RunState s = impl_->state;
-  return s == RunState::Finished || s == RunState::Stopped || (s == RunState::Faulted && !impl_->eStopLatched);
+  // A latched e-stop keeps the loop alive (drive held at zero) until it is reset or the run is stopped.
+  return s == RunState::Finished || s == RunState::Stopped ||
+         (s == RunState::Faulted && (!impl_->eStopLatched || impl_->stopRequested));
 }
 std::int64_t LoopCore::periodNs() const { return impl_->periodNs; }
 std::int64_t LoopCore::nowNs() const { return impl_->now(); }
@@ -682,6 +691,14 @@ void LoopCore::onFrame(std::function<void(const FrameSample&)> f) { impl_->frame
 void LoopCore::setTargetSink(TargetSink* sink) { impl_->sink = sink; }
 SpscQueue<FrameJob>& LoopCore::jobs() { return impl_->jobQ; }
 SpscQueue<FrameSample>& LoopCore::results() { return impl_->resQ; }
-VisionWorker LoopCore::makeWorker() const { return VisionWorker(impl_->setup, impl_->cfg, impl_->startPlacement); }
+VisionWorker LoopCore::makeWorker() {
+  VisionWorker w(impl_->setup, impl_->cfg, impl_->startPlacement);
+  if (impl_->threadCamera) w.setCamera(std::move(impl_->threadCamera));
+  return w;
+}
+void LoopCore::setCamera(std::unique_ptr<Camera> camera) {
+  if (impl_->inlineVision) impl_->worker->setCamera(std::move(camera));
+  else impl_->threadCamera = std::move(camera);
+}
 
 }  // namespace mtp

@@ -7,6 +7,7 @@
 #include <chrono>
 #include <functional>
 
+#include "mtp/hw/CameraSource.h"
 #include "mtp/runtime/LoopCore.h"
 
 namespace mtp {
@@ -37,6 +38,14 @@ struct RunSession::Impl {
   std::vector<double> latenessUs;                 // control thread only
   bool realtimePriority = false;
 
+  // Latest frame for viewers: the vision thread swaps a new pointer in under liveMutex (try_lock:
+  // it never waits; readers hold the lock only for a pointer copy).
+  mutable std::mutex liveMutex;
+  std::shared_ptr<const LiveFrame> live;
+  double liveRateHz = 30.0;
+  std::string cameraDescription;
+  bool hardwareCamera = false;
+
   void post(std::function<void(LoopCore&)> f) {
     std::lock_guard<std::mutex> lock(cmdMutex);
     cmds.push_back(std::move(f));
@@ -62,9 +71,22 @@ RunSession::~RunSession() {
 Result<std::unique_ptr<RunSession>> RunSession::create(const Setup& setup, const RunConfig& config) {
   // Real-time pacing runs the vision role on its own thread (except ideal vision: every tick, inline).
   const bool inlineVision = config.pacing == Pacing::VirtualClock || config.vision == VisionMode::Ideal;
+  if (!config.cameraSource.empty() && config.vision != VisionMode::Render)
+    return Error{"bad_config", "a hardware camera needs render vision (the real estimator), not '" +
+                                   toString(config.vision) + "'"};
   auto core = LoopCore::create(setup, config, inlineVision);
   if (!core.ok()) return core.error();
-  return std::unique_ptr<RunSession>(new RunSession(setup, config, std::move(core).value()));
+  std::string description = config.vision == VisionMode::Render ? "synthetic camera" : "";
+  if (!config.cameraSource.empty()) {
+    auto cam = openCamera(config.cameraSource, config.cameraExposureS);
+    if (!cam.ok()) return cam.error();
+    description = (*cam)->describe();
+    (*core)->setCamera(std::move(cam).value());
+  }
+  std::unique_ptr<RunSession> s(new RunSession(setup, config, std::move(core).value()));
+  s->impl_->cameraDescription = description;
+  s->impl_->hardwareCamera = !config.cameraSource.empty();
+  return s;
 }
 
 Status RunSession::start() {
@@ -142,6 +164,10 @@ void RunSession::visionThread(std::stop_token st) {
   const bool lifo = m.config.threading == VisionThreading::SingleLifo;
   const std::int64_t latNs = static_cast<std::int64_t>(m.config.latencyS * 1e9);
   std::vector<FrameJob> batch;
+  const bool publish = m.liveRateHz > 0 && m.config.vision == VisionMode::Render;
+  const std::int64_t livePeriodNs = publish ? static_cast<std::int64_t>(1e9 / m.liveRateHz) : 0;
+  std::int64_t lastLiveNs = 0;
+  std::uint64_t sequence = 0;
   while (!st.stop_requested() && m.running) {
     batch.clear();
     m.core->jobs().drain(batch);
@@ -152,7 +178,18 @@ void RunSession::visionThread(std::stop_token st) {
     // LIFO (Fig 5.6): only the latest frame is processed, older ones are lost; FIFO: all, in order.
     const std::size_t first = lifo ? batch.size() - 1 : 0;
     for (std::size_t i = first; i < batch.size(); ++i) {
-      FrameSample f = worker.process(batch[i]);
+      // Only frames that will be published pay for the overlay and the LiveFrame.
+      std::shared_ptr<LiveFrame> view;
+      if (publish && (lastLiveNs == 0 || monoNs() - lastLiveNs >= livePeriodNs)) view = std::make_shared<LiveFrame>();
+      FrameSample f = worker.process(batch[i], view.get());
+      if (view) {
+        view->sequence = ++sequence;
+        std::unique_lock<std::mutex> lock(m.liveMutex, std::try_to_lock);
+        if (lock.owns_lock()) {
+          m.live = std::move(view);  // the previous frame is released by its last reader
+          lastLiveNs = monoNs();
+        }
+      }
       const std::int64_t ready = batch[i].exposureMidNs + latNs;
       while (!st.stop_requested() && monoNs() < ready)
         std::this_thread::sleep_until(std::chrono::steady_clock::time_point(std::chrono::nanoseconds(ready)));
@@ -177,6 +214,18 @@ void RunSession::jog(Axis axis, double delta) {
 }
 
 bool RunSession::running() const { return impl_->running; }
+
+void RunSession::setLiveFrameRateHz(double hz) {
+  if (!impl_->started && hz >= 0 && hz < 1e6) impl_->liveRateHz = hz;
+}
+
+std::shared_ptr<const LiveFrame> RunSession::latestFrame() const {
+  std::lock_guard<std::mutex> lock(impl_->liveMutex);
+  return impl_->live;
+}
+
+std::string RunSession::cameraDescription() const { return impl_->cameraDescription; }
+bool RunSession::hardwareCamera() const { return impl_->hardwareCamera; }
 
 void RunSession::wait() {
   if (impl_->control.joinable()) impl_->control.join();

@@ -15,6 +15,7 @@ struct VisionWorker::Impl {
   TargetLayout layout;
   Eigen::Vector2d ref0;  // LCD point under the principal point at the start (the start target)
   std::unique_ptr<SimulatedCamera> camera;
+  std::unique_ptr<Camera> hardware;  // replaces `camera` when set
   std::unique_ptr<CrosshairEstimator> estimator;
   std::unique_ptr<OffsetCodeReader> reader;
 };
@@ -37,7 +38,14 @@ VisionWorker::VisionWorker(const Setup& setup, const RunConfig& config, const Ta
 VisionWorker::~VisionWorker() = default;
 VisionWorker::VisionWorker(VisionWorker&&) noexcept = default;
 
-FrameSample VisionWorker::process(const FrameJob& job) {
+void VisionWorker::setCamera(std::unique_ptr<Camera> camera) { impl_->hardware = std::move(camera); }
+
+std::string VisionWorker::cameraDescription() const {
+  if (impl_->hardware) return impl_->hardware->describe();
+  return impl_->camera ? impl_->camera->describe() : std::string();
+}
+
+FrameSample VisionWorker::process(const FrameJob& job, LiveFrame* view) {
   Impl& m = *impl_;
   FrameSample f;
   f.exposureMidNs = job.exposureMidNs;
@@ -65,20 +73,43 @@ FrameSample VisionWorker::process(const FrameJob& job) {
       break;
     }
     case VisionMode::Render: {
-      // LCD point under the principal point: start point + stage displacement (sign of eq. 6.1).
-      const CameraPose pose{job.truth.theta, m.ref0.x() + job.truth.x, m.ref0.y() + job.truth.y};
-      const Status s = m.camera->setScene(job.shown.placement, pose);
-      if (!s.ok()) break;
-      auto frame = m.camera->capture(job.exposureMidNs);
-      if (!frame.ok()) break;
-      auto est = m.estimator->estimate(frame->gray);
-      if (!est.ok()) break;
+      Result<CameraFrame> frame = Error{"camera_none", "no camera"};
+      if (m.hardware) {
+        frame = m.hardware->capture(job.exposureMidNs);
+        if (frame.ok()) f.exposureMidNs = frame->exposureMidNs;
+      } else {
+        // LCD point under the principal point: start point + stage displacement (sign of eq. 6.1).
+        const CameraPose pose{job.truth.theta, m.ref0.x() + job.truth.x, m.ref0.y() + job.truth.y};
+        const Status s = m.camera->setScene(job.shown.placement, pose);
+        if (!s.ok()) {
+          if (view) view->error = s.error().message;
+          break;
+        }
+        frame = m.camera->capture(job.exposureMidNs);
+        if (view) view->truth = job.truth;
+      }
+      if (!frame.ok()) {
+        if (view) view->error = frame.error().message;
+        break;
+      }
+      // The synthetic camera renders a new Mat per frame (shared); a device's buffer may be reused: copy.
+      if (view) view->gray = m.hardware ? frame->gray.clone() : frame->gray;
+      auto est = m.estimator->estimate(frame->gray, view ? &view->overlay : nullptr);
+      if (!est.ok()) {
+        if (view) view->error = "estimator: " + est.error().message;
+        break;
+      }
+      if (view) {
+        view->estimated = true;
+        view->estimate = *est;
+      }
       f.quality = est->quality.converged ? 1.0 : 0.5;
       Eigen::Vector2d offset(0, 0);
       if (m.config.protocol == CommandProtocol::DigitalCode) {
         auto code = m.reader->read(frame->gray, *est);
         if (!code.ok()) {
           f.parityError = code.error().code.rfind("parity", 0) == 0 || code.error().code == "invalid_symbol";
+          if (view) view->error = "offset code: " + code.error().message;
           break;
         }
         f.codeX = code->xCode;
@@ -89,6 +120,11 @@ FrameSample VisionWorker::process(const FrameJob& job) {
       f.valid = true;
       break;
     }
+  }
+  if (view) {
+    view->sample = f;
+    view->jobIndex = job.index;
+    view->source = m.hardware ? m.hardware->describe() : (m.camera ? m.camera->describe() : std::string());
   }
   return f;
 }

@@ -3,9 +3,13 @@
 #include <gtest/gtest.h>
 
 #include <chrono>
+#include <filesystem>
+#include <future>
 #include <thread>
 
+#include "StartSceneVideo.h"
 #include "mtp/command/PathGenerators.h"
+#include "mtp/vision/CrosshairEstimator.h"
 
 namespace mtp {
 namespace {
@@ -87,6 +91,151 @@ TEST(RunSession, VirtualClockSessionCompletesAndBadConfigIsRejected) {
   }());
   ASSERT_FALSE(bad.ok());
   EXPECT_NE(bad.error().message.find("latency"), std::string::npos);
+}
+
+// wait() on a run that must end: a hang fails the test (after the timeout the e-stop is reset so the
+// thread can end and the test process does not hang).
+bool waitReturns(RunSession& r, std::chrono::seconds timeout) {
+  auto done = std::async(std::launch::async, [&r] { r.wait(); });
+  if (done.wait_for(timeout) == std::future_status::ready) return true;
+  r.resetEStop();
+  done.wait();
+  return false;
+}
+
+TEST(RunSession, StopEndsAnEStoppedRunAndWaitReturns) {
+  RunConfig c = shortRun(Pacing::RealTime);
+  c.path = linePath(2000, 0, 1000);
+  auto s = RunSession::create(defaultSetup(), c);
+  ASSERT_TRUE(s.ok());
+  RunSession& r = **s;
+  ASSERT_TRUE(r.start().ok());
+  std::this_thread::sleep_for(std::chrono::milliseconds(50));
+  r.eStop();
+  std::this_thread::sleep_for(std::chrono::milliseconds(50));
+  EXPECT_TRUE(r.running());
+  r.stop();  // without a reset: the run is over, the drive stays at zero
+  EXPECT_TRUE(waitReturns(r, std::chrono::seconds(5)));
+  EXPECT_FALSE(r.running());
+  const RunSummary sum = r.summary();
+  ASSERT_FALSE(sum.faults.empty());
+  EXPECT_EQ(sum.faults[0], Fault::EStop);
+  // Commands after the end are harmless and do not restart anything.
+  r.resetEStop();
+  r.stop();
+  r.wait();
+  EXPECT_FALSE(r.running());
+}
+
+TEST(RunSession, ResetThenStopAfterEStopLetsWaitReturn) {
+  RunConfig c = shortRun(Pacing::RealTime);
+  c.path = linePath(2000, 0, 1000);
+  auto s = RunSession::create(defaultSetup(), c);
+  ASSERT_TRUE(s.ok());
+  RunSession& r = **s;
+  ASSERT_TRUE(r.start().ok());
+  std::this_thread::sleep_for(std::chrono::milliseconds(50));
+  r.eStop();
+  r.resetEStop();
+  r.stop();
+  EXPECT_TRUE(waitReturns(r, std::chrono::seconds(5)));
+  EXPECT_EQ(r.summary().finalState, RunState::Stopped);
+}
+
+TEST(RunSession, LatestFrameIsTheFrameTheVisionThreadEstimated) {
+  RunConfig c = shortRun(Pacing::RealTime);
+  c.vision = VisionMode::Render;
+  c.path = linePath(1000, 0, 1000);
+  auto s = RunSession::create(defaultSetup(), c);
+  ASSERT_TRUE(s.ok()) << s.error().message;
+  RunSession& r = **s;
+  EXPECT_EQ(r.latestFrame(), nullptr);
+  EXPECT_FALSE(r.hardwareCamera());
+  r.setLiveFrameRateHz(20);
+  ASSERT_TRUE(r.start().ok());
+  std::shared_ptr<const LiveFrame> first, last;
+  for (int i = 0; i < 100 && r.running(); ++i) {  // ≈ 0.5 s
+    std::this_thread::sleep_for(std::chrono::milliseconds(5));
+    if (auto f = r.latestFrame()) {
+      if (!first) first = f;
+      last = f;
+    }
+  }
+  r.stop();
+  r.wait();
+  ASSERT_NE(first, nullptr);
+  ASSERT_NE(last, nullptr);
+  EXPECT_GT(last->sequence, first->sequence);  // published repeatedly
+  EXPECT_EQ(last->source, "synthetic camera");
+  ASSERT_TRUE(last->estimated) << last->error;
+  ASSERT_EQ(last->gray.cols, 640);
+  EXPECT_FALSE(last->overlay.points1.empty());
+  // The published image is the one the estimate came from: estimating it again gives the same pose,
+  // and that pose is the measurement handed to the loop.
+  const mtp::Setup setup = defaultSetup();
+  CrosshairEstimator est(EstimatorConfig{setup.camera, setup.lcd, setup.target, {}});
+  auto again = est.estimate(last->gray);
+  ASSERT_TRUE(again.ok());
+  EXPECT_DOUBLE_EQ(again->xPx, last->estimate.xPx);
+  EXPECT_DOUBLE_EQ(again->yPx, last->estimate.yPx);
+  EXPECT_TRUE(last->sample.valid);
+  EXPECT_DOUBLE_EQ(last->sample.measured.x, last->estimate.xUm);
+  // Throttled: 20 Hz publications of 60 frames/s (≈ every third frame; the first one at once).
+  EXPECT_LE(2 * last->sequence, last->jobIndex + 2);
+}
+
+TEST(RunSession, HardwareCameraFromAVideoFileDrivesTheEstimator) {
+  const mtp::Setup setup = defaultSetup();
+  const auto video = testing_support::writeStartSceneVideo(setup, 40, "session");
+  ASSERT_FALSE(video.empty()) << "no MJPEG writer";
+  RunConfig c = shortRun(Pacing::RealTime);
+  c.vision = VisionMode::Render;
+  c.cameraSource = video.string();
+  c.path = linePath(2000, 0, 1000);  // long enough for 10 frames (the file cannot follow it)
+  auto s = RunSession::create(setup, c);
+  ASSERT_TRUE(s.ok()) << s.error().message;
+  RunSession& r = **s;
+  EXPECT_TRUE(r.hardwareCamera());
+  EXPECT_NE(r.cameraDescription().find(video.string()), std::string::npos);
+  ASSERT_TRUE(r.start().ok());
+  std::vector<FrameSample> frames;
+  std::shared_ptr<const LiveFrame> live;
+  for (int i = 0; i < 400 && r.running() && frames.size() < 10; ++i) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(5));
+    r.frames().drain(frames);
+    if (auto f = r.latestFrame()) live = f;
+  }
+  r.stop();
+  r.wait();
+  std::filesystem::remove(video);
+  ASSERT_GE(frames.size(), 3u);
+  // The file shows the start target under the principal point: x̄ ≈ 0 (MJPEG costs a little).
+  int valid = 0;
+  for (const FrameSample& f : frames) {
+    if (!f.valid) continue;
+    ++valid;
+    EXPECT_NEAR(f.measured.x, 0.0, 3.0);
+    EXPECT_NEAR(f.measured.y, 0.0, 3.0);
+  }
+  EXPECT_GE(valid, 3);
+  ASSERT_NE(live, nullptr);
+  EXPECT_NE(live->source.find("VideoCapture"), std::string::npos);
+  EXPECT_EQ(live->truth, Pose2{});
+}
+
+TEST(RunSession, MissingOrMisusedHardwareCameraIsRefusedClearly) {
+  RunConfig c = shortRun(Pacing::RealTime);
+  c.vision = VisionMode::Render;
+  c.cameraSource = "/no/such/camera.avi";
+  auto s = RunSession::create(defaultSetup(), c);
+  ASSERT_FALSE(s.ok());
+  EXPECT_EQ(s.error().code, "camera_source");
+  EXPECT_NE(s.error().message.find("/no/such/camera.avi"), std::string::npos);
+  c.cameraSource = "0";
+  c.vision = VisionMode::Model;
+  auto m = RunSession::create(defaultSetup(), c);
+  ASSERT_FALSE(m.ok());
+  EXPECT_NE(m.error().message.find("render"), std::string::npos);
 }
 
 }  // namespace

@@ -28,6 +28,7 @@
 
 namespace mtp {
 
+class Camera;
 class TargetSink;
 
 /// One closed-loop run, advanced tick by tick.
@@ -52,6 +53,7 @@ class LoopCore {
   // Commands (same thread as tick(); RunSession forwards them at a tick boundary).
   void pause();
   void resume();
+  /// Ends the run at this tick, in any state (also with a latched e-stop: done() becomes true).
   void stop();
   void eStop();
   void resetEStop();
@@ -72,8 +74,12 @@ class LoopCore {
   /// Threaded vision: jobs produced by tick(), results consumed by tick().
   SpscQueue<FrameJob>& jobs();
   SpscQueue<FrameSample>& results();
-  /// A worker for a vision thread, configured like the inline one.
-  VisionWorker makeWorker() const;
+  /// A worker for a vision thread, configured like the inline one (it takes the camera set by
+  /// setCamera(), so call it once).
+  VisionWorker makeWorker();
+  /// Hardware camera for render-mode vision (inline: given to the inline worker at once; threaded:
+  /// to the next makeWorker()).
+  void setCamera(std::unique_ptr<Camera> camera);
 
  private:
   LoopCore();

@@ -4,7 +4,15 @@
 // a vision std::jthread (camera → estimator, LIFO latest frame), and the host/display role that
 // updates the target at f_T.P. and announces when it is shown. All public methods are thread-safe and
 // non-blocking (commands are queued and applied by the control thread at the next tick boundary,
-// the safe point); the GUI drains ticks() / frames() at 30–60 Hz.
+// the safe point); the GUI drains ticks() / frames() at 30–60 Hz and polls latestFrame().
+//
+// Lifetime of the control thread: it runs while the run is active (running / paused) and while an
+// e-stop is latched (it holds the drive at zero and accepts resetEStop()). The run is over — the
+// thread ends and wait() returns — when the path is done, on stop(), on a fault, and for an
+// e-stopped run on resetEStop() or stop(). Jogging is possible while paused.
+//
+// Hardware camera: RunConfig::cameraSource (render vision only) is opened by create(); the vision
+// role captures from it and runs the real estimator; the stage stays simulated.
 
 #include <atomic>
 #include <memory>
@@ -15,6 +23,7 @@
 #include "mtp/base/Result.h"
 #include "mtp/io/Setup.h"
 #include "mtp/runtime/FrameSample.h"
+#include "mtp/runtime/LiveFrame.h"
 #include "mtp/runtime/RunConfig.h"
 #include "mtp/runtime/RunProgress.h"
 #include "mtp/runtime/RunSummary.h"
@@ -32,7 +41,9 @@ enum class Axis { X = 0, Y = 1, Theta = 2 };
 /// Owns one run; create → start → (pause/resume/jog/setController) → stop / eStop → summary.
 class RunSession {
  public:
-  /// Validates the config (path limits, rates) and builds the loop; error names what is wrong.
+  /// Validates the config (path limits, rates) and builds the loop; opens config.cameraSource
+  /// (error "camera_*" naming it when it is missing; may take as long as the device needs). Error
+  /// names what is wrong.
   static Result<std::unique_ptr<RunSession>> create(const Setup& setup, const RunConfig& config);
   ~RunSession();
   RunSession(const RunSession&) = delete;
@@ -46,11 +57,12 @@ class RunSession {
   Status start();
   void pause();
   void resume();
-  /// Ends the run normally at the next tick (drive to zero), threads joined by wait()/destructor.
+  /// Ends the run at the next tick (drive to zero) in any state, a latched e-stop included; the
+  /// threads end (joined by wait() / the destructor).
   void stop();
-  /// Emergency stop: drive to zero immediately, latched until resetEStop().
+  /// Emergency stop: drive to zero immediately, latched until resetEStop() (or stop()).
   void eStop();
-  /// Clears a latched e-stop (the run stays stopped; the stage may be jogged again).
+  /// Clears a latched e-stop: the run ends as stopped (the e-stop stays in its faults).
   void resetEStop();
   /// New controller parameters, applied at the next tick boundary (integrators kept).
   void setController(const ControllerParams& params);
@@ -59,8 +71,21 @@ class RunSession {
 
   /// True while the control thread runs.
   bool running() const;
-  /// Blocks until the run ends (path done, stopped or faulted). Only for CLI / tests.
+  /// Blocks until the run is over (see the lifetime above: an e-stopped run needs resetEStop() or
+  /// stop() from another thread first). Only for CLI / tests.
   void wait();
+
+  /// Publication rate of latestFrame(), Hz (default 30; 0 = never). The vision thread publishes a
+  /// frame when this much wall time has passed since the last one, with the estimator overlay; it
+  /// never waits for a reader (a publication that would wait is skipped). Call before start().
+  void setLiveFrameRateHz(double hz);
+  /// The newest published frame of the vision thread (render vision on real-time pacing; null
+  /// before the first, and always for ideal / model vision). Any thread; cheap (a pointer copy).
+  std::shared_ptr<const LiveFrame> latestFrame() const;
+  /// Description of the camera the vision role uses ("" for ideal / model vision).
+  std::string cameraDescription() const;
+  /// True when the vision role captures from a hardware camera (RunConfig::cameraSource).
+  bool hardwareCamera() const;
 
   /// Consumer side for the GUI (one consumer thread).
   SpscQueue<TickSample>& ticks() { return ticks_; }

@@ -1,0 +1,43 @@
+#include "mtp/hw/CameraSource.h"
+
+#include <algorithm>
+#include <filesystem>
+
+#include "mtp/hw/ReplayCamera.h"
+#include "mtp/hw/VideoCaptureCamera.h"
+
+namespace mtp {
+
+Result<CameraSourceKind> classifyCameraSource(const std::string& source) {
+  if (source.empty() || source.find_first_not_of(" \t") == std::string::npos)
+    return Error{"camera_source", "camera source is empty (give a device index, a URL, a video file or a folder)"};
+  if (std::any_of(source.begin(), source.end(), [](unsigned char c) { return c < 0x20; }))
+    return Error{"camera_source", "camera source contains control characters"};
+  if (source.find_first_not_of("0123456789") == std::string::npos) {
+    if (source.size() > 4) return Error{"camera_source", "camera device index '" + source + "' is implausible"};
+    return CameraSourceKind::DeviceIndex;
+  }
+  const auto scheme = source.find("://");
+  if (scheme != std::string::npos && scheme > 0) return CameraSourceKind::Url;
+  std::error_code ec;
+  const std::filesystem::path p(source);
+  if (std::filesystem::is_directory(p, ec)) return CameraSourceKind::Folder;
+  if (std::filesystem::is_regular_file(p, ec)) return CameraSourceKind::File;
+  return Error{"camera_source", "camera source '" + source +
+                                    "' is neither a device index, a URL (scheme://…) nor an existing file or folder"};
+}
+
+Result<std::unique_ptr<Camera>> openCamera(const std::string& source, double exposureS) {
+  auto kind = classifyCameraSource(source);
+  if (!kind.ok()) return kind.error();
+  if (*kind == CameraSourceKind::Folder) {
+    auto r = ReplayCamera::open(source);
+    if (!r.ok()) return r.error();
+    return std::unique_ptr<Camera>(std::move(r).value());
+  }
+  auto v = VideoCaptureCamera::open(source, exposureS);
+  if (!v.ok()) return v.error();
+  return std::unique_ptr<Camera>(std::move(v).value());
+}
+
+}  // namespace mtp

@@ -1,0 +1,28 @@
+#pragma once
+// Opening a camera from a source string as written in a profile ("hardware": {"camera": …}) or the
+// GUI's camera dialog:
+//   "0", "1", …           → OpenCV device index (VideoCaptureCamera)
+//   "scheme://…"          → stream URL (rtsp, http, …; VideoCaptureCamera)
+//   an existing folder    → recorded frames (ReplayCamera, sorted by name)
+//   an existing file      → video file (VideoCaptureCamera)
+// Opening may take as long as the device / stream needs (call it off the GUI thread for URLs).
+
+#include <memory>
+#include <string>
+
+#include "mtp/base/Result.h"
+#include "mtp/hw/Camera.h"
+
+namespace mtp {
+
+/// What a source string names (syntax only; nothing is opened).
+enum class CameraSourceKind { DeviceIndex, Url, Folder, File };
+
+/// Classifies `source`; error "camera_source" naming the problem (empty, missing file, …).
+Result<CameraSourceKind> classifyCameraSource(const std::string& source);
+
+/// Opens `source` (see above); error "camera_source" / "camera_open" with a message naming it.
+/// `exposureS`: the camera's exposure time, for the mid-exposure stamp of VideoCapture frames.
+Result<std::unique_ptr<Camera>> openCamera(const std::string& source, double exposureS = 0.0);
+
+}  // namespace mtp
