@@ -3,6 +3,7 @@
 #include <Eigen/Dense>
 #include <algorithm>
 #include <cmath>
+#include <cstring>
 #include <numbers>
 #include <opencv2/core.hpp>
 
@@ -23,6 +24,8 @@ using namespace detail;
 // background noise (which enters the centroid weighted by its distance) out.
 constexpr double kBandSigmas = 2.0;
 constexpr double kBandMarginPx = 0.5;
+// Image-line subsampling of the first (wide) refinement pass.
+constexpr int kFirstPassStep = 4;
 
 Result<PoseEstimate> fail(const char* code, std::string message) {
   return Result<PoseEstimate>::fail(code, std::move(message));
@@ -63,8 +66,22 @@ Expected expectedGeometry(const EstimatorConfig& c) {
 void scanRuns(const std::uint8_t* data, std::ptrdiff_t stride, int len, double thr, double bg, int maxRun,
               double fixed, bool alongU, int offset, std::vector<Eigen::Vector2d>& out, int& wideRuns) {
   const int t = static_cast<int>(std::floor(thr));  // pixel > thr  ⇔  pixel > ⌊thr⌋ for integers
+  // Contiguous rows: skip 8 background pixels at a time. For t < 127, a byte x of the word has
+  // x > t  ⇔  bit 7 of (x + 127 − t) or of x is set (no carry crosses bytes: x + 127 − t ≤ 254 for x ≤ 127).
+  const bool swar = stride == 1 && t >= 0 && t < 127;
+  const std::uint64_t ones = 0x0101010101010101ull, high = 0x8080808080808080ull;
+  const std::uint64_t add = ones * static_cast<std::uint64_t>(127 - std::clamp(t, 0, 126));
   int i = 0;
   while (i < len) {
+    if (swar) {
+      while (i + 8 <= len) {
+        std::uint64_t x;
+        std::memcpy(&x, data + i, 8);
+        if ((((x & ~high) + add) | x) & high) break;
+        i += 8;
+      }
+      if (i >= len) break;
+    }
     if (data[i * stride] <= t) { ++i; continue; }
     const int start = i;
     while (i < len && data[i * stride] > t) ++i;
@@ -131,10 +148,15 @@ Result<FrontEnd> frontEnd(const cv::Mat& img, const EstimatorConfig& cfg, const 
     const int h = static_cast<int>(opt.roiHalfSizePx);
     roi = cv::Rect(static_cast<int>(previous->x()) - h, static_cast<int>(previous->y()) - h, 2 * h, 2 * h) & roi;
   }
-  for (int attempt = 0; attempt < 2; ++attempt) {
+  // Attempts: sparse scan lines (≈ 48 per direction: plenty for two lines crossing the frame),
+  // then the dense scan (≈ 96) when the sparse points do not give the pair (short or faint lines);
+  // with a tracking ROI that failed, the same two over the whole frame.
+  bool dense = false;
+  for (int attempt = 0; attempt < 4; ++attempt) {
     pts.clear();
     int wide = 0;
-    const int rowStep = std::max(2, roi.height / 96), colStep = std::max(2, roi.width / 96);
+    const int lines = dense ? 96 : 48;
+    const int rowStep = std::max(2, roi.height / lines), colStep = std::max(2, roi.width / lines);
     for (int v = roi.y; v < roi.y + roi.height; v += rowStep)
       scanRuns(img.ptr<std::uint8_t>(v) + roi.x, 1, roi.width, f.threshold, f.stats.background, maxRun, v, true,
                roi.x, pts, wide);
@@ -150,9 +172,14 @@ Result<FrontEnd> frontEnd(const cv::Mat& img, const EstimatorConfig& cfg, const 
         return Result<FrontEnd>::fail("intersection_outside", "the lines intersect outside the image");
       return f;
     }
+    if (!dense) {
+      dense = true;
+      continue;
+    }
     const bool full = roi.width == img.cols && roi.height == img.rows;
     if (!full) {
       roi = cv::Rect(0, 0, img.cols, img.rows);
+      dense = false;
       continue;
     }
     if (c.error().code == "no_target" && wide >= 12)
@@ -217,7 +244,6 @@ Result<PoseEstimate> CrosshairEstimator::estimateImproved(const cv::Mat& img, Es
   const double h0 = 0.5 * ex.maxWidth + 2.5 * opt.maxBlurSigmaPx + 1;
   double hA = h0, hB = h0, sdA = 0, sdB = 0;
   const double binLen = 4.0;
-  const double aMax = std::hypot(img.cols, img.rows) + 2;
   std::vector<Bin> binsA, binsB;
   std::vector<BinPoint> ptsA, ptsB;
   PoseEstimate pe;
@@ -225,17 +251,24 @@ Result<PoseEstimate> CrosshairEstimator::estimateImproved(const cv::Mat& img, Es
   bool converged = false;
   JointFit jf;
   const double bg = f.stats.background;
-  auto weight = [&img, bg](int u, int v) { return img.ptr<std::uint8_t>(v)[u] - bg; };
   for (int pass = 0; pass < std::max(1, opt.refinePasses); ++pass) {
     passes = pass + 1;
     const Eigen::Vector2d tA(std::cos(theta), std::sin(theta)), tB(-tA.y(), tA.x());
     BandLine la{tA, tB, 0, hA, hB + 1.5}, lb{tB, -tA, 0, hB, hA + 1.5};
     if (hA >= ex.dotClearance) la.exclusion = std::max(la.exclusion, ex.dotRegion);
     if (hB >= ex.dotClearance) lb.exclusion = std::max(lb.exclusion, ex.dotRegion);
-    accumulateBand(img.cols, img.rows, x0, la, binLen, aMax, binsA, weight);
-    accumulateBand(img.cols, img.rows, x0, lb, binLen, aMax, binsB, weight);
-    const BandSums sa = binPoints(binsA, 2 * hA * binLen, ptsA);
-    const BandSums sb = binPoints(binsB, 2 * hB * binLen, ptsB);
+    // Pass 0 (wide band, only a first correction and the profile widths) reads every
+    // kFirstPassStep-th image line with bins that much longer: same pixels per bin, a fraction of
+    // the cost. The later passes, which make the estimate, read every pixel of their bands.
+    BandSums sa, sb;
+    for (int step = pass == 0 ? kFirstPassStep : 1;; step = 1) {
+      const double bl = binLen * step;
+      accumulateIntensityBand(img, bg, x0, la, bl, binsA, step);
+      accumulateIntensityBand(img, bg, x0, lb, bl, binsB, step);
+      sa = binPoints(binsA, 2 * hA * binLen, ptsA);
+      sb = binPoints(binsB, 2 * hB * binLen, ptsB);
+      if (step == 1 || (ptsA.size() >= 6 && ptsB.size() >= 6)) break;  // short lines: every image line
+    }
     if (ptsA.size() < 6 || ptsB.size() < 6) return fail("one_line", "too little of one line is visible for the fit");
     sdA = sa.sd();
     sdB = sb.sd();

@@ -13,12 +13,24 @@ FrameStatistics measureFrame(const cv::Mat& gray8, const cv::Rect& roiIn) {
   if (roi.area() <= 0) return s;
   // Sub-sample large frames: the statistics are robust and this keeps the pass cheap.
   const int step = roi.area() > 200000 ? 4 : (roi.area() > 50000 ? 2 : 1);
+  // Four interleaved histograms: a mostly constant background would otherwise chain every
+  // increment on the same counter through memory.
+  std::array<std::array<std::uint32_t, 256>, 4> part{};
   std::array<std::uint32_t, 256> hist{};
   std::uint64_t total = 0;
   for (int v = roi.y; v < roi.y + roi.height; v += step) {
     const std::uint8_t* row = gray8.ptr<std::uint8_t>(v);
-    for (int u = roi.x; u < roi.x + roi.width; u += step) ++hist[row[u]];
+    int u = roi.x;
+    const int end = roi.x + roi.width;
+    for (; u + 3 * step < end; u += 4 * step) {
+      ++part[0][row[u]];
+      ++part[1][row[u + step]];
+      ++part[2][row[u + 2 * step]];
+      ++part[3][row[u + 3 * step]];
+    }
+    for (; u < end; u += step) ++part[0][row[u]];
   }
+  for (int i = 0; i < 256; ++i) hist[i] = part[0][i] + part[1][i] + part[2][i] + part[3][i];
   for (auto h : hist) total += h;
   auto quantile = [&](double q) {
     const double target = q * static_cast<double>(total);

@@ -3,6 +3,8 @@
 #include <Eigen/Dense>
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
+#include <cstring>
 #include <limits>
 #include <opencv2/imgproc.hpp>
 
@@ -34,6 +36,53 @@ Eigen::Vector2d refineCentroid(const cv::Mat& img, Eigen::Vector2d c, double hw,
   return c;
 }
 
+// 8-connected components of a sparse 0/1 mask by flood fill (single-threaded; the mask is a
+// small window with a few blobs, where cv::connectedComponentsWithStats' set-up dominates).
+struct Blob {
+  int area = 0;
+  Eigen::Vector2d centroid = Eigen::Vector2d::Zero();  // mask px
+};
+
+std::vector<Blob> blobsOf(cv::Mat& mask) {
+  std::vector<Blob> out;
+  std::vector<cv::Point> stack;
+  for (int v = 0; v < mask.rows; ++v) {
+    std::uint8_t* row = mask.ptr<std::uint8_t>(v);
+    for (int u = 0; u < mask.cols; ++u) {
+      if (u + 8 <= mask.cols) {  // skip 8 empty pixels at a time
+        std::uint64_t word;
+        std::memcpy(&word, row + u, 8);
+        if (word == 0) { u += 7; continue; }
+      }
+      if (row[u] != 1) continue;
+      row[u] = 2;
+      stack.assign(1, cv::Point(u, v));
+      long long su = 0, sv = 0;
+      int area = 0;
+      while (!stack.empty()) {
+        const cv::Point p = stack.back();
+        stack.pop_back();
+        ++area;
+        su += p.x;
+        sv += p.y;
+        for (int dv = -1; dv <= 1; ++dv) {
+          const int y = p.y + dv;
+          if (y < 0 || y >= mask.rows) continue;
+          std::uint8_t* r = mask.ptr<std::uint8_t>(y);
+          for (int du = -1; du <= 1; ++du) {
+            const int x = p.x + du;
+            if (x < 0 || x >= mask.cols || r[x] != 1) continue;
+            r[x] = 2;
+            stack.emplace_back(x, y);
+          }
+        }
+      }
+      out.push_back({area, Eigen::Vector2d(static_cast<double>(su) / area, static_cast<double>(sv) / area)});
+    }
+  }
+  return out;
+}
+
 }  // namespace
 
 Result<ReferenceDotsFit> findReferenceDots(const cv::Mat& img, const Eigen::Vector2d& x0,
@@ -59,26 +108,28 @@ Result<ReferenceDotsFit> findReferenceDots(const cv::Mat& img, const Eigen::Vect
   if (roi.area() <= 0) return Result<ReferenceDotsFit>::fail("no_dots", "dot search window outside the image");
 
   // Candidate blobs: pixels above threshold outside both line bands.
-  cv::Mat mask(roi.size(), CV_8U, cv::Scalar(0));
+  cv::Mat mask;
+  cv::compare(img(roi), ctx.threshold, mask, cv::CMP_GT);  // 255 where bright (vectorised)
   for (int v = 0; v < roi.height; ++v) {
-    const std::uint8_t* row = img.ptr<std::uint8_t>(roi.y + v);
     std::uint8_t* m = mask.ptr<std::uint8_t>(v);
     for (int u = 0; u < roi.width; ++u) {
-      if (row[roi.x + u] <= ctx.threshold) continue;
+      if (u + 8 <= roi.width) {  // skip 8 dark pixels at a time
+        std::uint64_t word;
+        std::memcpy(&word, m + u, 8);
+        if (word == 0) { u += 7; continue; }
+      }
+      if (m[u] == 0) continue;
       const Eigen::Vector2d p(roi.x + u, roi.y + v);
-      if (std::abs(ctx.lineX.distance(p)) <= ctx.halfWidthX || std::abs(ctx.lineY.distance(p)) <= ctx.halfWidthY) continue;
-      m[u] = 1;
+      const bool onLine = std::abs(ctx.lineX.distance(p)) <= ctx.halfWidthX || std::abs(ctx.lineY.distance(p)) <= ctx.halfWidthY;
+      m[u] = onLine ? 0 : 1;
     }
   }
-  cv::Mat labels, stats, cents;
-  const int nl = cv::connectedComponentsWithStats(mask, labels, stats, cents, 8, CV_32S);
   const double dotArea = ctx.lcd.pitchHUm * ctx.lcd.pitchVUm * ctx.lcd.rowFill / (s0 * s0);
   const double hw = 0.5 * cellPx * (1 + tol) + 2.5 * ctx.blurSigmaPx + 0.5;
   std::vector<Eigen::Vector2d> blobs;
-  for (int i = 1; i < nl; ++i) {
-    const int area = stats.at<int>(i, cv::CC_STAT_AREA);
-    if (area < 2 || area > 8 * dotArea + 40) continue;
-    const Eigen::Vector2d c(roi.x + cents.at<double>(i, 0), roi.y + cents.at<double>(i, 1));
+  for (const Blob& b : blobsOf(mask)) {
+    if (b.area < 2 || b.area > 8 * dotArea + 40) continue;
+    const Eigen::Vector2d c(roi.x + b.centroid.x(), roi.y + b.centroid.y());
     blobs.push_back(refineCentroid(img, c, hw, ctx.background));
   }
   if (static_cast<int>(blobs.size()) < nd)

@@ -10,8 +10,10 @@
 
 namespace {
 
-cv::Mat renderFrame(mtp::TargetPattern pattern) {
-  const mtp::CameraModel cam;
+cv::Mat renderFrame(mtp::TargetPattern pattern, int width = 640, int height = 480) {
+  mtp::CameraModel cam;
+  cam.width = width;
+  cam.height = height;
   mtp::RenderSettings rs;
   rs.psfSigmaPx = 0.9;
   mtp::SyntheticCamera camera(cam, rs);
@@ -37,6 +39,39 @@ void BM_CrosshairEstimate640x480(benchmark::State& state) {
   }
 }
 BENCHMARK(BM_CrosshairEstimate640x480)->Arg(0)->Arg(1)->ArgName("dissertation")->Unit(benchmark::kMicrosecond);
+
+// Closed loop: ROI tracking from the previous frame's estimate (EstimatorOptions::trackRoi); the
+// first, untimed call primes it. BM_CrosshairEstimate640x480 above is the cold single-frame time.
+void BM_CrosshairEstimateTracked640x480(benchmark::State& state) {
+  const cv::Mat frame = renderFrame(mtp::TargetPattern::Crosshair);
+  mtp::EstimatorConfig cfg;
+  cfg.options.trackRoi = true;
+  mtp::CrosshairEstimator est(cfg);
+  if (!est.estimate(frame).ok()) state.SkipWithError("priming estimate failed");
+  for (auto _ : state) {
+    auto r = est.estimate(frame);
+    benchmark::DoNotOptimize(r);
+    if (!r.ok()) state.SkipWithError(r.error().message.c_str());
+  }
+}
+BENCHMARK(BM_CrosshairEstimateTracked640x480)->Unit(benchmark::kMicrosecond);
+
+// Issue 3 bad input: an 8000×6000 (48 Mpx, under the 50 Mpx limit) cross-hairs frame must finish
+// in bounded time. Same target and photometry, a camera with a wide field of view.
+void BM_CrosshairEstimate8000x6000(benchmark::State& state) {
+  const cv::Mat frame = renderFrame(mtp::TargetPattern::Crosshair, 8000, 6000);
+  if (frame.empty()) state.SkipWithError("render failed");
+  mtp::EstimatorConfig cfg;
+  cfg.camera.width = 8000;
+  cfg.camera.height = 6000;
+  mtp::CrosshairEstimator est(cfg);
+  for (auto _ : state) {
+    auto r = est.estimate(frame);
+    benchmark::DoNotOptimize(r);
+    if (!r.ok()) state.SkipWithError(r.error().message.c_str());
+  }
+}
+BENCHMARK(BM_CrosshairEstimate8000x6000)->Iterations(3)->Unit(benchmark::kMillisecond);
 
 void BM_CheckerEstimate640x480(benchmark::State& state) {
   const cv::Mat frame = renderFrame(mtp::TargetPattern::Checker);
