@@ -148,14 +148,14 @@ Result<FrontEnd> frontEnd(const cv::Mat& img, const EstimatorConfig& cfg, const 
     const int h = static_cast<int>(opt.roiHalfSizePx);
     roi = cv::Rect(static_cast<int>(previous->x()) - h, static_cast<int>(previous->y()) - h, 2 * h, 2 * h) & roi;
   }
-  // Attempts: sparse scan lines (≈ 48 per direction: plenty for two lines crossing the frame),
+  // Attempts: sparse scan lines (≈ 32 per direction: plenty for two lines crossing the frame),
   // then the dense scan (≈ 96) when the sparse points do not give the pair (short or faint lines);
   // with a tracking ROI that failed, the same two over the whole frame.
   bool dense = false;
   for (int attempt = 0; attempt < 4; ++attempt) {
     pts.clear();
     int wide = 0;
-    const int lines = dense ? 96 : 48;
+    const int lines = dense ? 96 : 32;
     const int rowStep = std::max(2, roi.height / lines), colStep = std::max(2, roi.width / lines);
     for (int v = roi.y; v < roi.y + roi.height; v += rowStep)
       scanRuns(img.ptr<std::uint8_t>(v) + roi.x, 1, roi.width, f.threshold, f.stats.background, maxRun, v, true,

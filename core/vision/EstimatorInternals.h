@@ -233,18 +233,25 @@ inline JointFit jointPerpendicularFit(const std::vector<BinPoint>& ptsA, const s
   f.keepA.assign(ptsA.size(), 1);
   f.keepB.assign(ptsB.size(), 1);
   for (int round = 0; round < 2; ++round) {
-    Eigen::Matrix3d ata = Eigen::Matrix3d::Zero();
-    Eigen::Vector3d aty = Eigen::Vector3d::Zero();
+    // Normal equations of the rows (1, 0, a) for A and (0, 1, a) for B: per line Σw, Σw·a, Σw·d,
+    // and over both Σw·a², Σw·a·d.
+    double sw1[2] = {0, 0}, swa[2] = {0, 0}, swd[2] = {0, 0}, swaa = 0, swad = 0;
     auto add = [&](const std::vector<BinPoint>& ps, const std::vector<char>& keep, int which) {
       for (std::size_t i = 0; i < ps.size(); ++i) {
         if (!keep[i]) continue;
-        const Eigen::Vector3d row(which == 0 ? 1.0 : 0.0, which == 1 ? 1.0 : 0.0, ps[i].a);
-        ata.noalias() += ps[i].w * row * row.transpose();
-        aty.noalias() += ps[i].w * ps[i].d * row;
+        const double w = ps[i].w, wa = w * ps[i].a;
+        sw1[which] += w;
+        swa[which] += wa;
+        swd[which] += w * ps[i].d;
+        swaa += wa * ps[i].a;
+        swad += wa * ps[i].d;
       }
     };
     add(ptsA, f.keepA, 0);
     add(ptsB, f.keepB, 1);
+    Eigen::Matrix3d ata;
+    ata << sw1[0], 0, swa[0], 0, sw1[1], swa[1], swa[0], swa[1], swaa;
+    const Eigen::Vector3d aty(swd[0], swd[1], swad);
     f.sol = ata.ldlt().solve(aty);
     if (!f.sol.allFinite()) return f;
     std::vector<double> res;
