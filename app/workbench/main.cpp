@@ -11,7 +11,10 @@
 #include <cstdlib>
 #include <iostream>
 
+#include <qcustomplot.h>
 #include "mtp/widgets/MainWindow.h"
+#include "mtp/widgets/PathPlot.h"
+#include "mtp/widgets/TimePlot.h"
 #include "mtp/widgets/RunPanel.h"
 #include "mtp/widgets/RunStatusWidget.h"
 
@@ -91,9 +94,13 @@ int main(int argc, char** argv) {
                   << ", rms_dev_um " << s.rmsDevUm << ", completion_s " << s.completionS
                   << ", predictor_error_rms_um " << s.predictorErrorRmsUm << " (plotted ē: "
                   << window.plottedPredictorErrorRmsUm() << ")\n";
-        std::cout << "gui: " << window.runRepaintRateHz() << " plot repaints/s during the run, "
-                  << window.monitorFrames() << " camera-view frames\n";
+        std::cout << "gui: " << window.runRepaintRateHz() << " plot repaints/s during the run ("
+                  << window.runRefreshRateHz() << " drains/s), " << window.monitorFrames()
+                  << " camera-view frames\n";
       }
+      std::cout << "replot ms: path " << window.pathPlot()->plot()->replotTime(true) << " vel "
+                << window.velocityPlot()->plot()->replotTime(true) << " pred " << window.predictorPlot()->plot()->replotTime(true)
+                << " volt " << window.voltagePlot()->plot()->replotTime(true) << "\n";
       if (!shot.isEmpty()) {
         if (!window.grab().save(shot)) {
           std::cerr << "mtp-workbench: could not write screenshot " << shot.toStdString() << "\n";

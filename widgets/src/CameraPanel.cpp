@@ -5,10 +5,41 @@
 #include <QLabel>
 #include <QVBoxLayout>
 
+#include <cmath>
+
+#include "mtp/runtime/LiveFrame.h"
 #include "mtp/widgets/HistogramWidget.h"
 #include "mtp/widgets/ImageView.h"
 
 namespace mtp {
+
+namespace {
+
+QPointF toQ(const Eigen::Vector2d& p) { return {p.x(), p.y()}; }
+
+/// The segment of `line` inside the w × h frame (px), or an empty line when it misses the frame.
+QLineF clipToFrame(const ImageLine& line, int w, int h) {
+  const double reach = std::hypot(double(w), double(h));
+  const Eigen::Vector2d a = line.point - reach * line.direction, b = line.point + reach * line.direction;
+  // Liang–Barsky against [-0.5, w-0.5] × [-0.5, h-0.5].
+  double t0 = 0, t1 = 1;
+  const Eigen::Vector2d d = b - a;
+  const double p[4] = {-d.x(), d.x(), -d.y(), d.y()};
+  const double q[4] = {a.x() + 0.5, w - 0.5 - a.x(), a.y() + 0.5, h - 0.5 - a.y()};
+  for (int i = 0; i < 4; ++i) {
+    if (p[i] == 0) {
+      if (q[i] < 0) return {};
+      continue;
+    }
+    const double r = q[i] / p[i];
+    if (p[i] < 0) t0 = std::max(t0, r);
+    else t1 = std::min(t1, r);
+  }
+  if (t0 > t1) return {};
+  return {toQ(a + t0 * d), toQ(a + t1 * d)};
+}
+
+}  // namespace
 
 CameraPanel::CameraPanel(QWidget* parent) : QWidget(parent) {
   setObjectName("cameraPanel");
@@ -60,6 +91,41 @@ void CameraPanel::showFrame(const QImage& frame, const CameraOverlay& overlay) {
                           ? tr("SATURATED %1 %").arg(stats_.saturatedFraction * 100.0, 0, 'f', 2)
                           : QString());
   }
+}
+
+CameraOverlay CameraPanel::overlayOf(const LiveFrame& f) {
+  CameraOverlay overlay;
+  if (!f.estimated) {
+    overlay.note = QString::fromStdString(f.error);
+    return overlay;
+  }
+  const EstimateOverlay& o = f.overlay;
+  overlay.valid = true;
+  overlay.transitionPoints.reserve(o.points1.size() + o.points2.size());
+  for (const auto& p : o.points1) overlay.transitionPoints.push_back(toQ(p));
+  for (const auto& p : o.points2) overlay.transitionPoints.push_back(toQ(p));
+  for (const ImageLine* l : {&o.line1, &o.line2}) {
+    const QLineF seg = clipToFrame(*l, f.gray.cols, f.gray.rows);
+    if (!seg.isNull()) overlay.fittedLines.push_back(seg);
+  }
+  for (const auto& d : o.dots) overlay.dots.push_back(toQ(d));
+  overlay.intersection = QPointF(f.estimate.xPx, f.estimate.yPx);
+  overlay.hasIntersection = true;
+  overlay.xUm = f.estimate.xUm;
+  overlay.yUm = f.estimate.yUm;
+  overlay.thetaRad = f.estimate.thetaRad;
+  if (!f.error.empty()) overlay.note = QString::fromStdString(f.error);  // e.g. offset-code failure
+  return overlay;
+}
+
+void CameraPanel::showLiveFrame(const LiveFrame& f) {
+  lastSequence_ = f.sequence;
+  if (f.gray.empty() || f.gray.type() != CV_8UC1) {
+    showMessage(QString::fromStdString(f.error.empty() ? std::string("no frame") : f.error));
+    return;
+  }
+  const cv::Mat& g = f.gray;
+  showFrame(QImage(g.data, g.cols, g.rows, int(g.step), QImage::Format_Grayscale8).copy(), overlayOf(f));
 }
 
 void CameraPanel::showMessage(const QString& message) {

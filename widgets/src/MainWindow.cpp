@@ -6,6 +6,7 @@
 #include <QApplication>
 #include <QCloseEvent>
 #include <QDockWidget>
+#include <QEvent>
 #include <QFileDialog>
 #include <QFileInfo>
 #include <QGridLayout>
@@ -23,9 +24,11 @@
 #include "mtp/io/ConfigError.h"
 #include "mtp/io/ProfileCalibration.h"
 #include "mtp/io/ProfileFile.h"
+#include "mtp/io/ProfileHardware.h"
+#include "mtp/runtime/LiveFrame.h"
 #include "mtp/target/TargetRasterizer.h"
 #include "mtp/widgets/CalibrationWizard.h"
-#include "mtp/widgets/CameraMonitor.h"
+#include "mtp/widgets/CameraDialog.h"
 #include "mtp/widgets/CameraPanel.h"
 #include "mtp/widgets/ImageView.h"
 #include "mtp/widgets/JogPanel.h"
@@ -37,6 +40,7 @@
 #include "mtp/widgets/RunStatusWidget.h"
 #include "mtp/widgets/ScreenChooser.h"
 #include "mtp/widgets/TargetWindow.h"
+#include "mtp/widgets/TargetWindowSink.h"
 #include "mtp/widgets/TimePlot.h"
 
 namespace mtp {
@@ -45,8 +49,6 @@ namespace {
 
 /// Plot decimation: one plotted sample per 10 ms of loop time (100 Hz of the 1 kHz ticks).
 constexpr std::int64_t kPlotStepNs = 10'000'000;
-/// Camera-monitor frames requested at most this often (100 ms of loop time: 10 Hz).
-constexpr std::int64_t kMonitorStepNs = 100'000'000;
 /// Target preview zoom (screen px per LCD px) around the target.
 constexpr double kPreviewZoom = 4.0;
 
@@ -59,10 +61,6 @@ TargetPlacement startTarget(const LcdGeometry& lcd) {
   return p;
 }
 
-QImage toQImage(const LcdImage& lcd) {
-  // LcdImage::rgb is R, G, B byte order, i.e. QImage::Format_RGB888; deep copy (the Mat goes away).
-  return QImage(lcd.rgb.data, lcd.rgb.cols, lcd.rgb.rows, int(lcd.rgb.step), QImage::Format_RGB888).copy();
-}
 
 }  // namespace
 
@@ -90,8 +88,10 @@ MainWindow::MainWindow(QWidget* parent) : QMainWindow(parent) {
   predictorPlot_->setObjectName("predictorPlot");
   predictorPlot_->addSeries(tr("d̄_x correction"), QColor(20, 90, 220));
   predictorPlot_->addSeries(tr("d̄_y correction"), QColor(200, 40, 40));
-  predictorPlot_->addSeries(tr("ē_x true (simulation)"), QColor(20, 90, 220), true);
-  predictorPlot_->addSeries(tr("ē_y true (simulation)"), QColor(200, 40, 40), true);
+  // Solid, lighter pens for ē: a dashed pen over this noisy series cost ≈ 20 ms per replot (Qt
+  // strokes every dash), the plot's whole budget at 60 Hz; solid lines take ≈ 2 ms.
+  predictorPlot_->addSeries(tr("ē_x true (simulation)"), QColor(110, 190, 255));
+  predictorPlot_->addSeries(tr("ē_y true (simulation)"), QColor(255, 150, 120));
   voltagePlot_ = new TimePlot(tr("Control voltage"), tr("u [V]"), centre);
   voltagePlot_->setObjectName("voltagePlot");
   voltagePlot_->addSeries(tr("u_x"), QColor(20, 90, 220));
@@ -99,10 +99,9 @@ MainWindow::MainWindow(QWidget* parent) : QMainWindow(parent) {
   voltagePlot_->addSeries(tr("u_θ"), QColor(30, 150, 30));
   for (LivePlot* p : std::initializer_list<LivePlot*>{pathPlot_, velocityPlot_, predictorPlot_, voltagePlot_})
     p->setWindowS(kPlotWindowS);
-  connect(velocityPlot_->plot(), &QCustomPlot::afterReplot, this, [this] {
-    ++replotCount_;
-    if (controller_->active()) ++activeReplots_;
-  });
+  // Repaint counter: paint events of the velocity plot's widget, i.e. what reached the screen (a
+  // replot that Qt coalesced away is not counted).
+  velocityPlot_->plot()->installEventFilter(this);
   grid->addWidget(pathPlot_, 0, 0);
   grid->addWidget(velocityPlot_, 0, 1);
   grid->addWidget(predictorPlot_, 1, 0);
@@ -110,6 +109,13 @@ MainWindow::MainWindow(QWidget* parent) : QMainWindow(parent) {
   setCentralWidget(centre);
 
   targetWindow_ = new TargetWindow(nullptr);
+  // Targets reach the window through the runtime's TargetSink (queued on the control thread,
+  // painted here), at the moment the host shows them — not mirrored from the drained ticks.
+  targetSink_ = new TargetWindowSink(this);
+  controller_->setTargetSink(targetSink_);
+  connect(targetSink_, &TargetWindowSink::targetImageReady, this, &MainWindow::onTargetShown);
+  connect(targetSink_, &TargetWindowSink::targetError, this,
+          [this](const QString& m) { statusBar()->showMessage(tr("target: %1").arg(m), 5000); });
   buildDocks();
   buildMenus();
 
@@ -126,6 +132,10 @@ MainWindow::MainWindow(QWidget* parent) : QMainWindow(parent) {
   connect(controller_, &RunController::framesDrained, this, &MainWindow::onFrames);
   connect(controller_, &RunController::progressChanged, this, &MainWindow::onProgress);
   connect(controller_, &RunController::runEnded, this, &MainWindow::onRunEnded);
+  connect(controller_, &RunController::liveFrame, this, &MainWindow::onLiveFrame);
+  // Replot after every drain (kDrainHz, precise timer): each replot has the samples just drained,
+  // instead of a second timer beating against the drain.
+  connect(controller_, &RunController::drained, this, &MainWindow::refreshPlots);
   connect(controller_, &RunController::message, this, [this](const QString& m) { statusBar()->showMessage(m, 8000); });
   connect(controller_, &RunController::eStopChanged, runPanel_, &RunPanel::setEStopLatched);
   connect(targetWindow_, &TargetWindow::screenLost, this, [this](const QString& lost, QScreen* fallback) {
@@ -136,11 +146,6 @@ MainWindow::MainWindow(QWidget* parent) : QMainWindow(parent) {
     QMessageBox::warning(this, tr("Target screen"), m);
   });
 
-  refreshTimer_ = new QTimer(this);
-  refreshTimer_->setInterval(1000 / kPlotHz);
-  connect(refreshTimer_, &QTimer::timeout, this, &MainWindow::refreshPlots);
-  refreshTimer_->start();
-
   applySetup();
   resize(1560, 960);
   QSettings settings;
@@ -148,7 +153,20 @@ MainWindow::MainWindow(QWidget* parent) : QMainWindow(parent) {
   restoreState(settings.value("mainWindow/state").toByteArray());
 }
 
-MainWindow::~MainWindow() { delete targetWindow_; }
+MainWindow::~MainWindow() {
+  // The session (and its threads, which call the target sink) ends before the sink and the window go.
+  delete controller_;
+  controller_ = nullptr;
+  delete targetWindow_;
+}
+
+bool MainWindow::eventFilter(QObject* watched, QEvent* event) {
+  if (event->type() == QEvent::Paint && controller_ && watched == velocityPlot_->plot()) {
+    ++replotCount_;
+    if (controller_->active()) ++activeReplots_;
+  }
+  return QMainWindow::eventFilter(watched, event);
+}
 
 void MainWindow::buildDocks() {
   auto dock = [this](const QString& title, const char* name, QWidget* w, Qt::DockWidgetArea area) {
@@ -246,6 +264,8 @@ void MainWindow::buildMenus() {
   run->addAction(tr("S&top"), controller_, &RunController::stop);
   run->addAction(tr("&E-stop (Esc)"), controller_, &RunController::eStop);
   run->addAction(tr("Reset e-stop"), controller_, &RunController::resetEStop);
+  QMenu* hardware = menuBar()->addMenu(tr("&Hardware"));
+  hardware->addAction(tr("&Camera…"), this, [this] { openCameraDialog(); });
   QMenu* calib = menuBar()->addMenu(tr("&Calibration"));
   const std::pair<const char*, QString> kinds[] = {{"camera_target", tr("&Camera && target…")},
                                                    {"magnification", tr("&Magnification…")},
@@ -279,9 +299,11 @@ const Setup& MainWindow::setup() const { return controller_->setup(); }
 bool MainWindow::loadProfile(const QString& file, QString* error) {
   try {
     LoadedProfile loaded = mtp::loadProfile(std::filesystem::path(file.toStdString()));
+    const HardwareConfig hw = hardwareConfig(loaded.setup.document);  // validated by loadProfile
     controller_->setSetup(loaded.setup);
     profileName_ = QFileInfo(file).fileName();
     profilePath_ = file;
+    setCameraSource(QString::fromStdString(hw.camera), hw.cameraExposureS);
     applySetup();
     return true;
   } catch (const ConfigError& e) {
@@ -299,19 +321,48 @@ void MainWindow::applySetup() {
     cal = tr("calibrations unreadable: %1").arg(QString::fromUtf8(e.what()));
   }
   status_->setCalibration(cal);
-  status_->setSimulation(true);
+  updateModeBadge();
   // Idle target: the cross-hairs at the LCD centre, so the window and preview show something real.
   const LcdGeometry& lcd = setup().lcd;
   displayLayout_ = setup().target;
+  targetSink_->setDisplay(lcd, displayLayout_);
   shownTarget_.reset();
   const TargetPlacement idle = startTarget(lcd);
   showTarget(idle);
-  // The camera at rest: the start target under the principal point.
   startPlacement_ = idle;
-  restartMonitor();
-  TickSample atRest;
-  atRest.target = idle;
-  submitMonitor(atRest);
+  camera_->showMessage(tr("camera frames appear when a run with render vision starts (%1)")
+                           .arg(cameraSource_.isEmpty() ? tr("synthetic camera") : cameraSource_));
+}
+
+void MainWindow::setCameraSource(const QString& source, double exposureS) {
+  cameraSource_ = source.trimmed();
+  cameraExposureS_ = exposureS;
+  runOnHardware_ = false;
+  updateModeBadge();
+}
+
+void MainWindow::updateModeBadge() {
+  const bool hardware = !cameraSource_.isEmpty();
+  status_->setSimulation(!hardware);
+  status_->setModeDetail(hardware ? tr("camera: %1 (%2); stage: simulated")
+                                        .arg(cameraSource_, runOnHardware_ ? tr("in use") : tr("opened at run start"))
+                                  : tr("synthetic camera and simulated XYθ stage"));
+}
+
+CameraDialog* MainWindow::openCameraDialog() {
+  auto* d = new CameraDialog(cameraSource_, this);
+  d->setAttribute(Qt::WA_DeleteOnClose);
+  connect(d, &CameraDialog::sourceChosen, this, [this](const QString& src) {
+    setCameraSource(src, cameraExposureS_);
+    statusBar()->showMessage(src.isEmpty() ? tr("camera: synthetic (simulation)")
+                                           : tr("camera: %1 — used from the next run").arg(src),
+                             8000);
+  });
+  connect(d, &CameraDialog::testFinished, this, [this](bool ok, const QString& m) {
+    if (!ok) statusBar()->showMessage(m, 10000);
+  });
+  d->show();
+  return d;
 }
 
 void MainWindow::chooseProfile() {
@@ -327,8 +378,8 @@ bool MainWindow::startRun(QString* error) {
   runConfig_ = config;
   displayLayout_ = setup().target;
   displayLayout_.offsetCode.enabled = config.protocol == CommandProtocol::DigitalCode;
+  targetSink_->setDisplay(setup().lcd, displayLayout_);
   shownTarget_.reset();
-  restartMonitor();
   pathPlot_->clear();
   velocityPlot_->clear();
   predictorPlot_->clear();
@@ -339,8 +390,41 @@ bool MainWindow::startRun(QString* error) {
   eSum2_ = 0;
   eCount_ = 0;
   activeReplots_ = 0;
+  activeRefreshes_ = 0;
   activeWallS_ = 0;
-  const Status s = controller_->start(config);
+  Status s = Ok{};
+  runOnHardware_ = false;
+  if (!cameraSource_.isEmpty()) {
+    // A hardware camera: the real estimator on its frames (render vision); the stage stays simulated.
+    RunConfig hw = config;
+    hw.vision = VisionMode::Render;
+    hw.cameraSource = cameraSource_.toStdString();
+    hw.cameraExposureS = cameraExposureS_;
+    s = controller_->start(hw);
+    if (s) {
+      runConfig_ = hw;
+      runOnHardware_ = true;
+    } else if (s.error().code.rfind("camera_", 0) == 0) {
+      // Missing hardware: say so, and run on the simulation.
+      const QString m = tr("camera '%1' not available: %2 — running on the simulated camera")
+                            .arg(cameraSource_, QString::fromStdString(s.error().message));
+      setCameraSource(QString());  // the badge says what runs: the simulation
+      s = controller_->start(config);
+      statusBar()->showMessage(m, 15000);  // after the controller's "run started"
+      auto* box = new QMessageBox(QMessageBox::Warning, tr("Camera"), m, QMessageBox::Ok, this);
+      box->setObjectName("cameraMissingBox");
+      box->setAttribute(Qt::WA_DeleteOnClose);
+      box->open();  // non-modal: the run and the GUI go on
+    }
+  } else {
+    s = controller_->start(config);
+  }
+  updateModeBadge();
+  if (s && runConfig_.vision != VisionMode::Render)
+    camera_->showMessage(tr("vision '%1': no camera frames (the loop measures %2)")
+                             .arg(QString::fromStdString(toString(runConfig_.vision)),
+                                  runConfig_.vision == VisionMode::Model ? tr("truth + estimator noise")
+                                                                         : tr("the exact truth at 1 kHz")));
   if (!s) {
     if (error) *error = QString::fromStdString(s.error().message);
     statusBar()->showMessage(tr("start refused: %1").arg(QString::fromStdString(s.error().message)), 10000);
@@ -395,35 +479,30 @@ void MainWindow::onTicks(const std::vector<TickSample>& ticks) {
   const double tS = double(ticks.back().tNs - runStartNs_) * 1e-9;
   const Eigen::Vector2d rel = ref - *firstTargetUm_;
   pathPlot_->appendTarget(tS, rel.x(), rel.y());
-  showTarget(ticks.back().target);
-  submitMonitor(ticks.back());
+}
+
+void MainWindow::onTargetShown(const TargetState& state, const QImage& image) { applyTarget(state.placement, image); }
+
+void MainWindow::onLiveFrame(const std::shared_ptr<const LiveFrame>& frame) {
+  if (frame) camera_->showLiveFrame(*frame);
 }
 
 void MainWindow::onFrames(const std::vector<FrameSample>&) {}
 
 long long MainWindow::monitorFrames() const { return camera_->framesShown(); }
 
-void MainWindow::restartMonitor() {
-  monitor_ = std::make_unique<CameraMonitor>(setup(), displayLayout_);
-  connect(monitor_.get(), &CameraMonitor::frameReady, camera_, &CameraPanel::showFrame);
-  lastMonitorNs_ = 0;
-}
-
-void MainWindow::submitMonitor(const TickSample& t) {
-  if (!monitor_ || (lastMonitorNs_ != 0 && t.tNs - lastMonitorNs_ < kMonitorStepNs)) return;
-  lastMonitorNs_ = t.tNs;
-  monitor_->submit(MonitorScene{.truth = t.truth, .shown = t.target, .start = startPlacement_, .exposureNs = t.tNs});
-}
-
 void MainWindow::showTarget(const TargetPlacement& placement) {
   if (shownTarget_ && *shownTarget_ == placement) return;
-  auto lcd = rasterizeTarget(setup().lcd, displayLayout_, placement);
-  if (!lcd) {
-    statusBar()->showMessage(tr("target: %1").arg(QString::fromStdString(lcd.error().message)), 5000);
+  auto image = TargetWindowSink::rasterize(setup().lcd, displayLayout_, placement);
+  if (!image) {
+    statusBar()->showMessage(tr("target: %1").arg(QString::fromStdString(image.error().message)), 5000);
     return;
   }
+  applyTarget(placement, *image);
+}
+
+void MainWindow::applyTarget(const TargetPlacement& placement, const QImage& image) {
   shownTarget_ = placement;
-  const QImage image = toQImage(*lcd);
   targetWindow_->setTargetImage(image);
   targetPreview_->setImage(image);
   if (!targetPreview_->userMoved()) {
@@ -455,6 +534,7 @@ void MainWindow::onRunEnded(const RunSummary& s) {
 }
 
 double MainWindow::runRepaintRateHz() const { return activeWallS_ > 0 ? activeReplots_ / activeWallS_ : 0.0; }
+double MainWindow::runRefreshRateHz() const { return activeWallS_ > 0 ? activeRefreshes_ / activeWallS_ : 0.0; }
 
 double MainWindow::plottedPredictorErrorRmsUm() const { return eCount_ ? std::sqrt(eSum2_ / double(eCount_)) : 0.0; }
 
@@ -462,7 +542,10 @@ void MainWindow::refreshPlots() {
   ++refreshCount_;
   const std::int64_t now = std::chrono::duration_cast<std::chrono::nanoseconds>(
                                std::chrono::steady_clock::now().time_since_epoch()).count();
-  if (controller_->active() && lastRefreshWallNs_ != 0) activeWallS_ += double(now - lastRefreshWallNs_) * 1e-9;
+  if (controller_->active() && lastRefreshWallNs_ != 0) {
+    activeWallS_ += double(now - lastRefreshWallNs_) * 1e-9;
+    ++activeRefreshes_;
+  }
   lastRefreshWallNs_ = now;
   pathPlot_->refresh();
   velocityPlot_->refresh();

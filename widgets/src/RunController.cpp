@@ -14,6 +14,7 @@ RunController::RunController(const Setup& setup, QObject* parent)
     : QObject(parent),
       setup_(setup),
       runDir_(QStandardPaths::writableLocation(QStandardPaths::AppDataLocation) + QStringLiteral("/runs")) {
+  drainTimer_.setTimerType(Qt::PreciseTimer);
   drainTimer_.setInterval(1000 / kDrainHz);
   connect(&drainTimer_, &QTimer::timeout, this, &RunController::drain);
   drainTimer_.start();
@@ -21,8 +22,8 @@ RunController::RunController(const Setup& setup, QObject* parent)
   frameBuf_.reserve(256);
 }
 
-// The session's destructor requests its threads to stop and joins them (a stopped or e-stopped
-// session may keep its control thread alive for jogging, so wait() is not used here).
+// stop() ends the run in every state (an e-stopped one too), so the session's destructor joins
+// threads that are already ending.
 RunController::~RunController() {
   if (session_) session_->stop();
   session_.reset();
@@ -70,6 +71,9 @@ Status RunController::start(const RunConfig& configIn) {
   auto rec = RunRecorder::open(file.toStdString(), setup_, config, MTP_VERSION, MTP_GIT_HASH, {}, false);
   if (!rec) return rec.error();
   session_ = std::move(created.value());
+  if (sink_) session_->setTargetSink(sink_);
+  session_->setLiveFrameRateHz(kLiveFrameHz);
+  liveSequence_ = 0;
   const Status started = session_->start();
   if (!started) {
     session_.reset();
@@ -142,6 +146,10 @@ void RunController::drain() {
   }
   if (!tickBuf_.empty()) emit ticksDrained(tickBuf_);
   if (!frameBuf_.empty()) emit framesDrained(frameBuf_);
+  if (auto live = session_->latestFrame(); live && live->sequence != liveSequence_) {
+    liveSequence_ = live->sequence;
+    emit liveFrame(live);
+  }
   const RunProgress p = session_->progress();
   if (!(p == progress_)) {
     progress_ = p;
@@ -153,6 +161,7 @@ void RunController::drain() {
     finishRecording();
     emit runEnded(session_->summary());
   }
+  emit drained();
 }
 
 }  // namespace mtp

@@ -29,10 +29,13 @@ RunStatusWidget::RunStatusWidget(QWidget* parent) : QWidget(parent) {
 }
 
 void RunStatusWidget::setSimulation(bool simulation) {
+  simulation_ = simulation;
   mode_->setText(simulation ? tr(" SIMULATION ") : tr(" HARDWARE "));
   mode_->setStyleSheet(simulation ? "QLabel { background: #d98c00; color: black; font-weight: bold; }"
                                   : "QLabel { background: #1f7a1f; color: white; font-weight: bold; }");
 }
+
+void RunStatusWidget::setModeDetail(const QString& text) { mode_->setToolTip(text); }
 
 void RunStatusWidget::setCalibration(const QString& text) { calibration_->setText(tr("cal: %1").arg(text)); }
 

@@ -4,12 +4,14 @@
 // SIMULATION/HARDWARE badge and rates. GUI thread only: it paints and reacts; the runtime's threads
 // do the work (DESIGN.md "Threads and time"). Geometry and dock state persist through QSettings.
 
+#include <QImage>
 #include <QMainWindow>
 #include <QString>
 #include <cstdint>
 #include <memory>
 #include <optional>
 
+#include "mtp/hw/TargetState.h"
 #include "mtp/io/Setup.h"
 #include "mtp/runtime/FrameSample.h"
 #include "mtp/runtime/RunConfig.h"
@@ -19,8 +21,8 @@
 
 namespace mtp {
 
-class CameraMonitor;
 class CameraPanel;
+struct LiveFrame;
 class ImageView;
 class JogPanel;
 class ParametersPanel;
@@ -30,14 +32,15 @@ class RunPanel;
 class RunStatusWidget;
 class ScreenChooser;
 class TargetWindow;
+class TargetWindowSink;
 class TimePlot;
 
 /// Top-level window of mtp-workbench.
 class MainWindow : public QMainWindow {
   Q_OBJECT
  public:
-  /// Plot refresh rate while a run is active (the GUI drains at RunController::kDrainHz).
-  static constexpr int kPlotHz = 30;
+  /// Plots are replotted after every drain of the run (RunController::kDrainHz), when new samples came.
+  static constexpr int kPlotHz = 60;
   /// Plot history kept, s.
   static constexpr double kPlotWindowS = 60.0;
 
@@ -63,21 +66,32 @@ class MainWindow : public QMainWindow {
   TargetWindow* targetWindow() const { return targetWindow_; }
   ScreenChooser* screenChooser() const { return screens_; }
   RunStatusWidget* statusWidget() const { return status_; }
+  TargetWindowSink* targetSink() const { return targetSink_; }
+  /// Hardware camera source in use ("" = the synthetic camera): from the profile's "hardware"
+  /// section or Hardware → Camera…. A run falls back to simulation (and says so) when it is missing.
+  const QString& cameraSource() const { return cameraSource_; }
+  /// Selects the camera source ("" = simulation) and updates the SIMULATION / HARDWARE badge.
+  void setCameraSource(const QString& source, double exposureS = 0.0);
+  /// Opens the Hardware → Camera… dialog (non-modal; returns it).
+  class CameraDialog* openCameraDialog();
   /// Summary of the last finished run (empty before the first).
   const std::optional<RunSummary>& lastSummary() const { return lastSummary_; }
-  /// GUI repaint ticks counted by the refresh timer (for the ≥ 30 repaints/s check).
+  /// Refreshes requested (one per drain).
   long long refreshCount() const { return refreshCount_; }
-  /// Replots of the velocity plot actually painted (≥ 30/s during a run is the target).
+  /// Paint events of the velocity plot (what reached the screen; ≥ 30/s during a run is the target).
   long long replotCount() const { return replotCount_; }
-  /// Velocity-plot replots per wall-clock second while the last run was active.
+  /// Velocity-plot paint events per wall-clock second while the last run was active.
   double runRepaintRateHz() const;
+  /// Plot refreshes (drains) per wall-clock second while the last run was active.
+  double runRefreshRateHz() const;
   /// RMS of the plotted true predictor error ē (eq. 6.16–6.18), planar, µm (0 before a run).
   double plottedPredictorErrorRmsUm() const;
-  /// Camera-monitor frames shown in the camera dock.
+  /// Frames of the run's vision thread shown in the camera dock.
   long long monitorFrames() const;
 
  protected:
   void closeEvent(QCloseEvent* event) override;
+  bool eventFilter(QObject* watched, QEvent* event) override;
 
  private:
   void buildDocks();
@@ -87,12 +101,15 @@ class MainWindow : public QMainWindow {
   void onProgress(const RunProgress& progress);
   void onRunEnded(const RunSummary& summary);
   void refreshPlots();
+  /// Rasterizes and shows `placement` on the GUI thread (idle target; runs go through the sink).
   void showTarget(const TargetPlacement& placement);
+  void applyTarget(const TargetPlacement& placement, const QImage& image);
   void applySetup();
   void chooseProfile();
   void exportAllPlots();
-  void restartMonitor();
-  void submitMonitor(const TickSample& t);
+  void onLiveFrame(const std::shared_ptr<const LiveFrame>& frame);
+  void onTargetShown(const TargetState& state, const QImage& image);
+  void updateModeBadge();
 
   RunController* controller_ = nullptr;
   RunPanel* runPanel_ = nullptr;
@@ -107,7 +124,10 @@ class MainWindow : public QMainWindow {
   ScreenChooser* screens_ = nullptr;
   TargetWindow* targetWindow_ = nullptr;
   RunStatusWidget* status_ = nullptr;
-  class QTimer* refreshTimer_ = nullptr;
+  TargetWindowSink* targetSink_ = nullptr;
+  QString cameraSource_;
+  double cameraExposureS_ = 0;
+  bool runOnHardware_ = false;  ///< the current / last run captured from cameraSource_
 
   QString profileName_;
   QString profilePath_;  ///< file of the loaded profile ("" = built-in default); calibrations save into it
@@ -122,15 +142,14 @@ class MainWindow : public QMainWindow {
   long long refreshCount_ = 0;
   long long replotCount_ = 0;
   long long activeReplots_ = 0;
+  long long activeRefreshes_ = 0;
   double activeWallS_ = 0;
   std::int64_t lastRefreshWallNs_ = 0;
   double eSum2_ = 0;
   long long eCount_ = 0;
-  std::unique_ptr<CameraMonitor> monitor_;
   TargetLayout displayLayout_;      ///< layout as drawn (offset code on for the digital-code protocol)
   RunConfig runConfig_;             ///< configuration of the current / last run
   TargetPlacement startPlacement_;  ///< target at the start of the run (under the principal point)
-  std::int64_t lastMonitorNs_ = 0;
 };
 
 }  // namespace mtp

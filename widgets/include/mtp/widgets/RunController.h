@@ -2,7 +2,10 @@
 // GUI-side owner of one RunSession (core/runtime). The session's own threads run the 1 kHz control
 // loop and the vision role; this object only forwards commands (all non-blocking, applied by the
 // runtime at its next tick boundary) and drains the session's SPSC queues kDrainHz times a second
-// on the GUI thread, handing the samples to the widgets as signals. Lives on the GUI thread.
+// on the GUI thread (a precise QTimer: the GUI's pace, never the loop's), handing the samples to the
+// widgets as signals, then emits drained() — the main window replots on it, so every replot has
+// fresh data. The session's latest camera frame (published ≤ kLiveFrameHz by its vision thread) is
+// handed on as liveFrame when it changed. Lives on the GUI thread.
 
 #include <QObject>
 #include <QTimer>
@@ -19,7 +22,9 @@ namespace mtp {
 class RunController : public QObject {
   Q_OBJECT
  public:
-  static constexpr int kDrainHz = 50;
+  static constexpr int kDrainHz = 60;
+  /// Camera frames per second the session publishes for the camera dock.
+  static constexpr double kLiveFrameHz = 25.0;
 
   explicit RunController(const Setup& setup, QObject* parent = nullptr);
   ~RunController() override;
@@ -48,6 +53,9 @@ class RunController : public QObject {
   const ControllerParams& controller() const { return controller_; }
   /// Jog one axis (µm, rad for θ); refused while a run is active.
   Status jog(Axis axis, double delta);
+  /// Where the sessions' shown targets go (set on every session before it starts; not owned, must
+  /// outlive this controller's sessions).
+  void setTargetSink(TargetSink* sink) { sink_ = sink; }
 
   bool hasSession() const { return session_ != nullptr; }
   bool active() const;
@@ -63,6 +71,10 @@ class RunController : public QObject {
   void runEnded(const mtp::RunSummary& summary);
   void eStopChanged(bool latched);
   void message(const QString& text);
+  /// A new frame of the session's vision thread (render vision); GUI thread.
+  void liveFrame(const std::shared_ptr<const mtp::LiveFrame>& frame);
+  /// End of one drain (kDrainHz while a session exists).
+  void drained();
 
  private:
   void finishRecording();
@@ -77,6 +89,8 @@ class RunController : public QObject {
   RunProgress progress_;
   bool eStopLatched_ = false;
   bool endReported_ = true;
+  TargetSink* sink_ = nullptr;
+  std::uint64_t liveSequence_ = 0;
   std::vector<TickSample> tickBuf_;
   std::vector<FrameSample> frameBuf_;
 };

@@ -16,7 +16,11 @@ class RunStatusWidget : public QWidget {
   Q_OBJECT
  public:
   explicit RunStatusWidget(QWidget* parent = nullptr);
+  /// SIMULATION (amber) or HARDWARE (green: a real camera or stage is in use).
   void setSimulation(bool simulation);
+  bool simulation() const { return simulation_; }
+  /// What is simulated and what is real (the badge's tooltip).
+  void setModeDetail(const QString& text);
   void setCalibration(const QString& text);
   void showProgress(const RunProgress& p);
   /// Current texts (for tests and the screenshot description).
@@ -30,6 +34,7 @@ class RunStatusWidget : public QWidget {
   QLabel* ratio_;
   QLabel* state_;
   QLabel* calibration_;
+  bool simulation_ = true;
 };
 
 }  // namespace mtp
