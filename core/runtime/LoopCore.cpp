@@ -397,6 +397,15 @@ void LoopCore::Impl::step() {
                                     3.0 / cfg.visionHz + cfg.latencyS + 0.1);
       if (static_cast<double>(t - lastValidNs) / kNsPerS > limit) fault(Fault::VisionLoss);
     }
+    // The loop trusts the camera; the encoders check it: the axis position behind the vision
+    // feedback (x̂_pos + d̄, or the held measurement) must stay near the encoder reading.
+    if (cfg.feedback == FeedbackSource::Vision && !ideal && cfg.safety.visionEncoderUm > 0) {
+      for (int a = 0; a < 2; ++a) {
+        const double pos = cfg.predictor ? ax[a].predictor.feedback() : ax[a].held;
+        if (std::abs(pos - enc.encoder[static_cast<std::size_t>(a)]) > cfg.safety.visionEncoderUm)
+          fault(Fault::VisionEncoderMismatch);
+      }
+    }
   }
   const bool driving = (state == RunState::Running || state == RunState::Paused) && !eStopLatched;
   if (driving) {

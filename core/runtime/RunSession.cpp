@@ -74,6 +74,8 @@ Result<std::unique_ptr<RunSession>> RunSession::create(const Setup& setup, const
   if (!config.cameraSource.empty() && config.vision != VisionMode::Render)
     return Error{"bad_config", "a hardware camera needs render vision (the real estimator), not '" +
                                    toString(config.vision) + "'"};
+  if (!config.cameraSource.empty() && config.pacing != Pacing::RealTime)
+    return Error{"bad_config", "a hardware camera needs real-time pacing (it stamps frames on the wall clock)"};
   auto core = LoopCore::create(setup, config, inlineVision);
   if (!core.ok()) return core.error();
   std::string description = config.vision == VisionMode::Render ? "synthetic camera" : "";

@@ -22,6 +22,7 @@ std::string toString(Fault f) {
     case Fault::TravelLimit: return "travel_limit";
     case Fault::PathLimits: return "path_limits";
     case Fault::Hardware: return "hardware";
+    case Fault::VisionEncoderMismatch: return "vision_encoder_mismatch";
   }
   return "unknown";
 }

@@ -205,9 +205,15 @@ TEST(RunSession, HardwareCameraFromAVideoFileDrivesTheEstimator) {
     r.frames().drain(frames);
     if (auto f = r.latestFrame()) live = f;
   }
+  // The file cannot follow the simulated stage: the camera keeps saying "on target" while the
+  // encoders see the stage run off, and the safety layer stops the run on that disagreement.
+  for (int i = 0; i < 600 && r.running(); ++i) std::this_thread::sleep_for(std::chrono::milliseconds(5));
   r.stop();
   r.wait();
   std::filesystem::remove(video);
+  const RunSummary sum = r.summary();
+  ASSERT_FALSE(sum.faults.empty());
+  EXPECT_EQ(sum.faults[0], Fault::VisionEncoderMismatch) << toString(sum.faults[0]);
   ASSERT_GE(frames.size(), 3u);
   // The file shows the start target under the principal point: x̄ ≈ 0 (MJPEG costs a little).
   int valid = 0;
@@ -236,6 +242,11 @@ TEST(RunSession, MissingOrMisusedHardwareCameraIsRefusedClearly) {
   auto m = RunSession::create(defaultSetup(), c);
   ASSERT_FALSE(m.ok());
   EXPECT_NE(m.error().message.find("render"), std::string::npos);
+  c.vision = VisionMode::Render;
+  c.pacing = Pacing::VirtualClock;
+  auto v = RunSession::create(defaultSetup(), c);
+  ASSERT_FALSE(v.ok());
+  EXPECT_NE(v.error().message.find("real-time"), std::string::npos);
 }
 
 }  // namespace

@@ -68,6 +68,8 @@ struct SafetyLimits {
   double followingErrorUm = 1000;  ///< |feedback − command| allowed, µm (0 = off)
   double visionLossS = 0.5;        ///< no valid estimate for this long → stop (0 = off); scaled up
                                    ///< automatically to ≥ 3 vision periods + latency
+  double visionEncoderUm = 500;    ///< |axis position from vision − encoder| allowed, µm (0 = off);
+                                   ///< covers the stage's geometric errors with a wide margin
   PathLimits path;                 ///< travel / speed / acceleration, checked before the run and
                                    ///< travel enforced during it
   bool operator==(const SafetyLimits&) const = default;

@@ -10,11 +10,14 @@ namespace mtp {
 enum class RunState { Idle, Running, Paused, Finished, Stopped, Faulted };
 
 /// Why a run was stopped by the safety layer (each named in the result).
-enum class Fault { EStop, FollowingError, VisionLoss, TravelLimit, PathLimits, Hardware };
+/// VisionEncoderMismatch: the axis position seen through the camera and the encoders disagree (a
+/// camera that does not look at this stage's LCD, a slipping coupling).
+enum class Fault { EStop, FollowingError, VisionLoss, TravelLimit, PathLimits, Hardware, VisionEncoderMismatch };
 
 /// "idle", "running", ...
 std::string toString(RunState s);
-/// "e_stop", "following_error", "vision_loss", "travel_limit", "path_limits", "hardware".
+/// "e_stop", "following_error", "vision_loss", "travel_limit", "path_limits", "hardware",
+/// "vision_encoder_mismatch".
 std::string toString(Fault f);
 
 }  // namespace mtp
