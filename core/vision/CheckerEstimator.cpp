@@ -3,8 +3,11 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <memory>
 #include <opencv2/imgproc.hpp>
 
+#include "CheckerEdgeKernel.h"
+#include "CheckerTexture.h"
 #include "EstimatorInternals.h"
 #include "mtp/vision/CoarseLines.h"
 #include "mtp/vision/GaussianLogFit.h"
@@ -58,6 +61,201 @@ void scanCrossings(const float* data, std::ptrdiff_t stride, int len, int margin
   }
 }
 
+/// The kernel for (P, h) rounded to 1/128 px and 1/8 px (box-width error ≤ 0.06 % of P: the
+/// leftover texture harmonic < 1e-3), from a small per-thread cache (building one costs ~0.2 ms).
+std::shared_ptr<const CheckerEdgeKernel> cachedKernel(double P, double h, double sigma) {
+  struct Entry {
+    double P = -1, h = -1, sigma = -1;
+    std::shared_ptr<const CheckerEdgeKernel> k;
+  };
+  thread_local std::array<Entry, 6> cache;
+  thread_local std::size_t next = 0;
+  P = std::round(P * 128) / 128;
+  h = std::round(h * 8) / 8;
+  for (const Entry& e : cache)
+    if (e.k && e.P == P && e.h == h && e.sigma == sigma) return e.k;
+  Entry& e = cache[next++ % cache.size()];
+  e = {P, h, sigma, std::make_shared<const CheckerEdgeKernel>(P, h, sigma)};
+  return e.k;
+}
+
+/// One line's band: per bin of `binLen` along the line, Σ I·K(d), Σ I·D(d), Σ a and the pixel
+/// count; d = n·(p − o), a = t·(p − o). Pixels with |a| < exclusion are left out (corner, dots).
+void edgeBand(const cv::Mat& img, const Eigen::Vector2d& o, const Eigen::Vector2d& t, const Eigen::Vector2d& n,
+              const CheckerEdgeKernel& ker, double exclusion, double binLen, std::vector<BinPoint>& out) {
+  const double sup = ker.support();
+  const double aMax = std::hypot(img.cols, img.rows) + 2;
+  const int nb = static_cast<int>(2 * aMax / binLen) + 2;
+  struct Acc {
+    double num = 0, den = 0, sa = 0;
+    int count = 0;
+  };
+  std::vector<Acc> bins(nb);
+  // Walk the band along whichever image axis is closer to the normal (short inner runs).
+  const bool byRows = std::abs(n.x()) >= std::abs(n.y());
+  const int outer = byRows ? img.rows : img.cols, innerMax = byRows ? img.cols - 1 : img.rows - 1;
+  const double nIn = byRows ? n.x() : n.y(), nOut = byRows ? n.y() : n.x();
+  const double tIn = byRows ? t.x() : t.y(), tOut = byRows ? t.y() : t.x();
+  const double oIn = byRows ? o.x() : o.y(), oOut = byRows ? o.y() : o.x();
+  const std::size_t stride = img.step[0];
+  const std::uint8_t* base = img.ptr<std::uint8_t>(0);
+  for (int k = 0; k < outer; ++k) {
+    const double qo = k - oOut;
+    const double m0 = (-sup - nOut * qo) / nIn, m1 = (sup - nOut * qo) / nIn;
+    const int lo = std::max(0, static_cast<int>(std::ceil(std::min(m0, m1) + oIn)));
+    const int hi = std::min(innerMax, static_cast<int>(std::floor(std::max(m0, m1) + oIn)));
+    double d = nIn * (lo - oIn) + nOut * qo, a = tIn * (lo - oIn) + tOut * qo;
+    for (int j = lo; j <= hi; ++j, d += nIn, a += tIn) {
+      if (std::abs(a) < exclusion) continue;
+      double kw, dw;
+      ker.eval(d, kw, dw);
+      const double I = byRows ? base[k * stride + j] : base[j * stride + k];
+      Acc& b = bins[static_cast<int>((a + aMax) / binLen)];
+      b.num += I * kw;
+      b.den += I * dw;
+      b.sa += a;
+      ++b.count;
+    }
+  }
+  // Bins whose band rectangle leaves the image, sparse bins and faint bins are dropped.
+  out.clear();
+  const double expect = 2 * sup * binLen;
+  auto inside = [&](const Eigen::Vector2d& p) {
+    return p.x() >= 0 && p.y() >= 0 && p.x() <= img.cols - 1 && p.y() <= img.rows - 1;
+  };
+  std::vector<double> dens;
+  for (int i = 0; i < nb; ++i) {
+    const Acc& b = bins[i];
+    if (b.count < 0.6 * expect || b.den == 0) continue;
+    const double a0 = i * binLen - aMax, a1 = a0 + binLen;
+    if (!inside(o + a0 * t - sup * n) || !inside(o + a0 * t + sup * n) || !inside(o + a1 * t - sup * n) ||
+        !inside(o + a1 * t + sup * n))
+      continue;
+    out.push_back({b.sa / b.count, b.num / b.den, b.den * b.den / b.count});
+    dens.push_back(std::abs(b.den) / b.count);
+  }
+  if (dens.empty()) return;
+  std::vector<double> sorted = dens;
+  std::nth_element(sorted.begin(), sorted.begin() + sorted.size() / 2, sorted.end());
+  const double med = sorted[sorted.size() / 2];
+  std::size_t w = 0;
+  for (std::size_t i = 0; i < out.size(); ++i)
+    if (dens[i] > 0.25 * med) out[w++] = out[i];
+  out.resize(w);
+}
+
+/// Improved Method 2 from the coarse corner: (1) which quadrants are lit and which line runs along
+/// the stripes; (2) the LCD pitch and blur from the row texture (CheckerTexture); (3) passes of
+/// texture-free, pixel-phase-free edge points (CheckerEdgeKernel) in bins along both lines and the
+/// joint perpendicular-constrained fit; (4) the stripe-weight shift of the stripe-direction edge.
+Result<Eigen::Vector2d> refineEdges(const EstimatorConfig& cfg, const cv::Mat& img, const cv::Mat& smooth,
+                                    double contrastDn, Eigen::Vector2d x0, double& theta, PoseEstimate& pe,
+                                    EstimateOverlay* overlay) {
+  const auto& opt = cfg.options;
+  const double s0 = cfg.camera.umPerPx();
+  const double pNom = std::max(cfg.lcd.pitchHUm, cfg.lcd.pitchVUm) / s0;
+  // (1) Lit diagonal: box-smoothed levels along the four diagonals, 2…12 pitches out. With the
+  // polarity and mirror this gives a first guess of which line runs along LCD X; the texture
+  // (rows modulate more than stripe weights) has the last word, so a wrong polarity is harmless.
+  double same = 0, opp = 0;
+  int nSame = 0, nOpp = 0;
+  {
+    const Eigen::Vector2d tA(std::cos(theta), std::sin(theta)), tB(-tA.y(), tA.x());
+    for (int q = 0; q < 4; ++q) {
+      const double sa = (q & 1) ? -1 : 1, sb = (q & 2) ? -1 : 1;
+      for (int k = 2; k <= 12; ++k) {
+        const Eigen::Vector2d p = x0 + k * pNom * std::sqrt(0.5) * (sa * tA + sb * tB);
+        if (p.x() < 0 || p.y() < 0 || p.x() > img.cols - 1 || p.y() > img.rows - 1) continue;
+        const double val = smooth.at<float>(static_cast<int>(std::lround(p.y())), static_cast<int>(std::lround(p.x())));
+        (sa == sb ? same : opp) += val;
+        ++(sa == sb ? nSame : nOpp);
+      }
+    }
+  }
+  if (nSame == 0 || nOpp == 0) return Result<Eigen::Vector2d>::fail("one_line", "the corner's quadrants are not all visible");
+  const bool litSameSign = same / nSame > opp / nOpp;
+  // A checker's diagonals differ by the full contrast; noise or a texture does not.
+  if (std::abs(same / nSame - opp / nOpp) < 0.4 * contrastDn)
+    return Result<Eigen::Vector2d>::fail("no_target", "no checker: the quadrants around the corner do not alternate");
+  const bool flip = (cfg.layout.polarity == TargetPolarity::BlackOnWhite) != cfg.camera.mirror;
+  CheckerTextureInput tin;
+  tin.lcdXAlongA = litSameSign != flip;
+  tin.litSameSign = litSameSign;
+  tin.umPerPxNominal = s0;
+  tin.pitchTolerance = opt.magnificationTolerance;
+  tin.marginPx = 5.5 * pNom * (1 + opt.magnificationTolerance);
+
+  // (2) Pitch and blur (fall back to the nominal pitch).
+  tin.x0 = x0;
+  tin.tA = Eigen::Vector2d(std::cos(theta), std::sin(theta));
+  tin.pixelStep = 2;
+  const CheckerTexture tex0 = measureCheckerTexture(img, cfg.lcd, tin, true);
+  const bool haveTex = tex0.ok && tex0.pitchMeasured;
+  if (haveTex) tin.lcdXAlongA = tex0.lcdXAlongA;
+  const double pX = haveTex ? tex0.periodXPx : cfg.lcd.pitchHUm / s0, pY = haveTex ? tex0.periodYPx : cfg.lcd.pitchVUm / s0;
+  const double blur = std::clamp(haveTex ? tex0.blurSigmaPx : 1.0, 0.5, opt.maxBlurSigmaPx);
+  constexpr double kSigmaK = 1.0;
+  auto kernelFor = [&](double P) { return cachedKernel(P, 0.5 * P + 3 * kSigmaK + 3.5 * blur + 1, kSigmaK); };
+  // Line A (along tA, normal tB) crosses LCD X when B is the stripe-direction edge, and vice versa.
+  const auto kerA = kernelFor(tin.lcdXAlongA ? pY : pX), kerB = kernelFor(tin.lcdXAlongA ? pX : pY);
+  // Along each line, leave out the corner (the other edge crosses the band) and the reference
+  // dots the layout may draw within 5 LCD pixels of it (drawn even when the setup lists none).
+  const double exclusion = std::max(std::max(kerA->support(), kerB->support()) + 2, 5.5 * std::max(pX, pY));
+
+  // (3) Edge points and the joint fit, re-centred each pass.
+  constexpr double binA = 4.0, binB = 4.0;  // px along the line per edge point
+  std::vector<BinPoint> ptsA, ptsB;
+  JointFit jf;
+  int passes = 0;
+  bool converged = false;
+  for (int pass = 0; pass < std::max(1, opt.refinePasses); ++pass) {
+    passes = pass + 1;
+    const Eigen::Vector2d tA(std::cos(theta), std::sin(theta)), tB(-tA.y(), tA.x());
+    edgeBand(img, x0, tA, tB, *kerA, exclusion, binA, ptsA);
+    edgeBand(img, x0, tB, -tA, *kerB, exclusion, binB, ptsB);
+    if (ptsA.size() < 6 || ptsB.size() < 6)
+      return Result<Eigen::Vector2d>::fail("one_line", "too little of one edge is visible for the fit");
+    jf = jointPerpendicularFit(ptsA, ptsB);
+    if (!jf.ok) return Result<Eigen::Vector2d>::fail("fit_failed", "edge fit is degenerate");
+    if (pass > 0 && !(jf.rms < 1.5))
+      return Result<Eigen::Vector2d>::fail("no_target", "no straight checker edges (edge points scatter " +
+                                                            std::to_string(jf.rms) + " px about the lines)");
+    theta += jf.sol[2];
+    const Eigen::Vector2d nA(-std::sin(theta), std::cos(theta)), nB(-std::cos(theta), -std::sin(theta));
+    x0 += jf.sol[0] * nA + jf.sol[1] * nB;
+    if (!insideImage(x0, img.cols, img.rows))
+      return Result<Eigen::Vector2d>::fail("intersection_outside", "the edges intersect outside the image");
+    converged = std::abs(jf.sol[2]) < 1e-7 && std::abs(jf.sol[0]) < 1e-4 && std::abs(jf.sol[1]) < 1e-4;
+    if (converged && pass >= 1) break;
+  }
+  // (4) Stripe-weight shift of the stripe-direction edge (moves the corner along LCD ±X).
+  tin.x0 = x0;
+  tin.tA = Eigen::Vector2d(std::cos(theta), std::sin(theta));
+  tin.knownUmPerPx = haveTex ? tex0.umPerPx : 0;
+  tin.pixelStep = 2;
+  const CheckerTexture tex = measureCheckerTexture(img, cfg.lcd, tin, false);
+  if (tex.ok) x0 += tex.shiftPx * tex.nX;
+  if (tex.pitchMeasured) pe.invMagnification = tex.umPerPx / cfg.camera.pixelUm;
+
+  pe.quality.pointsLine1 = static_cast<int>(std::count(jf.keepA.begin(), jf.keepA.end(), 1));
+  pe.quality.pointsLine2 = static_cast<int>(std::count(jf.keepB.begin(), jf.keepB.end(), 1));
+  if (!tin.lcdXAlongA) std::swap(pe.quality.pointsLine1, pe.quality.pointsLine2);
+  pe.quality.rejectedPoints = jf.rejected;
+  pe.quality.residualRmsPx = jf.rms;
+  pe.quality.newtonIterations = passes;
+  pe.quality.converged = converged;
+  if (overlay) {
+    const Eigen::Vector2d tA(std::cos(theta), std::sin(theta)), tB(-tA.y(), tA.x());
+    overlay->line1 = {x0, tA};
+    overlay->line2 = {x0, tB};
+    for (std::size_t i = 0; i < ptsA.size(); ++i)
+      (jf.keepA[i] ? overlay->points1 : overlay->rejected).push_back(x0 + ptsA[i].a * tA + ptsA[i].d * tB);
+    for (std::size_t i = 0; i < ptsB.size(); ++i)
+      (jf.keepB[i] ? overlay->points2 : overlay->rejected).push_back(x0 + ptsB[i].a * tB - ptsB[i].d * tA);
+  }
+  return x0;
+}
+
 }  // namespace
 
 CheckerEstimator::CheckerEstimator(EstimatorConfig config) : config_(std::move(config)) {}
@@ -103,60 +301,11 @@ Result<PoseEstimate> CheckerEstimator::estimate(const cv::Mat& gray8, EstimateOv
   double theta = std::atan2(coarse->a.direction.y(), coarse->a.direction.x());
 
   PoseEstimate pe;
-  const double blurMax = opt.maxBlurSigmaPx;
+  pe.invMagnification = config_.camera.invMagnification;
   if (!opt.dissertationMethod) {
-    // Each band bin: centroid of the directional derivative of the smoothed image across the
-    // edge = position of the equivalent ideal step (∫x·I' = step position for flat ends).
-    const double h = 0.5 * k + 2.5 * std::min(blurMax, 2.0) + 1.5;
-    const double binLen = 4.0;
-    const double aMax = std::hypot(img.cols, img.rows) + 2;
-    std::vector<Bin> binsA, binsB;
-    std::vector<BinPoint> ptsA, ptsB;
-    JointFit jf;
-    int passes = 0;
-    bool converged = false;
-    for (int pass = 0; pass < std::max(1, opt.refinePasses); ++pass) {
-      passes = pass + 1;
-      const Eigen::Vector2d tA(std::cos(theta), std::sin(theta)), tB(-tA.y(), tA.x());
-      const double excl = h + 0.5 * k + 1.5;
-      BandLine la{tA, tB, 0, h, excl}, lb{tB, -tA, 0, h, excl};
-      auto grad = [&](const Eigen::Vector2d& n) {
-        return [&smooth, n](int u, int v) {
-          if (u < 1 || v < 1 || u >= smooth.cols - 1 || v >= smooth.rows - 1) return 0.0;
-          const float* r = smooth.ptr<float>(v);
-          const double gu = 0.5 * (r[u + 1] - r[u - 1]);
-          const double gv = 0.5 * (smooth.ptr<float>(v + 1)[u] - smooth.ptr<float>(v - 1)[u]);
-          return n.x() * gu + n.y() * gv;
-        };
-      };
-      accumulateBand(img.cols, img.rows, x0, la, binLen, aMax, binsA, grad(la.n));
-      accumulateBand(img.cols, img.rows, x0, lb, binLen, aMax, binsB, grad(lb.n));
-      binPoints(binsA, 2 * h * binLen, ptsA, true);
-      binPoints(binsB, 2 * h * binLen, ptsB, true);
-      if (ptsA.size() < 6 || ptsB.size() < 6) return fail("one_line", "too little of one edge is visible for the fit");
-      jf = jointPerpendicularFit(ptsA, ptsB);
-      if (!jf.ok) return fail("fit_failed", "edge fit is degenerate");
-      theta += jf.sol[2];
-      const Eigen::Vector2d nA(-std::sin(theta), std::cos(theta)), nB(-std::cos(theta), -std::sin(theta));
-      x0 += jf.sol[0] * nA + jf.sol[1] * nB;
-      converged = std::abs(jf.sol[2]) < 1e-7 && std::abs(jf.sol[0]) < 1e-4 && std::abs(jf.sol[1]) < 1e-4;
-      if (converged && pass >= 1) break;
-    }
-    pe.quality.pointsLine1 = static_cast<int>(std::count(jf.keepA.begin(), jf.keepA.end(), 1));
-    pe.quality.pointsLine2 = static_cast<int>(std::count(jf.keepB.begin(), jf.keepB.end(), 1));
-    pe.quality.rejectedPoints = jf.rejected;
-    pe.quality.residualRmsPx = jf.rms;
-    pe.quality.newtonIterations = passes;
-    pe.quality.converged = converged;
-    if (overlay) {
-      const Eigen::Vector2d tA(std::cos(theta), std::sin(theta)), tB(-tA.y(), tA.x());
-      overlay->line1 = {x0, tA};
-      overlay->line2 = {x0, tB};
-      for (std::size_t i = 0; i < ptsA.size(); ++i)
-        (jf.keepA[i] ? overlay->points1 : overlay->rejected).push_back(x0 + ptsA[i].a * tA + ptsA[i].d * tB);
-      for (std::size_t i = 0; i < ptsB.size(); ++i)
-        (jf.keepB[i] ? overlay->points2 : overlay->rejected).push_back(x0 + ptsB[i].a * tB - ptsB[i].d * tA);
-    }
+    const Result<Eigen::Vector2d> r = refineEdges(config_, img, smooth, lv.lit - lv.dark, x0, theta, pe, overlay);
+    if (!r.ok()) return fail(r.error().code.c_str(), r.error().message);
+    x0 = *r;
   } else {
     // Dissertation: Prewitt gradient, valid edges (Fig 4.21), Gaussian log-fit (appendix C).
     cv::Mat gu, gv;
@@ -227,9 +376,8 @@ Result<PoseEstimate> CheckerEstimator::estimate(const cv::Mat& gray8, EstimateOv
   pe.yPx = x0.y();
   pe.thetaRad = wrapPeriod(theta, kPi / 2);
   pe.thetaAbsolute = false;
-  pe.invMagnification = config_.camera.invMagnification;
   pe.lcdPitchVUm = config_.lcd.pitchVUm;
-  const double s = config_.camera.umPerPx();
+  const double s = config_.camera.pixelUm * pe.invMagnification;
   const Eigen::Vector2d rel = rotation(-pe.thetaRad) * (x0 - config_.camera.principalPoint()) * s;
   pe.xUm = rel.x();
   pe.yUm = rel.y();

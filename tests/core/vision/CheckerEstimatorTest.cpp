@@ -1,0 +1,165 @@
+// Method 2 (checker) on frames of the project's SyntheticCamera with seeded random poses (every
+// stripe phase, both polarities, M⁻¹ ±10 %, heavier blur), and on ../shared/data/estimation.
+#include "mtp/vision/CheckerEstimator.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <iostream>
+#include <nlohmann/json.hpp>
+#include <numbers>
+#include <random>
+
+#include "mtp/optics/SyntheticCamera.h"
+#include "mtp/vision/FrameInput.h"
+
+namespace mtp {
+namespace {
+
+constexpr double kPi = std::numbers::pi;
+
+struct CheckerShot {
+  RenderedFrame frame;
+  double invMag = 0;
+};
+
+CheckerShot renderChecker(double theta, double du, double dv, double magFactor, const RenderSettings& rs,
+                          std::uint64_t seed, int stripeIndex, TargetPolarity polarity = TargetPolarity::WhiteOnBlack) {
+  CameraModel cam;
+  cam.invMagnification *= magFactor;
+  SyntheticCamera camera(cam, rs);
+  TargetShot shot;
+  shot.layout.pattern = TargetPattern::Checker;
+  shot.layout.polarity = polarity;
+  shot.placement = {stripeIndex, 512};
+  shot.thetaRad = theta;
+  shot.offsetUPx = du;
+  shot.offsetVPx = dv;
+  auto f = camera.renderShot(LcdGeometry{}, shot, seed);
+  EXPECT_TRUE(f.ok());
+  return {f.ok() ? *f : RenderedFrame{}, cam.invMagnification};
+}
+
+EstimatorConfig checkerConfig() {
+  EstimatorConfig cfg;
+  cfg.layout.pattern = TargetPattern::Checker;
+  cfg.layout.referenceElements.clear();
+  cfg.options.method = EstimatorMethod::Checker;
+  return cfg;
+}
+
+TEST(CheckerEstimator, RecoversRandomRenderedCheckersWithinTolerance) {
+  // Held-out style: any rotation, every stripe phase (the stripe weights 0.85/1/0.7 move the
+  // stripe-direction edge by −0.13…+0.27 px before correction), M⁻¹ ±10 %, blur 0.6–1.6 px,
+  // noise 2–5 DN, both polarities, up to slightly clipped lit stripes. Reference dots are drawn
+  // (the default layout) although the estimator is not told about them.
+  std::mt19937 rng(4242);
+  std::uniform_real_distribution<double> th(-kPi, kPi), off(-1, 1), mag(0.9, 1.1), blur(0.6, 1.6), gain(150, 330),
+      noise(2, 5);
+  std::uniform_int_distribution<int> stripe(900, 2700);
+  CheckerEstimator est(checkerConfig());
+  const int n = 30;
+  double se = 0, maxE = 0, sm = 0, st = 0;
+  for (int i = 0; i < n; ++i) {
+    RenderSettings rs;
+    rs.psfSigmaPx = blur(rng);
+    rs.gainDn = gain(rng);
+    rs.readNoiseDn = noise(rng);
+    const double theta = th(rng), du = 120 * off(rng), dv = 80 * off(rng), m = mag(rng);
+    const int s = stripe(rng);
+    const auto pol = i % 3 == 2 ? TargetPolarity::BlackOnWhite : TargetPolarity::WhiteOnBlack;
+    const CheckerShot shot = renderChecker(theta, du, dv, m, rs, 500 + i, s, pol);
+    auto r = est.estimate(shot.frame.gray);
+    ASSERT_TRUE(r.ok()) << "frame " << i << ": " << r.error().code << " " << r.error().message;
+    const double e = std::hypot(r->xPx - shot.frame.xPx, r->yPx - shot.frame.yPx);
+    se += e * e;
+    maxE = std::max(maxE, e);
+    sm += std::pow(r->invMagnification / shot.invMag - 1, 2);
+    st += std::pow(wrapPeriod(r->thetaRad - shot.frame.thetaRad, kPi / 2), 2);
+  }
+  const double rms = std::sqrt(se / n), magRms = std::sqrt(sm / n), thRmsDeg = std::sqrt(st / n) * 180 / kPi;
+  std::cout << "rendered checkers: rms " << rms << " px, max " << maxE << " px, theta rms " << thRmsDeg
+            << " deg, M^-1 rms " << magRms << "\n";
+  EXPECT_LE(rms, 0.03);
+  EXPECT_LE(maxE, 0.08);
+  EXPECT_LE(thRmsDeg, 0.01);
+  EXPECT_LE(magRms, 0.002);  // M⁻¹ from the row pitch of the texture
+}
+
+TEST(CheckerEstimator, EveryStripePhaseLandsOnTheStripeEdge) {
+  // Same pose, the corner on an R, G and B stripe: before the stripe-weight correction the three
+  // errors along LCD X were −0.13, −0.13 and +0.27 px.
+  CheckerEstimator est(checkerConfig());
+  RenderSettings rs;
+  rs.gainDn = 250;  // lit stripes below saturation
+  for (int k = 0; k < 3; ++k) {
+    const CheckerShot s = renderChecker(0.37, 15, -10, 1.0, rs, 77, 1500 + k);
+    auto r = est.estimate(s.frame.gray);
+    ASSERT_TRUE(r.ok()) << r.error().message;
+    EXPECT_LT(std::hypot(r->xPx - s.frame.xPx, r->yPx - s.frame.yPx), 0.05) << "stripe " << k;
+  }
+}
+
+TEST(CheckerEstimator, DissertationMethodIsSelectable) {
+  EstimatorConfig cfg = checkerConfig();
+  cfg.options.dissertationMethod = true;
+  CheckerEstimator lit(cfg);
+  const CheckerShot s = renderChecker(0.2, 10, 5, 1.0, RenderSettings{}, 5, 1921);
+  auto r = lit.estimate(s.frame.gray);
+  ASSERT_TRUE(r.ok()) << r.error().message;
+  EXPECT_LT(std::hypot(r->xPx - s.frame.xPx, r->yPx - s.frame.yPx), 0.6);
+}
+
+TEST(CheckerEstimator, BadFramesComeBackWithErrorCodes) {
+  CheckerEstimator est(checkerConfig());
+  EXPECT_EQ(est.estimate(cv::Mat()).error().code, "bad_format");
+  EXPECT_EQ(est.estimate(cv::Mat(480, 640, CV_16UC1, cv::Scalar(0))).error().code, "bad_format");
+  EXPECT_EQ(est.estimate(cv::Mat(16, 16, CV_8UC1, cv::Scalar(0))).error().code, "too_small");
+  EXPECT_EQ(est.estimate(cv::Mat(480, 640, CV_8UC1, cv::Scalar(5))).error().code, "no_target");
+  EXPECT_EQ(est.estimate(cv::Mat(480, 640, CV_8UC1, cv::Scalar(255))).error().code, "saturated");
+  cv::Mat noise(480, 640, CV_8UC1);
+  cv::randu(noise, 0, 256);
+  EXPECT_FALSE(est.estimate(noise).ok());
+  // One edge only (a half-plane).
+  cv::Mat half(480, 640, CV_8UC1, cv::Scalar(5));
+  half(cv::Rect(0, 0, 320, 480)).setTo(200);
+  EXPECT_FALSE(est.estimate(half).ok());
+  // Corner outside the image.
+  const CheckerShot out = renderChecker(0.3, 420, 0, 1.0, RenderSettings{}, 9, 1921);
+  EXPECT_FALSE(est.estimate(out.frame.gray).ok());
+  EstimatorConfig small = checkerConfig();
+  small.options.maxPixels = 10'000'000;
+  CheckerEstimator capped(small);
+  EXPECT_EQ(capped.estimate(cv::Mat(6000, 8000, CV_8UC1, cv::Scalar(0))).error().code, "too_large");
+}
+
+// ../shared/data/estimation/checker, scored like score_estimates.py (issue 3: RMS ≤ 0.03 px).
+TEST(CheckerEstimator, SharedDataSetMeetsTheIssueNumbers) {
+  const std::filesystem::path dir = std::filesystem::path(MTP_SHARED_DIR) / "data/estimation/checker";
+  if (!std::filesystem::exists(dir)) GTEST_SKIP() << "no shared data";
+  CheckerEstimator est(checkerConfig());
+  double se = 0, maxE = 0;
+  int n = 0;
+  for (const auto& e : std::filesystem::directory_iterator(dir)) {
+    if (e.path().extension() != ".png") continue;
+    std::ifstream in(std::filesystem::path(e.path()).replace_extension(".json"));
+    const auto truth = nlohmann::json::parse(in);
+    auto img = readGray8(e.path());
+    ASSERT_TRUE(img.ok());
+    auto r = est.estimate(*img);
+    ASSERT_TRUE(r.ok()) << e.path() << ": " << r.error().message;
+    const double d = std::hypot(r->xPx - truth["x_px"].get<double>(), r->yPx - truth["y_px"].get<double>());
+    se += d * d;
+    maxE = std::max(maxE, d);
+    EXPECT_NEAR(r->invMagnification / truth["inv_magnification"].get<double>(), 1.0, 0.002) << e.path();
+    ++n;
+  }
+  ASSERT_GT(n, 0);
+  EXPECT_LE(std::sqrt(se / n), 0.03);
+  EXPECT_LE(maxE, 0.06);
+}
+
+}  // namespace
+}  // namespace mtp
