@@ -158,9 +158,12 @@ TEST(CrosshairEstimator, StaticResolutionSixSigmaOverHundredFrames) {
   for (auto& p : lcd) { xs.push_back(p.x()); ys.push_back(p.y()); }
   const double rx = 6 * sd(xs), ry = 6 * sd(ys), rt = 6 * sd(th);
   std::cout << "static resolution 6σ: x " << rx << " µm, y " << ry << " µm, θ " << rt << " rad\n";
-  // Issue target 0.3 µm; measured 0.34 / 0.31 µm at the default photometry (dissertation: 0.93 / 2.16).
-  EXPECT_LE(rx, 0.4);
-  EXPECT_LE(ry, 0.4);
+  // Issue target 0.3 µm; measured here 0.33 / 0.32 µm (over 400 frames 0.32 / 0.32) at the default
+  // photometry (dissertation: 0.93 / 2.16). X comes from the one-stripe line alone and sits at the
+  // Cramér-Rao bound of its ~470 pixel rows for this noise (≈ 0.027 px per row → 6σ ≈ 0.32 µm), so
+  // reweighting the band cannot reach 0.3; tapered bands and variance weights gained ≤ 3 %.
+  EXPECT_LE(rx, 0.35);
+  EXPECT_LE(ry, 0.35);
   EXPECT_LE(rt, 5e-5);
 }
 
@@ -229,6 +232,9 @@ TEST(CrosshairEstimator, BadFramesComeBackWithErrorCodes) {
   small.options.maxPixels = 10'000'000;
   CrosshairEstimator capped(small);
   EXPECT_EQ(capped.estimate(cv::Mat(6000, 8000, CV_8UC1, cv::Scalar(0))).error().code, "too_large");
+  // Under the default 50 Mpx limit an 8000×6000 frame is processed (O(pixels) passes; timed in
+  // mtp-bench BM_CrosshairEstimate8000x6000): a blank one comes back "no_target".
+  EXPECT_EQ(est.estimate(cv::Mat(6000, 8000, CV_8UC1, cv::Scalar(5))).error().code, "no_target");
 }
 
 TEST(CrosshairEstimator, ColourAndSixteenBitFramesAreConverted) {
