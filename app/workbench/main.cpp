@@ -6,6 +6,7 @@
 #include <QCommandLineParser>
 #include <QIcon>
 #include <QPixmap>
+#include <QStatusBar>
 #include <QTimer>
 #include <clocale>
 #include <cstdlib>
@@ -88,6 +89,8 @@ int main(int argc, char** argv) {
     const QString shot = cli.value(screenshot);
     QTimer::singleShot(int(seconds * 1000), &window, [&window, shot] {
       std::cout << "status: " << window.statusWidget()->text().toStdString() << "\n";
+      if (!window.statusBar()->currentMessage().isEmpty())
+        std::cout << "message: " << window.statusBar()->currentMessage().toStdString() << "\n";
       if (window.lastSummary()) {
         const auto& s = *window.lastSummary();
         std::cout << "last run: completed " << (s.completed ? "yes" : "no") << ", max_dev_um " << s.maxDevUm

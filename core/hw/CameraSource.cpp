@@ -22,7 +22,8 @@ Result<CameraSourceKind> classifyCameraSource(const std::string& source) {
   std::error_code ec;
   const std::filesystem::path p(source);
   if (std::filesystem::is_directory(p, ec)) return CameraSourceKind::Folder;
-  if (std::filesystem::is_regular_file(p, ec)) return CameraSourceKind::File;
+  // A regular file, or a device node such as /dev/video0 (VideoCapture opens both by name).
+  if (std::filesystem::exists(p, ec)) return CameraSourceKind::File;
   return Error{"camera_source", "camera source '" + source +
                                     "' is neither a device index, a URL (scheme://…) nor an existing file or folder"};
 }

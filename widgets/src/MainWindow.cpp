@@ -121,7 +121,7 @@ MainWindow::MainWindow(QWidget* parent) : QMainWindow(parent) {
 
   status_ = new RunStatusWidget(this);
   status_->setObjectName("runStatus");
-  statusBar()->addPermanentWidget(status_, 1);
+  statusBar()->addPermanentWidget(status_, 0);  // no stretch: temporary messages keep the left part
 
   // E-stop: Esc anywhere in the application (also over the target window), always enabled.
   auto* eStop = new QShortcut(QKeySequence(Qt::Key_Escape), this);

@@ -27,6 +27,7 @@ TEST(CameraSource, ClassifiesIndexUrlFolderAndFile) {
   const auto file = dir / "clip.avi";
   std::ofstream(file) << "x";
   EXPECT_EQ(*classifyCameraSource(file.string()), CameraSourceKind::File);
+  EXPECT_EQ(*classifyCameraSource("/dev/null"), CameraSourceKind::File);  // device nodes open by name
   std::filesystem::remove_all(dir);
 }
 

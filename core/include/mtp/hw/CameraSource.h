@@ -4,7 +4,7 @@
 //   "0", "1", …           → OpenCV device index (VideoCaptureCamera)
 //   "scheme://…"          → stream URL (rtsp, http, …; VideoCaptureCamera)
 //   an existing folder    → recorded frames (ReplayCamera, sorted by name)
-//   an existing file      → video file (VideoCaptureCamera)
+//   an existing file      → video file or device node, e.g. /dev/video0 (VideoCaptureCamera)
 // Opening may take as long as the device / stream needs (call it off the GUI thread for URLs).
 
 #include <memory>
