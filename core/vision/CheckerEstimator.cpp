@@ -82,13 +82,12 @@ std::shared_ptr<const CheckerEdgeKernel> cachedKernel(double P, double h, double
 /// One line's band: per bin of `binLen` along the line, Σ I·K(d), Σ I·D(d), Σ a and the pixel
 /// count; d = n·(p − o), a = t·(p − o). Pixels with |a| < exclusion are left out (corner, dots).
 void edgeBand(const cv::Mat& img, const Eigen::Vector2d& o, const Eigen::Vector2d& t, const Eigen::Vector2d& n,
-              const CheckerEdgeKernel& ker, double exclusion, double binLen, std::vector<BinPoint>& out) {
+              const CheckerEdgeKernel& ker, double exclusion, double binLen, int outerStep, std::vector<BinPoint>& out) {
   const double sup = ker.support();
   const double aMax = std::hypot(img.cols, img.rows) + 2;
   const int nb = static_cast<int>(2 * aMax / binLen) + 2;
   struct Acc {
-    double num = 0, den = 0, sa = 0;
-    int count = 0;
+    double num = 0, den = 0, sa = 0, count = 0;
   };
   std::vector<Acc> bins(nb);
   // Walk the band along whichever image axis is closer to the normal (short inner runs).
@@ -99,7 +98,7 @@ void edgeBand(const cv::Mat& img, const Eigen::Vector2d& o, const Eigen::Vector2
   const double oIn = byRows ? o.x() : o.y(), oOut = byRows ? o.y() : o.x();
   const std::size_t stride = img.step[0];
   const std::uint8_t* base = img.ptr<std::uint8_t>(0);
-  for (int k = 0; k < outer; ++k) {
+  for (int k = 0; k < outer; k += outerStep) {
     const double qo = k - oOut;
     const double m0 = (-sup - nOut * qo) / nIn, m1 = (sup - nOut * qo) / nIn;
     const int lo = std::max(0, static_cast<int>(std::ceil(std::min(m0, m1) + oIn)));
@@ -110,24 +109,36 @@ void edgeBand(const cv::Mat& img, const Eigen::Vector2d& o, const Eigen::Vector2
       double kw, dw;
       ker.eval(d, kw, dw);
       const double I = byRows ? base[k * stride + j] : base[j * stride + k];
-      Acc& b = bins[static_cast<int>((a + aMax) / binLen)];
-      b.num += I * kw;
-      b.den += I * dw;
-      b.sa += a;
-      ++b.count;
+      // Tent binning: bin i (centre (i + ½)·binLen − aMax) takes 1 − |Δ|/binLen of each pixel, so
+      // every bin sees a smooth window along the line and its sum over the pixel grid has no
+      // coverage jitter (a hard-edged bin's pixel count per d-slice beats with the line angle).
+      const double x = (a + aMax) / binLen - 0.5;
+      const int i0 = static_cast<int>(std::floor(x));
+      const double f = x - i0;
+      for (int q = 0; q < 2; ++q) {
+        const int bi = i0 + q;
+        if (bi < 0 || bi >= nb) continue;
+        const double w = q == 0 ? 1 - f : f;
+        Acc& b = bins[bi];
+        b.num += w * I * kw;
+        b.den += w * I * dw;
+        b.sa += w * a;
+        b.count += w;
+      }
     }
   }
   // Bins whose band rectangle leaves the image, sparse bins and faint bins are dropped.
   out.clear();
-  const double expect = 2 * sup * binLen;
+  const double expect = 2 * sup * binLen / outerStep;
   auto inside = [&](const Eigen::Vector2d& p) {
     return p.x() >= 0 && p.y() >= 0 && p.x() <= img.cols - 1 && p.y() <= img.rows - 1;
   };
   std::vector<double> dens;
   for (int i = 0; i < nb; ++i) {
     const Acc& b = bins[i];
-    if (b.count < 0.6 * expect || b.den == 0) continue;
-    const double a0 = i * binLen - aMax, a1 = a0 + binLen;
+    if (b.count < 0.9 * expect || b.den == 0) continue;
+    const double a0 = (i - 0.5) * binLen - aMax, a1 = a0 + 2 * binLen;  // the tent's support
+    if (std::min(std::abs(a0), std::abs(a1)) < exclusion + 1 || (a0 < 0 && a1 > 0)) continue;
     if (!inside(o + a0 * t - sup * n) || !inside(o + a0 * t + sup * n) || !inside(o + a1 * t - sup * n) ||
         !inside(o + a1 * t + sup * n))
       continue;
@@ -211,8 +222,10 @@ Result<Eigen::Vector2d> refineEdges(const EstimatorConfig& cfg, const cv::Mat& i
   for (int pass = 0; pass < std::max(1, opt.refinePasses); ++pass) {
     passes = pass + 1;
     const Eigen::Vector2d tA(std::cos(theta), std::sin(theta)), tB(-tA.y(), tA.x());
-    edgeBand(img, x0, tA, tB, *kerA, exclusion, binA, ptsA);
-    edgeBand(img, x0, tB, -tA, *kerB, exclusion, binB, ptsB);
+    // The first pass only re-centres the bands on the coarse lines: every other pixel row is enough.
+    const int outerStep = pass == 0 ? 2 : 1;
+    edgeBand(img, x0, tA, tB, *kerA, exclusion, binA, outerStep, ptsA);
+    edgeBand(img, x0, tB, -tA, *kerB, exclusion, binB, outerStep, ptsB);
     if (ptsA.size() < 6 || ptsB.size() < 6)
       return Result<Eigen::Vector2d>::fail("one_line", "too little of one edge is visible for the fit");
     jf = jointPerpendicularFit(ptsA, ptsB);
