@@ -115,8 +115,12 @@ Result<PoseEstimate> CrosshairEstimator::estimate(const cv::Mat& gray8, Estimate
   }
   if (overlay) overlay->clear();
   auto r = opt.dissertationMethod ? estimateDissertation(*img, overlay) : estimateImproved(*img, overlay);
-  if (r.ok()) previous_ = Eigen::Vector2d(r->xPx, r->yPx);
-  else previous_.reset();
+  if (r.ok()) {
+    previous_ = Eigen::Vector2d(r->xPx, r->yPx);
+  } else {
+    previous_.reset();
+    track_.reset();
+  }
   return r;
 }
 
@@ -130,9 +134,8 @@ struct FrontEnd {
   Eigen::Vector2d x0;
 };
 
-Result<FrontEnd> frontEnd(const cv::Mat& img, const EstimatorConfig& cfg, const Expected& ex,
-                          const std::optional<Eigen::Vector2d>& previous, std::vector<Eigen::Vector2d>& pts) {
-  const auto& opt = cfg.options;
+// Frame statistics and the transition threshold; refuses saturated and target-less frames.
+Result<FrontEnd> frameLevels(const cv::Mat& img) {
   FrontEnd f;
   f.stats = measureFrame(img);
   if (f.stats.saturatedFraction > 0.5 || f.stats.background >= 250)
@@ -142,6 +145,15 @@ Result<FrontEnd> frontEnd(const cv::Mat& img, const EstimatorConfig& cfg, const 
     return Result<FrontEnd>::fail("no_target", "no target: contrast " + std::to_string(static_cast<int>(contrast)) +
                                                    " DN against noise " + std::to_string(f.stats.noise) + " DN");
   f.threshold = f.stats.background + std::max(6.0 * f.stats.noise, 0.3 * contrast);
+  return f;
+}
+
+Result<FrontEnd> frontEnd(const cv::Mat& img, const EstimatorConfig& cfg, const Expected& ex,
+                          const std::optional<Eigen::Vector2d>& previous, std::vector<Eigen::Vector2d>& pts) {
+  const auto& opt = cfg.options;
+  auto levels = frameLevels(img);
+  if (!levels.ok()) return levels;
+  FrontEnd f = *levels;
   const int maxRun = static_cast<int>(std::ceil(1.5 * (ex.maxWidth + 4 * opt.maxBlurSigmaPx)));
   cv::Rect roi(0, 0, img.cols, img.rows);
   if (opt.trackRoi && previous) {
@@ -232,17 +244,27 @@ void finishPose(const cv::Mat& img, const EstimatorConfig& cfg, const FrontEnd& 
 Result<PoseEstimate> CrosshairEstimator::estimateImproved(const cv::Mat& img, EstimateOverlay* overlay) {
   const auto& opt = config_.options;
   const Expected ex = expectedGeometry(config_);
-  auto fe = frontEnd(img, config_, ex, previous_, points_);
+  const double h0 = 0.5 * ex.maxWidth + 2.5 * opt.maxBlurSigmaPx + 1;
+  // Tracking (closed loop): start from the previous frame's lines and bands, skipping the line
+  // search and the wide first pass. Any doubt (fit fails, a large first correction, no
+  // convergence) falls back to the cold path on the same frame.
+  const bool tracked = opt.trackRoi && track_.has_value();
+  Result<FrontEnd> fe = tracked ? frameLevels(img) : frontEnd(img, config_, ex, previous_, points_);
   if (!fe.ok()) return fail(fe.error().code.c_str(), fe.error().message);
   const FrontEnd& f = *fe;
+  auto cold = [&]() {
+    track_.reset();
+    return estimateImproved(img, overlay);
+  };
 
   // Refinement in a frame centred on the current intersection: line A has direction θ,
   // line B = A rotated by +90°. Each pass: band centroids per bin, then the joint
   // perpendicular-constrained least squares d̄ = Δc + δ·ā (small rotation δ, eq. 4.11 linearised).
-  double theta = std::atan2(f.coarse.a.direction.y(), f.coarse.a.direction.x());
-  Eigen::Vector2d x0 = f.x0;
-  const double h0 = 0.5 * ex.maxWidth + 2.5 * opt.maxBlurSigmaPx + 1;
-  double hA = h0, hB = h0, sdA = 0, sdB = 0;
+  double theta = tracked ? track_->theta : std::atan2(f.coarse.a.direction.y(), f.coarse.a.direction.x());
+  Eigen::Vector2d x0 = tracked ? track_->x0 : f.x0;
+  double hA = tracked ? track_->hA : h0, hB = tracked ? track_->hB : h0, sdA = 0, sdB = 0;
+  const int firstPass = tracked ? 1 : 0;
+  double nextHA = hA, nextHB = hB;
   const double binLen = 4.0;
   std::vector<Bin> binsA, binsB;
   std::vector<BinPoint> ptsA, ptsB;
@@ -251,8 +273,8 @@ Result<PoseEstimate> CrosshairEstimator::estimateImproved(const cv::Mat& img, Es
   bool converged = false;
   JointFit jf;
   const double bg = f.stats.background;
-  for (int pass = 0; pass < std::max(1, opt.refinePasses); ++pass) {
-    passes = pass + 1;
+  for (int pass = firstPass; pass < firstPass + std::max(1, opt.refinePasses); ++pass) {
+    passes = pass + 1 - firstPass;
     const Eigen::Vector2d tA(std::cos(theta), std::sin(theta)), tB(-tA.y(), tA.x());
     BandLine la{tA, tB, 0, hA, hB + 1.5}, lb{tB, -tA, 0, hB, hA + 1.5};
     if (hA >= ex.dotClearance) la.exclusion = std::max(la.exclusion, ex.dotRegion);
@@ -269,21 +291,40 @@ Result<PoseEstimate> CrosshairEstimator::estimateImproved(const cv::Mat& img, Es
       sb = binPoints(binsB, 2 * hB * binLen, ptsB);
       if (step == 1 || (ptsA.size() >= 6 && ptsB.size() >= 6)) break;  // short lines: every image line
     }
-    if (ptsA.size() < 6 || ptsB.size() < 6) return fail("one_line", "too little of one line is visible for the fit");
+    if (ptsA.size() < 6 || ptsB.size() < 6) {
+      if (tracked) return cold();
+      return fail("one_line", "too little of one line is visible for the fit");
+    }
     sdA = sa.sd();
     sdB = sb.sd();
     jf = jointPerpendicularFit(ptsA, ptsB);
-    if (!jf.ok) return fail("fit_failed", "line fit is degenerate");
+    if (!jf.ok) {
+      if (tracked) return cold();
+      return fail("fit_failed", "line fit is degenerate");
+    }
+    // A tracked start more than a fraction of the narrow band away: the bands may have cut the lines.
+    if (tracked && pass == firstPass &&
+        (std::abs(jf.sol[0]) > 1.0 || std::abs(jf.sol[1]) > 1.0 || std::abs(jf.sol[2]) > 2e-3))
+      return cold();
     // Apply: rotate by δ, move the intersection to the new lines' crossing.
     const double delta = jf.sol[2];
     theta += delta;
     const Eigen::Vector2d nA(-std::sin(theta), std::cos(theta)), nB(-std::cos(theta), -std::sin(theta));
     x0 += jf.sol[0] * nA + jf.sol[1] * nB;
-    hA = std::clamp(kBandSigmas * sdA + kBandMarginPx, 2.5, h0);
-    hB = std::clamp(kBandSigmas * sdB + kBandMarginPx, 2.5, h0);
+    // Bands from the measured profile widths. Tracked: the bands stay those of the previous
+    // frame during this one (each pass is then a pure fixed-point step on the same data), and
+    // this frame's widths are handed to the next.
+    nextHA = std::clamp(kBandSigmas * sdA + kBandMarginPx, 2.5, h0);
+    nextHB = std::clamp(kBandSigmas * sdB + kBandMarginPx, 2.5, h0);
+    if (!tracked) {
+      hA = nextHA;
+      hB = nextHB;
+    }
     converged = std::abs(delta) < 1e-5 && std::abs(jf.sol[0]) < 2e-3 && std::abs(jf.sol[1]) < 2e-3;
     if (converged && pass >= 1) break;
   }
+  if (tracked && !converged) return cold();
+  track_ = Track{x0, theta, nextHA, nextHB};
   const std::vector<char>& keepA = jf.keepA;
   const std::vector<char>& keepB = jf.keepB;
   const double rms = jf.rms;

@@ -200,6 +200,8 @@ inline BandSums binPoints(const std::vector<Bin>& bins, double expectCount, std:
   out.clear();
   BandSums s;
   std::vector<double> ws;
+  ws.reserve(bins.size());
+  out.reserve(bins.size());
   auto mag = [&](const Bin& b) { return signedWeights ? std::abs(b.w) : b.w; };
   for (const Bin& b : bins)
     if (!b.clipped && b.count >= 0.6 * expectCount && mag(b) > 0) ws.push_back(mag(b));
@@ -255,6 +257,7 @@ inline JointFit jointPerpendicularFit(const std::vector<BinPoint>& ptsA, const s
     f.sol = ata.ldlt().solve(aty);
     if (!f.sol.allFinite()) return f;
     std::vector<double> res;
+    res.reserve(ptsA.size() + ptsB.size());
     double ss = 0, sw = 0;
     auto collect = [&](const std::vector<BinPoint>& ps, const std::vector<char>& keep, double c) {
       for (std::size_t i = 0; i < ps.size(); ++i) {

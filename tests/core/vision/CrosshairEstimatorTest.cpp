@@ -264,6 +264,35 @@ TEST(CrosshairEstimator, RoiTrackingGivesTheSameEstimate) {
   }
 }
 
+TEST(CrosshairEstimator, TrackedStartFollowsSmallMotionAndAgreesWithCold) {
+  // Closed loop: the target moves a few hundredths of a pixel per frame. The tracked start
+  // (previous lines and bands, no line search, no wide pass) must give the cold estimate within
+  // noise-level differences of the iteration's start, converged, with the dots.
+  EstimatorConfig cfg;
+  cfg.options.trackRoi = true;
+  CrosshairEstimator tracked(cfg);
+  CrosshairEstimator cold(EstimatorConfig{});
+  double maxDiff = 0;
+  for (int i = 0; i < 8; ++i) {
+    const Shot s = render(0.1 + 2e-5 * i, 5 + 0.04 * i, -3 - 0.03 * i, 1.0, RenderSettings{}, 700 + i);
+    auto a = tracked.estimate(s.frame.gray), b = cold.estimate(s.frame.gray);
+    ASSERT_TRUE(a.ok() && b.ok());
+    maxDiff = std::max(maxDiff, std::hypot(a->xPx - b->xPx, a->yPx - b->yPx));
+    EXPECT_NEAR(a->xPx, s.frame.xPx, 0.02);
+    EXPECT_NEAR(a->yPx, s.frame.yPx, 0.02);
+    EXPECT_TRUE(a->quality.converged);
+    EXPECT_TRUE(a->thetaAbsolute);
+  }
+  std::cout << "tracked vs cold: max difference " << maxDiff << " px\n";
+  EXPECT_LE(maxDiff, 0.003);
+  // A jump far beyond the bands falls back to the cold path and still finds the target.
+  const Shot far = render(0.6, -80, 60, 1.0, RenderSettings{}, 799);
+  auto r = tracked.estimate(far.frame.gray);
+  ASSERT_TRUE(r.ok());
+  EXPECT_NEAR(r->xPx, far.frame.xPx, 0.02);
+  EXPECT_NEAR(r->yPx, far.frame.yPx, 0.02);
+}
+
 // ../shared/data/estimation, scored like score_estimates.py.
 TEST(CrosshairEstimator, SharedDataSetMeetsTheIssueNumbers) {
   const std::filesystem::path dir = std::filesystem::path(MTP_SHARED_DIR) / "data/estimation";

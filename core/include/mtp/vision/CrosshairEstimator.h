@@ -24,8 +24,11 @@ class CrosshairEstimator {
   /// "intersection_outside", "fit_failed". `overlay` (optional) receives lines, points, dots.
   Result<PoseEstimate> estimate(const cv::Mat& gray8, EstimateOverlay* overlay = nullptr);
 
-  /// Forgets the previous frame (ROI tracking starts from the full frame again).
-  void reset() { previous_.reset(); }
+  /// Forgets the previous frame (ROI tracking and the tracked start begin from the full frame again).
+  void reset() {
+    previous_.reset();
+    track_.reset();
+  }
   const EstimatorConfig& config() const { return config_; }
 
  private:
@@ -37,6 +40,13 @@ class CrosshairEstimator {
   cv::Mat transposed_;
   std::vector<Eigen::Vector2d> points_;
   std::optional<Eigen::Vector2d> previous_;
+  /// Improved method with trackRoi: the last converged lines (intersection px, θ of line A, band
+  /// half-widths px), the next frame's starting point.
+  struct Track {
+    Eigen::Vector2d x0;
+    double theta = 0, hA = 0, hB = 0;
+  };
+  std::optional<Track> track_;
 };
 
 }  // namespace mtp
