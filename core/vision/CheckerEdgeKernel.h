@@ -10,10 +10,12 @@
 //   t̂ = ∫ I·K dt / ∫ I·D dt,  K(t) = G(t) − h·[g(t−h) + g(t+h)],  D(t) = g(t+h) − g(t−h),
 //   G(t) = ∫_{−h}^{h} g(y − t) dy,
 // so the estimator is a fixed, smooth weight on the raw pixels (∫K = ∫D = 0: offset-free). The
-// Gaussian factor makes K, D smooth enough that the sum over the pixel grid equals the integral
-// to < 1e-4 px whatever the edge's sub-pixel phase (no pixel-locking). The estimate is the
-// equivalent step of the *light*, which the LCD's unequal stripe weights move off the stripe
-// boundary: CheckerStripeBias corrects that.
+// Gaussian factor keeps K, D smooth, so their sums over the pixel grid follow the integrals at any
+// sub-pixel phase (with CheckerEstimator's tent bins along the line: noiseless frames, blur
+// 0.7–2.5 px, any angle, 0.004 px RMS). K has lobes of height ≈ h/P at |t| ≈ h: noise and the
+// LCD's non-periodic mura enter through them, so h is kept as small as the edge allows. The
+// estimate is the equivalent step of the *light*, which the LCD's unequal stripe weights move off
+// the stripe boundary: CheckerTexture measures that shift.
 
 #include <vector>
 
@@ -22,7 +24,7 @@ namespace mtp::detail {
 /// Tabulated K(t), D(t) for pitch P (px) and band half-width h (px); zero for |t| ≥ support().
 class CheckerEdgeKernel {
  public:
-  CheckerEdgeKernel(double periodPx, double halfWidthPx, double sigmaPx = 1.0);
+  CheckerEdgeKernel(double periodPx, double halfWidthPx, double sigmaPx = 0.5);
   /// |t| beyond which K and D vanish, px.
   double support() const { return support_; }
   double halfWidth() const { return h_; }

@@ -205,8 +205,11 @@ Result<Eigen::Vector2d> refineEdges(const EstimatorConfig& cfg, const cv::Mat& i
   if (haveTex) tin.lcdXAlongA = tex0.lcdXAlongA;
   const double pX = haveTex ? tex0.periodXPx : cfg.lcd.pitchHUm / s0, pY = haveTex ? tex0.periodYPx : cfg.lcd.pitchVUm / s0;
   const double blur = std::clamp(haveTex ? tex0.blurSigmaPx : 1.0, 0.5, opt.maxBlurSigmaPx);
-  constexpr double kSigmaK = 1.0;
-  auto kernelFor = [&](double P) { return cachedKernel(P, 0.5 * P + 3 * kSigmaK + 3.5 * blur + 1, kSigmaK); };
+  // Band half-width h: the box's P/2, 3σκ and 1.5 σ of the blur. Narrower bands are less noisy
+  // (K's end lobes ≈ h/P carry the noise and the mura); 1.5 σ still keeps the truncation of the
+  // blurred, stripe-asymmetric transition below 0.005 px (noiseless frames, σ up to 2.5 px).
+  constexpr double kSigmaK = 0.5;
+  auto kernelFor = [&](double P) { return cachedKernel(P, 0.5 * P + 3 * kSigmaK + 1.5 * blur, kSigmaK); };
   // Line A (along tA, normal tB) crosses LCD X when B is the stripe-direction edge, and vice versa.
   const auto kerA = kernelFor(tin.lcdXAlongA ? pY : pX), kerB = kernelFor(tin.lcdXAlongA ? pX : pY);
   // Along each line, leave out the corner (the other edge crosses the band) and the reference

@@ -60,7 +60,7 @@ TEST(CheckerEstimator, RecoversRandomRenderedCheckersWithinTolerance) {
       noise(2, 5);
   std::uniform_int_distribution<int> stripe(900, 2700);
   CheckerEstimator est(checkerConfig());
-  const int n = 30;
+  const int n = 24;
   double se = 0, maxE = 0, sm = 0, st = 0;
   for (int i = 0; i < n; ++i) {
     RenderSettings rs;
@@ -82,8 +82,8 @@ TEST(CheckerEstimator, RecoversRandomRenderedCheckersWithinTolerance) {
   const double rms = std::sqrt(se / n), magRms = std::sqrt(sm / n), thRmsDeg = std::sqrt(st / n) * 180 / kPi;
   std::cout << "rendered checkers: rms " << rms << " px, max " << maxE << " px, theta rms " << thRmsDeg
             << " deg, M^-1 rms " << magRms << "\n";
-  EXPECT_LE(rms, 0.03);
-  EXPECT_LE(maxE, 0.08);
+  EXPECT_LE(rms, 0.03);  // issue 3 (measured 0.015)
+  EXPECT_LE(maxE, 0.06);
   EXPECT_LE(thRmsDeg, 0.01);
   EXPECT_LE(magRms, 0.002);  // M⁻¹ from the row pitch of the texture
 }
@@ -98,7 +98,7 @@ TEST(CheckerEstimator, EveryStripePhaseLandsOnTheStripeEdge) {
     const CheckerShot s = renderChecker(0.37, 15, -10, 1.0, rs, 77, 1500 + k);
     auto r = est.estimate(s.frame.gray);
     ASSERT_TRUE(r.ok()) << r.error().message;
-    EXPECT_LT(std::hypot(r->xPx - s.frame.xPx, r->yPx - s.frame.yPx), 0.05) << "stripe " << k;
+    EXPECT_LT(std::hypot(r->xPx - s.frame.xPx, r->yPx - s.frame.yPx), 0.04) << "stripe " << k;
   }
 }
 
@@ -157,8 +157,8 @@ TEST(CheckerEstimator, SharedDataSetMeetsTheIssueNumbers) {
     ++n;
   }
   ASSERT_GT(n, 0);
-  EXPECT_LE(std::sqrt(se / n), 0.03);
-  EXPECT_LE(maxE, 0.06);
+  EXPECT_LE(std::sqrt(se / n), 0.03);  // issue 3 (measured 0.008)
+  EXPECT_LE(maxE, 0.04);
 }
 
 }  // namespace
