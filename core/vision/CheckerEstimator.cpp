@@ -165,6 +165,11 @@ Result<Eigen::Vector2d> refineEdges(const EstimatorConfig& cfg, const cv::Mat& i
   const auto& opt = cfg.options;
   const double s0 = cfg.camera.umPerPx();
   const double pNom = std::max(cfg.lcd.pitchHUm, cfg.lcd.pitchVUm) / s0;
+  const double pMin = std::min(cfg.lcd.pitchHUm, cfg.lcd.pitchVUm) / s0;
+  if (!(pMin >= 2.5 && pNom <= 100))
+    return Result<Eigen::Vector2d>::fail("bad_setup", "LCD pitch of " + std::to_string(pMin) + "…" + std::to_string(pNom) +
+                                                          " image px per LCD pixel is outside 2.5…100 (setup's pitch, "
+                                                          "pixel size and M⁻¹)");
   // (1) Lit diagonal: box-smoothed levels along the four diagonals, 2…12 pitches out. With the
   // polarity and mirror this gives a first guess of which line runs along LCD X; the texture
   // (rows modulate more than stripe weights) has the last word, so a wrong polarity is harmless.
