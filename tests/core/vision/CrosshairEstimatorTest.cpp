@@ -291,6 +291,13 @@ TEST(CrosshairEstimator, TrackedStartFollowsSmallMotionAndAgreesWithCold) {
   ASSERT_TRUE(r.ok());
   EXPECT_NEAR(r->xPx, far.frame.xPx, 0.02);
   EXPECT_NEAR(r->yPx, far.frame.yPx, 0.02);
+  // A smaller frame with the tracked start outside it, then a target again: error, then found.
+  cv::Mat half;
+  cv::resize(far.frame.gray(cv::Rect(0, 0, 200, 150)), half, cv::Size(100, 75));
+  EXPECT_FALSE(tracked.estimate(half).ok());
+  auto again = tracked.estimate(far.frame.gray);
+  ASSERT_TRUE(again.ok());
+  EXPECT_NEAR(again->xPx, far.frame.xPx, 0.02);
 }
 
 // ../shared/data/estimation, scored like score_estimates.py.
