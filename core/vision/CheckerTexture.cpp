@@ -16,13 +16,15 @@ constexpr double kBin = 1.0 / 16;  // px: profile bin (phase error ≤ π/(16·P
 double sinc(double x) { return std::abs(x) < 1e-9 ? 1.0 : std::sin(x) / x; }
 double hann(double x) { return x <= 0 || x >= 1 ? 0.0 : std::pow(std::sin(kPi * x), 2); }
 /// hann() tabulated for the per-pixel taper (linear interpolation, error < 2e-6).
-double hannFast(double x) {
-  constexpr int kN = 1024;
-  static const std::array<double, kN + 2> table = [] {
-    std::array<double, kN + 2> t{};
-    for (int i = 0; i <= kN + 1; ++i) t[i] = hann(static_cast<double>(i) / kN);
-    return t;
-  }();
+constexpr int kHannN = 1024;
+const std::array<double, kHannN + 2> kHannTable = [] {
+  std::array<double, kHannN + 2> t{};
+  for (int i = 0; i <= kHannN + 1; ++i) t[i] = hann(static_cast<double>(i) / kHannN);
+  return t;
+}();
+inline double hannFast(double x) {
+  constexpr int kN = kHannN;
+  const auto& table = kHannTable;
   if (!(x > 0) || x >= 1) return 0.0;
   const double p = x * kN;
   const int i = static_cast<int>(p);
@@ -42,7 +44,7 @@ struct Profile {
   void taper() {
     hsi.resize(si.size()), hsw.resize(si.size());
     for (std::size_t b = 0; b < si.size(); ++b) {
-      const double w = hann((sign * (y0 + (b + 0.5) * kBin) - lo) / len);
+      const double w = hannFast((sign * (y0 + (b + 0.5) * kBin) - lo) / len);
       hsi[b] = w * si[b], hsw[b] = w * sw[b];
     }
   }
@@ -176,9 +178,9 @@ CheckerTexture measureCheckerTexture(const cv::Mat& img, const LcdGeometry& lcd,
   auto peak = [&](const std::vector<Profile>& fine, double& fBest) {
     std::vector<Profile> prof;
     for (const Profile& p : fine) prof.push_back(p.coarse(4));
-    const int nGrid = 24;
+    const int nGrid = known ? 6 : 24;  // ±1.5 % lies inside the main lobe: a few points suffice
     const double span = (known ? 0.015 : in.pitchTolerance) * f0, df = 2 * span / nGrid;
-    std::array<double, nGrid + 1> mags{};
+    std::array<double, 25> mags{};
     int best = 0;
     for (int i = 0; i <= nGrid; ++i) {
       mags[i] = std::abs(harmonic(prof, f0 - span + i * df).z);
