@@ -173,8 +173,7 @@ Result<Eigen::Vector2d> refineEdges(const EstimatorConfig& cfg, const cv::Mat& i
   // (1) Lit diagonal: box-smoothed levels along the four diagonals, 2…12 pitches out. With the
   // polarity and mirror this gives a first guess of which line runs along LCD X; the texture
   // (rows modulate more than stripe weights) has the last word, so a wrong polarity is harmless.
-  double same = 0, opp = 0;
-  int nSame = 0, nOpp = 0;
+  std::array<double, 4> qSum{}, qN{};
   {
     const Eigen::Vector2d tA(std::cos(theta), std::sin(theta)), tB(-tA.y(), tA.x());
     for (int q = 0; q < 4; ++q) {
@@ -182,16 +181,22 @@ Result<Eigen::Vector2d> refineEdges(const EstimatorConfig& cfg, const cv::Mat& i
       for (int k = 2; k <= 12; ++k) {
         const Eigen::Vector2d p = x0 + k * pNom * std::sqrt(0.5) * (sa * tA + sb * tB);
         if (p.x() < 0 || p.y() < 0 || p.x() > img.cols - 1 || p.y() > img.rows - 1) continue;
-        const double val = smooth.at<float>(static_cast<int>(std::lround(p.y())), static_cast<int>(std::lround(p.x())));
-        (sa == sb ? same : opp) += val;
-        ++(sa == sb ? nSame : nOpp);
+        qSum[q] += smooth.at<float>(static_cast<int>(std::lround(p.y())), static_cast<int>(std::lround(p.x())));
+        ++qN[q];
       }
     }
   }
-  if (nSame == 0 || nOpp == 0) return Result<Eigen::Vector2d>::fail("one_line", "the corner's quadrants are not all visible");
-  const bool litSameSign = same / nSame > opp / nOpp;
-  // A checker's diagonals differ by the full contrast; noise or a texture does not.
-  if (std::abs(same / nSame - opp / nOpp) < 0.4 * contrastDn)
+  if (std::find(qN.begin(), qN.end(), 0.0) != qN.end())
+    return Result<Eigen::Vector2d>::fail("one_line", "the corner's quadrants are not all visible");
+  std::array<double, 4> qm{};
+  for (int q = 0; q < 4; ++q) qm[q] = qSum[q] / qN[q];
+  // Quadrants 0 (+,+) and 3 (−,−) share a sign; 1 and 2 do not.
+  const bool litSameSign = qm[0] + qm[3] > qm[1] + qm[2];
+  const double litMin = litSameSign ? std::min(qm[0], qm[3]) : std::min(qm[1], qm[2]);
+  const double darkMax = litSameSign ? std::max(qm[1], qm[2]) : std::max(qm[0], qm[3]);
+  // A checker's two lit quadrants both stand above both dark ones by most of the contrast; a
+  // single bright rectangle's corner, noise or a texture does not.
+  if (litMin - darkMax < 0.5 * contrastDn)
     return Result<Eigen::Vector2d>::fail("no_target", "no checker: the quadrants around the corner do not alternate");
   const bool flip = (cfg.layout.polarity == TargetPolarity::BlackOnWhite) != cfg.camera.mirror;
   CheckerTextureInput tin;

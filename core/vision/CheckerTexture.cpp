@@ -225,8 +225,9 @@ CheckerTexture measureCheckerTexture(const cv::Mat& img, const LcdGeometry& lcd,
   const double sigma2 = g > 0 && g < 1 ? -std::log(g) / (2 * kPi * kPi * fY * fY) : 0;
   out.blurSigmaPx = std::sqrt(sigma2);
   out.mtfX = std::exp(-2 * kPi * kPi * sigma2 * fX * fX) * pixX;
-  out.pitchMeasured = peakFound;
-  if (!peakFound) {
+  // A row harmonic below 1 % of the ideal is window leakage of a texture-less frame, not the rows.
+  out.pitchMeasured = peakFound && out.mtfY > 0.01;
+  if (!out.pitchMeasured) {
     out.why = "no row texture near the nominal pitch";
     return out;
   }

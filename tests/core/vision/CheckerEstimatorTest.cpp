@@ -126,6 +126,11 @@ TEST(CheckerEstimator, BadFramesComeBackWithErrorCodes) {
   cv::Mat half(480, 640, CV_8UC1, cv::Scalar(5));
   half(cv::Rect(0, 0, 320, 480)).setTo(200);
   EXPECT_FALSE(est.estimate(half).ok());
+  // The corner of one bright rectangle: one lit quadrant, not two.
+  cv::Mat rect(480, 640, CV_8UC1, cv::Scalar(5));
+  rect(cv::Rect(100, 80, 260, 200)).setTo(200);
+  cv::GaussianBlur(rect, rect, cv::Size(5, 5), 1.0);
+  EXPECT_FALSE(est.estimate(rect).ok());
   // Corner outside the image.
   const CheckerShot out = renderChecker(0.3, 420, 0, 1.0, RenderSettings{}, 9, 1921);
   EXPECT_FALSE(est.estimate(out.frame.gray).ok());
