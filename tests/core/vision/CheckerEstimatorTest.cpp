@@ -12,6 +12,8 @@
 #include <numbers>
 #include <random>
 
+#include <opencv2/imgproc.hpp>
+
 #include "mtp/optics/SyntheticCamera.h"
 #include "mtp/vision/FrameInput.h"
 
