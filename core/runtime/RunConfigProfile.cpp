@@ -78,6 +78,7 @@ RunConfig applyProfile(const Setup& setup, RunConfig cfg) {
   const JsonFields s = root.object("safety", true);
   cfg.safety.followingErrorUm = s.inRange("following_error_um", 0, 1e9, cfg.safety.followingErrorUm);
   cfg.safety.visionLossS = s.inRange("vision_loss_s", 0, 1e6, cfg.safety.visionLossS);
+  cfg.safety.visionEncoderUm = s.inRange("vision_encoder_um", 0, 1e9, cfg.safety.visionEncoderUm);
   cfg.safety.path.travelXUm = s.positive("travel_x_um", cfg.safety.path.travelXUm);
   cfg.safety.path.travelYUm = s.positive("travel_y_um", cfg.safety.path.travelYUm);
   cfg.safety.path.maxSpeedUmS = s.positive("max_speed_um_s", cfg.safety.path.maxSpeedUmS);

@@ -163,5 +163,20 @@ TEST(RunConfigProfile, BadCalibratedValuesAreNamed) {
   EXPECT_EQ(errorKey(with("/stage/x/arx", arx)), "<no error>");
 }
 
+TEST(RunConfigProfile, VisionEncoderLimitIsReadAndABadOneNamed) {
+  nlohmann::json doc = defaultSetup().document;
+  EXPECT_DOUBLE_EQ(applyProfile(parseSetup(doc)).safety.visionEncoderUm, SafetyLimits{}.visionEncoderUm);
+  doc["safety"] = {{"vision_encoder_um", 120.0}, {"following_error_um", 800.0}};
+  const RunConfig c = applyProfile(parseSetup(doc));
+  EXPECT_DOUBLE_EQ(c.safety.visionEncoderUm, 120.0);
+  EXPECT_DOUBLE_EQ(c.safety.followingErrorUm, 800.0);
+  doc["safety"]["vision_encoder_um"] = 0;  // off
+  EXPECT_DOUBLE_EQ(applyProfile(parseSetup(doc)).safety.visionEncoderUm, 0.0);
+  for (const nlohmann::json& bad : {nlohmann::json(-5.0), nlohmann::json("wide"), nlohmann::json(2e9)}) {
+    doc["safety"]["vision_encoder_um"] = bad;
+    EXPECT_EQ(errorKey(doc), "safety.vision_encoder_um") << bad.dump();
+  }
+}
+
 }  // namespace
 }  // namespace mtp

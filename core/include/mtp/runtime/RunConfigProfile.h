@@ -12,8 +12,8 @@
 //                  "x"|"y"|"theta": {"kp", "ti_s", "td_s", "derivative_filter_s", "integral_reset_um",
 //                                     "lead_s", "lag_s", "velocity_feedforward"}}
 //   "stage": {"x"|"y": {"arx": {"a1", "a2", "b0", "dt_s"}}}   (eq. 5.8; 0 < a2 < 1, b0 > 0, dt_s in s)
-//   "safety": {"following_error_um", "vision_loss_s", "travel_x_um", "travel_y_um",
-//              "max_speed_um_s", "max_accel_um_s2"}
+//   "safety": {"following_error_um", "vision_loss_s", "vision_encoder_um" (µm, 0 = off),
+//              "travel_x_um", "travel_y_um", "max_speed_um_s", "max_accel_um_s2"}
 
 #include "mtp/io/Setup.h"
 #include "mtp/runtime/RunConfig.h"
