@@ -28,7 +28,7 @@ Result<CameraSourceKind> classifyCameraSource(const std::string& source) {
                                     "' is neither a device index, a URL (scheme://…) nor an existing file or folder"};
 }
 
-Result<std::unique_ptr<Camera>> openCamera(const std::string& source, double exposureS) {
+Result<std::unique_ptr<Camera>> openCamera(const std::string& source, double exposureS, double openTimeoutS) {
   auto kind = classifyCameraSource(source);
   if (!kind.ok()) return kind.error();
   if (*kind == CameraSourceKind::Folder) {
@@ -36,7 +36,9 @@ Result<std::unique_ptr<Camera>> openCamera(const std::string& source, double exp
     if (!r.ok()) return r.error();
     return std::unique_ptr<Camera>(std::move(r).value());
   }
-  auto v = VideoCaptureCamera::open(source, exposureS);
+  // Only streams get the timeout: the back-ends that honour it (FFmpeg) serve URLs; files and
+  // devices open without back-end parameters.
+  auto v = VideoCaptureCamera::open(source, exposureS, *kind == CameraSourceKind::Url ? openTimeoutS : 0.0);
   if (!v.ok()) return v.error();
   return std::unique_ptr<Camera>(std::move(v).value());
 }

@@ -1,6 +1,9 @@
 #include "mtp/hw/VideoCaptureCamera.h"
 
+#include <algorithm>
 #include <chrono>
+#include <cstdio>
+#include <vector>
 #include <opencv2/imgproc.hpp>
 #include <opencv2/videoio.hpp>
 
@@ -11,14 +14,28 @@ VideoCaptureCamera::VideoCaptureCamera(std::unique_ptr<cv::VideoCapture> cap, st
 
 VideoCaptureCamera::~VideoCaptureCamera() = default;
 
-Result<std::unique_ptr<VideoCaptureCamera>> VideoCaptureCamera::open(const std::string& source, double exposureS) {
+Result<std::unique_ptr<VideoCaptureCamera>> VideoCaptureCamera::open(const std::string& source, double exposureS,
+                                                                     double timeoutS) {
   auto cap = std::make_unique<cv::VideoCapture>();
   bool isIndex = !source.empty() && source.find_first_not_of("0123456789") == std::string::npos;
   bool ok = false;
+  const auto t0 = std::chrono::steady_clock::now();
   try {
-    ok = isIndex ? cap->open(std::stoi(source)) : cap->open(source);
+    if (timeoutS > 0) {
+      const int ms = static_cast<int>(std::min(timeoutS, 3600.0) * 1000.0);
+      const std::vector<int> params{cv::CAP_PROP_OPEN_TIMEOUT_MSEC, ms, cv::CAP_PROP_READ_TIMEOUT_MSEC, ms};
+      ok = isIndex ? cap->open(std::stoi(source), cv::CAP_ANY, params) : cap->open(source, cv::CAP_ANY, params);
+    } else {
+      ok = isIndex ? cap->open(std::stoi(source)) : cap->open(source);
+    }
   } catch (const cv::Exception&) {
     ok = false;
+  }
+  const double waitedS = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  if ((!ok || !cap->isOpened()) && timeoutS > 0 && waitedS >= timeoutS) {
+    char limit[32];
+    std::snprintf(limit, sizeof limit, "%.1f", timeoutS);
+    return Error{"camera_timeout", "camera '" + source + "' did not answer within " + limit + " s"};
   }
   if (!ok || !cap->isOpened())
     return Error{"camera_open", "cannot open camera '" + source + "' (no such device, stream or file)"};

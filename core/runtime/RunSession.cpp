@@ -45,6 +45,7 @@ struct RunSession::Impl {
   double liveRateHz = 30.0;
   std::string cameraDescription;
   bool hardwareCamera = false;
+  bool cameraAttached = false;  // config.cameraSource is open (or not needed)
 
   void post(std::function<void(LoopCore&)> f) {
     std::lock_guard<std::mutex> lock(cmdMutex);
@@ -68,7 +69,8 @@ RunSession::~RunSession() {
   }
 }
 
-Result<std::unique_ptr<RunSession>> RunSession::create(const Setup& setup, const RunConfig& config) {
+Result<std::unique_ptr<RunSession>> RunSession::create(const Setup& setup, const RunConfig& config,
+                                                       CameraOpening opening) {
   // Real-time pacing runs the vision role on its own thread (except ideal vision: every tick, inline).
   const bool inlineVision = config.pacing == Pacing::VirtualClock || config.vision == VisionMode::Ideal;
   if (!config.cameraSource.empty() && config.vision != VisionMode::Render)
@@ -79,19 +81,32 @@ Result<std::unique_ptr<RunSession>> RunSession::create(const Setup& setup, const
   auto core = LoopCore::create(setup, config, inlineVision);
   if (!core.ok()) return core.error();
   std::string description = config.vision == VisionMode::Render ? "synthetic camera" : "";
-  if (!config.cameraSource.empty()) {
-    auto cam = openCamera(config.cameraSource, config.cameraExposureS);
-    if (!cam.ok()) return cam.error();
-    description = (*cam)->describe();
-    (*core)->setCamera(std::move(cam).value());
-  }
   std::unique_ptr<RunSession> s(new RunSession(setup, config, std::move(core).value()));
   s->impl_->cameraDescription = description;
   s->impl_->hardwareCamera = !config.cameraSource.empty();
+  s->impl_->cameraAttached = config.cameraSource.empty();
+  if (!config.cameraSource.empty() && opening == CameraOpening::Now) {
+    auto cam = openCamera(config.cameraSource, config.cameraExposureS);
+    if (!cam.ok()) return cam.error();
+    if (Status a = s->attachCamera(std::move(cam).value()); !a.ok()) return a.error();
+  }
   return s;
 }
 
+Status RunSession::attachCamera(std::unique_ptr<Camera> camera) {
+  if (impl_->started) return Error{"already_started", "the camera must be attached before start()"};
+  if (impl_->config.cameraSource.empty())
+    return Error{"bad_config", "this run has no hardware camera (RunConfig::cameraSource is empty)"};
+  if (!camera) return Error{"camera_none", "no camera given for '" + impl_->config.cameraSource + "'"};
+  impl_->cameraDescription = camera->describe();
+  impl_->core->setCamera(std::move(camera));
+  impl_->cameraAttached = true;
+  return Ok{};
+}
+
 Status RunSession::start() {
+  if (!impl_->cameraAttached)
+    return Error{"camera_none", "the camera '" + impl_->config.cameraSource + "' was not opened (attachCamera)"};
   if (impl_->started.exchange(true)) return Error{"already_started", "the run was already started"};
   impl_->running = true;
   LoopCore& core = *impl_->core;

@@ -1,6 +1,9 @@
 #include "mtp/hw/CameraSource.h"
 
+#include <arpa/inet.h>
 #include <gtest/gtest.h>
+#include <netinet/in.h>
+#include <sys/socket.h>
 #include <unistd.h>
 
 #include <filesystem>
@@ -29,6 +32,27 @@ TEST(CameraSource, ClassifiesIndexUrlFolderAndFile) {
   EXPECT_EQ(*classifyCameraSource(file.string()), CameraSourceKind::File);
   EXPECT_EQ(*classifyCameraSource("/dev/null"), CameraSourceKind::File);  // device nodes open by name
   std::filesystem::remove_all(dir);
+}
+
+TEST(CameraSource, AStreamThatNeverAnswersTimesOutNamingIt) {
+  // Listening, never accepting: the connection is made, no byte ever comes back (a hung server;
+  // without the timeout OpenCV's FFmpeg back-end waits ≈ 30 s).
+  const int fd = ::socket(AF_INET, SOCK_STREAM, 0);
+  ASSERT_GE(fd, 0);
+  sockaddr_in a{};
+  a.sin_family = AF_INET;
+  a.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
+  socklen_t len = sizeof a;
+  ASSERT_EQ(::bind(fd, reinterpret_cast<sockaddr*>(&a), sizeof a), 0);
+  ASSERT_EQ(::getsockname(fd, reinterpret_cast<sockaddr*>(&a), &len), 0);
+  ASSERT_EQ(::listen(fd, 8), 0);
+  const std::string url = "http://127.0.0.1:" + std::to_string(ntohs(a.sin_port)) + "/stream";
+  auto c = openCamera(url, 0.0, 0.3);
+  ::close(fd);
+  ASSERT_FALSE(c.ok());
+  EXPECT_EQ(c.error().code, "camera_timeout") << c.error().message;
+  EXPECT_NE(c.error().message.find(url), std::string::npos);
+  EXPECT_NE(c.error().message.find("0.3 s"), std::string::npos) << c.error().message;
 }
 
 TEST(CameraSource, BadSourcesAreRefusedWithAMessageNamingThem) {

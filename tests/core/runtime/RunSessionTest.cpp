@@ -9,6 +9,7 @@
 
 #include "StartSceneVideo.h"
 #include "mtp/command/PathGenerators.h"
+#include "mtp/hw/CameraSource.h"
 #include "mtp/vision/CrosshairEstimator.h"
 
 namespace mtp {
@@ -247,6 +248,32 @@ TEST(RunSession, MissingOrMisusedHardwareCameraIsRefusedClearly) {
   auto v = RunSession::create(defaultSetup(), c);
   ASSERT_FALSE(v.ok());
   EXPECT_NE(v.error().message.find("real-time"), std::string::npos);
+}
+
+TEST(RunSession, ACameraOpenedLaterMustBeAttachedBeforeStart) {
+  // CameraOpening::Later (the GUI opens the device off its thread): create() does not touch the
+  // source (a missing file is not an error yet), start() refuses until a camera is attached.
+  RunConfig c = shortRun(Pacing::RealTime);
+  c.vision = VisionMode::Render;
+  c.cameraSource = "/no/such/camera.avi";
+  auto s = RunSession::create(defaultSetup(), c, CameraOpening::Later);
+  ASSERT_TRUE(s.ok()) << s.error().message;
+  EXPECT_TRUE((*s)->hardwareCamera());
+  const Status started = (*s)->start();
+  ASSERT_FALSE(started.ok());
+  EXPECT_EQ(started.error().code, "camera_none");
+  EXPECT_NE(started.error().message.find("/no/such/camera.avi"), std::string::npos);
+  EXPECT_EQ((*s)->attachCamera(nullptr).error().code, "camera_none");
+  EXPECT_FALSE((*s)->running());
+  // A run without a hardware camera has nothing to attach.
+  auto plain = RunSession::create(defaultSetup(), shortRun(Pacing::RealTime), CameraOpening::Later);
+  ASSERT_TRUE(plain.ok());
+  auto video = testing_support::writeStartSceneVideo(defaultSetup(), 2, "attach");
+  ASSERT_FALSE(video.empty());
+  auto cam = openCamera(video.string());
+  ASSERT_TRUE(cam.ok()) << cam.error().message;
+  EXPECT_EQ((*plain)->attachCamera(std::move(cam).value()).error().code, "bad_config");
+  std::filesystem::remove(video);
 }
 
 }  // namespace

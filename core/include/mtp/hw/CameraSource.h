@@ -5,7 +5,9 @@
 //   "scheme://…"          → stream URL (rtsp, http, …; VideoCaptureCamera)
 //   an existing folder    → recorded frames (ReplayCamera, sorted by name)
 //   an existing file      → video file or device node, e.g. /dev/video0 (VideoCaptureCamera)
-// Opening may take as long as the device / stream needs (call it off the GUI thread for URLs).
+// Opening a file or folder is quick; a device or a stream may take as long as it needs, a stream at
+// most `openTimeoutS` (a URL to a silent server blocks OpenCV's FFmpeg back-end ≈ 30 s without it):
+// call it off the GUI thread.
 
 #include <memory>
 #include <string>
@@ -21,8 +23,13 @@ enum class CameraSourceKind { DeviceIndex, Url, Folder, File };
 /// Classifies `source`; error "camera_source" naming the problem (empty, missing file, …).
 Result<CameraSourceKind> classifyCameraSource(const std::string& source);
 
-/// Opens `source` (see above); error "camera_source" / "camera_open" with a message naming it.
-/// `exposureS`: the camera's exposure time, for the mid-exposure stamp of VideoCapture frames.
-Result<std::unique_ptr<Camera>> openCamera(const std::string& source, double exposureS = 0.0);
+/// Default limit on opening (and on each frame read of) a stream URL, s.
+inline constexpr double kCameraOpenTimeoutS = 5.0;
+
+/// Opens `source` (see above); error "camera_source" / "camera_open" / "camera_timeout" with a
+/// message naming it. `exposureS`: the camera's exposure time, for the mid-exposure stamp of
+/// VideoCapture frames. `openTimeoutS` (> 0): limit for a URL's open and frame reads.
+Result<std::unique_ptr<Camera>> openCamera(const std::string& source, double exposureS = 0.0,
+                                           double openTimeoutS = kCameraOpenTimeoutS);
 
 }  // namespace mtp

@@ -15,8 +15,11 @@ namespace mtp {
 /// A real camera or video source through OpenCV.
 class VideoCaptureCamera final : public Camera {
  public:
-  /// Opens `source`; error "camera_open" naming it when there is no such device / stream / file.
-  static Result<std::unique_ptr<VideoCaptureCamera>> open(const std::string& source, double exposureS = 0.0);
+  /// Opens `source`; error "camera_open" naming it when there is no such device / stream / file,
+  /// "camera_timeout" when it did not answer within `timeoutS` (> 0: passed to the back-end as its
+  /// open and read timeout, honoured by FFmpeg; 0 = the back-end's own behaviour).
+  static Result<std::unique_ptr<VideoCaptureCamera>> open(const std::string& source, double exposureS = 0.0,
+                                                          double timeoutS = 0.0);
   ~VideoCaptureCamera() override;
   /// Grabs the next frame (blocks up to one frame period); error "camera_end" at the end of a file.
   Result<CameraFrame> capture(std::int64_t exposureMidNs) override;

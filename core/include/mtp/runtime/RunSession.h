@@ -11,8 +11,10 @@
 // thread ends and wait() returns — when the path is done, on stop(), on a fault, and for an
 // e-stopped run on resetEStop() or stop(). Jogging is possible while paused.
 //
-// Hardware camera: RunConfig::cameraSource (render vision only) is opened by create(); the vision
-// role captures from it and runs the real estimator; the stage stays simulated.
+// Hardware camera: RunConfig::cameraSource (render vision only) is opened by create(), or — for a
+// caller that must not block on the device (the GUI) — created with CameraOpening::Later and the
+// camera opened elsewhere and handed over with attachCamera() before start(). The vision role
+// captures from it and runs the real estimator; the stage stays simulated.
 
 #include <atomic>
 #include <memory>
@@ -32,19 +34,28 @@
 
 namespace mtp {
 
+class Camera;
 class LoopCore;
 class TargetSink;
 
 /// Axis index for jog and per-axis arrays: 0 = X, 1 = Y, 2 = θ.
 enum class Axis { X = 0, Y = 1, Theta = 2 };
 
+/// When create() opens RunConfig::cameraSource: Now (in create(), as long as the device needs) or
+/// Later (the caller opens it, e.g. on a worker thread, and calls attachCamera()).
+enum class CameraOpening { Now, Later };
+
 /// Owns one run; create → start → (pause/resume/jog/setController) → stop / eStop → summary.
 class RunSession {
  public:
-  /// Validates the config (path limits, rates) and builds the loop; opens config.cameraSource
-  /// (error "camera_*" naming it when it is missing; may take as long as the device needs). Error
-  /// names what is wrong.
-  static Result<std::unique_ptr<RunSession>> create(const Setup& setup, const RunConfig& config);
+  /// Validates the config (path limits, rates, camera vs vision mode) and builds the loop; with
+  /// CameraOpening::Now opens config.cameraSource (error "camera_*" naming it when it is missing).
+  /// Error names what is wrong.
+  static Result<std::unique_ptr<RunSession>> create(const Setup& setup, const RunConfig& config,
+                                                    CameraOpening opening = CameraOpening::Now);
+  /// The opened config.cameraSource of a session created with CameraOpening::Later (before start();
+  /// error "camera_none" for a null camera, "bad_config" when the config names no camera).
+  Status attachCamera(std::unique_ptr<Camera> camera);
   ~RunSession();
   RunSession(const RunSession&) = delete;
   RunSession& operator=(const RunSession&) = delete;
@@ -53,7 +64,8 @@ class RunSession {
   /// on the control thread and must not block (queue the state, paint on the GUI thread). Not owned.
   void setTargetSink(TargetSink* sink);
 
-  /// Starts the threads (pacing from config: RealTime = wall clock, VirtualClock = as fast as possible).
+  /// Starts the threads (pacing from config: RealTime = wall clock, VirtualClock = as fast as
+  /// possible); error "camera_none" when config.cameraSource was never opened (CameraOpening::Later).
   Status start();
   void pause();
   void resume();
