@@ -1,7 +1,11 @@
 // The camera dock shows the run's own frames (RunSession::latestFrame), the target window is fed
 // through the runtime's TargetSink, a hardware camera (a video file here) turns the badge to
 // HARDWARE, and a missing camera gives a clear message while the rest runs on the simulation.
+#include <arpa/inet.h>
 #include <gtest/gtest.h>
+#include <netinet/in.h>
+#include <sys/socket.h>
+#include <unistd.h>
 
 #include <QComboBox>
 #include <QFile>
@@ -10,6 +14,7 @@
 #include <QSignalSpy>
 #include <QStatusBar>
 #include <QTest>
+#include <QTimer>
 #include <filesystem>
 #include <memory>
 
@@ -35,6 +40,31 @@ bool waitFor(const std::function<bool()>& done, int timeoutMs) {
   }
   return done();
 }
+
+/// A local TCP port: listening but never accepting (`answer` false: the kernel completes the
+/// handshake, then nothing is ever sent — a stream server that hangs), or closed again at once.
+struct LocalPort {
+  int fd = -1;
+  int port = 0;
+  explicit LocalPort(bool listening) {
+    fd = ::socket(AF_INET, SOCK_STREAM, 0);
+    sockaddr_in a{};
+    a.sin_family = AF_INET;
+    a.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
+    socklen_t len = sizeof a;
+    if (fd < 0 || ::bind(fd, reinterpret_cast<sockaddr*>(&a), sizeof a) != 0 ||
+        ::getsockname(fd, reinterpret_cast<sockaddr*>(&a), &len) != 0 || (listening && ::listen(fd, 8) != 0))
+      return;
+    port = ntohs(a.sin_port);
+    if (!listening) close();
+  }
+  void close() {
+    if (fd >= 0) ::close(fd);
+    fd = -1;
+  }
+  ~LocalPort() { close(); }
+  QString url() const { return QStringLiteral("http://127.0.0.1:%1/stream").arg(port); }
+};
 
 void selectVision(mtp::MainWindow& w, mtp::VisionMode mode) {
   auto* vision = w.runPanel()->findChild<QComboBox*>("visionCombo");
@@ -144,6 +174,8 @@ TEST(WorkbenchCamera, AFileCameraShowsHardwareAndAMissingOneFallsBackToSimulatio
                    [&](const std::shared_ptr<const mtp::LiveFrame>& f) { frame = f; });
   QString error;
   ASSERT_TRUE(w.startRun(&error)) << error.toStdString();
+  // The file opens on the controller's worker thread; the run starts when it answers.
+  ASSERT_TRUE(waitFor([&] { return !w.controller()->connecting(); }, 5000));
   ASSERT_NE(w.controller()->session(), nullptr);
   EXPECT_TRUE(w.controller()->session()->hardwareCamera());
   ASSERT_TRUE(waitFor([&] { return frame != nullptr; }, 5000));
@@ -157,6 +189,7 @@ TEST(WorkbenchCamera, AFileCameraShowsHardwareAndAMissingOneFallsBackToSimulatio
   // A camera that is not there: clear message (status bar + box), the run goes on simulated.
   w.setCameraSource("/no/such/device.avi");
   ASSERT_TRUE(w.startRun(&error)) << error.toStdString();
+  ASSERT_TRUE(waitFor([&] { return !w.controller()->connecting(); }, 5000));
   EXPECT_TRUE(w.statusBar()->currentMessage().contains("not available")) << w.statusBar()->currentMessage().toStdString();
   auto* box = w.findChild<QMessageBox*>("cameraMissingBox");
   ASSERT_NE(box, nullptr);
@@ -195,4 +228,82 @@ TEST(WorkbenchCamera, ProfileHardwareSectionIsReadAndABadValueIsRefused) {
   EXPECT_EQ(w.cameraSource(), "3");  // the previous profile stays active
   QFile::remove(good);
   QFile::remove(bad);
+}
+
+TEST(WorkbenchCamera, AnUnreachableStreamNeverBlocksTheGuiThreadAndFallsBackWithAMessage) {
+  mtp::MainWindow w;
+  w.show();
+  w.controller()->setCameraOpenTimeoutS(0.5);
+  ASSERT_TRUE(w.runPanel()->selectPath("line"));
+  auto* state = w.runPanel()->findChild<QLabel*>("etaLabel");
+  ASSERT_NE(state, nullptr);
+  // A server that takes the connection and never answers: without a timeout OpenCV's FFmpeg
+  // back-end waits ≈ 30 s in open(), which used to happen on the GUI thread.
+  LocalPort silent(true);
+  ASSERT_GT(silent.port, 0);
+  w.setCameraSource(silent.url());
+  QString error;
+
+  // Stop while connecting cancels the start: no run, no fallback.
+  ASSERT_TRUE(w.startRun(&error)) << error.toStdString();
+  EXPECT_TRUE(w.controller()->connecting());
+  w.controller()->stop();
+  EXPECT_FALSE(w.controller()->connecting());
+  EXPECT_EQ(w.controller()->session(), nullptr);
+  EXPECT_TRUE(w.statusBar()->currentMessage().contains("cancelled")) << w.statusBar()->currentMessage().toStdString();
+  EXPECT_EQ(w.findChild<QMessageBox*>("cameraMissingBox"), nullptr);
+
+  int beats = 0;
+  QTimer beat;
+  beat.setInterval(10);
+  QObject::connect(&beat, &QTimer::timeout, [&] { ++beats; });
+  beat.start();
+  bool queuedRan = false;
+  bool connectingWhenQueuedRan = false;
+  ASSERT_TRUE(w.startRun(&error)) << error.toStdString();
+  // startRun returned while the camera is still being opened: the GUI thread is free.
+  EXPECT_TRUE(w.controller()->connecting());
+  EXPECT_EQ(w.controller()->session(), nullptr);
+  EXPECT_TRUE(state->text().contains("connecting")) << state->text().toStdString();
+  EXPECT_TRUE(w.statusWidget()->text().startsWith("HARDWARE"));
+  QTimer::singleShot(0, [&] {
+    queuedRan = true;
+    connectingWhenQueuedRan = w.controller()->connecting();
+  });
+  int beatsWhileConnecting = 0;
+  ASSERT_TRUE(waitFor(
+      [&] {
+        if (w.controller()->connecting()) beatsWhileConnecting = beats;
+        return !w.controller()->connecting();
+      },
+      8000));
+  EXPECT_TRUE(queuedRan);
+  EXPECT_TRUE(connectingWhenQueuedRan) << "events are processed while the camera opens";
+  EXPECT_GE(beatsWhileConnecting, 3) << "the GUI's timers kept running during the ≥ 0.5 s wait";
+  // The message says which camera and why; the run goes on simulated, as for a missing file.
+  const QString m = w.statusBar()->currentMessage();
+  EXPECT_TRUE(m.contains("not available")) << m.toStdString();
+  EXPECT_TRUE(m.contains(silent.url())) << m.toStdString();
+  EXPECT_TRUE(m.contains("did not answer within 0.5 s")) << m.toStdString();
+  auto* box = w.findChild<QMessageBox*>("cameraMissingBox");
+  ASSERT_NE(box, nullptr);
+  EXPECT_TRUE(box->text().contains(silent.url()));
+  ASSERT_NE(w.controller()->session(), nullptr);
+  EXPECT_FALSE(w.controller()->session()->hardwareCamera());
+  EXPECT_TRUE(w.controller()->session()->running());
+  EXPECT_TRUE(w.statusWidget()->simulation());
+  w.controller()->stop();
+  ASSERT_TRUE(waitFor([&] { return !w.controller()->active(); }, 5000));
+  box->close();
+
+  // A closed port: refused at once, the same fallback.
+  LocalPort closed(false);
+  ASSERT_GT(closed.port, 0);
+  w.setCameraSource(closed.url());
+  ASSERT_TRUE(w.startRun(&error)) << error.toStdString();
+  ASSERT_TRUE(waitFor([&] { return !w.controller()->connecting(); }, 8000));
+  EXPECT_TRUE(w.statusBar()->currentMessage().contains(closed.url())) << w.statusBar()->currentMessage().toStdString();
+  ASSERT_NE(w.controller()->session(), nullptr);
+  EXPECT_FALSE(w.controller()->session()->hardwareCamera());
+  w.controller()->stop();
 }

@@ -138,6 +138,18 @@ MainWindow::MainWindow(QWidget* parent) : QMainWindow(parent) {
   connect(controller_, &RunController::drained, this, &MainWindow::refreshPlots);
   connect(controller_, &RunController::message, this, [this](const QString& m) { statusBar()->showMessage(m, 8000); });
   connect(controller_, &RunController::eStopChanged, runPanel_, &RunPanel::setEStopLatched);
+  // A hardware camera opens off the GUI thread (RunController): show the wait, then the outcome.
+  connect(controller_, &RunController::connectingChanged, this, [this](bool connecting, const QString& source) {
+    runPanel_->setConnecting(connecting ? source : QString());
+    cameraConnecting_ = connecting;
+    if (!connecting && !controller_->active()) jog_->setEnabled(true);  // cancelled / failed: nothing runs
+    updateModeBadge();
+  });
+  connect(controller_, &RunController::cameraConnected, this, [this](const QString&) {
+    runOnHardware_ = true;
+    updateModeBadge();
+  });
+  connect(controller_, &RunController::cameraFailed, this, &MainWindow::onCameraFailed);
   connect(targetWindow_, &TargetWindow::screenLost, this, [this](const QString& lost, QScreen* fallback) {
     const QString m = fallback ? tr("target screen '%1' disappeared — target window moved to '%2'")
                                      .arg(lost, fallback->name())
@@ -274,7 +286,7 @@ void MainWindow::buildMenus() {
                                                    {"coaxial", tr("&Principal point / coaxial check…")}};
   for (const auto& [kind, label] : kinds) {
     calib->addAction(label, this, [this, k = std::string(kind)] {
-      if (controller_->active()) {
+      if (controller_->active() || controller_->connecting()) {
         QMessageBox::information(this, tr("Calibration"), tr("Stop the run before calibrating."));
         return;
       }
@@ -314,6 +326,11 @@ bool MainWindow::loadProfile(const QString& file, QString* error) {
 
 void MainWindow::applySetup() {
   runPanel_->setProfileName(profileName_);
+  // The profile's run sections (applyProfile, as the CLI): path limits for the run panel's check,
+  // controller gains for the parameters panel; the model Ĝ and the other limits ride along in
+  // profileConfig(), the base of every run's config.
+  runPanel_->setLimits(controller_->profileConfig().safety.path);
+  parameters_->setParams(controller_->controller());
   QString cal;
   try {
     cal = QString::fromStdString(calibrationStatusText(setup().document));
@@ -344,8 +361,8 @@ void MainWindow::setCameraSource(const QString& source, double exposureS) {
 void MainWindow::updateModeBadge() {
   const bool hardware = !cameraSource_.isEmpty();
   status_->setSimulation(!hardware);
-  status_->setModeDetail(hardware ? tr("camera: %1 (%2); stage: simulated")
-                                        .arg(cameraSource_, runOnHardware_ ? tr("in use") : tr("opened at run start"))
+  const QString use = cameraConnecting_ ? tr("connecting…") : runOnHardware_ ? tr("in use") : tr("opened at run start");
+  status_->setModeDetail(hardware ? tr("camera: %1 (%2); stage: simulated").arg(cameraSource_, use)
                                   : tr("synthetic camera and simulated XYθ stage"));
 }
 
@@ -373,9 +390,10 @@ void MainWindow::chooseProfile() {
 }
 
 bool MainWindow::startRun(QString* error) {
-  RunConfig config = runPanel_->config();
+  RunConfig config = runPanel_->config(controller_->profileConfig());
   config.predictor = parameters_->predictor();
   runConfig_ = config;
+  fallbackConfig_ = config;
   displayLayout_ = setup().target;
   displayLayout_.offsetCode.enabled = config.protocol == CommandProtocol::DigitalCode;
   targetSink_->setDisplay(setup().lcd, displayLayout_);
@@ -395,43 +413,51 @@ bool MainWindow::startRun(QString* error) {
   Status s = Ok{};
   runOnHardware_ = false;
   if (!cameraSource_.isEmpty()) {
-    // A hardware camera: the real estimator on its frames (render vision); the stage stays simulated.
+    // A hardware camera: the real estimator on its frames (render vision); the stage stays
+    // simulated. Ok = connecting: the controller opens the camera off this thread; the run starts
+    // when it answers (cameraConnected) or falls back to the simulation (onCameraFailed).
     RunConfig hw = config;
     hw.vision = VisionMode::Render;
     hw.cameraSource = cameraSource_.toStdString();
     hw.cameraExposureS = cameraExposureS_;
     s = controller_->start(hw);
-    if (s) {
-      runConfig_ = hw;
-      runOnHardware_ = true;
-    } else if (s.error().code.rfind("camera_", 0) == 0) {
-      // Missing hardware: say so, and run on the simulation.
-      const QString m = tr("camera '%1' not available: %2 — running on the simulated camera")
-                            .arg(cameraSource_, QString::fromStdString(s.error().message));
-      setCameraSource(QString());  // the badge says what runs: the simulation
-      s = controller_->start(config);
-      statusBar()->showMessage(m, 15000);  // after the controller's "run started"
-      auto* box = new QMessageBox(QMessageBox::Warning, tr("Camera"), m, QMessageBox::Ok, this);
-      box->setObjectName("cameraMissingBox");
-      box->setAttribute(Qt::WA_DeleteOnClose);
-      box->open();  // non-modal: the run and the GUI go on
-    }
+    if (s) runConfig_ = hw;
   } else {
     s = controller_->start(config);
   }
   updateModeBadge();
-  if (s && runConfig_.vision != VisionMode::Render)
-    camera_->showMessage(tr("vision '%1': no camera frames (the loop measures %2)")
-                             .arg(QString::fromStdString(toString(runConfig_.vision)),
-                                  runConfig_.vision == VisionMode::Model ? tr("truth + estimator noise")
-                                                                         : tr("the exact truth at 1 kHz")));
   if (!s) {
     if (error) *error = QString::fromStdString(s.error().message);
     statusBar()->showMessage(tr("start refused: %1").arg(QString::fromStdString(s.error().message)), 10000);
     return false;
   }
+  showVisionMessage();
   jog_->setEnabled(false);
   return true;
+}
+
+void MainWindow::onCameraFailed(const QString& source, const QString& reason) {
+  // Missing hardware: say so, and run on the simulation.
+  const QString m = tr("camera '%1' not available: %2 — running on the simulated camera").arg(source, reason);
+  setCameraSource(QString());  // the badge says what runs: the simulation
+  runConfig_ = fallbackConfig_;
+  const Status s = controller_->start(fallbackConfig_);
+  statusBar()->showMessage(s ? m : tr("%1; start refused: %2").arg(m, QString::fromStdString(s.error().message)),
+                           15000);  // after the controller's "run started"
+  auto* box = new QMessageBox(QMessageBox::Warning, tr("Camera"), m, QMessageBox::Ok, this);
+  box->setObjectName("cameraMissingBox");
+  box->setAttribute(Qt::WA_DeleteOnClose);
+  box->open();  // non-modal: the run and the GUI go on
+  if (s) showVisionMessage();
+  else jog_->setEnabled(true);
+}
+
+void MainWindow::showVisionMessage() {
+  if (runConfig_.vision != VisionMode::Render)
+    camera_->showMessage(tr("vision '%1': no camera frames (the loop measures %2)")
+                             .arg(QString::fromStdString(toString(runConfig_.vision)),
+                                  runConfig_.vision == VisionMode::Model ? tr("truth + estimator noise")
+                                                                         : tr("the exact truth at 1 kHz")));
 }
 
 void MainWindow::onTicks(const std::vector<TickSample>& ticks) {

@@ -3,6 +3,14 @@
 #include <QDateTime>
 #include <QDir>
 #include <QStandardPaths>
+#include <chrono>
+#include <mutex>
+#include <optional>
+#include <system_error>
+#include <thread>
+
+#include "mtp/hw/CameraSource.h"
+#include "mtp/runtime/RunConfigProfile.h"
 
 namespace mtp {
 
@@ -10,9 +18,29 @@ namespace {
 bool isActive(RunState s) { return s == RunState::Running || s == RunState::Paused; }
 }  // namespace
 
+// A start waiting for its camera. The opening thread is detached and shares only `result` with the
+// GUI thread: a device that never answers leaves a thread blocked in the back-end, never the GUI,
+// and a late answer (after a timeout or cancel) is released with the last reference.
+struct RunController::PendingCamera {
+  struct Result {
+    std::mutex mutex;
+    bool done = false;
+    std::unique_ptr<Camera> camera;
+    Error error;
+  };
+  std::shared_ptr<Result> result = std::make_shared<Result>();
+  std::unique_ptr<RunSession> session;  // created (validated), not started
+  RunConfig config;
+  QString source;
+  std::chrono::steady_clock::time_point deadline;
+};
+
 RunController::RunController(const Setup& setup, QObject* parent)
     : QObject(parent),
       setup_(setup),
+      profileConfig_(applyProfile(setup)),
+      controller_(profileConfig_.controller),
+      cameraOpenTimeoutS_(kCameraOpenTimeoutS),
       runDir_(QStandardPaths::writableLocation(QStandardPaths::AppDataLocation) + QStringLiteral("/runs")) {
   drainTimer_.setTimerType(Qt::PreciseTimer);
   drainTimer_.setInterval(1000 / kDrainHz);
@@ -25,6 +53,7 @@ RunController::RunController(const Setup& setup, QObject* parent)
 // stop() ends the run in every state (an e-stopped one too), so the session's destructor joins
 // threads that are already ending.
 RunController::~RunController() {
+  pending_.reset();
   if (session_) session_->stop();
   session_.reset();
   finishRecording();  // a run still going when the window closes is recorded as aborted
@@ -48,13 +77,24 @@ void RunController::finishRecording() {
   recorder_.reset();
 }
 
-void RunController::setSetup(const Setup& setup) { setup_ = setup; }
+void RunController::setSetup(const Setup& setup) {
+  RunConfig base = applyProfile(setup);  // throws before anything changes
+  cancelPending(tr("cancelled: the profile changed"));
+  setup_ = setup;
+  profileConfig_ = std::move(base);
+  controller_ = profileConfig_.controller;
+}
+
+void RunController::setCameraOpenTimeoutS(double s) {
+  if (s > 0 && s <= 3600) cameraOpenTimeoutS_ = s;
+}
 
 bool RunController::active() const { return session_ && isActive(progress_.state); }
 
 Status RunController::start(const RunConfig& configIn) {
   if (eStopLatched_) return Status::fail("e_stop_latched", "the e-stop is latched: reset it before starting");
   if (active()) return Status::fail("run_active", "a run is already active");
+  if (pending_) return Status::fail("camera_connecting", "a camera is still connecting (stop cancels it)");
   if (session_) {
     drain();
     finishRecording();
@@ -62,15 +102,47 @@ Status RunController::start(const RunConfig& configIn) {
   }
   RunConfig config = configIn;
   config.controller = controller_;
-  auto created = RunSession::create(setup_, config);
+  const bool hardware = !config.cameraSource.empty();
+  // Validated here, on the GUI thread (no device is touched): a refused config is refused at once.
+  auto created = RunSession::create(setup_, config, hardware ? CameraOpening::Later : CameraOpening::Now);
   if (!created) return created.error();
+  if (!hardware) return launch(std::move(created).value(), config);
+
+  auto pending = std::make_unique<PendingCamera>();
+  pending->session = std::move(created).value();
+  pending->config = config;
+  pending->source = QString::fromStdString(config.cameraSource);
+  pending->deadline = std::chrono::steady_clock::now() +
+                      std::chrono::duration_cast<std::chrono::steady_clock::duration>(
+                          std::chrono::duration<double>(cameraOpenTimeoutS_ + kCameraGraceS));
+  try {
+    std::thread([result = pending->result, source = config.cameraSource, exposure = config.cameraExposureS,
+                 timeout = cameraOpenTimeoutS_] {
+      auto cam = openCamera(source, exposure, timeout);
+      std::lock_guard<std::mutex> lock(result->mutex);
+      if (cam.ok()) result->camera = std::move(cam).value();
+      else result->error = cam.error();
+      result->done = true;
+    }).detach();
+  } catch (const std::system_error& e) {
+    return Status::fail("camera_open", std::string("cannot start the camera thread: ") + e.what());
+  }
+  const QString source = pending->source;
+  pending_ = std::move(pending);
+  emit connectingChanged(true, source);
+  emit message(tr("connecting to camera %1 …").arg(source));
+  return Ok{};
+}
+
+Status RunController::launch(std::unique_ptr<RunSession> session, const RunConfig& config) {
   // Every run is recorded (nothing lost): no run without its run file.
   if (!QDir().mkpath(runDir_)) return Status::fail("run_file", "cannot create the run folder " + runDir_.toStdString());
   const QString file = runDir_ + QStringLiteral("/run-%1.mtprun")
                                      .arg(QDateTime::currentDateTimeUtc().toString(QStringLiteral("yyyyMMdd-HHmmss-zzz")));
   auto rec = RunRecorder::open(file.toStdString(), setup_, config, MTP_VERSION, MTP_GIT_HASH, {}, false);
   if (!rec) return rec.error();
-  session_ = std::move(created.value());
+  session_ = std::move(session);
+  runConfig_ = config;
   if (sink_) session_->setTargetSink(sink_);
   session_->setLiveFrameRateHz(kLiveFrameHz);
   liveSequence_ = 0;
@@ -89,6 +161,51 @@ Status RunController::start(const RunConfig& configIn) {
   return Ok{};
 }
 
+void RunController::pollCamera() {
+  if (!pending_) return;
+  std::unique_ptr<Camera> camera;
+  std::optional<Error> error;
+  {
+    PendingCamera::Result& r = *pending_->result;
+    std::lock_guard<std::mutex> lock(r.mutex);
+    if (r.done) {
+      if (r.camera) camera = std::move(r.camera);
+      else error = r.error;
+    }
+  }
+  if (!camera && !error) {
+    if (std::chrono::steady_clock::now() < pending_->deadline) return;
+    error = Error{"camera_timeout", "camera '" + pending_->config.cameraSource + "' did not answer within " +
+                                        QString::number(cameraOpenTimeoutS_, 'f', 1).toStdString() + " s"};
+  }
+  std::unique_ptr<PendingCamera> p = std::move(pending_);
+  emit connectingChanged(false, p->source);
+  if (error) {
+    emit cameraFailed(p->source, QString::fromStdString(error->message));
+    return;
+  }
+  const QString description = QString::fromStdString(camera->describe());
+  if (!(p->config.controller == controller_)) {  // parameters applied while connecting
+    p->config.controller = controller_;
+    p->session->setController(controller_);
+  }
+  Status s = p->session->attachCamera(std::move(camera));
+  if (s) s = launch(std::move(p->session), p->config);
+  if (!s) {
+    emit message(tr("start refused: %1").arg(QString::fromStdString(s.error().message)));
+    return;
+  }
+  emit cameraConnected(description);
+}
+
+void RunController::cancelPending(const QString& why) {
+  if (!pending_) return;
+  const QString source = pending_->source;
+  pending_.reset();
+  emit connectingChanged(false, source);
+  emit message(tr("camera %1: %2; no run started").arg(source, why));
+}
+
 void RunController::pause() {
   if (session_) session_->pause();
 }
@@ -98,10 +215,12 @@ void RunController::resume() {
 }
 
 void RunController::stop() {
+  cancelPending(tr("connection cancelled"));
   if (session_) session_->stop();
 }
 
 void RunController::eStop() {
+  cancelPending(tr("connection cancelled by the e-stop"));
   if (session_) session_->eStop();
   if (recorder_) recorder_->onEvent("estop", "operator e-stop");
   if (!eStopLatched_) {
@@ -135,6 +254,7 @@ Status RunController::jog(Axis axis, double delta) {
 }
 
 void RunController::drain() {
+  pollCamera();
   if (!session_) return;
   tickBuf_.clear();
   frameBuf_.clear();

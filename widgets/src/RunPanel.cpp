@@ -195,8 +195,8 @@ void RunPanel::browsePath() {
   if (!file.isEmpty()) selectPath(file);
 }
 
-RunConfig RunPanel::config() const {
-  RunConfig c;
+RunConfig RunPanel::config(const RunConfig& base) const {
+  RunConfig c = base;
   c.path = path_;
   c.protocol = CommandProtocol(protocol_->currentData().toInt());
   c.vision = VisionMode(vision_->currentData().toInt());
@@ -209,15 +209,25 @@ RunConfig RunPanel::config() const {
 
 void RunPanel::setProfileName(const QString& name) { profile_->setText(name); }
 
+void RunPanel::setConnecting(const QString& source) {
+  connecting_ = source;
+  showProgress(last_);
+}
+
 void RunPanel::showProgress(const RunProgress& p) {
   last_ = p;
   state_ = p.state;
   const bool active = p.state == RunState::Running || p.state == RunState::Paused;
-  start_->setEnabled(!active && !latched_ && limitsOk_);
+  const bool connecting = !connecting_.isEmpty();
+  start_->setEnabled(!active && !connecting && !latched_ && limitsOk_);
   pause_->setEnabled(active);
   pause_->setText(p.state == RunState::Paused ? tr("Resume") : tr("Pause"));
-  stop_->setEnabled(active);
+  stop_->setEnabled(active || connecting);  // while connecting: cancels the start
   eStop_->setEnabled(true);  // always
+  if (connecting) {
+    eta_->setText(tr("connecting to camera %1 …").arg(connecting_));
+    return;
+  }
   progress_->setValue(int(std::lround(1000 * std::clamp(p.fractionDone, 0.0, 1.0))));
   QString text = QString::fromStdString(toString(p.state));
   if (active) text += tr(" — %1 s elapsed, ETA %2 s").arg(p.elapsedS, 0, 'f', 1).arg(p.etaS, 0, 'f', 1);

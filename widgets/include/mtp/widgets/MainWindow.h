@@ -51,7 +51,10 @@ class MainWindow : public QMainWindow {
   /// `error` when it is refused (the previous profile stays active).
   bool loadProfile(const QString& file, QString* error = nullptr);
   const Setup& setup() const;
-  /// Starts a run with the run panel's configuration; false + `error` when refused.
+  /// Starts a run: the profile's run configuration (RunController::profileConfig) with the run
+  /// panel's fields and the parameters over it; false + `error` when refused. With a hardware camera
+  /// true means "connecting": the camera opens off the GUI thread and the run starts when it
+  /// answers, or falls back to the simulation with a message (onCameraFailed).
   bool startRun(QString* error = nullptr);
 
   RunController* controller() const { return controller_; }
@@ -110,6 +113,8 @@ class MainWindow : public QMainWindow {
   void onLiveFrame(const std::shared_ptr<const LiveFrame>& frame);
   void onTargetShown(const TargetState& state, const QImage& image);
   void updateModeBadge();
+  void onCameraFailed(const QString& source, const QString& reason);
+  void showVisionMessage();
 
   RunController* controller_ = nullptr;
   RunPanel* runPanel_ = nullptr;
@@ -128,6 +133,8 @@ class MainWindow : public QMainWindow {
   QString cameraSource_;
   double cameraExposureS_ = 0;
   bool runOnHardware_ = false;  ///< the current / last run captured from cameraSource_
+  bool cameraConnecting_ = false;  ///< a start waits for cameraSource_
+  RunConfig fallbackConfig_;       ///< the simulated config of a hardware start (used when the camera fails)
 
   QString profileName_;
   QString profilePath_;  ///< file of the loaded profile ("" = built-in default); calibrations save into it

@@ -6,6 +6,16 @@
 // widgets as signals, then emits drained() — the main window replots on it, so every replot has
 // fresh data. The session's latest camera frame (published ≤ kLiveFrameHz by its vision thread) is
 // handed on as liveFrame when it changed. Lives on the GUI thread.
+//
+// Every run starts from the profile: setSetup() reads the profile's run sections with applyProfile
+// (the CLI's code path: calibrated model Ĝ, friction threshold, controller gains, safety limits)
+// into profileConfig(), whose controller becomes the parameters the runs use until setController().
+// Callers build their RunConfig on profileConfig() (RunPanel::config(base)).
+//
+// A hardware camera (RunConfig::cameraSource) is never opened on the GUI thread: start() validates
+// the run, opens the camera on a worker thread and returns at once (connecting()); the drain timer
+// polls it, and the run starts when the camera answers, or cameraFailed() says why it did not
+// (within cameraOpenTimeoutS() + kCameraGraceS at the latest; nothing is started then).
 
 #include <QObject>
 #include <QTimer>
@@ -18,7 +28,7 @@
 
 namespace mtp {
 
-/// Start / pause / resume / stop / e-stop / parameters / jog, and the 50 Hz drain of a RunSession.
+/// Start / pause / resume / stop / e-stop / parameters / jog, and the 60 Hz drain of a RunSession.
 class RunController : public QObject {
   Q_OBJECT
  public:
@@ -26,11 +36,28 @@ class RunController : public QObject {
   /// Camera frames per second the session publishes for the camera dock.
   static constexpr double kLiveFrameHz = 25.0;
 
+  /// The GUI stops waiting for a camera this long after its own open timeout, s (a back-end that
+  /// ignores the timeout cannot hold a start forever).
+  static constexpr double kCameraGraceS = 1.5;
+
+  /// Throws ConfigError (naming the key) when the profile's run sections are refused.
   explicit RunController(const Setup& setup, QObject* parent = nullptr);
   ~RunController() override;
 
+  /// New profile: applyProfile(setup) is the base of the next runs and its controller parameters
+  /// replace the current ones. Throws ConfigError naming the key (and keeps the previous profile).
   void setSetup(const Setup& setup);
   const Setup& setup() const { return setup_; }
+  /// The profile's run configuration (applyProfile of the setup, RunConfig defaults elsewhere).
+  const RunConfig& profileConfig() const { return profileConfig_; }
+  /// Configuration of the current / last session as it was created (controller: at its start).
+  const RunConfig& runConfig() const { return runConfig_; }
+
+  /// Limit for opening a hardware camera, s (> 0; default kCameraOpenTimeoutS of hw/CameraSource.h).
+  void setCameraOpenTimeoutS(double s);
+  double cameraOpenTimeoutS() const { return cameraOpenTimeoutS_; }
+  /// True while a start waits for its hardware camera.
+  bool connecting() const { return pending_ != nullptr; }
 
   /// Folder every run is recorded into (a .mtprun per run; default: the app data folder's "runs").
   void setRunDirectory(const QString& dir) { runDir_ = dir; }
@@ -38,13 +65,17 @@ class RunController : public QObject {
   /// Run file of the current or last run ("" before the first).
   const QString& lastRunFile() const { return runFile_; }
 
-  /// Creates, records and starts a session; error (and nothing started) when the config is refused,
-  /// the run file cannot be created or the e-stop is latched.
+  /// Creates, records and starts a session with `config` (its controller replaced by controller());
+  /// error (and nothing started) when the config is refused, the run file cannot be created, the
+  /// e-stop is latched or a run is active / connecting. With config.cameraSource: Ok means
+  /// connecting (see above); the run starts later, or cameraFailed() is emitted.
   Status start(const RunConfig& config);
   void pause();
   void resume();
+  /// Stops the run; while connecting, cancels the start (no run, no cameraFailed()).
   void stop();
-  /// Emergency stop: forwarded immediately; latched (start refused) until resetEStop().
+  /// Emergency stop: forwarded immediately (cancels a connecting start); latched (start refused)
+  /// until resetEStop().
   void eStop();
   void resetEStop();
   bool eStopLatched() const { return eStopLatched_; }
@@ -75,12 +106,28 @@ class RunController : public QObject {
   void liveFrame(const std::shared_ptr<const mtp::LiveFrame>& frame);
   /// End of one drain (kDrainHz while a session exists).
   void drained();
+  /// A start began / stopped waiting for its camera `source`.
+  void connectingChanged(bool connecting, const QString& source);
+  /// The camera answered and the run started on it (`description`: the camera's).
+  void cameraConnected(const QString& description);
+  /// The camera `source` did not open (missing, refused, timed out): `reason` says why; no run started.
+  void cameraFailed(const QString& source, const QString& reason);
 
  private:
+  struct PendingCamera;
   void finishRecording();
+  /// Records and starts a created session (the common end of start() and of a camera's answer).
+  Status launch(std::unique_ptr<RunSession> session, const RunConfig& config);
+  /// Checks the connecting camera (drain timer); starts the run or reports the failure.
+  void pollCamera();
+  void cancelPending(const QString& why);
 
   Setup setup_;
+  RunConfig profileConfig_;
+  RunConfig runConfig_;
   ControllerParams controller_;
+  double cameraOpenTimeoutS_;
+  std::unique_ptr<PendingCamera> pending_;
   std::unique_ptr<RunSession> session_;
   std::unique_ptr<RunRecorder> recorder_;
   QString runDir_;

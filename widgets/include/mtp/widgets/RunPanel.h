@@ -37,11 +37,19 @@ class RunPanel : public QWidget {
   const PathPlan& path() const { return path_; }
   /// Result of checkPathLimits for the current path against `limits`.
   bool pathWithinLimits() const { return limitsOk_; }
+  /// Travel / speed / acceleration limits the path is checked against (the profile's safety.path).
   void setLimits(const PathLimits& limits);
+  const PathLimits& limits() const { return limits_; }
 
-  /// The run configuration from the fields (path, protocol, vision, rates; controller left default).
-  RunConfig config() const;
+  /// `base` (the profile's run configuration: RunController::profileConfig(), i.e. applyProfile)
+  /// with the panel's fields over it: path, protocol, vision mode and rate, latency, real-time
+  /// pacing, and the limits of setLimits() as safety.path. Everything else (model Ĝ, controller,
+  /// other safety limits) is the base's.
+  RunConfig config(const RunConfig& base = {}) const;
   void setProfileName(const QString& name);
+  /// Non-empty: a start is waiting for the camera `source` (Start disabled, Stop cancels, the
+  /// state line says so); empty: back to showProgress().
+  void setConnecting(const QString& source);
 
   /// Reflects the run's state: enables/disables buttons, progress, ETA.
   void showProgress(const RunProgress& progress);
@@ -82,6 +90,7 @@ class RunPanel : public QWidget {
   bool limitsOk_ = false;
   bool latched_ = false;
   RunState state_ = RunState::Idle;
+  QString connecting_;
   RunProgress last_;
 };
 
