@@ -1,5 +1,8 @@
 // `mtp simulate`: one closed-loop run of chapter 6 on the built-in simulation (virtual clock, or
 // paced by the wall clock with --realtime). Last stdout line: the JSON summary.
+// --camera SOURCE replaces the synthetic camera by a real one or a recording (hw/CameraSource.h:
+// device index, stream URL, video file, frame folder; opened by RunSession through openCamera, as
+// in the workbench): render vision (the real estimator) on real-time threads, the stage simulated.
 #include <chrono>
 #include <fstream>
 #include <iomanip>
@@ -9,6 +12,7 @@
 #include "CommandRegistry.h"
 #include "mtp/command/PathGenerators.h"
 #include "mtp/command/PathLoader.h"
+#include "mtp/io/ProfileHardware.h"
 #include "mtp/runtime/RunConfigProfile.h"
 #include "mtp/runtime/RunRecorder.h"
 #include "mtp/runtime/RunSession.h"
@@ -32,6 +36,7 @@ struct Options {
   std::string profile;
   std::string out;
   std::string threading = "lifo";
+  std::string camera;
 };
 
 PathPlan resolvePath(const std::string& p) {
@@ -80,7 +85,8 @@ Runner setup(CLI::App& sub) {
   auto o = std::make_shared<Options>();
   sub.add_option("--path", o->path, "hysteresis|line|circle|raster|FILE (.csv t_s,x_um,y_um[,theta_rad] or G-code)");
   sub.add_option("--protocol", o->protocol, "hybrid|digital-code")->check(CLI::IsMember({"hybrid", "digital-code"}));
-  sub.add_option("--vision", o->vision, "ideal|render|model")->check(CLI::IsMember({"ideal", "render", "model"}));
+  CLI::Option* visionOption =
+      sub.add_option("--vision", o->vision, "ideal|render|model")->check(CLI::IsMember({"ideal", "render", "model"}));
   sub.add_option("--vision-hz", o->visionHz, "vision block rate f_V.B., Hz")->check(CLI::PositiveNumber);
   sub.add_option("--latency-ms", o->latencyMs, "exposure → measurement latency, ms")->check(CLI::NonNegativeNumber);
   sub.add_option("--target-hz", o->targetHz, "target update rate f_T.P., Hz (default 0.95·f_V.B., eq. 6.12)")
@@ -94,7 +100,11 @@ Runner setup(CLI::App& sub) {
   sub.add_flag("--realtime", o->realtime, "pace with the wall clock (real threads)");
   sub.add_option("--profile", o->profile, "profile JSON (default: built-in default)");
   sub.add_option("--out", o->out, "time series: RUN.mtprun (run file) or FILE.csv");
-  return [o] {
+  sub.add_option("--camera", o->camera,
+                 "camera for the vision instead of the synthetic one: device index, stream URL, video file or "
+                 "frame folder (render vision, implies --realtime; exposure from the profile's "
+                 "hardware.camera_exposure_s; the stage stays simulated)");
+  return [o, visionOption] {
     const Setup s = setupOrDefault(o->profile);
     RunConfig cfg = applyProfile(s);
     cfg.path = resolvePath(o->path);
@@ -109,6 +119,14 @@ Runner setup(CLI::App& sub) {
     cfg.threading = o->threading == "lifo" ? VisionThreading::SingleLifo : VisionThreading::PoolFifo;
     cfg.seed = o->seed;
     cfg.pacing = o->realtime ? Pacing::RealTime : Pacing::VirtualClock;
+    if (!o->camera.empty()) {
+      if (visionOption->count() > 0 && o->vision != "render")
+        throw UsageError("--camera needs --vision render (the real estimator on its frames), not '" + o->vision + "'");
+      cfg.vision = VisionMode::Render;
+      cfg.pacing = Pacing::RealTime;  // a camera stamps its frames on the wall clock
+      cfg.cameraSource = o->camera;
+      cfg.cameraExposureS = hardwareConfig(s.document).cameraExposureS;
+    }
 
     // Time series output: a run file through RunRecorder, or a CSV.
     std::unique_ptr<RunRecorder> recorder;
@@ -119,7 +137,8 @@ Runner setup(CLI::App& sub) {
         const nlohmann::json params = {{"vision", o->vision},       {"vision_hz", o->visionHz},
                                        {"latency_ms", o->latencyMs}, {"feedback", o->feedback},
                                        {"predictor", o->predictor},  {"geometric_errors", o->geometric},
-                                       {"seed", o->seed},            {"target_hz", o->targetHz}};
+                                       {"seed", o->seed},            {"target_hz", o->targetHz},
+                                       {"camera", o->camera}};
         auto r = RunRecorder::open(o->out, s, cfg, MTP_VERSION, MTP_GIT_HASH, params);
         if (!r.ok()) throw std::runtime_error(r.error().message);
         recorder = std::move(r).value();
@@ -149,6 +168,7 @@ Runner setup(CLI::App& sub) {
     };
 
     RunSummary summary;
+    std::string cameraDescription;
     if (cfg.pacing == Pacing::VirtualClock) {
       auto r = runSimulation(s, cfg, SimulationObservers{onTick, onFrame, {}});
       if (!r.ok()) throw UsageError(r.error().message);
@@ -157,6 +177,7 @@ Runner setup(CLI::App& sub) {
       auto session = RunSession::create(s, cfg);
       if (!session.ok()) throw UsageError(session.error().message);
       RunSession& rs = **session;
+      cameraDescription = rs.cameraDescription();
       if (Status st = rs.start(); !st.ok()) throw std::runtime_error(st.error().message);
       std::vector<TickSample> ticks;
       std::vector<FrameSample> frames;
@@ -176,11 +197,12 @@ Runner setup(CLI::App& sub) {
       drain();
       summary = rs.summary();
     }
+    nlohmann::json result = summaryJson(summary, cfg);
+    if (!cfg.cameraSource.empty()) result["camera"] = cameraDescription;
     if (recorder) {
-      if (Status fs = recorder->finish(summary, summaryJson(summary, cfg)); !fs.ok())
-        throw std::runtime_error(fs.error().message);
+      if (Status fs = recorder->finish(summary, result); !fs.ok()) throw std::runtime_error(fs.error().message);
     }
-    printJsonLine(summaryJson(summary, cfg));
+    printJsonLine(result);
     return summary.faults.empty() ? 0 : 1;
   };
 }

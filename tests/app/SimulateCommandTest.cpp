@@ -1,7 +1,8 @@
 // `mtp simulate`: last stdout line is the JSON summary; same seed → identical summary; usage and
-// path errors exit 2 with a message; --out writes CSV or a run file.
+// path errors exit 2 with a message; --out writes CSV or a run file; --camera replays a video.
 #include <gtest/gtest.h>
 #include "CliRun.h"
+#include "../core/runtime/StartSceneVideo.h"
 
 #include <filesystem>
 #include <fstream>
@@ -69,6 +70,35 @@ TEST(SimulateCommand, WritesCsvAndRunFile) {
   o = runMtp("--path line --vision model --out " + run.string());
   ASSERT_EQ(o.status, 0) << o.err;
   EXPECT_GT(std::filesystem::file_size(run), 4096u);
+}
+
+TEST(SimulateCommand, CameraOptionReplaysARecordedVideoThroughTheEstimator) {
+  // A recording of the start scene (target under the principal point, stage at rest) and a path
+  // that holds the start: the run completes on the video's frames, measured by the real estimator.
+  const mtp::Setup setup = mtp::defaultSetup();
+  const auto video = mtp::testing_support::writeStartSceneVideo(setup, 60, "cli");
+  ASSERT_FALSE(video.empty()) << "no MJPEG writer";
+  const auto hold = std::filesystem::path(video).replace_extension(".csv");
+  std::ofstream(hold) << "t_s,x_um,y_um\n0,0,0\n0.4,0,0\n";
+  const Output o = runMtp("--camera " + video.string() + " --path " + hold.string());
+  ASSERT_EQ(o.status, 0) << o.err << o.out;
+  EXPECT_EQ(o.last["vision"], "render");
+  EXPECT_NE(o.last["camera"].get<std::string>().find(video.string()), std::string::npos) << o.last.dump();
+  EXPECT_TRUE(o.last["completed"].get<bool>()) << o.last.dump();
+  EXPECT_TRUE(o.last["faults"].empty()) << o.last.dump();
+  EXPECT_GE(o.last["frames"].get<int>(), 10) << o.last.dump();
+  EXPECT_TRUE(o.last.contains("jitter_median_us")) << "real-time pacing";
+  EXPECT_LT(o.last["max_dev_um"].get<double>(), 10.0) << "µm: held at the start (MJPEG costs a few): " << o.last.dump();
+
+  // A missing camera or a vision mode that cannot use it: exit 2 with a message naming the problem.
+  Output bad = runMtp("--camera /no/such/clip.avi --path " + hold.string());
+  EXPECT_EQ(bad.status, 2);
+  EXPECT_NE(bad.err.find("/no/such/clip.avi"), std::string::npos) << bad.err;
+  bad = runMtp("--camera " + video.string() + " --vision model");
+  EXPECT_EQ(bad.status, 2);
+  EXPECT_NE(bad.err.find("--vision render"), std::string::npos) << bad.err;
+  std::filesystem::remove(video);
+  std::filesystem::remove(hold);
 }
 
 }  // namespace
