@@ -24,6 +24,10 @@ using namespace detail;
 // background noise (which enters the centroid weighted by its distance) out.
 constexpr double kBandSigmas = 2.0;
 constexpr double kBandMarginPx = 0.5;
+// The matched pass reads its bands this much wider than the centroid's: its weights μ'/v vanish in
+// the tails, so the wider band only adds the outer edge pixels' information (6σ Y 0.297 → 0.288 µm
+// over 400 frames; more than 1 px adds nothing).
+constexpr double kMatchedBandExtraPx = 1.0;
 // Image-line subsampling of the first (wide) refinement pass.
 constexpr int kFirstPassStep = 4;
 
@@ -131,7 +135,7 @@ struct FrontEnd {
   FrameStatistics stats;
   double threshold = 0;
   CoarseLinePair coarse;
-  Eigen::Vector2d x0;
+  Eigen::Vector2d x0 = Eigen::Vector2d::Zero();
 };
 
 // Frame statistics and the transition threshold; refuses saturated and target-less frames.
@@ -324,6 +328,32 @@ Result<PoseEstimate> CrosshairEstimator::estimateImproved(const cv::Mat& img, Es
     if (converged && pass >= 1) break;
   }
   if (tracked && !converged) return cold();
+  // Matched per-bin positions on the converged bands (see matchedBandPoints): the same joint fit
+  // on ML bin points. Any failure keeps the centroid estimate.
+  if (opt.matchedProfile) {
+    const double readVar = std::max(1.0, f.stats.noise * f.stats.noise);
+    MatchedScratch scratch;
+    for (int mp = 0; mp < opt.matchedPasses; ++mp) {
+      const Eigen::Vector2d tA(std::cos(theta), std::sin(theta)), tB(-tA.y(), tA.x());
+      const double mhA = std::min(h0, hA + kMatchedBandExtraPx), mhB = std::min(h0, hB + kMatchedBandExtraPx);
+      BandLine la{tA, tB, 0, mhA, mhB + 1.5}, lb{tB, -tA, 0, mhB, mhA + 1.5};
+      if (mhA >= ex.dotClearance) la.exclusion = std::max(la.exclusion, ex.dotRegion);
+      if (mhB >= ex.dotClearance) lb.exclusion = std::max(lb.exclusion, ex.dotRegion);
+      std::vector<BinPoint> mA, mB;
+      if (!matchedBandPoints(img, bg, readVar, opt.shotNoiseDnPerDn, x0, la, binLen, mA, scratch) ||
+          !matchedBandPoints(img, bg, readVar, opt.shotNoiseDnPerDn, x0, lb, binLen, mB, scratch) ||
+          mA.size() < 6 || mB.size() < 6)
+        break;
+      const JointFit mf = jointPerpendicularFit(mA, mB);
+      if (!mf.ok || std::abs(mf.sol[0]) > 0.2 || std::abs(mf.sol[1]) > 0.2 || std::abs(mf.sol[2]) > 1e-3) break;
+      theta += mf.sol[2];
+      const Eigen::Vector2d nA(-std::sin(theta), std::cos(theta)), nB(-std::cos(theta), -std::sin(theta));
+      x0 += mf.sol[0] * nA + mf.sol[1] * nB;
+      jf = mf;
+      ptsA = std::move(mA);
+      ptsB = std::move(mB);
+    }
+  }
   track_ = Track{x0, theta, nextHA, nextHB};
   const std::vector<char>& keepA = jf.keepA;
   const std::vector<char>& keepB = jf.keepB;

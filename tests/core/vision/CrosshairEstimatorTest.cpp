@@ -137,8 +137,11 @@ TEST(CrosshairEstimator, DotsGiveAbsoluteThetaAndMagnification) {
 
 TEST(CrosshairEstimator, StaticResolutionSixSigmaOverHundredFrames) {
   CrosshairEstimator est(EstimatorConfig{});
-  std::vector<Eigen::Vector2d> lcd;
-  std::vector<double> th;
+  EstimatorConfig mc;
+  mc.options.matchedProfile = true;
+  CrosshairEstimator matched(mc);
+  std::vector<Eigen::Vector2d> lcd, lcdM;
+  std::vector<double> th, thM;
   const double s = CameraModel{}.umPerPx();
   for (int i = 0; i < 100; ++i) {
     const Shot sh = render(0.012, 3.3, -2.1, 1.0, RenderSettings{}, 500 + i);
@@ -146,6 +149,10 @@ TEST(CrosshairEstimator, StaticResolutionSixSigmaOverHundredFrames) {
     ASSERT_TRUE(r.ok());
     lcd.push_back(rotation(-sh.frame.thetaRad) * Eigen::Vector2d(r->xPx, r->yPx) * s);
     th.push_back(r->thetaRad);
+    auto rm = matched.estimate(sh.frame.gray);
+    ASSERT_TRUE(rm.ok());
+    lcdM.push_back(rotation(-sh.frame.thetaRad) * Eigen::Vector2d(rm->xPx, rm->yPx) * s);
+    thM.push_back(rm->thetaRad);
   }
   auto sd = [](const std::vector<double>& v) {
     double m = 0, q = 0;
@@ -154,17 +161,27 @@ TEST(CrosshairEstimator, StaticResolutionSixSigmaOverHundredFrames) {
     for (double x : v) q += (x - m) * (x - m);
     return std::sqrt(q / (v.size() - 1));
   };
-  std::vector<double> xs, ys;
+  std::vector<double> xs, ys, xm, ym;
   for (auto& p : lcd) { xs.push_back(p.x()); ys.push_back(p.y()); }
+  for (auto& p : lcdM) { xm.push_back(p.x()); ym.push_back(p.y()); }
   const double rx = 6 * sd(xs), ry = 6 * sd(ys), rt = 6 * sd(th);
+  const double rxM = 6 * sd(xm), ryM = 6 * sd(ym), rtM = 6 * sd(thM);
   std::cout << "static resolution 6σ: x " << rx << " µm, y " << ry << " µm, θ " << rt << " rad\n";
-  // Issue target 0.3 µm; measured here 0.33 / 0.32 µm (over 400 frames 0.32 / 0.32) at the default
-  // photometry (dissertation: 0.93 / 2.16). X comes from the one-stripe line alone and sits at the
-  // Cramér-Rao bound of its ~470 pixel rows for this noise (≈ 0.027 px per row → 6σ ≈ 0.32 µm), so
-  // reweighting the band cannot reach 0.3; tapered bands and variance weights gained ≤ 3 %.
+  std::cout << "matched profile 6σ:   x " << rxM << " µm, y " << ryM << " µm, θ " << rtM << " rad\n";
+  // Issue target 0.3 µm. Band centroid (default): 0.33 / 0.32 µm here, 0.32 / 0.32 over 400 frames
+  // (dissertation: 0.93 / 2.16). The per-row centroid is not efficient: the Cramér-Rao bound of
+  // the pixels this method reads (all but |p − x0| < 5 px; read 3 DN, shot 0.25·signal, computed
+  // from the renderer's expected image) is 6σ 0.276 / 0.263 µm. The matched profile
+  // (EstimatorOptions::matchedProfile, ML weights μ'/v) gives 0.303 / 0.302 here, 0.309 / 0.288
+  // over 400 frames, within 12 % / 10 % of that bound; it is opt-in because it doubles the time.
   EXPECT_LE(rx, 0.35);
   EXPECT_LE(ry, 0.35);
   EXPECT_LE(rt, 5e-5);
+  EXPECT_LE(rxM, 0.32);
+  EXPECT_LE(ryM, 0.32);
+  EXPECT_LE(rtM, 5e-5);
+  EXPECT_LT(rxM, rx);
+  EXPECT_LT(ryM, ry);
 }
 
 TEST(CrosshairEstimator, DisplacementSeriesFollowsStripeAndRowSteps) {

@@ -21,6 +21,19 @@ struct EstimatorOptions {
   double newtonEpsilon = 1e-12;
   /// Improved method: refinement passes (band moments + perpendicular-constrained fit).
   int refinePasses = 3;
+  /// Improved method: after the centroid passes, locate each bin of a line by matching the
+  /// frame's own symmetric line profile (maximum likelihood under read + shot noise, weights
+  /// μ'/v) instead of the band centroid; falls back to the centroid when the band's pixels do not
+  /// sample the profile finely (line within ~1e-3 rad of a pixel axis).
+  /// Off by default: 6σ 0.33/0.32 → 0.30/0.30 µm (X/Y, static test) but the two extra per-pixel
+  /// band walks cost ≈ 100 µs per 640x480 frame (116 → 216 µs, 32× the threshold pass; the
+  /// issue allows 20×).
+  bool matchedProfile = false;
+  /// Matched passes (each: per-bin ML positions + the joint fit); one already converges.
+  int matchedPasses = 1;
+  /// Shot-noise variance per DN of signal (the camera's DN per photo-electron) for the matched
+  /// weights v = σ_read² + κ·signal; σ_read is measured on the frame's background.
+  double shotNoiseDnPerDn = 0.25;
   /// Find the reference dots (absolute θ, M⁻¹ and V, eq. 4.31-4.36).
   bool measureDots = true;
   /// Largest optics blur (Gaussian σ, px) a valid frame may have; wider lines are refused.
