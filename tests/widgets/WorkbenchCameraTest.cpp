@@ -33,14 +33,6 @@
 
 namespace {
 
-bool waitFor(const std::function<bool()>& done, int timeoutMs) {
-  for (int waited = 0; waited < timeoutMs; waited += 20) {
-    if (done()) return true;
-    QTest::qWait(20);
-  }
-  return done();
-}
-
 /// A local TCP port: listening but never accepting (`answer` false: the kernel completes the
 /// handshake, then nothing is ever sent — a stream server that hangs), or closed again at once.
 struct LocalPort {
@@ -89,7 +81,7 @@ TEST(WorkbenchCamera, DockShowsTheSessionsFrameAndTheSinkFeedsTheTargetWindow) {
   const QImage idleTarget = w.targetWindow()->targetImage();
   QString error;
   ASSERT_TRUE(w.startRun(&error)) << error.toStdString();
-  ASSERT_TRUE(waitFor([&] { return live.size() >= 3 && lastTarget && lastTarget->sequence >= 3; }, 10000));
+  ASSERT_TRUE(QTest::qWaitFor([&] { return live.size() >= 3 && lastTarget && lastTarget->sequence >= 3; }, 10000));
   w.controller()->stop();
 
   // Camera dock: the image shown is, pixel for pixel, the frame the vision thread estimated, and the
@@ -138,7 +130,7 @@ TEST(WorkbenchCamera, DialogWithABadSourceSaysWhyAndAGoodFileShowsAFrame) {
   d->setSource("/no/such/camera.avi");
   QSignalSpy done(d, &mtp::CameraDialog::testFinished);
   d->test();
-  ASSERT_TRUE(waitFor([&] { return done.count() > 0; }, 5000));
+  ASSERT_TRUE(QTest::qWaitFor([&] { return done.count() > 0; }, 5000));
   EXPECT_FALSE(done.at(0).at(0).toBool());
   EXPECT_TRUE(d->resultText().contains("not available")) << d->resultText().toStdString();
   EXPECT_TRUE(d->resultText().contains("/no/such/camera.avi"));
@@ -150,7 +142,7 @@ TEST(WorkbenchCamera, DialogWithABadSourceSaysWhyAndAGoodFileShowsAFrame) {
   ASSERT_FALSE(video.empty());
   d->setSource(QString::fromStdString(video.string()));
   d->test();
-  ASSERT_TRUE(waitFor([&] { return done.count() > 1; }, 5000));
+  ASSERT_TRUE(QTest::qWaitFor([&] { return done.count() > 1; }, 5000));
   EXPECT_TRUE(done.at(1).at(0).toBool()) << d->resultText().toStdString();
   EXPECT_EQ(d->testFrame().size(), QSize(640, 480));
   EXPECT_EQ(d->testFrame().pixelColor(320, 240).value() > 0 || d->testFrame().pixelColor(319, 240).value() > 0, true);
@@ -175,21 +167,21 @@ TEST(WorkbenchCamera, AFileCameraShowsHardwareAndAMissingOneFallsBackToSimulatio
   QString error;
   ASSERT_TRUE(w.startRun(&error)) << error.toStdString();
   // The file opens on the controller's worker thread; the run starts when it answers.
-  ASSERT_TRUE(waitFor([&] { return !w.controller()->connecting(); }, 5000));
+  ASSERT_TRUE(QTest::qWaitFor([&] { return !w.controller()->connecting(); }, 5000));
   ASSERT_NE(w.controller()->session(), nullptr);
   EXPECT_TRUE(w.controller()->session()->hardwareCamera());
-  ASSERT_TRUE(waitFor([&] { return frame != nullptr; }, 5000));
+  ASSERT_TRUE(QTest::qWaitFor([&] { return frame != nullptr; }, 5000));
   EXPECT_NE(frame->source.find("VideoCapture"), std::string::npos);
   EXPECT_TRUE(frame->estimated) << frame->error;
   EXPECT_TRUE(w.statusWidget()->text().startsWith("HARDWARE"));
   w.controller()->stop();
-  ASSERT_TRUE(waitFor([&] { return !w.controller()->active(); }, 5000));
+  ASSERT_TRUE(QTest::qWaitFor([&] { return !w.controller()->active(); }, 5000));
   std::filesystem::remove(video);
 
   // A camera that is not there: clear message (status bar + box), the run goes on simulated.
   w.setCameraSource("/no/such/device.avi");
   ASSERT_TRUE(w.startRun(&error)) << error.toStdString();
-  ASSERT_TRUE(waitFor([&] { return !w.controller()->connecting(); }, 5000));
+  ASSERT_TRUE(QTest::qWaitFor([&] { return !w.controller()->connecting(); }, 5000));
   EXPECT_TRUE(w.statusBar()->currentMessage().contains("not available")) << w.statusBar()->currentMessage().toStdString();
   auto* box = w.findChild<QMessageBox*>("cameraMissingBox");
   ASSERT_NE(box, nullptr);
@@ -271,7 +263,7 @@ TEST(WorkbenchCamera, AnUnreachableStreamNeverBlocksTheGuiThreadAndFallsBackWith
     connectingWhenQueuedRan = w.controller()->connecting();
   });
   int beatsWhileConnecting = 0;
-  ASSERT_TRUE(waitFor(
+  ASSERT_TRUE(QTest::qWaitFor(
       [&] {
         if (w.controller()->connecting()) beatsWhileConnecting = beats;
         return !w.controller()->connecting();
@@ -293,7 +285,7 @@ TEST(WorkbenchCamera, AnUnreachableStreamNeverBlocksTheGuiThreadAndFallsBackWith
   EXPECT_TRUE(w.controller()->session()->running());
   EXPECT_TRUE(w.statusWidget()->simulation());
   w.controller()->stop();
-  ASSERT_TRUE(waitFor([&] { return !w.controller()->active(); }, 5000));
+  ASSERT_TRUE(QTest::qWaitFor([&] { return !w.controller()->active(); }, 5000));
   box->close();
 
   // A closed port: refused at once, the same fallback.
@@ -301,7 +293,7 @@ TEST(WorkbenchCamera, AnUnreachableStreamNeverBlocksTheGuiThreadAndFallsBackWith
   ASSERT_GT(closed.port, 0);
   w.setCameraSource(closed.url());
   ASSERT_TRUE(w.startRun(&error)) << error.toStdString();
-  ASSERT_TRUE(waitFor([&] { return !w.controller()->connecting(); }, 8000));
+  ASSERT_TRUE(QTest::qWaitFor([&] { return !w.controller()->connecting(); }, 8000));
   EXPECT_TRUE(w.statusBar()->currentMessage().contains(closed.url())) << w.statusBar()->currentMessage().toStdString();
   ASSERT_NE(w.controller()->session(), nullptr);
   EXPECT_FALSE(w.controller()->session()->hardwareCamera());

@@ -15,18 +15,6 @@
 #include "mtp/widgets/RunPanel.h"
 #include "mtp/widgets/TimePlot.h"
 
-namespace {
-
-bool waitFor(const std::function<bool()>& done, int timeoutMs) {
-  for (int waited = 0; waited < timeoutMs; waited += 20) {
-    if (done()) return true;
-    QTest::qWait(20);
-  }
-  return done();
-}
-
-}  // namespace
-
 TEST(Workbench, SimulatedRunFillsPlotsTakesParametersAndEStops) {
   mtp::MainWindow w;
   w.show();
@@ -42,7 +30,7 @@ TEST(Workbench, SimulatedRunFillsPlotsTakesParametersAndEStops) {
                    [&](const std::vector<mtp::TickSample>& t) { ticks.insert(ticks.end(), t.begin(), t.end()); });
   QString error;
   ASSERT_TRUE(w.startRun(&error)) << error.toStdString();
-  ASSERT_TRUE(waitFor([&] { return ticks.size() > 300 && w.velocityPlot()->pointCount() > 20; }, 10000));
+  ASSERT_TRUE(QTest::qWaitFor([&] { return ticks.size() > 300 && w.velocityPlot()->pointCount() > 20; }, 10000));
   EXPECT_GT(w.pathPlot()->pointCount(), w.pathPlot()->desiredCount());
   EXPECT_GT(w.voltagePlot()->pointCount(), 0);
   EXPECT_GT(w.predictorPlot()->pointCount(), 0);
@@ -54,7 +42,7 @@ TEST(Workbench, SimulatedRunFillsPlotsTakesParametersAndEStops) {
   emit w.parametersPanel()->applyRequested(w.parametersPanel()->params());
   EXPECT_DOUBLE_EQ(w.controller()->controller().saturationV, 0.2);
   const size_t before = ticks.size();
-  ASSERT_TRUE(waitFor([&] { return ticks.size() > before + 400; }, 10000));
+  ASSERT_TRUE(QTest::qWaitFor([&] { return ticks.size() > before + 400; }, 10000));
   double maxAfter = 0;
   for (size_t i = before + 100; i < ticks.size(); ++i)
     for (double v : ticks[i].voltage) maxAfter = std::max(maxAfter, std::abs(v));
@@ -64,7 +52,7 @@ TEST(Workbench, SimulatedRunFillsPlotsTakesParametersAndEStops) {
   QSignalSpy ended(w.controller(), &mtp::RunController::runEnded);
   QTest::keyClick(&w, Qt::Key_Escape);
   EXPECT_TRUE(w.controller()->eStopLatched());
-  ASSERT_TRUE(waitFor([&] { return ended.count() > 0; }, 5000));
+  ASSERT_TRUE(QTest::qWaitFor([&] { return ended.count() > 0; }, 5000));
   ASSERT_TRUE(w.lastSummary().has_value());
   const auto& faults = w.lastSummary()->faults;
   EXPECT_NE(std::find(faults.begin(), faults.end(), mtp::Fault::EStop), faults.end());
