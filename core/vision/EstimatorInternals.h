@@ -88,112 +88,13 @@ void accumulateBand(int cols, int rows, const Eigen::Vector2d& o, const BandLine
   }
 }
 
-/// The band sums of Method 1 (weight = I(u, v) − background), written for speed. The band is
-/// walked along its outer image lines (rows for a steep line, columns for a flat one); each outer
-/// line meets the band in one contiguous pixel run in which d and a are affine in the pixel index.
-/// A run is summed as integers ΣI, ΣI·r, ΣI·r² (r = index in the run) and converted once:
-/// Σw·d = d_s·Σw + Δd·Σw·r, Σw·d² = d_s²·Σw + 2·d_s·Δd·Σw·r + Δd²·Σw·r² (w = I − bg; exact).
-/// Bins are groups of G = round(binLen·|t_outer|) consecutive outer lines (≈ binLen px along the
-/// line, same pixel count per bin as accumulateBand), split by the side of the intersection
-/// (a < 0 / a > 0); each bin's (ā, d̄) is the exact weighted centroid of its pixels, which is all
-/// the line fit needs. The interval |a| < exclusion is left out. `outerStep` > 1 visits every
-/// outerStep-th outer line only (a cheaper first pass; binLen should grow by the same factor).
-inline void accumulateIntensityBand(const cv::Mat& img, double background, const Eigen::Vector2d& o, const BandLine& L,
-                                    double binLen, std::vector<Bin>& bins, int outerStep = 1) {
-  const int cols = img.cols, rows = img.rows;
-  const bool byRows = std::abs(L.n.x()) >= std::abs(L.n.y());
-  const int outer = byRows ? rows : cols;
-  const int innerMax = byRows ? cols - 1 : rows - 1;
-  const double nIn = byRows ? L.n.x() : L.n.y();
-  const double nOut = byRows ? L.n.y() : L.n.x();
-  const double oIn = byRows ? o.x() : o.y();
-  const double oOut = byRows ? o.y() : o.x();
-  const double dd = byRows ? L.n.x() : L.n.y(), da = byRows ? L.t.x() : L.t.y();
-  const double tOut = std::abs(byRows ? L.t.y() : L.t.x());
-  const int group = std::max(1, static_cast<int>(std::lround(binLen * tOut)));
-  const int kRef = static_cast<int>(std::lround(oOut));
-  const int groupOffset = (outer + group - 1) / group + 1;
-  const int nb = 2 * (2 * groupOffset + 1);
-  bins.assign(nb, Bin{});
-  const double invNIn = 1.0 / nIn;
-  const std::ptrdiff_t innerStride = byRows ? 1 : static_cast<std::ptrdiff_t>(img.step[0]);
-  const std::ptrdiff_t outerStride = byRows ? static_cast<std::ptrdiff_t>(img.step[0]) : 1;
-  const std::uint8_t* base = img.ptr<std::uint8_t>(0);
-  const int stepK = std::max(1, outerStep);
-  for (int k = 0; k < outer; k += stepK) {
-    const double qo = k - oOut;
-    const double m0 = (L.c - L.h - nOut * qo) * invNIn, m1 = (L.c + L.h - nOut * qo) * invNIn;
-    int lo = static_cast<int>(std::ceil(std::min(m0, m1) + oIn));
-    int hi = static_cast<int>(std::floor(std::max(m0, m1) + oIn));
-    const bool clipped = lo < 1 || hi > innerMax - 1;
-    lo = std::max(lo, 0);
-    hi = std::min(hi, innerMax);
-    if (lo > hi) continue;
-    const double qi0 = lo - oIn;
-    const double qx0 = byRows ? qi0 : qo, qy0 = byRows ? qo : qi0;
-    // d is monotone in j: only the ends can fall outside |d| ≤ h by rounding.
-    double d0 = L.n.x() * qx0 + L.n.y() * qy0 - L.c;
-    double a0 = L.t.x() * qx0 + L.t.y() * qy0;
-    if (std::abs(d0) > L.h) { ++lo; d0 += dd; a0 += da; }
-    if (lo > hi) continue;
-    if (std::abs(d0 + (hi - lo) * dd) > L.h) --hi;
-    if (lo > hi) continue;
-    const std::uint8_t* px = base + k * outerStride + lo * innerStride;
-    const int n = hi - lo + 1;
-    const int g = (k - kRef) >= 0 ? (k - kRef) / group : -((kRef - k + group - 1) / group);
-    const int binBase = 2 * (g + groupOffset);
-    // Sub-run [j0, j1] (inclusive) into the bin of its side of the intersection.
-    auto addRun = [&](int j0, int j1) {
-      j0 = std::max(j0, 0);
-      j1 = std::min(j1, n - 1);
-      if (j0 > j1) return;
-      std::int64_t s0 = 0, s1 = 0, s2 = 0;
-      const std::uint8_t* q = px + j0 * innerStride;
-      for (std::int64_t r = 0; r <= j1 - j0; ++r, q += innerStride) {
-        const std::int64_t v = *q;
-        s0 += v;
-        s1 += v * r;
-        s2 += v * r * r;
-      }
-      const double m = j1 - j0 + 1;
-      const double w = s0 - background * m;
-      const double wr = s1 - background * (m * (m - 1) / 2);
-      const double wrr = s2 - background * ((m - 1) * m * (2 * m - 1) / 6);
-      const double ds = d0 + j0 * dd, as = a0 + j0 * da;
-      const double aMid = as + 0.5 * (m - 1) * da;
-      Bin& b = bins[binBase + (aMid > 0 ? 1 : 0)];
-      b.clipped |= clipped;
-      b.w += w;
-      b.wa += as * w + da * wr;
-      b.wd += ds * w + dd * wr;
-      b.wdd += ds * ds * w + 2 * ds * dd * wr + dd * dd * wrr;
-      b.count += static_cast<int>(m);
-    };
-    const double aEnd = a0 + (n - 1) * da;
-    const double e = L.exclusion;
-    if (e <= 0 || std::min(a0, aEnd) >= e || std::max(a0, aEnd) <= -e) {
-      addRun(0, n - 1);
-      continue;
-    }
-    if (da == 0) continue;  // the whole run lies inside the exclusion
-    // Pixels with a ≤ −e and with a ≥ e (a = a0 + j·da).
-    const double jm = (-e - a0) / da, jp = (e - a0) / da;
-    if (da > 0) {
-      addRun(0, static_cast<int>(std::floor(jm)));
-      addRun(static_cast<int>(std::ceil(jp)), n - 1);
-    } else {
-      addRun(static_cast<int>(std::ceil(jm)), n - 1);
-      addRun(0, static_cast<int>(std::floor(jp)));
-    }
-  }
-}
-
-/// Visits the band |d| ≤ h of line L (origin o) run by run: fn(px, stride, n, d0, dd, a, clipped) for
+/// Visits the band |d| ≤ h of line L (origin o) run by run: fn(px, stride, n, d0, dd, a, clipped, k) for
 /// the n pixels px[r·stride] (r < n) of one image line with d = d0 + r·dd, at along-line position a
 /// (run centre; runs are ≈ 2h px long across the line); runs are cut at the exclusion |a| < L.exclusion.
-/// clipped = the run's image line meets the image border inside the band.
+/// clipped = the run's image line meets the image border inside the band; k = the outer image line
+/// (row for a steep line, column for a flat one). `outerStep` > 1 visits every outerStep-th outer line.
 template <typename Fn>
-void forEachBandRun(const cv::Mat& img, const Eigen::Vector2d& o, const BandLine& L, Fn&& fn) {
+void forEachBandRun(const cv::Mat& img, const Eigen::Vector2d& o, const BandLine& L, Fn&& fn, int outerStep = 1) {
   const int cols = img.cols, rows = img.rows;
   const bool byRows = std::abs(L.n.x()) >= std::abs(L.n.y());
   const int outer = byRows ? rows : cols;
@@ -208,7 +109,8 @@ void forEachBandRun(const cv::Mat& img, const Eigen::Vector2d& o, const BandLine
   const std::ptrdiff_t outerStride = byRows ? static_cast<std::ptrdiff_t>(img.step[0]) : 1;
   const std::uint8_t* base = img.ptr<std::uint8_t>(0);
   const double e = L.exclusion;
-  for (int k = 0; k < outer; ++k) {
+  const int stepK = std::max(1, outerStep);
+  for (int k = 0; k < outer; k += stepK) {
     const double qo = k - oOut;
     const double m0 = (L.c - L.h - nOut * qo) * invNIn, m1 = (L.c + L.h - nOut * qo) * invNIn;
     int lo = static_cast<int>(std::ceil(std::min(m0, m1) + oIn));
@@ -231,7 +133,7 @@ void forEachBandRun(const cv::Mat& img, const Eigen::Vector2d& o, const BandLine
       j0 = std::max(j0, 0);
       j1 = std::min(j1, n - 1);
       if (j0 > j1) return;
-      fn(px + j0 * innerStride, innerStride, j1 - j0 + 1, d0 + j0 * dd, dd, a0 + 0.5 * (j0 + j1) * da, clipped);
+      fn(px + j0 * innerStride, innerStride, j1 - j0 + 1, d0 + j0 * dd, dd, a0 + 0.5 * (j0 + j1) * da, clipped, k);
     };
     const double aEnd = a0 + (n - 1) * da;
     if (e <= 0 || std::min(a0, aEnd) >= e || std::max(a0, aEnd) <= -e) { run(0, n - 1); continue; }
@@ -245,6 +147,54 @@ void forEachBandRun(const cv::Mat& img, const Eigen::Vector2d& o, const BandLine
       run(0, static_cast<int>(std::floor(jp)));
     }
   }
+}
+
+/// The band sums of Method 1 (weight = I(u, v) − background), written for speed. The band is
+/// walked along its outer image lines (rows for a steep line, columns for a flat one); each outer
+/// line meets the band in one contiguous pixel run in which d and a are affine in the pixel index.
+/// A run is summed as integers ΣI, ΣI·r, ΣI·r² (r = index in the run) and converted once:
+/// Σw·d = d_s·Σw + Δd·Σw·r, Σw·d² = d_s²·Σw + 2·d_s·Δd·Σw·r + Δd²·Σw·r² (w = I − bg; exact).
+/// Bins are groups of G = round(binLen·|t_outer|) consecutive outer lines (≈ binLen px along the
+/// line, same pixel count per bin as accumulateBand), split by the side of the intersection
+/// (a < 0 / a > 0); each bin's (ā, d̄) is the exact weighted centroid of its pixels, which is all
+/// the line fit needs. The interval |a| < exclusion is left out. `outerStep` > 1 visits every
+/// outerStep-th outer line only (a cheaper first pass; binLen should grow by the same factor).
+inline void accumulateIntensityBand(const cv::Mat& img, double background, const Eigen::Vector2d& o, const BandLine& L,
+                                    double binLen, std::vector<Bin>& bins, int outerStep = 1) {
+  const bool byRows = std::abs(L.n.x()) >= std::abs(L.n.y());
+  const int outer = byRows ? img.rows : img.cols;
+  const double oOut = byRows ? o.y() : o.x();
+  const double da = byRows ? L.t.x() : L.t.y();
+  const double tOut = std::abs(byRows ? L.t.y() : L.t.x());
+  const int group = std::max(1, static_cast<int>(std::lround(binLen * tOut)));
+  const int kRef = static_cast<int>(std::lround(oOut));
+  const int groupOffset = (outer + group - 1) / group + 1;
+  bins.assign(2 * (2 * groupOffset + 1), Bin{});
+  forEachBandRun(
+      img, o, L,
+      [&](const std::uint8_t* px, std::ptrdiff_t stride, int n, double ds, double dd, double aMid, bool clipped, int k) {
+        std::int64_t s0 = 0, s1 = 0, s2 = 0;
+        for (std::int64_t r = 0; r < n; ++r, px += stride) {
+          const std::int64_t v = *px;
+          s0 += v;
+          s1 += v * r;
+          s2 += v * r * r;
+        }
+        const double m = n;
+        const double w = s0 - background * m;
+        const double wr = s1 - background * (m * (m - 1) / 2);
+        const double wrr = s2 - background * ((m - 1) * m * (2 * m - 1) / 6);
+        const double as = aMid - 0.5 * (m - 1) * da;
+        const int g = (k - kRef) >= 0 ? (k - kRef) / group : -((kRef - k + group - 1) / group);
+        Bin& b = bins[2 * (g + groupOffset) + (aMid > 0 ? 1 : 0)];
+        b.clipped |= clipped;
+        b.w += w;
+        b.wa += as * w + da * wr;
+        b.wd += ds * w + dd * wr;
+        b.wdd += ds * ds * w + 2 * ds * dd * wr + dd * dd * wrr;
+        b.count += n;
+      },
+      outerStep);
 }
 
 /// Matched (maximum-likelihood) position of the line in each bin, the per-bin alternative to the
@@ -282,7 +232,7 @@ inline bool matchedBandPoints(const cv::Mat& img, double background, double read
   m.n.assign(nT, 0.0);
   double* S = m.s.data();
   double* N = m.n.data();
-  forEachBandRun(img, o, L, [&](const std::uint8_t* px, std::ptrdiff_t stride, int n, double d0, double dd, double, bool) {
+  forEachBandRun(img, o, L, [&](const std::uint8_t* px, std::ptrdiff_t stride, int n, double d0, double dd, double, bool, int) {
     double pos = d0 * invQ + K;
     const double dpos = dd * invQ;
     for (int r = 0; r < n; ++r, pos += dpos) {
@@ -333,7 +283,7 @@ inline bool matchedBandPoints(const cv::Mat& img, double background, double read
   const double* U = m.u.data();
   const double* P = m.p.data();
   forEachBandRun(img, o, L, [&](const std::uint8_t* px, std::ptrdiff_t stride, int n, double d0, double dd, double a,
-                                bool clipped) {
+                                bool clipped, int) {
     const int b = static_cast<int>(std::floor(a * invBin)) + off;
     if (b < 0 || b >= static_cast<int>(m.bins.size())) return;
     double pos = d0 * invQ + K;
