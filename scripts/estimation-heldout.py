@@ -80,6 +80,7 @@ def main():
     n = int(sys.argv[sys.argv.index("--n") + 1]) if "--n" in sys.argv else 100
     rng = random.Random(seed)
     setup = os.path.join(SHARED, "data", "estimation", "crosshair", "setup.json")
+    checker_setup = os.path.join(SHARED, "data", "estimation", "checker", "setup.json")  # no dots
     for g in ("crosshair", "checker", "resolution", "rotation", "bad"):
         os.makedirs(os.path.join(out, g), exist_ok=True)
 
@@ -89,7 +90,7 @@ def main():
         if i % 4 == 3:
             add_distractors(rng, png, json.load(open(png[:-4] + ".json")))
     for i in range(max(16, n // 3)):
-        render(mtp, setup, random_pose(rng, "checker"), os.path.join(out, "checker", "checker_%03d.png" % i))
+        render(mtp, checker_setup, random_pose(rng, "checker"), os.path.join(out, "checker", "checker_%03d.png" % i))
     still = random_pose(rng, "crosshair")
     still.update(psf_sigma_px=0.9, gain_dn=450, read_noise_dn=3.0)
     for i in range(100):
@@ -118,10 +119,11 @@ def main():
 
     est = os.path.join(out, "estimates.jsonl")
     with open(est, "w") as f:
-        for g, method in (("crosshair", "crosshair"), ("checker", "checker"), ("resolution", "crosshair"),
-                          ("rotation", "crosshair"), ("bad", "crosshair")):
+        for g, method, s in (("crosshair", "crosshair", setup), ("checker", "checker", checker_setup),
+                             ("resolution", "crosshair", setup), ("rotation", "crosshair", setup),
+                             ("bad", "crosshair", setup)):
             files = sorted(os.path.join(out, g, x) for x in os.listdir(os.path.join(out, g)) if x.endswith(".png"))
-            subprocess.run([mtp, "estimate", "--method", method, "--setup", setup] + files, check=True, stdout=f)
+            subprocess.run([mtp, "estimate", "--method", method, "--setup", s] + files, check=True, stdout=f)
     subprocess.run(["/usr/bin/python3", os.path.join(SHARED, "tools", "score_estimates.py"), out, est], check=True)
 
 
