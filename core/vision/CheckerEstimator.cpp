@@ -17,6 +17,9 @@ namespace {
 
 using namespace detail;
 
+/// Lit-window fraction at 255 above which the edges are treated as clipped (blooming).
+constexpr double kClippedFraction = 0.01;
+
 Result<PoseEstimate> fail(const char* code, std::string message) {
   return Result<PoseEstimate>::fail(code, std::move(message));
 }
@@ -155,6 +158,24 @@ void edgeBand(const cv::Mat& img, const Eigen::Vector2d& o, const Eigen::Vector2
   out.resize(w);
 }
 
+/// Clipping blooms an edge towards its dark side, so the two halves of one checker edge (lit on
+/// opposite sides of the corner) move by ±δ along the normal and the corner stays where it was;
+/// a single straight line through unequal halves would turn that step into an offset at the
+/// corner. Fits d = c + s·a + δ·sign(a) (weights w) and removes δ·sign(a) from the points.
+void removeHalfStep(std::vector<BinPoint>& pts) {
+  Eigen::Matrix3d n = Eigen::Matrix3d::Zero();
+  Eigen::Vector3d r = Eigen::Vector3d::Zero();
+  for (const BinPoint& p : pts) {
+    const Eigen::Vector3d x(1, p.a, p.a < 0 ? -1 : 1);
+    n += p.w * x * x.transpose();
+    r += p.w * p.d * x;
+  }
+  if (std::abs(n.determinant()) < 1e-12 * std::pow(n.trace(), 3)) return;
+  const double delta = n.ldlt().solve(r)[2];
+  if (!std::isfinite(delta)) return;
+  for (BinPoint& p : pts) p.d -= p.a < 0 ? -delta : delta;
+}
+
 /// Improved Method 2 from the coarse corner: (1) which quadrants are lit and which line runs along
 /// the stripes; (2) the LCD pitch and blur from the row texture (CheckerTexture); (3) passes of
 /// texture-free, pixel-phase-free edge points (CheckerEdgeKernel) in bins along both lines and the
@@ -226,6 +247,8 @@ Result<Eigen::Vector2d> refineEdges(const EstimatorConfig& cfg, const cv::Mat& i
   // dots the layout may draw within 5 LCD pixels of it (drawn even when the setup lists none).
   const double exclusion = std::max(std::max(kerA->support(), kerB->support()) + 2, 5.5 * std::max(pX, pY));
 
+  // Clipped lit quadrants: the edge halves bloom apart (removeHalfStep).
+  const bool clipped = tex0.saturatedFraction > kClippedFraction;
   // (3) Edge points and the joint fit, re-centred each pass.
   constexpr double binA = 4.0, binB = 4.0;  // px along the line per edge point
   std::vector<BinPoint> ptsA, ptsB;
@@ -239,6 +262,7 @@ Result<Eigen::Vector2d> refineEdges(const EstimatorConfig& cfg, const cv::Mat& i
     const int outerStep = pass == 0 ? 2 : 1;
     edgeBand(img, x0, tA, tB, *kerA, exclusion, binA, outerStep, ptsA);
     edgeBand(img, x0, tB, -tA, *kerB, exclusion, binB, outerStep, ptsB);
+    if (clipped) removeHalfStep(ptsA), removeHalfStep(ptsB);
     if (ptsA.size() < 6 || ptsB.size() < 6)
       return Result<Eigen::Vector2d>::fail("one_line", "too little of one edge is visible for the fit");
     jf = jointPerpendicularFit(ptsA, ptsB);

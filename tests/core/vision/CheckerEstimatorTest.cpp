@@ -90,6 +90,40 @@ TEST(CheckerEstimator, RecoversRandomRenderedCheckersWithinTolerance) {
   EXPECT_LE(magRms, 0.002);  // M⁻¹ from the row pitch of the texture
 }
 
+TEST(CheckerEstimator, SaturatedCheckersStayOnTheCorner) {
+  // Issue 3 held-out extremes: gain 450–1400 DN (lit quadrants ≈ 0.58·gain, so partly to fully
+  // clipped at 255), blur up to 1.8 px, corner far off-centre (the halves of each edge unequal).
+  // Clipping blooms each edge half towards its dark side by up to ~1 px; before the half-step
+  // removal that put the corner 0.3–0.9 px off (RMS 0.28 px on the held-out set, one refused).
+  std::mt19937 rng(777);
+  std::uniform_real_distribution<double> th(-kPi, kPi), off(-1, 1), mag(0.93, 1.07), blur(0.6, 1.8),
+      gain(450, 1400), noise(2, 5);
+  std::uniform_int_distribution<int> stripe(900, 2700);
+  CheckerEstimator est(checkerConfig());
+  const int n = 10;
+  double se = 0, maxE = 0;
+  for (int i = 0; i < n; ++i) {
+    RenderSettings rs;
+    rs.psfSigmaPx = blur(rng);
+    rs.gainDn = gain(rng);
+    rs.readNoiseDn = noise(rng);
+    const double theta = th(rng), du = 120 * off(rng), dv = 80 * off(rng), m = mag(rng);
+    const CheckerShot shot = renderChecker(theta, du, dv, m, rs, 900 + i, stripe(rng));
+    auto r = est.estimate(shot.frame.gray);
+    ASSERT_TRUE(r.ok()) << "frame " << i << " (gain " << rs.gainDn << "): " << r.error().code << " "
+                        << r.error().message;
+    const double e = std::hypot(r->xPx - shot.frame.xPx, r->yPx - shot.frame.yPx);
+    se += e * e;
+    maxE = std::max(maxE, e);
+  }
+  const double rms = std::sqrt(se / n);
+  std::cout << "saturated checkers: rms " << rms << " px, max " << maxE << " px\n";
+  // What is left is the stripe-weight shift b of the stripe-direction edge, not modelled under
+  // clipping (held-out: 0.11 px RMS, max 0.25 px).
+  EXPECT_LE(rms, 0.22);  // measured 0.16 (0.36 without the half-step removal)
+  EXPECT_LE(maxE, 0.4);   // measured 0.29 (0.65)
+}
+
 TEST(CheckerEstimator, EveryStripePhaseLandsOnTheStripeEdge) {
   // Same pose, the corner on an R, G and B stripe: before the stripe-weight correction the three
   // errors along LCD X were −0.13, −0.13 and +0.27 px.
