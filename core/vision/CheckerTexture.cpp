@@ -235,9 +235,11 @@ CheckerTexture measureCheckerTexture(const cv::Mat& img, const LcdGeometry& lcd,
     out.ok = true;
     return out;
   }
-  // Clipping flattens the brightest stripes; up to half the window clipped the phase of â₁ still
-  // carries the stripe order (held-out frames: 0.3 px → ≤ 0.07 px), beyond that it is refused.
-  if (out.saturatedFraction > 0.5) {
+  // Clipping flattens the brightest stripes; up to ~85 % of the window clipped, the unclipped
+  // pixels' â₁ still gives b to within ~0.1 px (issue-3 saturated held-out, 0.5–0.82 clipped:
+  // 0.12–0.25 px uncorrected → 0.01–0.09 px); beyond that it is refused (b stays uncorrected).
+  // Empirical threshold: b is not modelled under clipping.
+  if (out.saturatedFraction > 0.85) {
     out.why = "lit quadrants are saturated: the stripe texture is clipped";
     return out;
   }

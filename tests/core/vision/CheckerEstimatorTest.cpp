@@ -119,9 +119,9 @@ TEST(CheckerEstimator, SaturatedCheckersStayOnTheCorner) {
   const double rms = std::sqrt(se / n);
   std::cout << "saturated checkers: rms " << rms << " px, max " << maxE << " px\n";
   // What is left is the stripe-weight shift b of the stripe-direction edge, not modelled under
-  // clipping (held-out: 0.11 px RMS, max 0.25 px).
-  EXPECT_LE(rms, 0.22);  // measured 0.16 (0.36 without the half-step removal)
-  EXPECT_LE(maxE, 0.4);   // measured 0.29 (0.65)
+  // clipping beyond 85 % of the lit windows (held-out: 0.088 px RMS, max 0.24 px).
+  EXPECT_LE(rms, 0.18);  // measured 0.13 (0.36 without the half-step removal)
+  EXPECT_LE(maxE, 0.35);  // measured 0.25 (0.65)
 }
 
 TEST(CheckerEstimator, EveryStripePhaseLandsOnTheStripeEdge) {
