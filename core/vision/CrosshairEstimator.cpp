@@ -372,9 +372,10 @@ Result<PoseEstimate> CrosshairEstimator::estimateImproved(const cv::Mat& img, Es
                         std::max(sdA, sdB) > 1.08 * std::min(sdA, sdB);
   if (ex.widthX < ex.widthY) aIsX = !aIsX;
   const double sdX = aIsX ? sdA : sdB, sdY = aIsX ? sdB : sdA;
-  if (sdX > 1.5 * std::max(maxSdX, maxSdY) || sdY > 1.5 * std::max(maxSdX, maxSdY))
-    return fail("line_too_wide", "lines are far wider than the setup allows (σ " + std::to_string(std::max(sdX, sdY)) +
-                                     " px)");
+  const double sdMax = std::max(sdX, sdY);
+  // 1.25: room for noise in the profile's second moment; the blur allowance is already in maxSd.
+  if (sdMax > 1.25 * std::max(maxSdX, maxSdY))
+    return fail("line_too_wide", "lines are far wider than the setup allows (σ " + std::to_string(sdMax) + " px)");
   // Blur estimate from the narrower line: σ² = sd² − w²/12 − 1/12.
   const double blur = std::sqrt(std::max(0.25, sdY * sdY - ex.widthY * ex.widthY / 12 - pix2));
 

@@ -240,6 +240,14 @@ TEST(CrosshairEstimator, BadFramesComeBackWithErrorCodes) {
   cv::line(wide, {0, 200}, {639, 230}, cv::Scalar(250), 40);
   cv::line(wide, {300, 0}, {330, 479}, cv::Scalar(250), 40);
   EXPECT_FALSE(est.estimate(wide).ok());
+  // A real target seen 3–5× magnified against the setup (its stripes and black matrix resolved,
+  // so the thick row breaks into short runs that look like thin lines): still "too wide".
+  for (const double invMag : {1.6, 2.2, 2.6}) {
+    const Shot big = render(-0.42, 10, 5, invMag / CameraModel{}.invMagnification, RenderSettings{}, 31);
+    const auto rb = est.estimate(big.frame.gray);
+    ASSERT_FALSE(rb.ok()) << "M⁻¹ " << invMag;
+    EXPECT_EQ(rb.error().code, "line_too_wide") << "M⁻¹ " << invMag;
+  }
   // Intersection outside the image.
   const Shot out = render(0.3, 400, 0, 1.0, RenderSettings{}, 9);
   auto r = est.estimate(out.frame.gray);
