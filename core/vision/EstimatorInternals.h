@@ -40,54 +40,6 @@ inline bool insideImage(const Eigen::Vector2d& p, int cols, int rows) {
   return p.allFinite() && p.x() >= -0.5 && p.x() <= cols - 0.5 && p.y() >= -0.5 && p.y() <= rows - 0.5;
 }
 
-/// Accumulates weight(u, v, a, d) of the pixels of the band |d| ≤ h into bins of `binLen` along
-/// the line (the 2-D form of eq. 4.10: each bin gives the weighted centroid across the line).
-template <typename WeightFn>
-void accumulateBand(int cols, int rows, const Eigen::Vector2d& o, const BandLine& L, double binLen, double aMax,
-                    std::vector<Bin>& bins, WeightFn&& weight) {
-  const int nb = static_cast<int>(2 * aMax / binLen) + 2;
-  bins.assign(nb, Bin{});
-  const bool byRows = std::abs(L.n.x()) >= std::abs(L.n.y());
-  const int outer = byRows ? rows : cols;
-  const int innerMax = byRows ? cols - 1 : rows - 1;
-  const double nIn = byRows ? L.n.x() : L.n.y();
-  const double nOut = byRows ? L.n.y() : L.n.x();
-  const double oIn = byRows ? o.x() : o.y();
-  const double oOut = byRows ? o.y() : o.x();
-  const double invBin = 1.0 / binLen;
-  for (int k = 0; k < outer; ++k) {
-    const double qo = k - oOut;
-    const double m0 = (L.c - L.h - nOut * qo) / nIn, m1 = (L.c + L.h - nOut * qo) / nIn;
-    int lo = static_cast<int>(std::ceil(std::min(m0, m1) + oIn));
-    int hi = static_cast<int>(std::floor(std::max(m0, m1) + oIn));
-    const bool clipped = lo < 1 || hi > innerMax - 1;
-    lo = std::max(lo, 0);
-    hi = std::min(hi, innerMax);
-    if (lo > hi) continue;
-    // d and a are affine in the inner index: step them instead of recomputing.
-    const double qi0 = lo - oIn;
-    const double qx0 = byRows ? qi0 : qo, qy0 = byRows ? qo : qi0;
-    double d = L.n.x() * qx0 + L.n.y() * qy0 - L.c;
-    double a = L.t.x() * qx0 + L.t.y() * qy0;
-    const double dd = byRows ? L.n.x() : L.n.y(), da = byRows ? L.t.x() : L.t.y();
-    for (int j = lo; j <= hi; ++j, d += dd, a += da) {
-      if (std::abs(d) > L.h) continue;
-      const int bi = static_cast<int>((a + aMax) * invBin);
-      if (bi < 0 || bi >= nb) continue;
-      Bin& b = bins[bi];
-      b.clipped |= clipped;
-      if (std::abs(a) < L.exclusion) continue;
-      const double w = byRows ? weight(j, k) : weight(k, j);
-      const double wd = w * d;
-      b.w += w;
-      b.wa += w * a;
-      b.wd += wd;
-      b.wdd += wd * d;
-      ++b.count;
-    }
-  }
-}
-
 /// Visits the band |d| ≤ h of line L (origin o) run by run: fn(px, stride, n, d0, dd, a, clipped, k) for
 /// the n pixels px[r·stride] (r < n) of one image line with d = d0 + r·dd, at along-line position a
 /// (run centre; runs are ≈ 2h px long across the line); runs are cut at the exclusion |a| < L.exclusion.
@@ -155,7 +107,7 @@ void forEachBandRun(const cv::Mat& img, const Eigen::Vector2d& o, const BandLine
 /// A run is summed as integers ΣI, ΣI·r, ΣI·r² (r = index in the run) and converted once:
 /// Σw·d = d_s·Σw + Δd·Σw·r, Σw·d² = d_s²·Σw + 2·d_s·Δd·Σw·r + Δd²·Σw·r² (w = I − bg; exact).
 /// Bins are groups of G = round(binLen·|t_outer|) consecutive outer lines (≈ binLen px along the
-/// line, same pixel count per bin as accumulateBand), split by the side of the intersection
+/// line, same pixel count per bin as a per-pixel walk), split by the side of the intersection
 /// (a < 0 / a > 0); each bin's (ā, d̄) is the exact weighted centroid of its pixels, which is all
 /// the line fit needs. The interval |a| < exclusion is left out. `outerStep` > 1 visits every
 /// outerStep-th outer line only (a cheaper first pass; binLen should grow by the same factor).

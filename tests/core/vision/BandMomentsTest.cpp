@@ -11,6 +11,57 @@
 namespace mtp {
 namespace {
 
+using detail::Bin;
+using detail::BandLine;
+
+/// Reference, one pixel at a time: accumulates weight(u, v, a, d) of the pixels of the band |d| ≤ h into bins of `binLen` along
+/// the line (the 2-D form of eq. 4.10: each bin gives the weighted centroid across the line).
+template <typename WeightFn>
+void accumulateBand(int cols, int rows, const Eigen::Vector2d& o, const BandLine& L, double binLen, double aMax,
+                    std::vector<Bin>& bins, WeightFn&& weight) {
+  const int nb = static_cast<int>(2 * aMax / binLen) + 2;
+  bins.assign(nb, Bin{});
+  const bool byRows = std::abs(L.n.x()) >= std::abs(L.n.y());
+  const int outer = byRows ? rows : cols;
+  const int innerMax = byRows ? cols - 1 : rows - 1;
+  const double nIn = byRows ? L.n.x() : L.n.y();
+  const double nOut = byRows ? L.n.y() : L.n.x();
+  const double oIn = byRows ? o.x() : o.y();
+  const double oOut = byRows ? o.y() : o.x();
+  const double invBin = 1.0 / binLen;
+  for (int k = 0; k < outer; ++k) {
+    const double qo = k - oOut;
+    const double m0 = (L.c - L.h - nOut * qo) / nIn, m1 = (L.c + L.h - nOut * qo) / nIn;
+    int lo = static_cast<int>(std::ceil(std::min(m0, m1) + oIn));
+    int hi = static_cast<int>(std::floor(std::max(m0, m1) + oIn));
+    const bool clipped = lo < 1 || hi > innerMax - 1;
+    lo = std::max(lo, 0);
+    hi = std::min(hi, innerMax);
+    if (lo > hi) continue;
+    // d and a are affine in the inner index: step them instead of recomputing.
+    const double qi0 = lo - oIn;
+    const double qx0 = byRows ? qi0 : qo, qy0 = byRows ? qo : qi0;
+    double d = L.n.x() * qx0 + L.n.y() * qy0 - L.c;
+    double a = L.t.x() * qx0 + L.t.y() * qy0;
+    const double dd = byRows ? L.n.x() : L.n.y(), da = byRows ? L.t.x() : L.t.y();
+    for (int j = lo; j <= hi; ++j, d += dd, a += da) {
+      if (std::abs(d) > L.h) continue;
+      const int bi = static_cast<int>((a + aMax) * invBin);
+      if (bi < 0 || bi >= nb) continue;
+      Bin& b = bins[bi];
+      b.clipped |= clipped;
+      if (std::abs(a) < L.exclusion) continue;
+      const double w = byRows ? weight(j, k) : weight(k, j);
+      const double wd = w * d;
+      b.w += w;
+      b.wa += w * a;
+      b.wd += wd;
+      b.wdd += wd * d;
+      ++b.count;
+    }
+  }
+}
+
 struct Totals {
   double w = 0, wa = 0, wd = 0, wdd = 0;
   long count = 0;
@@ -41,7 +92,7 @@ TEST(BandMoments, RunSumsEqualThePerPixelSums) {
         const Eigen::Vector2d t(std::cos(theta), std::sin(theta)), n(-t.y(), t.x());
         const detail::BandLine L{t, n, c, 4.3, exclusion};
         std::vector<detail::Bin> ref, fast;
-        detail::accumulateBand(img.cols, img.rows, o, L, 4.0, std::hypot(img.cols, img.rows) + 2, ref,
+        accumulateBand(img.cols, img.rows, o, L, 4.0, std::hypot(img.cols, img.rows) + 2, ref,
                                [&](int u, int v) { return img.ptr<std::uint8_t>(v)[u] - bg; });
         detail::accumulateIntensityBand(img, bg, o, L, 4.0, fast);
         const Totals a = totals(ref), b = totals(fast);
