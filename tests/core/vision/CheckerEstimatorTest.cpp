@@ -1,5 +1,6 @@
 // Method 2 (checker) on frames of the project's SyntheticCamera with seeded random poses (every
 // stripe phase, both polarities, M⁻¹ ±10 %, heavier blur), and on ../shared/data/estimation.
+#include "CommonBadFrames.h"
 #include "mtp/vision/CheckerEstimator.h"
 
 #include <gtest/gtest.h>
@@ -150,14 +151,7 @@ TEST(CheckerEstimator, DissertationMethodIsSelectable) {
 
 TEST(CheckerEstimator, BadFramesComeBackWithErrorCodes) {
   CheckerEstimator est(checkerConfig());
-  EXPECT_EQ(est.estimate(cv::Mat()).error().code, "bad_format");
-  EXPECT_EQ(est.estimate(cv::Mat(480, 640, CV_16UC1, cv::Scalar(0))).error().code, "bad_format");
-  EXPECT_EQ(est.estimate(cv::Mat(16, 16, CV_8UC1, cv::Scalar(0))).error().code, "too_small");
-  EXPECT_EQ(est.estimate(cv::Mat(480, 640, CV_8UC1, cv::Scalar(5))).error().code, "no_target");
-  EXPECT_EQ(est.estimate(cv::Mat(480, 640, CV_8UC1, cv::Scalar(255))).error().code, "saturated");
-  cv::Mat noise(480, 640, CV_8UC1);
-  cv::randu(noise, 0, 256);
-  EXPECT_FALSE(est.estimate(noise).ok());
+  expectCommonBadFramesRefused(est);
   // One edge only (a half-plane).
   cv::Mat half(480, 640, CV_8UC1, cv::Scalar(5));
   half(cv::Rect(0, 0, 320, 480)).setTo(200);

@@ -1,5 +1,6 @@
 // Method 1 on frames of the project's SyntheticCamera (same photometry as the shared data set's
 // renderer) with seeded random poses, and on ../shared/data/estimation.
+#include "CommonBadFrames.h"
 #include "mtp/vision/CrosshairEstimator.h"
 
 #include <gtest/gtest.h>
@@ -223,14 +224,7 @@ TEST(CrosshairEstimator, DisplacementSeriesFollowsStripeAndRowSteps) {
 
 TEST(CrosshairEstimator, BadFramesComeBackWithErrorCodes) {
   CrosshairEstimator est(EstimatorConfig{});
-  EXPECT_EQ(est.estimate(cv::Mat()).error().code, "bad_format");
-  EXPECT_EQ(est.estimate(cv::Mat(480, 640, CV_16UC1, cv::Scalar(0))).error().code, "bad_format");
-  EXPECT_EQ(est.estimate(cv::Mat(16, 16, CV_8UC1, cv::Scalar(0))).error().code, "too_small");
-  EXPECT_EQ(est.estimate(cv::Mat(480, 640, CV_8UC1, cv::Scalar(5))).error().code, "no_target");
-  EXPECT_EQ(est.estimate(cv::Mat(480, 640, CV_8UC1, cv::Scalar(255))).error().code, "saturated");
-  cv::Mat noise(480, 640, CV_8UC1);
-  cv::randu(noise, 0, 256);
-  EXPECT_FALSE(est.estimate(noise).ok());
+  expectCommonBadFramesRefused(est);
   // One line only.
   cv::Mat one(480, 640, CV_8UC1, cv::Scalar(5));
   cv::line(one, {300, 0}, {340, 479}, cv::Scalar(250), 2);
