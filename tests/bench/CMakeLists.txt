@@ -11,4 +11,4 @@ endforeach()
 target_link_libraries(mtp-bench PRIVATE ${MTP_BENCH_LIBS} benchmark::benchmark benchmark::benchmark_main)
 target_compile_definitions(mtp-bench PRIVATE MTP_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 mtp_target_defaults(mtp-bench)
-install(TARGETS mtp-bench RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+# Not installed: a development tool, run from the build tree (keeps libbenchmark out of the .deb).
