@@ -512,11 +512,6 @@ Result<std::unique_ptr<LoopCore>> LoopCore::create(const Setup& setup, const Run
   std::unique_ptr<LoopCore> core(new LoopCore());
   Impl& m = *core->impl_;
   m.setup = setup;
-  // The default code layout starts the X code two pixels right of the vertical line, close enough
-  // to pull the cross-hairs estimate by up to ≈ 14 µm in rendered frames; four pixels keep it clear
-  // (measured: max frame error 13.6 → 1.7 µm). A profile that sets its own layout is kept.
-  if (config.protocol == CommandProtocol::DigitalCode && m.setup.target.offsetCode.xStartDx == OffsetCodeLayout{}.xStartDx)
-    m.setup.target.offsetCode.xStartDx = 4;
   m.cfg = config;
   m.inlineVision = inlineVision;
   m.dt = 1.0 / config.controlHz;

@@ -54,8 +54,7 @@ void BM_VisionRenderFrame(benchmark::State& state) {
   mtp::RunConfig cfg = benchConfig(mtp::VisionMode::Render);
   cfg.protocol = state.range(0) ? mtp::CommandProtocol::DigitalCode : mtp::CommandProtocol::Hybrid;
   mtp::TargetPlacement start{3 * 640 + 1, 512, 0, 0};
-  mtp::Setup setup = mtp::defaultSetup();
-  if (state.range(0)) setup.target.offsetCode.xStartDx = 4;
+  const mtp::Setup setup = mtp::defaultSetup();
   mtp::VisionWorker worker(setup, cfg, start);
   mtp::FrameJob job;
   job.shown.placement = start;

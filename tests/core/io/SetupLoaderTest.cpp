@@ -137,9 +137,9 @@ TEST(SetupLoader, ReadsTheOffsetCodeLayout) {
   // Round trip through toJson, and a partial object keeps the other defaults.
   EXPECT_EQ(parseSetup(toJson(s)).target.offsetCode, c);
   d = validDoc();
-  d["target"]["offset_code"] = {{"x_start_dx", 4}};
+  d["target"]["offset_code"] = {{"x_start_dx", 6}};
   OffsetCodeLayout expected;
-  expected.xStartDx = 4;
+  expected.xStartDx = 6;
   EXPECT_EQ(parseSetup(d).target.offsetCode, expected);
   EXPECT_EQ(parseSetup(toJson(parseSetup(d))).target.offsetCode, expected);
 }

@@ -24,8 +24,10 @@
 //              column c0+yStartDx-1, all 3 of c0+yStartDx, left stripe of c0+yStartDx+1)
 //      bit j   pixel (c0+yStartDx, r0+yStartDy+1+j), stripes 0, 1, 2 (physical left to right)
 //              (j = 0 … yWordBits-1 word bits MSB first, j = yWordBits parity)
-//  Defaults (xStartDx, xStartDy) = (2, -7): X code in columns 2…8, rows -9…-5 (top right, clear of
-//  the vertical line, the horizontal line and the dots at (±3, -3)); (yStartDx, yStartDy) = (-7, 2):
+//  Defaults (xStartDx, xStartDy) = (4, -7): X code in columns 4…10, rows -9…-5 (top right, clear of
+//  the vertical line, the horizontal line and the dots at (±3, -3); at 2 the start marker sat close
+//  enough to the vertical line to pull the cross-hairs estimate by up to ≈ 14 µm in rendered
+//  frames, at 4 the largest frame error is 1.7 µm); (yStartDx, yStartDy) = (-7, 2):
 //  Y code in columns -8…-6, rows 2…10 (bottom left, clear of the dot at (-4, 4)).
 //
 //  Quantisation (Table 6.1): code n stands for an offset of n·stepUm, stepUm = 3 µm (Table 6.1
@@ -44,7 +46,7 @@ namespace mtp {
 /// Where and how the offset code is drawn (see the header comment for the cell layout).
 struct OffsetCodeLayout {
   bool enabled = false;   ///< draw the code with the target
-  int xStartDx = 2;       ///< X code start column, LCD pixels from the intersection pixel
+  int xStartDx = 4;       ///< X code start column, LCD pixels from the intersection pixel
   int xStartDy = -7;      ///< X code centre row
   int yStartDx = -7;      ///< Y code column
   int yStartDy = 2;       ///< Y code start row
