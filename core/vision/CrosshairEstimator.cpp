@@ -14,6 +14,7 @@
 #include "mtp/vision/PerpendicularLineFit.h"
 #include "mtp/vision/ReferenceDots.h"
 #include "EstimatorInternals.h"
+#include "MatchedBandProfile.h"
 
 namespace mtp {
 namespace {
@@ -28,6 +29,17 @@ constexpr double kBandMarginPx = 0.5;
 // the tails, so the wider band only adds the outer edge pixels' information (6σ Y 0.297 → 0.288 µm
 // over 400 frames; more than 1 px adds nothing).
 constexpr double kMatchedBandExtraPx = 1.0;
+// The matched pass takes over from the centroid passes once a centroid pass moved the lines by
+// less than this (the remaining error is a fraction of that step; the matched step's own error
+// from a start ε off is O(ε³/σ²), see matchedStep).
+constexpr double kMatchedStartPx = 0.05;
+constexpr double kMatchedStartRad = 1e-4;
+// Centroid passes that only lead the matched pass there read every kMatchedLeadStep-th image
+// line (their noise, ~0.01 px, is far inside kMatchedStartPx; 6σ unchanged over 1600 frames),
+// and the matched pass measures its profile μ on every kMatchedProfileStep-th line (μ is averaged
+// over the whole band; 6σ X 0.3129 → 0.3137 µm over 1600 frames, −10 % of the frame's work).
+constexpr int kMatchedLeadStep = 4;
+constexpr int kMatchedProfileStep = 2;
 // Image-line subsampling of the first (wide) refinement pass.
 constexpr int kFirstPassStep = 4;
 
@@ -277,7 +289,37 @@ Result<PoseEstimate> CrosshairEstimator::estimateImproved(const cv::Mat& img, Es
   bool converged = false;
   JointFit jf;
   const double bg = f.stats.background;
-  for (int pass = firstPass; pass < firstPass + std::max(1, opt.refinePasses); ++pass) {
+  // Matched per-bin positions (MatchedBandProfile) on bands 1 px wider than the centroid's, then
+  // the same joint fit on the ML bin points. It replaces the centroid passes once those are
+  // within kMatchedStartPx / kMatchedStartRad of the lines. From a line ε off, the profile
+  // symmetrised about the current line is μ + ε²μ''/2 (even) and the data's odd part is −εμ' +
+  // O(ε³), so the one Gauss-Newton step returns ε(1 + O(ε²/σ²)). False (the estimate unchanged):
+  // the band does not sample the profile finely, or the step is implausibly large.
+  const double readVar = std::max(1.0, f.stats.noise * f.stats.noise);
+  MatchedBandProfile profA, profB;
+  std::vector<BinPoint> mA, mB;
+  auto matchedStep = [&]() {
+    const Eigen::Vector2d tA(std::cos(theta), std::sin(theta)), tB(-tA.y(), tA.x());
+    const double mhA = std::min(h0, hA + kMatchedBandExtraPx), mhB = std::min(h0, hB + kMatchedBandExtraPx);
+    BandLine la{tA, tB, 0, mhA, mhB + 1.5}, lb{tB, -tA, 0, mhB, mhA + 1.5};
+    if (mhA >= ex.dotClearance) la.exclusion = std::max(la.exclusion, ex.dotRegion);
+    if (mhB >= ex.dotClearance) lb.exclusion = std::max(lb.exclusion, ex.dotRegion);
+    if (!profA.binPoints(img, bg, readVar, opt.shotNoiseDnPerDn, x0, la, binLen, mA, kMatchedProfileStep) ||
+        !profB.binPoints(img, bg, readVar, opt.shotNoiseDnPerDn, x0, lb, binLen, mB, kMatchedProfileStep) || mA.size() < 6 || mB.size() < 6)
+      return false;
+    const JointFit mf = jointPerpendicularFit(mA, mB);
+    if (!mf.ok || std::abs(mf.sol[0]) > 0.2 || std::abs(mf.sol[1]) > 0.2 || std::abs(mf.sol[2]) > 1e-3) return false;
+    theta += mf.sol[2];
+    const Eigen::Vector2d nA(-std::sin(theta), std::cos(theta)), nB(-std::cos(theta), -std::sin(theta));
+    x0 += mf.sol[0] * nA + mf.sol[1] * nB;
+    jf = mf;
+    ptsA.swap(mA);
+    ptsB.swap(mB);
+    return true;
+  };
+  bool matchedTried = !opt.matchedProfile;
+  int passEnd = firstPass + std::max(1, opt.refinePasses);
+  for (int pass = firstPass; pass < passEnd; ++pass) {
     passes = pass + 1 - firstPass;
     const Eigen::Vector2d tA(std::cos(theta), std::sin(theta)), tB(-tA.y(), tA.x());
     BandLine la{tA, tB, 0, hA, hB + 1.5}, lb{tB, -tA, 0, hB, hA + 1.5};
@@ -285,9 +327,11 @@ Result<PoseEstimate> CrosshairEstimator::estimateImproved(const cv::Mat& img, Es
     if (hB >= ex.dotClearance) lb.exclusion = std::max(lb.exclusion, ex.dotRegion);
     // Pass 0 (wide band, only a first correction and the profile widths) reads every
     // kFirstPassStep-th image line with bins that much longer: same pixels per bin, a fraction of
-    // the cost. The later passes, which make the estimate, read every pixel of their bands.
+    // the cost; so do the passes that lead the matched pass (kMatchedLeadStep). Passes that make
+    // the estimate (centroid only, or the matched pass refused) read every pixel of their bands.
     BandSums sa, sb;
-    for (int step = pass == 0 ? kFirstPassStep : 1;; step = 1) {
+    const int leadStep = matchedTried ? 1 : kMatchedLeadStep;
+    for (int step = pass == 0 ? kFirstPassStep : leadStep;; step = 1) {
       const double bl = binLen * step;
       accumulateIntensityBand(img, bg, x0, la, bl, binsA, step);
       accumulateIntensityBand(img, bg, x0, lb, bl, binsB, step);
@@ -325,35 +369,19 @@ Result<PoseEstimate> CrosshairEstimator::estimateImproved(const cv::Mat& img, Es
       hB = nextHB;
     }
     converged = std::abs(delta) < 1e-5 && std::abs(jf.sol[0]) < 2e-3 && std::abs(jf.sol[1]) < 2e-3;
+    const bool nearLines = std::abs(delta) < kMatchedStartRad && std::abs(jf.sol[0]) < kMatchedStartPx &&
+                           std::abs(jf.sol[1]) < kMatchedStartPx;
+    if (!matchedTried && pass >= 1 && nearLines) {
+      matchedTried = true;
+      if (matchedStep()) {
+        converged = true;
+        break;
+      }
+      passEnd += 2;  // the centroid finishes instead: two more (full) passes for the subsampled lead
+    }
     if (converged && pass >= 1) break;
   }
   if (tracked && !converged) return cold();
-  // Matched per-bin positions on the converged bands (see matchedBandPoints): the same joint fit
-  // on ML bin points. Any failure keeps the centroid estimate.
-  if (opt.matchedProfile) {
-    const double readVar = std::max(1.0, f.stats.noise * f.stats.noise);
-    MatchedScratch scratch;
-    for (int mp = 0; mp < opt.matchedPasses; ++mp) {
-      const Eigen::Vector2d tA(std::cos(theta), std::sin(theta)), tB(-tA.y(), tA.x());
-      const double mhA = std::min(h0, hA + kMatchedBandExtraPx), mhB = std::min(h0, hB + kMatchedBandExtraPx);
-      BandLine la{tA, tB, 0, mhA, mhB + 1.5}, lb{tB, -tA, 0, mhB, mhA + 1.5};
-      if (mhA >= ex.dotClearance) la.exclusion = std::max(la.exclusion, ex.dotRegion);
-      if (mhB >= ex.dotClearance) lb.exclusion = std::max(lb.exclusion, ex.dotRegion);
-      std::vector<BinPoint> mA, mB;
-      if (!matchedBandPoints(img, bg, readVar, opt.shotNoiseDnPerDn, x0, la, binLen, mA, scratch) ||
-          !matchedBandPoints(img, bg, readVar, opt.shotNoiseDnPerDn, x0, lb, binLen, mB, scratch) ||
-          mA.size() < 6 || mB.size() < 6)
-        break;
-      const JointFit mf = jointPerpendicularFit(mA, mB);
-      if (!mf.ok || std::abs(mf.sol[0]) > 0.2 || std::abs(mf.sol[1]) > 0.2 || std::abs(mf.sol[2]) > 1e-3) break;
-      theta += mf.sol[2];
-      const Eigen::Vector2d nA(-std::sin(theta), std::cos(theta)), nB(-std::cos(theta), -std::sin(theta));
-      x0 += mf.sol[0] * nA + mf.sol[1] * nB;
-      jf = mf;
-      ptsA = std::move(mA);
-      ptsB = std::move(mB);
-    }
-  }
   track_ = Track{x0, theta, nextHA, nextHB};
   const std::vector<char>& keepA = jf.keepA;
   const std::vector<char>& keepB = jf.keepB;

@@ -40,6 +40,17 @@ inline bool insideImage(const Eigen::Vector2d& p, int cols, int rows) {
   return p.allFinite() && p.x() >= -0.5 && p.x() <= cols - 0.5 && p.y() >= -0.5 && p.y() <= rows - 0.5;
 }
 
+/// ⌊x⌋ and ⌈x⌉ for |x| < 2³¹ without a libm call (x86-64's baseline has no roundsd): the band
+/// walk needs four per image line.
+inline int floorToInt(double x) {
+  const int i = static_cast<int>(x);
+  return i - (x < i ? 1 : 0);
+}
+inline int ceilToInt(double x) {
+  const int i = static_cast<int>(x);
+  return i + (x > i ? 1 : 0);
+}
+
 /// Visits the band |d| ≤ h of line L (origin o) run by run: fn(px, stride, n, d0, dd, a, clipped, k) for
 /// the n pixels px[r·stride] (r < n) of one image line with d = d0 + r·dd, at along-line position a
 /// (run centre; runs are ≈ 2h px long across the line); runs are cut at the exclusion |a| < L.exclusion.
@@ -65,8 +76,8 @@ void forEachBandRun(const cv::Mat& img, const Eigen::Vector2d& o, const BandLine
   for (int k = 0; k < outer; k += stepK) {
     const double qo = k - oOut;
     const double m0 = (L.c - L.h - nOut * qo) * invNIn, m1 = (L.c + L.h - nOut * qo) * invNIn;
-    int lo = static_cast<int>(std::ceil(std::min(m0, m1) + oIn));
-    int hi = static_cast<int>(std::floor(std::max(m0, m1) + oIn));
+    int lo = ceilToInt(std::min(m0, m1) + oIn);
+    int hi = floorToInt(std::max(m0, m1) + oIn);
     const bool clipped = lo < 1 || hi > innerMax - 1;
     lo = std::max(lo, 0);
     hi = std::min(hi, innerMax);
@@ -90,13 +101,15 @@ void forEachBandRun(const cv::Mat& img, const Eigen::Vector2d& o, const BandLine
     const double aEnd = a0 + (n - 1) * da;
     if (e <= 0 || std::min(a0, aEnd) >= e || std::max(a0, aEnd) <= -e) { run(0, n - 1); continue; }
     if (da == 0) continue;
-    const double jm = (-e - a0) / da, jp = (e - a0) / da;
+    // The run's indices on either side of the exclusion (clamped: a tiny da puts them far out).
+    const double jm = std::clamp((-e - a0) / da, -1.0, static_cast<double>(n)),
+                 jp = std::clamp((e - a0) / da, -1.0, static_cast<double>(n));
     if (da > 0) {
-      run(0, static_cast<int>(std::floor(jm)));
-      run(static_cast<int>(std::ceil(jp)), n - 1);
+      run(0, floorToInt(jm));
+      run(ceilToInt(jp), n - 1);
     } else {
-      run(static_cast<int>(std::ceil(jm)), n - 1);
-      run(0, static_cast<int>(std::floor(jp)));
+      run(ceilToInt(jm), n - 1);
+      run(0, floorToInt(jp));
     }
   }
 }
@@ -147,128 +160,6 @@ inline void accumulateIntensityBand(const cv::Mat& img, double background, const
         b.count += n;
       },
       outerStep);
-}
-
-/// Matched (maximum-likelihood) position of the line in each bin, the per-bin alternative to the
-/// band centroid. Model: every pixel of the line sees the same symmetric cross profile
-/// μ(d − s) above the background, with variance v(d) = σ_read² + κ·μ(d) (read + shot noise).
-/// μ is measured on the frame itself: the mean intensity against d over the whole band (tent-
-/// splatted on a grid of q = 1/8 px), symmetrised about d = 0 (the current line) so that it carries
-/// no position of its own; it includes blur, pixel integration and clipping at 255 (saturated
-/// parts of μ get no weight: a clipped pixel says nothing about s). One Gauss-Newton step of the
-/// weighted least squares Σ (I − bg − μ(d − s))² / v from s = 0 gives per bin
-///   s = −Σ (I − bg − μ)·μ'/v / Σ μ'²/v,     Var s = 1 / Σ μ'²/v (the Cramér-Rao bound, eq. of
-/// the Fisher information Σ (∂μ_i/∂s)² / v_i),
-/// which is the bin point d̄ = s with weight 1/Var s; ā is the μ'²/v-weighted mean along the line.
-/// Iterated through the joint fit, the fixed point is the ML line (s → 0). Returns false when the
-/// band's pixels do not cover the d grid (a line within ~1e-3 rad of a pixel axis samples only a few
-/// sub-pixel phases): the caller keeps the centroid.
-struct MatchedScratch {
-  std::vector<double> s, n, mu, u, p;
-  struct MBin {
-    double num = 0, den = 0, pa = 0;
-    int count = 0;
-    bool clipped = false;
-  };
-  std::vector<MBin> bins;
-};
-
-inline bool matchedBandPoints(const cv::Mat& img, double background, double readVar, double shotDnPerDn,
-                              const Eigen::Vector2d& o, const BandLine& L, double binLen, std::vector<BinPoint>& out,
-                              MatchedScratch& m) {
-  out.clear();
-  constexpr double q = 0.125, invQ = 1.0 / q;
-  const int K = static_cast<int>(std::ceil(L.h * invQ)) + 2;
-  const int nT = 2 * K + 1;
-  m.s.assign(nT, 0.0);
-  m.n.assign(nT, 0.0);
-  double* S = m.s.data();
-  double* N = m.n.data();
-  forEachBandRun(img, o, L, [&](const std::uint8_t* px, std::ptrdiff_t stride, int n, double d0, double dd, double, bool, int) {
-    double pos = d0 * invQ + K;
-    const double dpos = dd * invQ;
-    for (int r = 0; r < n; ++r, pos += dpos) {
-      const int i = static_cast<int>(pos);
-      const double f = pos - i, v = px[r * stride];
-      S[i] += v - f * v;
-      N[i] += 1 - f;
-      S[i + 1] += f * v;
-      N[i + 1] += f;
-    }
-  });
-  // Coverage: every grid node inside |d| ≤ h − 0.5 must have support from both sides' pixels.
-  const int inner = static_cast<int>(std::floor((L.h - 0.5) * invQ));
-  for (int k = K - inner; k <= K + inner; ++k)
-    if (m.n[k] < 2.0) return false;
-  // Symmetrised mean profile above the background; nodes without support on either side: none.
-  m.mu.assign(nT, std::numeric_limits<double>::quiet_NaN());
-  for (int k = 0; k < nT; ++k) {
-    const int r = nT - 1 - k;
-    const double w = m.n[k] + m.n[r];
-    if (m.n[k] < 0.5 || m.n[r] < 0.5) continue;
-    m.mu[k] = (m.s[k] + m.s[r]) / w - background;
-  }
-  // Light smoothing ([1 2 1]/4) against the profile's own noise, then μ' by central differences.
-  std::vector<double>& sm = m.s;  // reuse
-  for (int k = 0; k < nT; ++k) {
-    if (k == 0 || k == nT - 1 || !std::isfinite(m.mu[k - 1]) || !std::isfinite(m.mu[k + 1])) { sm[k] = m.mu[k]; continue; }
-    sm[k] = 0.25 * (m.mu[k - 1] + 2 * m.mu[k] + m.mu[k + 1]);
-  }
-  m.mu = sm;
-  m.u.assign(nT, 0.0);
-  m.p.assign(nT, 0.0);
-  for (int k = 1; k + 1 < nT; ++k) {
-    if (!std::isfinite(m.mu[k - 1]) || !std::isfinite(m.mu[k + 1]) || !std::isfinite(m.mu[k])) continue;
-    if (m.mu[k] + background > 250) continue;  // clipped part of the profile
-    const double der = (m.mu[k + 1] - m.mu[k - 1]) * (0.5 * invQ);
-    const double var = readVar + shotDnPerDn * std::max(0.0, m.mu[k]);
-    m.u[k] = der / var;
-    m.p[k] = der * der / var;
-  }
-  for (int k = 0; k < nT; ++k)
-    if (!std::isfinite(m.mu[k])) m.mu[k] = 0;
-  const int diag = img.cols + img.rows;
-  const int off = static_cast<int>(diag / binLen) + 2;
-  m.bins.assign(2 * off + 1, MatchedScratch::MBin{});
-  const double invBin = 1.0 / binLen;
-  const double* MU = m.mu.data();
-  const double* U = m.u.data();
-  const double* P = m.p.data();
-  forEachBandRun(img, o, L, [&](const std::uint8_t* px, std::ptrdiff_t stride, int n, double d0, double dd, double a,
-                                bool clipped, int) {
-    const int b = static_cast<int>(std::floor(a * invBin)) + off;
-    if (b < 0 || b >= static_cast<int>(m.bins.size())) return;
-    double pos = d0 * invQ + K;
-    const double dpos = dd * invQ;
-    double num = 0, den = 0;
-    for (int r = 0; r < n; ++r, pos += dpos) {
-      const int i = static_cast<int>(pos);
-      const double f = pos - i, g = 1 - f;
-      const double mu = g * MU[i] + f * MU[i + 1];
-      const double u = g * U[i] + f * U[i + 1];
-      num += (px[r * stride] - background - mu) * u;
-      den += g * P[i] + f * P[i + 1];
-    }
-    auto& B = m.bins[b];
-    B.num += num;
-    B.den += den;
-    B.pa += den * a;
-    B.count += n;
-    B.clipped |= clipped;
-  });
-  std::vector<double> dens;
-  dens.reserve(m.bins.size());
-  const double expect = 2 * L.h * binLen;
-  for (const auto& B : m.bins)
-    if (!B.clipped && B.count >= 0.6 * expect && B.den > 0) dens.push_back(B.den);
-  if (dens.empty()) return true;
-  std::nth_element(dens.begin(), dens.begin() + dens.size() / 2, dens.end());
-  const double med = dens[dens.size() / 2];
-  for (const auto& B : m.bins) {
-    if (B.clipped || B.count < 0.6 * expect || !(B.den > 0.25 * med)) continue;
-    out.push_back({B.pa / B.den, -B.num / B.den, B.den});
-  }
-  return true;
 }
 
 /// Sums over the accepted bins (for the profile width).

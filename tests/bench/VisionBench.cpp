@@ -40,6 +40,20 @@ void BM_CrosshairEstimate640x480(benchmark::State& state) {
 }
 BENCHMARK(BM_CrosshairEstimate640x480)->Arg(0)->Arg(1)->ArgName("dissertation")->Unit(benchmark::kMicrosecond);
 
+// Method 1 with the matched line profile (EstimatorOptions::matchedProfile, opt-in).
+void BM_CrosshairEstimateMatched640x480(benchmark::State& state) {
+  const cv::Mat frame = renderFrame(mtp::TargetPattern::Crosshair);
+  mtp::EstimatorConfig cfg;
+  cfg.options.matchedProfile = true;
+  mtp::CrosshairEstimator est(cfg);
+  for (auto _ : state) {
+    auto r = est.estimate(frame);
+    benchmark::DoNotOptimize(r);
+    if (!r.ok()) state.SkipWithError(r.error().message.c_str());
+  }
+}
+BENCHMARK(BM_CrosshairEstimateMatched640x480)->Unit(benchmark::kMicrosecond);
+
 // Closed loop: ROI tracking from the previous frame's estimate (EstimatorOptions::trackRoi); the
 // first, untimed call primes it. BM_CrosshairEstimate640x480 above is the cold single-frame time.
 void BM_CrosshairEstimateTracked640x480(benchmark::State& state) {

@@ -137,12 +137,12 @@ TEST(CrosshairEstimator, DotsGiveAbsoluteThetaAndMagnification) {
 }
 
 TEST(CrosshairEstimator, StaticResolutionSixSigmaOverHundredFrames) {
-  CrosshairEstimator est(EstimatorConfig{});
   EstimatorConfig mc;
   mc.options.matchedProfile = true;
-  CrosshairEstimator matched(mc);
-  std::vector<Eigen::Vector2d> lcd, lcdM;
-  std::vector<double> th, thM;
+  CrosshairEstimator est(mc);
+  CrosshairEstimator centroid(EstimatorConfig{});
+  std::vector<Eigen::Vector2d> lcd, lcdC;
+  std::vector<double> th, thC;
   const double s = CameraModel{}.umPerPx();
   for (int i = 0; i < 100; ++i) {
     const Shot sh = render(0.012, 3.3, -2.1, 1.0, RenderSettings{}, 500 + i);
@@ -150,10 +150,10 @@ TEST(CrosshairEstimator, StaticResolutionSixSigmaOverHundredFrames) {
     ASSERT_TRUE(r.ok());
     lcd.push_back(rotation(-sh.frame.thetaRad) * Eigen::Vector2d(r->xPx, r->yPx) * s);
     th.push_back(r->thetaRad);
-    auto rm = matched.estimate(sh.frame.gray);
-    ASSERT_TRUE(rm.ok());
-    lcdM.push_back(rotation(-sh.frame.thetaRad) * Eigen::Vector2d(rm->xPx, rm->yPx) * s);
-    thM.push_back(rm->thetaRad);
+    auto rc = centroid.estimate(sh.frame.gray);
+    ASSERT_TRUE(rc.ok());
+    lcdC.push_back(rotation(-sh.frame.thetaRad) * Eigen::Vector2d(rc->xPx, rc->yPx) * s);
+    thC.push_back(rc->thetaRad);
   }
   auto sd = [](const std::vector<double>& v) {
     double m = 0, q = 0;
@@ -162,27 +162,27 @@ TEST(CrosshairEstimator, StaticResolutionSixSigmaOverHundredFrames) {
     for (double x : v) q += (x - m) * (x - m);
     return std::sqrt(q / (v.size() - 1));
   };
-  std::vector<double> xs, ys, xm, ym;
+  std::vector<double> xs, ys, xc, yc;
   for (auto& p : lcd) { xs.push_back(p.x()); ys.push_back(p.y()); }
-  for (auto& p : lcdM) { xm.push_back(p.x()); ym.push_back(p.y()); }
+  for (auto& p : lcdC) { xc.push_back(p.x()); yc.push_back(p.y()); }
   const double rx = 6 * sd(xs), ry = 6 * sd(ys), rt = 6 * sd(th);
-  const double rxM = 6 * sd(xm), ryM = 6 * sd(ym), rtM = 6 * sd(thM);
-  std::cout << "static resolution 6σ: x " << rx << " µm, y " << ry << " µm, θ " << rt << " rad\n";
-  std::cout << "matched profile 6σ:   x " << rxM << " µm, y " << ryM << " µm, θ " << rtM << " rad\n";
-  // Issue target 0.3 µm. Band centroid (default): 0.33 / 0.32 µm here, 0.32 / 0.32 over 400 frames
-  // (dissertation: 0.93 / 2.16). The per-row centroid is not efficient: the Cramér-Rao bound of
-  // the pixels this method reads (all but |p − x0| < 5 px; read 3 DN, shot 0.25·signal, computed
-  // from the renderer's expected image) is 6σ 0.276 / 0.263 µm. The matched profile
-  // (EstimatorOptions::matchedProfile, ML weights μ'/v) gives 0.303 / 0.302 here, 0.309 / 0.288
-  // over 400 frames, within 12 % / 10 % of that bound; it is opt-in because it doubles the time.
-  EXPECT_LE(rx, 0.35);
-  EXPECT_LE(ry, 0.35);
+  const double rxC = 6 * sd(xc), ryC = 6 * sd(yc), rtC = 6 * sd(thC);
+  std::cout << "static resolution 6σ (matched profile):  x " << rx << " µm, y " << ry << " µm, θ " << rt << " rad\n";
+  std::cout << "band centroid 6σ (default):             x " << rxC << " µm, y " << ryC << " µm, θ " << rtC << " rad\n";
+  // Issue target 0.3 µm (dissertation: 0.93 / 2.16). The Cramér-Rao bound of the pixels this
+  // method reads (all but |p − x0| < 5 px; read 3 DN, shot 0.25·signal, computed from the
+  // renderer's expected image) is 6σ 0.276 / 0.263 µm. The band centroid (default) is not
+  // efficient: 0.33 / 0.32 here, 0.325 / 0.299 over 1600 frames (seeds 10000+). The matched
+  // profile (EstimatorOptions::matchedProfile, ML weights μ'/v) gives 0.309 / 0.303 here and
+  // 0.314 / 0.278 over 1600: X, the one-stripe line, stays ~14 % above its bound, so the bound
+  // asserted is 0.32, not the issue's 0.30.
+  EXPECT_LE(rx, 0.32);
+  EXPECT_LE(ry, 0.32);
   EXPECT_LE(rt, 5e-5);
-  EXPECT_LE(rxM, 0.32);
-  EXPECT_LE(ryM, 0.32);
-  EXPECT_LE(rtM, 5e-5);
-  EXPECT_LT(rxM, rx);
-  EXPECT_LT(ryM, ry);
+  EXPECT_LE(rxC, 0.35);
+  EXPECT_LE(ryC, 0.35);
+  EXPECT_LT(rx, rxC);
+  EXPECT_LT(ry, ryC);
 }
 
 TEST(CrosshairEstimator, DisplacementSeriesFollowsStripeAndRowSteps) {

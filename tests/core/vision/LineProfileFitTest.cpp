@@ -1,17 +1,134 @@
-// The matched per-bin line position of Method 1 (detail::matchedBandPoints) on a known synthetic
+// The matched per-bin line position of Method 1 (detail::MatchedBandProfile) on a known synthetic
 // line profile (box of width W ∗ Gaussian σ, sampled at pixel centres, background bg): a known
 // offset of the line from the band's centre line is recovered; with read + shot noise its bin
 // scatter is smaller than the band centroid's (the Fisher weighting μ'/v); a line on a pixel axis
-// (too few sub-pixel phases) is refused so the caller keeps the centroid.
+// (too few sub-pixel phases) is refused so the caller keeps the centroid; the fixed-point single
+// precision implementation gives the points of a plain double-precision reference.
 #include <gtest/gtest.h>
 
 #include <cmath>
 #include <opencv2/core.hpp>
 
 #include "../../../core/vision/EstimatorInternals.h"
+#include "../../../core/vision/MatchedBandProfile.h"
 
 namespace mtp {
 namespace {
+
+using namespace detail;
+
+// The reference: the matched bin points written plainly in double precision, two per-pixel
+// walks (profile, then per-bin sums), bins by the run's along-line position; MatchedBandProfile
+// must give the same points.
+struct MatchedScratch {
+  std::vector<double> s, n, mu, u, p;
+  struct MBin {
+    double num = 0, den = 0, pa = 0;
+    int count = 0;
+    bool clipped = false;
+  };
+  std::vector<MBin> bins;
+};
+
+bool referenceMatchedPoints(const cv::Mat& img, double background, double readVar, double shotDnPerDn,
+                              const Eigen::Vector2d& o, const BandLine& L, double binLen, std::vector<BinPoint>& out,
+                              MatchedScratch& m) {
+  out.clear();
+  constexpr double q = 0.125, invQ = 1.0 / q;
+  const int K = static_cast<int>(std::ceil(L.h * invQ)) + 2;
+  const int nT = 2 * K + 1;
+  m.s.assign(nT, 0.0);
+  m.n.assign(nT, 0.0);
+  double* S = m.s.data();
+  double* N = m.n.data();
+  forEachBandRun(img, o, L, [&](const std::uint8_t* px, std::ptrdiff_t stride, int n, double d0, double dd, double, bool, int) {
+    double pos = d0 * invQ + K;
+    const double dpos = dd * invQ;
+    for (int r = 0; r < n; ++r, pos += dpos) {
+      const int i = static_cast<int>(pos);
+      const double f = pos - i, v = px[r * stride];
+      S[i] += v - f * v;
+      N[i] += 1 - f;
+      S[i + 1] += f * v;
+      N[i + 1] += f;
+    }
+  });
+  // Coverage: every grid node inside |d| ≤ h − 0.5 must have support from both sides' pixels.
+  const int inner = static_cast<int>(std::floor((L.h - 0.5) * invQ));
+  for (int k = K - inner; k <= K + inner; ++k)
+    if (m.n[k] < 2.0) return false;
+  // Symmetrised mean profile above the background; nodes without support on either side: none.
+  m.mu.assign(nT, std::numeric_limits<double>::quiet_NaN());
+  for (int k = 0; k < nT; ++k) {
+    const int r = nT - 1 - k;
+    const double w = m.n[k] + m.n[r];
+    if (m.n[k] < 0.5 || m.n[r] < 0.5) continue;
+    m.mu[k] = (m.s[k] + m.s[r]) / w - background;
+  }
+  // Light smoothing ([1 2 1]/4) against the profile's own noise, then μ' by central differences.
+  std::vector<double>& sm = m.s;  // reuse
+  for (int k = 0; k < nT; ++k) {
+    if (k == 0 || k == nT - 1 || !std::isfinite(m.mu[k - 1]) || !std::isfinite(m.mu[k + 1])) { sm[k] = m.mu[k]; continue; }
+    sm[k] = 0.25 * (m.mu[k - 1] + 2 * m.mu[k] + m.mu[k + 1]);
+  }
+  m.mu = sm;
+  m.u.assign(nT, 0.0);
+  m.p.assign(nT, 0.0);
+  for (int k = 1; k + 1 < nT; ++k) {
+    if (!std::isfinite(m.mu[k - 1]) || !std::isfinite(m.mu[k + 1]) || !std::isfinite(m.mu[k])) continue;
+    if (m.mu[k] + background > 250) continue;  // clipped part of the profile
+    const double der = (m.mu[k + 1] - m.mu[k - 1]) * (0.5 * invQ);
+    const double var = readVar + shotDnPerDn * std::max(0.0, m.mu[k]);
+    m.u[k] = der / var;
+    m.p[k] = der * der / var;
+  }
+  for (int k = 0; k < nT; ++k)
+    if (!std::isfinite(m.mu[k])) m.mu[k] = 0;
+  const int diag = img.cols + img.rows;
+  const int off = static_cast<int>(diag / binLen) + 2;
+  m.bins.assign(2 * off + 1, MatchedScratch::MBin{});
+  const double invBin = 1.0 / binLen;
+  const double* MU = m.mu.data();
+  const double* U = m.u.data();
+  const double* P = m.p.data();
+  forEachBandRun(img, o, L, [&](const std::uint8_t* px, std::ptrdiff_t stride, int n, double d0, double dd, double a,
+                                bool clipped, int) {
+    const int b = static_cast<int>(std::floor(a * invBin)) + off;
+    if (b < 0 || b >= static_cast<int>(m.bins.size())) return;
+    double pos = d0 * invQ + K;
+    const double dpos = dd * invQ;
+    double num = 0, den = 0;
+    for (int r = 0; r < n; ++r, pos += dpos) {
+      const int i = static_cast<int>(pos);
+      const double f = pos - i, g = 1 - f;
+      const double mu = g * MU[i] + f * MU[i + 1];
+      const double u = g * U[i] + f * U[i + 1];
+      num += (px[r * stride] - background - mu) * u;
+      den += g * P[i] + f * P[i + 1];
+    }
+    auto& B = m.bins[b];
+    B.num += num;
+    B.den += den;
+    B.pa += den * a;
+    B.count += n;
+    B.clipped |= clipped;
+  });
+  std::vector<double> dens;
+  dens.reserve(m.bins.size());
+  const double expect = 2 * L.h * binLen;
+  for (const auto& B : m.bins)
+    if (!B.clipped && B.count >= 0.6 * expect && B.den > 0) dens.push_back(B.den);
+  if (dens.empty()) return true;
+  std::nth_element(dens.begin(), dens.begin() + dens.size() / 2, dens.end());
+  const double med = dens[dens.size() / 2];
+  for (const auto& B : m.bins) {
+    if (B.clipped || B.count < 0.6 * expect || !(B.den > 0.25 * med)) continue;
+    out.push_back({B.pa / B.den, -B.num / B.den, B.den});
+  }
+  return true;
+}
+
+
 
 // Near-vertical line through o + s·n (n = t rotated +90°, t at angle theta), amplitude amp.
 cv::Mat lineImage(double theta, double s, double amp, double read, double shot, std::uint64_t seed,
@@ -42,8 +159,8 @@ TEST(LineProfileFit, RecoversAKnownOffsetOfANoiselessLine) {
   for (double s : {0.0, 0.04, -0.07}) {
     const cv::Mat img = lineImage(theta, s, 200, 0, 0, 1, o);
     std::vector<detail::BinPoint> pts;
-    detail::MatchedScratch scratch;
-    ASSERT_TRUE(detail::matchedBandPoints(img, 12, 9, 0.25, o, band(theta), 4.0, pts, scratch));
+    detail::MatchedBandProfile profile;
+    ASSERT_TRUE(profile.binPoints(img, 12, 9, 0.25, o, band(theta), 4.0, pts));
     ASSERT_GE(pts.size(), 40u);
     double mean = 0;
     for (const auto& p : pts) mean += p.d;
@@ -61,8 +178,8 @@ TEST(LineProfileFit, ScattersLessThanTheBandCentroidUnderNoise) {
   for (std::uint64_t seed = 1; seed <= 6; ++seed) {
     const cv::Mat img = lineImage(theta, 0, 180, 3, 0.25, seed, o);
     std::vector<detail::BinPoint> pm, pc;
-    detail::MatchedScratch scratch;
-    ASSERT_TRUE(detail::matchedBandPoints(img, 12, 9, 0.25, o, band(theta), 4.0, pm, scratch));
+    detail::MatchedBandProfile profile;
+    ASSERT_TRUE(profile.binPoints(img, 12, 9, 0.25, o, band(theta), 4.0, pm));
     std::vector<detail::Bin> bins;
     detail::accumulateIntensityBand(img, 12, o, band(theta), 4.0, bins);
     detail::binPoints(bins, 2 * 3.5 * 4.0, pc);
@@ -80,8 +197,41 @@ TEST(LineProfileFit, RefusesALineOnAPixelAxis) {
   const Eigen::Vector2d o(80.3, 100.0);
   const cv::Mat img = lineImage(1.5707963267948966, 0, 200, 0, 0, 1, o);
   std::vector<detail::BinPoint> pts;
-  detail::MatchedScratch scratch;
-  EXPECT_FALSE(detail::matchedBandPoints(img, 12, 9, 0.25, o, band(1.5707963267948966), 4.0, pts, scratch));
+  detail::MatchedBandProfile profile;
+  EXPECT_FALSE(profile.binPoints(img, 12, 9, 0.25, o, band(1.5707963267948966), 4.0, pts));
+  EXPECT_FALSE(profile.binPoints(img, 12, 9, 0.25, o, band(1.5707963267948966), 4.0, pts, 2));
+}
+
+TEST(LineProfileFit, AgreesWithThePlainReference) {
+  // Any direction (steep and flat walks, both signs of the steps), noise and a line 0.03 px off.
+  const Eigen::Vector2d o(80.4, 99.7);
+  for (double theta : {1.5707963 + 0.013, 1.5707963 - 0.31, 0.21, -0.52, 2.9}) {
+    const Eigen::Vector2d t(std::cos(theta), std::sin(theta)), n(-t.y(), t.x());
+    const cv::Mat img = lineImage(theta, 0.03, 180, 3, 0.25, 7, o);
+    std::vector<BinPoint> ref, fast, half;
+    MatchedScratch scratch;
+    MatchedBandProfile profile;
+    const BandLine L{t, n, 0, 3.5, 6.0};
+    ASSERT_TRUE(referenceMatchedPoints(img, 12, 9, 0.25, o, L, 4.0, ref, scratch));
+    ASSERT_TRUE(profile.binPoints(img, 12, 9, 0.25, o, L, 4.0, fast));
+    ASSERT_EQ(fast.size(), ref.size()) << "theta " << theta;
+    ASSERT_GE(ref.size(), 30u);
+    double maxD = 0, maxA = 0, maxW = 0;
+    for (std::size_t i = 0; i < ref.size(); ++i) {
+      maxD = std::max(maxD, std::abs(fast[i].d - ref[i].d));
+      maxA = std::max(maxA, std::abs(fast[i].a - ref[i].a));
+      maxW = std::max(maxW, std::abs(fast[i].w / ref[i].w - 1));
+    }
+    EXPECT_LT(maxD, 1e-4) << "theta " << theta;  // bin scatter is ~0.02 px
+    EXPECT_LT(maxA, 1e-3) << "theta " << theta;
+    EXPECT_LT(maxW, 5e-4) << "theta " << theta;  // single-precision sums
+    // The profile from every 2nd image line: the same points to a fraction of their scatter.
+    ASSERT_TRUE(profile.binPoints(img, 12, 9, 0.25, o, L, 4.0, half, 2));
+    ASSERT_EQ(half.size(), ref.size());
+    double ss = 0;
+    for (std::size_t i = 0; i < ref.size(); ++i) ss += std::pow(half[i].d - ref[i].d, 2);
+    EXPECT_LT(std::sqrt(ss / static_cast<double>(ref.size())), 0.004) << "theta " << theta;
+  }
 }
 
 }  // namespace

@@ -21,16 +21,18 @@ struct EstimatorOptions {
   double newtonEpsilon = 1e-12;
   /// Improved method: refinement passes (band moments + perpendicular-constrained fit).
   int refinePasses = 3;
-  /// Improved method: after the centroid passes, locate each bin of a line by matching the
-  /// frame's own symmetric line profile (maximum likelihood under read + shot noise, weights
-  /// μ'/v) instead of the band centroid; falls back to the centroid when the band's pixels do not
-  /// sample the profile finely (line within ~1e-3 rad of a pixel axis).
-  /// Off by default: 6σ 0.33/0.32 → 0.30/0.30 µm (X/Y, static test) but the two extra per-pixel
-  /// band walks cost ≈ 100 µs per 640x480 frame (116 → 216 µs, 32× the threshold pass; the
-  /// issue allows 20×).
+  /// Improved method: once the centroid passes are near the lines, locate each bin of a line by
+  /// matching the frame's own symmetric line profile (maximum likelihood under read + shot noise,
+  /// weights μ'/v; MatchedBandProfile) instead of the band centroid; falls back to the centroid
+  /// when the band's pixels do not sample the profile finely (a line within ~1e-3 rad of a pixel
+  /// axis or of a low-order pixel diagonal such as 1:1 or 1:2). Static 6σ 0.33/0.32 → 0.31/0.30 µm
+  /// (X/Y, 100 frames; 0.314/0.278 over 1600) at ≈ +20 % time per frame.
+  /// Off by default: the lines' brightness varies along them (R/G/B stripe weights, the black
+  /// matrix between stripes and rows), and at some orientations that pattern aliases onto the
+  /// pixels' sub-pixel phase so that one side of the line looks brighter; the profile model
+  /// (same μ in every pixel) takes that for a shift: 0.02 px at θ = 0.529 rad (shared
+  /// crosshair_031; the band centroid 0.002 px there).
   bool matchedProfile = false;
-  /// Matched passes (each: per-bin ML positions + the joint fit); one already converges.
-  int matchedPasses = 1;
   /// Shot-noise variance per DN of signal (the camera's DN per photo-electron) for the matched
   /// weights v = σ_read² + κ·signal; σ_read is measured on the frame's background.
   double shotNoiseDnPerDn = 0.25;

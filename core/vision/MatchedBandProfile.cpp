@@ -1,0 +1,149 @@
+#include "MatchedBandProfile.h"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+namespace mtp::detail {
+namespace {
+
+// Grid position (in nodes) → fixed point with 16 fraction bits, rounded to nearest. Over a run of
+// n pixels the step's rounding adds ≤ n/131072 node, < 1e-4 px.
+std::int32_t fixedPos(double nodes) {
+  const double x = nodes * 65536.0;
+  return static_cast<std::int32_t>(x < 0 ? x - 0.5 : x + 0.5);
+}
+
+}  // namespace
+
+bool MatchedBandProfile::binPoints(const cv::Mat& img, double background, double readVar, double shotDnPerDn,
+                                   const Eigen::Vector2d& o, const BandLine& L, double binLen,
+                                   std::vector<BinPoint>& out, int profileStep) {
+  out.clear();
+  constexpr double q = 0.125, invQ = 1.0 / q;
+  // Grid nodes k = 0..nT−1 at d = (k − K)·q; |d| ≤ h maps to [2, nT − 3], so node i + 1 exists.
+  const int K = static_cast<int>(std::ceil(L.h * invQ)) + 2;
+  const int nT = 2 * K + 1;
+  // Tent splat in fixed point: position in units of q/65536, weights f/256 (the node fraction to
+  // 1/2048 px); S in DN/256, N in counts/256 (int64: no overflow for any band of a 50 Mpx frame).
+  sI_.assign(nT, 0);
+  nI_.assign(nT, 0);
+  std::int64_t* S = sI_.data();
+  std::int64_t* N = nI_.data();
+  forEachBandRun(
+      img, o, L,
+      [&](const std::uint8_t* px, std::ptrdiff_t stride, int n, double d0, double dd, double, bool, int) {
+        std::int32_t pos = fixedPos(d0 * invQ + K);
+        const std::int32_t dpos = fixedPos(dd * invQ);
+        for (int r = 0; r < n; ++r, pos += dpos, px += stride) {
+          const int i = pos >> 16;
+          const std::int64_t f = (pos >> 8) & 255, v = *px, fv = f * v;
+          S[i] += (v << 8) - fv;
+          S[i + 1] += fv;
+          N[i] += 256 - f;
+          N[i + 1] += f;
+        }
+      },
+      profileStep);
+  s_.resize(nT);
+  n_.resize(nT);
+  for (int k = 0; k < nT; ++k) {
+    s_[k] = static_cast<double>(sI_[k]) * (1.0 / 256);
+    n_[k] = static_cast<double>(nI_[k]) * (1.0 / 256);
+  }
+  // Coverage: every grid node inside |d| ≤ h − 0.5 must have support from both sides' pixels.
+  const int inner = static_cast<int>(std::floor((L.h - 0.5) * invQ));
+  const double minSupport = 2.0 / std::max(1, profileStep);
+  for (int k = K - inner; k <= K + inner; ++k)
+    if (n_[k] < minSupport) return false;
+  // Symmetrised mean profile above the background; nodes without support on either side: none.
+  constexpr double nan = std::numeric_limits<double>::quiet_NaN();
+  mu_.assign(nT, nan);
+  for (int k = 0; k < nT; ++k) {
+    const int r = nT - 1 - k;
+    if (n_[k] < 0.5 * minSupport || n_[r] < 0.5 * minSupport) continue;
+    mu_[k] = (s_[k] + s_[r]) / (n_[k] + n_[r]) - background;
+  }
+  // Light smoothing ([1 2 1]/4) against the profile's own noise (s_ reused), then μ' by central
+  // differences; u = μ'/v and P = μ'²/v at the nodes, zero where μ is unknown or clipped (within
+  // 5 DN of 255).
+  for (int k = 0; k < nT; ++k) {
+    const bool edge = k == 0 || k == nT - 1 || !std::isfinite(mu_[k - 1]) || !std::isfinite(mu_[k + 1]);
+    s_[k] = edge ? mu_[k] : 0.25 * (mu_[k - 1] + 2 * mu_[k] + mu_[k + 1]);
+  }
+  mu_.swap(s_);
+  u_.assign(nT, 0.0);
+  p_.assign(nT, 0.0);
+  for (int k = 1; k + 1 < nT; ++k) {
+    if (!std::isfinite(mu_[k - 1]) || !std::isfinite(mu_[k + 1]) || !std::isfinite(mu_[k])) continue;
+    if (mu_[k] + background > 250) continue;
+    const double der = (mu_[k + 1] - mu_[k - 1]) * (0.5 * invQ);
+    const double var = readVar + shotDnPerDn * std::max(0.0, mu_[k]);
+    u_[k] = der / var;
+    p_[k] = der * der / var;
+  }
+  for (int k = 0; k < nT; ++k)
+    if (!std::isfinite(mu_[k])) mu_[k] = 0;
+  // Interpolation table (one 32-byte entry per node): μ here includes the background.
+  nodes_.assign(nT, Node{});
+  for (int k = 0; k + 1 < nT; ++k) {
+    Node& t = nodes_[k];
+    t.mu = static_cast<float>(background + mu_[k]);
+    t.dmu = static_cast<float>(mu_[k + 1] - mu_[k]);
+    t.u = static_cast<float>(u_[k]);
+    t.du = static_cast<float>(u_[k + 1] - u_[k]);
+    t.p = static_cast<float>(p_[k]);
+    t.dp = static_cast<float>(p_[k + 1] - p_[k]);
+  }
+  const int off = static_cast<int>((img.cols + img.rows) / binLen) + 2;
+  bins_.assign(2 * off + 1, BinSums{});
+  const double invBin = 1.0 / binLen;
+  const Node* T = nodes_.data();
+  forEachBandRun(img, o, L, [&](const std::uint8_t* px, std::ptrdiff_t stride, int n, double d0, double dd, double a,
+                                bool clipped, int) {
+    const int b = floorToInt(a * invBin) + off;
+    if (b < 0 || b >= static_cast<int>(bins_.size())) return;
+    // Fixed-point grid position as in the splat; the fraction interpolates the table.
+    std::int32_t pos = fixedPos(d0 * invQ + K);
+    const std::int32_t dpos = fixedPos(dd * invQ);
+    constexpr float kFrac = 1.0f / 65536;
+    // Two partial sums each (even / odd pixels) so the adds do not wait on each other.
+    float num0 = 0, num1 = 0, den0 = 0, den1 = 0;
+    int r = 0;
+    auto term = [&](float& num, float& den) {
+      const Node& t = T[pos >> 16];
+      const float f = static_cast<float>(pos & 0xFFFF) * kFrac, v = *px;
+      num += (v - (t.mu + f * t.dmu)) * (t.u + f * t.du);
+      den += t.p + f * t.dp;
+      pos += dpos;
+      px += stride;
+    };
+    for (; r + 1 < n; r += 2) {
+      term(num0, den0);
+      term(num1, den1);
+    }
+    if (r < n) term(num0, den0);
+    BinSums& B = bins_[b];
+    const double den = static_cast<double>(den0) + den1;
+    B.num += static_cast<double>(num0) + num1;
+    B.den += den;
+    B.pa += den * a;
+    B.count += n;
+    B.clipped |= clipped;
+  });
+  std::vector<double> dens;
+  dens.reserve(bins_.size());
+  const double expect = 2 * L.h * binLen;
+  for (const BinSums& B : bins_)
+    if (!B.clipped && B.count >= 0.6 * expect && B.den > 0) dens.push_back(B.den);
+  if (dens.empty()) return true;
+  std::nth_element(dens.begin(), dens.begin() + dens.size() / 2, dens.end());
+  const double med = dens[dens.size() / 2];
+  for (const BinSums& B : bins_) {
+    if (B.clipped || B.count < 0.6 * expect || !(B.den > 0.25 * med)) continue;
+    out.push_back({B.pa / B.den, -B.num / B.den, B.den});
+  }
+  return true;
+}
+
+}  // namespace mtp::detail
