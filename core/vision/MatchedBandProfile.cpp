@@ -20,6 +20,9 @@ bool MatchedBandProfile::binPoints(const cv::Mat& img, double background, double
                                    const Eigen::Vector2d& o, const BandLine& L, double binLen,
                                    std::vector<BinPoint>& out, int profileStep) {
   out.clear();
+  // Fixed-point positions (16 fraction bits in an int32) hold grids of up to 2¹⁴ nodes: bands
+  // wider than ±1000 px (never a line of a valid setup) are left to the centroid.
+  if (!(L.h > 0 && L.h <= 1000)) return false;
   constexpr double q = 0.125, invQ = 1.0 / q;
   // Grid nodes k = 0..nT−1 at d = (k − K)·q; |d| ≤ h maps to [2, nT − 3], so node i + 1 exists.
   const int K = static_cast<int>(std::ceil(L.h * invQ)) + 2;

@@ -202,6 +202,18 @@ TEST(LineProfileFit, RefusesALineOnAPixelAxis) {
   EXPECT_FALSE(profile.binPoints(img, 12, 9, 0.25, o, band(1.5707963267948966), 4.0, pts, 2));
 }
 
+TEST(LineProfileFit, RefusesBandsBeyondItsFixedPointGrid) {
+  const Eigen::Vector2d o(80.2, 99.6);
+  const double theta = 1.5707963 + 0.013;
+  const cv::Mat img = lineImage(theta, 0, 200, 0, 0, 1, o);
+  const Eigen::Vector2d t(std::cos(theta), std::sin(theta)), n(-t.y(), t.x());
+  std::vector<BinPoint> pts;
+  MatchedBandProfile profile;
+  EXPECT_FALSE(profile.binPoints(img, 12, 9, 0.25, o, BandLine{t, n, 0, 5000, 0}, 4.0, pts));
+  EXPECT_FALSE(profile.binPoints(img, 12, 9, 0.25, o, BandLine{t, n, 0, std::nan(""), 0}, 4.0, pts));
+  EXPECT_TRUE(pts.empty());
+}
+
 TEST(LineProfileFit, AgreesWithThePlainReference) {
   // Any direction (steep and flat walks, both signs of the steps), noise and a line 0.03 px off.
   const Eigen::Vector2d o(80.4, 99.7);
