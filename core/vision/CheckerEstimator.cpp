@@ -6,6 +6,7 @@
 #include <memory>
 #include <opencv2/imgproc.hpp>
 
+#include "CheckerClippedEdge.h"
 #include "CheckerEdgeKernel.h"
 #include "CheckerTexture.h"
 #include "EstimatorInternals.h"
@@ -284,8 +285,34 @@ Result<Eigen::Vector2d> refineEdges(const EstimatorConfig& cfg, const cv::Mat& i
   tin.knownUmPerPx = haveTex ? tex0.umPerPx : 0;
   tin.pixelStep = 2;
   const CheckerTexture tex = measureCheckerTexture(img, cfg.lcd, tin, false);
-  if (tex.ok) x0 += tex.shiftPx * tex.nX;
-  if (tex.pitchMeasured) pe.invMagnification = tex.umPerPx / cfg.camera.pixelUm;
+  // On a clipped frame the stripe-direction edge comes from the unclipped feet of its two halves
+  // (CheckerClippedEdge: the bloom of each half depends on the weight of the stripe next to the
+  // edge, which the clipped lit side no longer shows); the texture's b is the fallback. Own renders,
+  // gain 120–1400, 220 clipped frames: 0.107 → 0.026 px RMS.
+  ClippedEdgeFit cf;
+  Eigen::Vector2d nStripe = Eigen::Vector2d::Zero();
+  if (clipped) {
+    ClippedEdgeInput ci;
+    ci.x0 = x0;
+    ci.n = nStripe = tin.lcdXAlongA ? tin.tA : Eigen::Vector2d(-tin.tA.y(), tin.tA.x());
+    ci.exclusion = exclusion;
+    ci.periodPx = pX;
+    ci.stripeFill = cfg.lcd.stripeFill;
+    ci.sigmaPx = blur;
+    ci.maxSigmaPx = opt.maxBlurSigmaPx;
+    ci.pitchHUm = cfg.lcd.pitchHUm, ci.pitchVUm = cfg.lcd.pitchVUm;
+    ci.umPerPxNominal = s0;
+    ci.pitchTolerance = opt.magnificationTolerance;
+    ci.rowFill = cfg.lcd.rowFill;
+    cf = fitClippedStripeEdge(img, ci);
+  }
+  if (cf.ok) x0 += cf.offsetPx * nStripe;
+  else if (tex.ok) x0 += tex.shiftPx * tex.nX;
+  // M⁻¹ from the row pitch: on a clipped frame from the rows seen along the stripe edge's feet
+  // (the clipped lit windows' harmonic can lock on a wrong peak: 287×240 renders −7 %, feet 0.05 %),
+  // else from the lit windows' row texture.
+  if (cf.ok && cf.umPerPx > 0) pe.invMagnification = cf.umPerPx / cfg.camera.pixelUm;
+  else if (tex.pitchMeasured) pe.invMagnification = tex.umPerPx / cfg.camera.pixelUm;
 
   pe.quality.pointsLine1 = static_cast<int>(std::count(jf.keepA.begin(), jf.keepA.end(), 1));
   pe.quality.pointsLine2 = static_cast<int>(std::count(jf.keepB.begin(), jf.keepB.end(), 1));

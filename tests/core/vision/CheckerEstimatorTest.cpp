@@ -94,15 +94,16 @@ TEST(CheckerEstimator, RecoversRandomRenderedCheckersWithinTolerance) {
 TEST(CheckerEstimator, SaturatedCheckersStayOnTheCorner) {
   // Issue 3 held-out extremes: gain 450–1400 DN (lit quadrants ≈ 0.58·gain, so partly to fully
   // clipped at 255), blur up to 1.8 px, corner far off-centre (the halves of each edge unequal).
-  // Clipping blooms each edge half towards its dark side by up to ~1 px; before the half-step
-  // removal that put the corner 0.3–0.9 px off (RMS 0.28 px on the held-out set, one refused).
+  // Clipping blooms each edge half towards its dark side by up to ~1 px (half-step removal), and
+  // by amounts that differ with the weight of the stripe next to the edge; the stripe edge comes
+  // from the unclipped feet of its halves (CheckerClippedEdge), M⁻¹ from the rows seen there.
   std::mt19937 rng(777);
   std::uniform_real_distribution<double> th(-kPi, kPi), off(-1, 1), mag(0.93, 1.07), blur(0.6, 1.8),
       gain(450, 1400), noise(2, 5);
   std::uniform_int_distribution<int> stripe(900, 2700);
   CheckerEstimator est(checkerConfig());
   const int n = 10;
-  double se = 0, maxE = 0;
+  double se = 0, maxE = 0, sm = 0;
   for (int i = 0; i < n; ++i) {
     RenderSettings rs;
     rs.psfSigmaPx = blur(rng);
@@ -116,13 +117,13 @@ TEST(CheckerEstimator, SaturatedCheckersStayOnTheCorner) {
     const double e = std::hypot(r->xPx - shot.frame.xPx, r->yPx - shot.frame.yPx);
     se += e * e;
     maxE = std::max(maxE, e);
+    sm += std::pow(r->invMagnification / shot.invMag - 1, 2);
   }
-  const double rms = std::sqrt(se / n);
-  std::cout << "saturated checkers: rms " << rms << " px, max " << maxE << " px\n";
-  // What is left is the stripe-weight shift b of the stripe-direction edge, not modelled under
-  // clipping beyond 85 % of the lit windows (held-out: 0.088 px RMS, max 0.24 px).
-  EXPECT_LE(rms, 0.18);  // measured 0.13 (0.36 without the half-step removal)
-  EXPECT_LE(maxE, 0.35);  // measured 0.25 (0.65)
+  const double rms = std::sqrt(se / n), magRms = std::sqrt(sm / n);
+  std::cout << "saturated checkers: rms " << rms << " px, max " << maxE << " px, M^-1 rms " << magRms << "\n";
+  EXPECT_LE(rms, 0.03);   // measured 0.016 (0.13 with the texture's b only, 0.36 without the half-step removal)
+  EXPECT_LE(maxE, 0.07);  // measured 0.034 (0.25, 0.65)
+  EXPECT_LE(magRms, 0.002);  // measured 0.0008 (the setup's nominal when the lit texture clips: 0.05)
 }
 
 TEST(CheckerEstimator, EveryStripePhaseLandsOnTheStripeEdge) {

@@ -1,0 +1,398 @@
+#include "CheckerClippedEdge.h"
+
+
+#include <Eigen/Dense>
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <complex>
+#include <limits>
+#include <numbers>
+#include <vector>
+
+namespace mtp::detail {
+namespace {
+
+constexpr double kBinPx = 0.25;  // bin width across the edge, px
+
+double normCdf(double x) { return 0.5 * std::erfc(-x / std::numbers::sqrt2); }
+double normPdf(double x) { return std::exp(-0.5 * x * x) / std::sqrt(2 * std::numbers::pi); }
+/// Φ and its first two antiderivatives (unit σ): Φ₁ = xΦ + φ, Φ₂ = ((x² + 1)Φ + xφ)/2.
+double phi1(double x) { return x * normCdf(x) + normPdf(x); }
+double phi2(double x) { return 0.5 * ((x * x + 1) * normCdf(x) + x * normPdf(x)); }
+
+/// The pixel aperture (unit square) projected on the edge normal: box(cw) ∗ box(sw) (cw ≥ sw),
+/// and optionally the 1 px box the profile is averaged over (`smooth`, see fitClippedStripeEdge).
+struct Aperture {
+  double cw = 1, sw = 0;
+  bool smooth = false;
+};
+
+/// Step H(u − a) through N(0, σ²) and the aperture: Φ((u − a)/σ) box-averaged over cw, sw (and 1).
+/// The short box sw (≤ 0.71 px) enters as its variance sw²/12 added to σ² (its fourth cumulant,
+/// −sw⁴/120, is < 0.1 % of σ⁴ for σ ≥ 0.5 px): two boxes stay, four Φ₂ terms instead of eight Φ₃.
+double blurredStep(double x, double sigma, const Aperture& ap) {
+  const double hc = 0.5 * ap.cw, hb = ap.smooth ? 0.5 : 0.0;
+  const double se = std::sqrt(sigma * sigma + ap.sw * ap.sw / 12);
+  if (x - hc - hb > 6 * se) return 1;
+  if (x + hc + hb < -6 * se) return 0;
+  const double is = 1 / se;
+  if (!ap.smooth) return se / ap.cw * (phi1((x + hc) * is) - phi1((x - hc) * is));
+  return se * se / ap.cw *
+         (phi2((x + hc + hb) * is) - phi2((x + hc - hb) * is) - phi2((x - hc + hb) * is) + phi2((x - hc - hb) * is));
+}
+
+constexpr int kRowPhases = 16;
+
+struct EdgeBin {
+  double d = 0;  // mean d of the bin's pixels
+  double y = 0;  // mean DN
+  double w = 0;  // pixel count
+  int sign = 1;  // +1: lit side at d > e
+  int index = 0; // bin index across the band
+  std::array<double, kRowPhases> phase{};  // its pixels per row phase (along the edge)
+};
+
+/// Row factor per phase: the rows' aperture (fill f_r, boundaries at multiples of the period
+/// from the corner) through the blur and pixel aperture, over its mean.
+std::array<double, kRowPhases> rowFactors(double rowP, double rowFill, double sigma, const Aperture& ap) {
+  std::array<double, kRowPhases> r{};
+  double mean = 0;
+  for (int q = 0; q < kRowPhases; ++q) {
+    const double y = (q + 0.5) / kRowPhases * rowP;
+    for (int m = -3; m <= 3; ++m)
+      r[q] += blurredStep(y - (m + 0.5 * (1 - rowFill)) * rowP, sigma, ap) -
+              blurredStep(y - (m + 0.5 * (1 + rowFill)) * rowP, sigma, ap);
+    mean += r[q] / kRowPhases;
+  }
+  for (double& v : r) v = mean > 0 ? v / mean : 1;
+  return r;
+}
+
+/// Model columns (1, α-, β-, γ-stripes) at d for edge e and blur s; see the header.
+void columns(const EdgeBin& b, double e, double s, double pitch, double fill, int nStripes, const Aperture& ap,
+             Eigen::Vector4d& col) {
+  const double third = pitch / 3, u = b.sign * (b.d - e);
+  col.setZero();
+  col[0] = 1;
+  for (int j = 0; j < nStripes; ++j) {
+    const double a0 = (j + 0.5 * (1 - fill)) * third, a1 = (j + 0.5 * (1 + fill)) * third;
+    const double v = blurredStep(u - a0, s, ap) - blurredStep(u - a1, s, ap);
+    // Lit on +d: α β γ α …; lit on −d (mirror): γ β α γ …
+    const int k = j % 3;
+    const int idx = b.sign > 0 ? k : 2 - k;
+    col[1 + idx] += v;
+  }
+}
+
+/// Weighted residuals of the linear (D, α, β, γ) solution for (e, s); returns Σ w·r².
+/// `rows` (period, fill; period 0: off): the stripes' light of each bin is scaled by the mean row
+/// factor of its pixels (a bin may hold few row phases when the pixel grid beats with the rows).
+double project(const std::vector<EdgeBin>& bins, double e, double s, double pitch, double fill, int nStripes,
+               const Aperture& ap, Eigen::VectorXd* res, Eigen::Vector4d* lin, const Eigen::Vector2d& rows) {
+  Eigen::Matrix4d N = Eigen::Matrix4d::Zero();
+  Eigen::Vector4d r = Eigen::Vector4d::Zero();
+  std::vector<Eigen::Vector4d> cols(bins.size());
+  const bool rowModel = rows[0] > 0;
+  const std::array<double, kRowPhases> rf = rowModel ? rowFactors(rows[0], rows[1], s, Aperture{ap.cw, ap.sw, false}) : std::array<double, kRowPhases>{};
+  for (std::size_t i = 0; i < bins.size(); ++i) {
+    columns(bins[i], e, s, pitch, fill, nStripes, ap, cols[i]);
+    if (rowModel) {
+      double num = 0, den = 0;
+      for (int q = 0; q < kRowPhases; ++q) num += bins[i].phase[q] * rf[q], den += bins[i].phase[q];
+      if (den > 0) cols[i].tail<3>() *= num / den;
+    }
+    N += bins[i].w * cols[i] * cols[i].transpose();
+    r += bins[i].w * bins[i].y * cols[i];
+  }
+  // β (the second stripe on both sides) is free within 0.5…2× the mean of α and γ (the LCD's
+  // stripes differ by less than that in the camera's response); beyond, or when the feet do not
+  // tell it apart from D and the first stripes, it is tied to (α + γ)/2.
+  Eigen::Matrix4d Nf = N;
+  Nf.diagonal() += Eigen::Vector4d::Constant(1e-12 * Nf.trace());
+  Eigen::Vector4d x = Nf.ldlt().solve(r);
+  const double mid = 0.5 * (x[1] + x[3]);
+  if (!(x[1] > 0 && x[3] > 0 && x[2] > 0.5 * mid && x[2] < 2 * mid)) {
+    Eigen::Matrix<double, 4, 3> T = Eigen::Matrix<double, 4, 3>::Zero();  // (D, α, γ) → (D, α, β, γ)
+    T(0, 0) = 1, T(1, 1) = 1, T(2, 1) = 0.5, T(2, 2) = 0.5, T(3, 2) = 1;
+    Eigen::Matrix3d Nt = T.transpose() * N * T;
+    Nt.diagonal() += Eigen::Vector3d::Constant(1e-12 * Nt.trace());
+    x = T * Nt.ldlt().solve(T.transpose() * r);
+  }
+  if (lin) *lin = x;
+  double ss = 0;
+  if (res) res->resize(static_cast<Eigen::Index>(bins.size()));
+  for (std::size_t i = 0; i < bins.size(); ++i) {
+    const double ri = std::sqrt(bins[i].w) * (bins[i].y - cols[i].dot(x));
+    if (res) (*res)[static_cast<Eigen::Index>(i)] = ri;
+    ss += ri * ri;
+  }
+  return ss;
+}
+
+}  // namespace
+
+ClippedEdgeFit fitClippedStripeEdge(const cv::Mat& img, const ClippedEdgeInput& in) {
+  ClippedEdgeFit out;
+  const Eigen::Vector2d n = in.n.normalized(), t(-n.y(), n.x());
+  const double halfW = std::clamp(4 * in.sigmaPx + 4, 8.0, 14.0);
+  const int nb = static_cast<int>(2 * halfW / kBinPx);
+  struct Acc {
+    double sd = 0, si = 0, count = 0;
+    int sat = 0;
+  };
+  std::array<std::vector<Acc>, 2> acc{std::vector<Acc>(nb), std::vector<Acc>(nb)};  // [a < 0, a > 0]
+  // Walk the band |d| ≤ halfW along whichever image axis is closer to the normal: fn(d, a, I).
+  const bool byRows = std::abs(n.x()) >= std::abs(n.y());
+  const int outer = byRows ? img.rows : img.cols, innerMax = byRows ? img.cols - 1 : img.rows - 1;
+  const double nIn = byRows ? n.x() : n.y(), nOut = byRows ? n.y() : n.x();
+  const double tIn = byRows ? t.x() : t.y(), tOut = byRows ? t.y() : t.x();
+  const double oIn = byRows ? in.x0.x() : in.x0.y(), oOut = byRows ? in.x0.y() : in.x0.x();
+  auto walk = [&](auto&& fn) {
+    for (int k = 0; k < outer; ++k) {
+      const double qo = k - oOut;
+      const double m0 = (-halfW - nOut * qo) / nIn, m1 = (halfW - nOut * qo) / nIn;
+      const int lo = std::max(0, static_cast<int>(std::ceil(std::min(m0, m1) + oIn)));
+      const int hi = std::min(innerMax, static_cast<int>(std::floor(std::max(m0, m1) + oIn)));
+      const std::uint8_t* px = byRows ? img.ptr<std::uint8_t>(k) : img.ptr<std::uint8_t>(0) + k;
+      const std::size_t stride = byRows ? 1 : img.step[0];
+      for (int j = lo; j <= hi; ++j) {
+        const double qi = j - oIn;
+        const double a = tIn * qi + tOut * qo;
+        if (std::abs(a) < in.exclusion) continue;
+        fn(nIn * qi + nOut * qo, a, static_cast<int>(px[j * stride]));
+      }
+    }
+  };
+  walk([&](double d, double a, int I) {
+    const int bi = static_cast<int>(std::floor((d + halfW) / kBinPx));
+    if (bi < 0 || bi >= nb) return;
+    Acc& b = acc[a > 0][bi];
+    b.sd += d, b.si += I, b.count += 1, b.sat += I >= 255;
+  });
+  // Per half: which side is lit, its dark level, and the linear (unclipped) bins.
+  std::vector<EdgeBin> bins;
+  std::array<int, 2> used{};
+  std::array<double, 2> darkOf{};
+  std::array<std::vector<double>, 2> footDen{std::vector<double>(nb, 0.0), std::vector<double>(nb, 0.0)};
+  std::array<std::vector<int>, 2> binIdx{std::vector<int>(nb, -1), std::vector<int>(nb, -1)};
+  for (int h = 0; h < 2; ++h) {
+    double sumLo = 0, nLo = 0, sumHi = 0, nHi = 0;
+    for (int i = 0; i < nb; ++i) {
+      const Acc& b = acc[h][i];
+      if (b.count == 0) continue;
+      const double d = b.sd / b.count;
+      if (d < -0.5 * halfW) sumLo += b.si, nLo += b.count;
+      if (d > 0.5 * halfW) sumHi += b.si, nHi += b.count;
+    }
+    if (nLo < 20 || nHi < 20) continue;
+    const int sign = sumHi / nHi > sumLo / nLo ? 1 : -1;
+    const double dark = sign > 0 ? sumLo / nLo : sumHi / nHi;
+    const double top = dark + 0.75 * (255 - dark);
+    darkOf[h] = dark;
+    // From the dark end towards the lit side, up to the first bin that clips or passes `top`
+    // (the lit interior's stripe troughs would tie the fit to the stripes' weights).
+    for (int q = 0; q < nb; ++q) {
+      const int i = sign > 0 ? q : nb - 1 - q;
+      const Acc& b = acc[h][i];
+      if (b.count < 8) continue;
+      const double y = b.si / b.count;
+      if (b.sat > 0 || y > top) break;
+      if (y > dark + 0.15 * (255 - dark)) footDen[h][i] = y - dark;
+      binIdx[h][i] = static_cast<int>(bins.size());
+      bins.push_back({b.sd / b.count, y, b.count, sign, i, {}});
+      ++used[h];
+    }
+  }
+  if (used[0] < 12 || used[1] < 12) {
+    out.why = "too few unclipped bins on one half of the stripe edge";
+    return out;
+  }
+  // Row period along the edge from the foot: there the light is A(a)·X(d), A the rows' profile
+  // (black matrix, period V in the image) and X the edge's, so (I − D)/(Ī(d) − D) − 1 is the rows'
+  // modulation alone, unclipped. Its strongest harmonic within ± tolerance of the nominal gives
+  // the LCD µm per image px (M⁻¹) and the stripe pitch H for the model.
+  double pitch = in.periodPx;
+  if (in.pitchVUm > 0 && in.umPerPxNominal > 0) {
+    constexpr double kABin = 0.5;
+    const double aMax = std::hypot(img.cols, img.rows) + 2;
+    const int na = static_cast<int>(2 * aMax / kABin) + 1;
+    std::vector<double> sr(na, 0.0), sc(na, 0.0);
+    walk([&](double d, double a, int I) {
+      const int bi = static_cast<int>(std::floor((d + halfW) / kBinPx));
+      if (bi < 0 || bi >= nb) return;
+      const int h = a > 0;
+      if (!(footDen[h][bi] > 0)) return;
+      // The profile at the pixel's own d (linear between bin means): within a 1/4 px bin the
+      // foot's slope would otherwise leave a pixel-phase pattern, periodic along a with
+      // 1/|sin φ| px near the pixel axes, right inside the row-period search range.
+      const Acc& b = acc[h][bi];
+      const double dc = b.sd / b.count;
+      const int nbI = d > dc ? bi + 1 : bi - 1;
+      double den = footDen[h][bi];
+      if (nbI >= 0 && nbI < nb && acc[h][nbI].count >= 8 && acc[h][nbI].sat == 0) {
+        const Acc& c = acc[h][nbI];
+        const double dn = c.sd / c.count, yn = c.si / c.count - darkOf[h];
+        if (std::abs(dn - dc) > 1e-6) den += (d - dc) / (dn - dc) * (yn - den);
+      }
+      if (!(den > 0)) return;
+      const int ai = static_cast<int>((a + aMax) / kABin);
+      sr[ai] += (I - darkOf[h]) / den - 1, sc[ai] += 1;
+    });
+    int aLo = na, aHi = -1;
+    for (int i = 0; i < na; ++i)
+      if (sc[i] > 0) aLo = std::min(aLo, i), aHi = std::max(aHi, i);
+    if (aHi > aLo + 40) {
+      // Hann-weighted Σ modulation per a-bin, bins aLo…aHi (uniform spacing: rotation recurrence).
+      std::vector<double> v(aHi - aLo + 1);
+      double wsum = 0;
+      for (int i = aLo; i <= aHi; ++i) {
+        const double w = std::pow(std::sin(std::numbers::pi * (i - aLo + 0.5) / (aHi - aLo + 1)), 2);
+        v[i - aLo] = w * sr[i];
+        wsum += w * sc[i];
+      }
+      const double a0 = (aLo + 0.5) * kABin - aMax;
+      auto mag = [&](double f) {
+        std::complex<double> z = 0, rot = std::polar(1.0, -2 * std::numbers::pi * f * a0);
+        const std::complex<double> step = std::polar(1.0, -2 * std::numbers::pi * f * kABin);
+        for (double x : v) z += x * rot, rot *= step;
+        return std::abs(z);
+      };
+      const double f0 = in.umPerPxNominal / in.pitchVUm, span = in.pitchTolerance * f0;
+      constexpr int kGrid = 40;  // 0.6 % of f₀ per step; the main lobe (±2/span) is ≥ 4 steps wide
+      const double df = 2 * span / kGrid;
+      int best = 0;
+      double bestM = 0;
+      for (int i = 0; i <= kGrid; ++i) {
+        const double m = mag(f0 - span + i * df);
+        if (m > bestM) bestM = m, best = i;
+      }
+      double f = f0 - span + best * df;
+      if (best > 0 && best < kGrid) {
+        for (double h : {df, 0.25 * df}) {
+          const double m0 = mag(f - h), m1 = mag(f), m2 = mag(f + h);
+          if (!(m0 > 0 && m1 > 0 && m2 > 0)) break;
+          const double l0 = std::log(m0), l1 = std::log(m1), l2 = std::log(m2), den = l0 - 2 * l1 + l2;
+          if (!(den < 0)) break;
+          f += std::clamp(0.5 * h * (l0 - l2) / den, -h, h);
+        }
+        // A row modulation below 1 % (half-amplitude) is noise, not the black matrix (≈ 8 %).
+        const double amp = 2 * mag(f) / std::max(wsum, 1.0);
+        if (amp > 0.01) {
+          out.umPerPx = f * in.pitchVUm;
+          pitch = in.pitchHUm / out.umPerPx;
+        }
+      }
+    }
+  }
+  const double fill = in.stripeFill;
+  const Aperture ap{std::max(std::abs(n.x()), std::abs(n.y())), std::min(std::abs(n.x()), std::abs(n.y()))};
+  // Row phase of each bin's pixels: the rows start at the corner (the row edge runs through x0),
+  // period V/(µm per px) along the edge. The pixel aperture along the edge is the same trapezoid.
+  const double umPx = out.umPerPx > 0 ? out.umPerPx : in.umPerPxNominal;
+  const Eigen::Vector2d rows(in.pitchVUm > 0 && umPx > 0 && in.rowFill > 0 && in.rowFill < 1 ? in.pitchVUm / umPx : 0,
+                             in.rowFill);
+  if (rows[0] > 0)
+    walk([&](double d, double a, int) {
+      const int bi = static_cast<int>(std::floor((d + halfW) / kBinPx));
+      if (bi < 0 || bi >= nb) return;
+      const int k = binIdx[a > 0][bi];
+      if (k < 0) return;
+      double ph = std::abs(a) / rows[0];
+      ph -= std::floor(ph);
+      bins[k].phase[std::min(kRowPhases - 1, static_cast<int>(ph * kRowPhases))] += 1;
+    });
+  // Gauss–Newton (Levenberg damped) on (e, s) with the linear parameters projected out.
+  double e = 0, s = std::clamp(in.sigmaPx, 0.3, in.maxSigmaPx);
+  auto stripesFor = [&](double sv) { return static_cast<int>(std::ceil((halfW + 2 + 5 * sv) / (pitch / 3))) + 1; };
+  // The profile averaged over 1 px in d (4 consecutive bins, the model likewise): structure at the
+  // pixel pitch (a PSF applied on the pixel grid, near the pixel axes) averages out; a continuous
+  // PSF loses nothing.
+  {
+    std::vector<EdgeBin> sm;
+    for (std::size_t i = 0; i + 3 < bins.size(); ++i) {
+      const EdgeBin& b0 = bins[i];
+      const EdgeBin& b3 = bins[i + 3];
+      if (b3.sign != b0.sign || std::abs(b3.index - b0.index) != 3) continue;
+      EdgeBin m = b0;
+      m.d = m.y = m.w = 0;
+      m.phase = {};
+      for (std::size_t k = i; k < i + 4; ++k) {
+        m.d += 0.25 * bins[k].d, m.y += 0.25 * bins[k].y, m.w += 0.25 * bins[k].w;
+        for (int q = 0; q < kRowPhases; ++q) m.phase[q] += bins[k].phase[q];
+      }
+      sm.push_back(m);
+    }
+    int nPlus = 0, nMinus = 0;
+    for (const EdgeBin& b : sm) (b.sign > 0 ? nPlus : nMinus)++;
+    if (nPlus < 8 || nMinus < 8) {
+      out.why = "too few unclipped bins on one half of the stripe edge";
+      return out;
+    }
+    bins.swap(sm);
+  }
+  const Aperture apD{ap.cw, ap.sw, true};
+  // Start: the best of a few blurs (the texture's σ is unreliable on clipped frames); then the
+  // flat dark tail beyond 4σ + 2 px of the edge only carries D: drop it (speed).
+  {
+    double best = std::numeric_limits<double>::infinity();
+    for (double sv : {0.6, 1.1, 1.9}) {
+      if (sv > in.maxSigmaPx + 0.5) break;
+      const double ssv = project(bins, 0, sv, pitch, fill, stripesFor(sv), apD, nullptr, nullptr, rows);
+      if (ssv < best) best = ssv, s = sv;
+    }
+    const double keep = 4 * s + 2;
+    std::erase_if(bins, [&](const EdgeBin& b) { return b.sign * b.d < -keep; });
+  }
+  Eigen::VectorXd r0, r1, r2;
+  double lambda = 1e-3;
+  double ss = project(bins, e, s, pitch, fill, stripesFor(s), apD, &r0, nullptr, rows);
+  for (int it = 0; it < 12; ++it) {
+    const double he = 1e-4, hs = 1e-4;
+    const int ns = stripesFor(s + hs);
+    project(bins, e + he, s, pitch, fill, ns, apD, &r1, nullptr, rows);
+    project(bins, e, s + hs, pitch, fill, ns, apD, &r2, nullptr, rows);
+    Eigen::MatrixXd J(r0.size(), 2);
+    J.col(0) = (r1 - r0) / he;
+    J.col(1) = (r2 - r0) / hs;
+    Eigen::Matrix2d A = J.transpose() * J;
+    const Eigen::Vector2d g = J.transpose() * r0;
+    bool improved = false;
+    Eigen::Vector2d step = Eigen::Vector2d::Zero();
+    for (int tries = 0; tries < 8 && !improved; ++tries) {
+      Eigen::Matrix2d Ad = A;
+      Ad.diagonal() *= 1 + lambda;
+      step = -Ad.ldlt().solve(g);
+      step[0] = std::clamp(step[0], -0.5, 0.5);
+      step[1] = std::clamp(step[1], -0.5 * s, 0.5 * s);
+      const double sn = std::max(0.1, s + step[1]);
+      Eigen::VectorXd rn;
+      const double ssn = project(bins, e + step[0], sn, pitch, fill, stripesFor(sn), apD, &rn, nullptr, rows);
+      if (ssn <= ss) {
+        e += step[0], s = sn, ss = ssn, r0 = rn;
+        lambda = std::max(1e-6, lambda * 0.3);
+        improved = true;
+      } else {
+        lambda *= 10;
+      }
+    }
+    if (!improved || (std::abs(step[0]) < 5e-4 && std::abs(step[1]) < 5e-4)) break;
+  }
+  Eigen::Vector4d lin;
+  project(bins, e, s, pitch, fill, stripesFor(s), apD, nullptr, &lin, rows);
+  double wsum = 0;
+  for (const EdgeBin& b : bins) wsum += b.w;
+  out.rmsDn = std::sqrt(ss / wsum);
+  out.bins = static_cast<int>(bins.size());
+  out.sigmaPx = s;
+  out.offsetPx = e;
+  // The halves' bloom difference stays well below 1 px (σ ≤ 3 px, stripe weights within 2×).
+  if (!(std::abs(e) < 1) || !(s < in.maxSigmaPx + 0.5) || !(lin[1] > 0) || !(lin[3] > 0)) {
+    out.why = "clipped stripe edge fit out of range";
+    return out;
+  }
+  out.ok = true;
+  return out;
+}
+
+}  // namespace mtp::detail
