@@ -21,6 +21,7 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   cfg.options.measureDots = flags & 2;
   cfg.options.trackRoi = flags & 4;
   if (flags & 8) cfg.layout.polarity = mtp::TargetPolarity::BlackOnWhite;
+  cfg.options.matchedProfile = flags & 32;
   cfg.camera.invMagnification = 7.6641 * (0.5 + data[3] / 255.0);
   cv::Mat frame(h, w, CV_8UC1);
   const size_t n = size - 4;
