@@ -20,6 +20,13 @@ if(CCACHE_PROGRAM)
   set(CMAKE_CXX_COMPILER_LAUNCHER ${CCACHE_PROGRAM})
 endif()
 
+# Fuzz builds instrument every target (coverage feedback and ASan/UBSan inside the libraries the
+# fuzzers drive, not only in the fuzzer's own source); the fuzz targets add the libFuzzer driver.
+if(MTP_BUILD_FUZZERS AND CMAKE_CXX_COMPILER_ID MATCHES "Clang")
+  add_compile_options(-fsanitize=fuzzer-no-link,address,undefined -fno-omit-frame-pointer)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+
 list(APPEND CMAKE_MODULE_PATH ${CMAKE_CURRENT_SOURCE_DIR}/cmake)
 include(MtpTargets)
 include(GNUInstallDirs)

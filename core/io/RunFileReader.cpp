@@ -153,9 +153,10 @@ Result<RunFileReader> RunFileReader::open(const std::filesystem::path& path) {
                                                                       {"SELECT count(*) FROM frames", &sum.frames},
                                                                       {"SELECT count(*) FROM targets", &sum.targets},
                                                                       {"SELECT count(*) FROM events", &sum.events}}};
-  for (const auto& [sql, out] : counts) {
-    if (!impl->query(sql, [&](sqlite3_stmt* s) { *out = sqlite3_column_int64(s, 0); })) {
-      return R(impl->damaged(std::string("cannot count: ") + sql));
+  for (const auto& c : counts) {
+    std::int64_t* out = c.second;
+    if (!impl->query(c.first, [out](sqlite3_stmt* s) { *out = sqlite3_column_int64(s, 0); })) {
+      return R(impl->damaged(std::string("cannot count: ") + c.first));
     }
   }
   return RunFileReader(std::move(impl));

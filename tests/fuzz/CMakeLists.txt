@@ -7,8 +7,8 @@ endif()
 
 function(mtp_add_fuzzer name source)
   add_executable(${name} ${source})
-  target_compile_options(${name} PRIVATE -fsanitize=fuzzer,address,undefined -fno-omit-frame-pointer)
-  target_link_options(${name} PRIVATE -fsanitize=fuzzer,address,undefined)
+  # The whole build is instrumented (top-level CMakeLists.txt); this adds libFuzzer's main.
+  target_link_options(${name} PRIVATE -fsanitize=fuzzer)
   target_link_libraries(${name} PRIVATE ${ARGN})
   mtp_target_defaults(${name})
 endfunction()
