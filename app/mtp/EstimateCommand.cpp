@@ -1,4 +1,4 @@
-// `mtp estimate [--method crosshair|checker] [--setup SETUP.json] [--dissertation] IMAGE...`:
+// `mtp estimate [--method crosshair|checker] [--setup SETUP.json] [--dissertation] [--matched] IMAGE...`:
 // one JSON object per image (JSON Lines, input order), issue 3's contract.
 #include <chrono>
 #include <opencv2/core.hpp>
@@ -16,6 +16,7 @@ struct EstimateArgs {
   std::string method;
   bool dissertation = false;
   bool noDots = false;
+  bool matched = false;
   std::vector<std::string> images;
 };
 
@@ -35,6 +36,7 @@ Runner setup(CLI::App& sub) {
       ->check(CLI::IsMember({"crosshair", "checker"}));
   sub.add_flag("--dissertation", a->dissertation, "run the dissertation's method literally (for comparison)");
   sub.add_flag("--no-dots", a->noDots, "do not measure the reference dots");
+  sub.add_flag("--matched", a->matched, "Method 1: matched (ML) line profile instead of the band centroid");
   sub.add_option("IMAGE", a->images, "image files")->required();
   return [a] {
     const Setup s = setupOrDefault(a->setup);
@@ -43,6 +45,7 @@ Runner setup(CLI::App& sub) {
     cfg.options.method = checker ? EstimatorMethod::Checker : EstimatorMethod::Crosshair;
     cfg.options.dissertationMethod = a->dissertation;
     cfg.options.measureDots = !a->noDots;
+    if (a->matched) cfg.options.matchedProfile = true;
     PoseEstimator estimator(cfg);
     for (const std::string& file : a->images) {
       nlohmann::json out{{"file", file}};

@@ -304,8 +304,16 @@ Result<PoseEstimate> CrosshairEstimator::estimateImproved(const cv::Mat& img, Es
     BandLine la{tA, tB, 0, mhA, mhB + 1.5}, lb{tB, -tA, 0, mhB, mhA + 1.5};
     if (mhA >= ex.dotClearance) la.exclusion = std::max(la.exclusion, ex.dotRegion);
     if (mhB >= ex.dotClearance) lb.exclusion = std::max(lb.exclusion, ex.dotRegion);
-    if (!profA.binPoints(img, bg, readVar, opt.shotNoiseDnPerDn, x0, la, binLen, mA, kMatchedProfileStep) ||
-        !profB.binPoints(img, bg, readVar, opt.shotNoiseDnPerDn, x0, lb, binLen, mB, kMatchedProfileStep) || mA.size() < 6 || mB.size() < 6)
+    // Along-line LCD period (nominal M⁻¹): the lit row (LCD X) repeats its R/G/B stripes every
+    // pitch_h, the lit stripe (LCD Y) its rows every pitch_v; which line is which by their widths
+    // as below (irrelevant for square pixels).
+    bool aIsX = sdA >= sdB;
+    if (ex.widthX < ex.widthY) aIsX = !aIsX;
+    const double pX = config_.lcd.pitchHUm / ex.sPx, pY = config_.lcd.pitchVUm / ex.sPx;
+    const double perA = aIsX ? pX : pY, perB = aIsX ? pY : pX;
+    if (!profA.binPoints(img, bg, readVar, opt.shotNoiseDnPerDn, x0, la, binLen, mA, kMatchedProfileStep, perA) ||
+        !profB.binPoints(img, bg, readVar, opt.shotNoiseDnPerDn, x0, lb, binLen, mB, kMatchedProfileStep, perB) ||
+        mA.size() < 6 || mB.size() < 6)
       return false;
     const JointFit mf = jointPerpendicularFit(mA, mB);
     if (!mf.ok || std::abs(mf.sol[0]) > 0.2 || std::abs(mf.sol[1]) > 0.2 || std::abs(mf.sol[2]) > 1e-3) return false;

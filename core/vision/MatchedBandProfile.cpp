@@ -18,7 +18,7 @@ std::int32_t fixedPos(double nodes) {
 
 bool MatchedBandProfile::binPoints(const cv::Mat& img, double background, double readVar, double shotDnPerDn,
                                    const Eigen::Vector2d& o, const BandLine& L, double binLen,
-                                   std::vector<BinPoint>& out, int profileStep) {
+                                   std::vector<BinPoint>& out, int profileStep, double periodPx) {
   out.clear();
   // Fixed-point positions (16 fraction bits in an int32) hold grids of up to 2¹⁴ nodes: bands
   // wider than ±1000 px (never a line of a valid setup) are left to the centroid.
@@ -29,31 +29,66 @@ bool MatchedBandProfile::binPoints(const cv::Mat& img, double background, double
   const int nT = 2 * K + 1;
   // Tent splat in fixed point: position in units of q/65536, weights f/256 (the node fraction to
   // 1/2048 px); S in DN/256, N in counts/256 (int64: no overflow for any band of a 50 Mpx frame).
-  sI_.assign(nT, 0);
-  nI_.assign(nT, 0);
+  // Along-line phase φ = a/P mod 1 as a uint32 (2³² = one LCD period P): bin φ·kPhaseBins.
+  const bool byRows = std::abs(L.n.x()) >= std::abs(L.n.y());
+  const double da = byRows ? L.t.x() : L.t.y();
+  const bool phased = periodPx > 1.0 && std::isfinite(periodPx);
+  const double invP = phased ? 1.0 / periodPx : 0.0;
+  constexpr double kTurn = 4294967296.0;
+  const auto phaseOf = [&](double a) {
+    const double x = a * invP;
+    const double fr = x - std::floor(x);
+    return static_cast<std::uint32_t>(std::min(fr * kTurn, kTurn - 1));
+  };
+  const std::uint32_t dph = static_cast<std::uint32_t>(static_cast<std::int64_t>(std::llround(da * invP * kTurn)));
+  constexpr int kShift = 32 - kPhaseBinsLog2;
+  // Tent splat in d × nearest phase bin: S (DN/256) and N (counts/256) per (node, phase).
+  sI_.assign(static_cast<std::size_t>(nT) * kPhaseBins, 0);
+  nI_.assign(static_cast<std::size_t>(nT) * kPhaseBins, 0);
   std::int64_t* S = sI_.data();
   std::int64_t* N = nI_.data();
   forEachBandRun(
       img, o, L,
-      [&](const std::uint8_t* px, std::ptrdiff_t stride, int n, double d0, double dd, double, bool, int) {
+      [&](const std::uint8_t* px, std::ptrdiff_t stride, int n, double d0, double dd, double a, bool, int) {
         std::int32_t pos = fixedPos(d0 * invQ + K);
         const std::int32_t dpos = fixedPos(dd * invQ);
-        for (int r = 0; r < n; ++r, pos += dpos, px += stride) {
-          const int i = pos >> 16;
+        std::uint32_t ph = phaseOf(a - 0.5 * (n - 1) * da);
+        for (int r = 0; r < n; ++r, pos += dpos, px += stride, ph += dph) {
+          const int i = ((pos >> 16) << kPhaseBinsLog2) + static_cast<int>(ph >> kShift);
           const std::int64_t f = (pos >> 8) & 255, v = *px, fv = f * v;
           S[i] += (v << 8) - fv;
-          S[i + 1] += fv;
+          S[i + kPhaseBins] += fv;
           N[i] += 256 - f;
-          N[i + 1] += f;
+          N[i + kPhaseBins] += f;
         }
       },
       profileStep);
-  s_.resize(nT);
-  n_.resize(nT);
-  for (int k = 0; k < nT; ++k) {
-    s_[k] = static_cast<double>(sI_[k]) * (1.0 / 256);
-    n_[k] = static_cast<double>(nI_[k]) * (1.0 / 256);
-  }
+  // Along-line brightness g(φ): the band's mean intensity above the background in each phase bin,
+  // relative to the whole band's (the band spans the cross profile at every phase, so the mean
+  // is g(φ)·∫μ/2h). 1 everywhere without a period.
+  double gs[kPhaseBins], gn[kPhaseBins];
+  for (int j = 0; j < kPhaseBins; ++j) gs[j] = gn[j] = 0;
+  s_.assign(nT, 0.0);
+  n_.assign(nT, 0.0);
+  for (int k = 0; k < nT; ++k)
+    for (int j = 0; j < kPhaseBins; ++j) {
+      const double sv = static_cast<double>(S[k * kPhaseBins + j]) * (1.0 / 256);
+      const double nv = static_cast<double>(N[k * kPhaseBins + j]) * (1.0 / 256);
+      s_[k] += sv;
+      n_[k] += nv;
+      gs[j] += sv - background * nv;
+      gn[j] += nv;
+    }
+  double gAll = 0, nAll = 0;
+  for (int j = 0; j < kPhaseBins; ++j) { gAll += gs[j]; nAll += gn[j]; }
+  for (int j = 0; j < kPhaseBins; ++j)
+    gain_[j] = phased && gAll > 0 && gn[j] > 0 && gs[j] > 0 ? (gs[j] / gn[j]) / (gAll / nAll) : 1.0;
+  // G(d) = Σ g(φ)·tent: the profile μ(d) = Σ(I − bg)·tent / G is the line's cross profile at
+  // unit along-line brightness, whichever phases the pixels near d happen to sample.
+  g_.assign(nT, 0.0);
+  for (int k = 0; k < nT; ++k)
+    for (int j = 0; j < kPhaseBins; ++j)
+      g_[k] += gain_[j] * static_cast<double>(N[k * kPhaseBins + j]) * (1.0 / 256);
   // Coverage: every grid node inside |d| ≤ h − 0.5 must have support from both sides' pixels.
   const int inner = static_cast<int>(std::floor((L.h - 0.5) * invQ));
   const double minSupport = 2.0 / std::max(1, profileStep);
@@ -65,7 +100,9 @@ bool MatchedBandProfile::binPoints(const cv::Mat& img, double background, double
   for (int k = 0; k < nT; ++k) {
     const int r = nT - 1 - k;
     if (n_[k] < 0.5 * minSupport || n_[r] < 0.5 * minSupport) continue;
-    mu_[k] = (s_[k] + s_[r]) / (n_[k] + n_[r]) - background;
+    const double gw = g_[k] + g_[r];
+    if (!(gw > 0)) continue;
+    mu_[k] = (s_[k] + s_[r] - background * (n_[k] + n_[r])) / gw;
   }
   // Light smoothing ([1 2 1]/4) against the profile's own noise (s_ reused), then μ' by central
   // differences; u = μ'/v and P = μ'²/v at the nodes, zero where μ is unknown or clipped (within
@@ -91,12 +128,17 @@ bool MatchedBandProfile::binPoints(const cv::Mat& img, double background, double
   nodes_.assign(nT, Node{});
   for (int k = 0; k + 1 < nT; ++k) {
     Node& t = nodes_[k];
-    t.mu = static_cast<float>(background + mu_[k]);
+    t.mu = static_cast<float>(mu_[k]);
     t.dmu = static_cast<float>(mu_[k + 1] - mu_[k]);
     t.u = static_cast<float>(u_[k]);
     t.du = static_cast<float>(u_[k + 1] - u_[k]);
     t.p = static_cast<float>(p_[k]);
     t.dp = static_cast<float>(p_[k + 1] - p_[k]);
+  }
+  // g between phase-bin centres (tent), indexed by φ − half a bin.
+  for (int j = 0; j < kPhaseBins; ++j) {
+    gainT_[j].g = static_cast<float>(gain_[j]);
+    gainT_[j].dg = static_cast<float>(gain_[(j + 1) % kPhaseBins] - gain_[j]);
   }
   const int off = static_cast<int>((img.cols + img.rows) / binLen) + 2;
   bins_.assign(2 * off + 1, BinSums{});
@@ -106,20 +148,28 @@ bool MatchedBandProfile::binPoints(const cv::Mat& img, double background, double
                                 bool clipped, int) {
     const int b = floorToInt(a * invBin) + off;
     if (b < 0 || b >= static_cast<int>(bins_.size())) return;
-    // Fixed-point grid position as in the splat; the fraction interpolates the table.
+    // Fixed-point grid position as in the splat; the fraction interpolates the table. Pixel
+    // model bg + g(φ)·μ(d − s): residual (I − bg − g·μ), weight g·u, information g²·P.
     std::int32_t pos = fixedPos(d0 * invQ + K);
     const std::int32_t dpos = fixedPos(dd * invQ);
+    std::uint32_t ph = phaseOf(a - 0.5 * (n - 1) * da) - (1u << (kShift - 1));
     constexpr float kFrac = 1.0f / 65536;
+    const float bgf = static_cast<float>(background);
+    const GainNode* GT = gainT_;
     // Two partial sums each (even / odd pixels) so the adds do not wait on each other.
     float num0 = 0, num1 = 0, den0 = 0, den1 = 0;
     int r = 0;
     auto term = [&](float& num, float& den) {
       const Node& t = T[pos >> 16];
-      const float f = static_cast<float>(pos & 0xFFFF) * kFrac, v = *px;
-      num += (v - (t.mu + f * t.dmu)) * (t.u + f * t.du);
-      den += t.p + f * t.dp;
+      const GainNode& gt = GT[ph >> kShift];
+      const float f = static_cast<float>(pos & 0xFFFF) * kFrac, v = static_cast<float>(*px) - bgf;
+      const float g = gt.g + static_cast<float>((ph >> (kShift - 16)) & 0xFFFF) * kFrac * gt.dg;
+      const float gu = g * (t.u + f * t.du);
+      num += (v - g * (t.mu + f * t.dmu)) * gu;
+      den += g * g * (t.p + f * t.dp);
       pos += dpos;
       px += stride;
+      ph += dph;
     };
     for (; r + 1 < n; r += 2) {
       term(num0, den0);

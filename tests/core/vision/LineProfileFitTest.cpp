@@ -128,11 +128,10 @@ bool referenceMatchedPoints(const cv::Mat& img, double background, double readVa
   return true;
 }
 
-
-
-// Near-vertical line through o + s·n (n = t rotated +90°, t at angle theta), amplitude amp.
+// Line through o + s·n (n = t rotated +90°, t at angle theta), amplitude amp; along the line its
+// brightness is 1 + mod·cos(2π·a/period + 0.4), a = t·(p − o) (the LCD's stripes and black matrix).
 cv::Mat lineImage(double theta, double s, double amp, double read, double shot, std::uint64_t seed,
-                  const Eigen::Vector2d& o) {
+                  const Eigen::Vector2d& o, double mod = 0, double period = 1) {
   const double w = 1.8, sigma = 0.8, bg = 12;
   cv::Mat img(200, 160, CV_8UC1);
   cv::RNG rng(seed);
@@ -141,7 +140,8 @@ cv::Mat lineImage(double theta, double s, double amp, double read, double shot, 
     for (int u = 0; u < img.cols; ++u) {
       const double d = n.dot(Eigen::Vector2d(u, v) - o) - s;
       const double g = 0.5 * (std::erf((d + w / 2) / (std::sqrt(2.0) * sigma)) - std::erf((d - w / 2) / (std::sqrt(2.0) * sigma)));
-      const double mu = amp * g;
+      const double a = t.dot(Eigen::Vector2d(u, v) - o);
+      const double mu = amp * g * (1 + mod * std::cos(2 * 3.141592653589793 * a / period + 0.4));
       const double dn = bg + mu + rng.gaussian(1.0) * std::sqrt(read * read + shot * mu);
       img.at<std::uint8_t>(v, u) = static_cast<std::uint8_t>(std::clamp(std::nearbyint(dn), 0.0, 255.0));
     }
@@ -167,6 +167,30 @@ TEST(LineProfileFit, RecoversAKnownOffsetOfANoiselessLine) {
     mean /= static_cast<double>(pts.size());
     // One Gauss-Newton step from s = 0 with the symmetrised profile (8-bit rounding included).
     EXPECT_NEAR(mean, s, 0.1 * std::abs(s) + 0.003) << "s " << s;
+  }
+}
+
+TEST(LineProfileFit, AlongLineBrightnessLockedToThePixelPhaseDoesNotShiftTheLine) {
+  // Along-line period P = 6.85 px (one LCD pitch) and tan δ = 1/P: each image row sees the line
+  // at the same brightness phase as its sub-pixel phase, so one side of the line looks brighter
+  // in every bin. The single profile μ(d) reads that as a shift; μ(d)·g(φ) with the period does not.
+  const double P = 6.85, theta = 1.5707963267948966 + std::atan(1.0 / P);
+  const Eigen::Vector2d o(80.2, 99.6);
+  auto meanD = [&](double s, double period) {
+    const cv::Mat img = lineImage(theta, s, 150, 0, 0, 1, o, 0.35, P);
+    std::vector<detail::BinPoint> pts;
+    detail::MatchedBandProfile profile;
+    EXPECT_TRUE(profile.binPoints(img, 12, 9, 0.25, o, band(theta), 4.0, pts, 1, period));
+    EXPECT_GE(pts.size(), 40u);
+    double mean = 0;
+    for (const auto& p : pts) mean += p.d;
+    return pts.empty() ? 1e9 : mean / static_cast<double>(pts.size());
+  };
+  for (double s : {0.0, 0.03}) {
+    const double plain = meanD(s, 0), modelled = meanD(s, P);
+    std::cout << "line at " << s << " px: single profile " << plain << ", with g(phase) " << modelled << "\n";
+    EXPECT_GT(std::abs(plain - s), 0.004) << "the pose does not provoke the bias: the test cannot fail";
+    EXPECT_NEAR(modelled, s, 0.1 * std::abs(s) + 0.002);
   }
 }
 
