@@ -1,7 +1,8 @@
 #include "mtp/hw/ReplayCamera.h"
 
 #include <algorithm>
-#include <opencv2/imgcodecs.hpp>
+
+#include "mtp/vision/FrameInput.h"
 
 namespace mtp {
 
@@ -29,9 +30,9 @@ Result<CameraFrame> ReplayCamera::capture(std::int64_t exposureMidNs) {
     next_ = 0;
   }
   const auto& file = files_[next_];
-  cv::Mat img = cv::imread(file.string(), cv::IMREAD_GRAYSCALE);
-  if (img.empty()) return Error{"camera_read", "cannot read frame '" + file.string() + "'"};
-  return CameraFrame{img, exposureMidNs, next_++};
+  auto img = readGray8(file);
+  if (!img.ok()) return Error{"camera_read", "frame '" + file.string() + "': " + img.error().message};
+  return CameraFrame{std::move(img).value(), exposureMidNs, next_++};
 }
 
 }  // namespace mtp

@@ -3,6 +3,8 @@
 
 #include <filesystem>
 #include <opencv2/core/mat.hpp>
+#include <span>
+#include <string>
 
 #include "mtp/base/Result.h"
 
@@ -12,7 +14,15 @@ namespace mtp {
 /// maximum bit depth (value / 257); float in [0, 1] → ×255. Other types → "unsupported_format".
 Result<cv::Mat> toGray8(const cv::Mat& image);
 
-/// Reads an image file (any depth and channel count OpenCV decodes) and converts it with toGray8.
+/// Decodes an encoded camera frame and converts it with toGray8. Only the formats a camera frame
+/// comes in are decoded, recognised by their signature: PNG, JPEG, TIFF, BMP, PNM (P1–P6) and
+/// WebP. Anything else is "unreadable" without being handed to OpenCV's other decoders (its DICOM
+/// decoder aborts the process on malformed input). `name` names the source in messages.
+/// Errors: "unreadable" (empty, not one of those formats, truncated or corrupt),
+/// "unsupported_format" (decoded, but a pixel type toGray8 does not take).
+Result<cv::Mat> decodeGray8(std::span<const unsigned char> bytes, const std::string& name);
+
+/// Reads an image file with decodeGray8 (any depth and channel count of those formats).
 /// Errors: "unreadable" (missing, empty, truncated or not an image), "unsupported_format".
 Result<cv::Mat> readGray8(const std::filesystem::path& file);
 
