@@ -173,9 +173,9 @@ TEST(CrosshairEstimator, StaticResolutionSixSigmaOverHundredFrames) {
   // method reads (all but |p − x0| < 5 px; read 3 DN, shot 0.25·signal, computed from the
   // renderer's expected image) is 6σ 0.276 / 0.263 µm. The band centroid (default) is not
   // efficient: 0.33 / 0.32 here, 0.325 / 0.299 over 1600 frames (seeds 10000+). The matched
-  // profile (EstimatorOptions::matchedProfile, ML weights μ'/v) gives 0.309 / 0.303 here and
-  // 0.314 / 0.278 over 1600: X, the one-stripe line, stays ~14 % above its bound, so the bound
-  // asserted is 0.32, not the 0.30.
+  // profile (EstimatorOptions::matchedProfile, ML weights g·μ'/v with the along-line brightness
+  // g) gives 0.303 / 0.306 here and 0.313 / 0.278 over 1600: X, the one-stripe line, stays ~14 %
+  // above its bound, so the bound asserted is 0.32, not the 0.30.
   EXPECT_LE(rx, 0.32);
   EXPECT_LE(ry, 0.32);
   EXPECT_LE(rt, 5e-5);
