@@ -1,6 +1,7 @@
 // Method 2 (checker) on frames of the project's SyntheticCamera with seeded random poses (every
 // stripe phase, both polarities, M⁻¹ ±10 %, heavier blur), and on ../shared/data/estimation.
 #include "CommonBadFrames.h"
+#include "SharedFrames.h"
 #include "mtp/vision/CheckerEstimator.h"
 
 #include <gtest/gtest.h>
@@ -176,25 +177,12 @@ TEST(CheckerEstimator, SharedDataSetMeetsTheIssueNumbers) {
   const std::filesystem::path dir = std::filesystem::path(MTP_SHARED_DIR) / "data/estimation/checker";
   if (!std::filesystem::exists(dir)) GTEST_SKIP() << "no shared data";
   CheckerEstimator est(checkerConfig());
-  double se = 0, maxE = 0;
-  int n = 0;
-  for (const auto& e : std::filesystem::directory_iterator(dir)) {
-    if (e.path().extension() != ".png") continue;
-    std::ifstream in(std::filesystem::path(e.path()).replace_extension(".json"));
-    const auto truth = nlohmann::json::parse(in);
-    auto img = readGray8(e.path());
-    ASSERT_TRUE(img.ok());
-    auto r = est.estimate(*img);
-    ASSERT_TRUE(r.ok()) << e.path() << ": " << r.error().message;
-    const double d = std::hypot(r->xPx - truth["x_px"].get<double>(), r->yPx - truth["y_px"].get<double>());
-    se += d * d;
-    maxE = std::max(maxE, d);
-    EXPECT_NEAR(r->invMagnification / truth["inv_magnification"].get<double>(), 1.0, 0.002) << e.path();
-    ++n;
-  }
-  ASSERT_GT(n, 0);
-  EXPECT_LE(std::sqrt(se / n), 0.03);  // issue 3 (measured 0.008)
-  EXPECT_LE(maxE, 0.04);
+  const SharedFrameScore s = scoreSharedFrames(dir, est, [](const PoseEstimate& r, const nlohmann::json& truth, const auto& path) {
+    EXPECT_NEAR(r.invMagnification / truth["inv_magnification"].get<double>(), 1.0, 0.002) << path;
+  });
+  ASSERT_GT(s.n, 0);
+  EXPECT_LE(s.rmsPx, 0.03);  // issue 3 (measured 0.008)
+  EXPECT_LE(s.maxPx, 0.04);
 }
 
 }  // namespace

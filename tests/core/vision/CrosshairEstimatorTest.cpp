@@ -1,6 +1,7 @@
 // Method 1 on frames of the project's SyntheticCamera (same photometry as the shared data set's
 // renderer) with seeded random poses, and on ../shared/data/estimation.
 #include "CommonBadFrames.h"
+#include "SharedFrames.h"
 #include "mtp/vision/CrosshairEstimator.h"
 
 #include <gtest/gtest.h>
@@ -324,26 +325,14 @@ TEST(CrosshairEstimator, SharedDataSetMeetsTheIssueNumbers) {
   const std::filesystem::path dir = std::filesystem::path(MTP_SHARED_DIR) / "data/estimation";
   if (!std::filesystem::exists(dir / "crosshair")) GTEST_SKIP() << "no shared data";
   CrosshairEstimator est(EstimatorConfig{});
-  double se = 0, maxE = 0;
-  int n = 0, absOk = 0;
-  for (const auto& e : std::filesystem::directory_iterator(dir / "crosshair")) {
-    if (e.path().extension() != ".png") continue;
-    std::ifstream in(std::filesystem::path(e.path()).replace_extension(".json"));
-    const auto truth = nlohmann::json::parse(in);
-    auto img = readGray8(e.path());
-    ASSERT_TRUE(img.ok());
-    auto r = est.estimate(*img);
-    ASSERT_TRUE(r.ok()) << e.path() << ": " << r.error().message;
-    const double d = std::hypot(r->xPx - truth["x_px"].get<double>(), r->yPx - truth["y_px"].get<double>());
-    se += d * d;
-    maxE = std::max(maxE, d);
-    absOk += r->thetaAbsolute && angleErr(r->thetaRad, truth["theta_rad"].get<double>(), 2 * kPi) < 0.01;
-    ++n;
-  }
-  ASSERT_GT(n, 0);
-  EXPECT_LE(std::sqrt(se / n), 0.01);
-  EXPECT_LE(maxE, 0.05);
-  EXPECT_EQ(absOk, n);
+  int absOk = 0;
+  const SharedFrameScore s = scoreSharedFrames(dir / "crosshair", est, [&](const PoseEstimate& r, const nlohmann::json& truth, const auto&) {
+    absOk += r.thetaAbsolute && angleErr(r.thetaRad, truth["theta_rad"].get<double>(), 2 * kPi) < 0.01;
+  });
+  ASSERT_GT(s.n, 0);
+  EXPECT_LE(s.rmsPx, 0.01);
+  EXPECT_LE(s.maxPx, 0.05);
+  EXPECT_EQ(absOk, s.n);
   // Bad inputs: every must-fail case fails, nothing crashes.
   PoseEstimator pe(EstimatorConfig{});
   for (const char* name : {"black", "noise", "only_vertical", "tiny", "white", "truncated", "empty", "text"}) {
