@@ -26,9 +26,9 @@ using namespace detail;
 constexpr double kBandSigmas = 2.0;
 constexpr double kBandMarginPx = 0.5;
 // The matched pass reads its bands this much wider than the centroid's: its weights μ'/v vanish in
-// the tails, so the wider band only adds the outer edge pixels' information (6σ Y 0.297 → 0.288 µm
-// over 400 frames; more than 1 px adds nothing).
-constexpr double kMatchedBandExtraPx = 1.0;
+// the tails, so the wider band only adds the outer edge pixels' information (1 px instead of 0.5
+// adds nothing: 6σ 0.3224 / 0.2940 vs 0.3219 / 0.2937 µm over 400 static frames, 4 % more work).
+constexpr double kMatchedBandExtraPx = 0.5;
 // The matched pass takes over from the centroid passes once a centroid pass moved the lines by
 // less than this (the remaining error is a fraction of that step; the matched step's own error
 // from a start ε off is O(ε³/σ²), see matchedStep).
@@ -36,10 +36,11 @@ constexpr double kMatchedStartPx = 0.05;
 constexpr double kMatchedStartRad = 1e-4;
 // Centroid passes that only lead the matched pass there read every kMatchedLeadStep-th image
 // line (their noise, ~0.01 px, is far inside kMatchedStartPx; 6σ unchanged over 1600 frames),
-// and the matched pass measures its profile μ on every kMatchedProfileStep-th line (μ is averaged
-// over the whole band; 6σ X 0.3129 → 0.3137 µm over 1600 frames, −10 % of the frame's work).
+// and the matched pass measures its profile μ on at most every kMatchedProfileStep-th line (fewer
+// where that step would alias with the line's slope; μ is averaged over the whole band: 6σ X
+// 0.3200 → 0.3219 µm over 400 static frames against every 2nd line, 5 % less work).
 constexpr int kMatchedLeadStep = 4;
-constexpr int kMatchedProfileStep = 2;
+constexpr int kMatchedProfileStep = 4;
 // Image-line subsampling of the first (wide) refinement pass.
 constexpr int kFirstPassStep = 4;
 

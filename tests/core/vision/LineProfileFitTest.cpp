@@ -21,9 +21,9 @@ using namespace detail;
 // walks (profile, then per-bin sums), bins by the run's along-line position; MatchedBandProfile
 // must give the same points.
 struct MatchedScratch {
-  std::vector<double> s, n, mu, u, p;
+  std::vector<double> s, n, mu, u, p, mv;
   struct MBin {
-    double num = 0, den = 0, pa = 0;
+    double ea = 0, es = 0, aa = 0, as = 0, ss = 0, pa = 0;
     int count = 0;
     bool clipped = false;
   };
@@ -74,13 +74,16 @@ bool referenceMatchedPoints(const cv::Mat& img, double background, double readVa
   m.mu = sm;
   m.u.assign(nT, 0.0);
   m.p.assign(nT, 0.0);
+  m.mv.assign(nT, 0.0);
+  constexpr double kUnclipped = 240;
   for (int k = 1; k + 1 < nT; ++k) {
     if (!std::isfinite(m.mu[k - 1]) || !std::isfinite(m.mu[k + 1]) || !std::isfinite(m.mu[k])) continue;
-    if (m.mu[k] + background > 250) continue;  // clipped part of the profile
+    if (m.mu[k] + background > kUnclipped) continue;  // clipped part of the profile
     const double der = (m.mu[k + 1] - m.mu[k - 1]) * (0.5 * invQ);
     const double var = readVar + shotDnPerDn * std::max(0.0, m.mu[k]);
     m.u[k] = der / var;
     m.p[k] = der * der / var;
+    m.mv[k] = m.mu[k] / var;
   }
   for (int k = 0; k < nT; ++k)
     if (!std::isfinite(m.mu[k])) m.mu[k] = 0;
@@ -91,39 +94,44 @@ bool referenceMatchedPoints(const cv::Mat& img, double background, double readVa
   const double* MU = m.mu.data();
   const double* U = m.u.data();
   const double* P = m.p.data();
+  const double* MV = m.mv.data();
   forEachBandRun(img, o, L, [&](const std::uint8_t* px, std::ptrdiff_t stride, int n, double d0, double dd, double a,
                                 bool clipped, int) {
     const int b = static_cast<int>(std::floor(a * invBin)) + off;
     if (b < 0 || b >= static_cast<int>(m.bins.size())) return;
     double pos = d0 * invQ + K;
     const double dpos = dd * invQ;
-    double num = 0, den = 0;
+    // Per bin the 2×2 normal equations of (amplitude α, shift s); a pixel predicted at the clip
+    // level gets no weight.
+    auto& B = m.bins[b];
     for (int r = 0; r < n; ++r, pos += dpos) {
       const int i = static_cast<int>(pos);
       const double f = pos - i, g = 1 - f;
       const double mu = g * MU[i] + f * MU[i + 1];
-      const double u = g * U[i] + f * U[i + 1];
-      num += (px[r * stride] - background - mu) * u;
-      den += g * P[i] + f * P[i + 1];
+      if (mu >= kUnclipped - background) continue;
+      const double u = g * U[i] + f * U[i + 1], mv = g * MV[i] + f * MV[i + 1];
+      const double e = px[r * stride] - background - mu;
+      B.ea += e * mv;
+      B.es += e * u;
+      B.aa += mu * mv;
+      B.as += mu * u;
+      B.ss += g * P[i] + f * P[i + 1];
+      B.pa += (g * P[i] + f * P[i + 1]) * a;
     }
-    auto& B = m.bins[b];
-    B.num += num;
-    B.den += den;
-    B.pa += den * a;
     B.count += n;
     B.clipped |= clipped;
   });
-  std::vector<double> dens;
-  dens.reserve(m.bins.size());
+  const auto info = [](const MatchedScratch::MBin& B) { return B.aa > 0 ? B.ss - B.as * B.as / B.aa : 0.0; };
+  std::vector<double> infos;
   const double expect = 2 * L.h * binLen;
   for (const auto& B : m.bins)
-    if (!B.clipped && B.count >= 0.6 * expect && B.den > 0) dens.push_back(B.den);
-  if (dens.empty()) return true;
-  std::nth_element(dens.begin(), dens.begin() + dens.size() / 2, dens.end());
-  const double med = dens[dens.size() / 2];
+    if (!B.clipped && B.count >= 0.6 * expect && info(B) > 0) infos.push_back(info(B));
+  if (infos.empty()) return true;
+  std::nth_element(infos.begin(), infos.begin() + infos.size() / 2, infos.end());
+  const double med = infos[infos.size() / 2];
   for (const auto& B : m.bins) {
-    if (B.clipped || B.count < 0.6 * expect || !(B.den > 0.25 * med)) continue;
-    out.push_back({B.pa / B.den, -B.num / B.den, B.den});
+    if (B.clipped || B.count < 0.6 * expect || !(info(B) > 0.25 * med)) continue;
+    out.push_back({B.pa / B.ss, (B.as * B.ea - B.aa * B.es) / (B.aa * B.ss - B.as * B.as), info(B)});
   }
   return true;
 }
