@@ -240,16 +240,27 @@ Result<Eigen::Vector2d> refineEdges(const EstimatorConfig& cfg, const cv::Mat& i
   // Band half-width h: the box's P/2, 3σκ and 1.5 σ of the blur. Narrower bands are less noisy
   // (K's end lobes ≈ h/P carry the noise and the mura); 1.5 σ still keeps the truncation of the
   // blurred, stripe-asymmetric transition below 0.005 px (noiseless frames, σ up to 2.5 px).
+  // The row edge's transition is symmetric about the edge (rows centred in their pitch, so the
+  // box-smoothed derivative p(y + P/2)/P is even about e): truncating it symmetrically leaves no
+  // bias, and there h = P/2 + 3σκ whatever the blur. Only when the texture fixed which line is
+  // the row edge, and not on clipped frames (bloom makes each half asymmetric; removeHalfStep
+  // needs the full transition). Own renders (held-out poses), unclipped frames, row-edge error
+  // seeds 21/22/23: 0.0111/0.0111/0.0102 → 0.0074/0.0074/0.0075 px RMS; seed 21 noiseless, blur
+  // on a 4× grid: 0.0037 → 0.0031 (the narrower band costs no bias).
+  const bool clipped = tex0.saturatedFraction > kClippedFraction;
   constexpr double kSigmaK = 0.5;
-  auto kernelFor = [&](double P) { return cachedKernel(P, 0.5 * P + 3 * kSigmaK + 1.5 * blur, kSigmaK); };
+  auto kernelFor = [&](double P, bool rowEdge) {
+    const double blurPart = rowEdge && haveTex && !clipped ? 0.0 : 1.5 * blur;
+    return cachedKernel(P, 0.5 * P + 3 * kSigmaK + blurPart, kSigmaK);
+  };
   // Line A (along tA, normal tB) crosses LCD X when B is the stripe-direction edge, and vice versa.
-  const auto kerA = kernelFor(tin.lcdXAlongA ? pY : pX), kerB = kernelFor(tin.lcdXAlongA ? pX : pY);
+  const auto kerA = kernelFor(tin.lcdXAlongA ? pY : pX, tin.lcdXAlongA);
+  const auto kerB = kernelFor(tin.lcdXAlongA ? pX : pY, !tin.lcdXAlongA);
   // Along each line, leave out the corner (the other edge crosses the band) and the reference
   // dots the layout may draw within 5 LCD pixels of it (drawn even when the setup lists none).
   const double exclusion = std::max(std::max(kerA->support(), kerB->support()) + 2, 5.5 * std::max(pX, pY));
 
-  // Clipped lit quadrants: the edge halves bloom apart (removeHalfStep).
-  const bool clipped = tex0.saturatedFraction > kClippedFraction;
+  // Clipped lit quadrants (`clipped`): the edge halves bloom apart (removeHalfStep).
   // (3) Edge points and the joint fit, re-centred each pass.
   constexpr double binA = 4.0, binB = 4.0;  // px along the line per edge point
   std::vector<BinPoint> ptsA, ptsB;

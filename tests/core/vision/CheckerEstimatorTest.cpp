@@ -127,6 +127,37 @@ TEST(CheckerEstimator, SaturatedCheckersStayOnTheCorner) {
   EXPECT_LE(magRms, 0.002);  // measured 0.0008 (the setup's nominal when the lit texture clips: 0.05)
 }
 
+TEST(CheckerEstimator, RowEdgeOfNoisyUnclippedCheckersUsesTheSymmetricBand) {
+  // The row edge's transition is symmetric about it, so its band is P/2 + 3σκ wide whatever the
+  // blur (the stripe edge keeps + 1.5σ): less of K's noisy end lobes. Unclipped frames, heavy read
+  // noise, any rotation, M⁻¹ ±10 %, blur 0.5–1.8 px. The corner's error along LCD Y (the row
+  // edge's normal) measured 0.0102 px RMS; with the stripe edge's band on both edges 0.0165.
+  std::mt19937 rng(31337);
+  std::uniform_real_distribution<double> th(-kPi, kPi), off(-1, 1), mag(0.9, 1.1), blur(0.5, 1.8), gain(130, 250),
+      noise(5, 8);
+  std::uniform_int_distribution<int> stripe(900, 2700);
+  CheckerEstimator est(checkerConfig());
+  const int n = 30;
+  double sy = 0, sx = 0;
+  for (int i = 0; i < n; ++i) {
+    RenderSettings rs;
+    rs.psfSigmaPx = blur(rng);
+    rs.gainDn = gain(rng);
+    rs.readNoiseDn = noise(rng);
+    const double theta = th(rng), du = 120 * off(rng), dv = 80 * off(rng), m = mag(rng);
+    const CheckerShot shot = renderChecker(theta, du, dv, m, rs, 3100 + i, stripe(rng));
+    auto r = est.estimate(shot.frame.gray);
+    ASSERT_TRUE(r.ok()) << "frame " << i << ": " << r.error().code << " " << r.error().message;
+    const double dx = r->xPx - shot.frame.xPx, dy = r->yPx - shot.frame.yPx, t = shot.frame.thetaRad;
+    sx += std::pow(std::cos(t) * dx + std::sin(t) * dy, 2);
+    sy += std::pow(-std::sin(t) * dx + std::cos(t) * dy, 2);
+  }
+  const double rmsX = std::sqrt(sx / n), rmsY = std::sqrt(sy / n);
+  std::cout << "noisy unclipped checkers: error along LCD X " << rmsX << " px, along LCD Y " << rmsY << " px RMS\n";
+  EXPECT_LE(rmsY, 0.013);
+  EXPECT_LE(std::hypot(rmsX, rmsY), 0.03);  // measured 0.016
+}
+
 TEST(CheckerEstimator, EveryStripePhaseLandsOnTheStripeEdge) {
   // Same pose, the corner on an R, G and B stripe: before the stripe-weight correction the three
   // errors along LCD X were −0.13, −0.13 and +0.27 px.
