@@ -296,7 +296,7 @@ Result<PoseEstimate> CrosshairEstimator::estimateImproved(const cv::Mat& img, Es
   // symmetrised about the current line is μ + ε²μ''/2 (even) and the data's odd part is −εμ' +
   // O(ε³), so the one Gauss-Newton step returns ε(1 + O(ε²/σ²)). False (the estimate unchanged):
   // the band does not sample the profile finely, or the step is implausibly large.
-  const double readVar = std::max(1.0, f.stats.noise * f.stats.noise);
+  const double readVar = std::max(0.25, f.stats.noiseFine * f.stats.noiseFine + 1.0 / 12);  // + 8-bit rounding
   MatchedBandProfile profA, profB;
   std::vector<BinPoint> mA, mB;
   auto matchedStep = [&]() {

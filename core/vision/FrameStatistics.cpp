@@ -41,9 +41,20 @@ FrameStatistics measureFrame(const cv::Mat& gray8, const cv::Rect& roiIn) {
     }
     return 255.0;
   };
+  // Level i stands for [i − ½, i + ½): the q-quantile interpolated within its level.
+  auto fineQuantile = [&](double q) {
+    const double target = q * static_cast<double>(total);
+    double acc = 0;
+    for (int i = 0; i < 256; ++i) {
+      if (acc + hist[i] >= target && hist[i] > 0) return i - 0.5 + (target - acc) / hist[i];
+      acc += hist[i];
+    }
+    return 255.0;
+  };
   s.background = quantile(0.5);
   const double q25 = quantile(0.25);
   s.noise = std::max(0.5, (s.background - q25) / 0.6745);
+  s.noiseFine = std::max(0.3, (fineQuantile(0.5) - fineQuantile(0.25)) / 0.6745);
   s.high = quantile(0.999);
   std::uint64_t sat = 0;
   for (int i = 250; i < 256; ++i) sat += hist[i];

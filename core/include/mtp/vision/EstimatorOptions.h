@@ -21,18 +21,15 @@ struct EstimatorOptions {
   double newtonEpsilon = 1e-12;
   /// Improved method: refinement passes (band moments + perpendicular-constrained fit).
   int refinePasses = 3;
-  /// Improved method: once the centroid passes are near the lines, locate each bin of a line by
+  /// Improved method: once the band passes are near the lines, locate each bin of a line by
   /// matching the frame's own symmetric line profile times the line's brightness along itself
-  /// (bg + g(φ)·μ(d), φ the along-line LCD phase from the nominal pitch and M⁻¹; maximum
-  /// likelihood under read + shot noise, weights g·μ'/v; MatchedBandProfile) instead of the band
-  /// centroid; falls back to the centroid when the band's pixels do not sample the profile finely
-  /// (a line within ~1e-3 rad of a pixel axis or of a low-order pixel diagonal such as 1:1 or 1:2).
-  /// Static 6σ X/Y 0.325/0.299 → 0.313/0.278 µm (1600 frames; Cramér-Rao bound 0.276/0.263);
-  /// shared crosshair set RMS/max 0.0021/0.0056 → 0.0017/0.0050 px; ≈ +30 % time per frame.
-  /// Off by default: X stays ~14 % above its bound (issue target 0.30 µm not met), and where the
-  /// true M⁻¹ is a few % off the setup's the phase φ drifts along the line, g smears to 1 and the
-  /// old single-profile bias returns (rendered accuracy test max 0.028 px vs the centroid's 0.025;
-  /// held-out θ max 0.014° vs 0.003°).
+  /// ((1 + α)·g(φ)·μ(d), α free per bin, φ the along-line LCD phase from the nominal pitch and
+  /// M⁻¹; maximum likelihood under read + shot noise; MatchedBandProfile) instead of the band
+  /// estimate; falls back to it when the band's pixels do not sample the profile finely (a line
+  /// within ~1e-3 rad of a pixel axis or of a low-order pixel diagonal such as 1:1 or 1:2).
+  /// Static 6σ 0.322 / 0.294 µm (400 frames; centroid 0.324 / 0.321; Cramér-Rao bound of the lit
+  /// stripe alone 0.303 in X); held-out seed 555 RMS / max 0.0040 / 0.013 px (centroid 0.0047 /
+  /// 0.019). Off by default: ≈ 19× the threshold pass against the issue's 20× (centroid ≈ 14×).
   bool matchedProfile = false;
   /// Shot-noise variance per DN of signal (the camera's DN per photo-electron) for the matched
   /// weights v = σ_read² + κ·signal; σ_read is measured on the frame's background.
