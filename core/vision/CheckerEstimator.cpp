@@ -4,6 +4,7 @@
 #include <array>
 #include <cmath>
 #include <memory>
+#include <numbers>
 #include <opencv2/imgproc.hpp>
 
 #include "CheckerClippedEdge.h"
@@ -81,6 +82,61 @@ std::shared_ptr<const CheckerEdgeKernel> cachedKernel(double P, double h, double
   Entry& e = cache[next++ % cache.size()];
   e = {P, h, sigma, std::make_shared<const CheckerEdgeKernel>(P, h, sigma)};
   return e.k;
+}
+
+/// ρ = (t̂ − e)/b of the kernel `ker` on the stripe-direction edge: the line it finds sits at
+/// e + ρ·b, b the stripe-weight shift (CheckerTexture). A band that cuts the blurred tails of the
+/// outer stripes moves t̂ by a further multiple of the same stripe asymmetry that makes b (full
+/// band + 1.5σ: ρ ≈ 1.01; + 0.25σ: ≈ 1.1). ρ from the 1-D model of the lit half-plane: stripes
+/// of fill f centred in their thirds, weights (1 − ε, 1, 1 + ε) (b = 2εP/9), through N(0, σ²),
+/// σ² = blur² + 1/12 (the pixel aperture box(|cos φ|) ∗ box(|sin φ|) along the normal has variance
+/// (cos²φ + sin²φ)/12), sampled at 1/16 px. ~0.1 ms: cached per thread for (kernel, P, σ).
+double stripeShiftScaleUncached(const CheckerEdgeKernel& ker, double P, double fill, double sigma) {
+  const double third = P / 3, eps = 0.1, s = std::max(sigma, 1e-3);
+  auto profile = [&](double u, double e0, double e2) {
+    double v = 0;
+    for (int j = 0; j < 64; ++j) {
+      const double a0 = (j + 0.5 * (1 - fill)) * third, a1 = (j + 0.5 * (1 + fill)) * third;
+      if (a0 > u + 8 * s) break;
+      const double w = j % 3 == 0 ? e0 : j % 3 == 2 ? e2 : 1.0;
+      v += w * 0.5 * (std::erfc(-(u - a0) / (s * std::numbers::sqrt2)) - std::erfc(-(u - a1) / (s * std::numbers::sqrt2)));
+    }
+    return v;
+  };
+  auto centre = [&](double e0, double e2) {
+    double c = 0;
+    constexpr double kStep = 1.0 / 16;
+    for (int it = 0; it < 6; ++it) {
+      double num = 0, den = 0;
+      for (double t = -ker.support(); t <= ker.support(); t += kStep) {
+        double kw, dw;
+        ker.eval(t, kw, dw);
+        const double I = profile(c + t, e0, e2);
+        num += I * kw, den += I * dw;
+      }
+      if (!(std::abs(den) > 0)) return 0.0;
+      c += num / den;
+    }
+    return c;
+  };
+  const double b = 2 * eps * P / 9;
+  const double rho = (centre(1 - eps, 1 + eps) - centre(1, 1)) / b;
+  return std::isfinite(rho) ? std::clamp(rho, 0.5, 1.5) : 1.0;
+}
+
+double stripeShiftScale(const std::shared_ptr<const CheckerEdgeKernel>& ker, double P, double fill, double sigma) {
+  struct Entry {
+    std::shared_ptr<const CheckerEdgeKernel> k;
+    double P = -1, fill = -1, sigma = -1, rho = 1;
+  };
+  thread_local std::array<Entry, 6> cache;
+  thread_local std::size_t next = 0;
+  sigma = std::round(sigma * 64) / 64;
+  for (const Entry& e : cache)
+    if (e.k == ker && e.P == P && e.fill == fill && e.sigma == sigma) return e.rho;
+  Entry& e = cache[next++ % cache.size()];
+  e = {ker, P, fill, sigma, stripeShiftScaleUncached(*ker, P, fill, sigma)};
+  return e.rho;
 }
 
 /// One line's band: per bin of `binLen` along the line, Σ I·K(d), Σ I·D(d), Σ a and the pixel
@@ -249,8 +305,11 @@ Result<Eigen::Vector2d> refineEdges(const EstimatorConfig& cfg, const cv::Mat& i
   // on a 4× grid: 0.0037 → 0.0031 (the narrower band costs no bias).
   const bool clipped = tex0.saturatedFraction > kClippedFraction;
   constexpr double kSigmaK = 0.5;
+  // The stripe edge's band on such frames: + 0.25σ, its truncation bias (∝ b) taken out with
+  // the model's ρ (stripeShiftScale); seeds 21/22/23 all frames 0.0191/0.0238/0.0240 →
+  // 0.0183/0.0232/0.0235 px RMS, noiseless (4× blur grid) 0.0088 unchanged.
   auto kernelFor = [&](double P, bool rowEdge) {
-    const double blurPart = rowEdge && haveTex && !clipped ? 0.0 : 1.5 * blur;
+    const double blurPart = haveTex && !clipped ? (rowEdge ? 0.0 : 0.25 * blur) : 1.5 * blur;
     return cachedKernel(P, 0.5 * P + 3 * kSigmaK + blurPart, kSigmaK);
   };
   // Line A (along tA, normal tB) crosses LCD X when B is the stripe-direction edge, and vice versa.
@@ -295,6 +354,8 @@ Result<Eigen::Vector2d> refineEdges(const EstimatorConfig& cfg, const cv::Mat& i
   tin.tA = Eigen::Vector2d(std::cos(theta), std::sin(theta));
   tin.knownUmPerPx = haveTex ? tex0.umPerPx : 0;
   tin.pixelStep = 2;
+  if (haveTex && !clipped)
+    tin.shiftScale = stripeShiftScale(tin.lcdXAlongA ? kerB : kerA, pX, cfg.lcd.stripeFill, std::sqrt(blur * blur + 1.0 / 12));
   const CheckerTexture tex = measureCheckerTexture(img, cfg.lcd, tin, false);
   // On a clipped frame the stripe-direction edge comes from the unclipped feet of its two halves
   // (CheckerClippedEdge: the bloom of each half depends on the weight of the stripe next to the

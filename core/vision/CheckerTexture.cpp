@@ -258,7 +258,7 @@ CheckerTexture measureCheckerTexture(const cv::Mat& img, const LcdGeometry& lcd,
   const double P = out.periodXPx;
   const double beta = 2 * P / (3 * std::sqrt(3.0) * sinc(kPi * lcd.stripeFill / 3)) / out.mtfX;
   double e = 0;
-  for (int it = 0; it < 8; ++it) e = -beta * std::imag(q * std::polar(1.0, 2 * kPi * fX * e));
+  for (int it = 0; it < 8; ++it) e = -in.shiftScale * beta * std::imag(q * std::polar(1.0, 2 * kPi * fX * e));
   if (!(std::abs(e) < P / 3)) {
     out.why = "stripe shift out of range";
     return out;

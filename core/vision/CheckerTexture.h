@@ -42,6 +42,9 @@ struct CheckerTextureInput {
   int pixelStep = 1;
   /// Search the pitch within ± this fraction of the nominal.
   double pitchTolerance = 0.12;
+  /// The stripe-direction line sits at e + shiftScale·b (1: the kernel's full band; < 1: a band
+  /// that truncates the stripe-asymmetric transition, see stripeShiftScale).
+  double shiftScale = 1;
 };
 
 /// What the texture gave; shiftPx is 0 when !ok.
