@@ -46,6 +46,26 @@ CheckerShot renderChecker(double theta, double du, double dv, double magFactor, 
   return {f.ok() ? *f : RenderedFrame{}, cam.invMagnification};
 }
 
+// Ranges of a seeded random checker shot: any rotation, the corner up to ±120/±80 px off-centre,
+// M⁻¹ factor 1 ± magSpan, blur σ (px), gain and read noise (DN), lit stripe 900…2700.
+struct CheckerRanges {
+  double magSpan = 0.1, blurLo = 0.6, blurHi = 1.6, gainLo = 150, gainHi = 330, noiseLo = 2, noiseHi = 5;
+};
+
+CheckerShot randomChecker(std::mt19937& rng, const CheckerRanges& c, std::uint64_t seed,
+                          TargetPolarity polarity = TargetPolarity::WhiteOnBlack) {
+  std::uniform_real_distribution<double> th(-kPi, kPi), off(-1, 1), mag(1 - c.magSpan, 1 + c.magSpan),
+      blur(c.blurLo, c.blurHi), gain(c.gainLo, c.gainHi), noise(c.noiseLo, c.noiseHi);
+  std::uniform_int_distribution<int> stripe(900, 2700);
+  RenderSettings rs;
+  rs.psfSigmaPx = blur(rng);
+  rs.gainDn = gain(rng);
+  rs.readNoiseDn = noise(rng);
+  const double theta = th(rng), du = 120 * off(rng), dv = 80 * off(rng), m = mag(rng);
+  const int s = stripe(rng);
+  return renderChecker(theta, du, dv, m, rs, seed, s, polarity);
+}
+
 EstimatorConfig checkerConfig() {
   EstimatorConfig cfg;
   cfg.layout.pattern = TargetPattern::Checker;
@@ -60,21 +80,12 @@ TEST(CheckerEstimator, RecoversRandomRenderedCheckersWithinTolerance) {
   // noise 2–5 DN, both polarities, up to slightly clipped lit stripes. Reference dots are drawn
   // (the default layout) although the estimator is not told about them.
   std::mt19937 rng(4242);
-  std::uniform_real_distribution<double> th(-kPi, kPi), off(-1, 1), mag(0.9, 1.1), blur(0.6, 1.6), gain(150, 330),
-      noise(2, 5);
-  std::uniform_int_distribution<int> stripe(900, 2700);
   CheckerEstimator est(checkerConfig());
   const int n = 24;
   double se = 0, maxE = 0, sm = 0, st = 0;
   for (int i = 0; i < n; ++i) {
-    RenderSettings rs;
-    rs.psfSigmaPx = blur(rng);
-    rs.gainDn = gain(rng);
-    rs.readNoiseDn = noise(rng);
-    const double theta = th(rng), du = 120 * off(rng), dv = 80 * off(rng), m = mag(rng);
-    const int s = stripe(rng);
     const auto pol = i % 3 == 2 ? TargetPolarity::BlackOnWhite : TargetPolarity::WhiteOnBlack;
-    const CheckerShot shot = renderChecker(theta, du, dv, m, rs, 500 + i, s, pol);
+    const CheckerShot shot = randomChecker(rng, {}, 500 + i, pol);
     auto r = est.estimate(shot.frame.gray);
     ASSERT_TRUE(r.ok()) << "frame " << i << ": " << r.error().code << " " << r.error().message;
     const double e = std::hypot(r->xPx - shot.frame.xPx, r->yPx - shot.frame.yPx);
@@ -99,22 +110,14 @@ TEST(CheckerEstimator, SaturatedCheckersStayOnTheCorner) {
   // by amounts that differ with the weight of the stripe next to the edge; the stripe edge comes
   // from the unclipped feet of its halves (CheckerClippedEdge), M⁻¹ from the rows seen there.
   std::mt19937 rng(777);
-  std::uniform_real_distribution<double> th(-kPi, kPi), off(-1, 1), mag(0.93, 1.07), blur(0.6, 1.8),
-      gain(450, 1400), noise(2, 5);
-  std::uniform_int_distribution<int> stripe(900, 2700);
   CheckerEstimator est(checkerConfig());
   const int n = 10;
   double se = 0, maxE = 0, sm = 0;
   for (int i = 0; i < n; ++i) {
-    RenderSettings rs;
-    rs.psfSigmaPx = blur(rng);
-    rs.gainDn = gain(rng);
-    rs.readNoiseDn = noise(rng);
-    const double theta = th(rng), du = 120 * off(rng), dv = 80 * off(rng), m = mag(rng);
-    const CheckerShot shot = renderChecker(theta, du, dv, m, rs, 900 + i, stripe(rng));
+    const CheckerShot shot =
+        randomChecker(rng, {.magSpan = 0.07, .blurHi = 1.8, .gainLo = 450, .gainHi = 1400}, 900 + i);
     auto r = est.estimate(shot.frame.gray);
-    ASSERT_TRUE(r.ok()) << "frame " << i << " (gain " << rs.gainDn << "): " << r.error().code << " "
-                        << r.error().message;
+    ASSERT_TRUE(r.ok()) << "frame " << i << ": " << r.error().code << " " << r.error().message;
     const double e = std::hypot(r->xPx - shot.frame.xPx, r->yPx - shot.frame.yPx);
     se += e * e;
     maxE = std::max(maxE, e);
@@ -122,8 +125,8 @@ TEST(CheckerEstimator, SaturatedCheckersStayOnTheCorner) {
   }
   const double rms = std::sqrt(se / n), magRms = std::sqrt(sm / n);
   std::cout << "saturated checkers: rms " << rms << " px, max " << maxE << " px, M^-1 rms " << magRms << "\n";
-  EXPECT_LE(rms, 0.03);   // measured 0.016 (0.13 with the texture's b only, 0.36 without the half-step removal)
-  EXPECT_LE(maxE, 0.07);  // measured 0.034 (0.25, 0.65)
+  EXPECT_LE(rms, 0.03);      // measured 0.016 (0.13 with the texture's b only, 0.36 without the half-step removal)
+  EXPECT_LE(maxE, 0.07);     // measured 0.034 (0.25, 0.65)
   EXPECT_LE(magRms, 0.002);  // measured 0.0008 (the setup's nominal when the lit texture clips: 0.05)
 }
 
@@ -133,19 +136,12 @@ TEST(CheckerEstimator, RowEdgeOfNoisyUnclippedCheckersUsesTheSymmetricBand) {
   // noise, any rotation, M⁻¹ ±10 %, blur 0.5–1.8 px. The corner's error along LCD Y (the row
   // edge's normal) measured 0.0102 px RMS; with the stripe edge's band on both edges 0.0165.
   std::mt19937 rng(31337);
-  std::uniform_real_distribution<double> th(-kPi, kPi), off(-1, 1), mag(0.9, 1.1), blur(0.5, 1.8), gain(130, 250),
-      noise(5, 8);
-  std::uniform_int_distribution<int> stripe(900, 2700);
   CheckerEstimator est(checkerConfig());
   const int n = 30;
   double sy = 0, sx = 0;
   for (int i = 0; i < n; ++i) {
-    RenderSettings rs;
-    rs.psfSigmaPx = blur(rng);
-    rs.gainDn = gain(rng);
-    rs.readNoiseDn = noise(rng);
-    const double theta = th(rng), du = 120 * off(rng), dv = 80 * off(rng), m = mag(rng);
-    const CheckerShot shot = renderChecker(theta, du, dv, m, rs, 3100 + i, stripe(rng));
+    const CheckerShot shot = randomChecker(
+        rng, {.blurLo = 0.5, .blurHi = 1.8, .gainLo = 130, .gainHi = 250, .noiseLo = 5, .noiseHi = 8}, 3100 + i);
     auto r = est.estimate(shot.frame.gray);
     ASSERT_TRUE(r.ok()) << "frame " << i << ": " << r.error().code << " " << r.error().message;
     const double dx = r->xPx - shot.frame.xPx, dy = r->yPx - shot.frame.yPx, t = shot.frame.thetaRad;
@@ -208,9 +204,10 @@ TEST(CheckerEstimator, SharedDataSetMeetsTheIssueNumbers) {
   const std::filesystem::path dir = std::filesystem::path(MTP_SHARED_DIR) / "data/estimation/checker";
   if (!std::filesystem::exists(dir)) GTEST_SKIP() << "no shared data";
   CheckerEstimator est(checkerConfig());
-  const SharedFrameScore s = scoreSharedFrames(dir, est, [](const PoseEstimate& r, const nlohmann::json& truth, const auto& path) {
-    EXPECT_NEAR(r.invMagnification / truth["inv_magnification"].get<double>(), 1.0, 0.002) << path;
-  });
+  const SharedFrameScore s =
+      scoreSharedFrames(dir, est, [](const PoseEstimate& r, const nlohmann::json& truth, const auto& path) {
+        EXPECT_NEAR(r.invMagnification / truth["inv_magnification"].get<double>(), 1.0, 0.002) << path;
+      });
   ASSERT_GT(s.n, 0);
   EXPECT_LE(s.rmsPx, 0.03);  // issue 3 (measured 0.008)
   EXPECT_LE(s.maxPx, 0.04);
