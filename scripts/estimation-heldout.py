@@ -4,7 +4,7 @@
   scripts/estimation-heldout.py MTP OUT_DIR [--seed N] [--n N]
 
 Wider than ../shared/data/estimation on purpose (issue #3's judging set): any rotation, inverse
-magnification up to ±10 % off the setup's nominal, heavier blur and noise, exposure from dim to
+magnification up to ±10 % off the setup's nominal, heavier blur (applied before the pixel integration) and noise, exposure from dim to
 saturating, distractors (bright spots and a scratch line away from the intersection, drawn with
 ImageMagick when `convert` is present), a one-pose resolution group, a rotation sweep and bad inputs
 (intersection outside the image, lines far wider than the setup allows). Writes OUT_DIR/{crosshair,
@@ -48,6 +48,10 @@ def random_pose(rng, pattern):
         "seed": rng.randint(1, 2**31 - 1),
         "prnu_seed": rng.randint(1, 1000),
         "mura_seed": rng.randint(1, 1000),
+        # The blur acts before the pixel integration, as in the optics (and the reference
+        # renderer); blur_grid 1 would blur the pixel-integrated image, whose sub-pixel locking
+        # (0.04 px on a narrow line) is the renderer's, not the estimator's.
+        "blur_grid": 4,
     }
 
 
