@@ -1,6 +1,5 @@
 #include "CheckerClippedEdge.h"
 
-
 #include <Eigen/Dense>
 #include <algorithm>
 #include <array>
@@ -45,11 +44,11 @@ double blurredStep(double x, double sigma, const Aperture& ap) {
 constexpr int kRowPhases = 16;
 
 struct EdgeBin {
-  double d = 0;  // mean d of the bin's pixels
-  double y = 0;  // mean DN
-  double w = 0;  // pixel count
-  int sign = 1;  // +1: lit side at d > e
-  int index = 0; // bin index across the band
+  double d = 0;                            // mean d of the bin's pixels
+  double y = 0;                            // mean DN
+  double w = 0;                            // pixel count
+  int sign = 1;                            // +1: lit side at d > e
+  int index = 0;                           // bin index across the band
   std::array<double, kRowPhases> phase{};  // its pixels per row phase (along the edge)
 };
 
@@ -94,7 +93,8 @@ double project(const std::vector<EdgeBin>& bins, double e, double s, double pitc
   Eigen::Vector4d r = Eigen::Vector4d::Zero();
   std::vector<Eigen::Vector4d> cols(bins.size());
   const bool rowModel = rows[0] > 0;
-  const std::array<double, kRowPhases> rf = rowModel ? rowFactors(rows[0], rows[1], s, Aperture{ap.cw, ap.sw, false}) : std::array<double, kRowPhases>{};
+  const std::array<double, kRowPhases> rf =
+      rowModel ? rowFactors(rows[0], rows[1], s, Aperture{ap.cw, ap.sw, false}) : std::array<double, kRowPhases>{};
   for (std::size_t i = 0; i < bins.size(); ++i) {
     columns(bins[i], e, s, pitch, fill, nStripes, ap, cols[i]);
     if (rowModel) {
@@ -376,7 +376,7 @@ ClippedEdgeFit fitClippedStripeEdge(const cv::Mat& img, const ClippedEdgeInput& 
         lambda *= 10;
       }
     }
-    if (!improved || (std::abs(step[0]) < 5e-4 && std::abs(step[1]) < 5e-4)) break;
+    if (!improved || (std::abs(step[0]) < 1e-3 && std::abs(step[1]) < 1e-3)) break;  // px: < 1/10 of the noise
   }
   Eigen::Vector4d lin;
   project(bins, e, s, pitch, fill, stripesFor(s), apD, nullptr, &lin, rows);

@@ -56,8 +56,8 @@ CheckerLevels levels(const cv::Mat& img) {
 }
 
 // Level crossings of `mid` along one row/column of a float image → sub-pixel points.
-void scanCrossings(const float* data, std::ptrdiff_t stride, int len, int margin, double mid, double fixed,
-                   bool alongU, std::vector<Eigen::Vector2d>& out) {
+void scanCrossings(const float* data, std::ptrdiff_t stride, int len, int margin, double mid, double fixed, bool alongU,
+                   std::vector<Eigen::Vector2d>& out) {
   for (int i = margin; i + 1 < len - margin; ++i) {
     const double a = data[i * stride] - mid, b = data[(i + 1) * stride] - mid;
     if ((a < 0) == (b < 0)) continue;
@@ -99,7 +99,8 @@ double stripeShiftScaleUncached(const CheckerEdgeKernel& ker, double P, double f
       const double a0 = (j + 0.5 * (1 - fill)) * third, a1 = (j + 0.5 * (1 + fill)) * third;
       if (a0 > u + 8 * s) break;
       const double w = j % 3 == 0 ? e0 : j % 3 == 2 ? e2 : 1.0;
-      v += w * 0.5 * (std::erfc(-(u - a0) / (s * std::numbers::sqrt2)) - std::erfc(-(u - a1) / (s * std::numbers::sqrt2)));
+      v += w * 0.5 *
+           (std::erfc(-(u - a0) / (s * std::numbers::sqrt2)) - std::erfc(-(u - a1) / (s * std::numbers::sqrt2)));
     }
     return v;
   };
@@ -142,7 +143,8 @@ double stripeShiftScale(const std::shared_ptr<const CheckerEdgeKernel>& ker, dou
 /// One line's band: per bin of `binLen` along the line, Σ I·K(d), Σ I·D(d), Σ a and the pixel
 /// count; d = n·(p − o), a = t·(p − o). Pixels with |a| < exclusion are left out (corner, dots).
 void edgeBand(const cv::Mat& img, const Eigen::Vector2d& o, const Eigen::Vector2d& t, const Eigen::Vector2d& n,
-              const CheckerEdgeKernel& ker, double exclusion, double binLen, int outerStep, std::vector<BinPoint>& out) {
+              const CheckerEdgeKernel& ker, double exclusion, double binLen, int outerStep,
+              std::vector<BinPoint>& out) {
   const double sup = ker.support();
   const double aMax = std::hypot(img.cols, img.rows) + 2;
   const int nb = static_cast<int>(2 * aMax / binLen) + 2;
@@ -245,7 +247,8 @@ Result<Eigen::Vector2d> refineEdges(const EstimatorConfig& cfg, const cv::Mat& i
   const double pNom = std::max(cfg.lcd.pitchHUm, cfg.lcd.pitchVUm) / s0;
   const double pMin = std::min(cfg.lcd.pitchHUm, cfg.lcd.pitchVUm) / s0;
   if (!(pMin >= 2.5 && pNom <= 100))
-    return Result<Eigen::Vector2d>::fail("bad_setup", "LCD pitch of " + std::to_string(pMin) + "…" + std::to_string(pNom) +
+    return Result<Eigen::Vector2d>::fail("bad_setup", "LCD pitch of " + std::to_string(pMin) + "…" +
+                                                          std::to_string(pNom) +
                                                           " image px per LCD pixel is outside 2.5…100 (setup's pitch, "
                                                           "pixel size and M⁻¹)");
   // (1) Lit diagonal: box-smoothed levels along the four diagonals, 2…12 pitches out. With the
@@ -291,7 +294,8 @@ Result<Eigen::Vector2d> refineEdges(const EstimatorConfig& cfg, const cv::Mat& i
   const CheckerTexture tex0 = measureCheckerTexture(img, cfg.lcd, tin, true);
   const bool haveTex = tex0.ok && tex0.pitchMeasured;
   if (haveTex) tin.lcdXAlongA = tex0.lcdXAlongA;
-  const double pX = haveTex ? tex0.periodXPx : cfg.lcd.pitchHUm / s0, pY = haveTex ? tex0.periodYPx : cfg.lcd.pitchVUm / s0;
+  const double pX = haveTex ? tex0.periodXPx : cfg.lcd.pitchHUm / s0,
+               pY = haveTex ? tex0.periodYPx : cfg.lcd.pitchVUm / s0;
   const double blur = std::clamp(haveTex ? tex0.blurSigmaPx : 1.0, 0.5, opt.maxBlurSigmaPx);
   // Band half-width h: the box's P/2, 3σκ and 1.5 σ of the blur. Narrower bands are less noisy
   // (K's end lobes ≈ h/P carry the noise and the mura); 1.5 σ still keeps the truncation of the
@@ -326,11 +330,13 @@ Result<Eigen::Vector2d> refineEdges(const EstimatorConfig& cfg, const cv::Mat& i
   JointFit jf;
   int passes = 0;
   bool converged = false;
-  for (int pass = 0; pass < std::max(1, opt.refinePasses); ++pass) {
+  const int nPasses = std::max(1, opt.refinePasses);
+  for (int pass = 0; pass < nPasses; ++pass) {
     passes = pass + 1;
     const Eigen::Vector2d tA(std::cos(theta), std::sin(theta)), tB(-tA.y(), tA.x());
-    // The first pass only re-centres the bands on the coarse lines: every other pixel row is enough.
-    const int outerStep = pass == 0 ? 2 : 1;
+    // The passes before the last only re-centre the bands on the lines (the kernel's estimate does
+    // not depend on where the band sits within ~0.1 px): every other pixel row is enough for them.
+    const int outerStep = pass + 1 < nPasses ? 4 : 1;
     edgeBand(img, x0, tA, tB, *kerA, exclusion, binA, outerStep, ptsA);
     edgeBand(img, x0, tB, -tA, *kerB, exclusion, binB, outerStep, ptsB);
     if (clipped) removeHalfStep(ptsA), removeHalfStep(ptsB);
@@ -346,8 +352,9 @@ Result<Eigen::Vector2d> refineEdges(const EstimatorConfig& cfg, const cv::Mat& i
     x0 += jf.sol[0] * nA + jf.sol[1] * nB;
     if (!insideImage(x0, img.cols, img.rows))
       return Result<Eigen::Vector2d>::fail("intersection_outside", "the edges intersect outside the image");
-    converged = std::abs(jf.sol[2]) < 1e-7 && std::abs(jf.sol[0]) < 1e-4 && std::abs(jf.sol[1]) < 1e-4;
-    if (converged && pass >= 1) break;
+    // Settled: the last pass moved the lines by less than the band's insensitivity range (its
+    // move is then the full-resolution points' own scatter about the half-sampled ones).
+    converged = std::abs(jf.sol[2]) < 1e-3 && std::abs(jf.sol[0]) < 0.05 && std::abs(jf.sol[1]) < 0.05;
   }
   // (4) Stripe-weight shift of the stripe-direction edge (moves the corner along LCD ±X).
   tin.x0 = x0;
@@ -355,7 +362,8 @@ Result<Eigen::Vector2d> refineEdges(const EstimatorConfig& cfg, const cv::Mat& i
   tin.knownUmPerPx = haveTex ? tex0.umPerPx : 0;
   tin.pixelStep = 2;
   if (haveTex && !clipped)
-    tin.shiftScale = stripeShiftScale(tin.lcdXAlongA ? kerB : kerA, pX, cfg.lcd.stripeFill, std::sqrt(blur * blur + 1.0 / 12));
+    tin.shiftScale =
+        stripeShiftScale(tin.lcdXAlongA ? kerB : kerA, pX, cfg.lcd.stripeFill, std::sqrt(blur * blur + 1.0 / 12));
   const CheckerTexture tex = measureCheckerTexture(img, cfg.lcd, tin, false);
   // On a clipped frame the stripe-direction edge comes from the unclipped feet of its two halves
   // (CheckerClippedEdge: the bloom of each half depends on the weight of the stripe next to the
@@ -378,13 +386,17 @@ Result<Eigen::Vector2d> refineEdges(const EstimatorConfig& cfg, const cv::Mat& i
     ci.rowFill = cfg.lcd.rowFill;
     cf = fitClippedStripeEdge(img, ci);
   }
-  if (cf.ok) x0 += cf.offsetPx * nStripe;
-  else if (tex.ok) x0 += tex.shiftPx * tex.nX;
+  if (cf.ok)
+    x0 += cf.offsetPx * nStripe;
+  else if (tex.ok)
+    x0 += tex.shiftPx * tex.nX;
   // M⁻¹ from the row pitch: on a clipped frame from the rows seen along the stripe edge's feet
   // (the clipped lit windows' harmonic can lock on a wrong peak: 287×240 renders −7 %, feet 0.05 %),
   // else from the lit windows' row texture.
-  if (cf.ok && cf.umPerPx > 0) pe.invMagnification = cf.umPerPx / cfg.camera.pixelUm;
-  else if (tex.pitchMeasured) pe.invMagnification = tex.umPerPx / cfg.camera.pixelUm;
+  if (cf.ok && cf.umPerPx > 0)
+    pe.invMagnification = cf.umPerPx / cfg.camera.pixelUm;
+  else if (tex.pitchMeasured)
+    pe.invMagnification = tex.umPerPx / cfg.camera.pixelUm;
 
   pe.quality.pointsLine1 = static_cast<int>(std::count(jf.keepA.begin(), jf.keepA.end(), 1));
   pe.quality.pointsLine2 = static_cast<int>(std::count(jf.keepB.begin(), jf.keepB.end(), 1));
@@ -428,9 +440,9 @@ Result<PoseEstimate> CheckerEstimator::estimate(const cv::Mat& gray8, EstimateOv
   // Texture suppression: a box of one LCD pixel (in image px) averages the black matrix and the
   // stripe pattern away, and being symmetric it leaves the equivalent step of each edge in place.
   const double s0 = config_.camera.umPerPx();
-  const int k = std::max(1, 2 * static_cast<int>(std::lround(0.5 * (std::min(config_.lcd.pitchHUm, config_.lcd.pitchVUm) / s0 - 1))) + 1);
-  img.convertTo(gradU_, CV_32F);
-  cv::blur(gradU_, gradV_, cv::Size(k, k), cv::Point(-1, -1), cv::BORDER_REPLICATE);
+  const int k = std::max(
+      1, 2 * static_cast<int>(std::lround(0.5 * (std::min(config_.lcd.pitchHUm, config_.lcd.pitchVUm) / s0 - 1))) + 1);
+  cv::boxFilter(img, gradV_, CV_32F, cv::Size(k, k), cv::Point(-1, -1), true, cv::BORDER_REPLICATE);
   const cv::Mat& smooth = gradV_;
   const double mid = 0.5 * (lv.dark + lv.lit);
 
@@ -441,12 +453,13 @@ Result<PoseEstimate> CheckerEstimator::estimate(const cv::Mat& gray8, EstimateOv
   for (int v = margin; v < img.rows - margin; v += rowStep)
     scanCrossings(smooth.ptr<float>(v), 1, img.cols, margin, mid, v, true, points_);
   for (int u = margin; u < img.cols - margin; u += colStep)
-    scanCrossings(smooth.ptr<float>(0) + u, static_cast<std::ptrdiff_t>(smooth.step[0] / sizeof(float)), img.rows, margin,
-                  mid, u, false, points_);
+    scanCrossings(smooth.ptr<float>(0) + u, static_cast<std::ptrdiff_t>(smooth.step[0] / sizeof(float)), img.rows,
+                  margin, mid, u, false, points_);
   auto coarse = findPerpendicularLines(points_, 2.5, 12, 0.2 * std::min(img.cols, img.rows));
   if (!coarse.ok()) return fail(coarse.error().code.c_str(), coarse.error().message);
   Eigen::Vector2d x0 = coarse->intersection();
-  if (!insideImage(x0, img.cols, img.rows)) return fail("intersection_outside", "the edges intersect outside the image");
+  if (!insideImage(x0, img.cols, img.rows))
+    return fail("intersection_outside", "the edges intersect outside the image");
   double theta = std::atan2(coarse->a.direction.y(), coarse->a.direction.x());
 
   PoseEstimate pe;
@@ -457,6 +470,7 @@ Result<PoseEstimate> CheckerEstimator::estimate(const cv::Mat& gray8, EstimateOv
     x0 = *r;
   } else {
     // Dissertation: Prewitt gradient, valid edges (Fig 4.21), Gaussian log-fit (appendix C).
+    img.convertTo(gradU_, CV_32F);
     cv::Mat gu, gv;
     const cv::Mat kx = (cv::Mat_<float>(3, 3) << -1, 0, 1, -1, 0, 1, -1, 0, 1);
     cv::filter2D(gradU_, gu, CV_32F, kx, cv::Point(-1, -1), 0, cv::BORDER_REPLICATE);
@@ -474,8 +488,10 @@ Result<PoseEstimate> CheckerEstimator::estimate(const cv::Mat& gray8, EstimateOv
     auto classify = [&](const Eigen::Vector2d& p) {
       if ((p - x0).norm() < excl) return;
       const double da = std::abs(coarse->a.distance(p)), db = std::abs(coarse->b.distance(p));
-      if (da < 3.0 && da < db) ds1.push_back(p);
-      else if (db < 3.0) ds2.push_back(p);
+      if (da < 3.0 && da < db)
+        ds1.push_back(p);
+      else if (db < 3.0)
+        ds2.push_back(p);
     };
     // One valid edge per row/column: the run above the low threshold holding the largest peak.
     auto scan = [&](const float* g, std::ptrdiff_t stride, int len, int fixed, bool alongU, double gm) {
@@ -483,17 +499,27 @@ Result<PoseEstimate> CheckerEstimator::estimate(const cv::Mat& gray8, EstimateOv
       double bestPeak = 0.5 * gm;
       int i = 1;
       while (i < len - 1) {
-        if (g[i * stride] <= low) { ++i; continue; }
+        if (g[i * stride] <= low) {
+          ++i;
+          continue;
+        }
         const int s = i;
         double peak = 0;
         while (i < len - 1 && g[i * stride] > low) peak = std::max<double>(peak, g[i++ * stride]);
         if (i >= len - 1) break;
-        if (peak > bestPeak) { bestPeak = peak; bestS = s; bestE = i; }
+        if (peak > bestPeak) {
+          bestPeak = peak;
+          bestS = s;
+          bestE = i;
+        }
       }
       if (bestS < 0 || bestE - bestS < 3) return;
       xs.clear();
       ys.clear();
-      for (int j = bestS; j < bestE; ++j) { xs.push_back(j); ys.push_back(g[j * stride]); }
+      for (int j = bestS; j < bestE; ++j) {
+        xs.push_back(j);
+        ys.push_back(g[j * stride]);
+      }
       auto gf = fitGaussianLog(xs, ys);
       if (!gf.ok() || gf->mean < bestS - 1 || gf->mean > bestE) return;
       classify(alongU ? Eigen::Vector2d(gf->mean, fixed) : Eigen::Vector2d(fixed, gf->mean));
@@ -519,7 +545,8 @@ Result<PoseEstimate> CheckerEstimator::estimate(const cv::Mat& gray8, EstimateOv
       overlay->points2 = ds2;
     }
   }
-  if (!insideImage(x0, img.cols, img.rows)) return fail("intersection_outside", "the edges intersect outside the image");
+  if (!insideImage(x0, img.cols, img.rows))
+    return fail("intersection_outside", "the edges intersect outside the image");
   if (overlay) overlay->intersection = x0;
   pe.xPx = x0.x();
   pe.yPx = x0.y();
