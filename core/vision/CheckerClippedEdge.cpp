@@ -173,6 +173,8 @@ ClippedEdgeFit fitClippedStripeEdge(const cv::Mat& img, const ClippedEdgeInput& 
   // Per half: which side is lit, its dark level, and the linear (unclipped) bins.
   std::vector<EdgeBin> bins;
   std::array<int, 2> used{};
+  std::array<double, 2> dFirst{}, dLast{};  // d of the first and last used bin per half
+  std::array<int, 2> signOf{};
   std::array<double, 2> darkOf{};
   std::array<std::vector<double>, 2> footDen{std::vector<double>(nb, 0.0), std::vector<double>(nb, 0.0)};
   std::array<std::vector<int>, 2> binIdx{std::vector<int>(nb, -1), std::vector<int>(nb, -1)};
@@ -190,6 +192,7 @@ ClippedEdgeFit fitClippedStripeEdge(const cv::Mat& img, const ClippedEdgeInput& 
     const double dark = sign > 0 ? sumLo / nLo : sumHi / nHi;
     const double top = dark + 0.75 * (255 - dark);
     darkOf[h] = dark;
+    signOf[h] = sign;
     // From the dark end towards the lit side, up to the first bin that clips or passes `top`
     // (the lit interior's stripe troughs would tie the fit to the stripes' weights).
     for (int q = 0; q < nb; ++q) {
@@ -201,10 +204,18 @@ ClippedEdgeFit fitClippedStripeEdge(const cv::Mat& img, const ClippedEdgeInput& 
       if (y > dark + 0.15 * (255 - dark)) footDen[h][i] = y - dark;
       binIdx[h][i] = static_cast<int>(bins.size());
       bins.push_back({b.sd / b.count, y, b.count, sign, i, {}});
+      (used[h] == 0 ? dFirst[h] : dLast[h]) = b.sd / b.count;
+      if (used[h] == 0) dLast[h] = dFirst[h];
       ++used[h];
     }
   }
-  if (used[0] < 12 || used[1] < 12) {
+  // Each half's foot must span ≥ 2.5 px of d (12 quarter-pixel bins; an edge within a fraction of a
+  // degree of a pixel axis fills only a few d phases: then fewer, sparser bins).
+  if (signOf[0] * signOf[1] != -1) {
+    out.why = "the stripe edge is not lit on opposite sides of the corner";
+    return out;
+  }
+  if (used[0] < 6 || used[1] < 6 || std::abs(dLast[0] - dFirst[0]) < 2.5 || std::abs(dLast[1] - dFirst[1]) < 2.5) {
     out.why = "too few unclipped bins on one half of the stripe edge";
     return out;
   }
@@ -307,7 +318,10 @@ ClippedEdgeFit fitClippedStripeEdge(const cv::Mat& img, const ClippedEdgeInput& 
   auto stripesFor = [&](double sv) { return static_cast<int>(std::ceil((halfW + 2 + 5 * sv) / (pitch / 3))) + 1; };
   // The profile averaged over 1 px in d (4 consecutive bins, the model likewise): structure at the
   // pixel pitch (a PSF applied on the pixel grid, near the pixel axes) averages out; a continuous
-  // PSF loses nothing.
+  // PSF loses nothing. An edge so close to a pixel axis that a half's pixels miss some quarter-pixel
+  // phases (its d drifts by < 1 px along the half) has no full 1 px windows: its bins are fitted
+  // as they are, against the model through the pixel aperture alone (exact for a continuous PSF).
+  bool smoothed = true;
   {
     std::vector<EdgeBin> sm;
     for (std::size_t i = 0; i + 3 < bins.size(); ++i) {
@@ -325,13 +339,12 @@ ClippedEdgeFit fitClippedStripeEdge(const cv::Mat& img, const ClippedEdgeInput& 
     }
     int nPlus = 0, nMinus = 0;
     for (const EdgeBin& b : sm) (b.sign > 0 ? nPlus : nMinus)++;
-    if (nPlus < 8 || nMinus < 8) {
-      out.why = "too few unclipped bins on one half of the stripe edge";
-      return out;
-    }
-    bins.swap(sm);
+    if (nPlus >= 8 && nMinus >= 8)
+      bins.swap(sm);
+    else
+      smoothed = false;
   }
-  const Aperture apD{ap.cw, ap.sw, true};
+  const Aperture apD{ap.cw, ap.sw, smoothed};
   // Start: the best of a few blurs (the texture's σ is unreliable on clipped frames); then the
   // flat dark tail beyond 4σ + 2 px of the edge only carries D: drop it (speed).
   {

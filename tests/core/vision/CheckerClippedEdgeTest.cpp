@@ -71,6 +71,21 @@ TEST(CheckerClippedEdge, FindsTheStripeBoundaryAndRowPitchOfFullyClippedFrames) 
   }
 }
 
+TEST(CheckerClippedEdge, EdgeAlongAPixelAxisIsFittedFromItsSparsePhases) {
+  // θ = 0 (every pixel of a half at the same sub-pixel phase of d: a quarter-pixel bin in four
+  // filled) and θ just off it (a half's d drifts by < 1 px: one phase in four missing, no full
+  // 1 px windows). Both were refused ("too few unclipped bins") and fell back to the clipped
+  // texture's b, 0.07–0.1 px off on held-out-style frames.
+  for (const double theta : {0.0, 0.004, std::numbers::pi / 2, -std::numbers::pi / 2 + 0.003}) {
+    for (const int stripe : {1500, 1502}) {
+      const Shot s = clippedChecker(theta, 1.0, stripe, 1.0, 900, false);
+      const auto fit = detail::fitClippedStripeEdge(s.frame.gray, inputFor(s, 0.2));
+      ASSERT_TRUE(fit.ok) << fit.why << " theta " << theta;
+      EXPECT_NEAR(fit.offsetPx, -0.2, 0.03) << "theta " << theta << " stripe " << stripe;
+    }
+  }
+}
+
 TEST(CheckerClippedEdge, FrameWithoutAnEdgeIsRefusedWithAReason) {
   const Shot s = clippedChecker(0.4, 1.0, 1500, 1.3, 1100, true);
   cv::Mat flat(s.frame.gray.size(), CV_8UC1, cv::Scalar(255));
