@@ -132,7 +132,10 @@ inline void accumulateIntensityBand(const cv::Mat& img, double background, const
   const double da = byRows ? L.t.x() : L.t.y();
   const double tOut = std::abs(byRows ? L.t.y() : L.t.x());
   const int group = std::max(1, static_cast<int>(std::lround(binLen * tOut)));
-  const int kRef = static_cast<int>(std::lround(oOut));
+  // Groups are counted from the outer line nearest the origin, clamped into the image: an origin
+  // far outside (an early intersection from a wild frame) would put the group index beyond the
+  // bins; the clamp only moves the groups' phase, so |g| ≤ ⌈outer/group⌉ < groupOffset.
+  const int kRef = std::isfinite(oOut) ? static_cast<int>(std::clamp(oOut, 0.0, outer - 1.0) + 0.5) : 0;
   const int groupOffset = (outer + group - 1) / group + 1;
   bins.assign(2 * (2 * groupOffset + 1), Bin{});
   forEachBandRun(

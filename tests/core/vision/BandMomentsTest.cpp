@@ -11,11 +11,11 @@
 namespace mtp {
 namespace {
 
-using detail::Bin;
 using detail::BandLine;
+using detail::Bin;
 
-/// Reference, one pixel at a time: accumulates weight(u, v, a, d) of the pixels of the band |d| ≤ h into bins of `binLen` along
-/// the line (the 2-D form of eq. 4.10: each bin gives the weighted centroid across the line).
+/// Reference, one pixel at a time: accumulates weight(u, v, a, d) of the pixels of the band |d| ≤ h into bins of
+/// `binLen` along the line (the 2-D form of eq. 4.10: each bin gives the weighted centroid across the line).
 template <typename WeightFn>
 void accumulateBand(int cols, int rows, const Eigen::Vector2d& o, const BandLine& L, double binLen, double aMax,
                     std::vector<Bin>& bins, WeightFn&& weight) {
@@ -93,7 +93,7 @@ TEST(BandMoments, RunSumsEqualThePerPixelSums) {
         const detail::BandLine L{t, n, c, 4.3, exclusion};
         std::vector<detail::Bin> ref, fast;
         accumulateBand(img.cols, img.rows, o, L, 4.0, std::hypot(img.cols, img.rows) + 2, ref,
-                               [&](int u, int v) { return img.ptr<std::uint8_t>(v)[u] - bg; });
+                       [&](int u, int v) { return img.ptr<std::uint8_t>(v)[u] - bg; });
         detail::accumulateIntensityBand(img, bg, o, L, 4.0, fast);
         const Totals a = totals(ref), b = totals(fast);
         ASSERT_GT(a.count, 1000);
@@ -126,6 +126,19 @@ TEST(BandMoments, SubsampledPassVisitsEveryStepthLine) {
   for (const auto& b : sub) maxSub = std::max(maxSub, b.count);
   EXPECT_EQ(maxFull, 4 * 7);
   EXPECT_EQ(maxSub, 4 * 7);
+}
+
+TEST(BandMoments, OriginFarOutsideTheImageKeepsEveryPixelInTheBins) {
+  // An early intersection far off the frame (the image fuzzer: a 160x120 JPEG) once put the bin
+  // index of every run beyond the bins (heap overflow); the band itself still crosses the image.
+  cv::Mat img(200, 200, CV_8UC1, cv::Scalar(10));
+  const detail::BandLine L{Eigen::Vector2d(0, 1), Eigen::Vector2d(-1, 0), 0, 3.0, 0};  // vertical line u = 100
+  for (const Eigen::Vector2d& o : {Eigen::Vector2d(100, -2000), Eigen::Vector2d(100, 1e7)}) {
+    std::vector<detail::Bin> bins;
+    detail::accumulateIntensityBand(img, 0, o, L, 4.0, bins, 1);
+    EXPECT_EQ(totals(bins).count, 200 * 7) << o.transpose();
+    EXPECT_DOUBLE_EQ(totals(bins).w, 200 * 7 * 10.0) << o.transpose();
+  }
 }
 
 }  // namespace
