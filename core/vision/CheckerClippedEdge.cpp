@@ -7,6 +7,7 @@
 #include <complex>
 #include <limits>
 #include <numbers>
+#include <optional>
 #include <vector>
 
 namespace mtp::detail {
@@ -88,7 +89,8 @@ void columns(const EdgeBin& b, double e, double s, double pitch, double fill, in
 /// `rows` (period, fill; period 0: off): the stripes' light of each bin is scaled by the mean row
 /// factor of its pixels (a bin may hold few row phases when the pixel grid beats with the rows).
 double project(const std::vector<EdgeBin>& bins, double e, double s, double pitch, double fill, int nStripes,
-               const Aperture& ap, Eigen::VectorXd* res, Eigen::Vector4d* lin, const Eigen::Vector2d& rows) {
+               const Aperture& ap, Eigen::VectorXd* res, Eigen::Vector4d* lin, const Eigen::Vector2d& rows,
+               const Eigen::Vector3d* ratios = nullptr) {
   Eigen::Matrix4d N = Eigen::Matrix4d::Zero();
   Eigen::Vector4d r = Eigen::Vector4d::Zero();
   std::vector<Eigen::Vector4d> cols(bins.size());
@@ -112,7 +114,14 @@ double project(const std::vector<EdgeBin>& bins, double e, double s, double pitc
   Nf.diagonal() += Eigen::Vector4d::Constant(1e-12 * Nf.trace());
   Eigen::Vector4d x = Nf.ldlt().solve(r);
   const double mid = 0.5 * (x[1] + x[3]);
-  if (!(x[1] > 0 && x[3] > 0 && x[2] > 0.5 * mid && x[2] < 2 * mid)) {
+  if (ratios) {
+    // Weights measured (stripeWeightsFromRowFeet): (D, g) with (α, β, γ) = g·ratios.
+    Eigen::Matrix<double, 4, 2> T = Eigen::Matrix<double, 4, 2>::Zero();
+    T(0, 0) = 1, T.block<3, 1>(1, 1) = *ratios;
+    Eigen::Matrix2d Nt = T.transpose() * N * T;
+    Nt.diagonal() += Eigen::Vector2d::Constant(1e-12 * Nt.trace());
+    x = T * Nt.ldlt().solve(T.transpose() * r);
+  } else if (!(x[1] > 0 && x[3] > 0 && x[2] > 0.5 * mid && x[2] < 2 * mid)) {
     Eigen::Matrix<double, 4, 3> T = Eigen::Matrix<double, 4, 3>::Zero();  // (D, α, γ) → (D, α, β, γ)
     T(0, 0) = 1, T(1, 1) = 1, T(2, 1) = 0.5, T(2, 2) = 0.5, T(3, 2) = 1;
     Eigen::Matrix3d Nt = T.transpose() * N * T;
@@ -130,6 +139,122 @@ double project(const std::vector<EdgeBin>& bins, double e, double s, double pitc
   return ss;
 }
 
+/// Calls fn(d, a, I) for the pixels with |d| ≤ halfW and |a| ≥ exclusion, d = n·(p − o) and
+/// a = t·(p − o), t = n rotated +90°; walks along whichever image axis is closer to n.
+template <class Fn>
+void walkBand(const cv::Mat& img, const Eigen::Vector2d& o, const Eigen::Vector2d& n, double halfW, double exclusion,
+              Fn&& fn) {
+  const Eigen::Vector2d t(-n.y(), n.x());
+  const bool byRows = std::abs(n.x()) >= std::abs(n.y());
+  const int outer = byRows ? img.rows : img.cols, innerMax = byRows ? img.cols - 1 : img.rows - 1;
+  const double nIn = byRows ? n.x() : n.y(), nOut = byRows ? n.y() : n.x();
+  const double tIn = byRows ? t.x() : t.y(), tOut = byRows ? t.y() : t.x();
+  const double oIn = byRows ? o.x() : o.y(), oOut = byRows ? o.y() : o.x();
+  for (int k = 0; k < outer; ++k) {
+    const double qo = k - oOut;
+    const double m0 = (-halfW - nOut * qo) / nIn, m1 = (halfW - nOut * qo) / nIn;
+    const int lo = std::max(0, static_cast<int>(std::ceil(std::min(m0, m1) + oIn)));
+    const int hi = std::min(innerMax, static_cast<int>(std::floor(std::max(m0, m1) + oIn)));
+    const std::uint8_t* px = byRows ? img.ptr<std::uint8_t>(k) : img.ptr<std::uint8_t>(0) + k;
+    const std::size_t stride = byRows ? 1 : img.step[0];
+    for (int j = lo; j <= hi; ++j) {
+      const double qi = j - oIn;
+      const double a = tIn * qi + tOut * qo;
+      if (std::abs(a) < exclusion) continue;
+      fn(nIn * qi + nOut * qo, a, static_cast<int>(px[j * stride]));
+    }
+  }
+}
+
+/// The stripe weights (α, β, γ: the stripes from the edge e into +n, over their mean) from the
+/// row edge's unclipped feet. There the light is D + F(d)·Σ_k w_k·S_k(x), d across the row edge,
+/// x = n·(p − e) along it and S_k the k-th stripe's aperture (period P, fill f, centred in its
+/// third) through the blur and the pixel aperture: the rows' light below clipping still shows
+/// the stripes' weights, which the clipped lit side no longer does. Per ¼ px bin of d (levels 15…75 %
+/// of the way to 255, no pixel at 255) a linear fit of c₀, c₁, c₂ (and their slopes in d) above the
+/// dark level; c/mean(c) pooled with
+/// weight (Σc)². Empty when too little of the feet is seen or the weights come out implausible.
+std::optional<Eigen::Vector3d> stripeWeightsFromRowFeet(const cv::Mat& img, const ClippedEdgeInput& in, double e,
+                                                        double pitch, double sigma) {
+  const Eigen::Vector2d n = in.n.normalized(), nRow(-n.y(), n.x());
+  const Eigen::Vector2d o = in.x0 + e * n;  // on the stripe edge and the row edge
+  const double halfW = std::clamp(4 * sigma + 4, 8.0, 14.0), third = pitch / 3;
+  const Aperture ap{std::max(std::abs(n.x()), std::abs(n.y())), std::min(std::abs(n.x()), std::abs(n.y()))};
+  constexpr int kPh = 256;
+  std::vector<Eigen::Vector3d> S(kPh);
+  for (int q = 0; q < kPh; ++q) {
+    const double u = (q + 0.5) / kPh * pitch;
+    for (int k = 0; k < 3; ++k) {
+      double v = 0;
+      for (int m = -3; m <= 3; ++m)
+        v += blurredStep(u - (3 * m + k + 0.5 * (1 - in.stripeFill)) * third, sigma, ap) -
+             blurredStep(u - (3 * m + k + 0.5 * (1 + in.stripeFill)) * third, sigma, ap);
+      S[q][k] = v;
+    }
+  }
+  constexpr double kDBin = 0.25;
+  const int nb = static_cast<int>(2 * halfW / kDBin);
+  using Vec6 = Eigen::Matrix<double, 6, 1>;
+  struct Acc {
+    Eigen::Matrix<double, 6, 6> N = Eigen::Matrix<double, 6, 6>::Zero();
+    Vec6 r = Vec6::Zero(), s = Vec6::Zero();  // Σ x·I, Σ x
+    double si = 0, count = 0;
+    int sat = 0;
+  };
+  std::array<std::vector<Acc>, 2> acc{std::vector<Acc>(nb), std::vector<Acc>(nb)};  // [x < 0, x > 0]
+  // walkBand's a runs along nRow rotated +90° = −n, so x = −a.
+  walkBand(img, o, nRow, halfW, in.exclusion, [&](double d, double a, int I) {
+    const int bi = static_cast<int>(std::floor((d + halfW) / kDBin));
+    if (bi < 0 || bi >= nb) return;
+    double ph = -a / pitch;
+    ph -= std::floor(ph);
+    const Eigen::Vector3d& sk = S[std::min(kPh - 1, static_cast<int>(ph * kPh))];
+    const double dd = (d + halfW) / kDBin - bi - 0.5;  // within the bin, in bins
+    Vec6 x;
+    x << sk, dd * sk;
+    Acc& b = acc[-a > 0][bi];
+    b.N += x * x.transpose();
+    b.r += I * x;
+    b.s += x;
+    b.si += I, b.count += 1, b.sat += I >= 255;
+  });
+  Eigen::Vector3d sum = Eigen::Vector3d::Zero();
+  double wsum = 0;
+  int used = 0;
+  for (int h = 0; h < 2; ++h) {
+    double lo = 0, nLo = 0, hi = 0, nHi = 0;
+    for (int i = 0; i < nb; ++i) {
+      const Acc& b = acc[h][i];
+      if (i < nb / 4) lo += b.si, nLo += b.count;
+      if (i >= nb - nb / 4) hi += b.si, nHi += b.count;
+    }
+    if (nLo < 20 || nHi < 20) continue;
+    const double dark = std::min(lo / nLo, hi / nHi), span = 255 - dark;
+    for (int i = 0; i < nb; ++i) {
+      const Acc& b = acc[h][i];
+      if (b.count < 30 || b.sat > 0) continue;
+      const double y = b.si / b.count;
+      if (y < dark + 0.15 * span || y > dark + 0.75 * span) continue;
+      // D is the dark side's level: with it free, D and the stripes' common part are nearly
+      // collinear (S₀ + S₁ + S₂ is flat once the blur removes the black matrix). The foot's level
+      // F varies across the bin: S_k·δd carry its slope (the pixel grid can tie δd to the phase).
+      Eigen::Matrix<double, 6, 6> N = b.N;
+      N.diagonal() += Vec6::Constant(1e-12 * N.trace());
+      const Vec6 c6 = N.ldlt().solve(b.r - dark * b.s);
+      const Eigen::Vector4d c(dark, c6[0], c6[1], c6[2]);
+      const double mean = (c[1] + c[2] + c[3]) / 3;
+      if (!(mean > 0) || !c.allFinite()) continue;
+      const double w = mean * mean;
+      sum += w * c.tail<3>() / mean;
+      wsum += w;
+      ++used;
+    }
+  }
+  if (used < 4 || !(wsum > 0)) return std::nullopt;
+  const Eigen::Vector3d ratios = sum / wsum;
+  if (!(ratios.minCoeff() > 0.3 && ratios.maxCoeff() < 3)) return std::nullopt;
+  return ratios;
+}
 }  // namespace
 
 ClippedEdgeFit fitClippedStripeEdge(const cv::Mat& img, const ClippedEdgeInput& in) {
@@ -142,28 +267,7 @@ ClippedEdgeFit fitClippedStripeEdge(const cv::Mat& img, const ClippedEdgeInput& 
     int sat = 0;
   };
   std::array<std::vector<Acc>, 2> acc{std::vector<Acc>(nb), std::vector<Acc>(nb)};  // [a < 0, a > 0]
-  // Walk the band |d| ≤ halfW along whichever image axis is closer to the normal: fn(d, a, I).
-  const bool byRows = std::abs(n.x()) >= std::abs(n.y());
-  const int outer = byRows ? img.rows : img.cols, innerMax = byRows ? img.cols - 1 : img.rows - 1;
-  const double nIn = byRows ? n.x() : n.y(), nOut = byRows ? n.y() : n.x();
-  const double tIn = byRows ? t.x() : t.y(), tOut = byRows ? t.y() : t.x();
-  const double oIn = byRows ? in.x0.x() : in.x0.y(), oOut = byRows ? in.x0.y() : in.x0.x();
-  auto walk = [&](auto&& fn) {
-    for (int k = 0; k < outer; ++k) {
-      const double qo = k - oOut;
-      const double m0 = (-halfW - nOut * qo) / nIn, m1 = (halfW - nOut * qo) / nIn;
-      const int lo = std::max(0, static_cast<int>(std::ceil(std::min(m0, m1) + oIn)));
-      const int hi = std::min(innerMax, static_cast<int>(std::floor(std::max(m0, m1) + oIn)));
-      const std::uint8_t* px = byRows ? img.ptr<std::uint8_t>(k) : img.ptr<std::uint8_t>(0) + k;
-      const std::size_t stride = byRows ? 1 : img.step[0];
-      for (int j = lo; j <= hi; ++j) {
-        const double qi = j - oIn;
-        const double a = tIn * qi + tOut * qo;
-        if (std::abs(a) < in.exclusion) continue;
-        fn(nIn * qi + nOut * qo, a, static_cast<int>(px[j * stride]));
-      }
-    }
-  };
+  auto walk = [&](auto&& fn) { walkBand(img, in.x0, n, halfW, in.exclusion, fn); };
   walk([&](double d, double a, int I) {
     const int bi = static_cast<int>(std::floor((d + halfW) / kBinPx));
     if (bi < 0 || bi >= nb) return;
@@ -357,39 +461,70 @@ ClippedEdgeFit fitClippedStripeEdge(const cv::Mat& img, const ClippedEdgeInput& 
     const double keep = 4 * s + 2;
     std::erase_if(bins, [&](const EdgeBin& b) { return b.sign * b.d < -keep; });
   }
-  Eigen::VectorXd r0, r1, r2;
-  double lambda = 1e-3;
-  double ss = project(bins, e, s, pitch, fill, stripesFor(s), apD, &r0, nullptr, rows);
-  for (int it = 0; it < 12; ++it) {
-    const double he = 1e-4, hs = 1e-4;
-    const int ns = stripesFor(s + hs);
-    project(bins, e + he, s, pitch, fill, ns, apD, &r1, nullptr, rows);
-    project(bins, e, s + hs, pitch, fill, ns, apD, &r2, nullptr, rows);
-    Eigen::MatrixXd J(r0.size(), 2);
-    J.col(0) = (r1 - r0) / he;
-    J.col(1) = (r2 - r0) / hs;
-    Eigen::Matrix2d A = J.transpose() * J;
-    const Eigen::Vector2d g = J.transpose() * r0;
-    bool improved = false;
-    Eigen::Vector2d step = Eigen::Vector2d::Zero();
-    for (int tries = 0; tries < 8 && !improved; ++tries) {
-      Eigen::Matrix2d Ad = A;
-      Ad.diagonal() *= 1 + lambda;
-      step = -Ad.ldlt().solve(g);
-      step[0] = std::clamp(step[0], -0.5, 0.5);
-      step[1] = std::clamp(step[1], -0.5 * s, 0.5 * s);
-      const double sn = std::max(0.1, s + step[1]);
-      Eigen::VectorXd rn;
-      const double ssn = project(bins, e + step[0], sn, pitch, fill, stripesFor(sn), apD, &rn, nullptr, rows);
-      if (ssn <= ss) {
-        e += step[0], s = sn, ss = ssn, r0 = rn;
-        lambda = std::max(1e-6, lambda * 0.3);
-        improved = true;
-      } else {
-        lambda *= 10;
+  // Levenberg-damped Gauss-Newton on (e, s) from their current values; returns Σ w·r².
+  auto solve = [&](double& e, double& s, const Eigen::Vector3d* ratios) {
+    Eigen::VectorXd r0, r1, r2;
+    double lambda = 1e-3;
+    double ss = project(bins, e, s, pitch, fill, stripesFor(s), apD, &r0, nullptr, rows, ratios);
+    for (int it = 0; it < 12; ++it) {
+      const double he = 1e-4, hs = 1e-4;
+      const int ns = stripesFor(s + hs);
+      project(bins, e + he, s, pitch, fill, ns, apD, &r1, nullptr, rows, ratios);
+      project(bins, e, s + hs, pitch, fill, ns, apD, &r2, nullptr, rows, ratios);
+      Eigen::MatrixXd J(r0.size(), 2);
+      J.col(0) = (r1 - r0) / he;
+      J.col(1) = (r2 - r0) / hs;
+      Eigen::Matrix2d A = J.transpose() * J;
+      const Eigen::Vector2d g = J.transpose() * r0;
+      bool improved = false;
+      Eigen::Vector2d step = Eigen::Vector2d::Zero();
+      for (int tries = 0; tries < 8 && !improved; ++tries) {
+        Eigen::Matrix2d Ad = A;
+        Ad.diagonal() *= 1 + lambda;
+        step = -Ad.ldlt().solve(g);
+        step[0] = std::clamp(step[0], -0.5, 0.5);
+        step[1] = std::clamp(step[1], -0.5 * s, 0.5 * s);
+        const double sn = std::max(0.1, s + step[1]);
+        Eigen::VectorXd rn;
+        const double ssn = project(bins, e + step[0], sn, pitch, fill, stripesFor(sn), apD, &rn, nullptr, rows, ratios);
+        if (ssn <= ss) {
+          e += step[0], s = sn, ss = ssn, r0 = rn;
+          lambda = std::max(1e-6, lambda * 0.3);
+          improved = true;
+        } else {
+          lambda *= 10;
+        }
       }
+      if (!improved || (std::abs(step[0]) < 1e-3 && std::abs(step[1]) < 1e-3)) break;  // px: < 1/10 of the noise
     }
-    if (!improved || (std::abs(step[0]) < 1e-3 && std::abs(step[1]) < 1e-3)) break;  // px: < 1/10 of the noise
+    return ss;
+  };
+  double ss = solve(e, s, nullptr);
+  // With the weights free, the feet of a strongly clipped edge trade its position against the
+  // first stripes' weights (own renders: σ 0.016–0.021 px along LCD X; with the true weights
+  // 0.004). When the feet show less than 40 % of the rise (the free fit's stripe amplitude
+  // against the 75 % cut), refit with the weights the row edge's feet show, their stripe phase
+  // taken from the edge the free fit found. Those weights average the mura of many stripes, not
+  // the two next to e, hence the gate: a feet-rich fit does better with its own. Own held-out-
+  // style sets (seeds 21, 22; held-out 9001, 555 checkers; gates 0.3–0.5 all gain):
+  // 0.0180/0.0192/0.0245/0.0180 → 0.0163/0.0151/0.0216/0.0158 px RMS.
+  Eigen::Vector4d lin0;
+  project(bins, e, s, pitch, fill, stripesFor(s), apD, nullptr, &lin0, rows);
+  const double riseSeen = 0.75 * (255 - lin0[0]) / std::max(1e-9, lin0.tail<3>().mean());
+  if (riseSeen < 0.4) {
+    // Accepted only at a fixed point: the weights measured about the refitted edge must match
+    // those the refit used (a wrong stripe phase or a feet-poor row edge moves both).
+    const auto w = stripeWeightsFromRowFeet(img, in, e, pitch, s);
+    double e2 = e, s2 = s;
+    const double ss2 = w ? solve(e2, s2, &*w) : 0;
+    const auto wCheck = w && std::abs(e2 - e) < 0.5 && s2 < in.maxSigmaPx + 0.5
+                            ? stripeWeightsFromRowFeet(img, in, e2, pitch, s2)
+                            : std::nullopt;
+    if (wCheck && (*wCheck - *w).cwiseAbs().maxCoeff() < 0.03) {
+      e = e2, s = s2, ss = ss2;
+      out.weightsMeasured = true;
+      out.stripeWeights = *w;
+    }
   }
   Eigen::Vector4d lin;
   project(bins, e, s, pitch, fill, stripesFor(s), apD, nullptr, &lin, rows);

@@ -22,6 +22,9 @@
 // likewise, so structure at the pixel pitch (a PSF applied on the pixel grid) drops out.
 // The row period itself comes from the same feet: (I − D)/(Ī(d) − D) − 1 = R(a) − 1 there.
 //
+// When the feet show only the bottom of the rise (strong clipping), e trades against α and γ; the
+// weights are then measured on the row edge's feet, where the rows' light below clipping still
+// shows them along the edge, and the fit is repeated with (α, β, γ) ∝ those (stripeWeightsFromRowFeet).
 // Own renders (gain 120–1400, σ 0.5–1.8 px, M⁻¹ ±10 %, any angle; 220 clipped frames): corner
 // 0.107 px RMS with the kernel and half-step removal alone → 0.026 px; M⁻¹ to ~0.05 %.
 
@@ -34,25 +37,27 @@ namespace mtp::detail {
 struct ClippedEdgeInput {
   Eigen::Vector2d x0 = Eigen::Vector2d::Zero();  ///< a point of the current edge line (the corner)
   Eigen::Vector2d n = Eigen::Vector2d::UnitX();  ///< unit normal of the stripe-direction edge
-  double exclusion = 10;   ///< |along-edge distance from x0| below this is left out (corner, dots), px
-  double periodPx = 7;     ///< LCD pitch H along n, px (used when the row period is not measured)
+  double exclusion = 10;              ///< |along-edge distance from x0| below this is left out (corner, dots), px
+  double periodPx = 7;                ///< LCD pitch H along n, px (used when the row period is not measured)
   double pitchHUm = 0, pitchVUm = 0;  ///< LCD pitches (µm); 0: do not measure the row period
   double umPerPxNominal = 0;          ///< nominal LCD µm per image px
   double pitchTolerance = 0.12;       ///< search the row period within ± this fraction
-  double stripeFill = 0.8; ///< emitting fraction of a stripe's width
-  double sigmaPx = 1;      ///< starting optics blur σ, px
-  double maxSigmaPx = 3;   ///< fits beyond this are refused
-  double rowFill = 0.85;   ///< emitting fraction of a row's height (the rows' profile along the edge)
+  double stripeFill = 0.8;            ///< emitting fraction of a stripe's width
+  double sigmaPx = 1;                 ///< starting optics blur σ, px
+  double maxSigmaPx = 3;              ///< fits beyond this are refused
+  double rowFill = 0.85;              ///< emitting fraction of a row's height (the rows' profile along the edge)
 };
 
 struct ClippedEdgeFit {
   bool ok = false;
   std::string why;
-  double offsetPx = 0;  ///< the edge lies at x0 + offsetPx·n
-  double umPerPx = 0;   ///< LCD µm per image px from the row period along the edge (0: not measured)
-  double sigmaPx = 0;   ///< fitted σ (optics and pixel aperture), px
-  double rmsDn = 0;     ///< fit residual RMS of the bin means, DN
-  int bins = 0;         ///< bins used (both halves)
+  double offsetPx = 0;           ///< the edge lies at x0 + offsetPx·n
+  double umPerPx = 0;            ///< LCD µm per image px from the row period along the edge (0: not measured)
+  double sigmaPx = 0;            ///< fitted σ (optics and pixel aperture), px
+  double rmsDn = 0;              ///< fit residual RMS of the bin means, DN
+  int bins = 0;                  ///< bins used (both halves)
+  bool weightsMeasured = false;  ///< the final fit used the stripe weights from the row edge's feet
+  Eigen::Vector3d stripeWeights = Eigen::Vector3d::Ones();  ///< (α, β, γ) over their mean, when measured
 };
 
 ClippedEdgeFit fitClippedStripeEdge(const cv::Mat& gray8, const ClippedEdgeInput& in);

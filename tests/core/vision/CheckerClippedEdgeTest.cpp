@@ -56,7 +56,7 @@ detail::ClippedEdgeInput inputFor(const Shot& s, double offsetPx) {
 TEST(CheckerClippedEdge, FindsTheStripeBoundaryAndRowPitchOfFullyClippedFrames) {
   // Every stripe phase (the stripe next to the edge weighs 0.85, 1 or 0.7 on one side and 0.7,
   // 0.85 or 1 on the other), M⁻¹ off the nominal, the line started 0.2 px off the boundary.
-  // Measured: boundary within 0.017 px (the kernel alone: 0.05–0.19 px), pitch within 0.05 %.
+  // Measured: boundary within 0.015 px (the kernel alone: 0.05–0.19 px), pitch within 0.05 %.
   int k = 0;
   for (const double theta : {0.4, 1.2, -2.6}) {
     for (const int stripe : {1500, 1501, 1502}) {
@@ -67,6 +67,13 @@ TEST(CheckerClippedEdge, FindsTheStripeBoundaryAndRowPitchOfFullyClippedFrames) 
       EXPECT_NEAR(fit.offsetPx, -0.2, 0.025) << "theta " << theta << " stripe " << stripe;
       EXPECT_NEAR(fit.umPerPx / s.umPerPx, 1.0, 0.001) << "theta " << theta << " stripe " << stripe;
       EXPECT_NEAR(fit.sigmaPx, 1.3, 0.1);
+      // Fully clipped: the weights (α, β, γ from the edge into +LCD X) come from the row edge's
+      // feet; the renderer's 0.85/1/0.7 over their mean (measured within 0.065).
+      const double w[3] = {0.85, 1.0, 0.7}, mean = (0.85 + 1.0 + 0.7) / 3;
+      ASSERT_TRUE(fit.weightsMeasured) << "theta " << theta << " stripe " << stripe;
+      for (int k = 0; k < 3; ++k)
+        EXPECT_NEAR(fit.stripeWeights[k], w[(stripe + k) % 3] / mean, 0.07)
+            << "theta " << theta << " stripe " << stripe;
     }
   }
 }
