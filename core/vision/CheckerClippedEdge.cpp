@@ -462,10 +462,11 @@ ClippedEdgeFit fitClippedStripeEdge(const cv::Mat& img, const ClippedEdgeInput& 
     std::erase_if(bins, [&](const EdgeBin& b) { return b.sign * b.d < -keep; });
   }
   // Levenberg-damped Gauss-Newton on (e, s) from their current values; returns Σ w·r².
-  auto solve = [&](double& e, double& s, const Eigen::Vector3d* ratios) {
+  // `lin` receives the linear parameters (D, α, β, γ) at the solution.
+  auto solve = [&](double& e, double& s, const Eigen::Vector3d* ratios, Eigen::Vector4d& lin) {
     Eigen::VectorXd r0, r1, r2;
     double lambda = 1e-3;
-    double ss = project(bins, e, s, pitch, fill, stripesFor(s), apD, &r0, nullptr, rows, ratios);
+    double ss = project(bins, e, s, pitch, fill, stripesFor(s), apD, &r0, &lin, rows, ratios);
     for (int it = 0; it < 12; ++it) {
       const double he = 1e-4, hs = 1e-4;
       const int ns = stripesFor(s + hs);
@@ -486,9 +487,10 @@ ClippedEdgeFit fitClippedStripeEdge(const cv::Mat& img, const ClippedEdgeInput& 
         step[1] = std::clamp(step[1], -0.5 * s, 0.5 * s);
         const double sn = std::max(0.1, s + step[1]);
         Eigen::VectorXd rn;
-        const double ssn = project(bins, e + step[0], sn, pitch, fill, stripesFor(sn), apD, &rn, nullptr, rows, ratios);
+        Eigen::Vector4d linTry;
+        const double ssn = project(bins, e + step[0], sn, pitch, fill, stripesFor(sn), apD, &rn, &linTry, rows, ratios);
         if (ssn <= ss) {
-          e += step[0], s = sn, ss = ssn, r0 = rn;
+          e += step[0], s = sn, ss = ssn, r0 = rn, lin = linTry;
           lambda = std::max(1e-6, lambda * 0.3);
           improved = true;
         } else {
@@ -499,7 +501,8 @@ ClippedEdgeFit fitClippedStripeEdge(const cv::Mat& img, const ClippedEdgeInput& 
     }
     return ss;
   };
-  double ss = solve(e, s, nullptr);
+  Eigen::Vector4d lin;
+  double ss = solve(e, s, nullptr, lin);
   // With the weights free, the feet of a strongly clipped edge trade its position against the
   // first stripes' weights (own renders: σ 0.016–0.021 px along LCD X; with the true weights
   // 0.004). When the feet show less than 40 % of the rise (the free fit's stripe amplitude
@@ -508,26 +511,23 @@ ClippedEdgeFit fitClippedStripeEdge(const cv::Mat& img, const ClippedEdgeInput& 
   // the two next to e, hence the gate: a feet-rich fit does better with its own. Own held-out-
   // style sets (seeds 21, 22; held-out 9001, 555 checkers; gates 0.3–0.5 all gain):
   // 0.0180/0.0192/0.0245/0.0180 → 0.0163/0.0151/0.0216/0.0158 px RMS.
-  Eigen::Vector4d lin0;
-  project(bins, e, s, pitch, fill, stripesFor(s), apD, nullptr, &lin0, rows);
-  const double riseSeen = 0.75 * (255 - lin0[0]) / std::max(1e-9, lin0.tail<3>().mean());
+  const double riseSeen = 0.75 * (255 - lin[0]) / std::max(1e-9, lin.tail<3>().mean());
   if (riseSeen < 0.4) {
     // Accepted only at a fixed point: the weights measured about the refitted edge must match
     // those the refit used (a wrong stripe phase or a feet-poor row edge moves both).
     const auto w = stripeWeightsFromRowFeet(img, in, e, pitch, s);
     double e2 = e, s2 = s;
-    const double ss2 = w ? solve(e2, s2, &*w) : 0;
+    Eigen::Vector4d lin2;
+    const double ss2 = w ? solve(e2, s2, &*w, lin2) : 0;
     const auto wCheck = w && std::abs(e2 - e) < 0.5 && s2 < in.maxSigmaPx + 0.5
                             ? stripeWeightsFromRowFeet(img, in, e2, pitch, s2)
                             : std::nullopt;
     if (wCheck && (*wCheck - *w).cwiseAbs().maxCoeff() < 0.03) {
-      e = e2, s = s2, ss = ss2;
+      e = e2, s = s2, ss = ss2, lin = lin2;
       out.weightsMeasured = true;
       out.stripeWeights = *w;
     }
   }
-  Eigen::Vector4d lin;
-  project(bins, e, s, pitch, fill, stripesFor(s), apD, nullptr, &lin, rows);
   double wsum = 0;
   for (const EdgeBin& b : bins) wsum += b.w;
   out.rmsDn = std::sqrt(ss / wsum);
