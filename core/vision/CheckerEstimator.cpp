@@ -152,43 +152,31 @@ void edgeBand(const cv::Mat& img, const Eigen::Vector2d& o, const Eigen::Vector2
     double num = 0, den = 0, sa = 0, count = 0;
   };
   std::vector<Acc> bins(nb);
-  // Walk the band along whichever image axis is closer to the normal (short inner runs).
-  const bool byRows = std::abs(n.x()) >= std::abs(n.y());
-  const int outer = byRows ? img.rows : img.cols, innerMax = byRows ? img.cols - 1 : img.rows - 1;
-  const double nIn = byRows ? n.x() : n.y(), nOut = byRows ? n.y() : n.x();
-  const double tIn = byRows ? t.x() : t.y(), tOut = byRows ? t.y() : t.x();
-  const double oIn = byRows ? o.x() : o.y(), oOut = byRows ? o.y() : o.x();
-  const std::size_t stride = img.step[0];
-  const std::uint8_t* base = img.ptr<std::uint8_t>(0);
-  for (int k = 0; k < outer; k += outerStep) {
-    const double qo = k - oOut;
-    const double m0 = (-sup - nOut * qo) / nIn, m1 = (sup - nOut * qo) / nIn;
-    const int lo = std::max(0, static_cast<int>(std::ceil(std::min(m0, m1) + oIn)));
-    const int hi = std::min(innerMax, static_cast<int>(std::floor(std::max(m0, m1) + oIn)));
-    double d = nIn * (lo - oIn) + nOut * qo, a = tIn * (lo - oIn) + tOut * qo;
-    for (int j = lo; j <= hi; ++j, d += nIn, a += tIn) {
-      if (std::abs(a) < exclusion) continue;
-      double kw, dw;
-      ker.eval(d, kw, dw);
-      const double I = byRows ? base[k * stride + j] : base[j * stride + k];
-      // Tent binning: bin i (centre (i + ½)·binLen − aMax) takes 1 − |Δ|/binLen of each pixel, so
-      // every bin sees a smooth window along the line and its sum over the pixel grid has no
-      // coverage jitter (a hard-edged bin's pixel count per d-slice beats with the line angle).
-      const double x = (a + aMax) / binLen - 0.5;
-      const int i0 = static_cast<int>(std::floor(x));
-      const double f = x - i0;
-      for (int q = 0; q < 2; ++q) {
-        const int bi = i0 + q;
-        if (bi < 0 || bi >= nb) continue;
-        const double w = q == 0 ? 1 - f : f;
-        Acc& b = bins[bi];
-        b.num += w * I * kw;
-        b.den += w * I * dw;
-        b.sa += w * a;
-        b.count += w;
-      }
-    }
-  }
+  const double tSign = t.dot(Eigen::Vector2d(-n.y(), n.x())) >= 0 ? 1.0 : -1.0;
+  walkBand(
+      img, o, n, sup, exclusion,
+      [&](double d, double a, int I) {
+        a *= tSign;  // walkBand's a runs along n rotated +90°, t may be the opposite way
+        double kw, dw;
+        ker.eval(d, kw, dw);
+        // Tent binning: bin i (centre (i + ½)·binLen − aMax) takes 1 − |Δ|/binLen of each pixel, so
+        // every bin sees a smooth window along the line and its sum over the pixel grid has no
+        // coverage jitter (a hard-edged bin's pixel count per d-slice beats with the line angle).
+        const double x = (a + aMax) / binLen - 0.5;
+        const int i0 = static_cast<int>(std::floor(x));
+        const double f = x - i0;
+        for (int q = 0; q < 2; ++q) {
+          const int bi = i0 + q;
+          if (bi < 0 || bi >= nb) continue;
+          const double w = q == 0 ? 1 - f : f;
+          Acc& b = bins[bi];
+          b.num += w * I * kw;
+          b.den += w * I * dw;
+          b.sa += w * a;
+          b.count += w;
+        }
+      },
+      outerStep);
   // Bins whose band rectangle leaves the image, sparse bins and faint bins are dropped.
   out.clear();
   const double expect = 2 * sup * binLen / outerStep;

@@ -114,6 +114,34 @@ void forEachBandRun(const cv::Mat& img, const Eigen::Vector2d& o, const BandLine
   }
 }
 
+/// Calls fn(d, a, I) for the pixels of an 8-bit image with |d| ≤ halfW and |a| ≥ exclusion,
+/// d = n·(p − o) and a = t·(p − o) (px), t = n rotated +90°: walks the image lines along whichever
+/// axis is closer to n (short inner runs), every outerStep-th of them.
+template <class Fn>
+void walkBand(const cv::Mat& img, const Eigen::Vector2d& o, const Eigen::Vector2d& n, double halfW, double exclusion,
+              Fn&& fn, int outerStep = 1) {
+  const Eigen::Vector2d t(-n.y(), n.x());
+  const bool byRows = std::abs(n.x()) >= std::abs(n.y());
+  const int outer = byRows ? img.rows : img.cols, innerMax = byRows ? img.cols - 1 : img.rows - 1;
+  const double nIn = byRows ? n.x() : n.y(), nOut = byRows ? n.y() : n.x();
+  const double tIn = byRows ? t.x() : t.y(), tOut = byRows ? t.y() : t.x();
+  const double oIn = byRows ? o.x() : o.y(), oOut = byRows ? o.y() : o.x();
+  for (int k = 0; k < outer; k += std::max(1, outerStep)) {
+    const double qo = k - oOut;
+    const double m0 = (-halfW - nOut * qo) / nIn, m1 = (halfW - nOut * qo) / nIn;
+    const int lo = std::max(0, static_cast<int>(std::ceil(std::min(m0, m1) + oIn)));
+    const int hi = std::min(innerMax, static_cast<int>(std::floor(std::max(m0, m1) + oIn)));
+    const std::uint8_t* px = byRows ? img.ptr<std::uint8_t>(k) : img.ptr<std::uint8_t>(0) + k;
+    const std::size_t stride = byRows ? 1 : img.step[0];
+    for (int j = lo; j <= hi; ++j) {
+      const double qi = j - oIn;
+      const double a = tIn * qi + tOut * qo;
+      if (std::abs(a) < exclusion) continue;
+      fn(nIn * qi + nOut * qo, a, static_cast<int>(px[j * stride]));
+    }
+  }
+}
+
 /// The band sums of Method 1 (weight = I(u, v) − background), written for speed. The band is
 /// walked along its outer image lines (rows for a steep line, columns for a flat one); each outer
 /// line meets the band in one contiguous pixel run in which d and a are affine in the pixel index.
