@@ -147,8 +147,8 @@ double project(const std::vector<EdgeBin>& bins, double e, double s, double pitc
 /// third) through the blur and the pixel aperture: the rows' light below clipping still shows
 /// the stripes' weights, which the clipped lit side no longer does. Per ¼ px bin of d (levels 15…75 %
 /// of the way to 255, no pixel at 255) a linear fit of c₀, c₁, c₂ (and their slopes in d) above the
-/// dark level; c/mean(c) pooled with
-/// weight (Σc)². Empty when too little of the feet is seen or the weights come out implausible.
+/// dark level; c/mean(c) pooled with weight mean(c)². Empty when too little of the feet is seen or
+/// the weights come out implausible.
 std::optional<Eigen::Vector3d> stripeWeightsFromRowFeet(const cv::Mat& img, const ClippedEdgeInput& in, double e,
                                                         double pitch, double sigma) {
   const Eigen::Vector2d n = in.n.normalized(), nRow(-n.y(), n.x());
@@ -215,12 +215,11 @@ std::optional<Eigen::Vector3d> stripeWeightsFromRowFeet(const cv::Mat& img, cons
       // F varies across the bin: S_k·δd carry its slope (the pixel grid can tie δd to the phase).
       Eigen::Matrix<double, 6, 6> N = b.N;
       N.diagonal() += Vec6::Constant(1e-12 * N.trace());
-      const Vec6 c6 = N.ldlt().solve(b.r - dark * b.s);
-      const Eigen::Vector4d c(dark, c6[0], c6[1], c6[2]);
-      const double mean = (c[1] + c[2] + c[3]) / 3;
+      const Eigen::Vector3d c = N.ldlt().solve(b.r - dark * b.s).head<3>();
+      const double mean = c.mean();
       if (!(mean > 0) || !c.allFinite()) continue;
       const double w = mean * mean;
-      sum += w * c.tail<3>() / mean;
+      sum += w * c / mean;
       wsum += w;
       ++used;
     }
@@ -283,17 +282,17 @@ ClippedEdgeFit fitClippedStripeEdge(const cv::Mat& img, const ClippedEdgeInput& 
       if (y > dark + 0.15 * (255 - dark)) footDen[h][i] = y - dark;
       binIdx[h][i] = static_cast<int>(bins.size());
       bins.push_back({b.sd / b.count, y, b.count, sign, i, {}});
-      (used[h] == 0 ? dFirst[h] : dLast[h]) = b.sd / b.count;
-      if (used[h] == 0) dLast[h] = dFirst[h];
+      if (used[h] == 0) dFirst[h] = b.sd / b.count;
+      dLast[h] = b.sd / b.count;
       ++used[h];
     }
   }
-  // Each half's foot must span ≥ 2.5 px of d (12 quarter-pixel bins; an edge within a fraction of a
-  // degree of a pixel axis fills only a few d phases: then fewer, sparser bins).
   if (signOf[0] * signOf[1] != -1) {
     out.why = "the stripe edge is not lit on opposite sides of the corner";
     return out;
   }
+  // Each half's foot must span ≥ 2.5 px of d (12 quarter-pixel bins; an edge within a fraction of a
+  // degree of a pixel axis fills only a few d phases: then fewer, sparser bins).
   if (used[0] < 6 || used[1] < 6 || std::abs(dLast[0] - dFirst[0]) < 2.5 || std::abs(dLast[1] - dFirst[1]) < 2.5) {
     out.why = "too few unclipped bins on one half of the stripe edge";
     return out;
