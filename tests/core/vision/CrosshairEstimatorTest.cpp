@@ -176,100 +176,149 @@ TEST(CrosshairEstimator, DotsGiveAbsoluteThetaAndMagnification) {
   EXPECT_LT(angleErr(r2->thetaRad, s.frame.thetaRad, kPi / 2), 1e-3);
 }
 
-// Cramér-Rao bound (6σ, LCD µm) of the shot's X and Y from the expected (noiseless) image: Fisher
-// information Σ ∇E ∇Eᵀ / v over the pixels the estimator can use (unclipped, E < 250 DN, and not
-// within 5 px of the intersection) with v = σ_read² + κ·(E − black) and ∇ by central differences
-// in (u, v, θ); `stripeOnly`: X from the pixels within 4.5 px of the lit stripe only (without the
-// along-row brightness of the R/G/B stripes, which carries X only if the stripe weights are known).
-Eigen::Vector2d sixSigmaBound(double theta, double du, double dv, const RenderSettings& base, bool stripeOnly) {
-  RenderSettings rs = base;
-  rs.keepExpected = true;
-  const CameraModel cam;
-  SyntheticCamera camera(cam, rs);
-  auto expected = [&](double t, double u, double v) {
+// The reference renderer's static conditions (../shared/data/estimation/series: gain 420 DN, read
+// noise 2.5 DN, σ 0.8 px applied before the pixel integration, vignetting 0.15, PRNU 0.008, mura 0.03).
+RenderSettings seriesConditions() {
+  RenderSettings rs;
+  rs.supersample = 5;
+  rs.blurGrid = 5;
+  rs.gainDn = 420;
+  rs.readNoiseDn = 2.5;
+  rs.vignetting = 0.15;
+  rs.prnu = 0.008;
+  rs.lcdMura = 0.03;
+  return rs;
+}
+
+struct SixSigma {
+  double x = 0, y = 0;  ///< LCD µm, from every usable pixel
+  double xStripe = 0;   ///< LCD µm, X from the pixels across the lit stripe alone
+  double yRow = 0;      ///< LCD µm, Y from the pixels across the lit row alone
+};
+
+// Cramér-Rao bound (6σ, LCD µm) of a shot's X and Y from its expected (noiseless) image: Fisher
+// information Σ ∇E ∇Eᵀ / v over the pixels an estimator can use (E < 250 DN, not within 5 px of the
+// intersection), v = σ_read² + κ·(E − black), ∇ by central differences in (u, v, θ) and in the
+// nuisance parameters no estimator is given: M⁻¹, the three stripe weights, the blur σ and the
+// black level (bound = √ of the Schur complement's inverse). They cost X about 1 %: the row's R/G/B
+// pattern carries X in its second harmonic against its first whatever the weights.
+SixSigma sixSigmaBound(double theta, const RenderSettings& base, TargetPlacement placement) {
+  auto expected = [&](double t, double u, double v, RenderSettings rs, double magFactor = 1) {
+    rs.keepExpected = true;
+    CameraModel cam;
+    cam.invMagnification *= magFactor;
+    SyntheticCamera camera(cam, rs);
     TargetShot shot;
-    shot.placement = {1921, 512};
+    shot.placement = placement;
     shot.thetaRad = t;
     shot.offsetUPx = u;
     shot.offsetVPx = v;
     return *camera.renderShot(LcdGeometry{}, shot, 1);
   };
-  const RenderedFrame f0 = expected(theta, du, dv);
-  const double h = 0.02, ht = 2e-5;
-  const cv::Mat gu = (expected(theta, du + h, dv).expectedDn - expected(theta, du - h, dv).expectedDn) / (2 * h);
-  const cv::Mat gv = (expected(theta, du, dv + h).expectedDn - expected(theta, du, dv - h).expectedDn) / (2 * h);
-  const cv::Mat gt = (expected(theta + ht, du, dv).expectedDn - expected(theta - ht, du, dv).expectedDn) / (2 * ht);
+  const auto diff = [&](auto&& vary, double h) {
+    RenderSettings a = base, b = base;
+    vary(a, h);
+    vary(b, -h);
+    return cv::Mat((expected(theta, 0, 0, a).expectedDn - expected(theta, 0, 0, b).expectedDn) / (2 * h));
+  };
+  const RenderedFrame f0 = expected(theta, 0, 0, base);
+  const double h = 0.02, ht = 2e-5, hm = 1e-3;
+  std::vector<cv::Mat> g = {
+      (expected(theta, h, 0, base).expectedDn - expected(theta, -h, 0, base).expectedDn) / (2 * h),
+      (expected(theta, 0, h, base).expectedDn - expected(theta, 0, -h, base).expectedDn) / (2 * h),
+      (expected(theta + ht, 0, 0, base).expectedDn - expected(theta - ht, 0, 0, base).expectedDn) / (2 * ht),
+      (expected(theta, 0, 0, base, 1 + hm).expectedDn - expected(theta, 0, 0, base, 1 - hm).expectedDn) / (2 * hm)};
+  for (int k = 0; k < 3; ++k) g.push_back(diff([k](RenderSettings& r, double d) { r.stripeWeights[k] += d; }, 0.01));
+  g.push_back(diff([](RenderSettings& r, double d) { r.psfSigmaPx += d; }, 0.01));
+  g.push_back(diff([](RenderSettings& r, double d) { r.blackDn += d; }, 0.5));
+  const int n = static_cast<int>(g.size());
   const Eigen::Vector2d t(std::cos(theta), std::sin(theta)), x0(f0.xPx, f0.yPx);
-  Eigen::Matrix3d F = Eigen::Matrix3d::Zero();
-  double fx = 0;
+  Eigen::MatrixXd F = Eigen::MatrixXd::Zero(n, n);
+  double fx = 0, fy = 0;
   for (int r = 0; r < f0.expectedDn.rows; ++r)
     for (int c = 0; c < f0.expectedDn.cols; ++c) {
       const double e = f0.expectedDn.at<float>(r, c);
       const Eigen::Vector2d p = Eigen::Vector2d(c, r) - x0;
       if (e >= 250 || p.norm() < 5) continue;
-      const double var = rs.readNoiseDn * rs.readNoiseDn + rs.shotDnPerE * std::max(0.0, e - rs.blackDn);
-      const Eigen::Vector3d g(gu.at<float>(r, c), gv.at<float>(r, c), gt.at<float>(r, c));
-      F += g * g.transpose() / var;
-      if (std::abs(p.dot(t)) <= 4.5) fx += g.x() * g.x() / var;  // across the lit stripe
+      const double var = base.readNoiseDn * base.readNoiseDn + base.shotDnPerE * std::max(0.0, e - base.blackDn);
+      Eigen::VectorXd gr(n);
+      for (int k = 0; k < n; ++k) gr[k] = g[k].at<float>(r, c);
+      F += gr * gr.transpose() / var;
+      if (std::abs(p.dot(t)) <= 4.5) fx += gr[0] * gr[0] / var;                   // across the lit stripe
+      if (std::abs(p.x() * t.y() - p.y() * t.x()) <= 7) fy += gr[1] * gr[1] / var;  // across the lit row
     }
-  const Eigen::Matrix3d C = F.inverse();
-  const double s = cam.umPerPx();  // θ ≈ 0: image u, v are LCD X, Y
-  return {6 * s * (stripeOnly ? 1 / std::sqrt(fx) : std::sqrt(C(0, 0))), 6 * s * std::sqrt(C(1, 1))};
+  const Eigen::MatrixXd C = F.inverse();
+  const double s = CameraModel{}.umPerPx();  // θ ≈ 0: image u, v are LCD X, Y
+  return {6 * s * std::sqrt(C(0, 0)), 6 * s * std::sqrt(C(1, 1)), 6 * s / std::sqrt(fx), 6 * s / std::sqrt(fy)};
 }
 
 TEST(CrosshairEstimator, StaticResolutionSixSigmaOverHundredFrames) {
+  // One pose, 100 frames, in the conditions of the reference renderer's series, the lit stripe green
+  // (weight 1.0). The issue asks ≤ 0.3 µm in X and Y, θ ≤ 5e-5 rad (dissertation: 0.93 / 2.16 µm,
+  // 1.34e-4 rad).
+  const RenderSettings rs = seriesConditions();
+  const double theta = 0.0087;
   EstimatorConfig mc;
   mc.options.matchedProfile = true;
-  CrosshairEstimator est(mc);
-  CrosshairEstimator centroid(EstimatorConfig{});
-  std::vector<Eigen::Vector2d> lcd, lcdC;
-  std::vector<double> th, thC;
+  CrosshairEstimator estimators[2] = {CrosshairEstimator(EstimatorConfig{}), CrosshairEstimator(mc)};
+  std::vector<double> xs[2], ys[2], th[2];
   const double s = CameraModel{}.umPerPx();
   for (int i = 0; i < 100; ++i) {
-    const Shot sh = render(0.012, 3.3, -2.1, 1.0, RenderSettings{}, 500 + i);
-    auto r = est.estimate(sh.frame.gray);
-    ASSERT_TRUE(r.ok());
-    lcd.push_back(rotation(-sh.frame.thetaRad) * Eigen::Vector2d(r->xPx, r->yPx) * s);
-    th.push_back(r->thetaRad);
-    auto rc = centroid.estimate(sh.frame.gray);
-    ASSERT_TRUE(rc.ok());
-    lcdC.push_back(rotation(-sh.frame.thetaRad) * Eigen::Vector2d(rc->xPx, rc->yPx) * s);
-    thC.push_back(rc->thetaRad);
+    const Shot sh = render(theta, 0, 0, 1.0, rs, 700 + i, {1921, 512});
+    for (int m = 0; m < 2; ++m) {
+      auto r = estimators[m].estimate(sh.frame.gray);
+      ASSERT_TRUE(r.ok());
+      const Eigen::Vector2d p = rotation(-sh.frame.thetaRad) * Eigen::Vector2d(r->xPx, r->yPx) * s;
+      xs[m].push_back(p.x());
+      ys[m].push_back(p.y());
+      th[m].push_back(r->thetaRad);
+    }
   }
-  auto sd = [](const std::vector<double>& v) {
+  auto sixSd = [](const std::vector<double>& v) {
     double m = 0, q = 0;
     for (double x : v) m += x;
     m /= v.size();
     for (double x : v) q += (x - m) * (x - m);
-    return std::sqrt(q / (v.size() - 1));
+    return 6 * std::sqrt(q / (v.size() - 1));
   };
-  std::vector<double> xs, ys, xc, yc;
-  for (auto& p : lcd) { xs.push_back(p.x()); ys.push_back(p.y()); }
-  for (auto& p : lcdC) { xc.push_back(p.x()); yc.push_back(p.y()); }
-  const double rx = 6 * sd(xs), ry = 6 * sd(ys), rt = 6 * sd(th);
-  const double rxC = 6 * sd(xc), ryC = 6 * sd(yc), rtC = 6 * sd(thC);
-  const Eigen::Vector2d bound = sixSigmaBound(0.012, 3.3, -2.1, RenderSettings{}, false);
-  const double stripeX = sixSigmaBound(0.012, 3.3, -2.1, RenderSettings{}, true).x();
-  std::cout << "static resolution 6σ (matched profile):  x " << rx << " µm, y " << ry << " µm, θ " << rt << " rad\n";
-  std::cout << "band centroid 6σ (default):             x " << rxC << " µm, y " << ryC << " µm, θ " << rtC << " rad\n";
-  std::cout << "Cramér-Rao bound 6σ:                    x " << bound.x() << " µm (lit stripe alone " << stripeX
-            << "), y " << bound.y() << " µm\n";
-  // Issue target 0.3 µm (dissertation: 0.93 / 2.16). The bound of all usable pixels is 0.278 /
-  // 0.264 µm here, but 12 % of X's information is the along-row brightness of the R/G/B stripes,
-  // whose phase against the stripe pattern depends on the stripe weights (the camera's response to
-  // R, G, B, unknown to the estimator), and 5 % is in the dots, whose centroids the same weights
-  // shift: X from the lit stripe alone is bounded at 0.303 µm, above the target, for any estimator.
-  // Over 400 frames the matched profile gives 0.322 / 0.294 (1.06 × the stripe bound in X), the
-  // centroid 0.324 / 0.321.
-  EXPECT_GT(stripeX, 0.29);
-  EXPECT_LT(bound.x(), stripeX);
-  EXPECT_GT(rx, 0.85 * stripeX);  // an estimate that beats the bound this far would be a bug
-  EXPECT_LE(rx, 1.12 * stripeX);
-  EXPECT_LE(ry, 1.25 * bound.y());
-  EXPECT_LE(rt, 5e-5);
-  EXPECT_LE(rxC, 1.15 * stripeX);
-  EXPECT_LE(ryC, 1.3 * bound.y());
-  EXPECT_LT(rx, rxC);
+  const SixSigma bound = sixSigmaBound(theta, rs, {1921, 512});
+  const char* names[2] = {"band centroid (default)", "matched profile        "};
+  for (int m = 0; m < 2; ++m)
+    std::cout << "static 6σ, " << names[m] << ": x " << sixSd(xs[m]) << " µm, y " << sixSd(ys[m]) << " µm, θ "
+              << sixSd(th[m]) << " rad\n";
+  std::cout << "Cramér-Rao bound 6σ:                x " << bound.x << " µm (lit stripe alone " << bound.xStripe
+            << "), y " << bound.y << " µm (lit row alone " << bound.yRow << ")\n";
+  // Four blocks of 100 frames (seeds 700…1099), default / matched: X 0.298–0.337 / 0.297–0.322 µm,
+  // Y 0.268–0.303 / 0.257–0.302 µm (6σ from 100 frames scatters ±7 %), pooled X 1.11 / 1.09 × the
+  // bound 0.288, Y 1.14 / 1.11 × 0.255. The estimators' X uses the lit stripe alone (bound 0.295);
+  // the rest of X's information is the row's R/G/B pattern and the dots. This block (700…799) is
+  // the worst of the four.
+  EXPECT_LT(bound.x, 0.3);
+  EXPECT_LT(bound.x, bound.xStripe);
+  EXPECT_LT(bound.y, bound.yRow);
+  for (int m = 0; m < 2; ++m) {
+    EXPECT_GT(sixSd(xs[m]), 0.9 * bound.x);  // an estimate that beats the bound this far would be a bug
+    EXPECT_GT(sixSd(ys[m]), 0.9 * bound.y);
+    EXPECT_LE(sixSd(xs[m]), (m ? 1.15 : 1.22) * bound.x);
+    EXPECT_LE(sixSd(ys[m]), 1.25 * bound.y);
+    EXPECT_LE(sixSd(th[m]), 5e-5);
+  }
+  EXPECT_LT(sixSd(xs[1]), sixSd(xs[0]));
+}
+
+TEST(CrosshairEstimator, StaticResolutionBoundExceedsTargetOnRedAndBlueStripes) {
+  // The same conditions with the lit stripe red (weight 0.85) or blue (0.7): less light across the
+  // stripe, and the bound itself lies above the issue's 0.3 µm in X (0.309 and 0.350 µm; green
+  // 0.288): 0.3 µm in X is out of reach of any unbiased estimator there. Y stays below (the lit row
+  // holds all three colours).
+  const RenderSettings rs = seriesConditions();
+  const SixSigma red = sixSigmaBound(0.0087, rs, {1920, 512}), blue = sixSigmaBound(0.0087, rs, {1922, 512});
+  std::cout << "Cramér-Rao bound 6σ, red stripe: x " << red.x << " µm, y " << red.y << " µm; blue stripe: x " << blue.x
+            << " µm, y " << blue.y << " µm\n";
+  EXPECT_GT(red.x, 0.3);
+  EXPECT_GT(blue.x, red.x);
+  EXPECT_LT(red.y, 0.3);
+  EXPECT_LT(blue.y, 0.3);
 }
 
 TEST(CrosshairEstimator, DisplacementSeriesFollowsStripeAndRowSteps) {
