@@ -11,17 +11,24 @@
 #include <vector>
 
 #include "EstimatorInternals.h"
+#include "StandardNormal.h"
 
 namespace mtp::detail {
 namespace {
 
 constexpr double kBinPx = 0.25;  // bin width across the edge, px
 
-double normCdf(double x) { return 0.5 * std::erfc(-x / std::numbers::sqrt2); }
-double normPdf(double x) { return std::exp(-0.5 * x * x) / std::sqrt(2 * std::numbers::pi); }
-/// Φ and its first two antiderivatives (unit σ): Φ₁ = xΦ + φ, Φ₂ = ((x² + 1)Φ + xφ)/2.
-double phi1(double x) { return x * normCdf(x) + normPdf(x); }
-double phi2(double x) { return 0.5 * ((x * x + 1) * normCdf(x) + x * normPdf(x)); }
+/// Φ's first two antiderivatives (unit σ): Φ₁ = xΦ + φ, Φ₂ = ((x² + 1)Φ + xφ)/2.
+double phi1(double x) {
+  double c, p;
+  StandardNormal::eval(x, c, p);
+  return x * c + p;
+}
+double phi2(double x) {
+  double c, p;
+  StandardNormal::eval(x, c, p);
+  return 0.5 * ((x * x + 1) * c + x * p);
+}
 
 /// The pixel aperture (unit square) projected on the edge normal: box(cw) ∗ box(sw) (cw ≥ sw),
 /// and optionally the 1 px box the profile is averaged over (`smooth`, see fitClippedStripeEdge).

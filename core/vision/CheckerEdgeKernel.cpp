@@ -2,15 +2,10 @@
 
 #include <algorithm>
 #include <cmath>
-#include <numbers>
+
+#include "StandardNormal.h"
 
 namespace mtp::detail {
-namespace {
-
-double normCdf(double x) { return 0.5 * std::erfc(-x / std::numbers::sqrt2); }
-double normPdf(double x) { return std::exp(-0.5 * x * x) / std::sqrt(2 * std::numbers::pi); }
-
-}  // namespace
 
 CheckerEdgeKernel::CheckerEdgeKernel(double periodPx, double halfWidthPx, double sigmaPx) : h_(halfWidthPx) {
   const double P = std::max(periodPx, 1e-3), s = std::max(sigmaPx, 1e-3), h = halfWidthPx;
@@ -21,8 +16,12 @@ CheckerEdgeKernel::CheckerEdgeKernel(double periodPx, double halfWidthPx, double
   last_ = n - 1;
   // g(t) = (Φ((t + P/2)/σ) − Φ((t − P/2)/σ))/P; Γ(x) = ∫_{−∞}^{x} g = (Ψ(x + P/2) − Ψ(x − P/2))/P
   // with Ψ(x) = ∫_{−∞}^{x} Φ(y/σ) dy = x·Φ(x/σ) + σ·φ(x/σ).
-  auto g = [&](double t) { return (normCdf((t + 0.5 * P) / s) - normCdf((t - 0.5 * P) / s)) / P; };
-  auto psi = [&](double x) { return x * normCdf(x / s) + s * normPdf(x / s); };
+  auto g = [&](double t) { return (StandardNormal::cdf((t + 0.5 * P) / s) - StandardNormal::cdf((t - 0.5 * P) / s)) / P; };
+  auto psi = [&](double x) {
+    double c, p;
+    StandardNormal::eval(x / s, c, p);
+    return x * c + s * p;
+  };
   auto gamma = [&](double x) { return (psi(x + 0.5 * P) - psi(x - 0.5 * P)) / P; };
   k_.resize(n);
   d_.resize(n);

@@ -11,6 +11,7 @@
 #include "CheckerEdgeKernel.h"
 #include "CheckerTexture.h"
 #include "EstimatorInternals.h"
+#include "StandardNormal.h"
 #include "mtp/vision/CoarseLines.h"
 #include "mtp/vision/GaussianLogFit.h"
 
@@ -92,31 +93,35 @@ std::shared_ptr<const CheckerEdgeKernel> cachedKernel(double P, double h, double
 /// σ² = blur² + 1/12 (the pixel aperture box(|cos φ|) ∗ box(|sin φ|) along the normal has variance
 /// (cos²φ + sin²φ)/12), sampled at 1/16 px. ~0.1 ms: cached per thread for (kernel, P, σ).
 double stripeShiftScaleUncached(const CheckerEdgeKernel& ker, double P, double fill, double sigma) {
-  const double third = P / 3, eps = 0.1, s = std::max(sigma, 1e-3);
+  const double third = P / 3, eps = 0.1, s = std::max(sigma, 1e-3), is = 1 / s;
   auto profile = [&](double u, double e0, double e2) {
-    double v = 0;
-    for (int j = 0; j < 64; ++j) {
+    double v = 0;  // stripes j ≥ 0 lit; those more than 9σ off u add nothing
+    for (int j = std::max(0, static_cast<int>((u - 9 * s) / third) - 1); j < 64; ++j) {
       const double a0 = (j + 0.5 * (1 - fill)) * third, a1 = (j + 0.5 * (1 + fill)) * third;
       if (a0 > u + 8 * s) break;
       const double w = j % 3 == 0 ? e0 : j % 3 == 2 ? e2 : 1.0;
-      v += w * 0.5 *
-           (std::erfc(-(u - a0) / (s * std::numbers::sqrt2)) - std::erfc(-(u - a1) / (s * std::numbers::sqrt2)));
+      v += w * (StandardNormal::cdf((u - a0) * is) - StandardNormal::cdf((u - a1) * is));
     }
     return v;
   };
+  constexpr double kStep = 1.0 / 16;
+  std::vector<double> ts, kws, dws;  // the kernel at its samples
+  for (double t = -ker.support(); t <= ker.support(); t += kStep) {
+    double kw, dw;
+    ker.eval(t, kw, dw);
+    ts.push_back(t), kws.push_back(kw), dws.push_back(dw);
+  }
   auto centre = [&](double e0, double e2) {
     double c = 0;
-    constexpr double kStep = 1.0 / 16;
     for (int it = 0; it < 6; ++it) {
       double num = 0, den = 0;
-      for (double t = -ker.support(); t <= ker.support(); t += kStep) {
-        double kw, dw;
-        ker.eval(t, kw, dw);
-        const double I = profile(c + t, e0, e2);
-        num += I * kw, den += I * dw;
+      for (std::size_t i = 0; i < ts.size(); ++i) {
+        const double I = profile(c + ts[i], e0, e2);
+        num += I * kws[i], den += I * dws[i];
       }
       if (!(std::abs(den) > 0)) return 0.0;
       c += num / den;
+      if (std::abs(num / den) < 1e-9) break;
     }
     return c;
   };
