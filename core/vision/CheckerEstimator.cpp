@@ -354,10 +354,6 @@ Result<Eigen::Vector2d> refineEdges(const EstimatorConfig& cfg, const cv::Mat& i
   tin.tA = Eigen::Vector2d(std::cos(theta), std::sin(theta));
   tin.knownUmPerPx = haveTex ? tex0.umPerPx : 0;
   tin.pixelStep = 2;
-  if (haveTex && !clipped)
-    tin.shiftScale =
-        stripeShiftScale(tin.lcdXAlongA ? kerB : kerA, pX, cfg.lcd.stripeFill, std::sqrt(blur * blur + 1.0 / 12));
-  const CheckerTexture tex = measureCheckerTexture(img, cfg.lcd, tin, false);
   // On a clipped frame the stripe-direction edge comes from the unclipped feet of its two halves
   // (CheckerClippedEdge: the bloom of each half depends on the weight of the stripe next to the
   // edge, which the clipped lit side no longer shows); the texture's b is the fallback. Own renders,
@@ -379,17 +375,21 @@ Result<Eigen::Vector2d> refineEdges(const EstimatorConfig& cfg, const cv::Mat& i
     ci.rowFill = cfg.lcd.rowFill;
     cf = fitClippedStripeEdge(img, ci);
   }
-  if (cf.ok)
-    x0 += cf.offsetPx * nStripe;
-  else if (tex.ok)
-    x0 += tex.shiftPx * tex.nX;
   // M⁻¹ from the row pitch: on a clipped frame from the rows seen along the stripe edge's feet
   // (the clipped lit windows' harmonic can lock on a wrong peak: 287×240 renders −7 %, feet 0.05 %),
-  // else from the lit windows' row texture.
-  if (cf.ok && cf.umPerPx > 0)
+  // else from the lit windows' row texture (measured again about the fitted lines; not needed when
+  // the clipped fit gave both the shift and M⁻¹).
+  if (cf.ok) x0 += cf.offsetPx * nStripe;
+  if (cf.ok && cf.umPerPx > 0) {
     pe.invMagnification = cf.umPerPx / cfg.camera.pixelUm;
-  else if (tex.pitchMeasured)
-    pe.invMagnification = tex.umPerPx / cfg.camera.pixelUm;
+  } else {
+    if (haveTex && !clipped)
+      tin.shiftScale =
+          stripeShiftScale(tin.lcdXAlongA ? kerB : kerA, pX, cfg.lcd.stripeFill, std::sqrt(blur * blur + 1.0 / 12));
+    const CheckerTexture tex = measureCheckerTexture(img, cfg.lcd, tin, false);
+    if (!cf.ok && tex.ok) x0 += tex.shiftPx * tex.nX;
+    if (tex.pitchMeasured) pe.invMagnification = tex.umPerPx / cfg.camera.pixelUm;
+  }
 
   pe.quality.pointsLine1 = static_cast<int>(std::count(jf.keepA.begin(), jf.keepA.end(), 1));
   pe.quality.pointsLine2 = static_cast<int>(std::count(jf.keepB.begin(), jf.keepB.end(), 1));
