@@ -18,18 +18,6 @@ namespace {
 
 constexpr double kBinPx = 0.25;  // bin width across the edge, px
 
-/// Φ's first two antiderivatives (unit σ): Φ₁ = xΦ + φ, Φ₂ = ((x² + 1)Φ + xφ)/2.
-double phi1(double x) {
-  double c, p;
-  StandardNormal::eval(x, c, p);
-  return x * c + p;
-}
-double phi2(double x) {
-  double c, p;
-  StandardNormal::eval(x, c, p);
-  return 0.5 * ((x * x + 1) * c + x * p);
-}
-
 /// The pixel aperture (unit square) projected on the edge normal: box(cw) ∗ box(sw) (cw ≥ sw),
 /// and optionally the 1 px box the profile is averaged over (`smooth`, see fitClippedStripeEdge).
 struct Aperture {
@@ -40,15 +28,39 @@ struct Aperture {
 /// Step H(u − a) through N(0, σ²) and the aperture: Φ((u − a)/σ) box-averaged over cw, sw (and 1).
 /// The short box sw (≤ 0.71 px) enters as its variance sw²/12 added to σ² (its fourth cumulant,
 /// −sw⁴/120, is < 0.1 % of σ⁴ for σ ≥ 0.5 px): two boxes stay, four Φ₂ terms instead of eight Φ₃.
-double blurredStep(double x, double sigma, const Aperture& ap) {
+/// With σₑ² = σ² + sw²/12, z = (x ± …)/σₑ and Φ's antiderivatives Φ₁ = zΦ + φ, Φ₂ = ((z² + 1)Φ +
+/// zφ)/2 (unit σ) the value is σₑ/cw·ΣΦ₁(z) (σₑ²/cw·ΣΦ₂ smoothed);
+/// `dx`, `ds` (if given) receive ∂/∂x = ΣΦ/cw (σₑ/cw·ΣΦ₁) and ∂/∂σ = σ/σₑ·Σφ/cw (σ/cw·ΣΦ), from
+/// Φ₁′ = Φ, Φ₂′ = Φ₁, ∂(σₑΦ₁(x/σₑ))/∂σₑ = φ and ∂(σₑ²Φ₂(x/σₑ))/∂σₑ = σₑΦ.
+double blurredStep(double x, double sigma, const Aperture& ap, double* dx = nullptr, double* ds = nullptr) {
   const double hc = 0.5 * ap.cw, hb = ap.smooth ? 0.5 : 0.0;
   const double se = std::sqrt(sigma * sigma + ap.sw * ap.sw / 12);
-  if (x - hc - hb > 6 * se) return 1;
-  if (x + hc + hb < -6 * se) return 0;
+  const bool far = x - hc - hb > 6 * se || x + hc + hb < -6 * se;
+  if (far) {
+    if (dx) *dx = 0, *ds = 0;
+    return x > 0 ? 1 : 0;
+  }
   const double is = 1 / se;
-  if (!ap.smooth) return se / ap.cw * (phi1((x + hc) * is) - phi1((x - hc) * is));
-  return se * se / ap.cw *
-         (phi2((x + hc + hb) * is) - phi2((x + hc - hb) * is) - phi2((x - hc + hb) * is) + phi2((x - hc - hb) * is));
+  if (!ap.smooth) {
+    double c0, p0, c1, p1;
+    const double z0 = (x + hc) * is, z1 = (x - hc) * is;
+    StandardNormal::eval(z0, c0, p0);
+    StandardNormal::eval(z1, c1, p1);
+    if (dx) *dx = (c0 - c1) / ap.cw, *ds = sigma * is * (p0 - p1) / ap.cw;
+    return se / ap.cw * ((z0 * c0 + p0) - (z1 * c1 + p1));
+  }
+  double v = 0, d1 = 0, d0 = 0;
+  const double off[4] = {hc + hb, hc - hb, -hc + hb, -hc - hb}, sgn[4] = {1, -1, -1, 1};
+  for (int i = 0; i < 4; ++i) {
+    double c, p;
+    const double z = (x + off[i]) * is;
+    StandardNormal::eval(z, c, p);
+    v += sgn[i] * 0.5 * ((z * z + 1) * c + z * p);  // Φ₂
+    d1 += sgn[i] * (z * c + p);                      // Φ₁
+    d0 += sgn[i] * c;                                // Φ
+  }
+  if (dx) *dx = se / ap.cw * d1, *ds = sigma / ap.cw * d0;
+  return se * se / ap.cw * v;
 }
 
 constexpr int kRowPhases = 16;
@@ -78,41 +90,73 @@ std::array<double, kRowPhases> rowFactors(double rowP, double rowFill, double si
   return r;
 }
 
-/// Model columns (1, α-, β-, γ-stripes) at d for edge e and blur s; see the header.
+/// Model columns (1, α-, β-, γ-stripes) at d for edge e and blur s; see the header. `ce`, `cs`
+/// (if given): their derivatives in e and s.
 void columns(const EdgeBin& b, double e, double s, double pitch, double fill, int nStripes, const Aperture& ap,
-             Eigen::Vector4d& col) {
+             Eigen::Vector4d& col, Eigen::Vector4d* ce = nullptr, Eigen::Vector4d* cs = nullptr) {
   const double third = pitch / 3, u = b.sign * (b.d - e);
   col.setZero();
   col[0] = 1;
+  if (ce) ce->setZero(), cs->setZero();
   for (int j = 0; j < nStripes; ++j) {
     const double a0 = (j + 0.5 * (1 - fill)) * third, a1 = (j + 0.5 * (1 + fill)) * third;
-    const double v = blurredStep(u - a0, s, ap) - blurredStep(u - a1, s, ap);
     // Lit on +d: α β γ α …; lit on −d (mirror): γ β α γ …
     const int k = j % 3;
-    const int idx = b.sign > 0 ? k : 2 - k;
-    col[1 + idx] += v;
+    const int idx = 1 + (b.sign > 0 ? k : 2 - k);
+    if (!ce) {
+      col[idx] += blurredStep(u - a0, s, ap) - blurredStep(u - a1, s, ap);
+      continue;
+    }
+    double dx0, ds0, dx1, ds1;
+    col[idx] += blurredStep(u - a0, s, ap, &dx0, &ds0) - blurredStep(u - a1, s, ap, &dx1, &ds1);
+    (*ce)[idx] -= b.sign * (dx0 - dx1);  // ∂u/∂e = −sign
+    (*cs)[idx] += ds0 - ds1;
   }
 }
 
-/// Weighted residuals of the linear (D, α, β, γ) solution for (e, s); returns Σ w·r².
-/// `rows` (period, fill; period 0: off): the stripes' light of each bin is scaled by the mean row
-/// factor of its pixels (a bin may hold few row phases when the pixel grid beats with the rows).
-double project(const std::vector<EdgeBin>& bins, double e, double s, double pitch, double fill, int nStripes,
-               const Aperture& ap, Eigen::VectorXd* res, Eigen::Vector4d* lin, const Eigen::Vector2d& rows,
-               const Eigen::Vector3d* ratios = nullptr) {
+/// The bins' model columns at (e, s), the stripes' light of each bin scaled by the mean row factor
+/// of its pixels (`rows`: period, fill; period 0: off; a bin may hold few row phases when the pixel
+/// grid beats with the rows), and with `derivatives` their derivatives in e and s (the row factors'
+/// in s by a forward difference of 1e-4 px).
+struct Design {
+  std::vector<Eigen::Vector4d> c, ce, cs;
+};
+void design(const std::vector<EdgeBin>& bins, double e, double s, double pitch, double fill, int nStripes,
+            const Aperture& ap, const Eigen::Vector2d& rows, bool derivatives, Design& D) {
+  const std::size_t n = bins.size();
+  D.c.resize(n);
+  D.ce.resize(derivatives ? n : 0);
+  D.cs.resize(derivatives ? n : 0);
+  const bool rowModel = rows[0] > 0;
+  constexpr double hs = 1e-4;
+  const Aperture apRows{ap.cw, ap.sw, false};
+  const std::array<double, kRowPhases> rf =
+      rowModel ? rowFactors(rows[0], rows[1], s, apRows) : std::array<double, kRowPhases>{};
+  const std::array<double, kRowPhases> rfs =
+      rowModel && derivatives ? rowFactors(rows[0], rows[1], s + hs, apRows) : std::array<double, kRowPhases>{};
+  for (std::size_t i = 0; i < n; ++i) {
+    columns(bins[i], e, s, pitch, fill, nStripes, ap, D.c[i], derivatives ? &D.ce[i] : nullptr,
+            derivatives ? &D.cs[i] : nullptr);
+    if (!rowModel) continue;
+    double num = 0, nums = 0, den = 0;
+    for (int q = 0; q < kRowPhases; ++q)
+      num += bins[i].phase[q] * rf[q], nums += bins[i].phase[q] * rfs[q], den += bins[i].phase[q];
+    if (!(den > 0)) continue;
+    const double f = num / den;
+    if (derivatives) {
+      D.ce[i].tail<3>() *= f;
+      D.cs[i].tail<3>() = D.cs[i].tail<3>() * f + D.c[i].tail<3>() * ((nums - num) / den / hs);
+    }
+    D.c[i].tail<3>() *= f;
+  }
+}
+
+/// Weighted residuals of the linear (D, α, β, γ) solution for the bins' columns; returns Σ w·r².
+double solveLinear(const std::vector<EdgeBin>& bins, const std::vector<Eigen::Vector4d>& cols, Eigen::VectorXd* res,
+                   Eigen::Vector4d* lin, const Eigen::Vector3d* ratios) {
   Eigen::Matrix4d N = Eigen::Matrix4d::Zero();
   Eigen::Vector4d r = Eigen::Vector4d::Zero();
-  std::vector<Eigen::Vector4d> cols(bins.size());
-  const bool rowModel = rows[0] > 0;
-  const std::array<double, kRowPhases> rf =
-      rowModel ? rowFactors(rows[0], rows[1], s, Aperture{ap.cw, ap.sw, false}) : std::array<double, kRowPhases>{};
   for (std::size_t i = 0; i < bins.size(); ++i) {
-    columns(bins[i], e, s, pitch, fill, nStripes, ap, cols[i]);
-    if (rowModel) {
-      double num = 0, den = 0;
-      for (int q = 0; q < kRowPhases; ++q) num += bins[i].phase[q] * rf[q], den += bins[i].phase[q];
-      if (den > 0) cols[i].tail<3>() *= num / den;
-    }
     N += bins[i].w * cols[i] * cols[i].transpose();
     r += bins[i].w * bins[i].y * cols[i];
   }
@@ -434,9 +478,11 @@ ClippedEdgeFit fitClippedStripeEdge(const cv::Mat& img, const ClippedEdgeInput& 
   // flat dark tail beyond 4σ + 2 px of the edge only carries D: drop it (speed).
   {
     double best = std::numeric_limits<double>::infinity();
+    Design D;
     for (double sv : {0.6, 1.1, 1.9}) {
       if (sv > in.maxSigmaPx + 0.5) break;
-      const double ssv = project(bins, 0, sv, pitch, fill, stripesFor(sv), apD, nullptr, nullptr, rows);
+      design(bins, 0, sv, pitch, fill, stripesFor(sv), apD, rows, false, D);
+      const double ssv = solveLinear(bins, D.c, nullptr, nullptr, nullptr);
       if (ssv < best) best = ssv, s = sv;
     }
     const double keep = 4 * s + 2;
@@ -444,15 +490,21 @@ ClippedEdgeFit fitClippedStripeEdge(const cv::Mat& img, const ClippedEdgeInput& 
   }
   // Levenberg-damped Gauss-Newton on (e, s) from their current values; returns Σ w·r².
   // `lin` receives the linear parameters (D, α, β, γ) at the solution.
+  // The Jacobian of the projected residuals by forward differences of 1e-4 in e and s, the
+  // columns there taken to first order from their derivatives (the linear solve is redone).
   auto solve = [&](double& e, double& s, const Eigen::Vector3d* ratios, Eigen::Vector4d& lin) {
     Eigen::VectorXd r0, r1, r2;
+    Design cur, trial;
+    std::vector<Eigen::Vector4d> cols(bins.size());
     double lambda = 1e-3;
-    double ss = project(bins, e, s, pitch, fill, stripesFor(s), apD, &r0, &lin, rows, ratios);
+    design(bins, e, s, pitch, fill, stripesFor(s), apD, rows, true, cur);
+    double ss = solveLinear(bins, cur.c, &r0, &lin, ratios);
     for (int it = 0; it < 12; ++it) {
       const double he = 1e-4, hs = 1e-4;
-      const int ns = stripesFor(s + hs);
-      project(bins, e + he, s, pitch, fill, ns, apD, &r1, nullptr, rows, ratios);
-      project(bins, e, s + hs, pitch, fill, ns, apD, &r2, nullptr, rows, ratios);
+      for (std::size_t i = 0; i < bins.size(); ++i) cols[i] = cur.c[i] + he * cur.ce[i];
+      solveLinear(bins, cols, &r1, nullptr, ratios);
+      for (std::size_t i = 0; i < bins.size(); ++i) cols[i] = cur.c[i] + hs * cur.cs[i];
+      solveLinear(bins, cols, &r2, nullptr, ratios);
       Eigen::MatrixXd J(r0.size(), 2);
       J.col(0) = (r1 - r0) / he;
       J.col(1) = (r2 - r0) / hs;
@@ -469,9 +521,11 @@ ClippedEdgeFit fitClippedStripeEdge(const cv::Mat& img, const ClippedEdgeInput& 
         const double sn = std::max(0.1, s + step[1]);
         Eigen::VectorXd rn;
         Eigen::Vector4d linTry;
-        const double ssn = project(bins, e + step[0], sn, pitch, fill, stripesFor(sn), apD, &rn, &linTry, rows, ratios);
+        design(bins, e + step[0], sn, pitch, fill, stripesFor(sn), apD, rows, true, trial);
+        const double ssn = solveLinear(bins, trial.c, &rn, &linTry, ratios);
         if (ssn <= ss) {
           e += step[0], s = sn, ss = ssn, r0 = rn, lin = linTry;
+          std::swap(cur, trial);
           lambda = std::max(1e-6, lambda * 0.3);
           improved = true;
         } else {
