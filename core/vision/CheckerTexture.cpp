@@ -176,14 +176,16 @@ CheckerTexture measureCheckerTexture(const cv::Mat& img, const LcdGeometry& lcd,
   const bool known = in.knownUmPerPx > 0;
   const double f0 = (known ? in.knownUmPerPx : in.umPerPxNominal) / lcd.pitchVUm;
   auto peak = [&](const std::vector<Profile>& fine, double& fBest) {
-    std::vector<Profile> prof;
-    for (const Profile& p : fine) prof.push_back(p.coarse(4));
+    std::vector<Profile> prof, grid;
+    for (const Profile& p : fine) prof.push_back(p.coarse(4)), grid.push_back(p.coarse(16));
     const int nGrid = known ? 6 : 24;  // ±1.5 % lies inside the main lobe: a few points suffice
     const double span = (known ? 0.015 : in.pitchTolerance) * f0, df = 2 * span / nGrid;
     std::array<double, 25> mags{};
     int best = 0;
+    // The grid on 1 px bins (their sinc(πf) ≥ 0.96 at the row pitch varies < 0.1 % across the
+    // span: the same peak), the refinement on 1/4 px bins.
     for (int i = 0; i <= nGrid; ++i) {
-      mags[i] = std::abs(harmonic(prof, f0 - span + i * df).z);
+      mags[i] = std::abs(harmonic(grid, f0 - span + i * df).z);
       if (mags[i] > mags[best]) best = i;
     }
     fBest = f0 - span + best * df;
