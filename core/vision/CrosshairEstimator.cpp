@@ -179,9 +179,10 @@ Result<FrontEnd> frontEnd(const cv::Mat& img, const EstimatorConfig& cfg, const 
   }
   // Attempts: sparse scan lines (≈ 32 per direction: plenty for two lines crossing the frame),
   // then the dense scan (≈ 96) when the sparse points do not give the pair (short or faint lines);
-  // with a tracking ROI that failed, the same two over the whole frame.
+  // with a tracking ROI that failed, the same two over the whole frame; then the faint-line retry
+  // below. Each step moves on or returns.
   bool dense = false;
-  for (int attempt = 0; attempt < 4; ++attempt) {
+  for (;;) {
     pts.clear();
     int wide = 0;
     const int lines = dense ? 96 : 32;
@@ -211,11 +212,19 @@ Result<FrontEnd> frontEnd(const cv::Mat& img, const EstimatorConfig& cfg, const 
       dense = false;
       continue;
     }
+    // One line found, the other below the threshold: the lit stripe (one sub-pixel, 1/3 of the
+    // row's light per unit length, less under heavy blur) can peak below 30 % of the brightest
+    // line or spot's contrast (held-out-style frame: gain 148, σ 1.66 px, stripe peak ≈ 42 DN
+    // against a 160 DN contrast). Once more at 12 % of the contrast (still ≥ 6σ of the noise).
+    const double faint = f.stats.background + std::max(6.0 * f.stats.noise, 0.12 * (f.stats.high - f.stats.background));
+    if (c.error().code == "one_line" && faint < f.threshold - 1) {
+      f.threshold = faint;  // the same dense full-frame scan
+      continue;
+    }
     if (c.error().code == "no_target" && wide >= 12)
       return Result<FrontEnd>::fail("line_too_wide", "bright bands are wider than the setup's lines allow");
     return Result<FrontEnd>::fail(c.error().code, c.error().message);
   }
-  return Result<FrontEnd>::fail("no_target", "no cross-hairs found");
 }
 
 // Fills θ (absolute with dots), M⁻¹, V, µm coordinates. θ_x: direction of the LCD-X line.

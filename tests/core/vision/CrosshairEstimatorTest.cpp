@@ -176,6 +176,25 @@ TEST(CrosshairEstimator, DotsGiveAbsoluteThetaAndMagnification) {
   EXPECT_LT(angleErr(r2->thetaRad, s.frame.thetaRad, kPi / 2), 1e-3);
 }
 
+TEST(CrosshairEstimator, FindsAFaintStripeNextToBrightSpots) {
+  // Dim exposure, heavy blur, the lit stripe blue (weight 0.7): its peak (≈ 40 DN above black) lies
+  // below 30 % of the contrast that the lit row and bright spots away from the target set (the
+  // held-out-style frame that came back "one_line"). The line search retries at 12 %.
+  RenderSettings rs;
+  rs.gainDn = 148;
+  rs.psfSigmaPx = 1.66;
+  rs.readNoiseDn = 1.6;
+  Shot sh = render(2.14, 18.5, -92.7, 1.045, rs, 646174055, {1922, 512});
+  for (const cv::Point c : {cv::Point(60, 435), cv::Point(290, 412), cv::Point(556, 205)})
+    cv::circle(sh.frame.gray, c, 7, cv::Scalar(190), cv::FILLED, cv::LINE_AA);
+  CrosshairEstimator est(EstimatorConfig{});
+  auto r = est.estimate(sh.frame.gray);
+  ASSERT_TRUE(r.ok()) << r.error().message;
+  EXPECT_LT(std::hypot(r->xPx - sh.frame.xPx, r->yPx - sh.frame.yPx), 0.05);
+  EXPECT_TRUE(r->thetaAbsolute);
+  EXPECT_LT(angleErr(r->thetaRad, sh.frame.thetaRad, 2 * kPi), 1e-3);
+}
+
 // The reference renderer's static conditions (../shared/data/estimation/series: gain 420 DN, read
 // noise 2.5 DN, σ 0.8 px applied before the pixel integration, vignetting 0.15, PRNU 0.008, mura 0.03).
 RenderSettings seriesConditions() {
