@@ -227,7 +227,11 @@ inline BandSums binPoints(const std::vector<Bin>& bins, double expectCount, std:
 
 /// Joint perpendicular-constrained weighted LS of both lines' bin points, linearised about the
 /// current lines: d̄ = Δc_line + δ·ā (δ: common small rotation, eq. 4.11 with the constraint
-/// built in). One round of outlier rejection (5 robust σ, at least 0.05 px).
+/// built in). One round of outlier rejection (5 robust σ, at least 0.05 px). A bin's weight is
+/// capped at kWeightCap × its line's median: a bright spot on a line (a distractor, a reflection)
+/// makes a bin many times heavier than the line's own light can, and at the end of a line such a
+/// bin turned the whole fit before the rejection could see it (held-out-style frame: 0.005 rad,
+/// 0.6 px; the points' own lines were perpendicular to 1e-5).
 struct JointFit {
   Eigen::Vector3d sol = Eigen::Vector3d::Zero();  // Δc_A, Δc_B, δ
   double rms = 0;
@@ -237,9 +241,19 @@ struct JointFit {
 };
 
 inline JointFit jointPerpendicularFit(const std::vector<BinPoint>& ptsA, const std::vector<BinPoint>& ptsB) {
+  constexpr double kWeightCap = 3.0;
   JointFit f;
   f.keepA.assign(ptsA.size(), 1);
   f.keepB.assign(ptsB.size(), 1);
+  const auto capOf = [&](const std::vector<BinPoint>& ps) {
+    std::vector<double> w;
+    w.reserve(ps.size());
+    for (const BinPoint& p : ps) w.push_back(p.w);
+    if (w.empty()) return 0.0;
+    std::nth_element(w.begin(), w.begin() + w.size() / 2, w.end());
+    return kWeightCap * w[w.size() / 2];
+  };
+  const double cap[2] = {capOf(ptsA), capOf(ptsB)};
   for (int round = 0; round < 2; ++round) {
     // Normal equations of the rows (1, 0, a) for A and (0, 1, a) for B: per line Σw, Σw·a, Σw·d,
     // and over both Σw·a², Σw·a·d.
@@ -247,7 +261,7 @@ inline JointFit jointPerpendicularFit(const std::vector<BinPoint>& ptsA, const s
     auto add = [&](const std::vector<BinPoint>& ps, const std::vector<char>& keep, int which) {
       for (std::size_t i = 0; i < ps.size(); ++i) {
         if (!keep[i]) continue;
-        const double w = ps[i].w, wa = w * ps[i].a;
+        const double w = std::min(ps[i].w, cap[which]), wa = w * ps[i].a;
         sw1[which] += w;
         swa[which] += wa;
         swd[which] += w * ps[i].d;
@@ -265,17 +279,17 @@ inline JointFit jointPerpendicularFit(const std::vector<BinPoint>& ptsA, const s
     std::vector<double> res;
     res.reserve(ptsA.size() + ptsB.size());
     double ss = 0, sw = 0;
-    auto collect = [&](const std::vector<BinPoint>& ps, const std::vector<char>& keep, double c) {
+    auto collect = [&](const std::vector<BinPoint>& ps, const std::vector<char>& keep, double c, int which) {
       for (std::size_t i = 0; i < ps.size(); ++i) {
         if (!keep[i]) continue;
-        const double r = ps[i].d - c - f.sol[2] * ps[i].a;
+        const double r = ps[i].d - c - f.sol[2] * ps[i].a, w = std::min(ps[i].w, cap[which]);
         res.push_back(std::abs(r));
-        ss += ps[i].w * r * r;
-        sw += ps[i].w;
+        ss += w * r * r;
+        sw += w;
       }
     };
-    collect(ptsA, f.keepA, f.sol[0]);
-    collect(ptsB, f.keepB, f.sol[1]);
+    collect(ptsA, f.keepA, f.sol[0], 0);
+    collect(ptsB, f.keepB, f.sol[1], 1);
     f.rms = std::sqrt(ss / sw);
     if (round == 1 || res.empty()) break;
     std::nth_element(res.begin(), res.begin() + res.size() / 2, res.end());

@@ -195,6 +195,30 @@ TEST(CrosshairEstimator, FindsAFaintStripeNextToBrightSpots) {
   EXPECT_LT(angleErr(r->thetaRad, sh.frame.thetaRad, 2 * kPi), 1e-3);
 }
 
+TEST(CrosshairEstimator, ABrightSpotOnALineDoesNotTurnTheFit) {
+  // A held-out-style frame (scripts/estimation-heldout.py's pose, seed 202 frame 115: dim, σ 1.46
+  // px, read noise 5 DN, M⁻¹ +9.5 %) with its two distractors, one a bright spot on the dim lit
+  // stripe 348 px from the corner: the spot's bins weigh many times a line bin, and uncapped they
+  // turned both lines by 0.005 rad (0.6 px at the corner, θ not absolute).
+  RenderSettings rs;
+  rs.gainDn = 123.13093773152887;
+  rs.psfSigmaPx = 1.4571291996832438;
+  rs.readNoiseDn = 5.034711274029843;
+  rs.blurGrid = 4;
+  rs.prnuSeed = 91;
+  rs.muraSeed = 896;
+  Shot sh = render(-1.2709419497326089, 64.8625997715481, -57.16349191107448, 8.39123106500446 / 7.6641, rs,
+                   16285090, {172, 53});
+  cv::circle(sh.frame.gray, {55, 87}, 8, cv::Scalar(250), cv::FILLED, cv::LINE_AA);
+  cv::circle(sh.frame.gray, {425, 228}, 3, cv::Scalar(130), cv::FILLED, cv::LINE_AA);
+  CrosshairEstimator est(EstimatorConfig{});
+  auto r = est.estimate(sh.frame.gray);
+  ASSERT_TRUE(r.ok()) << r.error().message;
+  EXPECT_LT(std::hypot(r->xPx - sh.frame.xPx, r->yPx - sh.frame.yPx), 0.05);
+  EXPECT_TRUE(r->thetaAbsolute);
+  EXPECT_LT(angleErr(r->thetaRad, sh.frame.thetaRad, 2 * kPi), 1e-3);
+}
+
 // The reference renderer's static conditions (../shared/data/estimation/series: gain 420 DN, read
 // noise 2.5 DN, σ 0.8 px applied before the pixel integration, vignetting 0.15, PRNU 0.008, mura 0.03).
 RenderSettings seriesConditions() {
