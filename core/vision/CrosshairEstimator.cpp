@@ -6,6 +6,7 @@
 #include <cstring>
 #include <numbers>
 #include <opencv2/core.hpp>
+#include <opencv2/imgproc.hpp>
 
 #include "mtp/geometry/Pose2.h"
 #include "mtp/vision/Centroid.h"
@@ -179,20 +180,24 @@ Result<FrontEnd> frontEnd(const cv::Mat& img, const EstimatorConfig& cfg, const 
   }
   // Attempts: sparse scan lines (≈ 32 per direction: plenty for two lines crossing the frame),
   // then the dense scan (≈ 96) when the sparse points do not give the pair (short or faint lines);
-  // with a tracking ROI that failed, the same two over the whole frame; then the faint-line retry
-  // below. Each step moves on or returns.
-  bool dense = false;
+  // with a tracking ROI that failed, the same two over the whole frame; then the faint-line
+  // retries below. Each step moves on or returns.
+  bool dense = false, smoothed = false;
+  cv::Mat smooth;
+  const cv::Mat* src = &img;
+  double thr = f.threshold;
+  int runLimit = maxRun;
   for (;;) {
     pts.clear();
     int wide = 0;
     const int lines = dense ? 96 : 32;
     const int rowStep = std::max(2, roi.height / lines), colStep = std::max(2, roi.width / lines);
     for (int v = roi.y; v < roi.y + roi.height; v += rowStep)
-      scanRuns(img.ptr<std::uint8_t>(v) + roi.x, 1, roi.width, f.threshold, f.stats.background, maxRun, v, true,
-               roi.x, pts, wide);
+      scanRuns(src->ptr<std::uint8_t>(v) + roi.x, 1, roi.width, thr, f.stats.background, runLimit, v, true, roi.x, pts,
+               wide);
     for (int u = roi.x; u < roi.x + roi.width; u += colStep)
-      scanRuns(img.ptr<std::uint8_t>(roi.y) + u, static_cast<std::ptrdiff_t>(img.step[0]), roi.height, f.threshold,
-               f.stats.background, maxRun, u, false, roi.y, pts, wide);
+      scanRuns(src->ptr<std::uint8_t>(roi.y) + u, static_cast<std::ptrdiff_t>(src->step[0]), roi.height, thr,
+               f.stats.background, runLimit, u, false, roi.y, pts, wide);
     const double minExtent = 0.2 * std::min(roi.width, roi.height);
     auto c = findPerpendicularLines(pts, 2.0, 12, minExtent);
     if (c.ok()) {
@@ -212,13 +217,25 @@ Result<FrontEnd> frontEnd(const cv::Mat& img, const EstimatorConfig& cfg, const 
       dense = false;
       continue;
     }
-    // One line found, the other below the threshold: the lit stripe (one sub-pixel, 1/3 of the
-    // row's light per unit length, less under heavy blur) can peak below 30 % of the brightest
-    // line or spot's contrast (held-out-style frame: gain 148, σ 1.66 px, stripe peak ≈ 42 DN
-    // against a 160 DN contrast). Once more at 12 % of the contrast (still ≥ 6σ of the noise).
-    const double faint = f.stats.background + std::max(6.0 * f.stats.noise, 0.12 * (f.stats.high - f.stats.background));
-    if (c.error().code == "one_line" && faint < f.threshold - 1) {
-      f.threshold = faint;  // the same dense full-frame scan
+    if (c.error().code == "one_line" && !smoothed) {
+      // One line found, the other below the threshold: the lit stripe (one sub-pixel, 1/3 of the
+      // row's light per unit length, less under heavy blur) can peak below 30 % of the brightest
+      // line or spot's contrast (held-out-style frame: gain 148, σ 1.66 px, stripe peak ≈ 42 DN
+      // against a 160 DN contrast). Once more at 12 % of the contrast (still ≥ 6σ of the noise).
+      const double contrast = f.stats.high - f.stats.background;
+      const double faint = f.stats.background + std::max(6.0 * f.stats.noise, 0.12 * contrast);
+      if (faint < f.threshold - 1) {
+        thr = f.threshold = faint;  // the same dense full-frame scan
+        continue;
+      }
+      // Still one line, the other within 6σ of the noise per pixel (gain 139, read noise 8 DN,
+      // σ 1.77 px: a blue stripe's peak ≈ 4σ): the coarse search on a 5×5 box average (noise / 5,
+      // the line's peak ≈ 0.7 ×, runs 4 px longer). The refinement reads the frame itself.
+      cv::blur(img, smooth, cv::Size(5, 5), cv::Point(-1, -1), cv::BORDER_REPLICATE);
+      src = &smooth;
+      thr = f.stats.background + std::max(6.0 * f.stats.noise / 5, 0.12 * contrast);
+      runLimit = maxRun + 4;
+      smoothed = true;
       continue;
     }
     if (c.error().code == "no_target" && wide >= 12)

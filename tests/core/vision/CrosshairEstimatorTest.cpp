@@ -195,6 +195,36 @@ TEST(CrosshairEstimator, FindsAFaintStripeNextToBrightSpots) {
   EXPECT_LT(angleErr(r->thetaRad, sh.frame.thetaRad, 2 * kPi), 1e-3);
 }
 
+TEST(CrosshairEstimator, FindsAStripeWithinThePixelNoise) {
+  // Dim, heavy blur and read noise 8 DN: the blue stripe's peak (≈ 4σ per pixel) is below any
+  // per-pixel threshold; the coarse search on the 5×5 box average finds it (the refinement reads
+  // the frame itself). A noisy frame with one line and spots stays "one_line".
+  RenderSettings rs;
+  rs.gainDn = 139;
+  rs.psfSigmaPx = 1.77;
+  rs.readNoiseDn = 8;
+  const Shot sh = render(2.82, 57.7, 5.5, 1.033, rs, 2024, {1922, 512});
+  CrosshairEstimator est(EstimatorConfig{});
+  auto r = est.estimate(sh.frame.gray);
+  ASSERT_TRUE(r.ok()) << r.error().message;
+  EXPECT_LT(std::hypot(r->xPx - sh.frame.xPx, r->yPx - sh.frame.yPx), 0.05);
+  EXPECT_TRUE(r->thetaAbsolute);
+  EXPECT_LT(angleErr(r->thetaRad, sh.frame.thetaRad, 2 * kPi), 1e-3);
+  cv::Mat one(480, 640, CV_8UC1, cv::Scalar(6));
+  cv::line(one, {40, 400}, {620, 150}, cv::Scalar(120), 5, cv::LINE_AA);
+  for (const cv::Point c : {cv::Point(230, 445), cv::Point(545, 130), cv::Point(100, 60)})
+    cv::circle(one, c, 7, cv::Scalar(150), cv::FILLED, cv::LINE_AA);
+  cv::Mat noise(one.size(), CV_16S);
+  cv::randn(noise, 0, 8);
+  cv::Mat noisy;
+  one.convertTo(noisy, CV_16S);
+  noisy += noise;
+  noisy.convertTo(one, CV_8U);
+  const auto r1 = est.estimate(one);
+  ASSERT_FALSE(r1.ok());
+  EXPECT_EQ(r1.error().code, "one_line");
+}
+
 TEST(CrosshairEstimator, ABrightSpotOnALineDoesNotTurnTheFit) {
   // A held-out-style frame (scripts/estimation-heldout.py's pose, seed 202 frame 115: dim, σ 1.46
   // px, read noise 5 DN, M⁻¹ +9.5 %) with its two distractors, one a bright spot on the dim lit
