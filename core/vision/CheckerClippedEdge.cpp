@@ -292,13 +292,68 @@ ClippedEdgeFit fitClippedStripeEdge(const cv::Mat& img, const ClippedEdgeInput& 
     int sat = 0;
   };
   std::array<std::vector<Acc>, 2> acc{std::vector<Acc>(nb), std::vector<Acc>(nb)};  // [a < 0, a > 0]
-  auto walk = [&](auto&& fn) { walkBand(img, in.x0, n, halfW, in.exclusion, fn); };
-  walk([&](double d, double a, int I) {
-    const int bi = static_cast<int>(std::floor((d + halfW) / kBinPx));
-    if (bi < 0 || bi >= nb) return;
-    Acc& b = acc[a > 0][bi];
-    b.sd += d, b.si += I, b.count += 1, b.sat += I >= 255;
-  });
+  // Segments of kSegPx along the edge. A bright spot or scratch next to the edge (a distractor)
+  // adds light to the feet it crosses, and the feet carry e (a spot on the dark side 175 px from
+  // the corner: 0.37 px). Per half, each segment's profile in 1 px bins of d against the median
+  // profile of the half's segments: a segment whose mean absolute deviation lies beyond
+  // max(median + 6 robust σ, 2 × median) of the others' is left out of every walk below.
+  constexpr double kSegPx = 16;
+  const int nSeg = static_cast<int>(std::hypot(img.cols, img.rows) / kSegPx) + 2, nd = static_cast<int>(2 * halfW) + 1;
+  std::array<std::vector<char>, 2> skip{std::vector<char>(nSeg, 0), std::vector<char>(nSeg, 0)};
+  const auto segOf = [&](double a) { return std::min(nSeg - 1, static_cast<int>(std::abs(a) / kSegPx)); };
+  auto walk = [&](auto&& fn) {
+    walkBand(img, in.x0, n, halfW, in.exclusion, [&](double d, double a, int I) {
+      if (!skip[a > 0][segOf(a)]) fn(d, a, I);
+    });
+  };
+  std::vector<double> segSum(2 * nSeg * nd, 0.0), segCnt(2 * nSeg * nd, 0.0);
+  const auto accumulate = [&](bool segments) {
+    walk([&](double d, double a, int I) {
+      const int bi = static_cast<int>(std::floor((d + halfW) / kBinPx));
+      if (bi < 0 || bi >= nb) return;
+      Acc& b = acc[a > 0][bi];
+      b.sd += d, b.si += I, b.count += 1, b.sat += I >= 255;
+      if (!segments) return;
+      const int k = ((a > 0) * nSeg + segOf(a)) * nd + std::min(nd - 1, static_cast<int>(d + halfW));
+      segSum[k] += I, segCnt[k] += 1;
+    });
+  };
+  accumulate(true);
+  bool anySkipped = false;
+  for (int h = 0; h < 2; ++h) {
+    std::vector<double> dev(nSeg, -1.0), devs, col;
+    const auto meanAt = [&](int sg, int j) {
+      const int k = (h * nSeg + sg) * nd + j;
+      return segCnt[k] >= 4 ? segSum[k] / segCnt[k] : -1.0;
+    };
+    for (int sg = 0; sg < nSeg; ++sg) {
+      double sum = 0, cnt = 0;
+      for (int j = 0; j < nd; ++j) {
+        const double m = meanAt(sg, j);
+        if (m < 0) continue;
+        col.clear();  // the neighbours' (±3 segments): the vignetting and the feet's slow drift cancel
+        for (int o = std::max(0, sg - 3); o <= std::min(nSeg - 1, sg + 3); ++o)
+          if (o != sg && meanAt(o, j) >= 0) col.push_back(meanAt(o, j));
+        if (col.size() < 3) continue;
+        std::nth_element(col.begin(), col.begin() + col.size() / 2, col.end());
+        sum += std::abs(m - col[col.size() / 2]) * std::sqrt(segCnt[(h * nSeg + sg) * nd + j]), cnt += 1;
+      }
+      if (cnt >= nd / 2) dev[sg] = sum / cnt, devs.push_back(dev[sg]);
+    }
+    if (devs.size() < 5) continue;
+    std::vector<double> sorted = devs;
+    std::nth_element(sorted.begin(), sorted.begin() + sorted.size() / 2, sorted.end());
+    const double mDev = sorted[sorted.size() / 2];
+    for (double& v : sorted) v = std::abs(v - mDev);
+    std::nth_element(sorted.begin(), sorted.begin() + sorted.size() / 2, sorted.end());
+    const double cut = std::max(mDev + 8 * 1.4826 * sorted[sorted.size() / 2], 3 * mDev);
+    for (int sg = 0; sg < nSeg; ++sg)
+      if (dev[sg] > cut) skip[h][sg] = 1, anySkipped = true;
+  }
+  if (anySkipped) {
+    acc = {std::vector<Acc>(nb), std::vector<Acc>(nb)};
+    accumulate(false);
+  }
   // Per half: which side is lit, its dark level, and the linear (unclipped) bins.
   std::vector<EdgeBin> bins;
   std::array<int, 2> used{};

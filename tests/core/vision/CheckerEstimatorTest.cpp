@@ -130,6 +130,25 @@ TEST(CheckerEstimator, SaturatedCheckersStayOnTheCorner) {
   EXPECT_LE(magRms, 0.002);  // measured 0.0008 (the setup's nominal when the lit texture clips: 0.05)
 }
 
+TEST(CheckerEstimator, ASpotNextToAClippedStripeEdgeIsLeftOut) {
+  // A clipped held-out-style checker (gain 674, σ 1.39 px) with a bright spot on the dark side of
+  // the stripe-direction edge, 175 px from the corner: it lit the feet that carry the edge (0.37 px
+  // along LCD X); the along-edge segment it falls in is left out of the feet.
+  RenderSettings rs;
+  rs.gainDn = 673.93;
+  rs.psfSigmaPx = 1.3888;
+  rs.readNoiseDn = 4.77;
+  rs.blurGrid = 4;
+  rs.prnuSeed = 411;
+  rs.muraSeed = 389;
+  CheckerShot sh = renderChecker(0.16649, -84.165, 45.701, 7.92698 / 7.6641, rs, 211785370, 270);
+  cv::circle(sh.frame.gray, {270, 115}, 5, cv::Scalar(207), cv::FILLED);
+  CheckerEstimator est(checkerConfig());
+  auto r = est.estimate(sh.frame.gray);
+  ASSERT_TRUE(r.ok()) << r.error().message;
+  EXPECT_LT(std::hypot(r->xPx - sh.frame.xPx, r->yPx - sh.frame.yPx), 0.06);
+}
+
 TEST(CheckerEstimator, RowEdgeOfNoisyUnclippedCheckersUsesTheSymmetricBand) {
   // The row edge's transition is symmetric about it, so its band is P/2 + 3σκ wide whatever the
   // blur (the stripe edge keeps + 1.5σ): less of K's noisy end lobes. Unclipped frames, heavy read
