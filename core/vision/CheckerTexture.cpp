@@ -59,7 +59,10 @@ struct Profile {
   }
 };
 
-/// Σ_b hann·SI_b·e^{−i2πf·y_b} over the profiles, and Σ hann·SI, Σ hann·Sw.
+/// Σ_b hann·(SI_b − μ·Sw_b)·e^{−i2πf·y_b} over the profiles (μ = ΣSI/ΣSw, each profile's mean
+/// level), and Σ hann·SI, Σ hann·Sw. Without μ the window's own spectrum carries the mean level
+/// (lit + black, ≈ 50× the harmonic under heavy blur) to f: on a 26–64 px window, a few periods,
+/// that leakage moved the stripe shift by 0.06 px (σ 1.8 px, dim, corner near the frame's edge).
 struct Harmonic {
   std::complex<double> z;
   double m = 0, c = 0;
@@ -71,12 +74,13 @@ Harmonic harmonic(const std::vector<Profile>& ps, double f) {
     const double bw = kBin * p.stride;
     std::complex<double> rot = std::polar(1.0, -2 * kPi * f * (p.y0 + 0.5 * bw));
     const std::complex<double> step = std::polar(1.0, -2 * kPi * f * bw);
+    double si = 0, sw = 0;
+    for (std::size_t b = 0; b < p.hsi.size(); ++b) si += p.hsi[b], sw += p.hsw[b];
+    const double mu = sw > 0 ? si / sw : 0;
     std::complex<double> z = 0;
-    for (std::size_t b = 0; b < p.hsi.size(); ++b, rot *= step) {
-      z += p.hsi[b] * rot;
-      h.m += p.hsi[b];
-      h.c += p.hsw[b];
-    }
+    for (std::size_t b = 0; b < p.hsi.size(); ++b, rot *= step) z += (p.hsi[b] - mu * p.hsw[b]) * rot;
+    h.m += si;
+    h.c += sw;
     h.z += z;
   }
   return h;

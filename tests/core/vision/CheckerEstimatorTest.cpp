@@ -149,6 +149,22 @@ TEST(CheckerEstimator, ASpotNextToAClippedStripeEdgeIsLeftOut) {
   EXPECT_LT(std::hypot(r->xPx - sh.frame.xPx, r->yPx - sh.frame.yPx), 0.06);
 }
 
+TEST(CheckerEstimator, HeavyBlurDimCheckerNearTheFrameEdgeKeepsItsStripeShift) {
+  // σ 1.8 px, dim, no noise, the corner 110/85 px off-centre (the lower quadrants' texture windows
+  // are short): the windows' mean level leaked into the stripe harmonic and moved the stripe shift
+  // (0.0245 px off here, 0.065 on the held-out-style render of this pose); the harmonic is taken
+  // about each window's mean (0.0085).
+  RenderSettings rs = RenderSettings::noiseless();
+  rs.gainDn = 125.5;
+  rs.psfSigmaPx = 1.8;
+  rs.blurGrid = 4;
+  CheckerShot sh = renderChecker(-0.8299, 109.34, 84.64, 7.84765 / 7.6641, rs, 1, 243);
+  CheckerEstimator est(checkerConfig());
+  auto r = est.estimate(sh.frame.gray);
+  ASSERT_TRUE(r.ok()) << r.error().message;
+  EXPECT_LT(std::hypot(r->xPx - sh.frame.xPx, r->yPx - sh.frame.yPx), 0.015);
+}
+
 TEST(CheckerEstimator, RowEdgeOfNoisyUnclippedCheckersUsesTheSymmetricBand) {
   // The row edge's transition is symmetric about it, so its band is P/2 + 3σκ wide whatever the
   // blur (the stripe edge keeps + 1.5σ): less of K's noisy end lobes. Unclipped frames, heavy read
