@@ -5,8 +5,8 @@
 
 Wider than ../shared/data/estimation on purpose (issue #3's judging set): any rotation, inverse
 magnification up to ±10 % off the setup's nominal, heavier blur (applied before the pixel integration) and noise, exposure from dim to
-saturating, distractors (bright spots and a scratch line away from the intersection, drawn with
-ImageMagick when `convert` is present), a one-pose resolution group, a rotation sweep and bad inputs
+saturating, distractors on every 4th cross-hairs and checker frame (bright spots and, on half of
+them, a faint scratch, away from the intersection; drawn with ImageMagick when `convert` is present), a one-pose resolution group, a rotation sweep and bad inputs
 (intersection outside the image, lines far wider than the setup allows). Writes OUT_DIR/{crosshair,
 checker,resolution,rotation,bad}/ in the data set's layout, runs `MTP estimate` per group and prints
 ../shared/tools/score_estimates.py's summary. A measurement tool, not a CI test.
@@ -68,6 +68,16 @@ def add_distractors(rng, png, truth):
                 break
         r = rng.uniform(2, 8)
         draws += ["-fill", "gray%d" % rng.randint(40, 100), "-draw", "circle %.1f,%.1f %.1f,%.1f" % (u, v, u + r, v)]
+    if rng.random() < 0.5:
+        # A scratch: a thin faint segment 40-160 px long whose every point stays 60 px from the intersection.
+        while True:
+            u, v = rng.uniform(10, 630), rng.uniform(10, 470)
+            a, length = rng.uniform(0, math.pi), rng.uniform(40, 160)
+            u1, v1 = u + length * math.cos(a), v + length * math.sin(a)
+            if all(math.hypot(u + k / 10 * (u1 - u) - x0, v + k / 10 * (v1 - v) - y0) > 60 for k in range(11)):
+                break
+        draws += ["-stroke", "gray%d" % rng.randint(15, 35), "-strokewidth", "%.1f" % rng.uniform(0.8, 1.6),
+                  "-draw", "line %.1f,%.1f %.1f,%.1f" % (u, v, u1, v1)]
     subprocess.run(["convert", png] + draws + ["-colorspace", "Gray", "-depth", "8", png], check=True)
 
 
@@ -94,7 +104,10 @@ def main():
         if i % 4 == 3:
             add_distractors(rng, png, json.load(open(png[:-4] + ".json")))
     for i in range(max(16, n // 3)):
-        render(mtp, checker_setup, random_pose(rng, "checker"), os.path.join(out, "checker", "checker_%03d.png" % i))
+        png = os.path.join(out, "checker", "checker_%03d.png" % i)
+        render(mtp, checker_setup, random_pose(rng, "checker"), png)
+        if i % 4 == 3:
+            add_distractors(rng, png, json.load(open(png[:-4] + ".json")))
     still = random_pose(rng, "crosshair")
     still.update(psf_sigma_px=0.9, gain_dn=450, read_noise_dn=3.0)
     for i in range(100):
