@@ -244,26 +244,29 @@ Result<Eigen::Vector2d> refineEdges(const EstimatorConfig& cfg, const cv::Mat& i
                                                           std::to_string(pNom) +
                                                           " image px per LCD pixel is outside 2.5…100 (setup's pitch, "
                                                           "pixel size and M⁻¹)");
-  // (1) Lit diagonal: box-smoothed levels along the four diagonals, 2…12 pitches out. With the
-  // polarity and mirror this gives a first guess of which line runs along LCD X; the texture
-  // (rows modulate more than stripe weights) has the last word, so a wrong polarity is harmless.
-  std::array<double, 4> qSum{}, qN{};
+  // (1) Lit diagonal: box-smoothed levels along the four diagonals, 2…12 pitches out, their median
+  // per quadrant (a bright spot on a dark diagonal covers a sample or two: its mean made a dim
+  // checker's quadrants "not alternate"). With the polarity and mirror this gives a first guess of
+  // which line runs along LCD X; the texture (rows modulate more than stripe weights) has the last
+  // word, so a wrong polarity is harmless.
+  std::array<double, 4> qm{};
   {
     const Eigen::Vector2d tA(std::cos(theta), std::sin(theta)), tB(-tA.y(), tA.x());
+    std::vector<double> vals;
     for (int q = 0; q < 4; ++q) {
       const double sa = (q & 1) ? -1 : 1, sb = (q & 2) ? -1 : 1;
+      vals.clear();
       for (int k = 2; k <= 12; ++k) {
         const Eigen::Vector2d p = x0 + k * pNom * std::sqrt(0.5) * (sa * tA + sb * tB);
         if (p.x() < 0 || p.y() < 0 || p.x() > img.cols - 1 || p.y() > img.rows - 1) continue;
-        qSum[q] += smooth.at<float>(static_cast<int>(std::lround(p.y())), static_cast<int>(std::lround(p.x())));
-        ++qN[q];
+        vals.push_back(smooth.at<float>(static_cast<int>(std::lround(p.y())), static_cast<int>(std::lround(p.x()))));
       }
+      if (vals.empty()) return Result<Eigen::Vector2d>::fail("one_line", "the corner's quadrants are not all visible");
+      std::sort(vals.begin(), vals.end());
+      const std::size_t m = vals.size() / 2;
+      qm[q] = vals.size() % 2 ? vals[m] : 0.5 * (vals[m - 1] + vals[m]);
     }
   }
-  if (std::find(qN.begin(), qN.end(), 0.0) != qN.end())
-    return Result<Eigen::Vector2d>::fail("one_line", "the corner's quadrants are not all visible");
-  std::array<double, 4> qm{};
-  for (int q = 0; q < 4; ++q) qm[q] = qSum[q] / qN[q];
   // Quadrants 0 (+,+) and 3 (−,−) share a sign; 1 and 2 do not.
   const bool litSameSign = qm[0] + qm[3] > qm[1] + qm[2];
   const double litMin = litSameSign ? std::min(qm[0], qm[3]) : std::min(qm[1], qm[2]);

@@ -165,6 +165,24 @@ TEST(CheckerEstimator, HeavyBlurDimCheckerNearTheFrameEdgeKeepsItsStripeShift) {
   EXPECT_LT(std::hypot(r->xPx - sh.frame.xPx, r->yPx - sh.frame.yPx), 0.015);
 }
 
+TEST(CheckerEstimator, ASpotOnADarkDiagonalLeavesTheQuadrantsAlternating) {
+  // A dim checker (gain 124) with a bright spot 72 px from the corner on a dark quadrant's
+  // diagonal: the mean of the diagonal's samples put that quadrant within half the contrast of the
+  // lit ones ("no_target"); their median does not.
+  RenderSettings rs;
+  rs.gainDn = 123.5;
+  rs.psfSigmaPx = 0.80;
+  rs.readNoiseDn = 2.07;
+  rs.blurGrid = 4;
+  CheckerShot sh = renderChecker(-0.63049, 4.247, 49.215, 7.36815 / 7.6641, rs, 559801751, 267);
+  cv::circle(sh.frame.gray, {310, 361}, 8, cv::Scalar(212), cv::FILLED);
+  cv::circle(sh.frame.gray, {472, 402}, 8, cv::Scalar(196), cv::FILLED);
+  CheckerEstimator est(checkerConfig());
+  auto r = est.estimate(sh.frame.gray);
+  ASSERT_TRUE(r.ok()) << r.error().message;
+  EXPECT_LT(std::hypot(r->xPx - sh.frame.xPx, r->yPx - sh.frame.yPx), 0.05);
+}
+
 TEST(CheckerEstimator, RowEdgeOfNoisyUnclippedCheckersUsesTheSymmetricBand) {
   // The row edge's transition is symmetric about it, so its band is P/2 + 3σκ wide whatever the
   // blur (the stripe edge keeps + 1.5σ): less of K's noisy end lobes. Unclipped frames, heavy read
