@@ -192,6 +192,54 @@ double solveLinear(const std::vector<EdgeBin>& bins, const std::vector<Eigen::Ve
   return ss;
 }
 
+constexpr double kSegPx = 16;  // along-edge segment length, px
+
+/// The lit and dark ends of a band per along-edge segment of kSegPx: [half (a > 0)][segment][end]
+/// Σ I and count over d < −halfW/2 (end 0) and d > halfW/2 (end 1).
+struct SegmentEnds {
+  int nSeg = 0;
+  double halfW = 0;
+  std::vector<double> sum, cnt;
+  SegmentEnds(const cv::Mat& img, double hw)
+      : nSeg(static_cast<int>(std::hypot(img.cols, img.rows) / kSegPx) + 2), halfW(hw), sum(4 * nSeg, 0.0),
+        cnt(4 * nSeg, 0.0) {}
+  int segment(double a) const { return std::min(nSeg - 1, static_cast<int>(std::abs(a) / kSegPx)); }
+  void add(double d, double a, int I) {
+    if (std::abs(d) < 0.5 * halfW) return;
+    const int k = ((a > 0) * nSeg + segment(a)) * 2 + (d > 0);
+    sum[k] += I, cnt[k] += 1;
+  }
+  /// Per half, the segments where the edge is there: the lit end (the half's brighter end) at
+  /// least 80 % of the way from the half's dark end to its segments' median lit end. Past an outer
+  /// corner of the 2×2 checker (a square that ends within the frame) both sides are dark and the
+  /// square's other side crosses the band: such feet gave the stripe weights of a strongly
+  /// clipped frame 20 % off and its stripe edge 0.14 px.
+  std::array<std::vector<char>, 2> present() const {
+    std::array<std::vector<char>, 2> keep{std::vector<char>(nSeg, 1), std::vector<char>(nSeg, 1)};
+    for (int h = 0; h < 2; ++h) {
+      double tot[2] = {0, 0}, n2[2] = {0, 0};
+      for (int sg = 0; sg < nSeg; ++sg)
+        for (int e = 0; e < 2; ++e) tot[e] += sum[(h * nSeg + sg) * 2 + e], n2[e] += cnt[(h * nSeg + sg) * 2 + e];
+      if (!(n2[0] > 0 && n2[1] > 0)) continue;
+      const int lit = tot[1] / n2[1] > tot[0] / n2[0] ? 1 : 0;
+      const double dark = tot[1 - lit] / n2[1 - lit];
+      std::vector<double> lits;
+      for (int sg = 0; sg < nSeg; ++sg) {
+        const int k = (h * nSeg + sg) * 2 + lit;
+        if (cnt[k] >= 8) lits.push_back(sum[k] / cnt[k]);
+      }
+      if (lits.size() < 3) continue;
+      std::nth_element(lits.begin(), lits.begin() + lits.size() / 2, lits.end());
+      const double floor = dark + 0.8 * (lits[lits.size() / 2] - dark);
+      for (int sg = 0; sg < nSeg; ++sg) {
+        const int k = (h * nSeg + sg) * 2 + lit;
+        if (cnt[k] >= 8 && sum[k] / cnt[k] < floor) keep[h][sg] = 0;
+      }
+    }
+    return keep;
+  }
+};
+
 /// The stripe weights (α, β, γ: the stripes from the edge e into +n, over their mean) from the
 /// row edge's unclipped feet. There the light is D + F(d)·Σ_k w_k·S_k(x), d across the row edge,
 /// x = n·(p − e) along it and S_k the k-th stripe's aperture (period P, fill f, centred in its
@@ -229,9 +277,12 @@ std::optional<Eigen::Vector3d> stripeWeightsFromRowFeet(const cv::Mat& img, cons
   };
   std::array<std::vector<Acc>, 2> acc{std::vector<Acc>(nb), std::vector<Acc>(nb)};  // [x < 0, x > 0]
   // walkBand's a runs along nRow rotated +90° = −n, so x = −a.
+  SegmentEnds ends(img, halfW);
+  walkBand(img, o, nRow, halfW, in.exclusion, [&](double d, double a, int I) { ends.add(d, a, I); });
+  const auto present = ends.present();
   walkBand(img, o, nRow, halfW, in.exclusion, [&](double d, double a, int I) {
     const int bi = static_cast<int>(std::floor((d + halfW) / kDBin));
-    if (bi < 0 || bi >= nb) return;
+    if (bi < 0 || bi >= nb || !present[a > 0][ends.segment(a)]) return;
     double ph = -a / pitch;
     ph -= std::floor(ph);
     const Eigen::Vector3d& sk = S[std::min(kPh - 1, static_cast<int>(ph * kPh))];
@@ -297,10 +348,10 @@ ClippedEdgeFit fitClippedStripeEdge(const cv::Mat& img, const ClippedEdgeInput& 
   // the corner: 0.37 px). Per half, each segment's profile in 1 px bins of d against the median
   // profile of the half's segments: a segment whose mean absolute deviation lies beyond
   // max(median + 6 robust σ, 2 × median) of the others' is left out of every walk below.
-  constexpr double kSegPx = 16;
-  const int nSeg = static_cast<int>(std::hypot(img.cols, img.rows) / kSegPx) + 2, nd = static_cast<int>(2 * halfW) + 1;
+  SegmentEnds ends(img, halfW);
+  const int nSeg = ends.nSeg, nd = static_cast<int>(2 * halfW) + 1;
   std::array<std::vector<char>, 2> skip{std::vector<char>(nSeg, 0), std::vector<char>(nSeg, 0)};
-  const auto segOf = [&](double a) { return std::min(nSeg - 1, static_cast<int>(std::abs(a) / kSegPx)); };
+  const auto segOf = [&](double a) { return ends.segment(a); };
   auto walk = [&](auto&& fn) {
     walkBand(img, in.x0, n, halfW, in.exclusion, [&](double d, double a, int I) {
       if (!skip[a > 0][segOf(a)]) fn(d, a, I);
@@ -316,10 +367,20 @@ ClippedEdgeFit fitClippedStripeEdge(const cv::Mat& img, const ClippedEdgeInput& 
       if (!segments) return;
       const int k = ((a > 0) * nSeg + segOf(a)) * nd + std::min(nd - 1, static_cast<int>(d + halfW));
       segSum[k] += I, segCnt[k] += 1;
+      ends.add(d, a, I);
     });
   };
   accumulate(true);
   bool anySkipped = false;
+  {
+    const auto present = ends.present();  // past an outer corner: no edge
+    for (int h = 0; h < 2; ++h)
+      for (int sg = 0; sg < nSeg; ++sg)
+        if (!present[h][sg]) {
+          skip[h][sg] = 1, anySkipped = true;
+          for (int j = 0; j < nd; ++j) segCnt[(h * nSeg + sg) * nd + j] = 0;  // not a neighbour either
+        }
+  }
   for (int h = 0; h < 2; ++h) {
     std::vector<double> dev(nSeg, -1.0), devs, col;
     const auto meanAt = [&](int sg, int j) {

@@ -30,14 +30,15 @@ struct CheckerShot {
 };
 
 CheckerShot renderChecker(double theta, double du, double dv, double magFactor, const RenderSettings& rs,
-                          std::uint64_t seed, int stripeIndex, TargetPolarity polarity = TargetPolarity::WhiteOnBlack) {
+                          std::uint64_t seed, int stripeIndex, TargetPolarity polarity = TargetPolarity::WhiteOnBlack,
+                          int rowIndex = 512) {
   CameraModel cam;
   cam.invMagnification *= magFactor;
   SyntheticCamera camera(cam, rs);
   TargetShot shot;
   shot.layout.pattern = TargetPattern::Checker;
   shot.layout.polarity = polarity;
-  shot.placement = {stripeIndex, 512};
+  shot.placement = {stripeIndex, rowIndex};
   shot.thetaRad = theta;
   shot.offsetUPx = du;
   shot.offsetVPx = dv;
@@ -181,6 +182,28 @@ TEST(CheckerEstimator, ASpotOnADarkDiagonalLeavesTheQuadrantsAlternating) {
   auto r = est.estimate(sh.frame.gray);
   ASSERT_TRUE(r.ok()) << r.error().message;
   EXPECT_LT(std::hypot(r->xPx - sh.frame.xPx, r->yPx - sh.frame.yPx), 0.05);
+}
+
+TEST(CheckerEstimator, FeetPastAnOuterCornerAreLeftOut) {
+  // Strongly clipped (gain 1000, σ 1.58 px), the corner 50 rows below the LCD's top: the row edge
+  // runs 330 px to the lit square's outer corner (the panel's edge) and on, dark on both sides, with
+  // the square's other side crossing its band. Those feet gave the stripe weights 20 % off and the
+  // stripe edge 0.14 px along LCD X (without read and shot noise); only the segments where the edge
+  // is there count.
+  RenderSettings rs;
+  rs.readNoiseDn = 0;
+  rs.shotDnPerE = 0;
+  rs.gainDn = 1002.65;
+  rs.psfSigmaPx = 1.5803;
+  rs.blurGrid = 4;
+  rs.prnuSeed = 964;
+  rs.muraSeed = 537;
+  CheckerShot sh =
+      renderChecker(-1.27423, 138.87, 26.10, 7.79828 / 7.6641, rs, 1, 178, TargetPolarity::WhiteOnBlack, 50);
+  CheckerEstimator est(checkerConfig());
+  auto r = est.estimate(sh.frame.gray);
+  ASSERT_TRUE(r.ok()) << r.error().message;
+  EXPECT_LT(std::hypot(r->xPx - sh.frame.xPx, r->yPx - sh.frame.yPx), 0.04);
 }
 
 TEST(CheckerEstimator, RowEdgeOfNoisyUnclippedCheckersUsesTheSymmetricBand) {
