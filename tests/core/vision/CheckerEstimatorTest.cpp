@@ -75,6 +75,14 @@ EstimatorConfig checkerConfig() {
   return cfg;
 }
 
+// The checker estimator finds the shot's corner within `tolPx`.
+void expectCornerWithin(const CheckerShot& sh, double tolPx) {
+  CheckerEstimator est(checkerConfig());
+  auto r = est.estimate(sh.frame.gray);
+  ASSERT_TRUE(r.ok()) << r.error().message;
+  EXPECT_LT(std::hypot(r->xPx - sh.frame.xPx, r->yPx - sh.frame.yPx), tolPx);
+}
+
 TEST(CheckerEstimator, RecoversRandomRenderedCheckersWithinTolerance) {
   // Held-out style: any rotation, every stripe phase (the stripe weights 0.85/1/0.7 move the
   // stripe-direction edge by −0.13…+0.27 px before correction), M⁻¹ ±10 %, blur 0.6–1.6 px,
@@ -144,10 +152,7 @@ TEST(CheckerEstimator, ASpotNextToAClippedStripeEdgeIsLeftOut) {
   rs.muraSeed = 389;
   CheckerShot sh = renderChecker(0.16649, -84.165, 45.701, 7.92698 / 7.6641, rs, 211785370, 270);
   cv::circle(sh.frame.gray, {270, 115}, 5, cv::Scalar(207), cv::FILLED);
-  CheckerEstimator est(checkerConfig());
-  auto r = est.estimate(sh.frame.gray);
-  ASSERT_TRUE(r.ok()) << r.error().message;
-  EXPECT_LT(std::hypot(r->xPx - sh.frame.xPx, r->yPx - sh.frame.yPx), 0.06);
+  expectCornerWithin(sh, 0.06);
 }
 
 TEST(CheckerEstimator, HeavyBlurDimCheckerNearTheFrameEdgeKeepsItsStripeShift) {
@@ -160,10 +165,7 @@ TEST(CheckerEstimator, HeavyBlurDimCheckerNearTheFrameEdgeKeepsItsStripeShift) {
   rs.psfSigmaPx = 1.8;
   rs.blurGrid = 4;
   CheckerShot sh = renderChecker(-0.8299, 109.34, 84.64, 7.84765 / 7.6641, rs, 1, 243);
-  CheckerEstimator est(checkerConfig());
-  auto r = est.estimate(sh.frame.gray);
-  ASSERT_TRUE(r.ok()) << r.error().message;
-  EXPECT_LT(std::hypot(r->xPx - sh.frame.xPx, r->yPx - sh.frame.yPx), 0.015);
+  expectCornerWithin(sh, 0.015);
 }
 
 TEST(CheckerEstimator, ASpotOnADarkDiagonalLeavesTheQuadrantsAlternating) {
@@ -178,10 +180,7 @@ TEST(CheckerEstimator, ASpotOnADarkDiagonalLeavesTheQuadrantsAlternating) {
   CheckerShot sh = renderChecker(-0.63049, 4.247, 49.215, 7.36815 / 7.6641, rs, 559801751, 267);
   cv::circle(sh.frame.gray, {310, 361}, 8, cv::Scalar(212), cv::FILLED);
   cv::circle(sh.frame.gray, {472, 402}, 8, cv::Scalar(196), cv::FILLED);
-  CheckerEstimator est(checkerConfig());
-  auto r = est.estimate(sh.frame.gray);
-  ASSERT_TRUE(r.ok()) << r.error().message;
-  EXPECT_LT(std::hypot(r->xPx - sh.frame.xPx, r->yPx - sh.frame.yPx), 0.05);
+  expectCornerWithin(sh, 0.05);
 }
 
 TEST(CheckerEstimator, FeetPastAnOuterCornerAreLeftOut) {
@@ -200,10 +199,7 @@ TEST(CheckerEstimator, FeetPastAnOuterCornerAreLeftOut) {
   rs.muraSeed = 537;
   CheckerShot sh =
       renderChecker(-1.27423, 138.87, 26.10, 7.79828 / 7.6641, rs, 1, 178, TargetPolarity::WhiteOnBlack, 50);
-  CheckerEstimator est(checkerConfig());
-  auto r = est.estimate(sh.frame.gray);
-  ASSERT_TRUE(r.ok()) << r.error().message;
-  EXPECT_LT(std::hypot(r->xPx - sh.frame.xPx, r->yPx - sh.frame.yPx), 0.04);
+  expectCornerWithin(sh, 0.04);
 }
 
 TEST(CheckerEstimator, RowEdgeOfNoisyUnclippedCheckersUsesTheSymmetricBand) {

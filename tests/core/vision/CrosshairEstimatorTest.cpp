@@ -49,6 +49,16 @@ Shot render(double theta, double du, double dv, double magFactor, const RenderSe
 
 double angleErr(double a, double b, double period) { return std::abs(wrapPeriod(a - b, period)); }
 
+// The default estimator finds the shot's intersection within 0.05 px and its θ absolute within 1e-3 rad.
+void expectFoundWithAbsoluteTheta(const Shot& sh) {
+  CrosshairEstimator est(EstimatorConfig{});
+  auto r = est.estimate(sh.frame.gray);
+  ASSERT_TRUE(r.ok()) << r.error().message;
+  EXPECT_LT(std::hypot(r->xPx - sh.frame.xPx, r->yPx - sh.frame.yPx), 0.05);
+  EXPECT_TRUE(r->thetaAbsolute);
+  EXPECT_LT(angleErr(r->thetaRad, sh.frame.thetaRad, 2 * kPi), 1e-3);
+}
+
 TEST(CrosshairEstimator, RecoversRandomRenderedPosesWithinTolerance) {
   // Held-out style: any rotation, M⁻¹ ±10 % off nominal, blur 0.6-2 px, noise, exposure up to
   // saturation of the lines. The default band centroid and the matched profile on the same frames.
@@ -187,12 +197,7 @@ TEST(CrosshairEstimator, FindsAFaintStripeNextToBrightSpots) {
   Shot sh = render(2.14, 18.5, -92.7, 1.045, rs, 646174055, {1922, 512});
   for (const cv::Point c : {cv::Point(60, 435), cv::Point(290, 412), cv::Point(556, 205)})
     cv::circle(sh.frame.gray, c, 7, cv::Scalar(190), cv::FILLED, cv::LINE_AA);
-  CrosshairEstimator est(EstimatorConfig{});
-  auto r = est.estimate(sh.frame.gray);
-  ASSERT_TRUE(r.ok()) << r.error().message;
-  EXPECT_LT(std::hypot(r->xPx - sh.frame.xPx, r->yPx - sh.frame.yPx), 0.05);
-  EXPECT_TRUE(r->thetaAbsolute);
-  EXPECT_LT(angleErr(r->thetaRad, sh.frame.thetaRad, 2 * kPi), 1e-3);
+  expectFoundWithAbsoluteTheta(sh);
 }
 
 TEST(CrosshairEstimator, FindsAStripeWithinThePixelNoise) {
@@ -204,12 +209,8 @@ TEST(CrosshairEstimator, FindsAStripeWithinThePixelNoise) {
   rs.psfSigmaPx = 1.77;
   rs.readNoiseDn = 8;
   const Shot sh = render(2.82, 57.7, 5.5, 1.033, rs, 2024, {1922, 512});
+  expectFoundWithAbsoluteTheta(sh);
   CrosshairEstimator est(EstimatorConfig{});
-  auto r = est.estimate(sh.frame.gray);
-  ASSERT_TRUE(r.ok()) << r.error().message;
-  EXPECT_LT(std::hypot(r->xPx - sh.frame.xPx, r->yPx - sh.frame.yPx), 0.05);
-  EXPECT_TRUE(r->thetaAbsolute);
-  EXPECT_LT(angleErr(r->thetaRad, sh.frame.thetaRad, 2 * kPi), 1e-3);
   cv::Mat one(480, 640, CV_8UC1, cv::Scalar(6));
   cv::line(one, {40, 400}, {620, 150}, cv::Scalar(120), 5, cv::LINE_AA);
   for (const cv::Point c : {cv::Point(230, 445), cv::Point(545, 130), cv::Point(100, 60)})
@@ -241,12 +242,7 @@ TEST(CrosshairEstimator, ABrightSpotOnALineDoesNotTurnTheFit) {
                    16285090, {172, 53});
   cv::circle(sh.frame.gray, {55, 87}, 8, cv::Scalar(250), cv::FILLED, cv::LINE_AA);
   cv::circle(sh.frame.gray, {425, 228}, 3, cv::Scalar(130), cv::FILLED, cv::LINE_AA);
-  CrosshairEstimator est(EstimatorConfig{});
-  auto r = est.estimate(sh.frame.gray);
-  ASSERT_TRUE(r.ok()) << r.error().message;
-  EXPECT_LT(std::hypot(r->xPx - sh.frame.xPx, r->yPx - sh.frame.yPx), 0.05);
-  EXPECT_TRUE(r->thetaAbsolute);
-  EXPECT_LT(angleErr(r->thetaRad, sh.frame.thetaRad, 2 * kPi), 1e-3);
+  expectFoundWithAbsoluteTheta(sh);
 }
 
 // The reference renderer's static conditions (../shared/data/estimation/series: gain 420 DN, read
