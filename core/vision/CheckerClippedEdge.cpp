@@ -345,9 +345,12 @@ ClippedEdgeFit fitClippedStripeEdge(const cv::Mat& img, const ClippedEdgeInput& 
   std::array<std::vector<Acc>, 2> acc{std::vector<Acc>(nb), std::vector<Acc>(nb)};  // [a < 0, a > 0]
   // Segments of kSegPx along the edge. A bright spot or scratch next to the edge (a distractor)
   // adds light to the feet it crosses, and the feet carry e (a spot on the dark side 175 px from
-  // the corner: 0.37 px). Per half, each segment's profile in 1 px bins of d against the median
-  // profile of the half's segments: a segment whose mean absolute deviation lies beyond
-  // max(median + 6 robust σ, 2 × median) of the others' is left out of every walk below.
+  // the corner: 0.37 px). Per half, each segment's profile in 1 px bins of d against the median of
+  // its neighbours' (±3 segments, so the vignetting's slow change cancels): a segment whose mean
+  // absolute deviation (each bin's × √count: segments cut short by the frame are not singled out
+  // by their noise) lies beyond max(median + 8 robust σ, 3 × median) of the half's segments is
+  // left out of every walk below, and so is its neighbour beyond 2 × median (a spot straddling
+  // two segments: 0.12 -> 0.002 px). So are the segments past an outer corner (SegmentEnds).
   SegmentEnds ends(img, halfW);
   const int nSeg = ends.nSeg, nd = static_cast<int>(2 * halfW) + 1;
   std::array<std::vector<char>, 2> skip{std::vector<char>(nSeg, 0), std::vector<char>(nSeg, 0)};
@@ -408,8 +411,11 @@ ClippedEdgeFit fitClippedStripeEdge(const cv::Mat& img, const ClippedEdgeInput& 
     for (double& v : sorted) v = std::abs(v - mDev);
     std::nth_element(sorted.begin(), sorted.begin() + sorted.size() / 2, sorted.end());
     const double cut = std::max(mDev + 8 * 1.4826 * sorted[sorted.size() / 2], 3 * mDev);
+    std::vector<char> out(nSeg, 0);
+    for (int sg = 0; sg < nSeg; ++sg) out[sg] = dev[sg] > cut;
     for (int sg = 0; sg < nSeg; ++sg)
-      if (dev[sg] > cut) skip[h][sg] = 1, anySkipped = true;
+      if (out[sg] || (dev[sg] > 2 * mDev && ((sg > 0 && out[sg - 1]) || (sg + 1 < nSeg && out[sg + 1]))))
+        skip[h][sg] = 1, anySkipped = true;
   }
   if (anySkipped) {
     acc = {std::vector<Acc>(nb), std::vector<Acc>(nb)};
