@@ -74,7 +74,8 @@ int run(const Args& a) {
   if (std::find(kinds.begin(), kinds.end(), kind) == kinds.end())
     throw UsageError("unknown calibration '" + a.kind + "' (magnification, friction, sysid, camera-target, coaxial)");
   if (!a.simulate)
-    throw UsageError("only --simulate is supported here (calibrating hardware needs a stage driver and camera; use the wizards)");
+    throw UsageError(
+        "only --simulate is supported here (calibrating hardware needs a stage driver and camera; use the wizards)");
   if (a.save && a.profile.empty()) throw UsageError("--save needs --profile P (the profile file to write)");
   if (a.truthInvM != 0 && !(a.truthInvM > 0 && std::isfinite(a.truthInvM)))
     throw UsageError("--truth-inv-magnification must be > 0");
@@ -104,8 +105,8 @@ int run(const Args& a) {
   auto procedure = makeCalibration(kind, sim.rig(), settings);
   std::optional<CalibrationRunFile> runFile;
   if (!a.runFile.empty()) {
-    CalibrationRunInfo info{kind, true, "mtp calibrate --simulate", MTP_VERSION, MTP_GIT_HASH,
-                            calibrationSettingsJson(settings)};
+    CalibrationRunInfo info{kind,        true,         "mtp calibrate --simulate",
+                            MTP_VERSION, MTP_GIT_HASH, calibrationSettingsJson(settings)};
     info.settings["seed"] = a.seed;
     auto f = CalibrationRunFile::open(a.runFile, info, profile.setup, true);
     if (!f) {
@@ -130,7 +131,8 @@ int run(const Args& a) {
     }
   }
   if (!report) {
-    nlohmann::json fail{{"ok", false}, {"kind", kind}, {"error", report.error().code}, {"message", report.error().message}};
+    nlohmann::json fail{
+        {"ok", false}, {"kind", kind}, {"error", report.error().code}, {"message", report.error().message}};
     if (!a.runFile.empty()) fail["run_file"] = a.runFile;
     printJsonLine(fail);
     return 1;
@@ -145,9 +147,10 @@ int run(const Args& a) {
                   {"friction", truth.friction},
                   {"breakaway_v", truth.breakawayV},
                   {"rotation_axis_offset_px", {truth.rotationAxisOffsetPx.x(), truth.rotationAxisOffsetPx.y()}},
-                  {"arx", {{"a1", sim.stageParams().x.model.arx.a1},
-                           {"a2", sim.stageParams().x.model.arx.a2},
-                           {"b0", sim.stageParams().x.model.arx.b0}}}};
+                  {"arx",
+                   {{"a1", sim.stageParams().x.model.arx.a1},
+                    {"a2", sim.stageParams().x.model.arx.a2},
+                    {"b0", sim.stageParams().x.model.arx.b0}}}};
   out["summary"] = report->summary;
   if (profile.migration.migrated()) out["profile_migrated_from"] = profile.migration.fromVersion;
   if (!a.runFile.empty()) out["run_file"] = a.runFile;

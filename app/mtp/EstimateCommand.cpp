@@ -21,12 +21,18 @@ struct EstimateArgs {
 };
 
 nlohmann::json qualityJson(const EstimateQuality& q) {
-  return {{"points_line1", q.pointsLine1},       {"points_line2", q.pointsLine2},
-          {"rejected_points", q.rejectedPoints}, {"residual_rms_px", q.residualRmsPx},
-          {"newton_iterations", q.newtonIterations}, {"converged", q.converged},
-          {"dots_found", q.dotsFound},           {"dot_residual_px", q.dotResidualPx},
-          {"line_width_px1", q.lineWidthPx1},    {"line_width_px2", q.lineWidthPx2},
-          {"contrast_dn", q.contrastDn},         {"noise_dn", q.noiseDn}};
+  return {{"points_line1", q.pointsLine1},
+          {"points_line2", q.pointsLine2},
+          {"rejected_points", q.rejectedPoints},
+          {"residual_rms_px", q.residualRmsPx},
+          {"newton_iterations", q.newtonIterations},
+          {"converged", q.converged},
+          {"dots_found", q.dotsFound},
+          {"dot_residual_px", q.dotResidualPx},
+          {"line_width_px1", q.lineWidthPx1},
+          {"line_width_px2", q.lineWidthPx2},
+          {"contrast_dn", q.contrastDn},
+          {"noise_dn", q.noiseDn}};
 }
 
 Runner setup(CLI::App& sub) {

@@ -175,7 +175,8 @@ Runner setup(CLI::App& sub) {
     params["stripe_weights"] = rs.stripeWeights, params["black_leak"] = rs.blackLeak;
     params["psf_sigma_px"] = rs.psfSigmaPx, params["gain_dn"] = rs.gainDn, params["black_dn"] = rs.blackDn;
     params["read_noise_dn"] = rs.readNoiseDn, params["shot_dn_per_e"] = rs.shotDnPerE;
-    params["supersample"] = rs.supersample, params["blur_grid"] = rs.blurGrid, params["pattern"] = pattern, params["polarity"] = pol;
+    params["supersample"] = rs.supersample, params["blur_grid"] = rs.blurGrid, params["pattern"] = pattern,
+    params["polarity"] = pol;
     params["stripe_index"] = shot.placement.stripeIndex, params["row_index"] = shot.placement.rowIndex;
     params["theta_rad"] = shot.thetaRad, params["offset_u_px"] = shot.offsetUPx, params["offset_v_px"] = shot.offsetVPx;
     params["ref_elements"] = !shot.layout.referenceElements.empty(), params["seed"] = seed;
@@ -197,13 +198,18 @@ Runner setup(CLI::App& sub) {
     std::ofstream out(json);
     out << truth.dump(1) << '\n';
     if (!out) throw std::runtime_error("cannot write '" + json.string() + "'");
-    printJsonLine({{"ok", true}, {"frame", png.string()}, {"truth", json.string()}, {"x_px", frame->xPx},
-                   {"y_px", frame->yPx}, {"theta_rad", frame->thetaRad}});
+    printJsonLine({{"ok", true},
+                   {"frame", png.string()},
+                   {"truth", json.string()},
+                   {"x_px", frame->xPx},
+                   {"y_px", frame->yPx},
+                   {"theta_rad", frame->thetaRad}});
     return 0;
   };
 }
 
-const bool kRegistered = registerCommand({"render", "Render a synthetic camera frame of the target and its ground truth", &setup});
+const bool kRegistered =
+    registerCommand({"render", "Render a synthetic camera frame of the target and its ground truth", &setup});
 
 }  // namespace
 }  // namespace mtp::cli

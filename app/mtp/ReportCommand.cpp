@@ -47,17 +47,25 @@ Runner setup(CLI::App& sub) {
     std::string format = o->format;
     if (format.empty()) {
       const std::string ext = std::filesystem::path(o->out).extension().string();
-      if (ext == ".pdf") format = "pdf";
-      else if (ext == ".html" || ext == ".htm") format = "html";
-      else if (ext == ".csv") format = "csv";
-      else throw UsageError("--format not given and the --out extension '" + ext + "' is not .pdf, .html or .csv");
+      if (ext == ".pdf")
+        format = "pdf";
+      else if (ext == ".html" || ext == ".htm")
+        format = "html";
+      else if (ext == ".csv")
+        format = "csv";
+      else
+        throw UsageError("--format not given and the --out extension '" + ext + "' is not .pdf, .html or .csv");
     }
     std::error_code ec;
     if (std::filesystem::equivalent(o->run, o->out, ec)) throw UsageError("--out must not be the run file itself");
     auto run = RunFileReader::open(o->run);
     if (!run.ok()) throw UsageError(run.error().message);
-    nlohmann::json result{{"ok", true}, {"format", format}, {"out", o->out}, {"run", o->run},
-                          {"kind", run->summary().kind}, {"status", toString(run->summary().status)}};
+    nlohmann::json result{{"ok", true},
+                          {"format", format},
+                          {"out", o->out},
+                          {"run", o->run},
+                          {"kind", run->summary().kind},
+                          {"status", toString(run->summary().status)}};
     if (format == "csv") {
       RunCsvTable table = RunCsvTable::Auto;
       parseRunCsvTable(o->table, table);
@@ -73,7 +81,8 @@ Runner setup(CLI::App& sub) {
       if (!report.ok()) throw std::runtime_error(report.error().message);
       offscreenApp();
       const QString path = QString::fromStdString(o->out);
-      const Status st = format == "pdf" ? ReportRenderer::writePdf(*report, path) : ReportRenderer::writeHtml(*report, path);
+      const Status st =
+          format == "pdf" ? ReportRenderer::writePdf(*report, path) : ReportRenderer::writeHtml(*report, path);
       if (!st.ok()) throw std::runtime_error(st.error().message);
       result["sections"] = report->sections.size();
     }
@@ -82,7 +91,8 @@ Runner setup(CLI::App& sub) {
   };
 }
 
-const bool kRegistered = registerCommand({"report", "Write a run's measurement report (PDF, HTML) or its data (CSV)", &setup});
+const bool kRegistered =
+    registerCommand({"report", "Write a run's measurement report (PDF, HTML) or its data (CSV)", &setup});
 
 }  // namespace
 }  // namespace mtp::cli

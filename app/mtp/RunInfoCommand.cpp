@@ -18,7 +18,8 @@ Runner setup(CLI::App& sub) {
   };
 }
 
-const bool kRegistered = registerCommand({"run-info", "Print a run file's status, counts and provenance as JSON", &setup});
+const bool kRegistered =
+    registerCommand({"run-info", "Print a run file's status, counts and provenance as JSON", &setup});
 
 }  // namespace
 }  // namespace mtp::cli

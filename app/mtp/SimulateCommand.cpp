@@ -109,7 +109,8 @@ Runner setup(CLI::App& sub) {
     RunConfig cfg = applyProfile(s);
     cfg.path = resolvePath(o->path);
     cfg.protocol = o->protocol == "hybrid" ? CommandProtocol::Hybrid : CommandProtocol::DigitalCode;
-    cfg.vision = o->vision == "ideal" ? VisionMode::Ideal : (o->vision == "render" ? VisionMode::Render : VisionMode::Model);
+    cfg.vision =
+        o->vision == "ideal" ? VisionMode::Ideal : (o->vision == "render" ? VisionMode::Render : VisionMode::Model);
     cfg.visionHz = o->visionHz;
     cfg.latencyS = o->latencyMs * 1e-3;
     cfg.targetHz = o->targetHz;
@@ -134,11 +135,10 @@ Runner setup(CLI::App& sub) {
     const bool runFile = o->out.size() > 7 && o->out.substr(o->out.size() - 7) == ".mtprun";
     if (!o->out.empty()) {
       if (runFile) {
-        const nlohmann::json params = {{"vision", o->vision},       {"vision_hz", o->visionHz},
-                                       {"latency_ms", o->latencyMs}, {"feedback", o->feedback},
-                                       {"predictor", o->predictor},  {"geometric_errors", o->geometric},
-                                       {"seed", o->seed},            {"target_hz", o->targetHz},
-                                       {"camera", o->camera}};
+        const nlohmann::json params = {
+            {"vision", o->vision},     {"vision_hz", o->visionHz},  {"latency_ms", o->latencyMs},
+            {"feedback", o->feedback}, {"predictor", o->predictor}, {"geometric_errors", o->geometric},
+            {"seed", o->seed},         {"target_hz", o->targetHz},  {"camera", o->camera}};
         auto r = RunRecorder::open(o->out, s, cfg, MTP_VERSION, MTP_GIT_HASH, params);
         if (!r.ok()) throw std::runtime_error(r.error().message);
         recorder = std::move(r).value();
@@ -157,11 +157,11 @@ Runner setup(CLI::App& sub) {
       if (recorder) recorder->onTick(t);
       if (csv.is_open())
         csv << static_cast<double>(t.tNs - t0) * 1e-9 << ',' << t.desired.x << ',' << t.desired.y << ','
-            << t.reference.x << ',' << t.reference.y << ',' << t.model.x << ',' << t.model.y << ','
-            << t.measured.x << ',' << t.measured.y << ',' << t.correction.x << ',' << t.correction.y << ','
-            << t.feedback.x << ',' << t.feedback.y << ',' << t.truth.x << ',' << t.truth.y << ','
-            << t.truth.theta << ',' << t.voltage[0] << ',' << t.voltage[1] << ',' << t.encoder[0] << ','
-            << t.encoder[1] << ',' << t.target.stripeIndex << ',' << t.target.rowIndex << '\n';
+            << t.reference.x << ',' << t.reference.y << ',' << t.model.x << ',' << t.model.y << ',' << t.measured.x
+            << ',' << t.measured.y << ',' << t.correction.x << ',' << t.correction.y << ',' << t.feedback.x << ','
+            << t.feedback.y << ',' << t.truth.x << ',' << t.truth.y << ',' << t.truth.theta << ',' << t.voltage[0]
+            << ',' << t.voltage[1] << ',' << t.encoder[0] << ',' << t.encoder[1] << ',' << t.target.stripeIndex << ','
+            << t.target.rowIndex << '\n';
     };
     auto onFrame = [&](const FrameSample& f) {
       if (recorder) recorder->onFrame(f);
@@ -207,7 +207,8 @@ Runner setup(CLI::App& sub) {
   };
 }
 
-const bool kRegistered = registerCommand({"simulate", "Closed-loop MTP run on the simulated stage (chapter 6)", &setup});
+const bool kRegistered =
+    registerCommand({"simulate", "Closed-loop MTP run on the simulated stage (chapter 6)", &setup});
 
 }  // namespace
 }  // namespace mtp::cli

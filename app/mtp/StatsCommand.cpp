@@ -59,9 +59,10 @@ Status recordStatsRun(const StatsArgs& a, const Setup& s, const std::vector<Fram
   p.git_hash = MTP_GIT_HASH;
   p.kind = series ? "displacement" : "resolution";
   p.protocol = "offline frames";
-  p.path_name = series ? "displacement-" + a.series + "-" + std::to_string((frames.size() + a.perStep - 1) / a.perStep) +
-                             "x" + std::to_string(a.perStep)
-                       : "resolution-" + std::to_string(frames.size());
+  p.path_name = series
+                    ? "displacement-" + a.series + "-" + std::to_string((frames.size() + a.perStep - 1) / a.perStep) +
+                          "x" + std::to_string(a.perStep)
+                    : "resolution-" + std::to_string(frames.size());
   p.profile = toJson(s);
   try {
     p.calibration_ids = activeCalibrationIds(s.document);
@@ -175,7 +176,10 @@ Runner setup(CLI::App& sub) {
           f.ok = true;
           f.e = *r;
           ++okN;
-          if (r->dotsMeasured) { magSum += r->invMagnification; ++magN; }
+          if (r->dotsMeasured) {
+            magSum += r->invMagnification;
+            ++magN;
+          }
           // θ mean on the circle of period π/2 unless absolute (then 2π).
           const double per = r->thetaAbsolute ? 1.0 : 4.0;
           thetaS += std::sin(per * r->thetaRad);
@@ -247,7 +251,10 @@ Runner setup(CLI::App& sub) {
       Eigen::Vector2d m = Eigen::Vector2d::Zero();
       int n = 0;
       for (std::size_t i = k * a->perStep; i < std::min(frames.size(), (k + 1) * a->perStep); ++i)
-        if (frames[i].ok) { m += lcdOf(frames[i].e); ++n; }
+        if (frames[i].ok) {
+          m += lcdOf(frames[i].e);
+          ++n;
+        }
       if (n == 0) {
         out["error"] = "step_without_estimate";
         out["step"] = k;
@@ -283,8 +290,8 @@ Runner setup(CLI::App& sub) {
   };
 }
 
-const bool kRegistered =
-    registerCommand({"stats", "Chapter-4 statistics over frames: 6σ resolution, normal plot, displacement regression", &setup});
+const bool kRegistered = registerCommand(
+    {"stats", "Chapter-4 statistics over frames: 6σ resolution, normal plot, displacement regression", &setup});
 
 }  // namespace
 }  // namespace mtp::cli

@@ -15,9 +15,9 @@
 #include <qcustomplot.h>
 #include "mtp/widgets/MainWindow.h"
 #include "mtp/widgets/PathPlot.h"
-#include "mtp/widgets/TimePlot.h"
 #include "mtp/widgets/RunPanel.h"
 #include "mtp/widgets/RunStatusWidget.h"
+#include "mtp/widgets/TimePlot.h"
 
 namespace {
 bool haveDisplay() {
@@ -94,16 +94,15 @@ int main(int argc, char** argv) {
       if (window.lastSummary()) {
         const auto& s = *window.lastSummary();
         std::cout << "last run: completed " << (s.completed ? "yes" : "no") << ", max_dev_um " << s.maxDevUm
-                  << ", rms_dev_um " << s.rmsDevUm << ", completion_s " << s.completionS
-                  << ", predictor_error_rms_um " << s.predictorErrorRmsUm << " (plotted ē: "
-                  << window.plottedPredictorErrorRmsUm() << ")\n";
+                  << ", rms_dev_um " << s.rmsDevUm << ", completion_s " << s.completionS << ", predictor_error_rms_um "
+                  << s.predictorErrorRmsUm << " (plotted ē: " << window.plottedPredictorErrorRmsUm() << ")\n";
         std::cout << "gui: " << window.runRepaintRateHz() << " plot repaints/s during the run ("
-                  << window.runRefreshRateHz() << " drains/s), " << window.monitorFrames()
-                  << " camera-view frames\n";
+                  << window.runRefreshRateHz() << " drains/s), " << window.monitorFrames() << " camera-view frames\n";
       }
       std::cout << "replot ms: path " << window.pathPlot()->plot()->replotTime(true) << " vel "
-                << window.velocityPlot()->plot()->replotTime(true) << " pred " << window.predictorPlot()->plot()->replotTime(true)
-                << " volt " << window.voltagePlot()->plot()->replotTime(true) << "\n";
+                << window.velocityPlot()->plot()->replotTime(true) << " pred "
+                << window.predictorPlot()->plot()->replotTime(true) << " volt "
+                << window.voltagePlot()->plot()->replotTime(true) << "\n";
       if (!shot.isEmpty()) {
         if (!window.grab().save(shot)) {
           std::cerr << "mtp-workbench: could not write screenshot " << shot.toStdString() << "\n";

@@ -14,7 +14,10 @@ bool allFinite(std::span<const double> x) {
 double correlation(std::span<const double> a, std::span<const double> b) {
   const std::size_t n = a.size();
   double ma = 0, mb = 0;
-  for (std::size_t i = 0; i < n; ++i) { ma += a[i]; mb += b[i]; }
+  for (std::size_t i = 0; i < n; ++i) {
+    ma += a[i];
+    mb += b[i];
+  }
   ma /= n;
   mb /= n;
   double sab = 0, saa = 0, sbb = 0;
@@ -49,10 +52,10 @@ Result<SampleStatistics> describeSample(std::span<const double> x) {
 double normalQuantile(double p) {
   if (!(p > 0 && p < 1)) return p == 0 ? -INFINITY : (p == 1 ? INFINITY : NAN);
   // Acklam's approximation.
-  static const double a[] = {-3.969683028665376e+01, 2.209460984245205e+02, -2.759285104469687e+02,
+  static const double a[] = {-3.969683028665376e+01, 2.209460984245205e+02,  -2.759285104469687e+02,
                              1.383577518672690e+02,  -3.066479806614716e+01, 2.506628277459239e+00};
   static const double b[] = {-5.447609879822406e+01, 1.615858368580409e+02, -1.556989798598866e+02,
-                             6.680131188771972e+01,  -1.328068155288572e+01};
+                             6.680131188771972e+01, -1.328068155288572e+01};
   static const double c[] = {-7.784894002430293e-03, -3.223964580411365e-01, -2.400758277161838e+00,
                              -2.549732539343734e+00, 4.374664141464968e+00,  2.938163982698783e+00};
   static const double d[] = {7.784695709041462e-03, 3.224671290700398e-01, 2.445134137142996e+00,
@@ -96,10 +99,14 @@ Result<NormalProbabilityPlot> normalProbabilityPlot(std::span<const double> x) {
 Result<Regression> linearRegression(std::span<const double> known, std::span<const double> measured) {
   if (known.size() < 2 || known.size() != measured.size())
     return Result<Regression>::fail("too_few_samples", "need at least 2 (known, measured) pairs of equal count");
-  if (!allFinite(known) || !allFinite(measured)) return Result<Regression>::fail("not_finite", "data hold NaN or infinity");
+  if (!allFinite(known) || !allFinite(measured))
+    return Result<Regression>::fail("not_finite", "data hold NaN or infinity");
   const std::size_t n = known.size();
   double mk = 0, mm = 0;
-  for (std::size_t i = 0; i < n; ++i) { mk += known[i]; mm += measured[i]; }
+  for (std::size_t i = 0; i < n; ++i) {
+    mk += known[i];
+    mm += measured[i];
+  }
   mk /= n;
   mm /= n;
   double skk = 0, skm = 0, s0kk = 0, s0km = 0;

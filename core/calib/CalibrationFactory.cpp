@@ -8,7 +8,9 @@
 
 namespace mtp {
 
-std::vector<std::string> calibrationKinds() { return {"camera_target", "magnification", "friction", "sysid", "coaxial"}; }
+std::vector<std::string> calibrationKinds() {
+  return {"camera_target", "magnification", "friction", "sysid", "coaxial"};
+}
 
 std::unique_ptr<CalibrationProcedure> makeCalibration(const std::string& kind, CalibrationRig& rig,
                                                       const CalibrationSettings& s) {

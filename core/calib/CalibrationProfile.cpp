@@ -18,7 +18,8 @@ CalibrationRecord makeCalibrationRecord(const CalibrationReport& report, const s
 Result<CalibrationRecord> acceptCalibration(nlohmann::json& doc, const CalibrationReport& report,
                                             const std::string& source, bool simulated) {
   if (!report.profileValues.is_object() || report.profileValues.empty())
-    return Result<CalibrationRecord>::fail("nothing_to_save", report.kind + " is a check: it proposes no profile values");
+    return Result<CalibrationRecord>::fail("nothing_to_save",
+                                           report.kind + " is a check: it proposes no profile values");
   migrateProfile(doc);
   return applyCalibration(doc, makeCalibrationRecord(report, source, simulated));
 }

@@ -12,8 +12,8 @@ std::int64_t steadyNs() {
 }
 }  // namespace
 
-CalibrationRig::CalibrationRig(Setup setup, StageDriver* stage, Camera* camera, TargetSink* target,
-                               RigPacing pacing, double controlPeriodS)
+CalibrationRig::CalibrationRig(Setup setup, StageDriver* stage, Camera* camera, TargetSink* target, RigPacing pacing,
+                               double controlPeriodS)
     : setup_(std::move(setup)),
       stage_(stage),
       camera_(camera),

@@ -49,7 +49,8 @@ void CalibrationRunFile::phase(const std::string& name) {
 }
 
 Status CalibrationRunFile::record(const Result<CalibrationReport>& outcome) {
-  if (!writer_) return Status::fail("run_file_closed", "calibration run file '" + path_.string() + "' is already closed");
+  if (!writer_)
+    return Status::fail("run_file_closed", "calibration run file '" + path_.string() + "' is already closed");
   const double t = elapsedS();
   Status st = Ok{};
   if (outcome.ok()) {
@@ -74,7 +75,10 @@ Status CalibrationRunFile::record(const Result<CalibrationReport>& outcome) {
 }
 
 nlohmann::json calibrationSettingsJson(const CalibrationSettings& s) {
-  return {{"frames", s.frames}, {"repeats", s.repeats}, {"axis", s.axis == 0 ? "x" : "y"}, {"angles", s.angles},
+  return {{"frames", s.frames},
+          {"repeats", s.repeats},
+          {"axis", s.axis == 0 ? "x" : "y"},
+          {"angles", s.angles},
           {"cross_check", s.crossCheck}};
 }
 
@@ -90,7 +94,8 @@ std::filesystem::path calibrationRunFileName(const std::filesystem::path& dir, c
   const std::string base = "calibration-" + kind + "-" + stamp.data();
   std::filesystem::path p = dir / (base + ".mtprun");
   std::error_code ec;
-  for (int i = 2; std::filesystem::exists(p, ec) && i < 1000; ++i) p = dir / (base + "-" + std::to_string(i) + ".mtprun");
+  for (int i = 2; std::filesystem::exists(p, ec) && i < 1000; ++i)
+    p = dir / (base + "-" + std::to_string(i) + ".mtprun");
   return p;
 }
 

@@ -38,8 +38,8 @@ Result<CalibrationReport> runCalibration(CalibrationProcedure& procedure, std::s
     if (*done) return procedure.report();
   }
   procedure.abort();
-  return R::fail("step_limit", procedure.kind() + " did not finish within " + std::to_string(options.maxSteps) +
-                                   " steps");
+  return R::fail("step_limit",
+                 procedure.kind() + " did not finish within " + std::to_string(options.maxSteps) + " steps");
 }
 
 }  // namespace mtp

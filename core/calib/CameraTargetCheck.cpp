@@ -213,18 +213,19 @@ CalibrationReport CameraTargetCheck::makeReport() const {
       exposure = "saturated: reduce exposure or LCD brightness";
     else if (target < options_.minTargetDn)
       exposure = "dim: increase exposure";
-    r.result[polarityName(p)] = {{"contrast_percent", contrast[p]},
-                                 {"i_max_dn", iMax},
-                                 {"i_min_dn", iMin},
-                                 {"saturated_fraction", sat},
-                                 {"levels_from", line ? "vertical line profile" : "histogram percentiles"},
-                                 {"p99_9_dn", hi},
-                                 {"p0_1_dn", lo},
-                                 {"exposure", exposure},
-                                 {"line_sigma_px", std::isfinite(sigma) ? nlohmann::json(sigma) : nlohmann::json(nullptr)},
-                                 {"laplacian_variance", lapVar},
-                                 {"estimates", q.estimates},
-                                 {"frames", q.frames}};
+    r.result[polarityName(p)] = {
+        {"contrast_percent", contrast[p]},
+        {"i_max_dn", iMax},
+        {"i_min_dn", iMin},
+        {"saturated_fraction", sat},
+        {"levels_from", line ? "vertical line profile" : "histogram percentiles"},
+        {"p99_9_dn", hi},
+        {"p0_1_dn", lo},
+        {"exposure", exposure},
+        {"line_sigma_px", std::isfinite(sigma) ? nlohmann::json(sigma) : nlohmann::json(nullptr)},
+        {"laplacian_variance", lapVar},
+        {"estimates", q.estimates},
+        {"frames", q.frames}};
     r.summary.push_back(std::string(p == 0 ? "white on black" : "black on white") + ": contrast " +
                         fmt(contrast[p], 1) + " % (I_max " + fmt(iMax, 0) + ", I_min " + fmt(iMin, 0) + " DN), " +
                         fmt(sat * 100, 3) + " % saturated, exposure " + exposure +

@@ -65,11 +65,13 @@ std::vector<PreflightCheck> CoaxialCheck::preflight() {
   checks.push_back({"e-stop reset", !rig_.eStopEngaged(),
                     rig_.eStopEngaged() ? "the emergency stop is latched; reset it first" : "not engaged"});
   const bool hasStage = rig_.stage() != nullptr;
-  checks.push_back({"rotary camera mount", hasStage, hasStage ? rig_.stage()->describe() : "the rig has no stage drive"});
+  checks.push_back(
+      {"rotary camera mount", hasStage, hasStage ? rig_.stage()->describe() : "the rig has no stage drive"});
   if (hasStage)
     checks.push_back({"travel free", rig_.travel().thetaRad >= 2 * kPi,
                       "needs a full turn of the camera mount (allowed " + fmt(rig_.travel().thetaRad, 2) + " rad)"});
-  checks.push_back({"angles", options_.angles >= 3, options_.angles >= 3 ? std::to_string(options_.angles) + " angles" : "at least 3 angles"});
+  checks.push_back({"angles", options_.angles >= 3,
+                    options_.angles >= 3 ? std::to_string(options_.angles) + " angles" : "at least 3 angles"});
   PreflightCheck visible{"target visible", false, ""};
   if (!rig_.camera() || !rig_.targetSink()) {
     visible.message = !rig_.camera() ? "no camera" : "no target display";
@@ -129,7 +131,8 @@ Result<bool> CoaxialCheck::moveTick(double targetRad) {
   // Timeout grows with the distance (slew ≥ 0.3 rad/s of mount angle).
   if (moveTicks_ * rig_.controlPeriodS() > options_.moveTimeoutS + moveDistance_ / 0.3) {
     rig_.stop();
-    return Result<bool>::fail("move_timeout", "the camera mount did not settle at " + fmt(targetRad * 180 / kPi, 1) + "°");
+    return Result<bool>::fail("move_timeout",
+                              "the camera mount did not settle at " + fmt(targetRad * 180 / kPi, 1) + "°");
   }
   return false;
 }
@@ -160,8 +163,8 @@ Result<bool> CoaxialCheck::step() {
   estimator_.reset();
   auto e = estimator_.estimate(f->gray);
   if (!e)
-    return Result<bool>::fail("target_lost", "no estimate at camera angle " + fmt(360.0 * station_ / n, 1) + "°: " +
-                                                 e.error().message);
+    return Result<bool>::fail(
+        "target_lost", "no estimate at camera angle " + fmt(360.0 * station_ / n, 1) + "°: " + e.error().message);
   acc_ += Eigen::Vector2d(e->xPx, e->yPx);
   if (++frames_ >= options_.framesPerAngle) {
     points_.push_back(acc_ / frames_);
@@ -223,8 +226,8 @@ Result<CalibrationReport> CoaxialCheck::makeReport() const {
   r.summary.push_back("circle radius " + fmt(fit->radius, 2) + " px, residual " + fmt(fit->residualRms, 4) +
                       " px RMS over " + std::to_string(points_.size()) + " angles");
   CalibrationPlot plot{"Intersection traced by the rotating camera", "u (px)", "v (px)", {}, false};
-  PlotSeries meas{"intersection", {}, {}, true}, circ{"fitted circle", {}, {}, false}, axis{"rotation axis", {}, {}, true},
-      ppS{"principal point", {pp.x()}, {pp.y()}, true};
+  PlotSeries meas{"intersection", {}, {}, true}, circ{"fitted circle", {}, {}, false},
+      axis{"rotation axis", {}, {}, true}, ppS{"principal point", {pp.x()}, {pp.y()}, true};
   for (const auto& p : points_) {
     meas.x.push_back(p.x());
     meas.y.push_back(p.y());

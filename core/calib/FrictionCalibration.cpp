@@ -54,9 +54,9 @@ std::vector<PreflightCheck> FrictionCalibration::preflight() {
     checks.push_back({"drive ready", !r.fault, r.fault ? "the drive reports a fault" : "no fault"});
     const double budget = options_.repeats * 2 * 20.0;  // µm: a few counts per ramp, generously
     const bool travelOk = budget < std::min(rig_.travel().xUm, rig_.travel().yUm);
-    checks.push_back({"travel free", travelOk,
-                      "ramps move a few µm each; travel budget ±" + fmt(std::min(rig_.travel().xUm, rig_.travel().yUm), 0) +
-                          " µm"});
+    checks.push_back(
+        {"travel free", travelOk,
+         "ramps move a few µm each; travel budget ±" + fmt(std::min(rig_.travel().xUm, rig_.travel().yUm), 0) + " µm"});
   }
   bool axesOk = !options_.axes.empty();
   for (int a : options_.axes) axesOk = axesOk && (a == 0 || a == 1);
@@ -136,8 +136,9 @@ Result<bool> FrictionCalibration::step() {
       rampMotion_.clear();
       if (options_.detection == MotionDetection::Vision) {
         auto p = visionPosition(ramp.axis);
-        if (!p) return R::fail("vision_lost", "no estimate before ramp " + label(ramp.axis, ramp.direction) + ": " +
-                                                   p.error().message);
+        if (!p)
+          return R::fail("vision_lost",
+                         "no estimate before ramp " + label(ramp.axis, ramp.direction) + ": " + p.error().message);
         startVision_ = *p;
       }
     }
@@ -168,8 +169,8 @@ Result<bool> FrictionCalibration::step() {
       auto p = visionPosition(ramp.axis);
       if (!p) {
         rig_.stop();
-        return R::fail("vision_lost", "no estimate during ramp " + label(ramp.axis, ramp.direction) + ": " +
-                                          p.error().message);
+        return R::fail("vision_lost",
+                       "no estimate during ramp " + label(ramp.axis, ramp.direction) + ": " + p.error().message);
       }
       motion = *p - startVision_;
       moved = std::abs(motion) >= options_.visionThresholdUm;
@@ -242,19 +243,23 @@ CalibrationReport FrictionCalibration::makeReport() const {
       PlotSeries s{label(a, d), {}, t, true};
       for (std::size_t i = 0; i < t.size(); ++i) s.x.push_back(static_cast<double>(i + 1));
       plot.series.push_back(s);
-      r.summary.push_back(label(a, d) + ": " + fmt(m.mean, 4) + " ± " + fmt(m.sigma, 4) + " V (" +
-                          std::to_string(m.n) + " ramps)");
+      r.summary.push_back(label(a, d) + ": " + fmt(m.mean, 4) + " ± " + fmt(m.sigma, 4) + " V (" + std::to_string(m.n) +
+                          " ramps)");
     }
     if (measured && ms[0].n > 0 && ms[1].n > 0) {
       hyst[a == 0 ? "x" : "y"] = ms[0].mean - ms[1].mean;
-      r.summary.push_back(std::string(a == 0 ? "X" : "Y") + " hysteresis (+ minus −): " +
-                          fmt(ms[0].mean - ms[1].mean, 4) + " V");
+      r.summary.push_back(std::string(a == 0 ? "X" : "Y") +
+                          " hysteresis (+ minus −): " + fmt(ms[0].mean - ms[1].mean, 4) + " V");
     }
   }
   const MeanSigma overall = meanSigma(all);
-  r.result = {{"threshold_v", thr},  {"sigma_v", sig},           {"hysteresis_v", hyst},
-              {"proposed_threshold_v", overall.mean}, {"proposed_sigma_v", overall.sigma},
-              {"ramps", overall.n},  {"ramp_v_per_s", options_.rampVPerS},
+  r.result = {{"threshold_v", thr},
+              {"sigma_v", sig},
+              {"hysteresis_v", hyst},
+              {"proposed_threshold_v", overall.mean},
+              {"proposed_sigma_v", overall.sigma},
+              {"ramps", overall.n},
+              {"ramp_v_per_s", options_.rampVPerS},
               {"detection", options_.detection == MotionDetection::Encoder ? "encoder" : "vision"}};
   r.summary.push_back("proposed threshold " + fmt(overall.mean, 4) + " V (mean of all ramps; dissertation: 1.25 V)");
   r.plots.push_back(plot);

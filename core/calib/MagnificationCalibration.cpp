@@ -39,8 +39,8 @@ std::vector<PreflightCheck> MagnificationCalibration::preflight() {
   checks.push_back({"e-stop reset", !rig_.eStopEngaged(),
                     rig_.eStopEngaged() ? "the emergency stop is latched; reset it first" : "not engaged"});
   checks.push_back({"travel free", true, "no stage motion in this calibration"});
-  const bool crosshair = rig_.setup().target.pattern == TargetPattern::Crosshair &&
-                         rig_.setup().target.referenceElements.size() == 4;
+  const bool crosshair =
+      rig_.setup().target.pattern == TargetPattern::Crosshair && rig_.setup().target.referenceElements.size() == 4;
   checks.push_back({"cross-hairs with 4 reference dots", crosshair,
                     crosshair ? "profile target is the cross-hairs with its dots"
                               : "the profile's target must be the cross-hairs with 4 reference elements"});
@@ -113,9 +113,10 @@ Result<bool> MagnificationCalibration::step() {
     if (!e || !e->dotsMeasured) {
       ++failed_;
       if (failed_ > options_.maxFailedFraction * totalFrames + 0.5)
-        return Result<bool>::fail("too_many_failed_frames",
-                                  std::to_string(failed_) + " of " + std::to_string(frameIndex_) +
-                                      " frames gave no estimate with dots" + (e ? "" : " (last: " + e.error().message + ")"));
+        return Result<bool>::fail("too_many_failed_frames", std::to_string(failed_) + " of " +
+                                                                std::to_string(frameIndex_) +
+                                                                " frames gave no estimate with dots" +
+                                                                (e ? "" : " (last: " + e.error().message + ")"));
     } else {
       samples_.push_back({e->invMagnification, e->lcdPitchVUm, e->xPx, e->yPx, e->quality.dotResidualPx});
     }
@@ -133,8 +134,9 @@ Result<bool> MagnificationCalibration::step() {
   StepPoint& sp = steps_[stepIndex_];
   rig_.tick();
   auto e = measure();
-  if (!e) return Result<bool>::fail("cross_check_failed", "no estimate at cross-check step " +
-                                                              std::to_string(stepIndex_ + 1) + ": " + e.error().message);
+  if (!e)
+    return Result<bool>::fail("cross_check_failed", "no estimate at cross-check step " +
+                                                        std::to_string(stepIndex_ + 1) + ": " + e.error().message);
   sp.u.push_back(e->xPx);
   sp.v.push_back(e->yPx);
   if (static_cast<int>(sp.u.size()) >= options_.framesPerStep) {
@@ -190,10 +192,10 @@ CalibrationReport MagnificationCalibration::makeReport() const {
   const MeanSigma dr = meanSigma(dotRes);
   CalibrationReport r;
   r.kind = kind();
-  r.result = {{"inv_magnification", m.mean},      {"lcd_pitch_v_um", v.mean},
-              {"sigma_rel", m.sigma / m.mean},    {"frames", m.n},
+  r.result = {{"inv_magnification", m.mean},        {"lcd_pitch_v_um", v.mean},
+              {"sigma_rel", m.sigma / m.mean},      {"frames", m.n},
               {"inv_magnification_sigma", m.sigma}, {"lcd_pitch_v_sigma_um", v.sigma},
-              {"failed_frames", failed_},         {"nominal_inv_magnification", s.camera.invMagnification},
+              {"failed_frames", failed_},           {"nominal_inv_magnification", s.camera.invMagnification},
               {"lcd_pitch_h_um", s.lcd.pitchHUm}};
   r.summary.push_back("M⁻¹ = " + fmt(m.mean, 5) + " ± " + fmt(m.sigma, 5) + " (σ, " + std::to_string(m.n) +
                       " frames; profile had " + fmt(s.camera.invMagnification, 4) + ")");
@@ -249,8 +251,11 @@ CalibrationReport MagnificationCalibration::makeReport() const {
     r.summary.push_back("cross-check (stepped target, affine fit): M⁻¹ from X steps = " + fmt(invMx, 5) + " (" +
                         fmt((invMx / m.mean - 1.0) * 100, 3) + " % vs dots), from Y steps = " + fmt(invMy, 5) +
                         "; residual " + fmt(rms, 4) + " px RMS");
-    CalibrationPlot steps{"Stepped target: measured vs commanded", "commanded displacement (µm)",
-                          "measured displacement (µm, via M⁻¹ from dots)", {}, false};
+    CalibrationPlot steps{"Stepped target: measured vs commanded",
+                          "commanded displacement (µm)",
+                          "measured displacement (µm, via M⁻¹ from dots)",
+                          {},
+                          false};
     PlotSeries sx{"X steps", {}, {}, true}, sy{"Y steps", {}, {}, true}, ideal{"1:1", {}, {}, false};
     const double umPerPx = s.camera.pixelUm * m.mean;
     double lo = 0, hi = 0;

@@ -54,8 +54,7 @@ class SimulatedRig::Sink final : public TargetSink {
 /// Synthetic camera looking at the LCD on the simulated stage through the rotary mount.
 class SimulatedRig::Camera final : public mtp::Camera {
  public:
-  Camera(const Setup& setup, const SimulationTruth& truth, const Stage& stage, Sink& sink,
-         double invM, double pitchV)
+  Camera(const Setup& setup, const SimulationTruth& truth, const Stage& stage, Sink& sink, double invM, double pitchV)
       : setup_(setup), truth_(truth), stage_(stage), sink_(sink) {
     cam_ = setup.camera;
     cam_.invMagnification = invM;

@@ -60,7 +60,8 @@ double SysidCalibration::predictedExcursionUm(const ArxParams& model, const std:
   return m * outputPerRad;
 }
 
-SysidCalibration::SysidCalibration(CalibrationRig& rig, SysidOptions options) : rig_(rig), options_(std::move(options)) {}
+SysidCalibration::SysidCalibration(CalibrationRig& rig, SysidOptions options)
+    : rig_(rig), options_(std::move(options)) {}
 
 double SysidCalibration::angleRad() const { return rig_.read().encoder[options_.axis] / kLcamUmPerRad; }
 
@@ -71,7 +72,8 @@ std::vector<PreflightCheck> SysidCalibration::preflight() {
   const bool hasStage = rig_.stage() != nullptr;
   checks.push_back({"stage drive", hasStage, hasStage ? rig_.stage()->describe() : "the rig has no stage drive"});
   const bool axisOk = options_.axis == 0 || options_.axis == 1;
-  checks.push_back({"axis", axisOk, axisOk ? std::string("identifying ") + axisName(options_.axis) : "axis must be 0 or 1"});
+  checks.push_back(
+      {"axis", axisOk, axisOk ? std::string("identifying ") + axisName(options_.axis) : "axis must be 0 or 1"});
   if (!hasStage || !axisOk) return checks;
   checks.push_back({"drive ready", !rig_.read().fault, rig_.read().fault ? "the drive reports a fault" : "no fault"});
   // Amplitude within the drive saturation and the travel (predicted with the current model).
@@ -173,7 +175,8 @@ double SysidCalibration::progress() const {
   const double total = static_cast<double>(chirpU_.size() + validU_.size());
   if (stage_ == 3) return 1;
   if (total <= 0) return 0;
-  const double doneN = stage_ == 0 ? static_cast<double>(index_) : static_cast<double>(chirpU_.size() + (stage_ == 2 ? index_ : 0));
+  const double doneN =
+      stage_ == 0 ? static_cast<double>(index_) : static_cast<double>(chirpU_.size() + (stage_ == 2 ? index_ : 0));
   return doneN / total;
 }
 
@@ -181,10 +184,14 @@ std::string SysidCalibration::phase() const {
   if (!started_) return "to do";
   const double dt = rig_.controlPeriodS();
   switch (stage_) {
-    case 0: return "chirp " + fmt(index_ * dt, 1) + " / " + fmt(chirpU_.size() * dt, 1) + " s";
-    case 1: return "rest";
-    case 2: return "validation record " + fmt(index_ * dt, 1) + " / " + fmt(validU_.size() * dt, 1) + " s";
-    default: return "done";
+    case 0:
+      return "chirp " + fmt(index_ * dt, 1) + " / " + fmt(chirpU_.size() * dt, 1) + " s";
+    case 1:
+      return "rest";
+    case 2:
+      return "validation record " + fmt(index_ * dt, 1) + " / " + fmt(validU_.size() * dt, 1) + " s";
+    default:
+      return "done";
   }
 }
 

@@ -29,8 +29,16 @@ CommandSplit CommandSplitter::split(const Eigen::Vector2d& commandStageUm) const
   s.targetUm = {s.stripeSteps * stepX_, s.rowSteps * stepY_};
   s.fineUm = s.commandLcdUm - s.targetUm;
   // Rounding: keep −step < fine ≤ 0 exactly.
-  if (s.fineUm.x() <= -stepX_) { --s.stripeSteps; s.targetUm.x() -= stepX_; s.fineUm.x() += stepX_; }
-  if (s.fineUm.y() <= -stepY_) { --s.rowSteps; s.targetUm.y() -= stepY_; s.fineUm.y() += stepY_; }
+  if (s.fineUm.x() <= -stepX_) {
+    --s.stripeSteps;
+    s.targetUm.x() -= stepX_;
+    s.fineUm.x() += stepX_;
+  }
+  if (s.fineUm.y() <= -stepY_) {
+    --s.rowSteps;
+    s.targetUm.y() -= stepY_;
+    s.fineUm.y() += stepY_;
+  }
   return s;
 }
 

@@ -17,8 +17,8 @@ void appendMove(PathPlan& plan, double x, double y, double theta, double speed, 
   const int n = std::max(1, static_cast<int>(std::ceil(dur / dt)));
   for (int i = 1; i <= n; ++i) {
     const double w = static_cast<double>(i) / n;
-    plan.points.push_back({a.tS + w * dur, a.xUm + w * (x - a.xUm), a.yUm + w * (y - a.yUm),
-                           a.thetaRad + w * (theta - a.thetaRad)});
+    plan.points.push_back(
+        {a.tS + w * dur, a.xUm + w * (x - a.xUm), a.yUm + w * (y - a.yUm), a.thetaRad + w * (theta - a.thetaRad)});
   }
 }
 

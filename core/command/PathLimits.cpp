@@ -18,8 +18,10 @@ Status checkPathLimits(const PathPlan& plan, const PathLimits& lim) {
     const PathPoint& p = plan.points[i];
     if (!std::isfinite(p.xUm) || !std::isfinite(p.yUm) || !std::isfinite(p.tS) || !std::isfinite(p.thetaRad))
       return Error{"path_limits", "path point " + std::to_string(i) + " is not finite"};
-    if (std::abs(p.xUm - p0.xUm) > lim.travelXUm) return fail(i, p.tS, "X travel (µm)", std::abs(p.xUm - p0.xUm), lim.travelXUm);
-    if (std::abs(p.yUm - p0.yUm) > lim.travelYUm) return fail(i, p.tS, "Y travel (µm)", std::abs(p.yUm - p0.yUm), lim.travelYUm);
+    if (std::abs(p.xUm - p0.xUm) > lim.travelXUm)
+      return fail(i, p.tS, "X travel (µm)", std::abs(p.xUm - p0.xUm), lim.travelXUm);
+    if (std::abs(p.yUm - p0.yUm) > lim.travelYUm)
+      return fail(i, p.tS, "Y travel (µm)", std::abs(p.yUm - p0.yUm), lim.travelYUm);
     if (i == 0) continue;
     const PathPoint& q = plan.points[i - 1];
     const double dt = p.tS - q.tS;
@@ -30,8 +32,10 @@ Status checkPathLimits(const PathPlan& plan, const PathLimits& lim) {
     if (i >= 2) {
       const double tau = 0.5 * (dt + prevDt);
       const double ax = (vx - prevVx) / tau, ay = (vy - prevVy) / tau;
-      if (std::abs(ax) > lim.maxAccelUmS2) return fail(i, p.tS, "X acceleration (µm/s²)", std::abs(ax), lim.maxAccelUmS2);
-      if (std::abs(ay) > lim.maxAccelUmS2) return fail(i, p.tS, "Y acceleration (µm/s²)", std::abs(ay), lim.maxAccelUmS2);
+      if (std::abs(ax) > lim.maxAccelUmS2)
+        return fail(i, p.tS, "X acceleration (µm/s²)", std::abs(ax), lim.maxAccelUmS2);
+      if (std::abs(ay) > lim.maxAccelUmS2)
+        return fail(i, p.tS, "Y acceleration (µm/s²)", std::abs(ay), lim.maxAccelUmS2);
     }
     prevVx = vx;
     prevVy = vy;

@@ -61,14 +61,14 @@ Result<PathPlan> parsePathCsv(const std::string& text, const std::string& name) 
     if (!sawData && !parseNumber(cols[0], first)) continue;  // header line
     sawData = true;
     if (cols.size() < 3 || cols.size() > 4)
-      return lineError("path_csv", name, lineNo, "expected 3 or 4 columns (t_s, x_um, y_um[, theta_rad]), got " +
-                                                     std::to_string(cols.size()));
+      return lineError("path_csv", name, lineNo,
+                       "expected 3 or 4 columns (t_s, x_um, y_um[, theta_rad]), got " + std::to_string(cols.size()));
     double v[4] = {0, 0, 0, 0};
     static const char* kNames[] = {"t_s", "x_um", "y_um", "theta_rad"};
     for (std::size_t i = 0; i < cols.size(); ++i)
       if (!parseNumber(cols[i], v[i]))
-        return lineError("path_csv", name, lineNo, std::string("column ") + kNames[i] + " is not a number: '" +
-                                                       trim(cols[i]) + "'");
+        return lineError("path_csv", name, lineNo,
+                         std::string("column ") + kNames[i] + " is not a number: '" + trim(cols[i]) + "'");
     if (!plan.points.empty() && v[0] <= plan.points.back().tS)
       return lineError("path_csv", name, lineNo, "t_s must increase strictly");
     plan.points.push_back({v[0], v[1], v[2], v[3]});
@@ -80,8 +80,8 @@ Result<PathPlan> parsePathCsv(const std::string& text, const std::string& name) 
 Result<PathPlan> parseGcode(const std::string& text, const std::string& name, double rapidUmS, double sampleDtS) {
   PathPlan plan{name, {PathPoint{}}};
   bool metric = true, absolute = true;
-  int motion = -1;           // modal 0..3
-  double feedUmS = 0;        // from F
+  int motion = -1;     // modal 0..3
+  double feedUmS = 0;  // from F
   std::istringstream in(text);
   std::string raw;
   int lineNo = 0;
@@ -99,8 +99,14 @@ Result<PathPlan> parseGcode(const std::string& text, const std::string& name, do
     int paren = 0;
     for (char ch : raw) {  // strip ( ... ) and ; comments
       if (ch == ';') break;
-      if (ch == '(') { ++paren; continue; }
-      if (ch == ')') { paren = std::max(0, paren - 1); continue; }
+      if (ch == '(') {
+        ++paren;
+        continue;
+      }
+      if (ch == ')') {
+        paren = std::max(0, paren - 1);
+        continue;
+      }
       if (paren == 0) line += static_cast<char>(std::toupper(static_cast<unsigned char>(ch)));
     }
     // Words: letter + number.
@@ -108,7 +114,10 @@ Result<PathPlan> parseGcode(const std::string& text, const std::string& name, do
     std::vector<int> gcodes;
     std::size_t i = 0;
     while (i < line.size()) {
-      if (std::isspace(static_cast<unsigned char>(line[i]))) { ++i; continue; }
+      if (std::isspace(static_cast<unsigned char>(line[i]))) {
+        ++i;
+        continue;
+      }
       const char letter = line[i];
       if (!std::isalpha(static_cast<unsigned char>(letter)))
         return lineError("gcode", name, lineNo, "unexpected character " + quoted(letter));
@@ -120,22 +129,40 @@ Result<PathPlan> parseGcode(const std::string& text, const std::string& name, do
       std::string num = line.substr(i + 1, j - i - 1);
       num.erase(std::remove(num.begin(), num.end(), ' '), num.end());
       if (!parseNumber(num, v)) return lineError("gcode", name, lineNo, "bad number after " + quoted(letter));
-      if (letter == 'G') gcodes.push_back(static_cast<int>(std::lround(v * 10)));
-      else if (letter == 'N') {}
-      else if (std::string("XYIJFPR").find(letter) != std::string::npos) words[letter] = v;
-      else if (letter == 'M') {}
-      else return lineError("gcode", name, lineNo, "unsupported word " + quoted(letter));
+      if (letter == 'G')
+        gcodes.push_back(static_cast<int>(std::lround(v * 10)));
+      else if (letter == 'N') {
+      } else if (std::string("XYIJFPR").find(letter) != std::string::npos)
+        words[letter] = v;
+      else if (letter == 'M') {
+      } else
+        return lineError("gcode", name, lineNo, "unsupported word " + quoted(letter));
       i = j;
     }
     bool dwell = false;
     for (int g : gcodes) {
       switch (g) {
-        case 0: case 10: case 20: case 30: motion = g / 10; break;
-        case 40: dwell = true; break;
-        case 200: metric = false; break;
-        case 210: metric = true; break;
-        case 900: absolute = true; break;
-        case 910: absolute = false; break;
+        case 0:
+        case 10:
+        case 20:
+        case 30:
+          motion = g / 10;
+          break;
+        case 40:
+          dwell = true;
+          break;
+        case 200:
+          metric = false;
+          break;
+        case 210:
+          metric = true;
+          break;
+        case 900:
+          absolute = true;
+          break;
+        case 910:
+          absolute = false;
+          break;
         default: {
           std::ostringstream os;
           os << "unsupported G code G" << g / 10;
@@ -177,12 +204,16 @@ Result<PathPlan> parseGcode(const std::string& text, const std::string& name, do
     const double cx = a.xUm + words['I'] * unitUm, cy = a.yUm + words['J'] * unitUm;
     const double r0 = std::hypot(a.xUm - cx, a.yUm - cy), r1 = std::hypot(x - cx, y - cy);
     if (r0 <= 0 || std::abs(r0 - r1) > std::max(1.0, 1e-3 * r0))
-      return lineError("gcode", name, lineNo, "arc end point is not on the circle (radius " +
-                                                  std::to_string(r0) + " vs " + std::to_string(r1) + " µm)");
+      return lineError(
+          "gcode", name, lineNo,
+          "arc end point is not on the circle (radius " + std::to_string(r0) + " vs " + std::to_string(r1) + " µm)");
     const double a0 = std::atan2(a.yUm - cy, a.xUm - cx);
     double sweep = std::atan2(y - cy, x - cx) - a0;
-    if (motion == 2) { while (sweep >= 0) sweep -= 2 * std::numbers::pi; }
-    else { while (sweep <= 0) sweep += 2 * std::numbers::pi; }
+    if (motion == 2) {
+      while (sweep >= 0) sweep -= 2 * std::numbers::pi;
+    } else {
+      while (sweep <= 0) sweep += 2 * std::numbers::pi;
+    }
     const double dur = std::max(std::abs(sweep) * r0 / feedUmS, sampleDtS);
     const int n = std::max(4, static_cast<int>(std::ceil(dur / sampleDtS)));
     for (int k = 1; k <= n; ++k) {
@@ -207,7 +238,8 @@ Result<PathPlan> loadPathFile(const std::filesystem::path& file) {
   std::transform(ext.begin(), ext.end(), ext.begin(), [](unsigned char c) { return std::tolower(c); });
   const std::string name = file.filename().string();
   if (ext == ".csv" || ext == ".txt") return parsePathCsv(ss.str(), name);
-  if (ext == ".nc" || ext == ".gcode" || ext == ".ngc" || ext == ".tap" || ext == ".gc") return parseGcode(ss.str(), name);
+  if (ext == ".nc" || ext == ".gcode" || ext == ".ngc" || ext == ".tap" || ext == ".gc")
+    return parseGcode(ss.str(), name);
   return Error{"path_file", "unknown path file type '" + ext + "' (use .csv or .nc/.gcode/.ngc/.tap)"};
 }
 

@@ -12,8 +12,8 @@ PathPoint PathPlan::sample(double tS) const {
   if (points.empty()) return PathPoint{tS, 0, 0, 0};
   if (tS <= points.front().tS) return PathPoint{tS, points.front().xUm, points.front().yUm, points.front().thetaRad};
   if (tS >= points.back().tS) return PathPoint{tS, points.back().xUm, points.back().yUm, points.back().thetaRad};
-  const auto it = std::upper_bound(points.begin(), points.end(), tS,
-                                   [](double t, const PathPoint& p) { return t < p.tS; });
+  const auto it =
+      std::upper_bound(points.begin(), points.end(), tS, [](double t, const PathPoint& p) { return t < p.tS; });
   const PathPoint& b = *it;
   const PathPoint& a = *(it - 1);
   const double span = b.tS - a.tS;

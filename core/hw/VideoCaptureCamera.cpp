@@ -3,9 +3,9 @@
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
-#include <vector>
 #include <opencv2/imgproc.hpp>
 #include <opencv2/videoio.hpp>
+#include <vector>
 
 namespace mtp {
 
@@ -45,12 +45,15 @@ Result<std::unique_ptr<VideoCaptureCamera>> VideoCaptureCamera::open(const std::
 Result<CameraFrame> VideoCaptureCamera::capture(std::int64_t /*exposureMidNs*/) {
   cv::Mat frame;
   if (!cap_->read(frame) || frame.empty()) return Error{"camera_end", "no more frames from '" + source_ + "'"};
-  const auto now = std::chrono::duration_cast<std::chrono::nanoseconds>(
-                       std::chrono::steady_clock::now().time_since_epoch()).count();
+  const auto now =
+      std::chrono::duration_cast<std::chrono::nanoseconds>(std::chrono::steady_clock::now().time_since_epoch()).count();
   CameraFrame f;
-  if (frame.channels() == 3) cv::cvtColor(frame, f.gray, cv::COLOR_BGR2GRAY);
-  else if (frame.channels() == 4) cv::cvtColor(frame, f.gray, cv::COLOR_BGRA2GRAY);
-  else f.gray = frame;
+  if (frame.channels() == 3)
+    cv::cvtColor(frame, f.gray, cv::COLOR_BGR2GRAY);
+  else if (frame.channels() == 4)
+    cv::cvtColor(frame, f.gray, cv::COLOR_BGRA2GRAY);
+  else
+    f.gray = frame;
   if (f.gray.depth() != CV_8U) f.gray.convertTo(f.gray, CV_8U);
   f.exposureMidNs = now - static_cast<std::int64_t>(exposureS_ * 0.5e9);
   f.index = index_++;

@@ -38,9 +38,7 @@ double JsonFields::number(const std::string& key) const {
   return v;
 }
 
-double JsonFields::number(const std::string& key, double fallback) const {
-  return has(key) ? number(key) : fallback;
-}
+double JsonFields::number(const std::string& key, double fallback) const { return has(key) ? number(key) : fallback; }
 
 double JsonFields::positive(const std::string& key) const {
   const double v = number(key);

@@ -63,8 +63,7 @@ const nlohmann::json& section(const nlohmann::json& doc) {
 }
 
 void ensureSection(nlohmann::json& doc) {
-  if (!doc.contains("calibrations") || !doc["calibrations"].is_object())
-    doc["calibrations"] = nlohmann::json::object();
+  if (!doc.contains("calibrations") || !doc["calibrations"].is_object()) doc["calibrations"] = nlohmann::json::object();
   auto& c = doc["calibrations"];
   if (!c.contains("active") || !c["active"].is_object()) c["active"] = nlohmann::json::object();
   if (!c.contains("history") || !c["history"].is_array()) c["history"] = nlohmann::json::array();
@@ -73,9 +72,15 @@ void ensureSection(nlohmann::json& doc) {
 }  // namespace
 
 nlohmann::json toJson(const CalibrationRecord& r) {
-  return {{"id", r.id},           {"kind", r.kind},         {"date_utc", r.dateUtc},
-          {"values", r.values},   {"previous", r.previous}, {"figures", r.figures},
-          {"replaces", r.replaces}, {"source", r.source},   {"simulated", r.simulated},
+  return {{"id", r.id},
+          {"kind", r.kind},
+          {"date_utc", r.dateUtc},
+          {"values", r.values},
+          {"previous", r.previous},
+          {"figures", r.figures},
+          {"replaces", r.replaces},
+          {"source", r.source},
+          {"simulated", r.simulated},
           {"status", r.status}};
 }
 
@@ -145,7 +150,8 @@ Result<CalibrationRecord> activeCalibration(const nlohmann::json& doc, const std
   const auto active = activeCalibrations(doc);
   const auto it = active.find(kind);
   if (it == active.end())
-    return Result<CalibrationRecord>::fail("no_active_calibration", "the profile has no active " + kind + " calibration");
+    return Result<CalibrationRecord>::fail("no_active_calibration",
+                                           "the profile has no active " + kind + " calibration");
   for (const auto& r : calibrationHistory(doc))
     if (r.id == it->second) return r;
   return Result<CalibrationRecord>::fail("unknown_calibration_id", "calibrations.active." + kind + " names '" +
@@ -234,7 +240,8 @@ Result<CalibrationRecord> restorePreviousCalibration(nlohmann::json& doc, const 
   CalibrationRecord rec = *current;
   nlohmann::json trial = doc;
   for (const auto& [key, v] : rec.previous.items())
-    if (!setValue(trial, key, v)) return R::fail("bad_record", "cannot restore '" + key + "': a parent is not an object");
+    if (!setValue(trial, key, v))
+      return R::fail("bad_record", "cannot restore '" + key + "': a parent is not an object");
   ensureSection(trial);
   auto& jh = trial["calibrations"]["history"];
   for (auto& h : jh) {

@@ -44,7 +44,8 @@ void saveProfile(const std::filesystem::path& file, const nlohmann::json& doc) {
   const std::filesystem::path tmp = dir / tmpName.insert(0, 1, '.');
   {
     std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
-    if (!out) throw ConfigError("", "cannot write profile '" + file.string() + "' (cannot create " + tmp.string() + ")");
+    if (!out)
+      throw ConfigError("", "cannot write profile '" + file.string() + "' (cannot create " + tmp.string() + ")");
     out << text;
     out.flush();
     if (!out) {

@@ -16,13 +16,15 @@ HardwareConfig hardwareConfig(const nlohmann::json& doc) {
     const auto& c = hw.at("camera");
     if (c.is_number_unsigned() || c.is_number_integer()) {
       const long long i = c.get<long long>();
-      if (i < 0 || i > 9999) throw ConfigError("hardware.camera", "device index " + c.dump() + " is out of range 0..9999");
+      if (i < 0 || i > 9999)
+        throw ConfigError("hardware.camera", "device index " + c.dump() + " is out of range 0..9999");
       h.camera = std::to_string(i);
     } else if (c.is_string()) {
       h.camera = c.get<std::string>();
       if (h.camera.find_first_not_of(" \t") == std::string::npos)
-        throw ConfigError("hardware.camera", "empty camera source (give a device index, a URL, a video file or a "
-                                             "folder of frames; omit the key for the simulated camera)");
+        throw ConfigError("hardware.camera",
+                          "empty camera source (give a device index, a URL, a video file or a "
+                          "folder of frames; omit the key for the simulated camera)");
       if (std::any_of(h.camera.begin(), h.camera.end(), [](unsigned char ch) { return ch < 0x20; }))
         throw ConfigError("hardware.camera", "camera source contains control characters");
     } else {
@@ -32,7 +34,8 @@ HardwareConfig hardwareConfig(const nlohmann::json& doc) {
   }
   if (hw.contains("camera_exposure_s") && !hw.at("camera_exposure_s").is_null()) {
     const auto& e = hw.at("camera_exposure_s");
-    if (!e.is_number()) throw ConfigError("hardware.camera_exposure_s", std::string("expected seconds, found ") + e.type_name());
+    if (!e.is_number())
+      throw ConfigError("hardware.camera_exposure_s", std::string("expected seconds, found ") + e.type_name());
     const double v = e.get<double>();
     if (!std::isfinite(v) || v < 0 || v > 10)
       throw ConfigError("hardware.camera_exposure_s", "exposure " + e.dump() + " s is outside [0, 10] s");

@@ -20,12 +20,18 @@ std::string csvText(const std::string& s) {
 }  // namespace
 
 bool parseRunCsvTable(const std::string& name, RunCsvTable& out) {
-  if (name == "auto") out = RunCsvTable::Auto;
-  else if (name == "ticks") out = RunCsvTable::Ticks;
-  else if (name == "frames") out = RunCsvTable::Frames;
-  else if (name == "targets") out = RunCsvTable::Targets;
-  else if (name == "events") out = RunCsvTable::Events;
-  else return false;
+  if (name == "auto")
+    out = RunCsvTable::Auto;
+  else if (name == "ticks")
+    out = RunCsvTable::Ticks;
+  else if (name == "frames")
+    out = RunCsvTable::Frames;
+  else if (name == "targets")
+    out = RunCsvTable::Targets;
+  else if (name == "events")
+    out = RunCsvTable::Events;
+  else
+    return false;
   return true;
 }
 

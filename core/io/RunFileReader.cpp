@@ -46,8 +46,8 @@ struct RunFileReader::Impl {
     if (db) sqlite3_close(db);
   }
   Error damaged(const std::string& what) const {
-    return Error{"run_file_damaged", "run file '" + path.string() + "' is damaged (" + what + ": " +
-                                         (db ? sqlite3_errmsg(db) : "") + ")"};
+    return Error{"run_file_damaged",
+                 "run file '" + path.string() + "' is damaged (" + what + ": " + (db ? sqlite3_errmsg(db) : "") + ")"};
   }
   /// Runs `sql`, calling row(stmt) per row. False on an SQLite error.
   template <typename F>
@@ -85,7 +85,8 @@ Result<RunFileReader> RunFileReader::open(const std::filesystem::path& path) {
   if (!impl->query("PRAGMA application_id", [&](sqlite3_stmt* s) { appId = sqlite3_column_int64(s, 0); })) {
     const int code = sqlite3_errcode(impl->db);
     if (code == SQLITE_NOTADB || code == SQLITE_CORRUPT) {
-      return R::fail("run_file_not_sqlite", name + " is not an MTP run file (not an SQLite database, or its header is damaged)");
+      return R::fail("run_file_not_sqlite",
+                     name + " is not an MTP run file (not an SQLite database, or its header is damaged)");
     }
     return R::fail("run_file_not_sqlite", "cannot read run file " + name + ": " + sqlite3_errmsg(impl->db));
   }
@@ -150,9 +151,9 @@ Result<RunFileReader> RunFileReader::open(const std::filesystem::path& path) {
   sum.path_name = p.path_name;
   sum.start_utc = p.start_utc;
   const std::array<std::pair<const char*, std::int64_t*>, 4> counts{{{"SELECT count(*) FROM ticks", &sum.samples},
-                                                                      {"SELECT count(*) FROM frames", &sum.frames},
-                                                                      {"SELECT count(*) FROM targets", &sum.targets},
-                                                                      {"SELECT count(*) FROM events", &sum.events}}};
+                                                                     {"SELECT count(*) FROM frames", &sum.frames},
+                                                                     {"SELECT count(*) FROM targets", &sum.targets},
+                                                                     {"SELECT count(*) FROM events", &sum.events}}};
   for (const auto& c : counts) {
     std::int64_t* out = c.second;
     if (!impl->query(c.first, [out](sqlite3_stmt* s) { *out = sqlite3_column_int64(s, 0); })) {
@@ -169,23 +170,22 @@ Result<std::vector<TickRecord>> RunFileReader::ticks() const {
   std::vector<TickRecord> out;
   out.reserve(static_cast<std::size_t>(impl_->summary.samples));
   const std::string sql = std::string("SELECT ") + runfile::kTickColumns + " FROM ticks ORDER BY seq";
-  const bool ok = impl_->query(sql.c_str(),
-      [&](sqlite3_stmt* s) {
-        TickRecord t;
-        t.t_s = columnReal(s, 0);
-        for (int a = 0; a < 2; ++a) {
-          AxisTick& x = t.axis(a);
-          int o = 1 + a * runfile::kTickAxisColumns;
-          for (double* v : {&x.desired_um, &x.reference_um, &x.model_um, &x.measured_um, &x.correction_um,
-                            &x.feedback_um, &x.voltage_v, &x.encoder_um, &x.true_um}) {
-            *v = columnReal(s, o++);
-          }
-        }
-        t.theta_measured_rad = columnReal(s, 19);
-        t.theta_true_rad = columnReal(s, 20);
-        t.quality = columnReal(s, 21);
-        out.push_back(t);
-      });
+  const bool ok = impl_->query(sql.c_str(), [&](sqlite3_stmt* s) {
+    TickRecord t;
+    t.t_s = columnReal(s, 0);
+    for (int a = 0; a < 2; ++a) {
+      AxisTick& x = t.axis(a);
+      int o = 1 + a * runfile::kTickAxisColumns;
+      for (double* v : {&x.desired_um, &x.reference_um, &x.model_um, &x.measured_um, &x.correction_um, &x.feedback_um,
+                        &x.voltage_v, &x.encoder_um, &x.true_um}) {
+        *v = columnReal(s, o++);
+      }
+    }
+    t.theta_measured_rad = columnReal(s, 19);
+    t.theta_true_rad = columnReal(s, 20);
+    t.quality = columnReal(s, 21);
+    out.push_back(t);
+  });
   if (!ok) return impl_->damaged("ticks unreadable");
   return out;
 }

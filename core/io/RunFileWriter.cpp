@@ -74,7 +74,7 @@ struct Batch {
 };
 
 const std::string kInsertTick = std::string("INSERT INTO ticks(") + runfile::kTickColumns +
-                               ") VALUES (?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?)";
+                                ") VALUES (?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?)";
 constexpr const char* kInsertFrame =
     "INSERT INTO frames(t_s, ready_t_s, ok, x_px, y_px, theta_rad, x_um, y_um, quality, residual_px,"
     " iterations, error) VALUES (?,?,?,?,?,?,?,?,?,?,?,?)";
@@ -93,14 +93,14 @@ struct RunFileWriter::Impl {
   Statement insTick, insFrame, insTarget, insEvent;
 
   std::mutex m;
-  std::condition_variable wake;     // writer thread: records pending / flush / stop
-  std::condition_variable written;  // flush(): a batch was committed
-  Batch pending;                    // guarded by m
-  std::uint64_t flushRequested = 0; // guarded by m
-  std::uint64_t flushDone = 0;      // guarded by m
-  bool stopping = false;            // guarded by m
-  bool closed = false;              // guarded by m (after finish: appends ignored)
-  Status firstError = Ok{};         // guarded by m
+  std::condition_variable wake;      // writer thread: records pending / flush / stop
+  std::condition_variable written;   // flush(): a batch was committed
+  Batch pending;                     // guarded by m
+  std::uint64_t flushRequested = 0;  // guarded by m
+  std::uint64_t flushDone = 0;       // guarded by m
+  bool stopping = false;             // guarded by m
+  bool closed = false;               // guarded by m (after finish: appends ignored)
+  Status firstError = Ok{};          // guarded by m
   std::optional<Status> finishResult;
   std::optional<nlohmann::json> finalParameters;  // owner thread
   std::thread thread;
@@ -241,8 +241,7 @@ struct RunFileWriter::Impl {
 
 RunFileWriter::RunFileWriter(std::unique_ptr<Impl> impl) : impl_(std::move(impl)) {}
 
-Result<std::unique_ptr<RunFileWriter>> RunFileWriter::open(const std::filesystem::path& path,
-                                                           RunProvenance provenance,
+Result<std::unique_ptr<RunFileWriter>> RunFileWriter::open(const std::filesystem::path& path, RunProvenance provenance,
                                                            RunFileWriterOptions options) {
   using R = Result<std::unique_ptr<RunFileWriter>>;
   std::error_code ec;
@@ -286,8 +285,8 @@ Result<std::unique_ptr<RunFileWriter>> RunFileWriter::open(const std::filesystem
     const std::string params = p.parameters.dump();
     sqlite3_stmt* s = ins.get();
     int i = 1;
-    for (const std::string* v : {&p.uuid, &p.kind, &p.protocol, &p.path_name, &p.program_version, &p.git_hash,
-                                 &p.host}) {
+    for (const std::string* v :
+         {&p.uuid, &p.kind, &p.protocol, &p.path_name, &p.program_version, &p.git_hash, &p.host}) {
       sqlite3_bind_text(s, i++, v->c_str(), static_cast<int>(v->size()), SQLITE_TRANSIENT);
     }
     sqlite3_bind_int64(s, i++, static_cast<std::int64_t>(getpid()));
@@ -297,7 +296,8 @@ Result<std::unique_ptr<RunFileWriter>> RunFileWriter::open(const std::filesystem
     }
     if (sqlite3_step(s) != SQLITE_DONE) return R::fail("run_file_open", impl->dbError("cannot write provenance"));
   }
-  if (!impl->exec("COMMIT", err)) return R::fail("run_file_open", "cannot create run file '" + path.string() + "': " + err);
+  if (!impl->exec("COMMIT", err))
+    return R::fail("run_file_open", "cannot create run file '" + path.string() + "': " + err);
   impl->insTick = Statement(impl->db, kInsertTick.c_str());
   impl->insFrame = Statement(impl->db, kInsertFrame);
   impl->insTarget = Statement(impl->db, kInsertTarget);

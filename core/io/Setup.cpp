@@ -22,13 +22,15 @@ OffsetCodeLayout readOffsetCode(const JsonFields& target, const LcdGeometry& lcd
                                       "x_word_bits", "y_word_bits", "step_um",    "intensity"};
   for (auto it = o.json().begin(); it != o.json().end(); ++it) {
     if (std::none_of(std::begin(kKeys), std::end(kKeys), [&](const char* k) { return it.key() == k; }))
-      throw ConfigError(o.keyPath(it.key()), "unknown offset-code key (known: enabled, x_start_dx, x_start_dy, "
-                                             "y_start_dx, y_start_dy, x_word_bits, y_word_bits, step_um, intensity)");
+      throw ConfigError(o.keyPath(it.key()),
+                        "unknown offset-code key (known: enabled, x_start_dx, x_start_dy, "
+                        "y_start_dx, y_start_dy, x_word_bits, y_word_bits, step_um, intensity)");
   }
   auto cell = [&](const char* key, int fallback) {
     if (!o.has(key)) return fallback;
     const int v = o.integer(key);
-    if (v < -64 || v > 64) throw ConfigError(o.keyPath(key), "expected a whole number of LCD pixels in [-64, 64], got " + std::to_string(v));
+    if (v < -64 || v > 64)
+      throw ConfigError(o.keyPath(key), "expected a whole number of LCD pixels in [-64, 64], got " + std::to_string(v));
     return v;
   };
   auto bits = [&](const char* key, int fallback) {
@@ -46,8 +48,9 @@ OffsetCodeLayout readOffsetCode(const JsonFields& target, const LcdGeometry& lcd
   c.yWordBits = bits("y_word_bits", c.yWordBits);
   c.stepUm = o.positive("step_um", c.stepUm);
   if (c.stepUm >= lcd.stripePitchUm() || c.stepUm >= lcd.pitchVUm)
-    throw ConfigError(o.keyPath("step_um"), "must be smaller than the stripe pitch (H/3) and the row pitch V, so "
-                                            "that at least one code exists per axis");
+    throw ConfigError(o.keyPath("step_um"),
+                      "must be smaller than the stripe pitch (H/3) and the row pitch V, so "
+                      "that at least one code exists per axis");
   if (o.has("intensity")) {
     const int v = o.integer("intensity");
     if (v < 0 || v > 255) throw ConfigError(o.keyPath("intensity"), "expected a level 0-255, got " + std::to_string(v));
@@ -85,11 +88,11 @@ Setup parseSetup(const nlohmann::json& doc) {
 
   const JsonFields target = root.object("target");
   s.target.pattern = target.choice("pattern", {"crosshair", "checker"}) == "crosshair" ? TargetPattern::Crosshair
-                                                                                        : TargetPattern::Checker;
-  s.target.polarity = target.choice("polarity", {"white_on_black", "black_on_white"}, "white_on_black") ==
-                              "white_on_black"
-                          ? TargetPolarity::WhiteOnBlack
-                          : TargetPolarity::BlackOnWhite;
+                                                                                       : TargetPattern::Checker;
+  s.target.polarity =
+      target.choice("polarity", {"white_on_black", "black_on_white"}, "white_on_black") == "white_on_black"
+          ? TargetPolarity::WhiteOnBlack
+          : TargetPolarity::BlackOnWhite;
   s.target.referenceElements.clear();
   if (target.has("reference_elements")) {
     const auto& refs = target.raw("reference_elements");
@@ -103,8 +106,8 @@ Setup parseSetup(const nlohmann::json& doc) {
       s.target.referenceElements.push_back({e[0].get<int>(), e[1].get<int>()});
     }
     if (!s.target.referenceElements.empty() && s.target.referenceElements.size() != 4)
-      throw ConfigError(key, "expected 4 reference elements (or none), found " +
-                                 std::to_string(s.target.referenceElements.size()));
+      throw ConfigError(
+          key, "expected 4 reference elements (or none), found " + std::to_string(s.target.referenceElements.size()));
   } else if (s.target.pattern == TargetPattern::Crosshair) {
     s.target.referenceElements = TargetLayout{}.referenceElements;
   }
@@ -145,11 +148,10 @@ nlohmann::json toJson(const Setup& s) {
   doc["target"]["reference_elements"] = refs;
   const OffsetCodeLayout& c = s.target.offsetCode;
   if (!(c == OffsetCodeLayout{}) || doc["target"].contains("offset_code")) {
-    doc["target"]["offset_code"] = {{"enabled", c.enabled},         {"x_start_dx", c.xStartDx},
-                                    {"x_start_dy", c.xStartDy},     {"y_start_dx", c.yStartDx},
-                                    {"y_start_dy", c.yStartDy},     {"x_word_bits", c.xWordBits},
-                                    {"y_word_bits", c.yWordBits},   {"step_um", c.stepUm},
-                                    {"intensity", c.intensity}};
+    doc["target"]["offset_code"] = {
+        {"enabled", c.enabled},       {"x_start_dx", c.xStartDx}, {"x_start_dy", c.xStartDy},
+        {"y_start_dx", c.yStartDx},   {"y_start_dy", c.yStartDy}, {"x_word_bits", c.xWordBits},
+        {"y_word_bits", c.yWordBits}, {"step_um", c.stepUm},      {"intensity", c.intensity}};
   }
   return doc;
 }

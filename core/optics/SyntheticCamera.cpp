@@ -1,8 +1,8 @@
 #include "mtp/optics/SyntheticCamera.h"
 
+#include <Eigen/LU>
 #include <algorithm>
 #include <cmath>
-#include <Eigen/LU>
 #include <opencv2/imgproc.hpp>
 
 #include "mtp/target/TargetRasterizer.h"
@@ -27,13 +27,13 @@ double muraFactor(std::uint64_t seed, int col, int row, int k, double sigma) {
 }
 
 Status checkSettings(const RenderSettings& s) {
-  const bool ok = s.supersample >= 1 && s.supersample <= 16 && s.blurGrid >= 1 && std::isfinite(s.psfSigmaPx) && s.psfSigmaPx >= 0 &&
-                  s.psfSigmaPx <= 50 && std::isfinite(s.gainDn) && s.gainDn >= 0 && std::isfinite(s.blackDn) &&
-                  std::isfinite(s.readNoiseDn) && s.readNoiseDn >= 0 && std::isfinite(s.shotDnPerE) &&
-                  s.shotDnPerE >= 0 && s.blackLeak >= 0 && s.blackLeak <= 1 && s.vignetting >= 0 &&
-                  s.vignetting <= 1 && s.prnu >= 0 && s.prnu < 1 && s.lcdMura >= 0 && s.lcdMura < 1 &&
-                  std::all_of(s.stripeWeights.begin(), s.stripeWeights.end(),
-                              [](double w) { return std::isfinite(w) && w >= 0; });
+  const bool ok =
+      s.supersample >= 1 && s.supersample <= 16 && s.blurGrid >= 1 && std::isfinite(s.psfSigmaPx) &&
+      s.psfSigmaPx >= 0 && s.psfSigmaPx <= 50 && std::isfinite(s.gainDn) && s.gainDn >= 0 && std::isfinite(s.blackDn) &&
+      std::isfinite(s.readNoiseDn) && s.readNoiseDn >= 0 && std::isfinite(s.shotDnPerE) && s.shotDnPerE >= 0 &&
+      s.blackLeak >= 0 && s.blackLeak <= 1 && s.vignetting >= 0 && s.vignetting <= 1 && s.prnu >= 0 && s.prnu < 1 &&
+      s.lcdMura >= 0 && s.lcdMura < 1 &&
+      std::all_of(s.stripeWeights.begin(), s.stripeWeights.end(), [](double w) { return std::isfinite(w) && w >= 0; });
   if (!ok)
     return Status::fail("bad_render_settings",
                         "render settings out of range (supersample 1…16, σ 0…50 px, non-negative gain, noise, "
@@ -79,7 +79,8 @@ void SyntheticCamera::rebuildGainMap() {
 
 CameraPose SyntheticCamera::shotPose(const CameraModel& camera, const LcdGeometry& lcd, const TargetShot& shot) {
   const Eigen::Vector2d ref = targetReferenceUm(lcd, shot.layout.pattern, shot.placement);
-  return poseMapping(camera, shot.thetaRad, ref, camera.principalPoint() + Eigen::Vector2d(shot.offsetUPx, shot.offsetVPx));
+  return poseMapping(camera, shot.thetaRad, ref,
+                     camera.principalPoint() + Eigen::Vector2d(shot.offsetUPx, shot.offsetVPx));
 }
 
 Result<RenderedFrame> SyntheticCamera::renderShot(const LcdGeometry& lcd, const TargetShot& shot, std::uint64_t seed) {
@@ -144,8 +145,9 @@ Result<RenderedFrame> SyntheticCamera::render(const LcdImage& img, const CameraP
   // Visible LCD window (cells), with a margin for the footprint and blur.
   const double marginPx = 2.0;
   double minS = 1e300, maxS = -1e300, minR = 1e300, maxR = -1e300;
-  for (const auto& c : {Eigen::Vector2d(-marginPx, -marginPx), Eigen::Vector2d(W - 1 + marginPx, -marginPx),
-                        Eigen::Vector2d(-marginPx, H - 1 + marginPx), Eigen::Vector2d(W - 1 + marginPx, H - 1 + marginPx)}) {
+  for (const auto& c :
+       {Eigen::Vector2d(-marginPx, -marginPx), Eigen::Vector2d(W - 1 + marginPx, -marginPx),
+        Eigen::Vector2d(-marginPx, H - 1 + marginPx), Eigen::Vector2d(W - 1 + marginPx, H - 1 + marginPx)}) {
     const Eigen::Vector2d p = A * c + b0;
     minS = std::min(minS, p.x() * invStripe), maxS = std::max(maxS, p.x() * invStripe);
     minR = std::min(minR, p.y() * invRow), maxR = std::max(maxR, p.y() * invRow);
@@ -253,9 +255,9 @@ Result<RenderedFrame> SyntheticCamera::render(const LcdImage& img, const CameraP
   if (st.psfSigmaPx > 0 && bu1 >= bu0) {
     const double sigmaFine = st.psfSigmaPx * K;
     const int rad = std::max(1, static_cast<int>(std::ceil(3.5 * sigmaFine)));
-    const cv::Rect roi = cv::Rect(bu0 * K - rad, bv0 * K - rad, (bu1 - bu0 + 1) * K + 2 * rad,
-                                  (bv1 - bv0 + 1) * K + 2 * rad) &
-                         cv::Rect(0, 0, FW, FH);
+    const cv::Rect roi =
+        cv::Rect(bu0 * K - rad, bv0 * K - rad, (bu1 - bu0 + 1) * K + 2 * rad, (bv1 - bv0 + 1) * K + 2 * rad) &
+        cv::Rect(0, 0, FW, FH);
     cv::Mat view = fine_(roi);
     cv::GaussianBlur(view, view, cv::Size(2 * rad + 1, 2 * rad + 1), sigmaFine, sigmaFine, cv::BORDER_REPLICATE);
   }

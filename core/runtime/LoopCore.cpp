@@ -27,9 +27,9 @@ StageGeometricErrors demoGeometricErrors() {
   StageGeometricErrors e;
   e.pitchAmplitudeXUm = 0.8;
   e.pitchAmplitudeYUm = 0.6;
-  e.cumulativeXPpm = 4000;   // 12 µm over 3 mm
-  e.cumulativeYPpm = 3000;   // 4.5 µm over 1.5 mm
-  e.squarenessRad = 3e-3;    // 4.5 µm over 1.5 mm
+  e.cumulativeXPpm = 4000;  // 12 µm over 3 mm
+  e.cumulativeYPpm = 3000;  // 4.5 µm over 1.5 mm
+  e.squarenessRad = 3e-3;   // 4.5 µm over 1.5 mm
   e.thermalDriftXUm = 3.0;
   e.thermalDriftYUm = 2.0;
   e.thermalTimeConstantS = 30;
@@ -72,7 +72,7 @@ struct AxisLoop {
   Pid pid;
   LeadLag leadLag;
   bool useLeadLag = false;
-  double held = 0;              // no-predictor: latest measured axis position (zero-order hold)
+  double held = 0;  // no-predictor: latest measured axis position (zero-order hold)
 };
 
 struct Pending {
@@ -91,10 +91,10 @@ struct LoopCore::Impl {
   std::int64_t startNs = 0;
   std::uint64_t tickIndex = 0;
   PathPlan path;
-  double pathT = 0;          // path progress τ, s
+  double pathT = 0;  // path progress τ, s
   bool pathEndReached = false;
   double endReachedS = 0;
-  double kvUmPerSPerV = 1;   // steady-state axis speed per volt
+  double kvUmPerSPerV = 1;  // steady-state axis speed per volt
   double kvRadPerSPerV = 1;
 
   CommandSplitter splitter{LcdGeometry{}};
@@ -102,19 +102,19 @@ struct LoopCore::Impl {
   AxisLoop ax[3];
   TargetPlacement startPlacement;
   TargetState shown;
-  CommandSplit shownSplit;          // H_m of the command the shown target was made for
-  Eigen::Vector2d targetUm{0, 0};   // shown target displacement (LCD µm)
-  Eigen::Vector2d offsetUm{0, 0};   // shown code offset (digital code)
-  Eigen::Vector2d cumShift{0, 0};   // Σ jumps of (target − offset)
-  Eigen::Vector2d digitalCmd{0, 0}; // digital code: command carried by the shown target (stage µm)
-  Eigen::Vector2d digitalVel{0, 0}; // digital code: average command velocity of the last slot
+  CommandSplit shownSplit;             // H_m of the command the shown target was made for
+  Eigen::Vector2d targetUm{0, 0};      // shown target displacement (LCD µm)
+  Eigen::Vector2d offsetUm{0, 0};      // shown code offset (digital code)
+  Eigen::Vector2d cumShift{0, 0};      // Σ jumps of (target − offset)
+  Eigen::Vector2d digitalCmd{0, 0};    // digital code: command carried by the shown target (stage µm)
+  Eigen::Vector2d digitalVel{0, 0};    // digital code: average command velocity of the last slot
   std::int64_t digitalVelUntilNs = 0;  // … fed forward during that slot
   std::int64_t nextSlotNs = 0;
   double slotPeriodS = 0;
   std::int64_t nextExposureNs = 0;
   std::uint64_t frameIndex = 0;
-  std::deque<Pending> pending;      // inline vision: frames waiting for their ready time
-  std::deque<FrameJob> jobShift;    // threaded: shift at exposure by job index (not needed inline)
+  std::deque<Pending> pending;    // inline vision: frames waiting for their ready time
+  std::deque<FrameJob> jobShift;  // threaded: shift at exposure by job index (not needed inline)
   std::unique_ptr<VisionWorker> worker;
   std::unique_ptr<Camera> threadCamera;  // for the vision thread's worker (makeWorker)
   SpscQueue<FrameJob> jobQ{256};
@@ -214,7 +214,8 @@ struct LoopCore::Impl {
     } else {
       // Digital code: the command advances by one slot of path time, at most one LCD step per axis,
       // and waits while the loop is still far from the previous command (Fig 6.12 wait time).
-      const double e = std::hypot(digitalCmd.x() - ax[0].predictor.feedback(), digitalCmd.y() - ax[1].predictor.feedback());
+      const double e =
+          std::hypot(digitalCmd.x() - ax[0].predictor.feedback(), digitalCmd.y() - ax[1].predictor.feedback());
       const bool waiting = cfg.feedback == FeedbackSource::Vision && e > 0.5 * splitter.stepXUm();
       double next = pathT;
       if (!waiting && state == RunState::Running) {
@@ -239,8 +240,16 @@ struct LoopCore::Impl {
       const int maxX = maxOffsetCodeX(setup.lcd, setup.target.offsetCode);
       const int maxY = maxOffsetCodeY(setup.lcd, setup.target.offsetCode);
       CommandSplit adj = s;
-      if (off.x() > maxX * q) { off.x() = 0; adj.stripeSteps -= 1; adj.targetUm.x() -= splitter.stepXUm(); }
-      if (off.y() > maxY * q) { off.y() = 0; adj.rowSteps -= 1; adj.targetUm.y() -= splitter.stepYUm(); }
+      if (off.x() > maxX * q) {
+        off.x() = 0;
+        adj.stripeSteps -= 1;
+        adj.targetUm.x() -= splitter.stepXUm();
+      }
+      if (off.y() > maxY * q) {
+        off.y() = 0;
+        adj.rowSteps -= 1;
+        adj.targetUm.y() -= splitter.stepYUm();
+      }
       adj.fineUm = adj.commandLcdUm - adj.targetUm;
       showTarget(adj, off, t);
     }
@@ -368,8 +377,8 @@ void LoopCore::Impl::step() {
   }
   const double thetaCmd = path.sample(pathT).thetaRad + jogTheta;
   const Eigen::Vector2d cmdLcd = splitter.toLcd(cmdStage);
-  const Eigen::Vector2d ref = cfg.protocol == CommandProtocol::Hybrid ? Eigen::Vector2d(targetUm - cmdLcd)
-                                                                       : Eigen::Vector2d(0, 0);
+  const Eigen::Vector2d ref =
+      cfg.protocol == CommandProtocol::Hybrid ? Eigen::Vector2d(targetUm - cmdLcd) : Eigen::Vector2d(0, 0);
 
   std::array<double, 3> volts{0, 0, 0};
   double fb[3], err[3];
@@ -393,8 +402,7 @@ void LoopCore::Impl::step() {
       fault(Fault::TravelLimit);
     if (enc.fault) fault(Fault::Hardware);
     if (cfg.feedback == FeedbackSource::Vision && !ideal && cfg.safety.visionLossS > 0) {
-      const double limit = std::max(cfg.safety.visionLossS,
-                                    3.0 / cfg.visionHz + cfg.latencyS + 0.1);
+      const double limit = std::max(cfg.safety.visionLossS, 3.0 / cfg.visionHz + cfg.latencyS + 0.1);
       if (static_cast<double>(t - lastValidNs) / kNsPerS > limit) fault(Fault::VisionLoss);
     }
     // The loop trusts the camera; the encoders check it: the axis position behind the vision
@@ -547,8 +555,8 @@ Result<std::unique_ptr<LoopCore>> LoopCore::create(const Setup& setup, const Run
     pp.outputPerRad = a < 2 ? sp.x.outputPerRad : sp.theta.outputPerRad;
     // The friction threshold is calibrated for X and Y only; θ keeps the linear model.
     pp.variant = config.controller.encoderAidedModel ? PredictorVariant::EncoderAided
-                 : a < 2                              ? config.model.variant
-                                                      : PredictorVariant::Linear;
+                 : a < 2                             ? config.model.variant
+                                                     : PredictorVariant::Linear;
     pp.frictionThresholdV = config.model.frictionThresholdV;
     const double maxDelay = config.latencyS + 2.0 / std::max(config.visionHz, 0.01) + 1.0;
     pp.historyTicks = static_cast<int>(std::min(2e6, std::max(4096.0, maxDelay * config.controlHz)));
@@ -568,8 +576,8 @@ Result<std::unique_ptr<LoopCore>> LoopCore::create(const Setup& setup, const Run
   const double ftp = config.targetHz > 0 ? config.targetHz : std::min(0.95 * fvb, 100.0);
   m.slotPeriodS = 1.0 / ftp;
   const double T = rel.durationS();
-  m.maxDurationS = config.maxDurationS > 0 ? config.maxDurationS
-                                           : 20.0 * T + 4.0 * (rel.lengthUm() / 98.0 + 10.0) / ftp + 10.0;
+  m.maxDurationS =
+      config.maxDurationS > 0 ? config.maxDurationS : 20.0 * T + 4.0 * (rel.lengthUm() / 98.0 + 10.0) / ftp + 10.0;
   try {
     m.worker = std::make_unique<VisionWorker>(m.setup, config, m.startPlacement);
   } catch (const std::exception& e) {
@@ -640,11 +648,15 @@ void LoopCore::setController(const ControllerParams& p) {
 void LoopCore::jog(int axis, double delta) {
   Impl& m = *impl_;
   if (m.state != RunState::Paused && m.state != RunState::Idle) return;
-  if (axis == 0) m.jog.x() += delta;
-  else if (axis == 1) m.jog.y() += delta;
-  else if (axis == 2) m.jogTheta += delta;
+  if (axis == 0)
+    m.jog.x() += delta;
+  else if (axis == 1)
+    m.jog.y() += delta;
+  else if (axis == 2)
+    m.jogTheta += delta;
   // Hybrid: re-issue the target for the jogged command at once (the host would do so at its slot).
-  if (axis < 2 && m.cfg.protocol == CommandProtocol::Hybrid) m.showTarget(m.splitter.split(m.commandAt(m.pathT)), {0, 0}, m.now());
+  if (axis < 2 && m.cfg.protocol == CommandProtocol::Hybrid)
+    m.showTarget(m.splitter.split(m.commandAt(m.pathT)), {0, 0}, m.now());
   if (axis < 2 && m.cfg.protocol == CommandProtocol::DigitalCode) m.digitalCmd[axis] += delta;
 }
 
@@ -701,8 +713,10 @@ VisionWorker LoopCore::makeWorker() {
   return w;
 }
 void LoopCore::setCamera(std::unique_ptr<Camera> camera) {
-  if (impl_->inlineVision) impl_->worker->setCamera(std::move(camera));
-  else impl_->threadCamera = std::move(camera);
+  if (impl_->inlineVision)
+    impl_->worker->setCamera(std::move(camera));
+  else
+    impl_->threadCamera = std::move(camera);
 }
 
 }  // namespace mtp

@@ -6,9 +6,12 @@ std::string toString(CommandProtocol p) { return p == CommandProtocol::Hybrid ? 
 
 std::string toString(VisionMode v) {
   switch (v) {
-    case VisionMode::Ideal: return "ideal";
-    case VisionMode::Render: return "render";
-    case VisionMode::Model: return "model";
+    case VisionMode::Ideal:
+      return "ideal";
+    case VisionMode::Render:
+      return "render";
+    case VisionMode::Model:
+      return "model";
   }
   return "unknown";
 }

@@ -67,9 +67,9 @@ RunConfig applyProfile(const Setup& setup, RunConfig cfg) {
   // path, model vision: max deviation 1.07 → 17.2 µm), and the dissertation found it insufficient
   // on its own (Fig 6.22).
   const std::string variant = c.choice("predictor_model", {"linear", "friction_threshold", "encoder_aided"},
-                                       cfg.controller.encoderAidedModel ? "encoder_aided"
+                                       cfg.controller.encoderAidedModel                           ? "encoder_aided"
                                        : cfg.model.variant == PredictorVariant::FrictionThreshold ? "friction_threshold"
-                                                                                                   : "linear");
+                                                                                                  : "linear");
   cfg.model.variant = variant == "friction_threshold" ? PredictorVariant::FrictionThreshold
                       : variant == "encoder_aided"    ? PredictorVariant::EncoderAided
                                                       : PredictorVariant::Linear;

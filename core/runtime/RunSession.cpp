@@ -29,13 +29,13 @@ struct RunSession::Impl {
   std::atomic<bool> running{false};
   std::atomic<bool> started{false};
 
-  std::mutex cmdMutex;                            // guards cmds (short critical sections only)
+  std::mutex cmdMutex;  // guards cmds (short critical sections only)
   std::vector<std::function<void(LoopCore&)>> cmds;
 
-  mutable std::mutex snapMutex;                   // guards the snapshots below
+  mutable std::mutex snapMutex;  // guards the snapshots below
   RunProgress progress;
   RunSummary summary;
-  std::vector<double> latenessUs;                 // control thread only
+  std::vector<double> latenessUs;  // control thread only
   bool realtimePriority = false;
 
   // Latest frame for viewers: the vision thread swaps a new pointer in under liveMutex (try_lock:
@@ -74,8 +74,8 @@ Result<std::unique_ptr<RunSession>> RunSession::create(const Setup& setup, const
   // Real-time pacing runs the vision role on its own thread (except ideal vision: every tick, inline).
   const bool inlineVision = config.pacing == Pacing::VirtualClock || config.vision == VisionMode::Ideal;
   if (!config.cameraSource.empty() && config.vision != VisionMode::Render)
-    return Error{"bad_config", "a hardware camera needs render vision (the real estimator), not '" +
-                                   toString(config.vision) + "'"};
+    return Error{"bad_config",
+                 "a hardware camera needs render vision (the real estimator), not '" + toString(config.vision) + "'"};
   if (!config.cameraSource.empty() && config.pacing != Pacing::RealTime)
     return Error{"bad_config", "a hardware camera needs real-time pacing (it stamps frames on the wall clock)"};
   auto core = LoopCore::create(setup, config, inlineVision);
@@ -112,7 +112,8 @@ Status RunSession::start() {
   LoopCore& core = *impl_->core;
   core.onTick([this](const TickSample& s) { ticks_.tryPush(s); });
   core.onFrame([this](const FrameSample& f) { frames_.tryPush(f); });
-  const bool threadedVision = !(impl_->config.pacing == Pacing::VirtualClock || impl_->config.vision == VisionMode::Ideal);
+  const bool threadedVision =
+      !(impl_->config.pacing == Pacing::VirtualClock || impl_->config.vision == VisionMode::Ideal);
   if (impl_->config.pacing == Pacing::RealTime) core.setStartNs(monoNs());
   impl_->control = std::jthread([this](std::stop_token st) { controlThread(st); });
   if (threadedVision) impl_->vision = std::jthread([this](std::stop_token st) { visionThread(st); });
@@ -220,12 +221,24 @@ void RunSession::setTargetSink(TargetSink* sink) {
   if (!impl_->started) impl_->core->setTargetSink(sink);
 }
 
-void RunSession::pause() { impl_->post([](LoopCore& c) { c.pause(); }); }
-void RunSession::resume() { impl_->post([](LoopCore& c) { c.resume(); }); }
-void RunSession::stop() { impl_->post([](LoopCore& c) { c.stop(); }); }
-void RunSession::eStop() { impl_->post([](LoopCore& c) { c.eStop(); }); }
-void RunSession::resetEStop() { impl_->post([](LoopCore& c) { c.resetEStop(); }); }
-void RunSession::setController(const ControllerParams& p) { impl_->post([p](LoopCore& c) { c.setController(p); }); }
+void RunSession::pause() {
+  impl_->post([](LoopCore& c) { c.pause(); });
+}
+void RunSession::resume() {
+  impl_->post([](LoopCore& c) { c.resume(); });
+}
+void RunSession::stop() {
+  impl_->post([](LoopCore& c) { c.stop(); });
+}
+void RunSession::eStop() {
+  impl_->post([](LoopCore& c) { c.eStop(); });
+}
+void RunSession::resetEStop() {
+  impl_->post([](LoopCore& c) { c.resetEStop(); });
+}
+void RunSession::setController(const ControllerParams& p) {
+  impl_->post([p](LoopCore& c) { c.setController(p); });
+}
 void RunSession::jog(Axis axis, double delta) {
   impl_->post([axis, delta](LoopCore& c) { c.jog(static_cast<int>(axis), delta); });
 }

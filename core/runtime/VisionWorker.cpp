@@ -28,9 +28,10 @@ VisionWorker::VisionWorker(const Setup& setup, const RunConfig& config, const Ta
   impl_->layout.offsetCode.enabled = config.protocol == CommandProtocol::DigitalCode;
   impl_->ref0 = targetReferenceUm(setup.lcd, setup.target.pattern, start);
   if (config.vision == VisionMode::Render) {
-    impl_->camera = std::make_unique<SimulatedCamera>(setup.camera, setup.lcd, impl_->layout, RenderSettings{},
-                                                      config.seed);
-    impl_->estimator = std::make_unique<CrosshairEstimator>(EstimatorConfig{setup.camera, setup.lcd, impl_->layout, {}});
+    impl_->camera =
+        std::make_unique<SimulatedCamera>(setup.camera, setup.lcd, impl_->layout, RenderSettings{}, config.seed);
+    impl_->estimator =
+        std::make_unique<CrosshairEstimator>(EstimatorConfig{setup.camera, setup.lcd, impl_->layout, {}});
     impl_->reader = std::make_unique<OffsetCodeReader>(setup.camera, setup.lcd, impl_->layout.offsetCode);
   }
 }
@@ -50,7 +51,7 @@ FrameSample VisionWorker::process(const FrameJob& job, LiveFrame* view) {
   FrameSample f;
   f.exposureMidNs = job.exposureMidNs;
   f.target = job.shown.placement;
-  if (m.config.visionFailAfterS > 0 && job.runTimeS >= m.config.visionFailAfterS) return f;  // injected loss
+  if (m.config.visionFailAfterS > 0 && job.runTimeS >= m.config.visionFailAfterS) return f;     // injected loss
   const Eigen::Vector2d trueBar = job.targetLcdUm - Eigen::Vector2d(job.truth.x, job.truth.y);  // eq. 6.1
   switch (m.config.vision) {
     case VisionMode::Ideal:

@@ -115,15 +115,15 @@ std::vector<OffsetCodeCell> offsetCodeCells(const OffsetCodeWord& word, const Of
   for (int i = 0; i < nx; ++i) {
     const auto el = offsetSymbolElements(word.bits.x[i]);
     for (int e = 0; e < 3; ++e)
-      cells.push_back({A::X, i + 1 == nx ? R::Parity : R::Word, i, e, layout.xStartDx + 1 + i,
-                       layout.xStartDy - 1 + e, -1, el[e]});
+      cells.push_back(
+          {A::X, i + 1 == nx ? R::Parity : R::Word, i, e, layout.xStartDx + 1 + i, layout.xStartDy - 1 + e, -1, el[e]});
   }
   const int ny = static_cast<int>(word.bits.y.size());
   for (int j = 0; j < ny; ++j) {
     const auto el = offsetSymbolElements(word.bits.y[j]);
     for (int e = 0; e < 3; ++e)
-      cells.push_back({A::Y, j + 1 == ny ? R::Parity : R::Word, j, e, layout.yStartDx, layout.yStartDy + 1 + j, e,
-                       el[e]});
+      cells.push_back(
+          {A::Y, j + 1 == ny ? R::Parity : R::Word, j, e, layout.yStartDx, layout.yStartDy + 1 + j, e, el[e]});
   }
   return cells;
 }

@@ -56,8 +56,8 @@ double blurredStep(double x, double sigma, const Aperture& ap, double* dx = null
     const double z = (x + off[i]) * is;
     StandardNormal::eval(z, c, p);
     v += sgn[i] * 0.5 * ((z * z + 1) * c + z * p);  // Φ₂
-    d1 += sgn[i] * (z * c + p);                      // Φ₁
-    d0 += sgn[i] * c;                                // Φ
+    d1 += sgn[i] * (z * c + p);                     // Φ₁
+    d0 += sgn[i] * c;                               // Φ
   }
   if (dx) *dx = se / ap.cw * d1, *ds = sigma / ap.cw * d0;
   return se * se / ap.cw * v;
@@ -201,7 +201,9 @@ struct SegmentEnds {
   double halfW = 0;
   std::vector<double> sum, cnt;
   SegmentEnds(const cv::Mat& img, double hw)
-      : nSeg(static_cast<int>(std::hypot(img.cols, img.rows) / kSegPx) + 2), halfW(hw), sum(4 * nSeg, 0.0),
+      : nSeg(static_cast<int>(std::hypot(img.cols, img.rows) / kSegPx) + 2),
+        halfW(hw),
+        sum(4 * nSeg, 0.0),
         cnt(4 * nSeg, 0.0) {}
   int segment(double a) const { return std::min(nSeg - 1, static_cast<int>(std::abs(a) / kSegPx)); }
   void add(double d, double a, int I) {

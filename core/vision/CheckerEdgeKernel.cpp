@@ -16,7 +16,9 @@ CheckerEdgeKernel::CheckerEdgeKernel(double periodPx, double halfWidthPx, double
   last_ = n - 1;
   // g(t) = (Φ((t + P/2)/σ) − Φ((t − P/2)/σ))/P; Γ(x) = ∫_{−∞}^{x} g = (Ψ(x + P/2) − Ψ(x − P/2))/P
   // with Ψ(x) = ∫_{−∞}^{x} Φ(y/σ) dy = x·Φ(x/σ) + σ·φ(x/σ).
-  auto g = [&](double t) { return (StandardNormal::cdf((t + 0.5 * P) / s) - StandardNormal::cdf((t - 0.5 * P) / s)) / P; };
+  auto g = [&](double t) {
+    return (StandardNormal::cdf((t + 0.5 * P) / s) - StandardNormal::cdf((t - 0.5 * P) / s)) / P;
+  };
   auto psi = [&](double x) {
     double c, p;
     StandardNormal::eval(x / s, c, p);

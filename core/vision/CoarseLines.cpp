@@ -56,7 +56,7 @@ Eigen::Vector2d CoarseLinePair::intersection() const {
 }
 
 Result<CoarseLinePair> findPerpendicularLines(std::span<const Eigen::Vector2d> pts, double tol, int minPoints,
-                                             double minExtentPx, unsigned seed) {
+                                              double minExtentPx, unsigned seed) {
   const int n = static_cast<int>(pts.size());
   if (n < minPoints) return Result<CoarseLinePair>::fail("no_target", "too few bright transitions for a line");
   std::minstd_rand rng(seed);
@@ -80,7 +80,8 @@ Result<CoarseLinePair> findPerpendicularLines(std::span<const Eigen::Vector2d> p
       if (count > 0.45 * n) break;
     }
   }
-  if (bestCount < minPoints) return Result<CoarseLinePair>::fail("no_target", "no straight line of bright transitions found");
+  if (bestCount < minPoints)
+    return Result<CoarseLinePair>::fail("no_target", "no straight line of bright transitions found");
   CoarseLinePair r;
   r.inliersA = inliersOf(pts, best, tol, none);
   r.a = tlsLine(pts, r.inliersA);

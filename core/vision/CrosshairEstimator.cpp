@@ -8,14 +8,14 @@
 #include <opencv2/core.hpp>
 #include <opencv2/imgproc.hpp>
 
+#include "EstimatorInternals.h"
+#include "MatchedBandProfile.h"
 #include "mtp/geometry/Pose2.h"
 #include "mtp/vision/Centroid.h"
 #include "mtp/vision/CoarseLines.h"
 #include "mtp/vision/FrameStatistics.h"
 #include "mtp/vision/PerpendicularLineFit.h"
 #include "mtp/vision/ReferenceDots.h"
-#include "EstimatorInternals.h"
-#include "MatchedBandProfile.h"
 
 namespace mtp {
 namespace {
@@ -51,11 +51,11 @@ Result<PoseEstimate> fail(const char* code, std::string message) {
 
 // Expected geometry of the target in the image, from the setup (nominal magnification).
 struct Expected {
-  double sPx = 1;        // LCD µm per image px (nominal)
-  double widthX = 1;     // lit row height (the LCD-X line's width), px
-  double widthY = 1;     // lit stripe width (the LCD-Y line's width), px
-  double maxWidth = 1;   // widest line allowed incl. magnification tolerance, px
-  double dotRegion = 0;  // along-line half-length that may hold reference dots, px
+  double sPx = 1;             // LCD µm per image px (nominal)
+  double widthX = 1;          // lit row height (the LCD-X line's width), px
+  double widthY = 1;          // lit stripe width (the LCD-Y line's width), px
+  double maxWidth = 1;        // widest line allowed incl. magnification tolerance, px
+  double dotRegion = 0;       // along-line half-length that may hold reference dots, px
   double dotClearance = 1e9;  // perpendicular distance below which a band may touch a dot, px
 };
 
@@ -81,8 +81,8 @@ Expected expectedGeometry(const EstimatorConfig& c) {
 }
 
 // Bright runs along one row/column → centroid points (eq. 4.10 over the run ± 2 px).
-void scanRuns(const std::uint8_t* data, std::ptrdiff_t stride, int len, double thr, double bg, int maxRun,
-              double fixed, bool alongU, int offset, std::vector<Eigen::Vector2d>& out, int& wideRuns) {
+void scanRuns(const std::uint8_t* data, std::ptrdiff_t stride, int len, double thr, double bg, int maxRun, double fixed,
+              bool alongU, int offset, std::vector<Eigen::Vector2d>& out, int& wideRuns) {
   const int t = static_cast<int>(std::floor(thr));  // pixel > thr  ⇔  pixel > ⌊thr⌋ for integers
   // Contiguous rows: skip 8 background pixels at a time. For t < 127, a byte x of the word has
   // x > t  ⇔  bit 7 of (x + 127 − t) or of x is set (no carry crosses bytes: x + 127 − t ≤ 254 for x ≤ 127).
@@ -100,11 +100,17 @@ void scanRuns(const std::uint8_t* data, std::ptrdiff_t stride, int len, double t
       }
       if (i >= len) break;
     }
-    if (data[i * stride] <= t) { ++i; continue; }
+    if (data[i * stride] <= t) {
+      ++i;
+      continue;
+    }
     const int start = i;
     while (i < len && data[i * stride] > t) ++i;
     const int end = i;
-    if (end - start > maxRun) { ++wideRuns; continue; }
+    if (end - start > maxRun) {
+      ++wideRuns;
+      continue;
+    }
     if (start == 0 || end == len) continue;  // touches the border: centroid would be biased
     const int b = std::max(0, start - 2), e = std::min(len, end + 2);
     const double c = intensityCentroid(data, stride, b, e, bg);
@@ -245,27 +251,31 @@ Result<FrontEnd> frontEnd(const cv::Mat& img, const EstimatorConfig& cfg, const 
 }
 
 // Fills θ (absolute with dots), M⁻¹, V, µm coordinates. θ_x: direction of the LCD-X line.
-void finishPose(const cv::Mat& img, const EstimatorConfig& cfg, const FrontEnd& f, PoseEstimate& pe,
-                double thetaX, bool lineIdentityKnown, double blurSigma, const ImageLine& lx, const ImageLine& ly,
-                double hx, double hy, EstimateOverlay* overlay) {
+void finishPose(const cv::Mat& img, const EstimatorConfig& cfg, const FrontEnd& f, PoseEstimate& pe, double thetaX,
+                bool lineIdentityKnown, double blurSigma, const ImageLine& lx, const ImageLine& ly, double hx,
+                double hy, EstimateOverlay* overlay) {
   const auto& opt = cfg.options;
   pe.invMagnification = cfg.camera.invMagnification;
   pe.lcdPitchVUm = cfg.lcd.pitchVUm;
   pe.thetaRad = wrapPeriod(thetaX, kPi / 2);
   pe.thetaAbsolute = false;
   if (opt.measureDots && !cfg.layout.referenceElements.empty()) {
-    DotSearchContext ctx{cfg.camera, cfg.lcd, cfg.layout, opt.magnificationTolerance, f.stats.background,
-                         f.threshold, blurSigma, lx, ly, hx, hy};
+    DotSearchContext ctx{
+        cfg.camera, cfg.lcd, cfg.layout, opt.magnificationTolerance, f.stats.background, f.threshold, blurSigma, lx,
+        ly,         hx,      hy};
     std::vector<double> cands;
-    if (lineIdentityKnown) cands = {thetaX, thetaX + kPi};
-    else cands = {thetaX, thetaX + kPi / 2, thetaX + kPi, thetaX - kPi / 2};
+    if (lineIdentityKnown)
+      cands = {thetaX, thetaX + kPi};
+    else
+      cands = {thetaX, thetaX + kPi / 2, thetaX + kPi, thetaX - kPi / 2};
     auto dots = findReferenceDots(img, Eigen::Vector2d(pe.xPx, pe.yPx), cands, ctx);
     if (dots.ok() && dots->runnerUpResidualPx > 2.0 * dots->residualPx) {
       pe.thetaRad = dots->theta;
       pe.thetaAbsolute = true;
       pe.quality.dotsFound = static_cast<int>(dots->centroids.size());
       pe.quality.dotResidualPx = dots->residualPx;
-      auto mag = solveMagnification(dots->centroids, dots->theta, cfg.camera, cfg.lcd, cfg.layout, opt.dissertationMethod);
+      auto mag =
+          solveMagnification(dots->centroids, dots->theta, cfg.camera, cfg.lcd, cfg.layout, opt.dissertationMethod);
       if (mag.ok()) {
         pe.dotsMeasured = true;
         pe.invMagnification = mag->invMagnification;
@@ -275,7 +285,8 @@ void finishPose(const cv::Mat& img, const EstimatorConfig& cfg, const FrontEnd& 
     }
   }
   const double s = cfg.camera.pixelUm * pe.invMagnification;
-  const Eigen::Vector2d rel = rotation(-pe.thetaRad) * (Eigen::Vector2d(pe.xPx, pe.yPx) - cfg.camera.principalPoint()) * s;
+  const Eigen::Vector2d rel =
+      rotation(-pe.thetaRad) * (Eigen::Vector2d(pe.xPx, pe.yPx) - cfg.camera.principalPoint()) * s;
   pe.xUm = rel.x();
   pe.yUm = rel.y();
   pe.quality.contrastDn = f.stats.high - f.stats.background;
@@ -444,8 +455,10 @@ Result<PoseEstimate> CrosshairEstimator::estimateImproved(const cv::Mat& img, Es
 
   pe.xPx = x0.x();
   pe.yPx = x0.y();
-  pe.quality.pointsLine1 = static_cast<int>(std::count(aIsX ? keepA.begin() : keepB.begin(), aIsX ? keepA.end() : keepB.end(), 1));
-  pe.quality.pointsLine2 = static_cast<int>(std::count(aIsX ? keepB.begin() : keepA.begin(), aIsX ? keepB.end() : keepA.end(), 1));
+  pe.quality.pointsLine1 =
+      static_cast<int>(std::count(aIsX ? keepA.begin() : keepB.begin(), aIsX ? keepA.end() : keepB.end(), 1));
+  pe.quality.pointsLine2 =
+      static_cast<int>(std::count(aIsX ? keepB.begin() : keepA.begin(), aIsX ? keepB.end() : keepA.end(), 1));
   pe.quality.rejectedPoints = rejected;
   pe.quality.residualRmsPx = rms;
   pe.quality.newtonIterations = passes;
@@ -493,15 +506,20 @@ Result<PoseEstimate> CrosshairEstimator::estimateDissertation(const cv::Mat& img
   auto classify = [&](const Eigen::Vector2d& p) {
     if ((p - f.x0).norm() < excl) return;  // neighbourhood of the intersection
     const double da = std::abs(f.coarse.a.distance(p)), db = std::abs(f.coarse.b.distance(p));
-    if (da < 2.0 && da < db) ds1.push_back(p);
-    else if (db < 2.0) ds2.push_back(p);
+    if (da < 2.0 && da < db)
+      ds1.push_back(p);
+    else if (db < 2.0)
+      ds2.push_back(p);
   };
   // Transitions of interest: runs above the noise threshold reaching the bright level; centroid
   // of eq. 4.10 over the run's pixels above the threshold.
   auto scan = [&](const std::uint8_t* data, std::ptrdiff_t stride, int len, int fixed, bool alongU) {
     int i = 0;
     while (i < len) {
-      if (data[i * stride] <= noiseThr) { ++i; continue; }
+      if (data[i * stride] <= noiseThr) {
+        ++i;
+        continue;
+      }
       const int start = i;
       int peak = 0;
       while (i < len && data[i * stride] > noiseThr) peak = std::max<int>(peak, data[i++ * stride]);
@@ -518,7 +536,8 @@ Result<PoseEstimate> CrosshairEstimator::estimateDissertation(const cv::Mat& img
   const DissertationLines dl = fitDissertationLines(ds1, ds2, thA, f.x0, opt.maxNewtonIterations, opt.newtonEpsilon);
   if (!dl.valid) return fail("fit_failed", "line fit is degenerate");
   const Eigen::Vector2d x0 = dl.intersection;
-  if (!insideImage(x0, img.cols, img.rows)) return fail("intersection_outside", "the lines intersect outside the image");
+  if (!insideImage(x0, img.cols, img.rows))
+    return fail("intersection_outside", "the lines intersect outside the image");
   const double thetaA = dl.thetaA;
   PoseEstimate pe;
   pe.xPx = x0.x();

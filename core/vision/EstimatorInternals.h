@@ -86,7 +86,11 @@ void forEachBandRun(const cv::Mat& img, const Eigen::Vector2d& o, const BandLine
     const double qx0 = byRows ? qi0 : qo, qy0 = byRows ? qo : qi0;
     double d0 = L.n.x() * qx0 + L.n.y() * qy0 - L.c;
     double a0 = L.t.x() * qx0 + L.t.y() * qy0;
-    if (std::abs(d0) > L.h) { ++lo; d0 += dd; a0 += da; }
+    if (std::abs(d0) > L.h) {
+      ++lo;
+      d0 += dd;
+      a0 += da;
+    }
     if (lo > hi) continue;
     if (std::abs(d0 + (hi - lo) * dd) > L.h) --hi;
     if (lo > hi) continue;
@@ -99,7 +103,10 @@ void forEachBandRun(const cv::Mat& img, const Eigen::Vector2d& o, const BandLine
       fn(px + j0 * innerStride, innerStride, j1 - j0 + 1, d0 + j0 * dd, dd, a0 + 0.5 * (j0 + j1) * da, clipped, k);
     };
     const double aEnd = a0 + (n - 1) * da;
-    if (e <= 0 || std::min(a0, aEnd) >= e || std::max(a0, aEnd) <= -e) { run(0, n - 1); continue; }
+    if (e <= 0 || std::min(a0, aEnd) >= e || std::max(a0, aEnd) <= -e) {
+      run(0, n - 1);
+      continue;
+    }
     if (da == 0) continue;
     // The run's indices on either side of the exclusion (clamped: a tiny da puts them far out).
     const double jm = std::clamp((-e - a0) / da, -1.0, static_cast<double>(n)),
@@ -168,7 +175,8 @@ inline void accumulateIntensityBand(const cv::Mat& img, double background, const
   bins.assign(2 * (2 * groupOffset + 1), Bin{});
   forEachBandRun(
       img, o, L,
-      [&](const std::uint8_t* px, std::ptrdiff_t stride, int n, double ds, double dd, double aMid, bool clipped, int k) {
+      [&](const std::uint8_t* px, std::ptrdiff_t stride, int n, double ds, double dd, double aMid, bool clipped,
+          int k) {
         std::int64_t s0 = 0, s1 = 0, s2 = 0;
         for (std::int64_t r = 0; r < n; ++r, px += stride) {
           const std::int64_t v = *px;
@@ -327,8 +335,14 @@ inline DissertationLines fitDissertationLines(const std::vector<Eigen::Vector2d>
   const double rot = kPi / 4 - thetaGuess;
   const Eigen::Matrix2d r = rotation(rot);
   LineSums s1, s2;
-  for (const auto& p : ds1) { const Eigen::Vector2d q = r * (p - origin); s1.add(q.x(), q.y()); }
-  for (const auto& p : ds2) { const Eigen::Vector2d q = r * (p - origin); s2.add(q.x(), q.y()); }
+  for (const auto& p : ds1) {
+    const Eigen::Vector2d q = r * (p - origin);
+    s1.add(q.x(), q.y());
+  }
+  for (const auto& p : ds2) {
+    const Eigen::Vector2d q = r * (p - origin);
+    s2.add(q.x(), q.y());
+  }
   const PerpendicularLineFit fit = fitPerpendicularLines(s1, s2, maxIterations, epsilon);
   if (!fit.valid) return out;
   out.intersection = origin + rotation(-rot) * fit.intersection();
@@ -336,8 +350,14 @@ inline DissertationLines fitDissertationLines(const std::vector<Eigen::Vector2d>
   const double m2 = fit.converged ? -1.0 / fit.a1 : fit.m2, b2 = fit.converged ? fit.a2 : fit.b2;
   out.thetaA = std::atan(m1) - rot;
   double ss = 0;
-  for (const auto& p : ds1) { const Eigen::Vector2d q = r * (p - origin); ss += std::pow(q.y() - b1 - m1 * q.x(), 2) / (1 + m1 * m1); }
-  for (const auto& p : ds2) { const Eigen::Vector2d q = r * (p - origin); ss += std::pow(q.y() - b2 - m2 * q.x(), 2) / (1 + m2 * m2); }
+  for (const auto& p : ds1) {
+    const Eigen::Vector2d q = r * (p - origin);
+    ss += std::pow(q.y() - b1 - m1 * q.x(), 2) / (1 + m1 * m1);
+  }
+  for (const auto& p : ds2) {
+    const Eigen::Vector2d q = r * (p - origin);
+    ss += std::pow(q.y() - b2 - m2 * q.x(), 2) / (1 + m2 * m2);
+  }
   out.rmsPx = std::sqrt(ss / static_cast<double>(std::max<std::size_t>(1, ds1.size() + ds2.size())));
   out.iterations = fit.iterations;
   out.converged = fit.converged;

@@ -9,7 +9,8 @@ namespace mtp {
 
 FrameStatistics measureFrame(const cv::Mat& gray8, const cv::Rect& roiIn) {
   FrameStatistics s;
-  const cv::Rect roi = roiIn.area() > 0 ? (roiIn & cv::Rect(0, 0, gray8.cols, gray8.rows)) : cv::Rect(0, 0, gray8.cols, gray8.rows);
+  const cv::Rect roi =
+      roiIn.area() > 0 ? (roiIn & cv::Rect(0, 0, gray8.cols, gray8.rows)) : cv::Rect(0, 0, gray8.cols, gray8.rows);
   if (roi.area() <= 0) return s;
   // Sub-sample large frames: the statistics are robust and this keeps the pass cheap.
   const int step = roi.area() > 200000 ? 4 : (roi.area() > 50000 ? 2 : 1);

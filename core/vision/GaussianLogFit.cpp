@@ -10,7 +10,10 @@ Result<GaussianFit> fitGaussianLog(std::span<const double> x, std::span<const do
   double xm = 0;
   int m = 0;
   for (std::size_t i = 0; i < n; ++i)
-    if (y[i] > 0 && std::isfinite(y[i]) && std::isfinite(x[i])) { xm += x[i]; ++m; }
+    if (y[i] > 0 && std::isfinite(y[i]) && std::isfinite(x[i])) {
+      xm += x[i];
+      ++m;
+    }
   if (m < 3) return Result<GaussianFit>::fail("bad_profile", "fewer than 3 positive samples for the Gaussian fit");
   xm /= m;
   // Normal equations of eq. C.7 (Vandermonde of eq. C.5 in centred x).

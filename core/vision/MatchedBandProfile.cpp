@@ -110,7 +110,10 @@ bool MatchedBandProfile::binPoints(const cv::Mat& img, double background, double
       gn[j] += nv;
     }
   double gAll = 0, nAll = 0;
-  for (int j = 0; j < kPhaseBins; ++j) { gAll += gs[j]; nAll += gn[j]; }
+  for (int j = 0; j < kPhaseBins; ++j) {
+    gAll += gs[j];
+    nAll += gn[j];
+  }
   for (int j = 0; j < kPhaseBins; ++j)
     gain_[j] = phased && gAll > 0 && gn[j] > 0 && gs[j] > 0 ? (gs[j] / gn[j]) / (gAll / nAll) : 1.0;
   // Coverage: every grid node inside |d| ≤ h − 0.5 must have support from both sides' pixels.
@@ -125,8 +128,7 @@ bool MatchedBandProfile::binPoints(const cv::Mat& img, double background, double
   const auto symmetrisedProfile = [&]() {
     g_.assign(nT, 0.0);
     for (int k = 0; k < nT; ++k)
-      for (int j = 0; j < kPhaseBins; ++j)
-        g_[k] += gain_[j] * static_cast<double>(N[k * kPhaseBins + j]) * (1.0 / 256);
+      for (int j = 0; j < kPhaseBins; ++j) g_[k] += gain_[j] * static_cast<double>(N[k * kPhaseBins + j]) * (1.0 / 256);
     mu_.assign(nT, nan);
     for (int k = 0; k < nT; ++k) {
       const int r = nT - 1 - k;
@@ -209,113 +211,117 @@ bool MatchedBandProfile::binPoints(const cv::Mat& img, double background, double
   const double invBin = 1.0 / binLen;
   static_assert(sizeof(Node) == 32 && sizeof(GainNode) == 8, "the evaluation reads table entries as packed floats");
   const Node* T = nodes_.data();
-  forEachBandRun(img, o, L, [&](const std::uint8_t* px, std::ptrdiff_t stride, int n, double d0, double dd, double a,
-                                bool clipped, int) {
-    const int b = floorToInt(a * invBin) + off;
-    if (b < 0 || b >= static_cast<int>(bins_.size())) return;
-    // Fixed-point grid position as in the splat; the fraction interpolates the table. Pixel
-    // model bg + (1 + α)·g(φ)·μ(d − s), linearised at α = s = 0: residual e = I − bg − g·μ on the
-    // columns g·μ (α) and −g·μ' (s), weights 1/v. Per pixel the five sums of the bin's 2×2 normal
-    // equations: e·g·μ/v, e·g·u, g²·μ²/v, g²·μ·u, g²·P (u = μ'/v, P = μ'²/v).
-    std::int32_t pos = fixedPos(d0 * invQ + K);
-    const std::int32_t dpos = fixedPos(dd * invQ);
-    std::uint32_t ph = phaseOf(a - 0.5 * (n - 1) * da) - (1u << (kShift - 1));
-    constexpr float kFrac = 1.0f / 65536;
-    const float bgf = static_cast<float>(background), clipAt = static_cast<float>(kUnclippedDn - background);
-    const GainNode* GT = gainT_;
-    Sums5 s0, s1;
+  forEachBandRun(
+      img, o, L,
+      [&](const std::uint8_t* px, std::ptrdiff_t stride, int n, double d0, double dd, double a, bool clipped, int) {
+        const int b = floorToInt(a * invBin) + off;
+        if (b < 0 || b >= static_cast<int>(bins_.size())) return;
+        // Fixed-point grid position as in the splat; the fraction interpolates the table. Pixel
+        // model bg + (1 + α)·g(φ)·μ(d − s), linearised at α = s = 0: residual e = I − bg − g·μ on the
+        // columns g·μ (α) and −g·μ' (s), weights 1/v. Per pixel the five sums of the bin's 2×2 normal
+        // equations: e·g·μ/v, e·g·u, g²·μ²/v, g²·μ·u, g²·P (u = μ'/v, P = μ'²/v).
+        std::int32_t pos = fixedPos(d0 * invQ + K);
+        const std::int32_t dpos = fixedPos(dd * invQ);
+        std::uint32_t ph = phaseOf(a - 0.5 * (n - 1) * da) - (1u << (kShift - 1));
+        constexpr float kFrac = 1.0f / 65536;
+        const float bgf = static_cast<float>(background), clipAt = static_cast<float>(kUnclippedDn - background);
+        const GainNode* GT = gainT_;
+        Sums5 s0, s1;
 #if defined(__SSE2__)
-    // Four pixels per step (x86-64 baseline): the lanes' table entries are loaded and transposed
-    // to μ, μ', u, … vectors; lanes past the run's end get no weight (and lane 0's entry).
-    __m128 ea = _mm_setzero_ps(), es = ea, aa = ea, as = ea, ssv = ea;
-    const __m128i lane = _mm_set_epi32(3, 2, 1, 0), lo16 = _mm_set1_epi32(0xFFFF);
-    const __m128 fracV = _mm_set1_ps(kFrac), bgV = _mm_set1_ps(bgf), clipV = _mm_set1_ps(clipAt);
-    __m128i vpos = _mm_add_epi32(_mm_set1_epi32(pos), _mm_set_epi32(3 * dpos, 2 * dpos, dpos, 0));
-    __m128i vph = _mm_add_epi32(_mm_set1_epi32(static_cast<int>(ph)),
-                                _mm_set_epi32(static_cast<int>(3 * dph), static_cast<int>(2 * dph), static_cast<int>(dph), 0));
-    const __m128i step4pos = _mm_set1_epi32(4 * dpos), step4ph = _mm_set1_epi32(static_cast<int>(4 * dph));
-    const float* TF = reinterpret_cast<const float*>(T);
-    const float* GF = reinterpret_cast<const float*>(GT);
-    for (int r0 = 0; r0 < n; r0 += 4) {
-      const int rem = std::min(4, n - r0);
-      alignas(16) std::int32_t node[4], pbin[4];
-      _mm_store_si128(reinterpret_cast<__m128i*>(node), _mm_srai_epi32(vpos, 16));
-      _mm_store_si128(reinterpret_cast<__m128i*>(pbin), _mm_srli_epi32(vph, kShift));
-      for (int k = rem; k < 4; ++k) node[k] = node[0];
-      __m128 mu = _mm_loadu_ps(TF + 8 * node[0]), dmu = _mm_loadu_ps(TF + 8 * node[1]),
-             u = _mm_loadu_ps(TF + 8 * node[2]), du = _mm_loadu_ps(TF + 8 * node[3]);
-      __m128 p = _mm_loadu_ps(TF + 8 * node[0] + 4), dp = _mm_loadu_ps(TF + 8 * node[1] + 4),
-             m = _mm_loadu_ps(TF + 8 * node[2] + 4), dm = _mm_loadu_ps(TF + 8 * node[3] + 4);
-      _MM_TRANSPOSE4_PS(mu, dmu, u, du);
-      _MM_TRANSPOSE4_PS(p, dp, m, dm);
-      const __m128 g01 = _mm_unpacklo_ps(_mm_loadl_pi(_mm_setzero_ps(), reinterpret_cast<const __m64*>(GF + 2 * pbin[0])),
-                                         _mm_loadl_pi(_mm_setzero_ps(), reinterpret_cast<const __m64*>(GF + 2 * pbin[1])));
-      const __m128 g23 = _mm_unpacklo_ps(_mm_loadl_pi(_mm_setzero_ps(), reinterpret_cast<const __m64*>(GF + 2 * pbin[2])),
-                                         _mm_loadl_pi(_mm_setzero_ps(), reinterpret_cast<const __m64*>(GF + 2 * pbin[3])));
-      const __m128 gv = _mm_movelh_ps(g01, g23), dg = _mm_movehl_ps(g23, g01);
-      const __m128 f = _mm_mul_ps(_mm_cvtepi32_ps(_mm_and_si128(vpos, lo16)), fracV);
-      const __m128 pf = _mm_mul_ps(_mm_cvtepi32_ps(_mm_and_si128(_mm_srli_epi32(vph, kShift - 16), lo16)), fracV);
-      const std::uint8_t* q = px + r0 * stride;
-      const __m128 v = _mm_sub_ps(_mm_set_ps(rem > 3 ? q[3 * stride] : 0, rem > 2 ? q[2 * stride] : 0,
-                                             rem > 1 ? q[stride] : 0, q[0]), bgV);
-      const __m128 g = _mm_add_ps(gv, _mm_mul_ps(pf, dg));
-      const __m128 pred = _mm_mul_ps(g, _mm_add_ps(mu, _mm_mul_ps(f, dmu)));
-      const __m128 valid = _mm_and_ps(_mm_cmplt_ps(pred, clipV),
-                                      _mm_castsi128_ps(_mm_cmplt_epi32(lane, _mm_set1_epi32(rem))));
-      const __m128 keep = _mm_and_ps(valid, g);
-      const __m128 uu = _mm_mul_ps(keep, _mm_add_ps(u, _mm_mul_ps(f, du)));
-      const __m128 mm = _mm_mul_ps(keep, _mm_add_ps(m, _mm_mul_ps(f, dm)));
-      const __m128 e = _mm_sub_ps(v, pred);
-      ea = _mm_add_ps(ea, _mm_mul_ps(e, mm));
-      es = _mm_add_ps(es, _mm_mul_ps(e, uu));
-      aa = _mm_add_ps(aa, _mm_mul_ps(pred, mm));
-      as = _mm_add_ps(as, _mm_mul_ps(pred, uu));
-      ssv = _mm_add_ps(ssv, _mm_mul_ps(_mm_mul_ps(keep, g), _mm_add_ps(p, _mm_mul_ps(f, dp))));
-      vpos = _mm_add_epi32(vpos, step4pos);
-      vph = _mm_add_epi32(vph, step4ph);
-    }
-    const auto hsum = [](__m128 x) {
-      x = _mm_add_ps(x, _mm_movehl_ps(x, x));
-      return _mm_cvtss_f32(_mm_add_ss(x, _mm_shuffle_ps(x, x, 1)));
-    };
-    s0 = Sums5{hsum(ea), hsum(es), hsum(aa), hsum(as), hsum(ssv)};
+        // Four pixels per step (x86-64 baseline): the lanes' table entries are loaded and transposed
+        // to μ, μ', u, … vectors; lanes past the run's end get no weight (and lane 0's entry).
+        __m128 ea = _mm_setzero_ps(), es = ea, aa = ea, as = ea, ssv = ea;
+        const __m128i lane = _mm_set_epi32(3, 2, 1, 0), lo16 = _mm_set1_epi32(0xFFFF);
+        const __m128 fracV = _mm_set1_ps(kFrac), bgV = _mm_set1_ps(bgf), clipV = _mm_set1_ps(clipAt);
+        __m128i vpos = _mm_add_epi32(_mm_set1_epi32(pos), _mm_set_epi32(3 * dpos, 2 * dpos, dpos, 0));
+        __m128i vph = _mm_add_epi32(
+            _mm_set1_epi32(static_cast<int>(ph)),
+            _mm_set_epi32(static_cast<int>(3 * dph), static_cast<int>(2 * dph), static_cast<int>(dph), 0));
+        const __m128i step4pos = _mm_set1_epi32(4 * dpos), step4ph = _mm_set1_epi32(static_cast<int>(4 * dph));
+        const float* TF = reinterpret_cast<const float*>(T);
+        const float* GF = reinterpret_cast<const float*>(GT);
+        for (int r0 = 0; r0 < n; r0 += 4) {
+          const int rem = std::min(4, n - r0);
+          alignas(16) std::int32_t node[4], pbin[4];
+          _mm_store_si128(reinterpret_cast<__m128i*>(node), _mm_srai_epi32(vpos, 16));
+          _mm_store_si128(reinterpret_cast<__m128i*>(pbin), _mm_srli_epi32(vph, kShift));
+          for (int k = rem; k < 4; ++k) node[k] = node[0];
+          __m128 mu = _mm_loadu_ps(TF + 8 * node[0]), dmu = _mm_loadu_ps(TF + 8 * node[1]),
+                 u = _mm_loadu_ps(TF + 8 * node[2]), du = _mm_loadu_ps(TF + 8 * node[3]);
+          __m128 p = _mm_loadu_ps(TF + 8 * node[0] + 4), dp = _mm_loadu_ps(TF + 8 * node[1] + 4),
+                 m = _mm_loadu_ps(TF + 8 * node[2] + 4), dm = _mm_loadu_ps(TF + 8 * node[3] + 4);
+          _MM_TRANSPOSE4_PS(mu, dmu, u, du);
+          _MM_TRANSPOSE4_PS(p, dp, m, dm);
+          const __m128 g01 =
+              _mm_unpacklo_ps(_mm_loadl_pi(_mm_setzero_ps(), reinterpret_cast<const __m64*>(GF + 2 * pbin[0])),
+                              _mm_loadl_pi(_mm_setzero_ps(), reinterpret_cast<const __m64*>(GF + 2 * pbin[1])));
+          const __m128 g23 =
+              _mm_unpacklo_ps(_mm_loadl_pi(_mm_setzero_ps(), reinterpret_cast<const __m64*>(GF + 2 * pbin[2])),
+                              _mm_loadl_pi(_mm_setzero_ps(), reinterpret_cast<const __m64*>(GF + 2 * pbin[3])));
+          const __m128 gv = _mm_movelh_ps(g01, g23), dg = _mm_movehl_ps(g23, g01);
+          const __m128 f = _mm_mul_ps(_mm_cvtepi32_ps(_mm_and_si128(vpos, lo16)), fracV);
+          const __m128 pf = _mm_mul_ps(_mm_cvtepi32_ps(_mm_and_si128(_mm_srli_epi32(vph, kShift - 16), lo16)), fracV);
+          const std::uint8_t* q = px + r0 * stride;
+          const __m128 v = _mm_sub_ps(
+              _mm_set_ps(rem > 3 ? q[3 * stride] : 0, rem > 2 ? q[2 * stride] : 0, rem > 1 ? q[stride] : 0, q[0]), bgV);
+          const __m128 g = _mm_add_ps(gv, _mm_mul_ps(pf, dg));
+          const __m128 pred = _mm_mul_ps(g, _mm_add_ps(mu, _mm_mul_ps(f, dmu)));
+          const __m128 valid =
+              _mm_and_ps(_mm_cmplt_ps(pred, clipV), _mm_castsi128_ps(_mm_cmplt_epi32(lane, _mm_set1_epi32(rem))));
+          const __m128 keep = _mm_and_ps(valid, g);
+          const __m128 uu = _mm_mul_ps(keep, _mm_add_ps(u, _mm_mul_ps(f, du)));
+          const __m128 mm = _mm_mul_ps(keep, _mm_add_ps(m, _mm_mul_ps(f, dm)));
+          const __m128 e = _mm_sub_ps(v, pred);
+          ea = _mm_add_ps(ea, _mm_mul_ps(e, mm));
+          es = _mm_add_ps(es, _mm_mul_ps(e, uu));
+          aa = _mm_add_ps(aa, _mm_mul_ps(pred, mm));
+          as = _mm_add_ps(as, _mm_mul_ps(pred, uu));
+          ssv = _mm_add_ps(ssv, _mm_mul_ps(_mm_mul_ps(keep, g), _mm_add_ps(p, _mm_mul_ps(f, dp))));
+          vpos = _mm_add_epi32(vpos, step4pos);
+          vph = _mm_add_epi32(vph, step4ph);
+        }
+        const auto hsum = [](__m128 x) {
+          x = _mm_add_ps(x, _mm_movehl_ps(x, x));
+          return _mm_cvtss_f32(_mm_add_ss(x, _mm_shuffle_ps(x, x, 1)));
+        };
+        s0 = Sums5{hsum(ea), hsum(es), hsum(aa), hsum(as), hsum(ssv)};
 #else
-    // Two partial sums each (even / odd pixels) so the adds do not wait on each other.
-    int r = 0;
-    auto term = [&](Sums5& q) {
-      const Node& t = T[pos >> 16];
-      const GainNode& gt = GT[ph >> kShift];
-      const float f = static_cast<float>(pos & 0xFFFF) * kFrac, v = static_cast<float>(*px) - bgf;
-      const float g = gt.g + static_cast<float>((ph >> (kShift - 16)) & 0xFFFF) * kFrac * gt.dg;
-      // A pixel the model puts at the clip level says nothing about s or α: no weight.
-      const float pred = g * (t.mu + f * t.dmu), keep = pred < clipAt ? g : 0.0f;
-      const float u = keep * (t.u + f * t.du), m = keep * (t.m + f * t.dm), e = v - pred;
-      q.ea += e * m;
-      q.es += e * u;
-      q.aa += pred * m;
-      q.as += pred * u;
-      q.ss += keep * g * (t.p + f * t.dp);
-      pos += dpos;
-      px += stride;
-      ph += dph;
-    };
-    for (; r + 1 < n; r += 2) {
-      term(s0);
-      term(s1);
-    }
-    if (r < n) term(s0);
+        // Two partial sums each (even / odd pixels) so the adds do not wait on each other.
+        int r = 0;
+        auto term = [&](Sums5& q) {
+          const Node& t = T[pos >> 16];
+          const GainNode& gt = GT[ph >> kShift];
+          const float f = static_cast<float>(pos & 0xFFFF) * kFrac, v = static_cast<float>(*px) - bgf;
+          const float g = gt.g + static_cast<float>((ph >> (kShift - 16)) & 0xFFFF) * kFrac * gt.dg;
+          // A pixel the model puts at the clip level says nothing about s or α: no weight.
+          const float pred = g * (t.mu + f * t.dmu), keep = pred < clipAt ? g : 0.0f;
+          const float u = keep * (t.u + f * t.du), m = keep * (t.m + f * t.dm), e = v - pred;
+          q.ea += e * m;
+          q.es += e * u;
+          q.aa += pred * m;
+          q.as += pred * u;
+          q.ss += keep * g * (t.p + f * t.dp);
+          pos += dpos;
+          px += stride;
+          ph += dph;
+        };
+        for (; r + 1 < n; r += 2) {
+          term(s0);
+          term(s1);
+        }
+        if (r < n) term(s0);
 #endif
-    BinSums& B = bins_[b];
-    const double ss = static_cast<double>(s0.ss) + s1.ss;
-    B.ea += static_cast<double>(s0.ea) + s1.ea;
-    B.es += static_cast<double>(s0.es) + s1.es;
-    B.aa += static_cast<double>(s0.aa) + s1.aa;
-    B.as += static_cast<double>(s0.as) + s1.as;
-    B.ss += ss;
-    B.pa += ss * a;
-    B.count += n;
-    B.clipped |= clipped;
-  });
+        BinSums& B = bins_[b];
+        const double ss = static_cast<double>(s0.ss) + s1.ss;
+        B.ea += static_cast<double>(s0.ea) + s1.ea;
+        B.es += static_cast<double>(s0.es) + s1.es;
+        B.aa += static_cast<double>(s0.aa) + s1.aa;
+        B.as += static_cast<double>(s0.as) + s1.as;
+        B.ss += ss;
+        B.pa += ss * a;
+        B.count += n;
+        B.clipped |= clipped;
+      });
   // Per bin, [aa −as; −as ss]·(α, s) = (ea, −es): s = (as·ea − aa·es) / (aa·ss − as²), with the
   // information ss − as²/aa (the bin's amplitude free: an along-line brightness the model g
   // misses, mura or a pixel grid that samples d unevenly on the two sides, no longer reads as a

@@ -62,7 +62,7 @@ class MatchedBandProfile {
   struct GainNode {  // g(φ) at a phase-bin centre and its step to the next
     float g = 1, dg = 0;
   };
-  struct Node {  // at grid node k: value and slope per node of μ, u, P (tent interpolation)
+  struct Node {                          // at grid node k: value and slope per node of μ, u, P (tent interpolation)
     float mu, dmu, u, du, p, dp, m, dm;  // m = μ/v
   };
   struct Sums5 {  // one run's share of a bin's normal equations (see binPoints)

@@ -99,7 +99,8 @@ Result<OffsetCodeWord> OffsetCodeReader::readPhase(const cv::Mat& img, const Pos
 
 Result<OffsetCodeWord> OffsetCodeReader::read(const cv::Mat& gray8, const PoseEstimate& estimate,
                                               std::optional<int> stripePhase) const {
-  if (gray8.empty() || gray8.type() != CV_8UC1) return Error{"bad_format", "offset code reader needs an 8-bit mono frame"};
+  if (gray8.empty() || gray8.type() != CV_8UC1)
+    return Error{"bad_format", "offset code reader needs an 8-bit mono frame"};
   if (stripePhase) {
     double c = 0;
     return readPhase(gray8, estimate, ((*stripePhase % 3) + 3) % 3, &c);

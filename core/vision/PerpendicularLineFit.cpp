@@ -42,7 +42,7 @@ PerpendicularLineFit fitPerpendicularLines(const LineSums& ds1, const LineSums& 
     if (df == 0.0 || !std::isfinite(df)) break;
     const double next = a - perpendicularFitF(ds1, ds2, a) / df;  // eq. 4.28
     if (!std::isfinite(next) || next == 0.0) break;
-    if (std::abs(next - a) <= epsilon * std::abs(a)) {                // eq. 4.29
+    if (std::abs(next - a) <= epsilon * std::abs(a)) {  // eq. 4.29
       a = next;
       r.converged = true;
       break;
@@ -51,8 +51,8 @@ PerpendicularLineFit fitPerpendicularLines(const LineSums& ds1, const LineSums& 
   }
   if (r.converged) {
     r.a1 = a;
-    r.a0 = (ds1.sy - a * ds1.sx) / ds1.n;        // eq. 4.24
-    r.a2 = (ds2.sy + ds2.sx / a) / ds2.n;        // eq. 4.25
+    r.a0 = (ds1.sy - a * ds1.sx) / ds1.n;  // eq. 4.24
+    r.a2 = (ds2.sy + ds2.sx / a) / ds2.n;  // eq. 4.25
     r.valid = true;
   }
   return r;

@@ -10,7 +10,7 @@ Result<PoseEstimate> PoseEstimator::estimate(const cv::Mat& image, EstimateOverl
   auto gray = toGray8(image);
   if (!gray.ok()) return gray.error();
   return crosshair_.config().options.method == EstimatorMethod::Checker ? checker_.estimate(*gray, overlay)
-                                                                       : crosshair_.estimate(*gray, overlay);
+                                                                        : crosshair_.estimate(*gray, overlay);
 }
 
 }  // namespace mtp

@@ -52,7 +52,10 @@ std::vector<Blob> blobsOf(cv::Mat& mask) {
       if (u + 8 <= mask.cols) {  // skip 8 empty pixels at a time
         std::uint64_t word;
         std::memcpy(&word, row + u, 8);
-        if (word == 0) { u += 7; continue; }
+        if (word == 0) {
+          u += 7;
+          continue;
+        }
       }
       if (row[u] != 1) continue;
       row[u] = 2;
@@ -102,9 +105,10 @@ Result<ReferenceDotsFit> findReferenceDots(const cv::Mat& img, const Eigen::Vect
     for (int j = i + 1; j < nd; ++j) minSpacing = std::min(minSpacing, (offsets[i] - offsets[j]).norm());
   const double cellPx = std::max(ctx.lcd.pitchHUm, ctx.lcd.pitchVUm) / s0;
   const double radius = (maxOff + cellPx) * (1 + tol) + 3 * ctx.blurSigmaPx;
-  const cv::Rect roi = cv::Rect(static_cast<int>(std::floor(x0.x() - radius)), static_cast<int>(std::floor(x0.y() - radius)),
-                                static_cast<int>(2 * radius + 2), static_cast<int>(2 * radius + 2)) &
-                       cv::Rect(0, 0, img.cols, img.rows);
+  const cv::Rect roi =
+      cv::Rect(static_cast<int>(std::floor(x0.x() - radius)), static_cast<int>(std::floor(x0.y() - radius)),
+               static_cast<int>(2 * radius + 2), static_cast<int>(2 * radius + 2)) &
+      cv::Rect(0, 0, img.cols, img.rows);
   if (roi.area() <= 0) return Result<ReferenceDotsFit>::fail("no_dots", "dot search window outside the image");
 
   // Candidate blobs: pixels above threshold outside both line bands.
@@ -116,11 +120,15 @@ Result<ReferenceDotsFit> findReferenceDots(const cv::Mat& img, const Eigen::Vect
       if (u + 8 <= roi.width) {  // skip 8 dark pixels at a time
         std::uint64_t word;
         std::memcpy(&word, m + u, 8);
-        if (word == 0) { u += 7; continue; }
+        if (word == 0) {
+          u += 7;
+          continue;
+        }
       }
       if (m[u] == 0) continue;
       const Eigen::Vector2d p(roi.x + u, roi.y + v);
-      const bool onLine = std::abs(ctx.lineX.distance(p)) <= ctx.halfWidthX || std::abs(ctx.lineY.distance(p)) <= ctx.halfWidthY;
+      const bool onLine =
+          std::abs(ctx.lineX.distance(p)) <= ctx.halfWidthX || std::abs(ctx.lineY.distance(p)) <= ctx.halfWidthY;
       m[u] = onLine ? 0 : 1;
     }
   }
@@ -133,8 +141,8 @@ Result<ReferenceDotsFit> findReferenceDots(const cv::Mat& img, const Eigen::Vect
     blobs.push_back(refineCentroid(img, c, hw, ctx.background));
   }
   if (static_cast<int>(blobs.size()) < nd)
-    return Result<ReferenceDotsFit>::fail("no_dots", "found " + std::to_string(blobs.size()) + " of " +
-                                                         std::to_string(nd) + " reference dots");
+    return Result<ReferenceDotsFit>::fail(
+        "no_dots", "found " + std::to_string(blobs.size()) + " of " + std::to_string(nd) + " reference dots");
 
   ReferenceDotsFit best;
   best.residualPx = std::numeric_limits<double>::infinity();
@@ -167,7 +175,10 @@ Result<ReferenceDotsFit> findReferenceDots(const cv::Mat& img, const Eigen::Vect
       if (!complete) break;
       // LS for scale m and shift e: blob_i ≈ x0 + e + m·q_i.
       Eigen::Vector2d bm = Eigen::Vector2d::Zero(), qm = Eigen::Vector2d::Zero();
-      for (int i = 0; i < nd; ++i) { bm += blobs[match[i]]; qm += q[i]; }
+      for (int i = 0; i < nd; ++i) {
+        bm += blobs[match[i]];
+        qm += q[i];
+      }
       bm /= nd;
       qm /= nd;
       double num = 0, den = 0;
@@ -182,8 +193,8 @@ Result<ReferenceDotsFit> findReferenceDots(const cv::Mat& img, const Eigen::Vect
       rms = std::sqrt(ss / nd);
     }
     // The common shift is at most a stripe plus centroid biases of the dot's stripes.
-    const bool plausible = complete && rms < std::max(1.0, 0.08 * minSpacing) &&
-                           e.norm() < ctx.lcd.pitchHUm / s0 * 0.75 + 1.5;
+    const bool plausible =
+        complete && rms < std::max(1.0, 0.08 * minSpacing) && e.norm() < ctx.lcd.pitchHUm / s0 * 0.75 + 1.5;
     if (!plausible) {
       if (complete) best.runnerUpResidualPx = std::min(best.runnerUpResidualPx, rms);
       continue;
@@ -220,15 +231,18 @@ Result<MagnificationFit> solveMagnification(std::span<const Eigen::Vector2d> dot
   if (dissertationPairs && n == 4) {
     // P1, P2: top pair (smaller dy) left→right; P3, P4: bottom pair (eq. 4.32).
     std::vector<int> order{0, 1, 2, 3};
-    std::sort(order.begin(), order.end(), [&](int a, int c) {
-      return el[a][1] != el[c][1] ? el[a][1] < el[c][1] : el[a][0] < el[c][0];
-    });
-    const auto& p1 = el[order[0]]; const auto& p2 = el[order[1]];
-    const auto& p3 = el[order[2]]; const auto& p4 = el[order[3]];
+    std::sort(order.begin(), order.end(),
+              [&](int a, int c) { return el[a][1] != el[c][1] ? el[a][1] < el[c][1] : el[a][0] < el[c][0]; });
+    const auto& p1 = el[order[0]];
+    const auto& p2 = el[order[1]];
+    const auto& p3 = el[order[2]];
+    const auto& p4 = el[order[3]];
     if (p1[1] != p2[1] || p3[1] != p4[1] || p1[0] == p2[0] || p3[0] == p4[0] || p3[1] == p1[1])
       return solveMagnification(dotsPx, theta, camera, lcd, layout, false);
-    const Eigen::Vector2d& q1 = ph[order[0]]; const Eigen::Vector2d& q2 = ph[order[1]];
-    const Eigen::Vector2d& q3 = ph[order[2]]; const Eigen::Vector2d& q4 = ph[order[3]];
+    const Eigen::Vector2d& q1 = ph[order[0]];
+    const Eigen::Vector2d& q2 = ph[order[1]];
+    const Eigen::Vector2d& q3 = ph[order[2]];
+    const Eigen::Vector2d& q4 = ph[order[3]];
     const double dY1 = p3[1] - p1[1];
     b.resize(4, 2);
     w.resize(4);
@@ -236,15 +250,20 @@ Result<MagnificationFit> solveMagnification(std::span<const Eigen::Vector2d> dot
     w << -(p2[0] - p1[0]) * h, -(p4[0] - p3[0]) * h, 0, 0;
   } else {
     Eigen::Vector2d pm = Eigen::Vector2d::Zero(), dm = Eigen::Vector2d::Zero();
-    for (int i = 0; i < n; ++i) { pm += ph[i]; dm += Eigen::Vector2d(el[i][0], el[i][1]); }
+    for (int i = 0; i < n; ++i) {
+      pm += ph[i];
+      dm += Eigen::Vector2d(el[i][0], el[i][1]);
+    }
     pm /= n;
     dm /= n;
     b.resize(2 * n, 2);
     w.resize(2 * n);
     for (int i = 0; i < n; ++i) {
-      b(2 * i, 0) = ph[i].x() - pm.x(); b(2 * i, 1) = 0;
+      b(2 * i, 0) = ph[i].x() - pm.x();
+      b(2 * i, 1) = 0;
       w(2 * i) = -(el[i][0] - dm.x()) * h;
-      b(2 * i + 1, 0) = ph[i].y() - pm.y(); b(2 * i + 1, 1) = -(el[i][1] - dm.y());
+      b(2 * i + 1, 0) = ph[i].y() - pm.y();
+      b(2 * i + 1, 1) = -(el[i][1] - dm.y());
       w(2 * i + 1) = 0;
     }
   }

@@ -2,8 +2,8 @@
 // record into the profile and --restore brings the previous one back; usage errors exit 2.
 #include <gtest/gtest.h>
 
-#include "CliRun.h"
 #include <unistd.h>
+#include "CliRun.h"
 
 #include <array>
 #include <cstdio>
@@ -87,7 +87,8 @@ TEST(CalibrateCommand, UsageAndProfileErrorsExitTwo) {
   auto doc = readJson(profile);
   doc["schema_version"] = 99;
   std::ofstream(profile) << doc.dump();
-  const std::string cmd = std::string(MTP_CLI) + " calibrate magnification --simulate --profile " + profile.string() + " 2>&1";
+  const std::string cmd =
+      std::string(MTP_CLI) + " calibrate magnification --simulate --profile " + profile.string() + " 2>&1";
   FILE* p = popen(cmd.c_str(), "r");
   ASSERT_NE(p, nullptr);
   std::string all;

@@ -27,7 +27,8 @@ TEST(EstimateCommand, PrintsOneObjectPerImageInInputOrder) {
   if (!std::filesystem::exists(kData)) GTEST_SKIP() << "no shared data";
   const auto a = (kData / "crosshair/crosshair_003.png").string(), b = (kData / "bad/black.png").string(),
              c = (kData / "crosshair/crosshair_001.png").string(), missing = std::string("/nonexistent/frame.png");
-  const cli_test::Output r = run("estimate --setup " + (kData / "crosshair/setup.json").string() + " " + a + " " + b + " " + c + " " + missing);
+  const cli_test::Output r = run("estimate --setup " + (kData / "crosshair/setup.json").string() + " " + a + " " + b +
+                                 " " + c + " " + missing);
   EXPECT_EQ(r.status, 0);
   const auto v = lines(r.out);
   ASSERT_EQ(v.size(), 4u);

@@ -2,8 +2,8 @@
 // reproduces that truth exactly; bad input gets a clear error.
 #include <gtest/gtest.h>
 
-#include "CliRun.h"
 #include <unistd.h>
+#include "CliRun.h"
 
 #include <array>
 #include <cstdio>
@@ -17,8 +17,6 @@ using cli_test::Output;
 using cli_test::runMtp;
 
 namespace {
-
-
 
 fs::path tempDir() {
   const fs::path d = fs::temp_directory_path() / ("mtp-render-test-" + std::to_string(getpid()));
@@ -64,9 +62,15 @@ TEST(RenderCommand, ReproducesTheDataSetGroundTruthFromItsParams) {
 
 TEST(RenderCommand, DefaultSetupMinimalPoseAndSameSeedSameFrame) {
   const fs::path dir = tempDir();
-  writeJson(dir / "p.json", {{"pattern", "crosshair"}, {"stripe_index", 1920}, {"row_index", 512},
-                             {"theta_rad", 0.25}, {"offset_u_px", 10.5}, {"offset_v_px", -3.0}, {"seed", 9},
-                             {"code_offset_x_um", 30.0}, {"code_offset_y_um", 99.0}});
+  writeJson(dir / "p.json", {{"pattern", "crosshair"},
+                             {"stripe_index", 1920},
+                             {"row_index", 512},
+                             {"theta_rad", 0.25},
+                             {"offset_u_px", 10.5},
+                             {"offset_v_px", -3.0},
+                             {"seed", 9},
+                             {"code_offset_x_um", 30.0},
+                             {"code_offset_y_um", 99.0}});
   ASSERT_EQ(runMtp("render --pose " + (dir / "p.json").string() + " --out " + (dir / "a.png").string()).status, 0);
   ASSERT_EQ(runMtp("render --pose " + (dir / "p.json").string() + " --out " + (dir / "b.png").string()).status, 0);
   const nlohmann::json t = readJson(dir / "a.json");

@@ -1,8 +1,8 @@
 // `mtp run-info`: one JSON object per run file; clear errors for damaged or foreign files.
 #include <gtest/gtest.h>
 
-#include "CliRun.h"
 #include <unistd.h>
+#include "CliRun.h"
 
 #include <array>
 #include <cstdio>
@@ -18,8 +18,6 @@ using cli_test::Output;
 using cli_test::runMtp;
 
 namespace {
-
-
 
 fs::path tempDir() {
   const fs::path d = fs::temp_directory_path() / ("mtp-runinfo-test-" + std::to_string(getpid()));
@@ -125,10 +123,11 @@ TEST(RunInfoCommand, SimulateRunReopensWithTheSameData) {
     const mtp::TickRecord& t = ticks[i];
     // CSV columns: t, desired x/y, ref x/y, model x/y, measured x/y, correction x/y, feedback x/y,
     // true x/y/θ, volt x/y, encoder x/y (9 significant digits).
-    const double rec[] = {t.t_s,           t.x.desired_um,    t.y.desired_um,    t.x.reference_um,  t.y.reference_um,
-                          t.x.model_um,    t.y.model_um,      t.x.measured_um,   t.y.measured_um,   t.x.correction_um,
-                          t.y.correction_um, t.x.feedback_um, t.y.feedback_um,   t.x.true_um,       t.y.true_um,
-                          t.theta_true_rad, t.x.voltage_v,    t.y.voltage_v,     t.x.encoder_um,    t.y.encoder_um};
+    const double rec[] = {
+        t.t_s,           t.x.desired_um,  t.y.desired_um,  t.x.reference_um,  t.y.reference_um,  t.x.model_um,
+        t.y.model_um,    t.x.measured_um, t.y.measured_um, t.x.correction_um, t.y.correction_um, t.x.feedback_um,
+        t.y.feedback_um, t.x.true_um,     t.y.true_um,     t.theta_true_rad,  t.x.voltage_v,     t.y.voltage_v,
+        t.x.encoder_um,  t.y.encoder_um};
     for (std::size_t k = 0; k < 20; ++k) {
       ASSERT_TRUE(near(rec[k], v[k])) << "tick " << i << " column " << k << ": " << rec[k] << " vs " << v[k];
     }

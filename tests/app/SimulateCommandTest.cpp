@@ -1,8 +1,8 @@
 // `mtp simulate`: last stdout line is the JSON summary; same seed → identical summary; usage and
 // path errors exit 2 with a message; --out writes CSV or a run file; --camera replays a video.
 #include <gtest/gtest.h>
-#include "CliRun.h"
 #include "../core/runtime/StartSceneVideo.h"
+#include "CliRun.h"
 
 #include <filesystem>
 #include <fstream>

@@ -56,7 +56,8 @@ std::vector<double> csvColumn(const std::string& csv, const std::string& header)
   while (std::getline(in, line)) {
     std::stringstream ls(line);
     std::string cell;
-    for (std::size_t i = 0; i <= k && std::getline(ls, cell, ','); ++i) {}
+    for (std::size_t i = 0; i <= k && std::getline(ls, cell, ','); ++i) {
+    }
     if (!cell.empty()) v.push_back(std::stod(cell));
   }
   return v;
@@ -119,7 +120,8 @@ TEST(StatsCommand, StaticSampleIsRecordedForRunInfoAndReport) {
   if (!std::filesystem::exists(kSeries)) GTEST_SKIP() << "no shared data";
   const TempDir dir("static");
   const std::string runFile = dir / "resolution.mtprun";
-  const cli_test::Output r = run("stats --setup " + (kSeries / "setup.json").string() + frames("x", 1) + " --out " + runFile);
+  const cli_test::Output r =
+      run("stats --setup " + (kSeries / "setup.json").string() + frames("x", 1) + " --out " + runFile);
   ASSERT_EQ(r.status, 0) << r.out;
   EXPECT_EQ(r.last["run_file"], runFile);
 
@@ -156,9 +158,10 @@ TEST(StatsCommand, StaticSampleIsRecordedForRunInfoAndReport) {
 
   // An existing run file is not replaced unless asked.
   EXPECT_EQ(run("stats --setup " + (kSeries / "setup.json").string() + frames("x", 1) + " --out " + runFile).status, 2);
-  EXPECT_EQ(run("stats --setup " + (kSeries / "setup.json").string() + frames("x", 1) + " --out " + runFile +
-                " --overwrite").status,
-            0);
+  EXPECT_EQ(
+      run("stats --setup " + (kSeries / "setup.json").string() + frames("x", 1) + " --out " + runFile + " --overwrite")
+          .status,
+      0);
 }
 
 TEST(StatsCommand, DisplacementSeriesIsRecordedWithItsSteps) {

@@ -32,5 +32,7 @@ static void BM_RenderFrame640x480(benchmark::State& state) { renderBench(state, 
 BENCHMARK(BM_RenderFrame640x480)->Unit(benchmark::kMillisecond);
 
 /// Dense case: the checker lights half the field of view, every pixel is integrated.
-static void BM_RenderFrame640x480Checker(benchmark::State& state) { renderBench(state, mtp::TargetPattern::Checker, 0.3); }
+static void BM_RenderFrame640x480Checker(benchmark::State& state) {
+  renderBench(state, mtp::TargetPattern::Checker, 0.3);
+}
 BENCHMARK(BM_RenderFrame640x480Checker)->Unit(benchmark::kMillisecond);

@@ -36,8 +36,8 @@ CalibrationSettings quick() {
 
 /// A run folder of this test process (ctest runs test binaries in parallel); removed by the caller.
 QString runDir(const std::string& test) {
-  const auto d = std::filesystem::temp_directory_path() /
-                 ("mtp-wizard-runs-" + std::to_string(::getpid()) + "-" + test);
+  const auto d =
+      std::filesystem::temp_directory_path() / ("mtp-wizard-runs-" + std::to_string(::getpid()) + "-" + test);
   std::error_code ec;
   std::filesystem::remove_all(d, ec);
   return QString::fromStdString(d.string());
@@ -184,8 +184,8 @@ TEST(CalibrationWizard, RecordsTheSessionAndSaysWhere) {
   const QString dir = runDir("record");
   {
     std::unique_ptr<CalibrationWizard> w(CalibrationWizard::simulated("friction", defaultSetup(), {}, {}, quick()));
-    EXPECT_EQ(w->runDirectory(),
-              QStandardPaths::writableLocation(QStandardPaths::AppDataLocation) + "/runs") << "default: as GUI runs";
+    EXPECT_EQ(w->runDirectory(), QStandardPaths::writableLocation(QStandardPaths::AppDataLocation) + "/runs")
+        << "default: as GUI runs";
   }
   SimulationTruth truth;
   truth.breakawayV = 1.4;

@@ -2,9 +2,9 @@
 #include <gtest/gtest.h>
 
 #include <QGuiApplication>
+#include <QPushButton>
 #include <QScreen>
 #include <QSignalSpy>
-#include <QPushButton>
 #include <QTest>
 #include <QWindow>
 #include <cmath>
@@ -76,7 +76,8 @@ TEST(TargetWindow, PaintsOneLcdPixelPerDevicePixelAtAnyRatio) {
   std::mt19937 rng(7);
   QImage lcd(64, 48, QImage::Format_RGB32);
   for (int y = 0; y < lcd.height(); ++y)
-    for (int x = 0; x < lcd.width(); ++x) lcd.setPixel(x, y, qRgb(int(rng() % 256), int(rng() % 256), int(rng() % 256)));
+    for (int x = 0; x < lcd.width(); ++x)
+      lcd.setPixel(x, y, qRgb(int(rng() % 256), int(rng() % 256), int(rng() % 256)));
   mtp::TargetWindow window;
   window.setTargetImage(lcd);
   for (const qreal dpr : {1.0, 2.0, 1.5}) {

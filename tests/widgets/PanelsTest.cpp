@@ -135,8 +135,8 @@ TEST(ParametersPanel, RoundTripsControllerParamsWithinRanges) {
   mtp::ParametersPanel panel;
   mtp::ControllerParams p;
   p.x.kp = 0.25;
-  p.y.tdS = 3.0;     // Fig 6.30: Td = 0.05 min
-  p.x.lagS = 0.3;    // lag 0.005 min
+  p.y.tdS = 3.0;   // Fig 6.30: Td = 0.05 min
+  p.x.lagS = 0.3;  // lag 0.005 min
   p.saturationV = 10.0;
   p.encoderAidedModel = false;
   p.x.integralResetUm = 55;  // not shown; carried through

@@ -104,4 +104,3 @@ TEST(ReportBuilder, TrajectoryMarksTheLargestDeviation) {
   EXPECT_NE(rep->subtitle.find("square-2mm"), std::string::npos);
   EXPECT_NE(rep->subtitle.find("hybrid"), std::string::npos);
 }
-

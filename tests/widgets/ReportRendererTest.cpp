@@ -78,8 +78,8 @@ TEST(ReportRenderer, TrajectoryPdfHasPathStatisticsAndSettings) {
   const std::string text = pdfText(pdf);
   for (const char* want : {"Trajectory run report", "square-2mm", "hybrid", "Largest deviations from the path",
                            "Desired and actual in-plane motion", "Output velocity", "Predictor error",
-                           "Control voltage", "Deviation statistics", "Controller settings", "controller.pid.kp",
-                           "µm", "[s]", "[V]", "rad", "1000.0", "29.99"}) {
+                           "Control voltage", "Deviation statistics", "Controller settings", "controller.pid.kp", "µm",
+                           "[s]", "[V]", "rad", "1000.0", "29.99"}) {
     EXPECT_NE(text.find(want), std::string::npos) << "missing '" << want << "'";
   }
   EXPECT_EQ(text.find("1000,0"), std::string::npos) << "decimal comma leaked";

@@ -182,7 +182,8 @@ TEST(WorkbenchCamera, AFileCameraShowsHardwareAndAMissingOneFallsBackToSimulatio
   w.setCameraSource("/no/such/device.avi");
   ASSERT_TRUE(w.startRun(&error)) << error.toStdString();
   ASSERT_TRUE(QTest::qWaitFor([&] { return !w.controller()->connecting(); }, 5000));
-  EXPECT_TRUE(w.statusBar()->currentMessage().contains("not available")) << w.statusBar()->currentMessage().toStdString();
+  EXPECT_TRUE(w.statusBar()->currentMessage().contains("not available"))
+      << w.statusBar()->currentMessage().toStdString();
   auto* box = w.findChild<QMessageBox*>("cameraMissingBox");
   ASSERT_NE(box, nullptr);
   EXPECT_TRUE(box->text().contains("/no/such/device.avi"));

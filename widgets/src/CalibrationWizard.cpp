@@ -1,20 +1,20 @@
 #include "mtp/widgets/CalibrationWizard.h"
 
+#include <qcustomplot.h>
 #include <QAbstractButton>
 #include <QDir>
-#include <QStandardPaths>
 #include <QHBoxLayout>
 #include <QLabel>
 #include <QListWidget>
 #include <QPlainTextEdit>
 #include <QProgressBar>
+#include <QStandardPaths>
 #include <QTabWidget>
 #include <QTimer>
 #include <QVBoxLayout>
 #include <algorithm>
 #include <cmath>
 #include <functional>
-#include <qcustomplot.h>
 
 #include "mtp/calib/CalibrationProfile.h"
 #include "mtp/calib/CalibrationRunFile.h"
@@ -40,19 +40,27 @@ namespace {
 
 const char* stateText(CalibrationStepState s) {
   switch (s) {
-    case CalibrationStepState::ToDo: return "to do";
-    case CalibrationStepState::Running: return "running";
-    case CalibrationStepState::Done: return "done";
-    case CalibrationStepState::Failed: return "failed";
+    case CalibrationStepState::ToDo:
+      return "to do";
+    case CalibrationStepState::Running:
+      return "running";
+    case CalibrationStepState::Done:
+      return "done";
+    case CalibrationStepState::Failed:
+      return "failed";
   }
   return "";
 }
 QColor stateColor(CalibrationStepState s) {
   switch (s) {
-    case CalibrationStepState::ToDo: return QColor(120, 120, 120);
-    case CalibrationStepState::Running: return QColor(30, 110, 220);
-    case CalibrationStepState::Done: return QColor(20, 150, 60);
-    case CalibrationStepState::Failed: return QColor(200, 40, 40);
+    case CalibrationStepState::ToDo:
+      return QColor(120, 120, 120);
+    case CalibrationStepState::Running:
+      return QColor(30, 110, 220);
+    case CalibrationStepState::Done:
+      return QColor(20, 150, 60);
+    case CalibrationStepState::Failed:
+      return QColor(200, 40, 40);
   }
   return {};
 }
@@ -76,8 +84,8 @@ QCustomPlot* makePlot(const CalibrationPlot& p) {
     plot->xAxis->setScaleType(QCPAxis::stLogarithmic);
     plot->xAxis->setTicker(QSharedPointer<QCPAxisTickerLog>(new QCPAxisTickerLog));
   }
-  static const QColor kColors[] = {QColor(31, 119, 180), QColor(255, 127, 14), QColor(44, 160, 44),
-                                   QColor(214, 39, 40), QColor(148, 103, 189)};
+  static const QColor kColors[] = {QColor(31, 119, 180), QColor(255, 127, 14), QColor(44, 160, 44), QColor(214, 39, 40),
+                                   QColor(148, 103, 189)};
   int i = 0;
   for (const auto& s : p.series) {
     auto* c = new QCPCurve(plot->xAxis, plot->yAxis);
@@ -178,8 +186,9 @@ CalibrationWizard::CalibrationWizard(std::string kind, CalibrationRig& rig, nloh
   // Results page.
   auto* res = new CalibrationWizardPage([this] { return report_.has_value(); });
   res->setTitle(tr("%1 — results").arg(titleFor(kind_)));
-  res->setSubTitle(tr("Accept writes the result into the profile (the previous calibration stays restorable); "
-                      "Retry measures again."));
+  res->setSubTitle(
+      tr("Accept writes the result into the profile (the previous calibration stays restorable); "
+         "Retry measures again."));
   res->setFinalPage(true);
   auto* rl = new QVBoxLayout(res);
   summary_ = new QPlainTextEdit;
@@ -211,7 +220,8 @@ CalibrationWizard::CalibrationWizard(std::string kind, CalibrationRig& rig, nloh
 CalibrationWizard* CalibrationWizard::simulated(std::string kind, const Setup& setup, const SimulationTruth& truth,
                                                 QString profilePath, CalibrationSettings settings, QWidget* parent) {
   auto sim = std::make_unique<SimulatedRig>(setup, truth);
-  auto* w = new CalibrationWizard(std::move(kind), sim->rig(), setup.document, std::move(profilePath), settings, parent);
+  auto* w =
+      new CalibrationWizard(std::move(kind), sim->rig(), setup.document, std::move(profilePath), settings, parent);
   w->ownedSim_ = std::move(sim);
   w->setWindowTitle(w->windowTitle() + tr(" (simulation)"));
   return w;
@@ -322,15 +332,15 @@ void CalibrationWizard::startMeasurement() {
   setState(MeasurePage, CalibrationStepState::Running);
   // Every session is recorded: the run file is opened by the worker before anything moves.
   if (!QDir().mkpath(runDir_)) {
-    measureStatus_->setText(tr("Cannot create the run folder %1: nothing measured (every session is recorded).")
-                                .arg(runDir_));
+    measureStatus_->setText(
+        tr("Cannot create the run folder %1: nothing measured (every session is recorded).").arg(runDir_));
     setState(MeasurePage, CalibrationStepState::Failed);
     return;
   }
   CalibrationRecording rec;
   rec.file = calibrationRunFileName(runDir_.toStdString(), kind_);
-  rec.info = CalibrationRunInfo{kind_, rig_.pacing() == RigPacing::Simulated, "wizard", MTP_VERSION, MTP_GIT_HASH,
-                                calibrationSettingsJson(settings_)};
+  rec.info = CalibrationRunInfo{kind_,        rig_.pacing() == RigPacing::Simulated, "wizard", MTP_VERSION,
+                                MTP_GIT_HASH, calibrationSettingsJson(settings_)};
   rec.setup = rig_.setup();
   if (profile_.is_object()) rec.setup.document = profile_;  // the profile as the wizard holds it (with its records)
   worker_->startRun(procedure_.get(), std::move(rec));
@@ -348,9 +358,11 @@ void CalibrationWizard::onRunDone(bool ok) {
     setState(MeasurePage, CalibrationStepState::Done);
   } else {
     measured_ = false;
-    const QString why = r && !r->ok() ? QString::fromStdString(r->error().code + ": " + r->error().message) : tr("failed");
-    measureStatus_->setText(tr("Stopped — %1. The stage is stopped (drive 0). Back restarts from the preflight.").arg(why) +
-                            QStringLiteral("\n") + recordedText());
+    const QString why =
+        r && !r->ok() ? QString::fromStdString(r->error().code + ": " + r->error().message) : tr("failed");
+    measureStatus_->setText(
+        tr("Stopped — %1. The stage is stopped (drive 0). Back restarts from the preflight.").arg(why) +
+        QStringLiteral("\n") + recordedText());
     setState(MeasurePage, CalibrationStepState::Failed);
   }
   static_cast<CalibrationWizardPage*>(page(MeasurePage))->refresh();

@@ -28,7 +28,11 @@ bool CalibrationWorker::startPreflight(CalibrationProcedure* procedure) {
     pendingChecks_ = procedure->preflight();
     if (!alive->load()) return;
     QMetaObject::invokeMethod(
-        self.data(), [self] { if (self) self->finishJob(); }, Qt::QueuedConnection);
+        self.data(),
+        [self] {
+          if (self) self->finishJob();
+        },
+        Qt::QueuedConnection);
   });
   return true;
 }
@@ -65,7 +69,11 @@ bool CalibrationWorker::startRun(CalibrationProcedure* procedure, std::optional<
         const double f = p.fraction;
         const QString phase = QString::fromStdString(p.phase);
         QMetaObject::invokeMethod(
-            self.data(), [self, f, phase] { if (self) emit self->progress(f, phase); }, Qt::QueuedConnection);
+            self.data(),
+            [self, f, phase] {
+              if (self) emit self->progress(f, phase);
+            },
+            Qt::QueuedConnection);
       };
       pendingResult_ = runCalibration(*procedure, stop, ro);
       if (runFile) {
@@ -76,7 +84,11 @@ bool CalibrationWorker::startRun(CalibrationProcedure* procedure, std::optional<
     }
     if (!alive->load()) return;
     QMetaObject::invokeMethod(
-        self.data(), [self] { if (self) self->finishJob(); }, Qt::QueuedConnection);
+        self.data(),
+        [self] {
+          if (self) self->finishJob();
+        },
+        Qt::QueuedConnection);
   });
   return true;
 }

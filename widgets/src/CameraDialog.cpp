@@ -118,12 +118,18 @@ void CameraDialog::test() {
         const cv::Mat& g = f->gray;
         image = QImage(g.data, g.cols, g.rows, int(g.step), QImage::Format_Grayscale8).copy();
         ok = true;
-        message = QStringLiteral("%1: %2 × %3 px frame").arg(QString::fromStdString((*cam)->describe())).arg(g.cols).arg(g.rows);
+        message = QStringLiteral("%1: %2 × %3 px frame")
+                      .arg(QString::fromStdString((*cam)->describe()))
+                      .arg(g.cols)
+                      .arg(g.rows);
       }
     }
-    QMetaObject::invokeMethod(qApp, [self, src, ok, message, image] {
-      if (self) self->onTestResult(src, ok, message, image);
-    }, Qt::QueuedConnection);
+    QMetaObject::invokeMethod(
+        qApp,
+        [self, src, ok, message, image] {
+          if (self) self->onTestResult(src, ok, message, image);
+        },
+        Qt::QueuedConnection);
   });
   connect(worker_, &QThread::finished, worker_, &QObject::deleteLater);
   connect(worker_, &QObject::destroyed, this, [this] { worker_ = nullptr; });

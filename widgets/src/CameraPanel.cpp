@@ -32,8 +32,10 @@ QLineF clipToFrame(const ImageLine& line, int w, int h) {
       continue;
     }
     const double r = q[i] / p[i];
-    if (p[i] < 0) t0 = std::max(t0, r);
-    else t1 = std::min(t1, r);
+    if (p[i] < 0)
+      t0 = std::max(t0, r);
+    else
+      t1 = std::min(t1, r);
   }
   if (t0 > t1) return {};
   return {toQ(a + t0 * d), toQ(a + t1 * d)};
@@ -83,13 +85,10 @@ void CameraPanel::showFrame(const QImage& frame, const CameraOverlay& overlay) {
     statsClock_.start();
     stats_ = FrameHistogram::of(frame);
     histogram_->setStatistics(stats_);
-    contrast_->setText(tr("I %1–%2  contrast %3 %")
-                           .arg(stats_.minLevel)
-                           .arg(stats_.maxLevel)
-                           .arg(stats_.contrastPercent, 0, 'f', 1));
-    warning_->setText(stats_.saturated()
-                          ? tr("SATURATED %1 %").arg(stats_.saturatedFraction * 100.0, 0, 'f', 2)
-                          : QString());
+    contrast_->setText(
+        tr("I %1–%2  contrast %3 %").arg(stats_.minLevel).arg(stats_.maxLevel).arg(stats_.contrastPercent, 0, 'f', 1));
+    warning_->setText(stats_.saturated() ? tr("SATURATED %1 %").arg(stats_.saturatedFraction * 100.0, 0, 'f', 2)
+                                         : QString());
   }
 }
 

@@ -57,13 +57,9 @@ void ImageView::setZoom(double zoom, QPointF anchorWidget) {
   update();
 }
 
-QPointF ImageView::toImage(QPointF widgetPos) const {
-  return origin_ + widgetPos / zoom_ - QPointF(0.5, 0.5);
-}
+QPointF ImageView::toImage(QPointF widgetPos) const { return origin_ + widgetPos / zoom_ - QPointF(0.5, 0.5); }
 
-QPointF ImageView::toWidget(QPointF imagePos) const {
-  return (imagePos + QPointF(0.5, 0.5) - origin_) * zoom_;
-}
+QPointF ImageView::toWidget(QPointF imagePos) const { return (imagePos + QPointF(0.5, 0.5) - origin_) * zoom_; }
 
 void ImageView::paintEvent(QPaintEvent*) {
   QPainter p(this);

@@ -23,9 +23,16 @@ JogPanel::JogPanel(QWidget* parent) : QWidget(parent) {
   });
 
   auto* grid = new QGridLayout(this);
-  struct Btn { const char* text; const char* name; Axis axis; double sign; int row; int col; };
-  const Btn buttons[] = {{"Y−", "jogYMinus", Axis::Y, -1, 0, 1}, {"X−", "jogXMinus", Axis::X, -1, 1, 0},
-                         {"X+", "jogXPlus", Axis::X, +1, 1, 2},  {"Y+", "jogYPlus", Axis::Y, +1, 2, 1},
+  struct Btn {
+    const char* text;
+    const char* name;
+    Axis axis;
+    double sign;
+    int row;
+    int col;
+  };
+  const Btn buttons[] = {{"Y−", "jogYMinus", Axis::Y, -1, 0, 1},         {"X−", "jogXMinus", Axis::X, -1, 1, 0},
+                         {"X+", "jogXPlus", Axis::X, +1, 1, 2},          {"Y+", "jogYPlus", Axis::Y, +1, 2, 1},
                          {"θ−", "jogThetaMinus", Axis::Theta, -1, 0, 3}, {"θ+", "jogThetaPlus", Axis::Theta, +1, 2, 3}};
   for (const Btn& b : buttons) {
     auto* button = new QPushButton(QString::fromUtf8(b.text), this);

@@ -34,7 +34,10 @@ LivePlot::LivePlot(const QString& title, QWidget* parent) : QWidget(parent) {
   auto* exportButton = new QToolButton(this);
   exportButton->setText(tr("Export…"));
   connect(pauseButton_, &QToolButton::toggled, this, &LivePlot::setPaused);
-  connect(clearButton, &QToolButton::clicked, this, [this] { clear(); plot_->replot(); });
+  connect(clearButton, &QToolButton::clicked, this, [this] {
+    clear();
+    plot_->replot();
+  });
   connect(exportButton, &QToolButton::clicked, this, &LivePlot::exportDialog);
 
   auto* bar = new QHBoxLayout;

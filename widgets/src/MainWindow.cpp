@@ -61,7 +61,6 @@ TargetPlacement startTarget(const LcdGeometry& lcd) {
   return p;
 }
 
-
 }  // namespace
 
 MainWindow::MainWindow(QWidget* parent) : QMainWindow(parent) {
@@ -151,9 +150,9 @@ MainWindow::MainWindow(QWidget* parent) : QMainWindow(parent) {
   });
   connect(controller_, &RunController::cameraFailed, this, &MainWindow::onCameraFailed);
   connect(targetWindow_, &TargetWindow::screenLost, this, [this](const QString& lost, QScreen* fallback) {
-    const QString m = fallback ? tr("target screen '%1' disappeared — target window moved to '%2'")
-                                     .arg(lost, fallback->name())
-                               : tr("target screen '%1' disappeared — no screen left for the target").arg(lost);
+    const QString m =
+        fallback ? tr("target screen '%1' disappeared — target window moved to '%2'").arg(lost, fallback->name())
+                 : tr("target screen '%1' disappeared — no screen left for the target").arg(lost);
     statusBar()->showMessage(m, 15000);
     QMessageBox::warning(this, tr("Target screen"), m);
   });
@@ -249,13 +248,14 @@ void MainWindow::buildMenus() {
   file->addAction(tr("Export &plots…"), this, &MainWindow::exportAllPlots);
   file->addAction(tr("Export &report…"), this, [this] {
     // A report of a recorded run (the last one by default): PDF, HTML or CSV by the file's suffix.
-    const QString run = QFileDialog::getOpenFileName(this, tr("Run file"),
-                                                     controller_->lastRunFile().isEmpty() ? controller_->runDirectory()
-                                                                                          : controller_->lastRunFile(),
-                                                     tr("MTP runs (*.mtprun)"));
+    const QString run = QFileDialog::getOpenFileName(
+        this, tr("Run file"),
+        controller_->lastRunFile().isEmpty() ? controller_->runDirectory() : controller_->lastRunFile(),
+        tr("MTP runs (*.mtprun)"));
     if (run.isEmpty()) return;
-    const QString out = QFileDialog::getSaveFileName(this, tr("Export report"), QFileInfo(run).completeBaseName() + ".pdf",
-                                                     tr("PDF (*.pdf);;HTML (*.html);;CSV time series (*.csv)"));
+    const QString out =
+        QFileDialog::getSaveFileName(this, tr("Export report"), QFileInfo(run).completeBaseName() + ".pdf",
+                                     tr("PDF (*.pdf);;HTML (*.html);;CSV time series (*.csv)"));
     if (out.isEmpty()) return;
     const QString format = QFileInfo(out).suffix().toLower();
     const Status st = ReportRenderer::exportRun(run, format.isEmpty() ? QStringLiteral("pdf") : format, out);
@@ -371,9 +371,9 @@ CameraDialog* MainWindow::openCameraDialog() {
   d->setAttribute(Qt::WA_DeleteOnClose);
   connect(d, &CameraDialog::sourceChosen, this, [this](const QString& src) {
     setCameraSource(src, cameraExposureS_);
-    statusBar()->showMessage(src.isEmpty() ? tr("camera: synthetic (simulation)")
-                                           : tr("camera: %1 — used from the next run").arg(src),
-                             8000);
+    statusBar()->showMessage(
+        src.isEmpty() ? tr("camera: synthetic (simulation)") : tr("camera: %1 — used from the next run").arg(src),
+        8000);
   });
   connect(d, &CameraDialog::testFinished, this, [this](bool ok, const QString& m) {
     if (!ok) statusBar()->showMessage(m, 10000);
@@ -448,8 +448,10 @@ void MainWindow::onCameraFailed(const QString& source, const QString& reason) {
   box->setObjectName("cameraMissingBox");
   box->setAttribute(Qt::WA_DeleteOnClose);
   box->open();  // non-modal: the run and the GUI go on
-  if (s) showVisionMessage();
-  else jog_->setEnabled(true);
+  if (s)
+    showVisionMessage();
+  else
+    jog_->setEnabled(true);
 }
 
 void MainWindow::showVisionMessage() {
@@ -566,8 +568,8 @@ double MainWindow::plottedPredictorErrorRmsUm() const { return eCount_ ? std::sq
 
 void MainWindow::refreshPlots() {
   ++refreshCount_;
-  const std::int64_t now = std::chrono::duration_cast<std::chrono::nanoseconds>(
-                               std::chrono::steady_clock::now().time_since_epoch()).count();
+  const std::int64_t now =
+      std::chrono::duration_cast<std::chrono::nanoseconds>(std::chrono::steady_clock::now().time_since_epoch()).count();
   if (controller_->active() && lastRefreshWallNs_ != 0) {
     activeWallS_ += double(now - lastRefreshWallNs_) * 1e-9;
     ++activeRefreshes_;
@@ -591,8 +593,10 @@ void MainWindow::exportAllPlots() {
       if (!plot->exportTo(file)) failed << file;
     }
   }
-  if (!failed.isEmpty()) QMessageBox::warning(this, tr("Export"), tr("could not write:\n%1").arg(failed.join('\n')));
-  else statusBar()->showMessage(tr("plots exported to %1").arg(dir), 6000);
+  if (!failed.isEmpty())
+    QMessageBox::warning(this, tr("Export"), tr("could not write:\n%1").arg(failed.join('\n')));
+  else
+    statusBar()->showMessage(tr("plots exported to %1").arg(dir), 6000);
 }
 
 void MainWindow::closeEvent(QCloseEvent* event) {

@@ -12,8 +12,8 @@ namespace mtp {
 
 namespace {
 
-QDoubleSpinBox* field(QWidget* parent, const QString& name, double lo, double hi, int decimals,
-                      const QString& suffix, const QString& tip) {
+QDoubleSpinBox* field(QWidget* parent, const QString& name, double lo, double hi, int decimals, const QString& suffix,
+                      const QString& tip) {
   auto* s = new QDoubleSpinBox(parent);
   s->setObjectName(name);
   s->setRange(lo, hi);

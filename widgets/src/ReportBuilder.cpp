@@ -71,7 +71,6 @@ NormalPlot normalPlot(const std::vector<double>& v) {
 
 std::string fx(double v, int d) { return formatFixed(v, d); }
 
-
 std::string jsonValue(const nlohmann::json& j) {
   if (j.is_number_float()) return formatExact(j.get<double>());
   if (j.is_string()) return j.get<std::string>();
@@ -83,7 +82,8 @@ void flatten(const nlohmann::json& j, const std::string& prefix, std::vector<std
              std::size_t limit) {
   if (rows.size() >= limit) return;
   if (j.is_object() && !j.empty()) {
-    for (auto it = j.begin(); it != j.end(); ++it) flatten(it.value(), prefix.empty() ? it.key() : prefix + "." + it.key(), rows, limit);
+    for (auto it = j.begin(); it != j.end(); ++it)
+      flatten(it.value(), prefix.empty() ? it.key() : prefix + "." + it.key(), rows, limit);
   } else {
     std::string v = jsonValue(j);
     if (v.size() > 90) v = v.substr(0, 87) + "...";
@@ -210,8 +210,10 @@ Result<ReportSection> eventsSection(const RunFileReader& run) {
     const EventRecord& e = (*events)[i];
     t.rows.push_back({fx(e.t_s, 3), e.kind, e.text.size() > 80 ? e.text.substr(0, 77) + "..." : e.text});
   }
-  if (t.rows.empty()) sec.paragraphs.push_back("No events recorded.");
-  else sec.tables.push_back(std::move(t));
+  if (t.rows.empty())
+    sec.paragraphs.push_back("No events recorded.");
+  else
+    sec.tables.push_back(std::move(t));
   return sec;
 }
 
@@ -235,9 +237,10 @@ Result<std::vector<ReportSection>> trajectorySections(const RunFileReader& run) 
     return out;
   }
   const bool truth = std::isfinite(ticks.front().x.true_um);
-  sec.paragraphs.push_back(std::string("Path '") + run.summary().path_name + "', protocol " + run.summary().protocol +
-                           ". Actual position = " + (truth ? "simulated true stage position" : "vision measurement held by the loop") +
-                           "; deviation = distance of the actual position from the desired path polyline, in µm.");
+  sec.paragraphs.push_back(
+      std::string("Path '") + run.summary().path_name + "', protocol " + run.summary().protocol +
+      ". Actual position = " + (truth ? "simulated true stage position" : "vision measurement held by the loop") +
+      "; deviation = distance of the actual position from the desired path polyline, in µm.");
   const std::size_t n = ticks.size();
   std::vector<double> t(n), dx(n), dy(n), ax(n), ay(n);
   for (std::size_t i = 0; i < n; ++i) {
@@ -315,24 +318,26 @@ Result<std::vector<ReportSection>> trajectorySections(const RunFileReader& run) 
   }
   std::vector<double> sorted = dev;
   std::sort(sorted.begin(), sorted.end());
-  const double p95 = sorted.empty() ? kNaN : sorted[static_cast<std::size_t>(0.95 * static_cast<double>(sorted.size() - 1))];
+  const double p95 =
+      sorted.empty() ? kNaN : sorted[static_cast<std::size_t>(0.95 * static_cast<double>(sorted.size() - 1))];
   const double duration = t.back() - t.front();
   ReportTable stats;
   stats.title = "Deviation statistics";
   stats.columns = {"Quantity", "Value", "Unit"};
-  stats.rows = {{"path deviation, max", fx(sorted.empty() ? kNaN : sorted.back(), 2), "µm"},
-                {"path deviation, RMS", fx(rms(dev), 2), "µm"},
-                {"path deviation, mean", fx(mean(dev), 2), "µm"},
-                {"path deviation, 95th percentile", fx(p95, 2), "µm"},
-                {"following error X (actual − desired), max |e|", fx(maxAbs(ex), 2), "µm"},
-                {"following error X, RMS", fx(rms(ex), 2), "µm"},
-                {"following error Y, max |e|", fx(maxAbs(ey), 2), "µm"},
-                {"following error Y, RMS", fx(rms(ey), 2), "µm"},
-                {"predictor error X, RMS", fx(rms(pex), 3), "µm"},
-                {"predictor error Y, RMS", fx(rms(pey), 3), "µm"},
-                {"duration", fx(duration, 3), "s"},
-                {"control rate", fx(n > 1 ? static_cast<double>(n - 1) / duration : kNaN, 1), "Hz"},
-                {"vision feedback rate", fx(duration > 0 ? static_cast<double>(framesR->size()) / duration : kNaN, 3), "Hz"}};
+  stats.rows = {
+      {"path deviation, max", fx(sorted.empty() ? kNaN : sorted.back(), 2), "µm"},
+      {"path deviation, RMS", fx(rms(dev), 2), "µm"},
+      {"path deviation, mean", fx(mean(dev), 2), "µm"},
+      {"path deviation, 95th percentile", fx(p95, 2), "µm"},
+      {"following error X (actual − desired), max |e|", fx(maxAbs(ex), 2), "µm"},
+      {"following error X, RMS", fx(rms(ex), 2), "µm"},
+      {"following error Y, max |e|", fx(maxAbs(ey), 2), "µm"},
+      {"following error Y, RMS", fx(rms(ey), 2), "µm"},
+      {"predictor error X, RMS", fx(rms(pex), 3), "µm"},
+      {"predictor error Y, RMS", fx(rms(pey), 3), "µm"},
+      {"duration", fx(duration, 3), "s"},
+      {"control rate", fx(n > 1 ? static_cast<double>(n - 1) / duration : kNaN, 1), "Hz"},
+      {"vision feedback rate", fx(duration > 0 ? static_cast<double>(framesR->size()) / duration : kNaN, 3), "Hz"}};
   std::vector<double> delays;
   for (const auto& f : *framesR) {
     if (std::isfinite(f.ready_t_s)) delays.push_back(f.ready_t_s - f.t_s);
@@ -397,9 +402,10 @@ Result<std::vector<ReportSection>> resolutionSections(const RunFileReader& run) 
   }
   ReportSection sec;
   sec.title = "Resolution (6σ) of the position sensor";
-  sec.paragraphs.push_back("Static target; every frame is estimated on its own (no averaging). Resolution r = 6σ "
-                           "(chapter 4, Table 4.5); LSL = μ − 3σ, USL = μ + 3σ. " +
-                           std::to_string(xs.size()) + " valid frames, " + std::to_string(failed) + " failed.");
+  sec.paragraphs.push_back(
+      "Static target; every frame is estimated on its own (no averaging). Resolution r = 6σ "
+      "(chapter 4, Table 4.5); LSL = μ − 3σ, USL = μ + 3σ. " +
+      std::to_string(xs.size()) + " valid frames, " + std::to_string(failed) + " failed.");
   ReportTable t;
   t.title = "Experimental resolution (cf. Table 4.5)";
   t.columns = {"Axis", "N", "mean", "σ", "resolution 6σ", "LSL", "USL", "normal plot r", "unit"};
@@ -413,8 +419,9 @@ Result<std::vector<ReportSection>> resolutionSections(const RunFileReader& run) 
   for (const Axis& a : {Axis{"X", &xs, "µm", 3}, Axis{"Y", &ys, "µm", 3}, Axis{"θ", &ths, "rad", 6}}) {
     const double m = mean(*a.v), s = stddev(*a.v);
     const NormalPlot np = normalPlot(*a.v);
-    t.rows.push_back({a.name, std::to_string(a.v->size()), fx(m, a.decimals), fx(s, a.decimals + 1), fx(6 * s, a.decimals),
-                      fx(m - 3 * s, a.decimals), fx(m + 3 * s, a.decimals), fx(np.r, 4), a.unit});
+    t.rows.push_back({a.name, std::to_string(a.v->size()), fx(m, a.decimals), fx(s, a.decimals + 1),
+                      fx(6 * s, a.decimals), fx(m - 3 * s, a.decimals), fx(m + 3 * s, a.decimals), fx(np.r, 4),
+                      a.unit});
     const std::string unit = a.unit;
     ReportPlot p = plot(std::string("Normal probability plot, ") + a.name + " (cf. Fig 4.15/4.17 a)",
                         std::string(a.name) + " [" + unit + "]", "z-value [1]");
@@ -460,7 +467,8 @@ Result<std::vector<ReportSection>> displacementSections(const RunFileReader& run
   }
   const bool isX = axis != "y";
   double pitch = isX ? 294.0 : 294.0;
-  if (prof.contains("lcd") && prof["lcd"].is_object()) pitch = prof["lcd"].value(isX ? "pitch_h_um" : "pitch_v_um", pitch);
+  if (prof.contains("lcd") && prof["lcd"].is_object())
+    pitch = prof["lcd"].value(isX ? "pitch_h_um" : "pitch_v_um", pitch);
   if (par.contains("pitch_um") && par["pitch_um"].is_number()) pitch = par["pitch_um"].get<double>();
 
   ReportSection sec;
@@ -478,7 +486,8 @@ Result<std::vector<ReportSection>> displacementSections(const RunFileReader& run
   std::vector<Step> steps(targets.size());
   for (const auto& f : *framesR) {
     if (!f.ok) continue;
-    auto it = std::upper_bound(targets.begin(), targets.end(), f.t_s, [](double t, const auto& tg) { return t < tg.t_s; });
+    auto it =
+        std::upper_bound(targets.begin(), targets.end(), f.t_s, [](double t, const auto& tg) { return t < tg.t_s; });
     if (it == targets.begin()) continue;
     auto& st = steps[static_cast<std::size_t>(it - targets.begin() - 1)];
     st.um.push_back(isX ? f.x_um : f.y_um);
@@ -486,7 +495,8 @@ Result<std::vector<ReportSection>> displacementSections(const RunFileReader& run
   }
   ReportTable t;
   t.title = std::string(isX ? "X" : "Y") + "-coordinates at each step (cf. Table " + (isX ? "4.2" : "4.3") + ")";
-  t.columns = {"step", "known [LCD px]", "known [µm]", "measured [CCD px]", "measured [µm]", "error [µm]", "σ [µm]", "N"};
+  t.columns = {"step",          "known [LCD px]", "known [µm]", "measured [CCD px]",
+               "measured [µm]", "error [µm]",     "σ [µm]",     "N"};
   std::vector<double> known, measured;
   const double t0 = isX ? targets.front().x_um : targets.front().y_um;
   double m0 = kNaN, p0 = kNaN;
@@ -602,8 +612,8 @@ Result<std::vector<ReportSection>> pointToPointSections(const RunFileReader& run
   }
   ReportTable summary;
   summary.title = "Axis results (ISO 230-2 style)";
-  summary.columns = {"Axis", "targets", "approaches", "A [µm]", "E [µm]", "M [µm]", "R [µm]", "R↑ [µm]", "R↓ [µm]", "B [µm]",
-                     "mean B [µm]"};
+  summary.columns = {"Axis",   "targets", "approaches", "A [µm]", "E [µm]",     "M [µm]",
+                     "R [µm]", "R↑ [µm]", "R↓ [µm]",    "B [µm]", "mean B [µm]"};
   std::vector<ReportTable> perTarget;
   std::vector<ReportPlot> plots;
   for (int a = 0; a < 2; ++a) {
@@ -645,8 +655,8 @@ Result<std::vector<ReportSection>> pointToPointSections(const RunFileReader& run
         mHi = std::max(mHi, 0.5 * (xu + xd));
         mLo = std::min(mLo, 0.5 * (xu + xd));
       }
-      t.rows.push_back({fx(iso.targets[i], 3), std::to_string(iso.up[i].size()), std::to_string(iso.down[i].size()), fx(xu, 3),
-                        fx(xd, 3), fx(su, 3), fx(sd, 3), fx(b, 3), fx(ri, 3)});
+      t.rows.push_back({fx(iso.targets[i], 3), std::to_string(iso.up[i].size()), std::to_string(iso.down[i].size()),
+                        fx(xu, 3), fx(xd, 3), fx(su, 3), fx(sd, 3), fx(b, 3), fx(ri, 3)});
       tx.push_back(iso.targets[i]);
       mu.push_back(xu);
       md.push_back(xd);
@@ -722,15 +732,15 @@ Result<std::vector<ReportSection>> genericSections(const RunFileReader& run) {
 Result<RunReport> buildRunReport(const RunFileReader& run) {
   const RunFileSummary& s = run.summary();
   RunReport r;
-  static const std::map<std::string, std::string> kTitles = {
-      {"trajectory", "Trajectory run report"},
-      {"resolution", "Resolution test report"},
-      {"displacement", "Displacement test report"},
-      {"point_to_point", "Point-to-point positioning report"}};
+  static const std::map<std::string, std::string> kTitles = {{"trajectory", "Trajectory run report"},
+                                                             {"resolution", "Resolution test report"},
+                                                             {"displacement", "Displacement test report"},
+                                                             {"point_to_point", "Point-to-point positioning report"}};
   const auto it = kTitles.find(s.kind);
   r.title = it != kTitles.end() ? it->second : "Run report (" + s.kind + ")";
   r.subtitle = "MTP Workbench — path '" + (s.path_name.empty() ? std::string("-") : s.path_name) + "', protocol " +
-               (s.protocol.empty() ? std::string("-") : s.protocol) + ", status " + toString(s.status) + ", " + s.start_utc;
+               (s.protocol.empty() ? std::string("-") : s.protocol) + ", status " + toString(s.status) + ", " +
+               s.start_utc;
   r.sections.push_back(provenanceSection(run));
   Result<std::vector<ReportSection>> body = s.kind == "trajectory"       ? trajectorySections(run)
                                             : s.kind == "resolution"     ? resolutionSections(run)

@@ -19,7 +19,7 @@
 namespace mtp {
 namespace {
 
-const QColor kPalette[] = {QColor(0, 114, 189), QColor(217, 83, 25), QColor(119, 172, 48),
+const QColor kPalette[] = {QColor(0, 114, 189),  QColor(217, 83, 25),  QColor(119, 172, 48),
                            QColor(237, 177, 32), QColor(126, 47, 142), QColor(110, 110, 110)};
 const char* kFont = "DejaVu Sans";
 
@@ -40,7 +40,8 @@ void setupPlot(QCustomPlot& cp, const ReportPlot& p, int w, int h, double fontSc
   cp.yAxis->setLabel(q(p.y_label));
   // Tick labels in the C locale, whatever the application's locale.
   cp.setLocale(QLocale::c());
-  auto* title = new QCPTextElement(&cp, q(p.title), QFont(kFont, static_cast<int>(std::lround(8.5 * fontScale)), QFont::Bold));
+  auto* title =
+      new QCPTextElement(&cp, q(p.title), QFont(kFont, static_cast<int>(std::lround(8.5 * fontScale)), QFont::Bold));
   cp.plotLayout()->insertRow(0);
   cp.plotLayout()->addElement(0, 0, title);
   bool any = false;
@@ -208,7 +209,9 @@ class PdfLayout {
       }
       double x = page_.left();
       painter_.setFont(header ? fb : f);
-      if (header) painter_.fillRect(QRectF(page_.left(), y_, std::min(total * scale, page_.width()), rowH), QColor(225, 235, 245));
+      if (header)
+        painter_.fillRect(QRectF(page_.left(), y_, std::min(total * scale, page_.width()), rowH),
+                          QColor(225, 235, 245));
       for (std::size_t c = 0; c < w.size(); ++c) {
         const QString text = c < cells.size() ? q(cells[c]) : QString();
         const QRectF cell(x + 3, y_, w[c] - 6, rowH);
@@ -256,7 +259,8 @@ class PdfLayout {
       used.moveTop(y_);
     }
     painter_.setPen(Qt::black);
-    painter_.drawText(QRectF(page_.left(), y_, page_.width(), used.height() + 2), Qt::TextWordWrap | Qt::AlignLeft, text);
+    painter_.drawText(QRectF(page_.left(), y_, page_.width(), used.height() + 2), Qt::TextWordWrap | Qt::AlignLeft,
+                      text);
     y_ += used.height() + after;
   }
   void need(double h) {

@@ -63,9 +63,14 @@ namespace {
 nlohmann::json summaryJson(const RunSummary& s) {
   nlohmann::json faults = nlohmann::json::array();
   for (Fault f : s.faults) faults.push_back(toString(f));
-  return {{"max_dev_um", s.maxDevUm},        {"rms_dev_um", s.rmsDevUm}, {"completion_s", s.completionS},
-          {"completed", s.completed},        {"f_tp_hz", s.fTpHz},       {"f_vb_hz", s.fVbHz},
-          {"predictor_error_rms_um", s.predictorErrorRmsUm},               {"faults", faults}};
+  return {{"max_dev_um", s.maxDevUm},
+          {"rms_dev_um", s.rmsDevUm},
+          {"completion_s", s.completionS},
+          {"completed", s.completed},
+          {"f_tp_hz", s.fTpHz},
+          {"f_vb_hz", s.fVbHz},
+          {"predictor_error_rms_um", s.predictorErrorRmsUm},
+          {"faults", faults}};
 }
 }  // namespace
 
@@ -112,16 +117,18 @@ Status RunController::start(const RunConfig& configIn) {
   pending->session = std::move(created).value();
   pending->config = config;
   pending->source = QString::fromStdString(config.cameraSource);
-  pending->deadline = std::chrono::steady_clock::now() +
-                      std::chrono::duration_cast<std::chrono::steady_clock::duration>(
-                          std::chrono::duration<double>(cameraOpenTimeoutS_ + kCameraGraceS));
+  pending->deadline =
+      std::chrono::steady_clock::now() + std::chrono::duration_cast<std::chrono::steady_clock::duration>(
+                                             std::chrono::duration<double>(cameraOpenTimeoutS_ + kCameraGraceS));
   try {
     std::thread([result = pending->result, source = config.cameraSource, exposure = config.cameraExposureS,
                  timeout = cameraOpenTimeoutS_] {
       auto cam = openCamera(source, exposure, timeout);
       std::lock_guard<std::mutex> lock(result->mutex);
-      if (cam.ok()) result->camera = std::move(cam).value();
-      else result->error = cam.error();
+      if (cam.ok())
+        result->camera = std::move(cam).value();
+      else
+        result->error = cam.error();
       result->done = true;
     }).detach();
   } catch (const std::system_error& e) {
@@ -137,8 +144,9 @@ Status RunController::start(const RunConfig& configIn) {
 Status RunController::launch(std::unique_ptr<RunSession> session, const RunConfig& config) {
   // Every run is recorded (nothing lost): no run without its run file.
   if (!QDir().mkpath(runDir_)) return Status::fail("run_file", "cannot create the run folder " + runDir_.toStdString());
-  const QString file = runDir_ + QStringLiteral("/run-%1.mtprun")
-                                     .arg(QDateTime::currentDateTimeUtc().toString(QStringLiteral("yyyyMMdd-HHmmss-zzz")));
+  const QString file =
+      runDir_ + QStringLiteral("/run-%1.mtprun")
+                    .arg(QDateTime::currentDateTimeUtc().toString(QStringLiteral("yyyyMMdd-HHmmss-zzz")));
   auto rec = RunRecorder::open(file.toStdString(), setup_, config, MTP_VERSION, MTP_GIT_HASH, {}, false);
   if (!rec) return rec.error();
   session_ = std::move(session);
@@ -169,8 +177,10 @@ void RunController::pollCamera() {
     PendingCamera::Result& r = *pending_->result;
     std::lock_guard<std::mutex> lock(r.mutex);
     if (r.done) {
-      if (r.camera) camera = std::move(r.camera);
-      else error = r.error;
+      if (r.camera)
+        camera = std::move(r.camera);
+      else
+        error = r.error;
     }
   }
   if (!camera && !error) {

@@ -89,7 +89,10 @@ RunPanel::RunPanel(QWidget* parent) : QWidget(parent) {
 
   connect(start_, &QPushButton::clicked, this, &RunPanel::startRequested);
   connect(pause_, &QPushButton::clicked, this, [this] {
-    if (state_ == RunState::Paused) emit resumeRequested(); else emit pauseRequested();
+    if (state_ == RunState::Paused)
+      emit resumeRequested();
+    else
+      emit pauseRequested();
   });
   connect(stop_, &QPushButton::clicked, this, &RunPanel::stopRequested);
   connect(eStop_, &QPushButton::clicked, this, &RunPanel::eStopRequested);
@@ -127,9 +130,7 @@ RunPanel::RunPanel(QWidget* parent) : QWidget(parent) {
   showProgress(RunProgress{});
 }
 
-QStringList RunPanel::builtinPaths() {
-  return {"hysteresis", "line", "circle", "raster", "point-to-point"};
-}
+QStringList RunPanel::builtinPaths() { return {"hysteresis", "line", "circle", "raster", "point-to-point"}; }
 
 Result<PathPlan> RunPanel::builtinPath(const QString& name) {
   // Built-ins with the CLI's parameters: modest sizes within the default travel and speed limits.
@@ -223,7 +224,7 @@ void RunPanel::showProgress(const RunProgress& p) {
   pause_->setEnabled(active);
   pause_->setText(p.state == RunState::Paused ? tr("Resume") : tr("Pause"));
   stop_->setEnabled(active || connecting);  // while connecting: cancels the start
-  eStop_->setEnabled(true);  // always
+  eStop_->setEnabled(true);                 // always
   if (connecting) {
     eta_->setText(tr("connecting to camera %1 …").arg(connecting_));
     return;

@@ -47,13 +47,12 @@ void RunStatusWidget::showProgress(const RunProgress& p) {
                         .arg(p.jitterMaxUs, 0, 'f', 0));
   camera_->setText(tr("camera %1 fps").arg(p.cameraFps, 0, 'f', 1));
   vision_->setText(tr("f_V.B. %1 Hz").arg(p.fVbHz, 0, 'f', 1));
-  ratio_->setText(p.fVbHz > 0 ? tr("f_T.P./f_V.B. %1").arg(p.fTpHz / p.fVbHz, 0, 'f', 2)
-                              : tr("f_T.P./f_V.B. —"));
+  ratio_->setText(p.fVbHz > 0 ? tr("f_T.P./f_V.B. %1").arg(p.fTpHz / p.fVbHz, 0, 'f', 2) : tr("f_T.P./f_V.B. —"));
 }
 
 QString RunStatusWidget::text() const {
-  return QStringList{mode_->text().trimmed(), state_->text(), control_->text(), camera_->text(),
-                     vision_->text(), ratio_->text(), calibration_->text()}
+  return QStringList{mode_->text().trimmed(), state_->text(), control_->text(),    camera_->text(),
+                     vision_->text(),         ratio_->text(), calibration_->text()}
       .join("  |  ");
 }
 

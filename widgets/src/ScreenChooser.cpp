@@ -29,7 +29,8 @@ ScreenChooser::ScreenChooser(QWidget* parent) : QWidget(parent) {
   connect(showButton_, &QPushButton::clicked, this, [this] { emit showTargetRequested(selectedScreen()); });
   connect(hideButton_, &QPushButton::clicked, this, &ScreenChooser::hideTargetRequested);
   connect(qGuiApp, &QGuiApplication::screenAdded, this, &ScreenChooser::refresh);
-  connect(qGuiApp, &QGuiApplication::screenRemoved, this, [this] { QTimer::singleShot(0, this, &ScreenChooser::refresh); });
+  connect(qGuiApp, &QGuiApplication::screenRemoved, this,
+          [this] { QTimer::singleShot(0, this, &ScreenChooser::refresh); });
   refresh();
 }
 

@@ -68,7 +68,10 @@ void TargetWindow::onScreenRemoved(QScreen* screen) {
   const QString lost = screen ? screen->name() : tr("(unknown)");
   QScreen* fallback = nullptr;
   for (QScreen* s : QGuiApplication::screens()) {
-    if (s != screen) { fallback = QGuiApplication::primaryScreen() != screen ? QGuiApplication::primaryScreen() : s; break; }
+    if (s != screen) {
+      fallback = QGuiApplication::primaryScreen() != screen ? QGuiApplication::primaryScreen() : s;
+      break;
+    }
   }
   screen_ = fallback;
   if (fallback && isVisible()) {

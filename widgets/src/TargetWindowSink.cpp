@@ -35,8 +35,9 @@ Result<QImage> TargetWindowSink::rasterize(const LcdGeometry& lcd, const TargetL
   // LcdImage::rgb is R, G, B byte order (QImage::Format_RGB888). The QImage keeps a reference to
   // the Mat's buffer instead of copying 4 MB; the reference is dropped with the last QImage copy.
   auto* keep = new cv::Mat(r->rgb);
-  return QImage(keep->data, keep->cols, keep->rows, int(keep->step), QImage::Format_RGB888,
-                [](void* m) { delete static_cast<cv::Mat*>(m); }, keep);
+  return QImage(
+      keep->data, keep->cols, keep->rows, int(keep->step), QImage::Format_RGB888,
+      [](void* m) { delete static_cast<cv::Mat*>(m); }, keep);
 }
 
 std::int64_t TargetWindowSink::show(const TargetState& state) {
@@ -45,7 +46,9 @@ std::int64_t TargetWindowSink::show(const TargetState& state) {
     latest_ = state;
   }
   ++received_;
-  if (!pending_.exchange(true)) QMetaObject::invokeMethod(worker_, [this] { render(); }, Qt::QueuedConnection);
+  if (!pending_.exchange(true))
+    QMetaObject::invokeMethod(
+        worker_, [this] { render(); }, Qt::QueuedConnection);
   return std::chrono::duration_cast<std::chrono::nanoseconds>(std::chrono::steady_clock::now().time_since_epoch())
       .count();
 }
@@ -64,13 +67,17 @@ void TargetWindowSink::render() {
   auto image = rasterize(lcd, layout, s.placement);
   if (!image.ok()) {
     const QString m = QString::fromStdString(image.error().message);
-    QMetaObject::invokeMethod(this, [this, m] { emit targetError(m); }, Qt::QueuedConnection);
+    QMetaObject::invokeMethod(
+        this, [this, m] { emit targetError(m); }, Qt::QueuedConnection);
     return;
   }
-  QMetaObject::invokeMethod(this, [this, s, img = std::move(image).value()] {
-    ++delivered_;
-    emit targetImageReady(s, img);
-  }, Qt::QueuedConnection);
+  QMetaObject::invokeMethod(
+      this,
+      [this, s, img = std::move(image).value()] {
+        ++delivered_;
+        emit targetImageReady(s, img);
+      },
+      Qt::QueuedConnection);
 }
 
 }  // namespace mtp

@@ -17,8 +17,10 @@ TEST(PathGenerators, HysteresisHas471PointsSpanning3By1p5MmAndCloses) {
   ASSERT_EQ(p.points.size(), 471u);
   double minX = 1e9, maxX = -1e9, minY = 1e9, maxY = -1e9;
   for (const auto& q : p.points) {
-    minX = std::min(minX, q.xUm); maxX = std::max(maxX, q.xUm);
-    minY = std::min(minY, q.yUm); maxY = std::max(maxY, q.yUm);
+    minX = std::min(minX, q.xUm);
+    maxX = std::max(maxX, q.xUm);
+    minY = std::min(minY, q.yUm);
+    maxY = std::max(maxY, q.yUm);
   }
   EXPECT_NEAR(maxX - minX, 3000, 1);
   EXPECT_NEAR(maxY - minY, 1500, 60);

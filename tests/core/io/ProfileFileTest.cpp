@@ -2,9 +2,9 @@
 
 #include <gtest/gtest.h>
 
+#include <unistd.h>
 #include <filesystem>
 #include <fstream>
-#include <unistd.h>
 
 #include "mtp/io/ConfigError.h"
 #include "mtp/io/ProfileCalibration.h"

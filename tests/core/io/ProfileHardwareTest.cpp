@@ -14,7 +14,8 @@ TEST(ProfileHardware, AbsentSectionMeansSimulationAndValidValuesAreRead) {
   EXPECT_FALSE(hardwareConfig(json::object()).hasCamera());
   EXPECT_FALSE(hardwareConfig(json{{"hardware", {{"camera", nullptr}}}}).hasCamera());
   EXPECT_EQ(hardwareConfig(json{{"hardware", {{"camera", 0}}}}).camera, "0");
-  const HardwareConfig h = hardwareConfig(json{{"hardware", {{"camera", "rtsp://cam/1"}, {"camera_exposure_s", 0.002}}}});
+  const HardwareConfig h =
+      hardwareConfig(json{{"hardware", {{"camera", "rtsp://cam/1"}, {"camera_exposure_s", 0.002}}}});
   EXPECT_EQ(h.camera, "rtsp://cam/1");
   EXPECT_DOUBLE_EQ(h.cameraExposureS, 0.002);
 }
@@ -26,8 +27,8 @@ TEST(ProfileHardware, BadValuesNameTheKey) {
                       json{{"hardware", {{"camera", 1.5}}}},
                       json{{"hardware", {{"camera", json::array()}}}},
                       json{{"hardware", {{"camera", "0"}, {"camera_exposure_s", -1}}}}};
-  const char* keys[] = {"hardware", "hardware.camera", "hardware.camera", "hardware.camera", "hardware.camera",
-                        "hardware.camera_exposure_s"};
+  const char* keys[] = {"hardware",        "hardware.camera", "hardware.camera",
+                        "hardware.camera", "hardware.camera", "hardware.camera_exposure_s"};
   for (size_t i = 0; i < std::size(bad); ++i) {
     try {
       (void)hardwareConfig(bad[i]);

@@ -4,11 +4,11 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <sqlite3.h>
 #include <chrono>
 #include <filesystem>
 #include <fstream>
 #include <random>
-#include <sqlite3.h>
 #include <thread>
 
 #include "mtp/io/RunFileReader.h"
@@ -331,7 +331,6 @@ TEST(RunFile, DamagedOrForeignFilesGiveClearErrors) {
     ASSERT_FALSE(t.ok()) << "truncated ticks must not read as complete";
     EXPECT_EQ(t.error().code, "run_file_damaged");
   } else {
-    EXPECT_TRUE(r3.error().code == "run_file_damaged" || r3.error().code == "run_file_not_sqlite")
-        << r3.error().code;
+    EXPECT_TRUE(r3.error().code == "run_file_damaged" || r3.error().code == "run_file_not_sqlite") << r3.error().code;
   }
 }

@@ -88,7 +88,7 @@ void trajectory() {
     ax += 6.0 * std::sin(ay / 400.0) + (t > 1.5 && t < 1.7 ? 35.0 * std::sin((t - 1.5) * std::numbers::pi / 0.2) : 0.0);
     ay += 4.0 * std::cos(ax / 500.0);
     const double mx = ax - 2.0 - 0.5 * t, my = ay + 1.0 + 0.3 * t;  // model drifts from the plant
-    if (t >= nextFrame + 0.04) {  // a measurement arrives 40 ms after its exposure
+    if (t >= nextFrame + 0.04) {                                    // a measurement arrives 40 ms after its exposure
       double ex = 0, ey = 0;
       desired(nextFrame - 0.015, ex, ey);
       heldX = ex + noise(rng);
@@ -115,7 +115,8 @@ void trajectory() {
     k.quality = 0.95;
     w->appendTick(k);
     if (i % 500 == 0) {
-      w->appendTarget(TargetRecord{t, 3 * (640 + static_cast<int>(dx / 294)), 512 + static_cast<int>(dy / 294), dx, dy});
+      w->appendTarget(
+          TargetRecord{t, 3 * (640 + static_cast<int>(dx / 294)), 512 + static_cast<int>(dy / 294), dx, dy});
     }
   }
   w->appendEvent(0.0, "phase", "trajectory start");

@@ -2,9 +2,9 @@
 
 #include <gtest/gtest.h>
 
+#include <unistd.h>
 #include <filesystem>
 #include <fstream>
-#include <unistd.h>
 
 #include "mtp/io/ConfigError.h"
 
@@ -111,9 +111,9 @@ TEST(SetupLoader, UnreadableAndMalformedFilesAreRefused) {
 TEST(SetupLoader, ReadsTheOffsetCodeLayout) {
   EXPECT_EQ(parseSetup(validDoc()).target.offsetCode, OffsetCodeLayout{}) << "absent: the defaults";
   json d = validDoc();
-  d["target"]["offset_code"] = {{"enabled", true}, {"x_start_dx", 4},  {"x_start_dy", -8},   {"y_start_dx", -9},
-                                {"y_start_dy", 3},  {"x_word_bits", 6}, {"y_word_bits", 8}, {"step_um", 1.5},
-                                {"intensity", 200}};
+  d["target"]["offset_code"] = {{"enabled", true},  {"x_start_dx", 4}, {"x_start_dy", -8},
+                                {"y_start_dx", -9}, {"y_start_dy", 3}, {"x_word_bits", 6},
+                                {"y_word_bits", 8}, {"step_um", 1.5},  {"intensity", 200}};
   const mtp::Setup s = parseSetup(d);
   const OffsetCodeLayout& c = s.target.offsetCode;
   EXPECT_TRUE(c.enabled);

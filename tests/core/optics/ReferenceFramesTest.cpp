@@ -135,9 +135,9 @@ void backgroundStats(const cv::Mat& img, double& mean, double& sd) {
 
 TEST(ReferenceFrames, TruthAgreesExactlyAndFramesDifferOnlyByNoise) {
   const std::string root = std::string(MTP_SHARED_DIR) + "/data/estimation/";
-  for (const Case c : {Case{"crosshair", "crosshair_000"}, Case{"crosshair", "crosshair_001"},
-                       Case{"crosshair", "crosshair_002"}, Case{"checker", "checker_000"},
-                       Case{"checker", "checker_001"}}) {
+  for (const Case c :
+       {Case{"crosshair", "crosshair_000"}, Case{"crosshair", "crosshair_001"}, Case{"crosshair", "crosshair_002"},
+        Case{"checker", "checker_000"}, Case{"checker", "checker_001"}}) {
     SCOPED_TRACE(c.name);
     const std::string base = root + c.folder + "/" + c.name;
     const nlohmann::json truth = readJson(base + ".json");
@@ -174,7 +174,7 @@ TEST(ReferenceFrames, TruthAgreesExactlyAndFramesDifferOnlyByNoise) {
         d2 += (a - b) * (a - b), dsum += a - b, ++n;
       }
     ASSERT_GT(n, 1000);
-    EXPECT_LT(std::abs(dsum / n), 1.0);              // no systematic level difference, DN
+    EXPECT_LT(std::abs(dsum / n), 1.0);                       // no systematic level difference, DN
     EXPECT_LT(std::sqrt(d2 / n), 1.15 * std::sqrt(var / n));  // no more than noise
 
     if (truth["pattern"] == "crosshair") {

@@ -125,8 +125,8 @@ TEST(SyntheticCamera, LcdPlusXStepMovesTheImageAlongCosSin) {
   const CameraModel cam;
   const LcdGeometry lcd;
   const double theta = 0.7;
-  const CameraPose pose = poseMapping(cam, theta, {lcd.stripeCenterXUm(1920), lcd.rowCenterYUm(512)},
-                                      cam.principalPoint());
+  const CameraPose pose =
+      poseMapping(cam, theta, {lcd.stripeCenterXUm(1920), lcd.rowCenterYUm(512)}, cam.principalPoint());
   SyntheticCamera camera(cam, geometric());
   auto dotAt = [&](int col) {
     LcdImage img;

@@ -98,7 +98,8 @@ TEST(RunConfigProfile, SysidCalibrationBecomesThePredictorModel) {
 TEST(RunConfigProfile, ArxAtAnotherSamplePeriodIsAccepted) {
   // A model identified at 2 ms still describes the motor (eq. 5.9 conversion in the predictor).
   ArxParams a = arxFromMotor(MotorParams{88.0, 970.6}, 0.002);
-  const mtp::Setup s = calibratedSetup({{"stage.x.arx", {{"a1", a.a1}, {"a2", a.a2}, {"b0", a.b0}, {"dt_s", 0.002}}}}, "sysid");
+  const mtp::Setup s =
+      calibratedSetup({{"stage.x.arx", {{"a1", a.a1}, {"a2", a.a2}, {"b0", a.b0}, {"dt_s", 0.002}}}}, "sysid");
   const RunConfig c = applyProfile(s, lineRun());
   EXPECT_DOUBLE_EQ(c.model.x.dtS, 0.002);
   const auto nominal = modelTrace(lineRun()), converted = modelTrace(c);

@@ -18,8 +18,9 @@ namespace mtp::testing_support {
 /// Writes `frames` frames to a unique temp file; returns its path ("" when no writer is available).
 inline std::filesystem::path writeStartSceneVideo(const Setup& setup, int frames, const std::string& tag) {
   static int calls = 0;
-  const auto file = std::filesystem::temp_directory_path() /
-                    ("mtp-start-scene-" + tag + "-" + std::to_string(::getpid()) + "-" + std::to_string(++calls) + ".avi");
+  const auto file =
+      std::filesystem::temp_directory_path() /
+      ("mtp-start-scene-" + tag + "-" + std::to_string(::getpid()) + "-" + std::to_string(++calls) + ".avi");
   TargetPlacement start;
   start.stripeIndex = 3 * (setup.lcd.columns / 2) + 1;
   start.rowIndex = setup.lcd.rows / 2;

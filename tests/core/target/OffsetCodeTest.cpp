@@ -8,7 +8,7 @@
 using namespace mtp;
 
 TEST(OffsetCode, RangesFollowTable6_1) {
-  const LcdGeometry lcd;  // 294 × 294 µm
+  const LcdGeometry lcd;                   // 294 × 294 µm
   EXPECT_EQ(maxOffsetCodeX(lcd, {}), 31);  // 32 codes, 5 bits
   EXPECT_EQ(maxOffsetCodeY(lcd, {}), 97);  // 98 codes, 7 bits
 }

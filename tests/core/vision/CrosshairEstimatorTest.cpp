@@ -4,8 +4,8 @@
 #include "SharedFrames.h"
 #include "mtp/vision/CrosshairEstimator.h"
 
-#include <Eigen/Dense>
 #include <gtest/gtest.h>
+#include <Eigen/Dense>
 
 #include <cmath>
 #include <filesystem>
@@ -238,8 +238,8 @@ TEST(CrosshairEstimator, ABrightSpotOnALineDoesNotTurnTheFit) {
   rs.blurGrid = 4;
   rs.prnuSeed = 91;
   rs.muraSeed = 896;
-  Shot sh = render(-1.2709419497326089, 64.8625997715481, -57.16349191107448, 8.39123106500446 / 7.6641, rs,
-                   16285090, {172, 53});
+  Shot sh = render(-1.2709419497326089, 64.8625997715481, -57.16349191107448, 8.39123106500446 / 7.6641, rs, 16285090,
+                   {172, 53});
   cv::circle(sh.frame.gray, {55, 87}, 8, cv::Scalar(250), cv::FILLED, cv::LINE_AA);
   cv::circle(sh.frame.gray, {425, 228}, 3, cv::Scalar(130), cv::FILLED, cv::LINE_AA);
   expectFoundWithAbsoluteTheta(sh);
@@ -313,7 +313,7 @@ SixSigma sixSigmaBound(double theta, const RenderSettings& base, TargetPlacement
       Eigen::VectorXd gr(n);
       for (int k = 0; k < n; ++k) gr[k] = g[k].at<float>(r, c);
       F += gr * gr.transpose() / var;
-      if (std::abs(p.dot(t)) <= 4.5) fx += gr[0] * gr[0] / var;                   // across the lit stripe
+      if (std::abs(p.dot(t)) <= 4.5) fx += gr[0] * gr[0] / var;                     // across the lit stripe
       if (std::abs(p.x() * t.y() - p.y() * t.x()) <= 7) fy += gr[1] * gr[1] / var;  // across the lit row
     }
   const Eigen::MatrixXd C = F.inverse();
@@ -419,7 +419,10 @@ TEST(CrosshairEstimator, DisplacementSeriesFollowsStripeAndRowSteps) {
         m += Eigen::Vector2d(r->xPx, r->yPx) / frames;
         t += Eigen::Vector2d(f->xPx, f->yPx) / frames;
       }
-      if (k == 0) { est0 = m; true0 = t; }
+      if (k == 0) {
+        est0 = m;
+        true0 = t;
+      }
       maxDev = std::max(maxDev, ((m - est0) - (t - true0)).norm() * cam.umPerPx());
     }
   }
@@ -530,9 +533,10 @@ TEST(CrosshairEstimator, SharedDataSetMeetsTheIssueNumbers) {
   if (!std::filesystem::exists(dir / "crosshair")) GTEST_SKIP() << "no shared data";
   CrosshairEstimator est(EstimatorConfig{});
   int absOk = 0;
-  const SharedFrameScore s = scoreSharedFrames(dir / "crosshair", est, [&](const PoseEstimate& r, const nlohmann::json& truth, const auto&) {
-    absOk += r.thetaAbsolute && angleErr(r.thetaRad, truth["theta_rad"].get<double>(), 2 * kPi) < 0.01;
-  });
+  const SharedFrameScore s =
+      scoreSharedFrames(dir / "crosshair", est, [&](const PoseEstimate& r, const nlohmann::json& truth, const auto&) {
+        absOk += r.thetaAbsolute && angleErr(r.thetaRad, truth["theta_rad"].get<double>(), 2 * kPi) < 0.01;
+      });
   ASSERT_GT(s.n, 0);
   EXPECT_LE(s.rmsPx, 0.01);
   EXPECT_LE(s.maxPx, 0.05);

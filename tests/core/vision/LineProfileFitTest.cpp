@@ -31,8 +31,8 @@ struct MatchedScratch {
 };
 
 bool referenceMatchedPoints(const cv::Mat& img, double background, double readVar, double shotDnPerDn,
-                              const Eigen::Vector2d& o, const BandLine& L, double binLen, std::vector<BinPoint>& out,
-                              MatchedScratch& m) {
+                            const Eigen::Vector2d& o, const BandLine& L, double binLen, std::vector<BinPoint>& out,
+                            MatchedScratch& m) {
   out.clear();
   constexpr double q = 0.125, invQ = 1.0 / q;
   const int K = static_cast<int>(std::ceil(L.h * invQ)) + 2;
@@ -41,18 +41,19 @@ bool referenceMatchedPoints(const cv::Mat& img, double background, double readVa
   m.n.assign(nT, 0.0);
   double* S = m.s.data();
   double* N = m.n.data();
-  forEachBandRun(img, o, L, [&](const std::uint8_t* px, std::ptrdiff_t stride, int n, double d0, double dd, double, bool, int) {
-    double pos = d0 * invQ + K;
-    const double dpos = dd * invQ;
-    for (int r = 0; r < n; ++r, pos += dpos) {
-      const int i = static_cast<int>(pos);
-      const double f = pos - i, v = px[r * stride];
-      S[i] += v - f * v;
-      N[i] += 1 - f;
-      S[i + 1] += f * v;
-      N[i + 1] += f;
-    }
-  });
+  forEachBandRun(img, o, L,
+                 [&](const std::uint8_t* px, std::ptrdiff_t stride, int n, double d0, double dd, double, bool, int) {
+                   double pos = d0 * invQ + K;
+                   const double dpos = dd * invQ;
+                   for (int r = 0; r < n; ++r, pos += dpos) {
+                     const int i = static_cast<int>(pos);
+                     const double f = pos - i, v = px[r * stride];
+                     S[i] += v - f * v;
+                     N[i] += 1 - f;
+                     S[i + 1] += f * v;
+                     N[i + 1] += f;
+                   }
+                 });
   // Coverage: every grid node inside |d| ≤ h − 0.5 must have support from both sides' pixels.
   const int inner = static_cast<int>(std::floor((L.h - 0.5) * invQ));
   for (int k = K - inner; k <= K + inner; ++k)
@@ -68,7 +69,10 @@ bool referenceMatchedPoints(const cv::Mat& img, double background, double readVa
   // Light smoothing ([1 2 1]/4) against the profile's own noise, then μ' by central differences.
   std::vector<double>& sm = m.s;  // reuse
   for (int k = 0; k < nT; ++k) {
-    if (k == 0 || k == nT - 1 || !std::isfinite(m.mu[k - 1]) || !std::isfinite(m.mu[k + 1])) { sm[k] = m.mu[k]; continue; }
+    if (k == 0 || k == nT - 1 || !std::isfinite(m.mu[k - 1]) || !std::isfinite(m.mu[k + 1])) {
+      sm[k] = m.mu[k];
+      continue;
+    }
     sm[k] = 0.25 * (m.mu[k - 1] + 2 * m.mu[k] + m.mu[k + 1]);
   }
   m.mu = sm;
@@ -95,32 +99,33 @@ bool referenceMatchedPoints(const cv::Mat& img, double background, double readVa
   const double* U = m.u.data();
   const double* P = m.p.data();
   const double* MV = m.mv.data();
-  forEachBandRun(img, o, L, [&](const std::uint8_t* px, std::ptrdiff_t stride, int n, double d0, double dd, double a,
-                                bool clipped, int) {
-    const int b = static_cast<int>(std::floor(a * invBin)) + off;
-    if (b < 0 || b >= static_cast<int>(m.bins.size())) return;
-    double pos = d0 * invQ + K;
-    const double dpos = dd * invQ;
-    // Per bin the 2×2 normal equations of (amplitude α, shift s); a pixel predicted at the clip
-    // level gets no weight.
-    auto& B = m.bins[b];
-    for (int r = 0; r < n; ++r, pos += dpos) {
-      const int i = static_cast<int>(pos);
-      const double f = pos - i, g = 1 - f;
-      const double mu = g * MU[i] + f * MU[i + 1];
-      if (mu >= kUnclipped - background) continue;
-      const double u = g * U[i] + f * U[i + 1], mv = g * MV[i] + f * MV[i + 1];
-      const double e = px[r * stride] - background - mu;
-      B.ea += e * mv;
-      B.es += e * u;
-      B.aa += mu * mv;
-      B.as += mu * u;
-      B.ss += g * P[i] + f * P[i + 1];
-      B.pa += (g * P[i] + f * P[i + 1]) * a;
-    }
-    B.count += n;
-    B.clipped |= clipped;
-  });
+  forEachBandRun(
+      img, o, L,
+      [&](const std::uint8_t* px, std::ptrdiff_t stride, int n, double d0, double dd, double a, bool clipped, int) {
+        const int b = static_cast<int>(std::floor(a * invBin)) + off;
+        if (b < 0 || b >= static_cast<int>(m.bins.size())) return;
+        double pos = d0 * invQ + K;
+        const double dpos = dd * invQ;
+        // Per bin the 2×2 normal equations of (amplitude α, shift s); a pixel predicted at the clip
+        // level gets no weight.
+        auto& B = m.bins[b];
+        for (int r = 0; r < n; ++r, pos += dpos) {
+          const int i = static_cast<int>(pos);
+          const double f = pos - i, g = 1 - f;
+          const double mu = g * MU[i] + f * MU[i + 1];
+          if (mu >= kUnclipped - background) continue;
+          const double u = g * U[i] + f * U[i + 1], mv = g * MV[i] + f * MV[i + 1];
+          const double e = px[r * stride] - background - mu;
+          B.ea += e * mv;
+          B.es += e * u;
+          B.aa += mu * mv;
+          B.as += mu * u;
+          B.ss += g * P[i] + f * P[i + 1];
+          B.pa += (g * P[i] + f * P[i + 1]) * a;
+        }
+        B.count += n;
+        B.clipped |= clipped;
+      });
   const auto info = [](const MatchedScratch::MBin& B) { return B.aa > 0 ? B.ss - B.as * B.as / B.aa : 0.0; };
   std::vector<double> infos;
   const double expect = 2 * L.h * binLen;
@@ -147,7 +152,8 @@ cv::Mat lineImage(double theta, double s, double amp, double read, double shot, 
   for (int v = 0; v < img.rows; ++v)
     for (int u = 0; u < img.cols; ++u) {
       const double d = n.dot(Eigen::Vector2d(u, v) - o) - s;
-      const double g = 0.5 * (std::erf((d + w / 2) / (std::sqrt(2.0) * sigma)) - std::erf((d - w / 2) / (std::sqrt(2.0) * sigma)));
+      const double g =
+          0.5 * (std::erf((d + w / 2) / (std::sqrt(2.0) * sigma)) - std::erf((d - w / 2) / (std::sqrt(2.0) * sigma)));
       const double a = t.dot(Eigen::Vector2d(u, v) - o);
       const double mu = amp * g * (1 + mod * std::cos(2 * 3.141592653589793 * a / period + 0.4));
       const double dn = bg + mu + rng.gaussian(1.0) * std::sqrt(read * read + shot * mu);
@@ -215,8 +221,14 @@ TEST(LineProfileFit, ScattersLessThanTheBandCentroidUnderNoise) {
     std::vector<detail::Bin> bins;
     detail::accumulateIntensityBand(img, 12, o, band(theta), 4.0, bins);
     detail::binPoints(bins, 2 * 3.5 * 4.0, pc);
-    for (const auto& p : pm) { ssM += p.d * p.d; ++nM; }
-    for (const auto& p : pc) { ssC += p.d * p.d; ++nC; }
+    for (const auto& p : pm) {
+      ssM += p.d * p.d;
+      ++nM;
+    }
+    for (const auto& p : pc) {
+      ssC += p.d * p.d;
+      ++nC;
+    }
   }
   ASSERT_GT(nM, 200);
   ASSERT_GT(nC, 200);

@@ -68,8 +68,8 @@ TEST(OffsetCodeReader, ReportsAMissingCode) {
   auto lcdImage = rasterizeTarget(rig.lcd, rig.layout, pl);
   ASSERT_TRUE(lcdImage.ok());
   SyntheticCamera cam(rig.camera);
-  auto frame = cam.render(*lcdImage, poseMapping(rig.camera, 0.0, {lcdImage->refXUm, lcdImage->refYUm},
-                                                 rig.camera.principalPoint()), 3);
+  auto frame = cam.render(
+      *lcdImage, poseMapping(rig.camera, 0.0, {lcdImage->refXUm, lcdImage->refYUm}, rig.camera.principalPoint()), 3);
   ASSERT_TRUE(frame.ok());
   CrosshairEstimator est(EstimatorConfig{rig.camera, rig.lcd, rig.layout, {}});
   auto e = est.estimate(frame->gray);
@@ -99,8 +99,8 @@ TEST(OffsetCodeReader, ParityCatchesACorruptedBit) {
     px = cv::Vec3b(v, v, v);
   }
   SyntheticCamera cam(rig.camera);
-  auto frame = cam.render(*lcdImage, poseMapping(rig.camera, 0.0, {lcdImage->refXUm, lcdImage->refYUm},
-                                                 rig.camera.principalPoint()), 5);
+  auto frame = cam.render(
+      *lcdImage, poseMapping(rig.camera, 0.0, {lcdImage->refXUm, lcdImage->refYUm}, rig.camera.principalPoint()), 5);
   ASSERT_TRUE(frame.ok());
   CrosshairEstimator est(EstimatorConfig{rig.camera, rig.lcd, rig.layout, {}});
   auto e = est.estimate(frame->gray);

@@ -36,7 +36,8 @@ SharedFrameScore scoreSharedFrames(const std::filesystem::path& dir, Estimator& 
       ADD_FAILURE() << e.path() << ": " << r.error().message;
       continue;
     }
-    const double d = std::hypot(r->xPx - truth["x_px"].template get<double>(), r->yPx - truth["y_px"].template get<double>());
+    const double d =
+        std::hypot(r->xPx - truth["x_px"].template get<double>(), r->yPx - truth["y_px"].template get<double>());
     se += d * d;
     s.maxPx = std::max(s.maxPx, d);
     check(*r, truth, e.path());

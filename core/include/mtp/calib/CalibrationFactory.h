@@ -13,10 +13,10 @@ namespace mtp {
 
 /// The settings of every procedure that people commonly change (0 = the procedure's default).
 struct CalibrationSettings {
-  int frames = 0;    ///< magnification: frames for eq. 4.36 (default 50)
-  int repeats = 0;   ///< friction: ramps per axis and direction (default 5)
-  int axis = 0;      ///< sysid: 0 = X, 1 = Y
-  int angles = 0;    ///< coaxial: camera angles (default 8)
+  int frames = 0;          ///< magnification: frames for eq. 4.36 (default 50)
+  int repeats = 0;         ///< friction: ramps per axis and direction (default 5)
+  int axis = 0;            ///< sysid: 0 = X, 1 = Y
+  int angles = 0;          ///< coaxial: camera angles (default 8)
   bool crossCheck = true;  ///< magnification: stepped-target cross-check
   bool operator==(const CalibrationSettings&) const = default;
 };

@@ -39,9 +39,9 @@ struct PreflightCheck {
 
 /// The outcome of a finished procedure.
 struct CalibrationReport {
-  std::string kind;                                   ///< "magnification", "friction", …
-  nlohmann::json result = nlohmann::json::object();   ///< headline numbers (CLI JSON)
-  std::vector<std::string> summary;                   ///< lines for people, e.g. "M⁻¹ = 7.9001 ± 0.0004"
+  std::string kind;                                  ///< "magnification", "friction", …
+  nlohmann::json result = nlohmann::json::object();  ///< headline numbers (CLI JSON)
+  std::vector<std::string> summary;                  ///< lines for people, e.g. "M⁻¹ = 7.9001 ± 0.0004"
   std::vector<CalibrationPlot> plots;
   /// Dotted profile key → value to write when accepted (empty: a check that changes nothing).
   nlohmann::json profileValues = nlohmann::json::object();

@@ -23,8 +23,8 @@ namespace mtp {
 /// Options of the camera & target check.
 struct CameraTargetOptions {
   int framesPerPolarity = 3;
-  double maxSaturatedFraction = 0.01;   ///< more saturated pixels than this → "reduce exposure"
-  double minTargetDn = 80;              ///< target level below this → "increase exposure"
+  double maxSaturatedFraction = 0.01;  ///< more saturated pixels than this → "reduce exposure"
+  double minTargetDn = 80;             ///< target level below this → "increase exposure"
   bool operator==(const CameraTargetOptions&) const = default;
 };
 

@@ -19,16 +19,16 @@ namespace mtp {
 
 /// Options of the coaxial check.
 struct CoaxialOptions {
-  int angles = 8;                  ///< camera angles over a full turn
+  int angles = 8;  ///< camera angles over a full turn
   int framesPerAngle = 2;
-  int targetOffsetStripes = 45;    ///< target shown this many stripes right of the centre
-  double kpVPerRad = 150;          ///< θ position loop (PI) gain, V per rad of mount angle
-  double kiVPerRadS = 600;         ///< integral gain, V per rad·s (the plant is not a pure integrator:
-                                   ///< eq. 5.10's rounded coefficients leave 1 + a1 + a2 ≠ 0)
-  double maxV = 10;                ///< θ drive limit, V
-  double toleranceRad = 3e-4;      ///< settled when |error| below this …
-  double settleS = 0.1;            ///< … for this long
-  double moveTimeoutS = 3;         ///< per move, plus distance / (0.3 rad/s)
+  int targetOffsetStripes = 45;  ///< target shown this many stripes right of the centre
+  double kpVPerRad = 150;        ///< θ position loop (PI) gain, V per rad of mount angle
+  double kiVPerRadS = 600;       ///< integral gain, V per rad·s (the plant is not a pure integrator:
+                                 ///< eq. 5.10's rounded coefficients leave 1 + a1 + a2 ≠ 0)
+  double maxV = 10;              ///< θ drive limit, V
+  double toleranceRad = 3e-4;    ///< settled when |error| below this …
+  double settleS = 0.1;          ///< … for this long
+  double moveTimeoutS = 3;       ///< per move, plus distance / (0.3 rad/s)
   bool operator==(const CoaxialOptions&) const = default;
 };
 
@@ -67,7 +67,7 @@ class CoaxialCheck final : public CalibrationProcedure {
   CoaxialOptions options_;
   CrosshairEstimator estimator_;
   double startRad_ = 0;
-  int station_ = 0;       // current angle index; == angles → returning home
+  int station_ = 0;  // current angle index; == angles → returning home
   bool moving_ = true;
   long long moveTicks_ = 0;
   long long settledTicks_ = 0;

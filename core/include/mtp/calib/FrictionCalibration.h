@@ -22,14 +22,14 @@ enum class MotionDetection { Encoder, Vision };
 
 /// Options of the friction calibration.
 struct FrictionOptions {
-  int repeats = 5;                   ///< ramps per axis and direction
-  double rampVPerS = 0.25;           ///< ramp rate, V/s
-  double maxV = 6.0;                 ///< no motion below this → error "no_motion"
-  int detectCounts = 1;              ///< encoder change that counts as motion
-  double visionThresholdUm = 1.0;    ///< vision: displacement that counts as motion, µm
-  double visionPeriodS = 0.02;       ///< vision: one frame every this, s
-  double restS = 0.3;                ///< drive 0 between ramps, s
-  std::vector<int> axes{0, 1};       ///< 0 = X, 1 = Y
+  int repeats = 5;                 ///< ramps per axis and direction
+  double rampVPerS = 0.25;         ///< ramp rate, V/s
+  double maxV = 6.0;               ///< no motion below this → error "no_motion"
+  int detectCounts = 1;            ///< encoder change that counts as motion
+  double visionThresholdUm = 1.0;  ///< vision: displacement that counts as motion, µm
+  double visionPeriodS = 0.02;     ///< vision: one frame every this, s
+  double restS = 0.3;              ///< drive 0 between ramps, s
+  std::vector<int> axes{0, 1};     ///< 0 = X, 1 = Y
   MotionDetection detection = MotionDetection::Encoder;
   bool operator==(const FrictionOptions&) const = default;
 };

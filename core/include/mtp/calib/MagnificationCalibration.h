@@ -16,12 +16,12 @@ namespace mtp {
 
 /// Options of the magnification calibration.
 struct MagnificationOptions {
-  int frames = 50;            ///< frames for eq. 4.36
-  bool crossCheck = true;     ///< step the target and fit the affine map
-  int crossCheckSteps = 2;    ///< steps each side of the centre, per axis
-  int stripesPerStep = 6;     ///< X step, stripes (H/3 each)
-  int rowsPerStep = 2;        ///< Y step, rows (V each)
-  int framesPerStep = 3;      ///< frames averaged per step
+  int frames = 50;                 ///< frames for eq. 4.36
+  bool crossCheck = true;          ///< step the target and fit the affine map
+  int crossCheckSteps = 2;         ///< steps each side of the centre, per axis
+  int stripesPerStep = 6;          ///< X step, stripes (H/3 each)
+  int rowsPerStep = 2;             ///< Y step, rows (V each)
+  int framesPerStep = 3;           ///< frames averaged per step
   double maxFailedFraction = 0.1;  ///< more failed estimates than this → error
   bool operator==(const MagnificationOptions&) const = default;
 };
@@ -61,8 +61,8 @@ class MagnificationCalibration final : public CalibrationProcedure {
   std::vector<StepPoint> steps_;
   std::vector<TargetPlacement> stepPlacements_;
   int failed_ = 0;
-  int frameIndex_ = 0;   // frames taken in the current phase
-  int stepIndex_ = 0;    // current cross-check step
+  int frameIndex_ = 0;  // frames taken in the current phase
+  int stepIndex_ = 0;   // current cross-check step
   bool started_ = false;
   bool done_ = false;
 };

@@ -21,16 +21,16 @@ namespace mtp {
 
 /// What the simulated hardware really is (0 / NaN fields: take the profile's value).
 struct SimulationTruth {
-  double invMagnification = 0;      ///< true M⁻¹; 0 = the profile's
-  double pitchVUm = 0;              ///< true V, µm; 0 = the profile's
-  bool friction = true;             ///< X/Y axes have static friction
-  double breakawayV = 1.25;         ///< static friction (breakaway) of X and Y, V
-  double coulombFraction = 0.8;     ///< Coulomb friction as a fraction of breakaway
-  double cameraThetaRad = 0.004;    ///< camera rotation at θ-axis 0 (LCD +X in the image)
-  Eigen::Vector2d targetOffsetPx{0.0, 0.0};         ///< centre target vs principal point, px
-  Eigen::Vector2d rotationAxisOffsetPx{0.0, 0.0};   ///< rotary mount axis vs principal point, px
-  RenderSettings render;            ///< photometry of the synthetic camera
-  std::uint64_t seed = 1;           ///< frame noise seed
+  double invMagnification = 0;                     ///< true M⁻¹; 0 = the profile's
+  double pitchVUm = 0;                             ///< true V, µm; 0 = the profile's
+  bool friction = true;                            ///< X/Y axes have static friction
+  double breakawayV = 1.25;                        ///< static friction (breakaway) of X and Y, V
+  double coulombFraction = 0.8;                    ///< Coulomb friction as a fraction of breakaway
+  double cameraThetaRad = 0.004;                   ///< camera rotation at θ-axis 0 (LCD +X in the image)
+  Eigen::Vector2d targetOffsetPx{0.0, 0.0};        ///< centre target vs principal point, px
+  Eigen::Vector2d rotationAxisOffsetPx{0.0, 0.0};  ///< rotary mount axis vs principal point, px
+  RenderSettings render;                           ///< photometry of the synthetic camera
+  std::uint64_t seed = 1;                          ///< frame noise seed
   bool operator==(const SimulationTruth&) const = default;
 };
 

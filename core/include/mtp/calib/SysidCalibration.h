@@ -20,14 +20,14 @@ namespace mtp {
 
 /// Options of the identification.
 struct SysidOptions {
-  int axis = 0;                   ///< 0 = X, 1 = Y
-  ChirpParams chirp;              ///< dissertation's chirp, 5 V
-  double travelFraction = 0.8;    ///< predicted excursion may use this much of the travel budget
-  double minAmplitudeV = 0.5;     ///< refuse when travel forces the amplitude below this
-  double restS = 0.5;             ///< drive 0 between the records
+  int axis = 0;                 ///< 0 = X, 1 = Y
+  ChirpParams chirp;            ///< dissertation's chirp, 5 V
+  double travelFraction = 0.8;  ///< predicted excursion may use this much of the travel budget
+  double minAmplitudeV = 0.5;   ///< refuse when travel forces the amplitude below this
+  double restS = 0.5;           ///< drive 0 between the records
   ArxEstimatorOptions estimator;
-  double loopKp = 0;              ///< V/µm for the margins; 0 = the profile's controller.<axis>.kp (default 0.08)
-  double loopDelayS = -1;         ///< s for the margins; <0 = 0.0167 (60 Hz vision latency)
+  double loopKp = 0;       ///< V/µm for the margins; 0 = the profile's controller.<axis>.kp (default 0.08)
+  double loopDelayS = -1;  ///< s for the margins; <0 = 0.0167 (60 Hz vision latency)
   bool operator==(const SysidOptions&) const = default;
 };
 

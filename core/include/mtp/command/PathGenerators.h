@@ -19,7 +19,6 @@ PathPlan circlePath(double radiusUm, double speedUmS, double sampleDtS = 0.01);
 /// Boustrophedon raster: `lines` passes of length `widthUm` along X, `pitchUm` apart in Y.
 PathPlan rasterPath(double widthUm, double pitchUm, int lines, double speedUmS, double sampleDtS = 0.01);
 /// Point-to-point moves at `speedUmS` through `targets` (µm), dwelling `dwellS` at each.
-PathPlan pointToPointPath(const std::vector<Pose2>& targets, double speedUmS, double dwellS,
-                          double sampleDtS = 0.01);
+PathPlan pointToPointPath(const std::vector<Pose2>& targets, double speedUmS, double dwellS, double sampleDtS = 0.01);
 
 }  // namespace mtp

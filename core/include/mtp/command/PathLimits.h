@@ -8,10 +8,10 @@ namespace mtp {
 
 /// Machine limits in stage axes (travel relative to the start position).
 struct PathLimits {
-  double travelXUm = 25000;     ///< |x| allowed from the start, µm
+  double travelXUm = 25000;  ///< |x| allowed from the start, µm
   double travelYUm = 25000;
-  double maxSpeedUmS = 5000;    ///< per-axis speed, µm/s
-  double maxAccelUmS2 = 2000000; ///< per-axis acceleration, µm/s² (finite differences over the samples)
+  double maxSpeedUmS = 5000;      ///< per-axis speed, µm/s
+  double maxAccelUmS2 = 2000000;  ///< per-axis acceleration, µm/s² (finite differences over the samples)
   bool operator==(const PathLimits&) const = default;
 };
 

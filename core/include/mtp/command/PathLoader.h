@@ -15,8 +15,8 @@ Result<PathPlan> parsePathCsv(const std::string& text, const std::string& name =
 /// G-code subset: G0 (rapid, `rapidUmS`), G1 (linear at F), G2/G3 (arcs with I J, XY plane),
 /// G4 P<s> (dwell), G20/G21 (inch/mm), G90/G91 (absolute/relative), F (mm/min, or in/min with G20).
 /// Coordinates in mm (G21, default) are converted to µm.
-Result<PathPlan> parseGcode(const std::string& text, const std::string& name = "gcode",
-                            double rapidUmS = 2000.0, double sampleDtS = 0.01);
+Result<PathPlan> parseGcode(const std::string& text, const std::string& name = "gcode", double rapidUmS = 2000.0,
+                            double sampleDtS = 0.01);
 /// Loads FILE by extension: .csv → CSV, .nc/.gcode/.ngc/.tap → G-code.
 Result<PathPlan> loadPathFile(const std::filesystem::path& file);
 

@@ -8,7 +8,9 @@
 
 #include "mtp/hw/Camera.h"
 
-namespace cv { class VideoCapture; }
+namespace cv {
+class VideoCapture;
+}
 
 namespace mtp {
 

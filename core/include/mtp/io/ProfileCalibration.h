@@ -22,9 +22,9 @@ namespace mtp {
 
 /// One calibration as stored in a profile's history.
 struct CalibrationRecord {
-  std::string id;        ///< Unique id, e.g. "magnification-20261213T010203Z-3f2a".
-  std::string kind;      ///< "magnification", "friction", "sysid", "camera_target", "coaxial", …
-  std::string dateUtc;   ///< ISO 8601 UTC, e.g. "2026-12-13T01:02:03Z".
+  std::string id;       ///< Unique id, e.g. "magnification-20261213T010203Z-3f2a".
+  std::string kind;     ///< "magnification", "friction", "sysid", "camera_target", "coaxial", …
+  std::string dateUtc;  ///< ISO 8601 UTC, e.g. "2026-12-13T01:02:03Z".
   nlohmann::json values = nlohmann::json::object();    ///< dotted profile key → value set.
   nlohmann::json previous = nlohmann::json::object();  ///< dotted key → value before (null: absent).
   nlohmann::json figures = nlohmann::json::object();   ///< justifying figures (free JSON).

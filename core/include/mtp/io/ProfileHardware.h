@@ -12,8 +12,8 @@ namespace mtp {
 
 /// Real devices named by a profile.
 struct HardwareConfig {
-  std::string camera;           ///< camera source ("" = synthetic camera)
-  double cameraExposureS = 0;   ///< exposure time of that camera, s (for the mid-exposure stamp)
+  std::string camera;          ///< camera source ("" = synthetic camera)
+  double cameraExposureS = 0;  ///< exposure time of that camera, s (for the mid-exposure stamp)
   bool hasCamera() const { return !camera.empty(); }
   bool operator==(const HardwareConfig&) const = default;
 };

@@ -49,7 +49,9 @@ CREATE TABLE events(seq INTEGER PRIMARY KEY, t_s REAL, kind TEXT, text TEXT);
 
 /// Columns of `ticks` in the order the writer binds and the reader reads them (22).
 inline constexpr const char* kTickColumns =
-    "t_s, x_desired_um, x_reference_um, x_model_um, x_measured_um, x_correction_um, x_feedback_um, x_voltage_v, x_encoder_um, x_true_um, y_desired_um, y_reference_um, y_model_um, y_measured_um, y_correction_um, y_feedback_um, y_voltage_v, y_encoder_um, y_true_um, theta_measured_rad, theta_true_rad, quality";
+    "t_s, x_desired_um, x_reference_um, x_model_um, x_measured_um, x_correction_um, x_feedback_um, x_voltage_v, "
+    "x_encoder_um, x_true_um, y_desired_um, y_reference_um, y_model_um, y_measured_um, y_correction_um, y_feedback_um, "
+    "y_voltage_v, y_encoder_um, y_true_um, theta_measured_rad, theta_true_rad, quality";
 inline constexpr int kTickAxisColumns = 9;  ///< Per-axis columns, X block then Y block.
 
 /// Binds a double; NaN becomes NULL (SQLite would do so silently; this makes it explicit).

@@ -37,8 +37,7 @@ class RunFileWriter {
 
   /// Creates `path`, writes the provenance with status running and starts the writer thread.
   /// Errors: "run_file_exists", "run_file_open" (message names the path and the cause).
-  static Result<std::unique_ptr<RunFileWriter>> open(const std::filesystem::path& path,
-                                                     RunProvenance provenance,
+  static Result<std::unique_ptr<RunFileWriter>> open(const std::filesystem::path& path, RunProvenance provenance,
                                                      RunFileWriterOptions options = {});
   ~RunFileWriter();  ///< Without finish(): flushes and leaves the run marked interrupted.
   RunFileWriter(const RunFileWriter&) = delete;

@@ -58,15 +58,15 @@ struct RunProvenance {
 /// One control-loop sample of one stage axis (units: µm, V). Maps 1:1 from runtime's
 /// TickSample (desired, reference, model, measured, correction, feedback, voltage, encoder, truth).
 struct AxisTick {
-  double desired_um = 0;     ///< Path point being commanded (stage axes).
-  double reference_um = 0;   ///< Loop reference for x̄ (hybrid: target − command).
-  double model_um = 0;       ///< Smith-predictor model output x̂ (undelayed).
-  double measured_um = 0;    ///< Last vision measurement x̄ held by the loop (delayed, intermittent).
-  double correction_um = 0;  ///< Predictor correcting factor d̄ = x̄ − x̂ (eq. 6.11/6.14).
-  double feedback_um = 0;    ///< Feedback used by the controller ŝ = x̂ + d̄ (or encoder).
-  double voltage_v = 0;      ///< Drive output after saturation.
-  double encoder_um = 0;     ///< Encoder-derived axis position.
-  double true_um = kRunNotAvailable;  ///< Simulation ground truth (geometric errors included); NaN on hardware.
+  double desired_um = 0;                     ///< Path point being commanded (stage axes).
+  double reference_um = 0;                   ///< Loop reference for x̄ (hybrid: target − command).
+  double model_um = 0;                       ///< Smith-predictor model output x̂ (undelayed).
+  double measured_um = 0;                    ///< Last vision measurement x̄ held by the loop (delayed, intermittent).
+  double correction_um = 0;                  ///< Predictor correcting factor d̄ = x̄ − x̂ (eq. 6.11/6.14).
+  double feedback_um = 0;                    ///< Feedback used by the controller ŝ = x̂ + d̄ (or encoder).
+  double voltage_v = 0;                      ///< Drive output after saturation.
+  double encoder_um = 0;                     ///< Encoder-derived axis position.
+  double true_um = kRunNotAvailable;         ///< Simulation ground truth (geometric errors included); NaN on hardware.
   bool operator==(const AxisTick& o) const;  ///< NaN == NaN for true_um.
 };
 
@@ -77,7 +77,7 @@ struct TickRecord {
   AxisTick y;
   double theta_measured_rad = 0;
   double theta_true_rad = kRunNotAvailable;  ///< Simulation ground truth; NaN on hardware.
-  double quality = 0;  ///< Quality of the latest estimate (0 none … 1 good).
+  double quality = 0;                        ///< Quality of the latest estimate (0 none … 1 good).
   const AxisTick& axis(int i) const { return i == 0 ? x : y; }
   AxisTick& axis(int i) { return i == 0 ? x : y; }
   bool operator==(const TickRecord& o) const;  ///< NaN == NaN.
@@ -85,24 +85,24 @@ struct TickRecord {
 
 /// One camera frame and its estimate: exposure mid-time, pose in image (px, rad) and LCD (µm).
 struct FrameRecord {
-  double t_s = 0;                         ///< Exposure mid-time.
-  double ready_t_s = kRunNotAvailable;    ///< Estimate ready (processing delay = ready − t).
-  bool ok = false;                        ///< Estimate valid; otherwise `error` says why.
+  double t_s = 0;                       ///< Exposure mid-time.
+  double ready_t_s = kRunNotAvailable;  ///< Estimate ready (processing delay = ready − t).
+  bool ok = false;                      ///< Estimate valid; otherwise `error` says why.
   double x_px = 0, y_px = 0, theta_rad = 0;
-  double x_um = 0, y_um = 0;              ///< Target position relative to the principal point.
-  double quality = kRunNotAvailable;      ///< Estimator quality in [0, 1].
-  double residual_px = kRunNotAvailable;  ///< Fit residual (RMS, px).
-  int iterations = 0;                     ///< Newton-Raphson iterations (eq. 4.29).
-  std::string error;                      ///< Error code when !ok.
+  double x_um = 0, y_um = 0;                    ///< Target position relative to the principal point.
+  double quality = kRunNotAvailable;            ///< Estimator quality in [0, 1].
+  double residual_px = kRunNotAvailable;        ///< Fit residual (RMS, px).
+  int iterations = 0;                           ///< Newton-Raphson iterations (eq. 4.29).
+  std::string error;                            ///< Error code when !ok.
   bool operator==(const FrameRecord& o) const;  ///< NaN == NaN.
 };
 
 /// The target shown on the LCD from t_s on (as presented, Fig 6.11-6.13).
 struct TargetRecord {
   double t_s = 0;
-  int stripe_index = 0;           ///< Vertical line: RGB stripe column (3 per LCD pixel).
-  int row_index = 0;              ///< Horizontal line: LCD pixel row.
-  double x_um = 0, y_um = 0;      ///< Commanded target position on the LCD (µm, DESIGN.md frame).
+  int stripe_index = 0;       ///< Vertical line: RGB stripe column (3 per LCD pixel).
+  int row_index = 0;          ///< Horizontal line: LCD pixel row.
+  double x_um = 0, y_um = 0;  ///< Commanded target position on the LCD (µm, DESIGN.md frame).
   double theta_rad = 0;
   double fine_x_um = 0, fine_y_um = 0;  ///< TargetPlacement::codeOffset{X,Y}Um (eq. 6.3).
   std::int64_t offset_code = -1;        ///< Embedded offset code value; −1 when none.
@@ -128,7 +128,7 @@ struct RunFileSummary {
   RunStatus status = RunStatus::Interrupted;
   std::string reason;  ///< Failure/abort reason; "" on success.
   std::string start_utc;
-  std::string stop_utc;  ///< "" when the run never finished.
+  std::string stop_utc;      ///< "" when the run never finished.
   std::int64_t samples = 0;  ///< Control ticks stored.
   std::int64_t frames = 0;
   std::int64_t targets = 0;

@@ -9,7 +9,6 @@
 #include <string>
 #include <vector>
 
-
 namespace mtp {
 
 /// A table; column headers carry units ("mean [µm]"); cells are already formatted.

@@ -29,8 +29,8 @@ struct CameraModel {
 /// Extrinsics of one frame: rotation θ of the LCD +X axis in the image and the LCD point T (µm)
 /// that lands on the principal point.
 struct CameraPose {
-  double theta = 0;   ///< rad
-  double tXUm = 0;    ///< T, LCD µm
+  double theta = 0;  ///< rad
+  double tXUm = 0;   ///< T, LCD µm
   double tYUm = 0;
   bool operator==(const CameraPose&) const = default;
 };

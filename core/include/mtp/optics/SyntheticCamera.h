@@ -30,10 +30,10 @@ namespace mtp {
 
 /// One rendered frame and its ground truth (DESIGN.md conventions).
 struct RenderedFrame {
-  cv::Mat gray;         ///< CV_8UC1, camera height × width
-  cv::Mat expectedDn;   ///< CV_32F noiseless, unclipped expected level; empty unless keepExpected
-  CameraPose pose;      ///< extrinsics used
-  double xPx = 0;       ///< reference point (line centre lines' intersection / checker corner), px
+  cv::Mat gray;        ///< CV_8UC1, camera height × width
+  cv::Mat expectedDn;  ///< CV_32F noiseless, unclipped expected level; empty unless keepExpected
+  CameraPose pose;     ///< extrinsics used
+  double xPx = 0;      ///< reference point (line centre lines' intersection / checker corner), px
   double yPx = 0;
   double thetaRad = 0;  ///< angle of the LCD +X axis in the image, (−π, π]
 };
@@ -74,11 +74,11 @@ class SyntheticCamera {
 
   CameraModel camera_;
   RenderSettings settings_;
-  cv::Mat gainMap_;   // CV_32F: gain · vignetting · PRNU per pixel
-  cv::Mat fine_;      // CV_32F scratch: emission integrated on the K× finer grid
-  cv::Mat emission_;  // CV_32F scratch: integrated emission E per pixel
-  cv::Mat noise_;     // CV_32F scratch: standard normal samples
-  cv::Mat mask_;      // CV_8U scratch: pixels to integrate
+  cv::Mat gainMap_;           // CV_32F: gain · vignetting · PRNU per pixel
+  cv::Mat fine_;              // CV_32F scratch: emission integrated on the K× finer grid
+  cv::Mat emission_;          // CV_32F scratch: integrated emission E per pixel
+  cv::Mat noise_;             // CV_32F scratch: standard normal samples
+  cv::Mat mask_;              // CV_8U scratch: pixels to integrate
   std::vector<float> table_;  // per-frame stripe emission of the visible LCD window
   bool cacheValid_ = false;
   LcdGeometry cachedLcd_;

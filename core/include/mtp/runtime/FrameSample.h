@@ -15,8 +15,8 @@ struct FrameSample {
   Pose2 measured;                  ///< x̄ (after subtracting the decoded offset for digital code)
   bool valid = false;              ///< estimator succeeded (and, for digital code, parity ok)
   double quality = 0;
-  TargetPlacement target;          ///< target that was on the LCD at exposure
-  int codeX = -1;                  ///< decoded offset code words (digital code; −1 = none)
+  TargetPlacement target;  ///< target that was on the LCD at exposure
+  int codeX = -1;          ///< decoded offset code words (digital code; −1 = none)
   int codeY = -1;
   bool parityError = false;
   bool operator==(const FrameSample&) const = default;

@@ -17,16 +17,16 @@ namespace mtp {
 
 /// One published frame of the vision role.
 struct LiveFrame {
-  cv::Mat gray;                 ///< 8-bit frame as estimated (empty when the capture failed)
-  bool estimated = false;       ///< the estimator succeeded: `estimate` and `overlay` are set
-  PoseEstimate estimate;        ///< image px / LCD µm / rad (PoseEstimate conventions)
-  EstimateOverlay overlay;      ///< transition points, fitted lines, intersection, dots (px)
-  FrameSample sample;           ///< the measurement x̄ delivered to the loop (readyNs not set)
-  Pose2 truth;                  ///< simulated true stage pose at exposure (hardware camera: zero)
-  std::uint64_t jobIndex = 0;   ///< frame job index (increases with every frame the loop asked for)
-  std::uint64_t sequence = 0;   ///< increases with every publication (1 = first)
-  std::string source;           ///< camera description ("synthetic camera", "VideoCapture 0", …)
-  std::string error;            ///< why there is no frame / no estimate ("" when estimated)
+  cv::Mat gray;                ///< 8-bit frame as estimated (empty when the capture failed)
+  bool estimated = false;      ///< the estimator succeeded: `estimate` and `overlay` are set
+  PoseEstimate estimate;       ///< image px / LCD µm / rad (PoseEstimate conventions)
+  EstimateOverlay overlay;     ///< transition points, fitted lines, intersection, dots (px)
+  FrameSample sample;          ///< the measurement x̄ delivered to the loop (readyNs not set)
+  Pose2 truth;                 ///< simulated true stage pose at exposure (hardware camera: zero)
+  std::uint64_t jobIndex = 0;  ///< frame job index (increases with every frame the loop asked for)
+  std::uint64_t sequence = 0;  ///< increases with every publication (1 = first)
+  std::string source;          ///< camera description ("synthetic camera", "VideoCapture 0", …)
+  std::string error;           ///< why there is no frame / no estimate ("" when estimated)
 };
 
 }  // namespace mtp

@@ -29,12 +29,12 @@ enum class Pacing { VirtualClock, RealTime };
 
 /// PID + lead-lag gains of one axis, in SI units of the loop (V per µm for X/Y, V per rad for θ).
 struct AxisGains {
-  double kp = 0.08;           ///< proportional gain, V/µm
-  double tiS = 0.05;          ///< integral time, s (0 = no integral action)
-  double tdS = 0.005;         ///< derivative time, s
-  double derivFilterS = 0.002;///< derivative first-order filter, s
-  double integralResetUm = 40;///< |error| above which the integrator is reset (ch. 6: 1 rad ≈ 40 µm)
-  double leadS = 0.0;         ///< lead-lag LL(s) = (lead·s + 1)/(lag·s + 1) (eq. 6.15); both 0 = off
+  double kp = 0.08;             ///< proportional gain, V/µm
+  double tiS = 0.05;            ///< integral time, s (0 = no integral action)
+  double tdS = 0.005;           ///< derivative time, s
+  double derivFilterS = 0.002;  ///< derivative first-order filter, s
+  double integralResetUm = 40;  ///< |error| above which the integrator is reset (ch. 6: 1 rad ≈ 40 µm)
+  double leadS = 0.0;           ///< lead-lag LL(s) = (lead·s + 1)/(lag·s + 1) (eq. 6.15); both 0 = off
   double lagS = 0.0;
   double velocityFeedforward = 1.0;  ///< fraction of the path velocity fed forward (0 = none)
   bool operator==(const AxisGains&) const = default;
@@ -44,10 +44,16 @@ struct AxisGains {
 struct ControllerParams {
   AxisGains x;
   AxisGains y;
-  AxisGains theta{.kp = 20.0, .tiS = 0.0, .tdS = 0.0, .derivFilterS = 0.002, .integralResetUm = 1e9,
-                  .leadS = 0, .lagS = 0, .velocityFeedforward = 1.0};
-  double saturationV = 12.24;           ///< drive saturation, ±V (Fig 6.25)
-  bool encoderAidedModel = false;       ///< eq. 6.14: model frozen while the encoder does not move (use with friction)
+  AxisGains theta{.kp = 20.0,
+                  .tiS = 0.0,
+                  .tdS = 0.0,
+                  .derivFilterS = 0.002,
+                  .integralResetUm = 1e9,
+                  .leadS = 0,
+                  .lagS = 0,
+                  .velocityFeedforward = 1.0};
+  double saturationV = 12.24;      ///< drive saturation, ±V (Fig 6.25)
+  bool encoderAidedModel = false;  ///< eq. 6.14: model frozen while the encoder does not move (use with friction)
   bool operator==(const ControllerParams&) const = default;
 };
 
@@ -59,7 +65,7 @@ struct PredictorModel {
   ArxParams x;  ///< ARX(2,1) eq. 5.8 at its own dtS (eq. 5.10 by default); other periods via eq. 5.9
   ArxParams y;
   PredictorVariant variant = PredictorVariant::Linear;  ///< ControllerParams::encoderAidedModel overrides
-  double frictionThresholdV = 1.25;                      ///< V_th of the FrictionThreshold variant, V
+  double frictionThresholdV = 1.25;                     ///< V_th of the FrictionThreshold variant, V
   bool operator==(const PredictorModel&) const = default;
 };
 
@@ -77,33 +83,33 @@ struct SafetyLimits {
 
 /// One run. Rates in Hz, times in s.
 struct RunConfig {
-  PathPlan path;                                   ///< desired stage path (relative to the start)
+  PathPlan path;  ///< desired stage path (relative to the start)
   CommandProtocol protocol = CommandProtocol::Hybrid;
   VisionMode vision = VisionMode::Model;
-  double visionHz = 60.0;                          ///< f_V.B.
-  double latencyS = 0.0167;                        ///< exposure mid-time → measurement available
-  double targetHz = 0.0;                           ///< f_T.P.; 0 = 0.95·f_V.B. (eq. 6.12)
-  double controlHz = 1000.0;                       ///< f_c
+  double visionHz = 60.0;     ///< f_V.B.
+  double latencyS = 0.0167;   ///< exposure mid-time → measurement available
+  double targetHz = 0.0;      ///< f_T.P.; 0 = 0.95·f_V.B. (eq. 6.12)
+  double controlHz = 1000.0;  ///< f_c
   FeedbackSource feedback = FeedbackSource::Vision;
-  bool predictor = true;                           ///< Smith predictor (eq. 5.12) on/off
-  bool geometricErrors = false;                    ///< simulated stage has its geometric errors
+  bool predictor = true;         ///< Smith predictor (eq. 5.12) on/off
+  bool geometricErrors = false;  ///< simulated stage has its geometric errors
   VisionThreading threading = VisionThreading::SingleLifo;
-  int visionThreads = 1;                           ///< pool size for PoolFifo
+  int visionThreads = 1;  ///< pool size for PoolFifo
   std::uint64_t seed = 1;
   Pacing pacing = Pacing::VirtualClock;
   ControllerParams controller;
-  PredictorModel model;                            ///< the controller's plant model Ĝ (calibrated)
+  PredictorModel model;  ///< the controller's plant model Ĝ (calibrated)
   SafetyLimits safety;
-  double settleS = 0.3;                 ///< after the path's end: time allowed to settle before completion
-  double maxDurationS = 0.0;            ///< hard stop on simulated time; 0 = automatic (generous)
-  double modelNoiseUm = 0.35;           ///< σ of the measurement noise for VisionMode::Model, µm
-  double modelNoiseRad = 2e-5;          ///< σ of θ noise for VisionMode::Model, rad
-  double visionFailAfterS = 0.0;        ///< fault injection (simulation): no valid estimate from this
-                                        ///< run time on (0 = never), for watchdog tests
-  std::string cameraSource;             ///< hardware camera for render vision (hw/CameraSource.h:
-                                        ///< device index, URL, video file, frame folder); "" = the
-                                        ///< synthetic camera. RunSession opens it; the stage stays simulated.
-  double cameraExposureS = 0.0;         ///< that camera's exposure time, s (mid-exposure stamp)
+  double settleS = 0.3;           ///< after the path's end: time allowed to settle before completion
+  double maxDurationS = 0.0;      ///< hard stop on simulated time; 0 = automatic (generous)
+  double modelNoiseUm = 0.35;     ///< σ of the measurement noise for VisionMode::Model, µm
+  double modelNoiseRad = 2e-5;    ///< σ of θ noise for VisionMode::Model, rad
+  double visionFailAfterS = 0.0;  ///< fault injection (simulation): no valid estimate from this
+                                  ///< run time on (0 = never), for watchdog tests
+  std::string cameraSource;       ///< hardware camera for render vision (hw/CameraSource.h:
+                                  ///< device index, URL, video file, frame folder); "" = the
+                                  ///< synthetic camera. RunSession opens it; the stage stays simulated.
+  double cameraExposureS = 0.0;   ///< that camera's exposure time, s (mid-exposure stamp)
   bool operator==(const RunConfig&) const = default;
 };
 

@@ -13,7 +13,7 @@ namespace mtp {
 struct RunSummary {
   double maxDevUm = 0;
   double rmsDevUm = 0;
-  double completionS = 0;          ///< run time until the path end was reached and settled
+  double completionS = 0;  ///< run time until the path end was reached and settled
   bool completed = false;
   double fTpHz = 0;                ///< measured target update rate
   double fVbHz = 0;                ///< measured vision feedback rate

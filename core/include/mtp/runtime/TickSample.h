@@ -12,18 +12,18 @@ namespace mtp {
 
 /// Per-tick sample of the control loop (f_c).
 struct TickSample {
-  std::int64_t tNs = 0;        ///< monotonic time of the tick
-  Pose2 desired;               ///< path point being commanded (stage axes)
-  Pose2 reference;             ///< loop reference for x̄ (x_ref, LCD-relative; hybrid: target − command)
-  Pose2 model;                 ///< model output x̂ (predicted x̄)
-  Pose2 measured;              ///< latest measurement x̄ (held between frames)
-  Pose2 correction;            ///< d̄ = x̄ − x̂ at the exposure time, applied since the last frame
-  Pose2 feedback;              ///< ŝ = x̂ + d̄ (or the encoder / held measurement)
-  Pose2 truth;                 ///< true stage pose, geometric errors included (simulation)
+  std::int64_t tNs = 0;                    ///< monotonic time of the tick
+  Pose2 desired;                           ///< path point being commanded (stage axes)
+  Pose2 reference;                         ///< loop reference for x̄ (x_ref, LCD-relative; hybrid: target − command)
+  Pose2 model;                             ///< model output x̂ (predicted x̄)
+  Pose2 measured;                          ///< latest measurement x̄ (held between frames)
+  Pose2 correction;                        ///< d̄ = x̄ − x̂ at the exposure time, applied since the last frame
+  Pose2 feedback;                          ///< ŝ = x̂ + d̄ (or the encoder / held measurement)
+  Pose2 truth;                             ///< true stage pose, geometric errors included (simulation)
   std::array<double, 3> voltage{0, 0, 0};  ///< drive output, V
   std::array<double, 3> encoder{0, 0, 0};  ///< encoder-derived axis positions, µm / rad
-  TargetPlacement target;      ///< target shown on the LCD
-  double quality = 0;          ///< quality of the latest estimate (0 = none, 1 = good)
+  TargetPlacement target;                  ///< target shown on the LCD
+  double quality = 0;                      ///< quality of the latest estimate (0 = none, 1 = good)
   bool operator==(const TickSample&) const = default;
 };
 

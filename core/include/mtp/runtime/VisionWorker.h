@@ -30,11 +30,11 @@ class Camera;
 struct FrameJob {
   std::int64_t exposureMidNs = 0;
   std::uint64_t index = 0;
-  double runTimeS = 0;             ///< exposure time since the start of the run
-  Pose2 truth;                     ///< true stage pose at exposure (stage axes, from the start)
-  TargetState shown;               ///< target on the LCD at exposure
-  Eigen::Vector2d targetLcdUm{0, 0};  ///< target displacement from the start target, LCD µm
-  Eigen::Vector2d offsetUm{0, 0};     ///< code offset drawn (digital code), LCD µm
+  double runTimeS = 0;                    ///< exposure time since the start of the run
+  Pose2 truth;                            ///< true stage pose at exposure (stage axes, from the start)
+  TargetState shown;                      ///< target on the LCD at exposure
+  Eigen::Vector2d targetLcdUm{0, 0};      ///< target displacement from the start target, LCD µm
+  Eigen::Vector2d offsetUm{0, 0};         ///< code offset drawn (digital code), LCD µm
   Eigen::Vector2d shiftAtExposure{0, 0};  ///< cumulative (target − offset) shift at exposure
 };
 

@@ -12,13 +12,13 @@ enum class SubpixelOrder { RGB, BGR };
 
 /// Dot pitch, stripe order, black matrix and resolution of an LCD.
 struct LcdGeometry {
-  double pitchHUm = 294.0;     ///< horizontal dot pitch H, µm
-  double pitchVUm = 294.0;     ///< vertical dot pitch V, µm
+  double pitchHUm = 294.0;  ///< horizontal dot pitch H, µm
+  double pitchVUm = 294.0;  ///< vertical dot pitch V, µm
   SubpixelOrder order = SubpixelOrder::RGB;
-  double stripeFill = 0.8;     ///< emitting fraction of a stripe's width (rest is black matrix)
-  double rowFill = 0.85;       ///< emitting fraction of a row's height
-  int columns = 1280;          ///< LCD pixels across
-  int rows = 1024;             ///< LCD pixels down
+  double stripeFill = 0.8;  ///< emitting fraction of a stripe's width (rest is black matrix)
+  double rowFill = 0.85;    ///< emitting fraction of a row's height
+  int columns = 1280;       ///< LCD pixels across
+  int rows = 1024;          ///< LCD pixels down
 
   double stripePitchUm() const { return pitchHUm / 3.0; }
   /// X of the centre line of absolute stripe s (s = 3·column + k), µm.

@@ -45,15 +45,15 @@ namespace mtp {
 
 /// Where and how the offset code is drawn (see the header comment for the cell layout).
 struct OffsetCodeLayout {
-  bool enabled = false;   ///< draw the code with the target
-  int xStartDx = 4;       ///< X code start column, LCD pixels from the intersection pixel
-  int xStartDy = -7;      ///< X code centre row
-  int yStartDx = -7;      ///< Y code column
-  int yStartDy = 2;       ///< Y code start row
-  int xWordBits = 5;      ///< Table 6.1
-  int yWordBits = 7;      ///< Table 6.1
-  double stepUm = 3.0;    ///< offset per code unit, µm (Table 6.1)
-  int intensity = 255;    ///< level of lit code elements (0–255, before polarity)
+  bool enabled = false;  ///< draw the code with the target
+  int xStartDx = 4;      ///< X code start column, LCD pixels from the intersection pixel
+  int xStartDy = -7;     ///< X code centre row
+  int yStartDx = -7;     ///< Y code column
+  int yStartDy = 2;      ///< Y code start row
+  int xWordBits = 5;     ///< Table 6.1
+  int yWordBits = 7;     ///< Table 6.1
+  double stepUm = 3.0;   ///< offset per code unit, µm (Table 6.1)
+  int intensity = 255;   ///< level of lit code elements (0–255, before polarity)
   bool operator==(const OffsetCodeLayout&) const = default;
 };
 
@@ -67,11 +67,11 @@ enum class OffsetCodeRole { Start, Word, Parity };
 struct OffsetCodeCell {
   OffsetCodeAxis axis = OffsetCodeAxis::X;
   OffsetCodeRole role = OffsetCodeRole::Start;
-  int bit = 0;       ///< symbol index (0 = MSB … wordBits = parity); 0 for the start marker
-  int element = 0;   ///< element within the symbol (0…2) or start marker (0…4)
-  int dx = 0;        ///< LCD pixels from the intersection pixel
+  int bit = 0;      ///< symbol index (0 = MSB … wordBits = parity); 0 for the start marker
+  int element = 0;  ///< element within the symbol (0…2) or start marker (0…4)
+  int dx = 0;       ///< LCD pixels from the intersection pixel
   int dy = 0;
-  int stripe = -1;   ///< -1 whole pixel, else physical stripe 0 (left) … 2 (right)
+  int stripe = -1;  ///< -1 whole pixel, else physical stripe 0 (left) … 2 (right)
   bool lit = false;
   bool operator==(const OffsetCodeCell&) const = default;
 };
@@ -87,8 +87,8 @@ struct OffsetCodeBits {
 struct OffsetCodeWord {
   int xCode = 0;
   int yCode = 0;
-  double xUm = 0;   ///< xCode · stepUm
-  double yUm = 0;   ///< yCode · stepUm
+  double xUm = 0;  ///< xCode · stepUm
+  double yUm = 0;  ///< yCode · stepUm
   OffsetCodeBits bits;
   bool operator==(const OffsetCodeWord&) const = default;
 };

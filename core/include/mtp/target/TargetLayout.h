@@ -24,9 +24,9 @@ struct TargetLayout {
   TargetPolarity polarity = TargetPolarity::WhiteOnBlack;
   /// Reference dots, LCD pixels (dx, dy) from the intersection pixel; default dX1 = 6, dX2 = 8, dY = 7.
   std::vector<std::array<int, 2>> referenceElements{{-3, -3}, {3, -3}, {-4, 4}, {4, 4}};
-  int lineIntensity = 255;       ///< lit stripe / row level
-  int dotIntensity = 255;        ///< reference dot level
-  int backgroundIntensity = 0;   ///< background level (before polarity inversion)
+  int lineIntensity = 255;      ///< lit stripe / row level
+  int dotIntensity = 255;       ///< reference dot level
+  int backgroundIntensity = 0;  ///< background level (before polarity inversion)
   /// Embedded offset code (chapter 6); drawn when offsetCode.enabled, cross-hairs only.
   OffsetCodeLayout offsetCode;
   bool operator==(const TargetLayout&) const = default;

@@ -13,8 +13,8 @@ namespace mtp {
 
 /// Two perpendicular lines and the indices of the points near each.
 struct CoarseLinePair {
-  ImageLine a;                 ///< the line with more support
-  ImageLine b;                 ///< perpendicular to a
+  ImageLine a;  ///< the line with more support
+  ImageLine b;  ///< perpendicular to a
   std::vector<int> inliersA;
   std::vector<int> inliersB;
   Eigen::Vector2d intersection() const;
@@ -24,6 +24,6 @@ struct CoarseLinePair {
 /// total least squares over its inliers (within `tolerancePx`). A line needs ≥ `minPoints`
 /// inliers spanning ≥ `minExtentPx`. Errors: "no_target" (no line), "one_line" (no second line).
 Result<CoarseLinePair> findPerpendicularLines(std::span<const Eigen::Vector2d> points, double tolerancePx,
-                                             int minPoints, double minExtentPx, unsigned seed = 20260101u);
+                                              int minPoints, double minExtentPx, unsigned seed = 20260101u);
 
 }  // namespace mtp

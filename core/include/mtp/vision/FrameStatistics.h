@@ -7,8 +7,8 @@ namespace mtp {
 
 /// Levels of an 8-bit frame, DN.
 struct FrameStatistics {
-  double background = 0;         ///< median (the background dominates a valid frame)
-  double noise = 0;              ///< robust σ of the background (from the lower quartile)
+  double background = 0;  ///< median (the background dominates a valid frame)
+  double noise = 0;       ///< robust σ of the background (from the lower quartile)
   /// The same σ from quantiles interpolated within the histogram's integer levels (the integer
   /// quartile is off by up to 1 DN, a factor 2 at σ ≈ 2 DN): for noise models, not thresholds.
   double noiseFine = 0;

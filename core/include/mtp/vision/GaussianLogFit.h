@@ -9,9 +9,9 @@ namespace mtp {
 
 /// Parameters of eq. C.1.
 struct GaussianFit {
-  double mean = 0;        ///< μ
-  double sigma = 0;       ///< σ
-  double amplitude = 0;   ///< A_G
+  double mean = 0;       ///< μ
+  double sigma = 0;      ///< σ
+  double amplitude = 0;  ///< A_G
   bool operator==(const GaussianFit&) const = default;
 };
 

@@ -8,15 +8,15 @@ namespace mtp {
 
 /// Pose of the target in one frame, plus optics measured from the reference dots.
 struct PoseEstimate {
-  double xPx = 0;                 ///< intersection (checker: corner), image u, px
-  double yPx = 0;                 ///< image v, px
-  double thetaRad = 0;            ///< (−π, π] when thetaAbsolute, else (−π/4, π/4] (mod π/2)
-  bool thetaAbsolute = false;     ///< θ fixed modulo 2π by the reference dots
-  bool dotsMeasured = false;      ///< invMagnification / lcdPitchVUm come from the dots
-  double invMagnification = 0;    ///< M⁻¹ (eq. 4.36), or the setup's value without dots
-  double lcdPitchVUm = 0;         ///< V (eq. 4.36), or the setup's value without dots
-  double xUm = 0;                 ///< target relative to the principal point, LCD µm (LCD X)
-  double yUm = 0;                 ///< … LCD Y
+  double xPx = 0;               ///< intersection (checker: corner), image u, px
+  double yPx = 0;               ///< image v, px
+  double thetaRad = 0;          ///< (−π, π] when thetaAbsolute, else (−π/4, π/4] (mod π/2)
+  bool thetaAbsolute = false;   ///< θ fixed modulo 2π by the reference dots
+  bool dotsMeasured = false;    ///< invMagnification / lcdPitchVUm come from the dots
+  double invMagnification = 0;  ///< M⁻¹ (eq. 4.36), or the setup's value without dots
+  double lcdPitchVUm = 0;       ///< V (eq. 4.36), or the setup's value without dots
+  double xUm = 0;               ///< target relative to the principal point, LCD µm (LCD X)
+  double yUm = 0;               ///< … LCD Y
   EstimateQuality quality;
   bool operator==(const PoseEstimate&) const = default;
 };

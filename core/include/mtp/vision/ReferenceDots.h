@@ -17,26 +17,26 @@ namespace mtp {
 
 /// What the dot search knows about the frame.
 struct DotSearchContext {
-  CameraModel camera;               ///< nominal M⁻¹ (frames may be off by magnificationTolerance)
+  CameraModel camera;  ///< nominal M⁻¹ (frames may be off by magnificationTolerance)
   LcdGeometry lcd;
   TargetLayout layout;
   double magnificationTolerance = 0.12;
-  double background = 0;            ///< DN
-  double threshold = 0;             ///< DN, a pixel above it may belong to a dot
-  double blurSigmaPx = 1;           ///< optics blur estimate, px
-  ImageLine lineX;                  ///< the fitted lines, masked out of the search
+  double background = 0;   ///< DN
+  double threshold = 0;    ///< DN, a pixel above it may belong to a dot
+  double blurSigmaPx = 1;  ///< optics blur estimate, px
+  ImageLine lineX;         ///< the fitted lines, masked out of the search
   ImageLine lineY;
-  double halfWidthX = 4;            ///< half-width of the masked bands, px
+  double halfWidthX = 4;  ///< half-width of the masked bands, px
   double halfWidthY = 4;
 };
 
 /// Dots matched to the layout under one of the θ candidates.
 struct ReferenceDotsFit {
-  double theta = 0;                         ///< absolute θ in (−π, π] of the matching candidate
-  std::vector<Eigen::Vector2d> centroids;   ///< image px, in layout order
-  double residualPx = 0;                    ///< RMS misfit to the layout after scale + shift
-  double scale = 1;                         ///< fitted image scale relative to the nominal
-  double runnerUpResidualPx = 0;            ///< best misfit among the other candidates (∞: none)
+  double theta = 0;                        ///< absolute θ in (−π, π] of the matching candidate
+  std::vector<Eigen::Vector2d> centroids;  ///< image px, in layout order
+  double residualPx = 0;                   ///< RMS misfit to the layout after scale + shift
+  double scale = 1;                        ///< fitted image scale relative to the nominal
+  double runnerUpResidualPx = 0;           ///< best misfit among the other candidates (∞: none)
 };
 
 /// Finds the layout's dots around `intersection` and picks the θ candidate they fit. Errors:

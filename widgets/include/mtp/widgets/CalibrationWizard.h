@@ -110,7 +110,8 @@ class CalibrationWizard : public QWizard {
   CalibrationSettings settings_;
   std::unique_ptr<CalibrationProcedure> procedure_;
   CalibrationWorker* worker_ = nullptr;
-  CalibrationStepState states_[3] = {CalibrationStepState::ToDo, CalibrationStepState::ToDo, CalibrationStepState::ToDo};
+  CalibrationStepState states_[3] = {CalibrationStepState::ToDo, CalibrationStepState::ToDo,
+                                     CalibrationStepState::ToDo};
   bool preflightOk_ = false;
   bool measured_ = false;
   bool closing_ = false;

@@ -11,10 +11,10 @@ namespace mtp {
 /// Histogram, extremes, saturated fraction and contrast (eq. 4.8) of an 8-bit grey image.
 struct FrameHistogram {
   std::array<int, 256> histogram{};
-  int minLevel = 0;             ///< I_min, grey level 0-255
-  int maxLevel = 0;             ///< I_max, grey level 0-255
-  double saturatedFraction = 0; ///< fraction of pixels at 255
-  double contrastPercent = 0;   ///< eq. 4.8: (I_max − I_min)/(I_max + I_min)·100 %
+  int minLevel = 0;              ///< I_min, grey level 0-255
+  int maxLevel = 0;              ///< I_max, grey level 0-255
+  double saturatedFraction = 0;  ///< fraction of pixels at 255
+  double contrastPercent = 0;    ///< eq. 4.8: (I_max − I_min)/(I_max + I_min)·100 %
   long long pixelCount = 0;
 
   /// True when more than `limit` of the pixels sit at the top level (the estimator loses edges).

@@ -54,9 +54,9 @@ class ImageView : public QWidget {
   QImage image_;
   CameraOverlay overlay_;
   bool overlayVisible_ = true;
-  bool fitted_ = true;      ///< follow the window size until the user zooms
+  bool fitted_ = true;  ///< follow the window size until the user zooms
   double zoom_ = 1.0;
-  QPointF origin_;          ///< image coordinates of the widget's (0, 0), in image px (edge, not centre)
+  QPointF origin_;  ///< image coordinates of the widget's (0, 0), in image px (edge, not centre)
   QPoint dragStart_;
   QPointF dragOrigin_;
   bool dragging_ = false;

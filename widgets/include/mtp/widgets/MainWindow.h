@@ -132,7 +132,7 @@ class MainWindow : public QMainWindow {
   TargetWindowSink* targetSink_ = nullptr;
   QString cameraSource_;
   double cameraExposureS_ = 0;
-  bool runOnHardware_ = false;  ///< the current / last run captured from cameraSource_
+  bool runOnHardware_ = false;     ///< the current / last run captured from cameraSource_
   bool cameraConnecting_ = false;  ///< a start waits for cameraSource_
   RunConfig fallbackConfig_;       ///< the simulated config of a hardware start (used when the camera fails)
 

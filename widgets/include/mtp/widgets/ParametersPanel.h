@@ -55,7 +55,7 @@ class ParametersPanel : public QWidget {
   QCheckBox* predictor_;
   QPushButton* apply_;
   QLabel* status_;
-  ControllerParams base_;   ///< fields not shown here (integral reset) are carried through
+  ControllerParams base_;  ///< fields not shown here (integral reset) are carried through
 };
 
 }  // namespace mtp

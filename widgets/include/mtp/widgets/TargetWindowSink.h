@@ -52,7 +52,7 @@ class TargetWindowSink : public QObject, public TargetSink {
   void render();  // raster thread
   QThread thread_;
   QObject* worker_ = nullptr;
-  std::mutex mutex_;          // guards latest_, lcd_, layout_
+  std::mutex mutex_;  // guards latest_, lcd_, layout_
   TargetState latest_;
   LcdGeometry lcd_;
   TargetLayout layout_;
