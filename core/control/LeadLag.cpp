@@ -6,15 +6,29 @@
 
 namespace mtp {
 
-LeadLag::LeadLag(const LeadLagParams& params) : params_(params) {
-  if (!(params.dtS > 0) || !std::isfinite(params.dtS)) throw std::invalid_argument("LeadLag: dtS must be > 0");
-  if (params.lagTimeS < 0 || params.leadTimeS < 0) throw std::invalid_argument("LeadLag: time constants must be >= 0");
+Status LeadLagParams::validate() const {
+  if (!(dtS > 0) || !std::isfinite(dtS)) return Status::fail("bad_lead_lag", "lead-lag dtS must be > 0 and finite");
+  if (!(leadTimeS >= 0) || !(lagTimeS >= 0) || !std::isfinite(leadTimeS) || !std::isfinite(lagTimeS))
+    return Status::fail("bad_lead_lag", "lead-lag time constants must be >= 0 and finite");
+  if (!std::isfinite(gain)) return Status::fail("bad_lead_lag", "lead-lag gain must be finite");
+  return Ok{};
+}
+
+LeadLag::LeadLag(const LeadLagParams& params) : params_() {
+  if (Status s = params.validate(); !s.ok()) throw std::invalid_argument(s.error().message);
+  (void)setParams(params);
+}
+
+Status LeadLag::setParams(const LeadLagParams& params) {
+  if (Status s = params.validate(); !s.ok()) return s;
+  params_ = params;
   // s = (2/h)(1 − z⁻¹)/(1 + z⁻¹):  K[(2T_d/h + 1) + (1 − 2T_d/h)z⁻¹] / [(2T_l/h + 1) + (1 − 2T_l/h)z⁻¹]
   const double kd = 2.0 * params.leadTimeS / params.dtS, kl = 2.0 * params.lagTimeS / params.dtS;
   const double d0 = kl + 1.0;
   b0_ = params.gain * (kd + 1.0) / d0;
   b1_ = params.gain * (1.0 - kd) / d0;
   a1_ = (1.0 - kl) / d0;
+  return Ok{};
 }
 
 void LeadLag::reset(double value) {

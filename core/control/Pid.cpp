@@ -16,9 +16,32 @@ PidParams PidParams::fromStandardMinutes(double kc, double tiMin, double tdMin, 
   return p;
 }
 
+Status PidParams::validate() const {
+  auto bad = [](const char* field, const char* rule) {
+    return Status::fail("bad_pid", std::string("PID ") + field + " must be " + rule);
+  };
+  auto finite = [](double v) { return std::isfinite(v); };
+  if (!(dtS > 0) || !finite(dtS)) return bad("dtS", "> 0 and finite");
+  if (!(outputLimitV > 0) || !finite(outputLimitV)) return bad("outputLimitV", "> 0 and finite");
+  if (!(integratorLimitV >= 0) || !finite(integratorLimitV)) return bad("integratorLimitV", ">= 0 and finite");
+  if (!(kp >= 0) || !finite(kp)) return bad("kp", ">= 0 and finite");
+  if (!(ki >= 0) || !finite(ki)) return bad("ki", ">= 0 and finite");
+  if (!(kd >= 0) || !finite(kd)) return bad("kd", ">= 0 and finite");
+  if (!(derivativeFilterTauS >= 0) || !finite(derivativeFilterTauS))
+    return bad("derivativeFilterTauS", ">= 0 and finite");
+  if (!(resetThreshold >= 0) || std::isnan(resetThreshold)) return bad("resetThreshold", ">= 0");
+  return Ok{};
+}
+
 Pid::Pid(const PidParams& params) : params_(params) {
-  if (!(params.dtS > 0) || !std::isfinite(params.dtS)) throw std::invalid_argument("Pid: dtS must be > 0");
-  if (!(params.outputLimitV > 0)) throw std::invalid_argument("Pid: outputLimitV must be > 0");
+  if (Status s = params.validate(); !s.ok()) throw std::invalid_argument(s.error().message);
+}
+
+Status Pid::setParams(const PidParams& params) {
+  if (Status s = params.validate(); !s.ok()) return s;
+  params_ = params;
+  integralV_ = std::clamp(integralV_, -params_.integratorLimitV, params_.integratorLimitV);
+  return Ok{};
 }
 
 void Pid::reset() {

@@ -5,6 +5,8 @@
 
 #include <complex>
 
+#include "mtp/base/Result.h"
+
 namespace mtp {
 
 /// Lead-lag parameters (s).
@@ -14,12 +16,18 @@ struct LeadLagParams {
   double lagTimeS = 3.005e-1;
   double dtS = 0.001;
   bool operator==(const LeadLagParams&) const = default;
+  /// Ok, or "bad_lead_lag" naming the field (dtS > 0, time constants ≥ 0, all finite).
+  Status validate() const;
 };
 
 /// A steppable lead-lag filter.
 class LeadLag {
  public:
+  /// Throws std::invalid_argument for parameters validate() refuses (configuration time only).
   explicit LeadLag(const LeadLagParams& params = {});
+  /// New coefficients at a tick boundary, keeping the filter's memory (last input and output).
+  /// Refuses (unchanged) what validate() refuses. Never throws, never allocates.
+  Status setParams(const LeadLagParams& params);
 
   /// One tick; returns the filtered output.
   double step(double input);

@@ -5,6 +5,7 @@
 // Non-compensated System"), output saturation with a saturated flag. Fixed dtS; no allocation.
 // Units: error in the loop's units (µm for a vision loop), output V.
 
+#include "mtp/base/Result.h"
 #include "mtp/control/MotorModel.h"
 
 namespace mtp {
@@ -24,12 +25,20 @@ struct PidParams {
   /// From the dissertation's / LabVIEW's standard form u = Kc·(e + 1/Ti·∫e + Td·ė) with Ti, Td in
   /// minutes (Ti = 0 disables the integral). Other fields keep their defaults.
   static PidParams fromStandardMinutes(double kc, double tiMin, double tdMin, double dtS = 0.001);
+  /// Ok, or "bad_pid" naming the first field that is not finite or out of range (dtS, limits > 0;
+  /// gains, filter and reset threshold ≥ 0).
+  Status validate() const;
 };
 
 /// A steppable PID.
 class Pid {
  public:
+  /// Throws std::invalid_argument for parameters validate() refuses (configuration time only).
   explicit Pid(const PidParams& params = {});
+  /// New gains and limits at a tick boundary, keeping the controller's state: the integral (clamped
+  /// to the new integratorLimitV), the derivative memory and the last output. Refuses (state and
+  /// gains unchanged) what validate() refuses. Never throws, never allocates.
+  Status setParams(const PidParams& params);
 
   /// One controller tick with control error `error`; returns the saturated output, V.
   double step(double error);
