@@ -47,7 +47,7 @@ if(NOT MTP_GIT_HASH)
 endif()
 
 # core areas in dependency order: an area may use only the areas before it.
-set(MTP_CORE_AREAS base geometry target optics vision control sysid analysis command io hw runtime calib)
+set(MTP_CORE_AREAS base geometry target optics vision control sysid analysis command io hw sim runtime calib)
 add_subdirectory(core)
 add_subdirectory(resources)
 if(MTP_BUILD_GUI)

@@ -37,6 +37,7 @@ struct Options {
   std::string out;
   std::string threading = "lifo";
   std::string camera;
+  double estopAtS = -1;
 };
 
 PathPlan resolvePath(const std::string& p) {
@@ -76,8 +77,13 @@ nlohmann::json summaryJson(const RunSummary& s, const RunConfig& cfg) {
   }
   if (cfg.pacing == Pacing::RealTime) {
     j["jitter_median_us"] = s.jitterMedianUs;
+    j["jitter_p99_us"] = s.jitterP99Us;
     j["jitter_max_us"] = s.jitterMaxUs;
+    j["missed_ticks"] = s.missedTicks;
+    j["realtime_priority"] = s.realtimePriority;
+    j["memory_locked"] = s.memoryLocked;
   }
+  if (s.eStopped) j["estop"] = {{"t_s", s.eStopS}, {"stop_ms", s.eStopStopMs}, {"travel_um", s.eStopTravelUm}};
   return j;
 }
 
@@ -98,6 +104,10 @@ Runner setup(CLI::App& sub) {
       ->check(CLI::IsMember({"lifo", "fifo"}));
   sub.add_option("--seed", o->seed, "random seed");
   sub.add_flag("--realtime", o->realtime, "pace with the wall clock (real threads)");
+  sub.add_option("--estop-at", o->estopAtS,
+                 "latch an e-stop at this run time, s, and simulate the stage 5 s more under zero drive (the "
+                 "summary's \"estop\" says how long it took to stop and how far it moved)")
+      ->check(CLI::Range(0.0, 86400.0));
   sub.add_option("--profile", o->profile, "profile JSON (default: built-in default)");
   sub.add_option("--out", o->out, "time series: RUN.mtprun (run file) or FILE.csv");
   sub.add_option("--camera", o->camera,
@@ -170,7 +180,12 @@ Runner setup(CLI::App& sub) {
     RunSummary summary;
     std::string cameraDescription;
     if (cfg.pacing == Pacing::VirtualClock) {
-      auto r = runSimulation(s, cfg, SimulationObservers{onTick, onFrame, {}});
+      SimulationObservers obs{onTick, onFrame, {}};
+      if (o->estopAtS >= 0) {
+        const auto estopTick = static_cast<std::uint64_t>(std::llround(o->estopAtS * cfg.controlHz));
+        obs.eStopAt = [estopTick](std::uint64_t k) { return k >= estopTick; };
+      }
+      auto r = runSimulation(s, cfg, obs);
       if (!r.ok()) throw UsageError(r.error().message);
       summary = *r;
     } else {
@@ -189,9 +204,17 @@ Runner setup(CLI::App& sub) {
         for (const auto& t : ticks) onTick(t);
         for (const auto& f : frames) onFrame(f);
       };
+      const auto started = std::chrono::steady_clock::now();
+      bool eStopped = false;
       while (rs.running()) {
         std::this_thread::sleep_for(std::chrono::milliseconds(20));
         drain();
+        const double el = std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
+        if (o->estopAtS >= 0 && !eStopped && el >= o->estopAtS) {
+          rs.eStop();
+          eStopped = true;
+        }
+        if (eStopped && el >= o->estopAtS + 5.0) rs.stop();
       }
       rs.wait();
       drain();

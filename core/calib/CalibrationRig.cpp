@@ -1,23 +1,12 @@
 #include "mtp/calib/CalibrationRig.h"
 
-#include <chrono>
 #include <cmath>
-#include <thread>
 
 namespace mtp {
-namespace {
-std::int64_t steadyNs() {
-  return std::chrono::duration_cast<std::chrono::nanoseconds>(std::chrono::steady_clock::now().time_since_epoch())
-      .count();
-}
-}  // namespace
 
-CalibrationRig::CalibrationRig(Setup setup, StageDriver* stage, Camera* camera, TargetSink* target, RigPacing pacing,
-                               double controlPeriodS)
+CalibrationRig::CalibrationRig(Setup setup, const Bench& bench, RigPacing pacing, double controlPeriodS)
     : setup_(std::move(setup)),
-      stage_(stage),
-      camera_(camera),
-      target_(target),
+      bench_(bench),
       pacing_(pacing),
       periodS_(controlPeriodS > 0 ? controlPeriodS : 0.001),
       layout_(setup_.target) {
@@ -29,53 +18,44 @@ CalibrationRig::CalibrationRig(Setup setup, StageDriver* stage, Camera* camera, 
     if (s.contains("travel_y_um") && s["travel_y_um"].is_number() && s["travel_y_um"].get<double>() > 0)
       travel_.yUm = s["travel_y_um"].get<double>();
   }
-  if (pacing_ == RigPacing::RealTime) {
-    realStartNs_ = steadyNs();
-    nowNs_ = realStartNs_;
-  }
+  if (!bench_.clock) bench_.clock = &hostClock_;
+  nowNs_ = bench_.clock->nowNs();
 }
 
 void CalibrationRig::tick() {
   const auto periodNs = static_cast<std::int64_t>(std::llround(periodS_ * 1e9));
-  if (pacing_ == RigPacing::Simulated) {
-    if (stage_) stage_->advance(periodS_);
-    nowNs_ += periodNs;
-    return;
-  }
-  // Real time: next period boundary on the monotonic clock (late ticks are not made up).
-  const std::int64_t next = nowNs_ + periodNs;
-  const std::int64_t now = steadyNs();
-  if (next > now) std::this_thread::sleep_for(std::chrono::nanoseconds(next - now));
-  nowNs_ = std::max(next, steadyNs() - periodNs);
+  const ClockWait w = bench_.clock->waitUntil(nowNs_ + periodNs, periodNs);
+  // The next period boundary; a late wake-up skips the periods it missed.
+  nowNs_ += periodNs * (1 + w.missed);
 }
 
 Status CalibrationRig::drive(const std::array<double, 3>& volts) {
-  if (!stage_) return Status::fail("no_stage", "this calibration needs a stage drive and the rig has none");
+  if (!bench_.stage) return Status::fail("no_stage", "this calibration needs a stage drive and the rig has none");
   if (eStopEngaged()) {
-    stage_->stop();
+    bench_.stage->stop();
     return Status::fail("estop", "emergency stop is engaged: the stage was stopped");
   }
   for (double v : volts)
     if (!std::isfinite(v)) {
-      stage_->stop();
+      bench_.stage->stop();
       return Status::fail("bad_voltage", "non-finite drive voltage: the stage was stopped");
     }
-  return stage_->drive(volts);
+  return bench_.stage->drive(volts);
 }
 
 void CalibrationRig::stop() {
-  if (stage_) stage_->stop();
+  if (bench_.stage) bench_.stage->stop();
 }
 
-StageReadout CalibrationRig::read() const { return stage_ ? stage_->read() : StageReadout{}; }
+StageReadout CalibrationRig::read() const { return bench_.stage ? bench_.stage->read() : StageReadout{}; }
 
 Result<std::int64_t> CalibrationRig::showTarget(const TargetPlacement& placement) {
-  if (!target_) return Result<std::int64_t>::fail("no_target_sink", "the rig has no target display");
+  if (!bench_.target) return Result<std::int64_t>::fail("no_target_sink", "the rig has no target display");
   TargetState st;
   st.placement = placement;
   st.shownNs = nowNs_;
   st.sequence = ++targetSequence_;
-  return target_->show(st);
+  return bench_.target->show(st);
 }
 
 Status CalibrationRig::setLayout(const TargetLayout& layout) {
@@ -89,8 +69,9 @@ Status CalibrationRig::setLayout(const TargetLayout& layout) {
 }
 
 Result<CameraFrame> CalibrationRig::capture() {
-  if (!camera_) return Result<CameraFrame>::fail("no_camera", "this calibration needs a camera and the rig has none");
-  return camera_->capture(nowNs_);
+  if (!bench_.camera)
+    return Result<CameraFrame>::fail("no_camera", "this calibration needs a camera and the rig has none");
+  return bench_.camera->capture(nowNs_);
 }
 
 TargetPlacement CalibrationRig::centrePlacement() const {

@@ -109,7 +109,7 @@ Status CoaxialCheck::start() {
 
 Result<bool> CoaxialCheck::moveTick(double targetRad) {
   const StageReadout r = rig_.read();
-  if (r.fault) {
+  if (r.fault()) {
     rig_.stop();
     return Result<bool>::fail("drive_fault", "the drive reported a fault while turning the camera");
   }

@@ -51,7 +51,7 @@ std::vector<PreflightCheck> FrictionCalibration::preflight() {
   checks.push_back({"stage drive", hasStage, hasStage ? rig_.stage()->describe() : "the rig has no stage drive"});
   if (hasStage) {
     const StageReadout r = rig_.read();
-    checks.push_back({"drive ready", !r.fault, r.fault ? "the drive reports a fault" : "no fault"});
+    checks.push_back({"drive ready", !r.fault(), r.fault() ? "the drive reports a fault" : "no fault"});
     const double budget = options_.repeats * 2 * 20.0;  // µm: a few counts per ramp, generously
     const bool travelOk = budget < std::min(rig_.travel().xUm, rig_.travel().yUm);
     checks.push_back(
@@ -114,7 +114,7 @@ Result<bool> FrictionCalibration::step() {
   const double dt = rig_.controlPeriodS();
   const Ramp& ramp = plan_[rampIndex_];
   const StageReadout now = rig_.read();
-  if (now.fault) {
+  if (now.fault()) {
     rig_.stop();
     return R::fail("drive_fault", "the drive reported a fault during " + label(ramp.axis, ramp.direction));
   }

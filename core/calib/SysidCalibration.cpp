@@ -75,7 +75,8 @@ std::vector<PreflightCheck> SysidCalibration::preflight() {
   checks.push_back(
       {"axis", axisOk, axisOk ? std::string("identifying ") + axisName(options_.axis) : "axis must be 0 or 1"});
   if (!hasStage || !axisOk) return checks;
-  checks.push_back({"drive ready", !rig_.read().fault, rig_.read().fault ? "the drive reports a fault" : "no fault"});
+  checks.push_back(
+      {"drive ready", !rig_.read().fault(), rig_.read().fault() ? "the drive reports a fault" : "no fault"});
   // Amplitude within the drive saturation and the travel (predicted with the current model).
   const double dt = rig_.controlPeriodS();
   ChirpParams c = options_.chirp;
@@ -155,7 +156,7 @@ Result<bool> SysidCalibration::step() {
     if (auto s = rig_.drive(v); !s) return s.error();
     rig_.tick();
     const StageReadout r = rig_.read();
-    if (r.fault) {
+    if (r.fault()) {
       rig_.stop();
       return R::fail("drive_fault", "the drive reported a fault during the chirp");
     }

@@ -5,6 +5,17 @@
 #include <limits>
 
 namespace mtp {
+namespace {
+
+// XY distance from (x, y) to the segment a–b, µm.
+double segmentDistance(const PathPoint& a, const PathPoint& b, double x, double y) {
+  const double dx = b.xUm - a.xUm, dy = b.yUm - a.yUm;
+  const double l2 = dx * dx + dy * dy;
+  const double w = std::clamp(l2 > 0 ? ((x - a.xUm) * dx + (y - a.yUm) * dy) / l2 : 0.0, 0.0, 1.0);
+  return std::hypot(x - (a.xUm + w * dx), y - (a.yUm + w * dy));
+}
+
+}  // namespace
 
 double PathPlan::durationS() const { return points.empty() ? 0.0 : points.back().tS; }
 
@@ -34,12 +45,24 @@ double PathPlan::distanceUm(double x, double y) const {
   if (points.size() == 1) return std::hypot(x - points[0].xUm, y - points[0].yUm);
   double best = std::numeric_limits<double>::infinity();
   for (std::size_t i = 1; i < points.size(); ++i) {
-    const double ax = points[i - 1].xUm, ay = points[i - 1].yUm;
-    const double dx = points[i].xUm - ax, dy = points[i].yUm - ay;
-    const double l2 = dx * dx + dy * dy;
-    double w = l2 > 0 ? ((x - ax) * dx + (y - ay) * dy) / l2 : 0.0;
-    w = std::clamp(w, 0.0, 1.0);
-    best = std::min(best, std::hypot(x - (ax + w * dx), y - (ay + w * dy)));
+    best = std::min(best, segmentDistance(points[i - 1], points[i], x, y));
+  }
+  return best;
+}
+
+double PathPlan::distanceNearUm(double x, double y, double tS, double windowS) const {
+  if (points.size() < 2) return distanceUm(x, y);
+  auto byTime = [](const PathPoint& p, double t) { return p.tS < t; };
+  // Segments [i−1, i] with t(i) ≥ tS − w and t(i−1) ≤ tS + w.
+  std::size_t first =
+      static_cast<std::size_t>(std::lower_bound(points.begin(), points.end(), tS - windowS, byTime) - points.begin());
+  std::size_t last =
+      static_cast<std::size_t>(std::lower_bound(points.begin(), points.end(), tS + windowS, byTime) - points.begin());
+  first = std::clamp<std::size_t>(first, 1, points.size() - 1);
+  last = std::clamp<std::size_t>(last, first, points.size() - 1);
+  double best = std::numeric_limits<double>::infinity();
+  for (std::size_t i = first; i <= last; ++i) {
+    best = std::min(best, segmentDistance(points[i - 1], points[i], x, y));
   }
   return best;
 }

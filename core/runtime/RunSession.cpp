@@ -2,6 +2,8 @@
 
 #include <pthread.h>
 #include <sched.h>
+#include <sys/mman.h>
+#include <sys/prctl.h>
 
 #include <algorithm>
 #include <chrono>
@@ -9,6 +11,8 @@
 
 #include "mtp/hw/CameraSource.h"
 #include "mtp/runtime/LoopCore.h"
+#include "mtp/runtime/RunBench.h"
+#include "mtp/sim/SimulatedBench.h"
 
 namespace mtp {
 namespace {
@@ -23,6 +27,8 @@ std::int64_t monoNs() {
 struct RunSession::Impl {
   Setup setup;
   RunConfig config;
+  std::unique_ptr<SimulatedBench> simulation;  // the bench (its stage; its camera unless a hardware one)
+  std::unique_ptr<Camera> hardware;            // RunConfig::cameraSource, once attached
   std::unique_ptr<LoopCore> core;
   std::jthread control;
   std::jthread vision;
@@ -35,8 +41,8 @@ struct RunSession::Impl {
   mutable std::mutex snapMutex;  // guards the snapshots below
   RunProgress progress;
   RunSummary summary;
-  std::vector<double> latenessUs;  // control thread only
   bool realtimePriority = false;
+  bool memoryLocked = false;
 
   // Latest frame for viewers: the vision thread swaps a new pointer in under liveMutex (try_lock:
   // it never waits; readers hold the lock only for a pointer copy).
@@ -53,11 +59,9 @@ struct RunSession::Impl {
   }
 };
 
-RunSession::RunSession(const Setup& setup, const RunConfig& config, std::unique_ptr<LoopCore> core)
-    : impl_(std::make_unique<Impl>()) {
+RunSession::RunSession(const Setup& setup, const RunConfig& config) : impl_(std::make_unique<Impl>()) {
   impl_->setup = setup;
   impl_->config = config;
-  impl_->core = std::move(core);
 }
 
 RunSession::~RunSession() {
@@ -78,11 +82,16 @@ Result<std::unique_ptr<RunSession>> RunSession::create(const Setup& setup, const
                  "a hardware camera needs render vision (the real estimator), not '" + toString(config.vision) + "'"};
   if (!config.cameraSource.empty() && config.pacing != Pacing::RealTime)
     return Error{"bad_config", "a hardware camera needs real-time pacing (it stamps frames on the wall clock)"};
-  auto core = LoopCore::create(setup, config, inlineVision);
+  if (config.pacing == Pacing::Device)
+    return Error{"bad_config", "device pacing needs a hardware stage drive that owns the clock (none is configured)"};
+  auto sim = makeRunBench(setup, config, config.pacing == Pacing::RealTime);
+  if (!sim.ok()) return sim.error();
+  std::unique_ptr<RunSession> s(new RunSession(setup, config));
+  s->impl_->simulation = std::move(sim).value();
+  auto core = LoopCore::create(setup, config, s->impl_->simulation->bench(), s->impl_->simulation.get(), inlineVision);
   if (!core.ok()) return core.error();
-  std::string description = config.vision == VisionMode::Render ? "synthetic camera" : "";
-  std::unique_ptr<RunSession> s(new RunSession(setup, config, std::move(core).value()));
-  s->impl_->cameraDescription = description;
+  s->impl_->core = std::move(core).value();
+  s->impl_->cameraDescription = config.vision == VisionMode::Render ? "synthetic camera" : "";
   s->impl_->hardwareCamera = !config.cameraSource.empty();
   s->impl_->cameraAttached = config.cameraSource.empty();
   if (!config.cameraSource.empty() && opening == CameraOpening::Now) {
@@ -99,7 +108,8 @@ Status RunSession::attachCamera(std::unique_ptr<Camera> camera) {
     return Error{"bad_config", "this run has no hardware camera (RunConfig::cameraSource is empty)"};
   if (!camera) return Error{"camera_none", "no camera given for '" + impl_->config.cameraSource + "'"};
   impl_->cameraDescription = camera->describe();
-  impl_->core->setCamera(std::move(camera));
+  impl_->hardware = std::move(camera);
+  impl_->core->setCamera(impl_->hardware.get());
   impl_->cameraAttached = true;
   return Ok{};
 }
@@ -114,7 +124,15 @@ Status RunSession::start() {
   core.onFrame([this](const FrameSample& f) { frames_.tryPush(f); });
   const bool threadedVision =
       !(impl_->config.pacing == Pacing::VirtualClock || impl_->config.vision == VisionMode::Ideal);
-  if (impl_->config.pacing == Pacing::RealTime) core.setStartNs(monoNs());
+  if (impl_->config.pacing == Pacing::RealTime) {
+    // Pages of the loop stay in memory (no page fault in a tick); refused without the privilege.
+    // Once per process (locking a large process takes a while): before the time base is taken.
+    static const bool locked = mlockall(MCL_CURRENT | MCL_FUTURE) == 0;
+    impl_->memoryLocked = locked;
+    const std::int64_t t0 = monoNs();
+    impl_->simulation->startAt(t0);
+    core.setStartNs(t0);
+  }
   impl_->control = std::jthread([this](std::stop_token st) { controlThread(st); });
   if (threadedVision) impl_->vision = std::jthread([this](std::stop_token st) { visionThread(st); });
   if (impl_->config.pacing == Pacing::RealTime) {
@@ -128,24 +146,15 @@ Status RunSession::start() {
 void RunSession::controlThread(std::stop_token st) {
   Impl& m = *impl_;
   LoopCore& core = *m.core;
+  BenchClock& clock = m.simulation->clock();
   const bool realtime = m.config.pacing == Pacing::RealTime;
-  m.latenessUs.reserve(1 << 20);
+  if (realtime) (void)prctl(PR_SET_TIMERSLACK, 1000UL);  // 1 µs wake-up slack instead of 50 µs
   auto publish = [&] {
     RunProgress p = core.progress();
     RunSummary s = core.summary();
-    if (!m.latenessUs.empty()) {
-      std::vector<double> v = m.latenessUs;
-      const auto mid = v.begin() + static_cast<std::ptrdiff_t>(v.size() / 2);
-      std::nth_element(v.begin(), mid, v.end());
-      p.jitterMedianUs = *mid;
-      const auto p99 = v.begin() + static_cast<std::ptrdiff_t>(std::min(v.size() - 1, v.size() * 99 / 100));
-      std::nth_element(v.begin(), p99, v.end());
-      p.jitterP99Us = *p99;
-      p.jitterMaxUs = *std::max_element(v.begin(), v.end());
-      s.jitterMedianUs = p.jitterMedianUs;
-      s.jitterMaxUs = p.jitterMaxUs;
-      if (p.elapsedS > 0) p.controlRateHz = static_cast<double>(p.ticks) / p.elapsedS;
-    }
+    if (realtime && p.elapsedS > 0) p.controlRateHz = static_cast<double>(p.ticks) / p.elapsedS;
+    s.realtimePriority = m.realtimePriority;
+    s.memoryLocked = m.memoryLocked;
     p.droppedSamples = ticks_.dropped();
     std::lock_guard<std::mutex> lock(m.snapMutex);
     m.progress = p;
@@ -158,17 +167,18 @@ void RunSession::controlThread(std::stop_token st) {
       for (auto& c : m.cmds) c(core);
       m.cmds.clear();
     }
+    // An absolute wait for the tick's time (a simulated bench's clock also advances the plant to
+    // it). A late wake-up skips the ticks it missed: they are counted, never replayed.
+    const std::int64_t due = core.nowNs();
+    const ClockWait w = clock.waitUntil(due, core.periodNs());
     if (realtime) {
-      const std::int64_t due = core.nowNs();
-      std::int64_t now = monoNs();
-      if (now < due) {
-        std::this_thread::sleep_until(std::chrono::steady_clock::time_point(std::chrono::nanoseconds(due)));
-        now = monoNs();
+      core.addLateness(static_cast<double>(w.nowNs - due - w.missed * core.periodNs()) * 1e-3);
+      if (w.missed > 0) {
+        core.skipTicks(w.missed);
+        (void)clock.waitUntil(core.nowNs(), core.periodNs());
       }
-      // Lateness of this tick against its schedule; a late loop runs the missed ticks back to back
-      // (each tick exactly once, on the schedule's time base).
-      if (m.latenessUs.size() < m.latenessUs.capacity()) m.latenessUs.push_back(static_cast<double>(now - due) * 1e-3);
     }
+    if (w.timedOut) core.linkLost();
     core.tick();
     if (++n % 200 == 0) publish();
   }
@@ -208,6 +218,7 @@ void RunSession::visionThread(std::stop_token st) {
           lastLiveNs = monoNs();
         }
       }
+      if (view && m.simulation) view->truth = m.simulation->stage().truePoseAt(batch[i].exposureMidNs);
       const std::int64_t ready = batch[i].exposureMidNs + latNs;
       while (!st.stop_requested() && monoNs() < ready)
         std::this_thread::sleep_until(std::chrono::steady_clock::time_point(std::chrono::nanoseconds(ready)));
@@ -218,7 +229,7 @@ void RunSession::visionThread(std::stop_token st) {
 }
 
 void RunSession::setTargetSink(TargetSink* sink) {
-  if (!impl_->started) impl_->core->setTargetSink(sink);
+  if (!impl_->started) impl_->core->setDisplay(sink);
 }
 
 void RunSession::pause() {
@@ -236,8 +247,10 @@ void RunSession::eStop() {
 void RunSession::resetEStop() {
   impl_->post([](LoopCore& c) { c.resetEStop(); });
 }
-void RunSession::setController(const ControllerParams& p) {
-  impl_->post([p](LoopCore& c) { c.setController(p); });
+Status RunSession::setController(const ControllerParams& p) {
+  if (Status s = LoopCore::checkController(p, impl_->config.controlHz); !s.ok()) return s;
+  impl_->post([p](LoopCore& c) { (void)c.setController(p); });
+  return Ok{};
 }
 void RunSession::jog(Axis axis, double delta) {
   impl_->post([axis, delta](LoopCore& c) { c.jog(static_cast<int>(axis), delta); });

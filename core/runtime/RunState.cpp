@@ -34,6 +34,10 @@ std::string toString(Fault f) {
       return "path_limits";
     case Fault::Hardware:
       return "hardware";
+    case Fault::StageLink:
+      return "stage_link";
+    case Fault::Overrun:
+      return "overrun";
     case Fault::VisionEncoderMismatch:
       return "vision_encoder_mismatch";
   }

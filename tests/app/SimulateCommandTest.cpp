@@ -30,8 +30,8 @@ TEST(SimulateCommand, PrintsTheSummaryWithAllKeysAndIsReproducible) {
 }
 
 TEST(SimulateCommand, EncoderFeedbackShowsTheGeometricErrors) {
-  const Output v = runMtp("--path line --vision model --geometric-errors on");
-  const Output e = runMtp("--path line --vision model --geometric-errors on --feedback encoder");
+  const Output v = runMtp("--path hysteresis --vision model --geometric-errors on");
+  const Output e = runMtp("--path hysteresis --vision model --geometric-errors on --feedback encoder");
   ASSERT_EQ(v.status, 0) << v.err;
   ASSERT_EQ(e.status, 0) << e.err;
   EXPECT_GT(e.last["max_dev_um"].get<double>(), 2 * v.last["max_dev_um"].get<double>());

@@ -5,29 +5,12 @@
 #include <limits>
 #include <opencv2/imgcodecs.hpp>
 
+#include "mtp/hw/MonotonicClock.h"
 #include "mtp/hw/ReplayCamera.h"
-#include "mtp/hw/SimulatedCamera.h"
-#include "mtp/hw/SimulatedStageDriver.h"
 #include "mtp/hw/VideoCaptureCamera.h"
-#include "mtp/target/TargetRasterizer.h"
 
 namespace mtp {
 namespace {
-
-TEST(SimulatedStageDriver, DrivesThePlantAndStopsToZero) {
-  SimulatedStageDriver d;
-  ASSERT_TRUE(d.drive({2.0, -1.0, 0.0}).ok());
-  for (int i = 0; i < 200; ++i) d.advance(0.001);
-  EXPECT_GT(d.truePose().x, 50.0);
-  EXPECT_LT(d.truePose().y, -25.0);
-  EXPECT_NEAR(d.read().encoder[0], d.truePose().x, 0.5);  // 0.25 µm encoder counts
-  d.stop();
-  const double x = d.truePose().x;
-  for (int i = 0; i < 500; ++i) d.advance(0.001);
-  EXPECT_LT(d.truePose().x - x, 30.0);  // coasts to rest with zero drive (τ ≈ 12 ms at ≈ 0.9 mm/s)
-  const double nan = std::numeric_limits<double>::quiet_NaN();
-  EXPECT_EQ(d.drive({nan, 0, 0}).error().code, "bad_drive");
-}
 
 TEST(Cameras, MissingHardwareAndFilesGiveClearErrors) {
   auto v = VideoCaptureCamera::open("/nonexistent/video.avi");
@@ -55,20 +38,15 @@ TEST(Cameras, ReplayReturnsRecordedFramesInOrderThenEnds) {
   EXPECT_EQ((*cam)->capture(0).error().code, "camera_end");
 }
 
-TEST(Cameras, SimulatedCameraNeedsASceneAndRendersIt) {
-  SimulatedCamera cam(CameraModel{}, LcdGeometry{}, TargetLayout{}, RenderSettings{}, 1);
-  EXPECT_EQ(cam.capture(0).error().code, "camera_no_scene");
-  const TargetPlacement pl{3 * 640 + 1, 512, 0, 0};
-  const Eigen::Vector2d ref = targetReferenceUm(LcdGeometry{}, TargetPattern::Crosshair, pl);
-  ASSERT_TRUE(cam.setScene(pl, CameraPose{0, ref.x(), ref.y()}).ok());
-  auto f = cam.capture(5);
-  ASSERT_TRUE(f.ok());
-  EXPECT_EQ(f->gray.cols, 640);
-  EXPECT_EQ(f->gray.rows, 480);
-  double maxV = 0;
-  cv::minMaxLoc(f->gray, nullptr, &maxV);
-  EXPECT_GT(maxV, 100);  // the cross-hairs is in view
-  EXPECT_FALSE(cam.setScene(TargetPlacement{-5, 512, 0, 0}, CameraPose{}).ok());
+TEST(MonotonicClock, SleepsToAnAbsoluteTimeAndCountsMissedPeriods) {
+  MonotonicClock c;
+  const std::int64_t t0 = c.nowNs();
+  const ClockWait w = c.waitUntil(t0 + 2'000'000, 1'000'000);
+  EXPECT_GE(w.nowNs, t0 + 2'000'000);  // never early
+  EXPECT_FALSE(w.timedOut);
+  // A time long past: returns at once and says how many whole periods were missed.
+  const ClockWait late = c.waitUntil(w.nowNs - 5'500'000, 1'000'000);
+  EXPECT_GE(late.missed, 5);
 }
 
 }  // namespace

@@ -86,7 +86,11 @@ TEST(Safety, EStopDrivesToZeroAndLatches) {
   ASSERT_EQ(r->faults.size(), 1u);
   EXPECT_EQ(r->faults[0], Fault::EStop);
   EXPECT_FALSE(r->completed);
-  EXPECT_EQ(ticks.size(), 300u);
+  // The stage is simulated 5 s more under zero drive, so that its stop can be measured.
+  ASSERT_EQ(ticks.size(), 300u + 5000u);
+  for (std::size_t k = 300; k < ticks.size(); ++k) ASSERT_EQ(ticks[k].voltage, (std::array<double, 3>{0, 0, 0})) << k;
+  EXPECT_TRUE(r->eStopped);
+  EXPECT_LE(r->eStopStopMs, 100.0);
 }
 
 TEST(Safety, FollowingErrorLimitStopsTheRun) {

@@ -4,11 +4,14 @@
 
 #include <cmath>
 
+#include "SimulatedLoop.h"
 #include "mtp/command/PathGenerators.h"
 #include "mtp/runtime/Simulation.h"
 
 namespace mtp {
 namespace {
+
+using testing_support::SimulatedLoop;
 
 RunConfig modelConfig(PathPlan path) {
   RunConfig c;
@@ -20,11 +23,11 @@ RunConfig modelConfig(PathPlan path) {
 }
 
 TEST(LoopCore, ModelIsReinitialisedExactlyWhenTheTargetIsShown) {
-  auto core = LoopCore::create(defaultSetup(), modelConfig(linePath(600, 300, 1500)));
+  auto core = SimulatedLoop::create(defaultSetup(), modelConfig(linePath(600, 300, 1500)));
   ASSERT_TRUE(core.ok()) << core.error().message;
   std::vector<TickSample> ticks;
-  (*core)->onTick([&](const TickSample& s) { ticks.push_back(s); });
-  while (!(*core)->done()) (*core)->tick();
+  core->core->onTick([&](const TickSample& s) { ticks.push_back(s); });
+  while (!core->done()) core->tick();
   ASSERT_GT(ticks.size(), 100u);
   int changes = 0;
   for (std::size_t k = 1; k < ticks.size(); ++k) {
@@ -47,14 +50,14 @@ TEST(LoopCore, ModelIsReinitialisedExactlyWhenTheTargetIsShown) {
 }
 
 TEST(LoopCore, HybridReferenceIsTargetMinusCommandWithinTwoSteps) {
-  auto core = LoopCore::create(defaultSetup(), modelConfig(circlePath(400, 1500)));
+  auto core = SimulatedLoop::create(defaultSetup(), modelConfig(circlePath(400, 1500)));
   ASSERT_TRUE(core.ok());
   double maxRefX = 0, maxRefY = 0;
-  (*core)->onTick([&](const TickSample& s) {
+  core->core->onTick([&](const TickSample& s) {
     maxRefX = std::max(maxRefX, std::abs(s.reference.x));
     maxRefY = std::max(maxRefY, std::abs(s.reference.y));
   });
-  while (!(*core)->done()) (*core)->tick();
+  while (!core->done()) core->tick();
   EXPECT_LE(maxRefX, 2 * 98.0 + 1e-9);
   EXPECT_LE(maxRefY, 2 * 294.0 + 1e-9);
   EXPECT_GT(maxRefX, 10.0);  // the reference really carries the fine command
@@ -63,15 +66,15 @@ TEST(LoopCore, HybridReferenceIsTargetMinusCommandWithinTwoSteps) {
 TEST(LoopCore, RejectsBadConfigurationWithClearErrors) {
   RunConfig c = modelConfig(linePath(100, 0, 1000));
   c.visionHz = 0;
-  auto r = LoopCore::create(defaultSetup(), c);
+  auto r = SimulatedLoop::create(defaultSetup(), c);
   ASSERT_FALSE(r.ok());
   EXPECT_NE(r.error().message.find("vision rate"), std::string::npos);
   c = modelConfig(linePath(30000, 0, 1000));
-  r = LoopCore::create(defaultSetup(), c);
+  r = SimulatedLoop::create(defaultSetup(), c);
   ASSERT_FALSE(r.ok());
   EXPECT_EQ(r.error().code, "path_limits");
   c = modelConfig(PathPlan{});
-  EXPECT_FALSE(LoopCore::create(defaultSetup(), c).ok());
+  EXPECT_FALSE(SimulatedLoop::create(defaultSetup(), c).ok());
 }
 
 }  // namespace

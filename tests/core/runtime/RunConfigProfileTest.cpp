@@ -4,6 +4,8 @@
 
 #include <gtest/gtest.h>
 
+#include "SimulatedLoop.h"
+
 #include <cmath>
 
 #include "mtp/command/PathGenerators.h"
@@ -36,12 +38,12 @@ Setup calibratedSetup(const nlohmann::json& values, const std::string& kind) {
 
 /// Model output x̂ (X) of every tick of a short line run.
 std::vector<double> modelTrace(const RunConfig& cfg) {
-  auto core = LoopCore::create(defaultSetup(), cfg);
+  auto core = testing_support::SimulatedLoop::create(defaultSetup(), cfg);
   EXPECT_TRUE(core.ok()) << core.error().message;
   std::vector<double> x;
   if (!core.ok()) return x;
-  (*core)->onTick([&](const TickSample& s) { x.push_back(s.model.x); });
-  for (int i = 0; i < 400 && !(*core)->done(); ++i) (*core)->tick();
+  core->core->onTick([&](const TickSample& s) { x.push_back(s.model.x); });
+  for (int i = 0; i < 400 && !core->done(); ++i) core->tick();
   return x;
 }
 

@@ -37,17 +37,22 @@ std::vector<TickSample> drainAll(RunSession& s) {
   return all;
 }
 
-TEST(RunSession, RealTimeLoopLosesAndDoublesNoTick) {
+TEST(RunSession, RealTimeLoopNeverReplaysOrDoublesATick) {
   auto s = RunSession::create(defaultSetup(), shortRun(Pacing::RealTime));
   ASSERT_TRUE(s.ok()) << s.error().message;
   ASSERT_TRUE((*s)->start().ok());
   const std::vector<TickSample> ticks = drainAll(**s);
   const RunSummary sum = (*s)->summary();
-  EXPECT_TRUE(sum.completed);
-  ASSERT_EQ(ticks.size(), sum.ticks);
+  EXPECT_TRUE(sum.completed) << (sum.faults.empty() ? "" : toString(sum.faults.front()));
+  // Every tick at most once, on the 1 ms schedule; a late wake-up skips the ticks it missed
+  // (counted, never replayed back to back).
+  ASSERT_EQ(ticks.size() + sum.missedTicks, sum.ticks);
   EXPECT_EQ((*s)->ticks().dropped(), 0u);
-  // Every tick exactly once, on the 1 ms schedule (late ticks are caught up, not skipped).
-  for (std::size_t k = 1; k < ticks.size(); ++k) ASSERT_EQ(ticks[k].tNs - ticks[k - 1].tNs, 1'000'000) << k;
+  for (std::size_t k = 1; k < ticks.size(); ++k) {
+    const std::int64_t d = ticks[k].tNs - ticks[k - 1].tNs;
+    ASSERT_GE(d, 1'000'000) << k;
+    ASSERT_EQ(d % 1'000'000, 0) << k;
+  }
   // Vision ran on its own thread and delivered frames at ≈ f_V.B.
   EXPECT_GT(sum.frames, 5u);
   EXPECT_GE(sum.jitterMaxUs, sum.jitterMedianUs);
@@ -167,7 +172,7 @@ TEST(RunSession, LatestFrameIsTheFrameTheVisionThreadEstimated) {
   ASSERT_NE(first, nullptr);
   ASSERT_NE(last, nullptr);
   EXPECT_GT(last->sequence, first->sequence);  // published repeatedly
-  EXPECT_EQ(last->source, "synthetic camera");
+  EXPECT_EQ(last->source, "synthetic camera (simulated bench)");
   ASSERT_TRUE(last->estimated) << last->error;
   ASSERT_EQ(last->gray.cols, 640);
   EXPECT_FALSE(last->overlay.points1.empty());

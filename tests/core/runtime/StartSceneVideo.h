@@ -9,9 +9,8 @@
 #include <opencv2/videoio.hpp>
 #include <string>
 
-#include "mtp/hw/SimulatedCamera.h"
 #include "mtp/io/Setup.h"
-#include "mtp/target/TargetRasterizer.h"
+#include "mtp/sim/SimulatedBench.h"
 
 namespace mtp::testing_support {
 
@@ -21,12 +20,11 @@ inline std::filesystem::path writeStartSceneVideo(const Setup& setup, int frames
   const auto file =
       std::filesystem::temp_directory_path() /
       ("mtp-start-scene-" + tag + "-" + std::to_string(::getpid()) + "-" + std::to_string(++calls) + ".avi");
-  TargetPlacement start;
-  start.stripeIndex = 3 * (setup.lcd.columns / 2) + 1;
-  start.rowIndex = setup.lcd.rows / 2;
-  const Eigen::Vector2d ref = targetReferenceUm(setup.lcd, setup.target.pattern, start);
-  SimulatedCamera cam(setup.camera, setup.lcd, setup.target, RenderSettings{}, 7);
-  if (!cam.setScene(start, CameraPose{0, ref.x(), ref.y()}).ok()) return {};
+  SimulatedBench sim(setup, SimulationTruth::forRuns(7, 0.001));
+  TargetState start;
+  start.placement = sim.centrePlacement();
+  (void)sim.lcd().show(start);
+  Camera& cam = sim.camera();
   cv::VideoWriter w(file.string(), cv::VideoWriter::fourcc('M', 'J', 'P', 'G'), 60,
                     cv::Size(setup.camera.width, setup.camera.height), false);
   if (!w.isOpened()) return {};

@@ -1,6 +1,6 @@
 #pragma once
-// The hardware a calibration works on: the stage drive, the camera and the target sink (core/hw
-// interfaces; simulated or real), the profile in use, the control period, the e-stop latch and the
+// The hardware a calibration works on: a Bench (hw/Bench.h: stage drive, camera, target sink and
+// clock; simulated or real), the profile in use, the control period, the e-stop latch and the
 // travel allowed. Procedures never touch the hardware except through a rig; drive() refuses while
 // the e-stop is latched and then stops the stage.
 // Threads: the worker that runs the procedure calls everything; engageEStop()/eStopEngaged() may be
@@ -13,15 +13,14 @@
 #include <memory>
 
 #include "mtp/base/Result.h"
-#include "mtp/hw/Camera.h"
-#include "mtp/hw/StageDriver.h"
-#include "mtp/hw/TargetSink.h"
+#include "mtp/hw/Bench.h"
+#include "mtp/hw/MonotonicClock.h"
 #include "mtp/io/Setup.h"
 #include "mtp/target/TargetLayout.h"
 
 namespace mtp {
 
-/// How the rig's time advances: simulation (advance the plant, virtual clock) or real time.
+/// Whether the rig's bench is the simulation (recorded in calibration run files) or hardware.
 enum class RigPacing { Simulated, RealTime };
 
 /// Travel the calibration may use, relative to the position at preflight (stage axes). The rig
@@ -36,22 +35,24 @@ struct RigTravel {
 /// Hardware + profile + clock of one calibration session (see the file comment).
 class CalibrationRig {
  public:
-  /// `stage`, `camera`, `target` may be null when a procedure does not need them (it then fails
-  /// its preflight with a clear message). Not owned.
-  CalibrationRig(Setup setup, StageDriver* stage, Camera* camera, TargetSink* target,
-                 RigPacing pacing = RigPacing::Simulated, double controlPeriodS = 0.001);
+  /// The bench's stage, camera, target may be null when a procedure does not need them (it then
+  /// fails its preflight with a clear message); without a clock the rig paces on the host's
+  /// monotonic clock. Not owned.
+  CalibrationRig(Setup setup, const Bench& bench, RigPacing pacing = RigPacing::Simulated,
+                 double controlPeriodS = 0.001);
 
   const Setup& setup() const { return setup_; }
-  StageDriver* stage() const { return stage_; }
-  Camera* camera() const { return camera_; }
-  TargetSink* targetSink() const { return target_; }
+  StageDriver* stage() const { return bench_.stage; }
+  Camera* camera() const { return bench_.camera; }
+  TargetSink* targetSink() const { return bench_.target; }
   double controlPeriodS() const { return periodS_; }
   RigPacing pacing() const { return pacing_; }
   RigTravel& travel() { return travel_; }
   const RigTravel& travel() const { return travel_; }
 
-  /// One control period: simulation advances the plant by the period, real time sleeps until the
-  /// next period boundary.
+  /// One control period: waits on the bench's clock for the next period boundary (a simulated
+  /// bench's clock advances the plant by the period instead of sleeping; late periods are not made
+  /// up).
   void tick();
   /// Monotonic time of the rig, ns (virtual time in simulation).
   std::int64_t nowNs() const { return nowNs_; }
@@ -85,14 +86,12 @@ class CalibrationRig {
 
  private:
   Setup setup_;
-  StageDriver* stage_;
-  Camera* camera_;
-  TargetSink* target_;
+  Bench bench_;
+  MonotonicClock hostClock_;  // the clock when the bench has none
   RigPacing pacing_;
   double periodS_;
   RigTravel travel_;
   std::int64_t nowNs_ = 0;
-  std::int64_t realStartNs_ = 0;
   std::uint64_t targetSequence_ = 0;
   TargetLayout layout_;
   std::function<Status(const TargetLayout&)> layoutHook_;

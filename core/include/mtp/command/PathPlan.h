@@ -33,6 +33,9 @@ struct PathPlan {
   double lengthUm() const;
   /// Shortest XY distance (µm) from point (x, y) to the polyline (one point → distance to it).
   double distanceUm(double xUm, double yUm) const;
+  /// Shortest XY distance (µm) from (x, y) to the part of the polyline whose times overlap
+  /// [tS − windowS, tS + windowS]: O(log n + segments in the window), for a per-tick deviation.
+  double distanceNearUm(double xUm, double yUm, double tS, double windowS) const;
   /// Plan shifted so the first point is at t = 0 and at the origin (relative motion from the start).
   PathPlan relativeToStart() const;
   bool operator==(const PathPlan&) const = default;

@@ -6,7 +6,7 @@
 
 #include <cstdint>
 
-#include "mtp/hw/TargetState.h"
+#include "mtp/target/TargetState.h"
 
 namespace mtp {
 

@@ -1,22 +1,27 @@
 #pragma once
-// The steppable closed loop of chapter 6: host/display, vision and control roles (Fig 6.11)
-// advanced one control period per tick() on a caller-supplied time base (virtual clock or the
-// real-time thread's schedule). No clock reads, sleeps or logging inside.
+// The steppable closed loop of chapter 6 over a Bench (hw/Bench.h): a composition of the blocks
+// HostProtocol (H_m), VisionRole (exposures, hand-off, delivery), AxisLoop ×3 (PID, lead-lag,
+// feed-forward, saturation, Smith predictor), SafetyMonitor and RunStatistics, advanced one
+// control period per tick() at nowNs(). The caller waits on the bench's clock for nowNs() first
+// (a simulated bench's clock advances the plant to it). No clock reads, sleeps, logging,
+// allocation or exceptions inside tick().
 //
 // Per tick at time t (synchronisation of Fig 6.12/6.13):
-//  1. vision: if an exposure is due, a FrameJob is made from the true pose and the target shown at t
-//     (processed inline, or queued for the vision thread); measurements whose ready time
-//     (exposure + latency) has come are applied: d̄ = x̄ − x̂(t_exposure) (eq. 5.12, multi-rate).
-//  2. host: at f_T.P. slots the next target (H_m) is shown; the control role is notified at once and
-//     re-initialises the model by the jump of the target (eq. 6.11) and updates x_ref.
-//  3. control (f_c): path progress, feedback ŝ = x̂ + d̄ (or encoder / held measurement), PID +
-//     lead-lag + velocity feed-forward, saturation, safety checks, drive, plant and model step.
-// Frames: predictor states x̂, x̄ in LCD axes (equal to stage axes here), µm; θ in rad.
+//  1. vision: an exposure when due (the bench's camera captures at t); measurements whose ready time
+//     has come are applied: d̄ = x̄ − x̂(t_exposure) (eq. 5.12, multi-rate), with the LCD shift shown
+//     at the exposure (target history, by time);
+//  2. host: at f_T.P. slots the next target (H_m) is shown (visible from t + 1 ns: after the frame
+//     exposed at t); the shift re-initialises the model by the jump of the target (eq. 6.11);
+//  3. control: path progress, feedback ŝ = x̂ + d̄ (or encoder / held measurement), the safety rules,
+//     the drive (zero unless running or paused without an e-stop), the predictor's model step.
+// The truth of a simulated bench (its true pose) is read beside the data path: for the statistics
+// and TickSample::truth only. Frames: x̂, x̄ in LCD axes (= stage axes here), µm; θ in rad.
 
 #include <functional>
 #include <memory>
 
 #include "mtp/base/Result.h"
+#include "mtp/hw/Bench.h"
 #include "mtp/io/Setup.h"
 #include "mtp/runtime/FrameSample.h"
 #include "mtp/runtime/RunConfig.h"
@@ -28,21 +33,29 @@
 
 namespace mtp {
 
-class Camera;
-class TargetSink;
+class SimulatedBench;
 
 /// One closed-loop run, advanced tick by tick.
 class LoopCore {
  public:
-  /// Checks the config (rates, path limits, vision mode availability) and builds the loop.
-  /// `inlineVision`: process frames inside tick() (virtual clock); otherwise jobs() / results()
-  /// carry them to and from a vision thread.
-  static Result<std::unique_ptr<LoopCore>> create(const Setup& setup, const RunConfig& config,
-                                                  bool inlineVision = true);
+  /// Checks the config (rates, path limits, gains, vision mode availability) and builds the loop
+  /// on `bench` (not owned; its stage and clock are required, its camera for render vision).
+  /// `simulation`: the simulated bench behind it, for the truth and the model sensor of ideal /
+  /// model vision (null on hardware). `inlineVision`: frames processed inside tick() (virtual
+  /// clock); otherwise jobs() / results() carry them to and from a vision thread (makeWorker()).
+  static Result<std::unique_ptr<LoopCore>> create(const Setup& setup, const RunConfig& config, const Bench& bench,
+                                                  const SimulatedBench* simulation, bool inlineVision = true);
   ~LoopCore();
 
-  /// Advances one control period; t = startNs + ticks·period. No-op once done().
+  /// Advances one control period at nowNs(). No-op once done().
   void tick();
+  /// The next tick comes `missed` periods late: those ticks are skipped (counted, never replayed),
+  /// and `missed` periods in a row beyond SafetyLimits::maxMissedTicks fault the run ("overrun").
+  void skipTicks(std::int64_t missed);
+  /// Records the lateness of the tick about to run against its schedule, µs (real-time pacing).
+  void addLateness(double latenessUs);
+  /// The drive's clock gave no frame in time (Pacing::Device): fault "stage_link".
+  void linkLost();
   /// Path finished and settled, stopped, faulted or out of time.
   bool done() const;
   std::int64_t periodNs() const;
@@ -55,9 +68,15 @@ class LoopCore {
   void resume();
   /// Ends the run at this tick, in any state (also with a latched e-stop: done() becomes true).
   void stop();
+  /// Emergency stop: drive zero at once, latched until resetEStop(); the loop keeps ticking (the
+  /// safety rules still watch the stage) until stop() or resetEStop().
   void eStop();
   void resetEStop();
-  void setController(const ControllerParams& params);
+  /// New gains, applied at the next tick with integrators kept; "bad_config" naming the gain (and
+  /// nothing changed) when a gain is not finite or out of range.
+  Status setController(const ControllerParams& params);
+  /// Checks controller parameters as setController() does (any thread).
+  static Status checkController(const ControllerParams& params, double controlHz);
   void jog(int axis, double delta);
 
   RunState state() const;
@@ -68,18 +87,18 @@ class LoopCore {
   /// Observers called from tick() (same thread) for every tick / delivered frame.
   void onTick(std::function<void(const TickSample&)> f);
   void onFrame(std::function<void(const FrameSample&)> f);
-  /// Where shown targets go (optional; not owned).
-  void setTargetSink(TargetSink* sink);
+  /// A display that also shows every target (e.g. the GUI's target window beside a simulated
+  /// LCD); optional, not owned. The bench's own target sink is always shown first.
+  void setDisplay(TargetSink* display);
+  /// Replaces the bench's camera (a hardware camera opened after create(); before the vision
+  /// thread's makeWorker()). Not owned.
+  void setCamera(Camera* camera);
 
   /// Threaded vision: jobs produced by tick(), results consumed by tick().
   SpscQueue<FrameJob>& jobs();
   SpscQueue<FrameSample>& results();
-  /// A worker for a vision thread, configured like the inline one (it takes the camera set by
-  /// setCamera(), so call it once).
-  VisionWorker makeWorker();
-  /// Hardware camera for render-mode vision (inline: given to the inline worker at once; threaded:
-  /// to the next makeWorker()).
-  void setCamera(std::unique_ptr<Camera> camera);
+  /// A worker for a vision thread on the bench's camera (or the model sensor).
+  VisionWorker makeWorker() const;
 
  private:
   LoopCore();

@@ -7,6 +7,7 @@
 #include <cstdint>
 #include <string>
 
+#include "mtp/command/CommandProtocol.h"
 #include "mtp/command/PathLimits.h"
 #include "mtp/command/PathPlan.h"
 #include "mtp/control/MotorModel.h"
@@ -14,8 +15,6 @@
 
 namespace mtp {
 
-/// Command issuing protocol (§ "Command Issuing Protocols").
-enum class CommandProtocol { Hybrid, DigitalCode };
 /// Where the measurement comes from: ideal (truth at the control rate, no delay, Fig 6.15),
 /// render (synthetic camera + the real estimator), model (truth + the estimator's noise).
 enum class VisionMode { Ideal, Render, Model };
@@ -24,8 +23,10 @@ enum class FeedbackSource { Vision, Encoder };
 /// Vision block threading: one thread reading the latest frame (LIFO, Fig 5.6) or a pool fed in
 /// order (FIFO, Fig 5.5).
 enum class VisionThreading { SingleLifo, PoolFifo };
-/// How the runtime is paced: virtual clock (deterministic, as fast as possible) or real threads.
-enum class Pacing { VirtualClock, RealTime };
+/// How the runtime is paced: virtual clock (deterministic, as fast as possible), real threads on
+/// the host's monotonic clock, or real threads on a drive's own control period (the loop runs on
+/// the device's frames; missed ticks are counted, never replayed).
+enum class Pacing { VirtualClock, RealTime, Device };
 
 /// PID + lead-lag gains of one axis, in SI units of the loop (V per µm for X/Y, V per rad for θ).
 struct AxisGains {
@@ -77,7 +78,9 @@ struct SafetyLimits {
   double visionEncoderUm = 500;    ///< |axis position from vision − encoder| allowed, µm (0 = off);
                                    ///< covers the stage's geometric errors with a wide margin
   PathLimits path;                 ///< travel / speed / acceleration, checked before the run and
-                                   ///< travel enforced during it
+                                   ///< travel enforced during it (also paused, jogging, e-stopped)
+  int maxMissedTicks = 100;        ///< consecutive control periods missed (late wake-ups, no device
+                                   ///< frame) that fault the run as "overrun" (0 = off)
   bool operator==(const SafetyLimits&) const = default;
 };
 

@@ -1,6 +1,9 @@
 #pragma once
-// A closed-loop run on real threads (Fig 6.11): a control std::jthread at f_c (sleep_until on the
-// monotonic clock, SCHED_FIFO when permitted; late ticks are caught up so no tick is lost or doubled),
+// A closed-loop run on real threads (Fig 6.11) over the simulated bench (sim/SimulatedBench.h; a
+// hardware camera may replace its camera): a control std::jthread at f_c (absolute sleeps on the
+// monotonic clock, SCHED_FIFO, mlockall and 1 µs timer slack when permitted; a late wake-up skips
+// the ticks it missed — counted in the summary, never replayed — and too many in a row fault the
+// run as "overrun"),
 // a vision std::jthread (camera → estimator, LIFO latest frame), and the host/display role that
 // updates the target at f_T.P. and announces when it is shown. All public methods are thread-safe and
 // non-blocking (commands are queued and applied by the control thread at the next tick boundary,
@@ -76,8 +79,9 @@ class RunSession {
   void eStop();
   /// Clears a latched e-stop: the run ends as stopped (the e-stop stays in its faults).
   void resetEStop();
-  /// New controller parameters, applied at the next tick boundary (integrators kept).
-  void setController(const ControllerParams& params);
+  /// New controller parameters, applied at the next tick boundary (integrators kept); refused
+  /// ("bad_config" naming the gain, nothing changed) when a gain is not finite or out of range.
+  Status setController(const ControllerParams& params);
   /// Moves the commanded position of one axis by `deltaUm` (µm, or rad for θ) while paused or idle.
   void jog(Axis axis, double delta);
 
@@ -108,7 +112,7 @@ class RunSession {
   RunSummary summary() const;
 
  private:
-  RunSession(const Setup& setup, const RunConfig& config, std::unique_ptr<LoopCore> core);
+  RunSession(const Setup& setup, const RunConfig& config);
   void controlThread(std::stop_token st);
   void visionThread(std::stop_token st);
 

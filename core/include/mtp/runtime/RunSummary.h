@@ -26,8 +26,16 @@ struct RunSummary {
   std::uint64_t frames = 0;        ///< measurements delivered
   std::uint64_t codesDecoded = 0;  ///< digital code: frames whose code was read
   std::uint64_t parityErrors = 0;  ///< digital code: frames rejected by parity
-  double jitterMedianUs = 0;       ///< real-time pacing only
+  double jitterMedianUs = 0;       ///< tick lateness, real-time / device pacing only, µs
+  double jitterP99Us = 0;
   double jitterMaxUs = 0;
+  std::uint64_t missedTicks = 0;  ///< control periods skipped after late wake-ups (never replayed)
+  bool realtimePriority = false;  ///< the control thread got SCHED_FIFO
+  bool memoryLocked = false;      ///< mlockall succeeded
+  bool eStopped = false;          ///< an e-stop latched during the run
+  double eStopS = 0;              ///< run time of the e-stop, s
+  double eStopStopMs = 0;         ///< e-stop → every axis below 1 µm/s (1 µrad/s for θ) for good, ms
+  double eStopTravelUm = 0;       ///< distance moved from the e-stop to the end of the record, µm
   bool operator==(const RunSummary&) const = default;
 };
 

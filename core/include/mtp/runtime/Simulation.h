@@ -17,8 +17,11 @@ namespace mtp {
 struct SimulationObservers {
   std::function<void(const TickSample&)> tick;
   std::function<void(const FrameSample&)> frame;
-  /// Called every tick with the tick index; return true to e-stop the run (tests, Ctrl-C).
+  /// Called every tick with the tick index; return true to e-stop the run (tests, Ctrl-C). The
+  /// stage is then simulated for eStopSimulateS more under zero drive (its stop is measured:
+  /// RunSummary::eStop*) and the run ends.
   std::function<bool(std::uint64_t)> eStopAt;
+  double eStopSimulateS = 5.0;
 };
 
 /// Runs `config` to completion on the virtual clock. Errors: configuration / path limits.

@@ -24,6 +24,8 @@ struct TickSample {
   std::array<double, 3> encoder{0, 0, 0};  ///< encoder-derived axis positions, µm / rad
   TargetPlacement target;                  ///< target shown on the LCD
   double quality = 0;                      ///< quality of the latest estimate (0 = none, 1 = good)
+  /// ē = x̄_ideal − ŝ of eq. 6.16–6.18 (LCD axes, µm); simulated bench with vision feedback only, else 0
+  std::array<double, 2> predictorErrorUm{0, 0};
   bool operator==(const TickSample&) const = default;
 };
 

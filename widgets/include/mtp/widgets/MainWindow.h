@@ -11,13 +11,13 @@
 #include <memory>
 #include <optional>
 
-#include "mtp/hw/TargetState.h"
 #include "mtp/io/Setup.h"
 #include "mtp/runtime/FrameSample.h"
 #include "mtp/runtime/RunConfig.h"
 #include "mtp/runtime/RunProgress.h"
 #include "mtp/runtime/RunSummary.h"
 #include "mtp/runtime/TickSample.h"
+#include "mtp/target/TargetState.h"
 
 namespace mtp {
 

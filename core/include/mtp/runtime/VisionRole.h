@@ -1,0 +1,87 @@
+#pragma once
+// The vision role as the control loop sees it (Fig 6.11-6.13): it schedules exposures at f_V.B.
+// (every tick for ideal vision; LIFO: no faster than the latency), hands each job to the worker
+// (inline on a virtual clock, or through a queue to a vision thread), and delivers the
+// measurements whose ready time (exposure + latency) has come, each with the LCD shift that was
+// shown at its exposure, looked up by time in the target history (eq. 5.12 multi-rate: the loop
+// applies d̄ = x̄ − x̂(t_exposure)).
+// A value-type block: expose()/deliver() never allocate (fixed queues and ring); not thread-safe
+// (the control thread; the queues are the only thing shared with the vision thread).
+
+#include <Eigen/Core>
+#include <memory>
+
+#include "mtp/base/TimedRing.h"
+#include "mtp/runtime/FrameSample.h"
+#include "mtp/runtime/RunConfig.h"
+#include "mtp/runtime/SpscQueue.h"
+#include "mtp/runtime/VisionWorker.h"
+
+namespace mtp {
+
+/// What was on the LCD from a time on: the shift (Σ jumps of target − offset) and the placement.
+struct ShownTarget {
+  Eigen::Vector2d shiftUm{0, 0};
+  TargetPlacement placement;
+};
+
+/// Exposure scheduling, job hand-off and delivery of measurements.
+class VisionRole {
+ public:
+  /// `worker`: the inline worker (virtual clock); null when a vision thread processes the jobs.
+  VisionRole(const RunConfig& config, double dtS, std::unique_ptr<VisionWorker> worker);
+
+  /// Tick at tNs (run time runTimeS): exposes a frame when one is due. True when it did.
+  bool expose(std::int64_t tNs, double runTimeS);
+  /// Records that `shown` is on the LCD from tNs on.
+  void targetShown(std::int64_t tNs, const ShownTarget& shown) { history_.push(tNs, shown); }
+  /// Delivers every measurement ready at tNs: apply(frame, shownAtExposure).
+  template <typename Apply>
+  void deliver(std::int64_t tNs, Apply&& apply) {
+    FrameSample f;
+    while (true) {
+      if (worker_) {
+        if (!pending_.peekReady(tNs, f)) break;
+      } else if (!results_.tryPop(f)) {
+        break;
+      }
+      const ShownTarget at = history_.at(f.exposureMidNs).value_or(history_.latest().value_or(ShownTarget{}));
+      f.target = at.placement;
+      apply(f, at.shiftUm);
+    }
+  }
+  /// Moves the time base by dNs (real-time start).
+  void shiftTime(std::int64_t dNs) { nextExposureNs_ += dNs; }
+
+  SpscQueue<FrameJob>& jobs() { return jobs_; }
+  SpscQueue<FrameSample>& results() { return results_; }
+  /// Frames the inline queue or the job queue could not take (a stalled vision thread).
+  std::uint64_t droppedJobs() const { return jobs_.dropped() + pending_.dropped; }
+  double latencyS() const { return latencyS_; }
+
+ private:
+  // Inline measurements waiting for their ready time (FIFO, fixed capacity).
+  struct Pending {
+    static constexpr std::size_t kCapacity = 256;
+    std::array<FrameSample, kCapacity> items{};
+    std::size_t head = 0, size = 0;
+    std::uint64_t dropped = 0;
+    void push(const FrameSample& f);
+    bool peekReady(std::int64_t tNs, FrameSample& out);
+  };
+
+  RunConfig config_;
+  bool ideal_;
+  double latencyS_;
+  std::int64_t latencyNs_;
+  std::int64_t exposurePeriodNs_;
+  std::int64_t nextExposureNs_ = 0;
+  std::uint64_t frameIndex_ = 0;
+  std::unique_ptr<VisionWorker> worker_;
+  Pending pending_;
+  SpscQueue<FrameJob> jobs_{256};
+  SpscQueue<FrameSample> results_{256};
+  TimedRing<ShownTarget, 4096> history_;
+};
+
+}  // namespace mtp

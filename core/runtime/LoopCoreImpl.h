@@ -1,0 +1,86 @@
+#pragma once
+// LoopCore's state: the blocks it composes and the run's lifecycle (private to core/runtime).
+
+#include <array>
+#include <optional>
+#include <vector>
+
+#include "mtp/command/HostProtocol.h"
+#include "mtp/runtime/AxisLoop.h"
+#include "mtp/runtime/LoopCore.h"
+#include "mtp/runtime/RunStatistics.h"
+#include "mtp/runtime/SafetyMonitor.h"
+#include "mtp/runtime/VisionRole.h"
+#include "mtp/sim/SimulatedBench.h"
+
+namespace mtp {
+
+struct LoopCore::Impl {
+  Impl(const Setup& s, const RunConfig& c, const Bench& b, const SimulatedBench* sim, PathPlan p, HostProtocol h,
+       std::array<AxisLoop, 3> axes, SafetyRules rules, std::unique_ptr<VisionWorker> worker)
+      : setup(s),
+        cfg(c),
+        bench(b),
+        simulation(sim),
+        path(std::move(p)),
+        host(std::move(h)),
+        vision(c, 1.0 / c.controlHz, std::move(worker)),
+        ax(std::move(axes)),
+        safety(rules),
+        stats(&path, 1.0 / c.controlHz) {
+    faults.reserve(kFaultCount);  // fault() never allocates
+  }
+
+  Setup setup;
+  RunConfig cfg;
+  Bench bench;
+  const SimulatedBench* simulation;
+  TargetSink* display = nullptr;
+  PathPlan path;  // relative to the start
+  HostProtocol host;
+  VisionRole vision;
+  std::array<AxisLoop, 3> ax;
+  SafetyMonitor safety;
+  RunStatistics stats;
+
+  double dt = 0.001;
+  std::int64_t periodNs = 1'000'000;
+  std::int64_t startNs = 0;
+  std::uint64_t tickIndex = 0;
+  std::int64_t nextSlotNs = 0;
+  std::int64_t slotPeriodNs = 10'000'000;
+  double pathT = 0;  // path progress τ, s
+  bool pathEndReached = false;
+  double endReachedS = 0;
+  Eigen::Vector2d jog{0, 0};
+  double jogTheta = 0;
+  std::array<double, 3> countUnit{1, 1, 1};  // encoder count size per axis (µm, µm, rad)
+
+  RunState state = RunState::Running;
+  bool eStopLatched = false;
+  bool stopRequested = false;
+  bool linkLost = false;
+  std::int64_t consecutiveMissed = 0;
+  std::vector<Fault> faults;
+  bool finished = false;
+  double completionS = 0;
+  double maxDurationS = 0;
+  std::optional<ControllerParams> pendingParams;
+
+  std::int64_t lastValidNs = 0;
+  FrameSample lastFrame;
+  TickSample last;
+  std::function<void(const TickSample&)> tickObs;
+  std::function<void(const FrameSample&)> frameObs;
+
+  double timeS() const { return static_cast<double>(tickIndex) * dt; }
+  std::int64_t now() const { return startNs + static_cast<std::int64_t>(tickIndex) * periodNs; }
+  HostSlotInput hostInput(const std::array<double, 3>& loopPosition) const;
+  void fault(Fault f);
+  void showTarget(std::int64_t t);
+  void applyFrame(const FrameSample& f, const Eigen::Vector2d& shiftAtExposure, std::int64_t t);
+  void applyPendingParams();
+  void step();
+};
+
+}  // namespace mtp

@@ -1,0 +1,205 @@
+// LoopCore::Impl: one control tick composed of the blocks (see LoopCore.h for the order).
+#include <algorithm>
+#include <cmath>
+
+#include "LoopCoreImpl.h"
+
+namespace mtp {
+
+void LoopCore::Impl::fault(Fault f) {
+  if (std::find(faults.begin(), faults.end(), f) == faults.end() && faults.size() < faults.capacity())
+    faults.push_back(f);
+  state = RunState::Faulted;
+  bench.stage->stop();
+}
+
+HostSlotInput LoopCore::Impl::hostInput(const std::array<double, 3>& loopPosition) const {
+  HostSlotInput in;
+  in.path = &path;
+  in.jogUm = jog;
+  in.running = state == RunState::Running;
+  in.waitForLoop = cfg.feedback == FeedbackSource::Vision;
+  in.loopPositionUm = {loopPosition[0], loopPosition[1]};
+  return in;
+}
+
+void LoopCore::Impl::showTarget(std::int64_t t) {
+  TargetState s = host.shown();
+  s.shownNs = t + 1;  // visible after the frame exposed at this tick
+  std::int64_t visibleNs = bench.target ? bench.target->show(s) : s.shownNs;
+  if (display) (void)display->show(s);
+  host.setShownNs(visibleNs);
+  vision.targetShown(visibleNs, ShownTarget{host.cumShiftUm(), s.placement});
+  stats.countTargetChange();
+}
+
+void LoopCore::Impl::applyFrame(const FrameSample& f, const Eigen::Vector2d& shiftAtExposure, std::int64_t t) {
+  stats.countDelivered(f.codeX >= 0, f.parityError);
+  lastFrame = f;
+  lastFrame.readyNs = t;
+  if (frameObs) frameObs(lastFrame);
+  if (!f.valid) return;
+  lastValidNs = t;
+  const double meas[3] = {f.measured.x, f.measured.y, f.measured.theta};
+  for (int a = 0; a < 3; ++a) {
+    // X/Y: the measured axis position x = (x_target − x_offset) − x̄ at the exposure (eq. 6.1, 6.3).
+    const double pos = a < 2 ? shiftAtExposure[a] - meas[a] : meas[a];
+    (void)ax[static_cast<std::size_t>(a)].predictor().applyMeasurement(pos, f.exposureMidNs);
+    ax[static_cast<std::size_t>(a)].setHeld(pos);
+  }
+}
+
+void LoopCore::Impl::applyPendingParams() {
+  if (!pendingParams) return;
+  const ControllerParams& p = *pendingParams;
+  const AxisGains* g[3] = {&p.x, &p.y, &p.theta};
+  // Validated by setController(): the axes accept them.
+  for (std::size_t a = 0; a < 3; ++a) (void)ax[a].setGains(*g[a], p.saturationV);
+  cfg.controller = p;
+  pendingParams.reset();
+}
+
+void LoopCore::Impl::step() {
+  const std::int64_t t = now();
+  const StageReadout enc = bench.stage->read();
+  const bool ideal = cfg.vision == VisionMode::Ideal;
+  const bool visionFb = cfg.feedback == FeedbackSource::Vision;
+
+  // 1. Vision (exposure before the host update: the frame sees the target shown up to now).
+  if (vision.expose(t, timeS())) stats.countCapture();
+  vision.deliver(t, [&](const FrameSample& f, const Eigen::Vector2d& shift) { applyFrame(f, shift, t); });
+
+  // The loop's position estimate per axis (x̂_pos + d̄, or the held measurement).
+  std::array<double, 3> loopPos{};
+  for (std::size_t a = 0; a < 3; ++a) loopPos[a] = cfg.predictor ? ax[a].predictor().feedback() : ax[a].held();
+
+  // 2. Host at f_T.P.
+  const bool running = state == RunState::Running;
+  if (running && t >= nextSlotNs) {
+    if (host.slot(t, hostInput(loopPos), pathT)) showTarget(t);
+    nextSlotNs += slotPeriodNs;
+  }
+
+  // 3. Control. Path progress (hybrid: continuous while the shown target can carry the command).
+  const double T = path.durationS();
+  Eigen::Vector2d pathVel(0, 0);
+  Eigen::Vector2d cmdStage;
+  const CommandSplitter& sp = host.splitter();
+  auto commandAt = [&](double tau) {
+    const PathPoint p = path.sample(tau);
+    return Eigen::Vector2d(Eigen::Vector2d(p.xUm, p.yUm) + jog);
+  };
+  if (cfg.protocol == CommandProtocol::Hybrid) {
+    if (running && pathT < T) {
+      const double tryT = std::min(T, pathT + dt);
+      const Eigen::Vector2d fine = sp.toLcd(commandAt(tryT)) - host.targetUm();
+      if (std::abs(fine.x()) <= 2 * sp.stepXUm() && std::abs(fine.y()) <= 2 * sp.stepYUm()) {
+        pathVel = (commandAt(tryT) - commandAt(pathT)) / dt;
+        pathT = tryT;
+      }
+    }
+    cmdStage = commandAt(pathT);
+  } else {
+    cmdStage = host.digitalCommandUm() + jog;
+    if (running && pathT < T) pathVel = host.digitalVelocity();
+  }
+  if (!pathEndReached && pathT >= T) {
+    pathEndReached = true;
+    endReachedS = timeS();
+  }
+  const double thetaCmd = path.sample(pathT).thetaRad + jogTheta;
+  const Eigen::Vector2d cmdLcd = sp.toLcd(cmdStage);
+  const Eigen::Vector2d ref =
+      cfg.protocol == CommandProtocol::Hybrid ? Eigen::Vector2d(host.targetUm() - cmdLcd) : Eigen::Vector2d(0, 0);
+  const Eigen::Vector2d shift = host.cumShiftUm();
+  std::array<double, 3> fb{}, err{};
+  for (std::size_t a = 0; a < 3; ++a) {
+    if (cfg.feedback == FeedbackSource::Encoder) {
+      fb[a] = enc.encoder[a];
+      err[a] = a < 2 ? cmdLcd[static_cast<int>(a)] - fb[a] : thetaCmd - fb[a];
+    } else {
+      // ŝ of x̄ = (x_target − x_offset) − (x̂_pos + d̄); error = ŝ − x_ref (= command − position).
+      fb[a] = a < 2 ? shift[static_cast<int>(a)] - loopPos[a] : loopPos[a];
+      err[a] = a < 2 ? fb[a] - ref[static_cast<int>(a)] : thetaCmd - fb[a];
+    }
+  }
+
+  // Safety: one table of rules (travel and the drive's faults in every state).
+  SafetyInputs in;
+  in.driving = (state == RunState::Running || state == RunState::Paused) && !eStopLatched;
+  in.errorUm = {err[0], err[1]};
+  in.encoder = enc.encoder;
+  in.stageFaults = enc.faults;
+  in.visionFeedback = visionFb && !ideal;
+  in.sinceValidNs = t - lastValidNs;
+  in.visionPositionUm = {loopPos[0], loopPos[1]};
+  in.consecutiveMissed = static_cast<std::uint64_t>(consecutiveMissed);
+  std::uint32_t fired = safety.check(in);
+  if (linkLost) fired |= SafetyMonitor::bit(Fault::StageLink);
+  for (int f = 0; f < kFaultCount; ++f)
+    if (fired & (1u << f)) fault(static_cast<Fault>(f));
+
+  std::array<double, 3> volts{0, 0, 0};
+  const bool driving = (state == RunState::Running || state == RunState::Paused) && !eStopLatched;
+  if (driving) {
+    for (std::size_t a = 0; a < 3; ++a) volts[a] = ax[a].step(err[a], a < 2 ? pathVel[static_cast<int>(a)] : 0.0);
+    if (!bench.stage->drive(volts).ok()) {
+      volts = {0, 0, 0};
+      fault(Fault::Hardware);
+    }
+  } else {
+    bench.stage->stop();
+  }
+
+  // Truth beside the data path: the simulated bench's true pose (hardware: the encoders).
+  const Pose2 truth =
+      simulation ? simulation->stage().truePose() : Pose2{enc.encoder[0], enc.encoder[1], enc.encoder[2]};
+  // Predictor error (eq. 6.16–6.18): ideal feedback x̄ (true, minus the offset) vs ŝ.
+  std::array<double, 2> predictorError{0, 0};
+  if (visionFb && simulation) {
+    const Eigen::Vector2d trueBar = host.targetUm() - host.offsetUm() - Eigen::Vector2d(truth.x, truth.y);
+    predictorError = {trueBar.x() - fb[0], trueBar.y() - fb[1]};
+    stats.addPredictorError(predictorError[0], predictorError[1]);
+  }
+  // The model advances over (t, t + dt] with the volts applied (eq. 5.12).
+  for (std::size_t a = 0; a < 3; ++a)
+    ax[a].predictor().step(volts[a], t + periodNs, std::llround(enc.encoder[a] / countUnit[a]));
+
+  stats.addTick(t, truth, Pose2{jog.x(), jog.y(), 0}, pathT, running, finished || state == RunState::Faulted);
+
+  TickSample& s = last;
+  s.tNs = t;
+  s.desired = {cmdStage.x(), cmdStage.y(), thetaCmd};
+  s.reference = {ref.x(), ref.y(), thetaCmd};
+  s.model = {shift.x() - ax[0].predictor().modelOutput(), shift.y() - ax[1].predictor().modelOutput(),
+             ax[2].predictor().modelOutput()};
+  s.measured = lastFrame.measured;
+  s.correction = {-ax[0].predictor().correction(), -ax[1].predictor().correction(), ax[2].predictor().correction()};
+  s.feedback = {fb[0], fb[1], fb[2]};
+  s.truth = truth;
+  s.voltage = volts;
+  s.encoder = enc.encoder;
+  s.target = host.shown().placement;
+  s.quality = lastFrame.valid ? lastFrame.quality : 0.0;
+  s.predictorErrorUm = predictorError;
+  if (tickObs) tickObs(s);
+
+  ++tickIndex;
+  // Completion: path end reached and settled (|error| < 1 µm) or the settle time used up.
+  if (state == RunState::Running && pathEndReached && !finished) {
+    const bool settled = std::abs(err[0]) < 1.0 && std::abs(err[1]) < 1.0;
+    if (settled || timeS() - endReachedS >= cfg.settleS) {
+      finished = true;
+      completionS = timeS();
+      state = RunState::Finished;
+      bench.stage->stop();
+    }
+  }
+  if (stopRequested && state != RunState::Faulted && state != RunState::Finished) {
+    state = RunState::Stopped;
+    bench.stage->stop();
+  }
+  if (state == RunState::Running && timeS() > maxDurationS) state = RunState::Stopped;
+}
+
+}  // namespace mtp

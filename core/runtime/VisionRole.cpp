@@ -1,0 +1,49 @@
+#include "mtp/runtime/VisionRole.h"
+
+#include <algorithm>
+#include <cmath>
+
+namespace mtp {
+
+VisionRole::VisionRole(const RunConfig& config, double dtS, std::unique_ptr<VisionWorker> worker)
+    : config_(config), ideal_(config.vision == VisionMode::Ideal), worker_(std::move(worker)) {
+  // Ideal vision (Fig 6.15): the measurement at the control rate with no delay.
+  latencyS_ = ideal_ ? 0.0 : config.latencyS;
+  latencyNs_ = static_cast<std::int64_t>(std::llround(latencyS_ * 1e9));
+  double periodS = ideal_ ? dtS : 1.0 / config.visionHz;
+  if (!ideal_ && config.threading == VisionThreading::SingleLifo) periodS = std::max(periodS, config.latencyS);
+  exposurePeriodNs_ = std::max<std::int64_t>(1, static_cast<std::int64_t>(std::llround(periodS * 1e9)));
+}
+
+bool VisionRole::expose(std::int64_t tNs, double runTimeS) {
+  if (!ideal_ && tNs < nextExposureNs_) return false;
+  nextExposureNs_ = tNs + exposurePeriodNs_;
+  const FrameJob job{tNs, frameIndex_++, runTimeS};
+  if (worker_) {
+    FrameSample f = worker_->process(job);
+    f.readyNs = tNs + latencyNs_;
+    pending_.push(f);
+  } else {
+    (void)jobs_.tryPush(job);  // a full queue counts the drop (droppedJobs)
+  }
+  return true;
+}
+
+void VisionRole::Pending::push(const FrameSample& f) {
+  if (size == kCapacity) {
+    ++dropped;
+    return;
+  }
+  items[(head + size) % kCapacity] = f;
+  ++size;
+}
+
+bool VisionRole::Pending::peekReady(std::int64_t tNs, FrameSample& out) {
+  if (size == 0 || items[head].readyNs > tNs) return false;
+  out = items[head];
+  head = (head + 1) % kCapacity;
+  --size;
+  return true;
+}
+
+}  // namespace mtp
