@@ -49,7 +49,7 @@ std::string canonicalKind(std::string k) {
 int restoreCalibration(const Args& a) {
   if (a.profile.empty()) throw UsageError("--restore needs --profile P (the profile to change)");
   LoadedProfile p = loadProfile(a.profile);
-  nlohmann::json doc = p.setup.document;
+  nlohmann::json doc = toJson(p.setup);
   auto r = restorePreviousCalibration(doc, canonicalKind(a.restore));
   if (!r) {
     printJsonLine({{"ok", false}, {"error", r.error().code}, {"message", r.error().message}});
@@ -155,7 +155,7 @@ int run(const Args& a) {
   if (profile.migration.migrated()) out["profile_migrated_from"] = profile.migration.fromVersion;
   if (!a.runFile.empty()) out["run_file"] = a.runFile;
   if (a.save) {
-    nlohmann::json doc = profile.setup.document;
+    nlohmann::json doc = toJson(profile.setup);
     auto rec = acceptCalibration(doc, *report, "mtp calibrate --simulate", true);
     if (!rec) {
       printJsonLine({{"ok", false}, {"kind", kind}, {"error", rec.error().code}, {"message", rec.error().message}});
@@ -174,7 +174,7 @@ Runner setup(CLI::App& sub) {
   auto a = std::make_shared<Args>();
   sub.add_option("KIND", a->kind, "magnification | friction | sysid | camera-target | coaxial");
   sub.add_flag("--simulate", a->simulate, "run on the built-in simulation (required here)");
-  sub.add_option("--seed", a->seed, "seed of the simulated frames / initial state (default 1)");
+  sub.add_option("--seed", a->seed, "seed of the simulated frames / initial state (default 1)")->check(seedValidator());
   sub.add_option("--truth-inv-magnification", a->truthInvM, "simulated true M⁻¹ (default: the profile's)");
   sub.add_option("--truth-breakaway-v", a->truthBreakawayV, "simulated static friction of X and Y, V (default 1.25)");
   sub.add_option("--truth-axis-offset-px", a->truthAxisOffsetPx, "coaxial: simulated rotation axis offset U V, px")

@@ -1,6 +1,7 @@
 #pragma once
 // Helpers shared by the `mtp` subcommands: setup loading, JSON output in the C locale.
 
+#include <CLI/CLI.hpp>
 #include <nlohmann/json.hpp>
 #include <string>
 
@@ -15,6 +16,8 @@ struct UsageError : std::runtime_error {
 
 /// The setup from `path`, or the default setup when `path` is empty. Throws ConfigError.
 Setup setupOrDefault(const std::string& path);
+/// CLI11 check of a --seed option: a whole number in [0, 2^64 − 1] (CLI11 would wrap "-1").
+const CLI::Validator& seedValidator();
 /// Prints one JSON object on one line to stdout and flushes (JSON Lines).
 void printJsonLine(const nlohmann::json& j);
 

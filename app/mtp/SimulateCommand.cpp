@@ -96,7 +96,7 @@ Runner setup(CLI::App& sub) {
   sub.add_option("--predictor", o->predictor, "on|off")->check(CLI::IsMember({"on", "off"}));
   sub.add_option("--vision-threads", o->threading, "lifo (one thread, latest frame) | fifo (pool, every frame)")
       ->check(CLI::IsMember({"lifo", "fifo"}));
-  sub.add_option("--seed", o->seed, "random seed");
+  sub.add_option("--seed", o->seed, "random seed")->check(seedValidator());
   sub.add_flag("--realtime", o->realtime, "pace with the wall clock (real threads)");
   sub.add_option("--profile", o->profile, "profile JSON (default: built-in default)");
   sub.add_option("--out", o->out, "time series: RUN.mtprun (run file) or FILE.csv");
@@ -126,7 +126,7 @@ Runner setup(CLI::App& sub) {
       cfg.vision = VisionMode::Render;
       cfg.pacing = Pacing::RealTime;  // a camera stamps its frames on the wall clock
       cfg.cameraSource = o->camera;
-      cfg.cameraExposureS = hardwareConfig(s.document).cameraExposureS;
+      cfg.cameraExposureS = s.hardware.cameraExposureS;
     }
 
     // Time series output: a run file through RunRecorder, or a CSV.

@@ -64,11 +64,7 @@ Status recordStatsRun(const StatsArgs& a, const Setup& s, const std::vector<Fram
                           "x" + std::to_string(a.perStep)
                     : "resolution-" + std::to_string(frames.size());
   p.profile = toJson(s);
-  try {
-    p.calibration_ids = activeCalibrationIds(s.document);
-  } catch (const std::exception&) {
-    // a profile without calibration records has none
-  }
+  p.calibration_ids = activeCalibrationIds(s.calibrations);
   p.simulated = false;  // frames from files: what made them is not known here
   nlohmann::json par{{"source", "mtp stats"},
                      {"setup", a.setup.empty() ? std::string("(built-in default)") : a.setup},

@@ -9,6 +9,8 @@
 namespace mtp::cli {
 namespace {
 
+constexpr double kMinAmplitudeV = 0.1;
+
 Runner setup(CLI::App& sub) {
   auto simulate = std::make_shared<bool>(false);
   auto friction = std::make_shared<std::string>("off");
@@ -16,14 +18,19 @@ Runner setup(CLI::App& sub) {
   auto amplitude = std::make_shared<double>(5.0);
   sub.add_flag("--simulate", *simulate, "identify the simulated default axis (required: no hardware driver here)");
   sub.add_option("--friction", *friction, "simulate friction: on|off (default off)");
-  sub.add_option("--seed", *seed, "seed of the initial sub-count angle and the held-out validation signal");
-  sub.add_option("--amplitude", *amplitude, "chirp amplitude, V (default 5)");
+  sub.add_option("--seed", *seed, "seed of the initial sub-count angle and the held-out validation signal")
+      ->check(seedValidator());
+  sub.add_option("--amplitude", *amplitude, "chirp amplitude, V in [0.1, 12.24] (default 5)");
   return [=] {
     if (!*simulate) throw UsageError("only --simulate is supported (identifying hardware needs a stage driver)");
     if (*friction != "on" && *friction != "off")
       throw UsageError("--friction must be 'on' or 'off', got '" + *friction + "'");
-    if (!std::isfinite(*amplitude) || *amplitude <= 0 || *amplitude > kDriveSaturationV)
-      throw UsageError("--amplitude must be in (0, 12.24] V");
+    // Below kMinAmplitudeV the chirp moves the axis by too few encoder counts for eq. 5.8's least
+    // squares: the fitted b0 is noise (1e-300 V gave b0 = 2.3e291).
+    if (!(*amplitude >= kMinAmplitudeV && *amplitude <= kDriveSaturationV))
+      throw UsageError(
+          "--amplitude must be in [0.1, 12.24] V (the drive's range; below 0.1 V the encoder "
+          "hardly sees the motion)");
     AxisPlantParams plant;
     plant.friction.enabled = *friction == "on";
     SysidExperimentOptions opt;

@@ -21,14 +21,8 @@ CalibrationRig::CalibrationRig(Setup setup, StageDriver* stage, Camera* camera, 
       pacing_(pacing),
       periodS_(controlPeriodS > 0 ? controlPeriodS : 0.001),
       layout_(setup_.target) {
-  const auto& d = setup_.document;
-  if (d.is_object() && d.contains("safety") && d["safety"].is_object()) {
-    const auto& s = d["safety"];
-    if (s.contains("travel_x_um") && s["travel_x_um"].is_number() && s["travel_x_um"].get<double>() > 0)
-      travel_.xUm = s["travel_x_um"].get<double>();
-    if (s.contains("travel_y_um") && s["travel_y_um"].is_number() && s["travel_y_um"].get<double>() > 0)
-      travel_.yUm = s["travel_y_um"].get<double>();
-  }
+  if (setup_.safety.travelXUm) travel_.xUm = *setup_.safety.travelXUm;
+  if (setup_.safety.travelYUm) travel_.yUm = *setup_.safety.travelYUm;
   if (pacing_ == RigPacing::RealTime) {
     realStartNs_ = steadyNs();
     nowNs_ = realStartNs_;

@@ -16,11 +16,7 @@ Result<CalibrationRunFile> CalibrationRunFile::open(const std::filesystem::path&
   p.kind = "calibration";
   p.path_name = info.kind;
   p.profile = toJson(setup);
-  try {
-    p.calibration_ids = activeCalibrationIds(setup.document);
-  } catch (const std::exception&) {
-    // a profile without (readable) calibration records carries none
-  }
+  p.calibration_ids = activeCalibrationIds(setup.calibrations);
   p.parameters = {{"calibration", info.kind}, {"source", info.source}, {"settings", info.settings}};
   p.simulated = info.simulated;
   RunFileWriterOptions o;

@@ -19,11 +19,7 @@ std::string fmt(double v, int prec) {
 // One encoder count in axis units (µm per count for a leadscrew axis): 2π·L_CAM / counts per rev,
 // counts per rev from the profile's "stage.encoder_counts_per_rev" (default 1000, chapter 5).
 double encoderCountUm(const Setup& s) {
-  double cpr = 1000.0;
-  const auto& d = s.document;
-  if (d.contains("stage") && d["stage"].is_object() && d["stage"].contains("encoder_counts_per_rev") &&
-      d["stage"]["encoder_counts_per_rev"].is_number() && d["stage"]["encoder_counts_per_rev"].get<double>() > 0)
-    cpr = d["stage"]["encoder_counts_per_rev"].get<double>();
+  const double cpr = s.stage.encoderCountsPerRev.value_or(1000.0);
   return 2.0 * 3.14159265358979323846 * kLcamUmPerRad / cpr;
 }
 EstimatorConfig estimatorConfig(const Setup& s) {

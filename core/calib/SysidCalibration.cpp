@@ -33,23 +33,10 @@ std::vector<double> validationSignal(const ChirpParams& chirp, double dt) {
   return chirpSignal(v, dt);
 }
 const char* axisName(int a) { return a == 0 ? "x" : "y"; }
-double number(const nlohmann::json& j, const char* key, double fallback) {
-  return j.is_object() && j.contains(key) && j[key].is_number() ? j[key].get<double>() : fallback;
-}
 }  // namespace
 
 ArxParams profileArx(const Setup& setup, int axis) {
-  ArxParams p;
-  const auto& d = setup.document;
-  if (d.contains("stage") && d["stage"].is_object() && d["stage"].contains(axisName(axis)) &&
-      d["stage"][axisName(axis)].is_object() && d["stage"][axisName(axis)].contains("arx")) {
-    const auto& a = d["stage"][axisName(axis)]["arx"];
-    p.a1 = number(a, "a1", p.a1);
-    p.a2 = number(a, "a2", p.a2);
-    p.b0 = number(a, "b0", p.b0);
-    p.dtS = number(a, "dt_s", p.dtS);
-  }
-  return p;
+  return axis == 0 || axis == 1 ? setup.stage.arx[axis].value_or(ArxParams{}) : ArxParams{};
 }
 
 double SysidCalibration::predictedExcursionUm(const ArxParams& model, const std::vector<double>& u,
@@ -250,10 +237,8 @@ Result<CalibrationReport> SysidCalibration::makeReport() const {
   // Bode of the loop: plant (µm/V) × kp × vision delay, exact delay (analysis/Margins).
   double kp = options_.loopKp;
   if (kp <= 0) {
-    kp = 0.08;
-    const auto& d = rig_.setup().document;
-    if (d.contains("controller") && d["controller"].is_object() && d["controller"].contains(axisName(options_.axis)))
-      kp = number(d["controller"][axisName(options_.axis)], "kp", kp);
+    const int a = options_.axis == 1 ? 1 : 0;
+    kp = rig_.setup().controller.axis[a].kp.value_or(0.08);
   }
   const double delay = options_.loopDelayS >= 0 ? options_.loopDelayS : 0.0167;
   TransferFunction loop = plantTransferFunction(motorFromArx(a));

@@ -54,8 +54,7 @@ double JsonFields::positive(const std::string& key, double fallback) const {
   return has(key) ? positive(key) : fallback;
 }
 
-double JsonFields::inRange(const std::string& key, double lo, double hi, double fallback) const {
-  if (!has(key)) return fallback;
+double JsonFields::inRange(const std::string& key, double lo, double hi) const {
   const double v = number(key);
   if (v < lo || v > hi) {
     std::ostringstream os;
@@ -65,13 +64,45 @@ double JsonFields::inRange(const std::string& key, double lo, double hi, double 
   return v;
 }
 
+double JsonFields::inRange(const std::string& key, double lo, double hi, double fallback) const {
+  return has(key) ? inRange(key, lo, hi) : fallback;
+}
+
+double JsonFields::positiveUpTo(const std::string& key, double hi) const {
+  const double v = number(key);
+  if (!(v > 0 && v <= hi)) {
+    std::ostringstream os;
+    os << "must lie in (0, " << hi << "], found " << v;
+    throw ConfigError(keyPath(key), os.str());
+  }
+  return v;
+}
+
+double JsonFields::positiveUpTo(const std::string& key, double hi, double fallback) const {
+  return has(key) ? positiveUpTo(key, hi) : fallback;
+}
+
 int JsonFields::integer(const std::string& key) const {
   const auto& j = required(key);
   if (!j.is_number_integer() && !(j.is_number_float() && std::floor(j.get<double>()) == j.get<double>()))
-    throw ConfigError(keyPath(key), "expected an integer, found " + typeName(j));
+    throw ConfigError(keyPath(key),
+                      "expected an integer, found " + typeName(j) + (j.is_number() ? " " + j.dump() : ""));
+  // Unsigned values above 2^63 must not wrap: compare them as doubles.
   const double v = j.get<double>();
-  if (v < -2147483648.0 || v > 2147483647.0) throw ConfigError(keyPath(key), "integer out of range");
+  if (v < -2147483648.0 || v > 2147483647.0) throw ConfigError(keyPath(key), "integer " + j.dump() + " out of range");
   return static_cast<int>(v);
+}
+
+int JsonFields::integerIn(const std::string& key, int lo, int hi) const {
+  const auto& j = required(key);
+  if (j.is_number() && !(j.get<double>() >= lo && j.get<double>() <= hi))
+    throw ConfigError(keyPath(key), "must be a whole number in [" + std::to_string(lo) + ", " + std::to_string(hi) +
+                                        "], found " + j.dump());
+  return integer(key);
+}
+
+int JsonFields::integerIn(const std::string& key, int lo, int hi, int fallback) const {
+  return has(key) ? integerIn(key, lo, hi) : fallback;
 }
 
 int JsonFields::positiveInt(const std::string& key) const {

@@ -62,6 +62,13 @@ const nlohmann::json& section(const nlohmann::json& doc) {
   return c;
 }
 
+std::string joinedIds(const std::vector<std::string>& ids) {
+  if (ids.empty()) return "uncalibrated";
+  std::string s;
+  for (const auto& id : ids) s += (s.empty() ? "" : " · ") + id;
+  return s;
+}
+
 void ensureSection(nlohmann::json& doc) {
   if (!doc.contains("calibrations") || !doc["calibrations"].is_object()) doc["calibrations"] = nlohmann::json::object();
   auto& c = doc["calibrations"];
@@ -165,10 +172,31 @@ std::string calibrationStatusText(const nlohmann::json& doc) {
   } catch (const ConfigError& e) {
     return std::string("calibrations unreadable: ") + e.what();
   }
-  if (ids.empty()) return "uncalibrated";
-  std::string s;
-  for (const auto& id : ids) s += (s.empty() ? "" : " · ") + id;
-  return s;
+  return joinedIds(ids);
+}
+
+ProfileCalibrations profileCalibrations(const nlohmann::json& doc) {
+  ProfileCalibrations c;
+  c.history = calibrationHistory(doc);
+  c.active = activeCalibrations(doc);
+  for (const auto& [kind, id] : c.active) {
+    const auto it = std::find_if(c.history.begin(), c.history.end(), [&](const auto& r) { return r.id == id; });
+    if (it == c.history.end())
+      throw ConfigError("calibrations.active." + kind, "names '" + id + "', which is not in calibrations.history");
+    if (it->kind != kind)
+      throw ConfigError("calibrations.active." + kind, "names '" + id + "', a record of kind '" + it->kind + "'");
+  }
+  return c;
+}
+
+std::vector<std::string> activeCalibrationIds(const ProfileCalibrations& calibrations) {
+  std::vector<std::string> ids;
+  for (const auto& [kind, id] : calibrations.active) ids.push_back(id);
+  return ids;
+}
+
+std::string calibrationStatusText(const ProfileCalibrations& calibrations) {
+  return joinedIds(activeCalibrationIds(calibrations));
 }
 
 std::string utcNowIso() {

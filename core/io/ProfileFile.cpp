@@ -5,38 +5,27 @@
 #include <system_error>
 
 #include "mtp/io/ConfigError.h"
-#include "mtp/io/ProfileCalibration.h"
-#include "mtp/io/ProfileHardware.h"
+#include "mtp/io/ProfileCodec.h"
 
 namespace mtp {
 
 LoadedProfile parseProfile(nlohmann::json doc) {
   LoadedProfile p;
-  p.migration = migrateProfile(doc);
-  (void)calibrationHistory(doc);  // validates; throws ConfigError naming the key
-  (void)activeCalibrations(doc);
-  (void)hardwareConfig(doc);  // "hardware" section syntax
-  p.setup = parseSetup(doc);
+  p.setup = ProfileCodec::decodeOrThrow(std::move(doc), &p.migration);
   return p;
 }
 
 LoadedProfile loadProfile(const std::filesystem::path& file) {
-  std::ifstream in(file);
-  if (!in) throw ConfigError("", "cannot open profile '" + file.string() + "'");
-  nlohmann::json doc;
-  try {
-    doc = nlohmann::json::parse(in);
-  } catch (const nlohmann::json::parse_error& e) {
-    throw ConfigError("", "'" + file.string() + "' is not valid JSON: " + e.what());
-  }
-  return parseProfile(std::move(doc));
+  LoadedProfile p;
+  p.setup = ProfileCodec::load(file, &p.migration);
+  return p;
 }
 
-LoadedProfile defaultProfile() { return parseProfile(defaultSetup().document); }
+LoadedProfile defaultProfile() { return parseProfile(ProfileCodec::encode(defaultSetup())); }
 
 void saveProfile(const std::filesystem::path& file, const nlohmann::json& doc) {
   LoadedProfile p = parseProfile(doc);  // refuse to write something we could not read back
-  const std::string text = p.setup.document.dump(2) + "\n";
+  const std::string text = ProfileCodec::encode(p.setup).dump(2) + "\n";
   std::random_device rd;
   const std::filesystem::path dir = file.has_parent_path() ? file.parent_path() : std::filesystem::path(".");
   std::string tmpName = file.filename().string();

@@ -199,7 +199,7 @@ TEST(WorkbenchCamera, ProfileHardwareSectionIsReadAndABadValueIsRefused) {
   const QString dir = QString::fromStdString(std::filesystem::temp_directory_path().string());
   const QString good = dir + QStringLiteral("/mtp-hw-profile-%1-good.json").arg(QCoreApplication::applicationPid());
   const QString bad = dir + QStringLiteral("/mtp-hw-profile-%1-bad.json").arg(QCoreApplication::applicationPid());
-  nlohmann::json doc = w.setup().document;
+  nlohmann::json doc = mtp::toJson(w.setup());
   doc["hardware"] = {{"camera", 3}};
   {
     QFile f(good);

@@ -36,7 +36,7 @@ void write(const QString& file, const nlohmann::json& doc) {
 /// The default profile with a sysid and a friction calibration accepted (as the wizards do), a
 /// controller gain and two safety limits of the operator's.
 nlohmann::json calibratedProfile() {
-  nlohmann::json doc = mtp::defaultProfile().setup.document;
+  nlohmann::json doc = mtp::toJson(mtp::defaultProfile().setup);
   mtp::migrateProfile(doc);
   const mtp::ArxParams a = mtp::arxFromMotor(mtp::MotorParams{88.0, 1.5 * 970.6}, 0.001);
   const nlohmann::json arx = {{"a1", a.a1}, {"a2", a.a2}, {"b0", a.b0}, {"dt_s", a.dtS}};
@@ -91,7 +91,7 @@ TEST(WorkbenchProfile, ACalibratedProfilesModelReachesTheGuiRun) {
 
   // Back to a profile without calibrations: the nominal model again (nothing sticks).
   const QString plain = tempProfile("plain");
-  write(plain, mtp::defaultProfile().setup.document);
+  write(plain, mtp::toJson(mtp::defaultProfile().setup));
   ASSERT_TRUE(w.loadProfile(plain, &error)) << error.toStdString();
   EXPECT_EQ(w.controller()->profileConfig().model, mtp::PredictorModel{});
   EXPECT_DOUBLE_EQ(w.parametersPanel()->params().x.kp, mtp::AxisGains{}.kp);

@@ -20,6 +20,7 @@
 #include "mtp/calib/CalibrationRunFile.h"
 #include "mtp/calib/CalibrationRunner.h"
 #include "mtp/io/ConfigError.h"
+#include "mtp/io/ProfileCodec.h"
 #include "mtp/io/ProfileFile.h"
 #include "mtp/widgets/CalibrationWorker.h"
 
@@ -220,8 +221,7 @@ CalibrationWizard::CalibrationWizard(std::string kind, CalibrationRig& rig, nloh
 CalibrationWizard* CalibrationWizard::simulated(std::string kind, const Setup& setup, const SimulationTruth& truth,
                                                 QString profilePath, CalibrationSettings settings, QWidget* parent) {
   auto sim = std::make_unique<SimulatedRig>(setup, truth);
-  auto* w =
-      new CalibrationWizard(std::move(kind), sim->rig(), setup.document, std::move(profilePath), settings, parent);
+  auto* w = new CalibrationWizard(std::move(kind), sim->rig(), toJson(setup), std::move(profilePath), settings, parent);
   w->ownedSim_ = std::move(sim);
   w->setWindowTitle(w->windowTitle() + tr(" (simulation)"));
   return w;
@@ -342,7 +342,8 @@ void CalibrationWizard::startMeasurement() {
   rec.info = CalibrationRunInfo{kind_,        rig_.pacing() == RigPacing::Simulated, "wizard", MTP_VERSION,
                                 MTP_GIT_HASH, calibrationSettingsJson(settings_)};
   rec.setup = rig_.setup();
-  if (profile_.is_object()) rec.setup.document = profile_;  // the profile as the wizard holds it (with its records)
+  if (auto held = ProfileCodec::decode(profile_); held)
+    rec.setup = std::move(*held);  // as the wizard holds it (with its records)
   worker_->startRun(procedure_.get(), std::move(rec));
   static_cast<CalibrationWizardPage*>(page(MeasurePage))->refresh();
 }

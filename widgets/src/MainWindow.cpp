@@ -311,7 +311,7 @@ const Setup& MainWindow::setup() const { return controller_->setup(); }
 bool MainWindow::loadProfile(const QString& file, QString* error) {
   try {
     LoadedProfile loaded = mtp::loadProfile(std::filesystem::path(file.toStdString()));
-    const HardwareConfig hw = hardwareConfig(loaded.setup.document);  // validated by loadProfile
+    const HardwareConfig hw = loaded.setup.hardware;
     controller_->setSetup(loaded.setup);
     profileName_ = QFileInfo(file).fileName();
     profilePath_ = file;
@@ -319,7 +319,8 @@ bool MainWindow::loadProfile(const QString& file, QString* error) {
     applySetup();
     return true;
   } catch (const ConfigError& e) {
-    if (error) *error = tr("profile %1 refused: %2").arg(file, QString::fromUtf8(e.what()));
+    const std::string why = e.key().empty() ? e.detail() : e.key() + ": " + e.detail();
+    if (error) *error = tr("profile %1 refused: %2").arg(file, QString::fromStdString(why));
     return false;
   }
 }
@@ -333,7 +334,7 @@ void MainWindow::applySetup() {
   parameters_->setParams(controller_->controller());
   QString cal;
   try {
-    cal = QString::fromStdString(calibrationStatusText(setup().document));
+    cal = QString::fromStdString(calibrationStatusText(setup().calibrations));
   } catch (const ConfigError& e) {
     cal = tr("calibrations unreadable: %1").arg(QString::fromUtf8(e.what()));
   }

@@ -11,7 +11,7 @@ using nlohmann::json;
 
 namespace {
 json profile() {
-  json doc = defaultSetup().document;
+  json doc = toJson(defaultSetup());
   migrateProfile(doc);
   return doc;
 }

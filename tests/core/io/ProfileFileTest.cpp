@@ -36,13 +36,13 @@ TEST(ProfileFile, ShippedDefaultProfileLoadsAsSchemaOneAndMigrates) {
   EXPECT_EQ(p.migration.toVersion, kProfileSchemaVersion);
   EXPECT_TRUE(p.migration.migrated());
   EXPECT_FALSE(p.migration.notes.empty());
-  EXPECT_EQ(p.setup.document["schema_version"], kProfileSchemaVersion);
-  EXPECT_TRUE(p.setup.document["calibrations"]["history"].is_array());
+  EXPECT_EQ(toJson(p.setup)["schema_version"], kProfileSchemaVersion);
+  EXPECT_TRUE(toJson(p.setup)["calibrations"]["history"].is_array());
   EXPECT_DOUBLE_EQ(p.setup.camera.invMagnification, 7.6641);
 }
 
 TEST(ProfileFile, RefusesNewerOrMalformedSchemaWithAClearReason) {
-  json doc = defaultSetup().document;
+  json doc = toJson(defaultSetup());
   doc["schema_version"] = kProfileSchemaVersion + 1;
   const std::string newer = schemaError(doc);
   EXPECT_NE(newer.find("schema_version"), std::string::npos) << newer;
@@ -59,7 +59,7 @@ TEST(ProfileFile, RefusesNewerOrMalformedSchemaWithAClearReason) {
 TEST(ProfileFile, SaveIsAtomicAndKeepsUnknownSectionsAndCalibrations) {
   const fs::path dir = tempDir("save");
   const fs::path file = dir / "p.json";
-  json doc = defaultProfile().setup.document;
+  json doc = toJson(defaultProfile().setup);
   doc["stage"] = {{"vendor_key", {1, 2, 3}}};
   CalibrationRecord r;
   r.kind = "magnification";
@@ -69,8 +69,8 @@ TEST(ProfileFile, SaveIsAtomicAndKeepsUnknownSectionsAndCalibrations) {
   const LoadedProfile back = loadProfile(file);
   EXPECT_FALSE(back.migration.migrated());
   EXPECT_DOUBLE_EQ(back.setup.camera.invMagnification, 7.9);
-  EXPECT_EQ(back.setup.document["stage"]["vendor_key"], json({1, 2, 3}));
-  EXPECT_EQ(activeCalibrationIds(back.setup.document).size(), 1u);
+  EXPECT_EQ(toJson(back.setup)["stage"]["vendor_key"], json({1, 2, 3}));
+  EXPECT_EQ(activeCalibrationIds(back.setup.calibrations).size(), 1u);
 
   // An invalid document is refused and the file on disk stays as it was.
   json bad = doc;

@@ -38,7 +38,7 @@ TEST(ProfileHardware, BadValuesNameTheKey) {
     }
   }
   // Profile loading refuses it too.
-  json doc = defaultProfile().setup.document;
+  json doc = toJson(defaultProfile().setup);
   doc["hardware"] = {{"camera", true}};
   EXPECT_THROW((void)parseProfile(doc), ConfigError);
   doc["hardware"] = {{"camera", "/dev/video0"}};

@@ -24,7 +24,7 @@ nlohmann::json calibratedArx() {
 
 /// The default profile with calibration records applied the way Accept / `--save` applies them.
 Setup calibratedSetup(const nlohmann::json& values, const std::string& kind) {
-  nlohmann::json doc = defaultSetup().document;
+  nlohmann::json doc = toJson(defaultSetup());
   migrateProfile(doc);
   CalibrationRecord r;
   r.kind = kind;
@@ -122,7 +122,7 @@ TEST(RunConfigProfile, FrictionCalibrationSetsTheThresholdOfTheThresholdModel) {
   // With the friction-threshold model selected the calibrated V_th is the one the loop uses: below
   // 2.5 V the model is held (the table does not move), so at ≈ 1.3 V x̂ differs from the linear
   // model, and from the same model with the nominal 1.25 V threshold.
-  nlohmann::json doc = s.document;
+  nlohmann::json doc = toJson(s);
   doc["controller"]["predictor_model"] = "friction_threshold";
   const RunConfig c = applyProfile(parseSetup(doc), lineRun());
   EXPECT_EQ(c.model.variant, PredictorVariant::FrictionThreshold);
@@ -144,7 +144,7 @@ TEST(RunConfigProfile, FrictionCalibrationSetsTheThresholdOfTheThresholdModel) {
 }
 
 TEST(RunConfigProfile, BadCalibratedValuesAreNamed) {
-  const nlohmann::json base = defaultSetup().document;
+  const nlohmann::json base = toJson(defaultSetup());
   auto with = [&](const std::string& pointer, const nlohmann::json& v) {
     nlohmann::json d = base;
     d[nlohmann::json::json_pointer(pointer)] = v;
@@ -165,7 +165,7 @@ TEST(RunConfigProfile, BadCalibratedValuesAreNamed) {
 }
 
 TEST(RunConfigProfile, VisionEncoderLimitIsReadAndABadOneNamed) {
-  nlohmann::json doc = defaultSetup().document;
+  nlohmann::json doc = toJson(defaultSetup());
   EXPECT_DOUBLE_EQ(applyProfile(parseSetup(doc)).safety.visionEncoderUm, SafetyLimits{}.visionEncoderUm);
   doc["safety"] = {{"vision_encoder_um", 120.0}, {"following_error_um", 800.0}};
   const RunConfig c = applyProfile(parseSetup(doc));

@@ -25,8 +25,16 @@ class JsonFields {
   double positive(const std::string& key) const;
   double positive(const std::string& key, double fallback) const;
   /// Number in [lo, hi].
+  double inRange(const std::string& key, double lo, double hi) const;
   double inRange(const std::string& key, double lo, double hi, double fallback) const;
+  /// Number in (0, hi].
+  double positiveUpTo(const std::string& key, double hi) const;
+  double positiveUpTo(const std::string& key, double hi, double fallback) const;
+  /// Whole number (an integer, or a float with no fraction) in the int range.
   int integer(const std::string& key) const;
+  /// Whole number in [lo, hi].
+  int integerIn(const std::string& key, int lo, int hi) const;
+  int integerIn(const std::string& key, int lo, int hi, int fallback) const;
   int positiveInt(const std::string& key) const;
   int positiveInt(const std::string& key, int fallback) const;
   bool boolean(const std::string& key, bool fallback) const;

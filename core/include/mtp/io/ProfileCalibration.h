@@ -35,6 +35,21 @@ struct CalibrationRecord {
   bool operator==(const CalibrationRecord&) const = default;
 };
 
+/// The "calibrations" section as read: every record (oldest first) and kind → id of the active one.
+struct ProfileCalibrations {
+  std::vector<CalibrationRecord> history;
+  std::map<std::string, std::string> active;
+  bool operator==(const ProfileCalibrations&) const = default;
+};
+
+/// Reads the section of `doc` (empty when absent) and checks that every active id names a record of
+/// its kind in the history. Throws ConfigError naming the key.
+ProfileCalibrations profileCalibrations(const nlohmann::json& doc);
+/// Ids of the active calibrations, ordered by kind.
+std::vector<std::string> activeCalibrationIds(const ProfileCalibrations& calibrations);
+/// One line for a status bar: "magnification-… · friction-…" or "uncalibrated".
+std::string calibrationStatusText(const ProfileCalibrations& calibrations);
+
 /// The record as its JSON object in "calibrations.history".
 nlohmann::json toJson(const CalibrationRecord& record);
 /// Parses one history entry; throws ConfigError naming `path` + the key.

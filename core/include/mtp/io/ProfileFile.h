@@ -11,8 +11,7 @@
 
 namespace mtp {
 
-/// A profile as loaded: the parsed setup (its `document` is the migrated JSON) and what the
-/// migration did.
+/// A profile as loaded: the decoded profile (ProfileCodec) and what the migration did.
 struct LoadedProfile {
   Setup setup;
   ProfileMigration migration;
@@ -20,8 +19,8 @@ struct LoadedProfile {
 
 /// Migrates and validates a profile document (setup sections and calibrations); throws ConfigError.
 LoadedProfile parseProfile(nlohmann::json doc);
-/// Reads `file`; throws ConfigError (key "" for unreadable/malformed files, "schema_version" for
-/// a profile this build refuses, else the offending key).
+/// Reads `file` (ProfileCodec::load); throws ConfigError naming the file and the key ("" for
+/// unreadable files, "schema_version" for a profile this build refuses, else the offending key).
 LoadedProfile loadProfile(const std::filesystem::path& file);
 /// The default profile (defaultSetup()) at the current schema, without calibrations.
 LoadedProfile defaultProfile();

@@ -1,34 +1,53 @@
 #pragma once
-// The optical setup (DESIGN.md "Contracts": camera, lcd, optics, target) as read from a setup or
-// profile JSON. Unknown keys are kept in `document` and written back unchanged. Besides the
-// DESIGN.md contract keys, "target.offset_code" sets the embedded offset code's layout
-// (OffsetCodeLayout: enabled, x/y_start_dx/dy, x/y_word_bits, step_um, intensity; Table 6.1).
+// A profile as typed values: the optical setup (DESIGN.md "Contracts": camera, lcd, optics,
+// target), the stage, controller and safety sections (ProfileSections.h), the hardware section
+// (ProfileHardware.h) and the calibration records (ProfileCalibration.h). io/ProfileCodec is the
+// only translation between this and JSON: every reader uses these fields, none reads JSON keys.
+// Unknown keys are kept in the codec's copy of the document as read and written back by toJson(). Besides the DESIGN.md
+// contract keys, "target.offset_code" sets the embedded offset code's layout (OffsetCodeLayout: enabled,
+// x/y_start_dx/dy, x/y_word_bits, step_um, intensity; Table 6.1).
 
 #include <filesystem>
 #include <nlohmann/json.hpp>
 
+#include "mtp/io/ProfileCalibration.h"
+#include "mtp/io/ProfileHardware.h"
+#include "mtp/io/ProfileSections.h"
 #include "mtp/optics/CameraModel.h"
 #include "mtp/target/LcdGeometry.h"
 #include "mtp/target/TargetLayout.h"
 
 namespace mtp {
 
-/// Camera, LCD, optics and target layout of one optical set-up.
+/// One profile: camera, LCD, optics and target layout of the optical set-up, and the stage,
+/// controller, safety, hardware and calibration sections.
 struct Setup {
-  CameraModel camera;
+  CameraModel camera;  ///< camera.* and optics.inv_magnification
   LcdGeometry lcd;
   TargetLayout target;
-  /// The whole document as read (other sections, unknown keys); toJson() merges into it.
+  StageSection stage;
+  ControllerSection controller;
+  SafetySection safety;
+  HardwareConfig hardware;
+  ProfileCalibrations calibrations;
+
+  /// The document as decoded (migrated), kept by ProfileCodec for writing unknown keys back.
+  /// Transitional: the one reader outside io/ left is core/runtime/LoopCore.cpp
+  /// (profileGeometricErrors, which moves to `stage.geometricErrors`); then this becomes private
+  /// to the codec. Do not read keys from it: use the typed fields.
   nlohmann::json document = nlohmann::json::object();
 };
 
-/// Parses and validates a setup/profile document; throws ConfigError naming the key.
+/// Migrates, parses and validates a setup/profile document (ProfileCodec::decode); throws
+/// ConfigError naming the key.
 Setup parseSetup(const nlohmann::json& doc);
-/// Reads a setup/profile file; throws ConfigError (key "" for unreadable or malformed files).
+/// Reads a setup/profile file (ProfileCodec::load); throws ConfigError naming the file and the key
+/// (key "" for unreadable or malformed files).
 Setup loadSetup(const std::filesystem::path& file);
-/// The document with the known sections written from `setup` (unknown keys preserved).
+/// The profile as JSON (ProfileCodec::encode: known keys from `setup`, unknown keys preserved).
 nlohmann::json toJson(const Setup& setup);
-/// The default setup: 640×480 camera with 5.6 µm pixels, 294 µm LCD, M⁻¹ = 7.6641, cross-hairs.
+/// The default setup: 640×480 camera with 5.6 µm pixels, 294 µm LCD, M⁻¹ = 7.6641, cross-hairs,
+/// no run sections, no calibrations.
 Setup defaultSetup();
 
 }  // namespace mtp
