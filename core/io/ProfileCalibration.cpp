@@ -179,7 +179,8 @@ ProfileCalibrations profileCalibrations(const nlohmann::json& doc) {
   ProfileCalibrations c;
   c.history = calibrationHistory(doc);
   c.active = activeCalibrations(doc);
-  for (const auto& [kind, id] : c.active) {
+  for (const auto& [kind, activeId] : c.active) {
+    const std::string& id = activeId;  // clang 14 cannot capture a structured binding
     const auto it = std::find_if(c.history.begin(), c.history.end(), [&](const auto& r) { return r.id == id; });
     if (it == c.history.end())
       throw ConfigError("calibrations.active." + kind, "names '" + id + "', which is not in calibrations.history");

@@ -1,5 +1,5 @@
 // One validation of the profile (io/ProfileCodec) behind every command: a bad profile is refused
-// by check-setup, simulate and calibrate alike, exit 2, naming the file and the same dotted key;
+// by check-setup, simulate, calibrate and stats alike, exit 2, naming the file and the same dotted key;
 // numeric options with no plausible meaning (--seed -1, sysid --amplitude 1e-300) are refused.
 #include <gtest/gtest.h>
 
@@ -64,7 +64,8 @@ TEST(ProfileValidation, EveryCommandRefusesABadProfileWithTheSameKey) {
     const std::string file = writeProfile(b, i++).string();
     const std::string label = b.key + " (" + (b.text.empty() ? b.value.dump() : "1e999") + ")";
     for (const std::string& cmd : {"check-setup '" + file + "'", "simulate --path line --profile '" + file + "'",
-                                   "calibrate magnification --simulate --frames 5 --profile '" + file + "'"}) {
+                                   "calibrate magnification --simulate --frames 5 --profile '" + file + "'",
+                                   "stats --setup '" + file + "' /nonexistent/frame.png"}) {
       const Output o = cli_test::runMtpSplit(cmd);
       EXPECT_EQ(o.status, 2) << cmd << ": " << label << "\n" << o.out << o.err;
       EXPECT_NE(o.err.find(b.key + ":"), std::string::npos) << cmd << ": " << label << "\n" << o.err;
