@@ -1,4 +1,5 @@
-// `mtp check-setup SETUP.json`: validates a setup/profile and prints the parsed values.
+// `mtp check-setup SETUP.json`: validates a setup/profile with the same decoding as simulate,
+// calibrate, stats and the workbench (io/ProfileCodec) and prints it as it would be written back.
 #include "CliSupport.h"
 #include "CommandRegistry.h"
 
