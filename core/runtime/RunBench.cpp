@@ -1,7 +1,5 @@
 #include "mtp/runtime/RunBench.h"
 
-#include "mtp/io/JsonFields.h"
-
 namespace mtp {
 namespace {
 
@@ -20,35 +18,12 @@ StageGeometricErrors demoGeometricErrors() {
   return e;
 }
 
-StageGeometricErrors profileGeometricErrors(const Setup& setup) {
-  StageGeometricErrors e = demoGeometricErrors();
-  const JsonFields root(setup.document, "");
-  const JsonFields stage = root.object("stage", true);
-  if (!stage.has("geometric_errors")) return e;
-  const JsonFields g = stage.object("geometric_errors");
-  e.pitchAmplitudeXUm = g.number("pitch_amplitude_x_um", e.pitchAmplitudeXUm);
-  e.pitchAmplitudeYUm = g.number("pitch_amplitude_y_um", e.pitchAmplitudeYUm);
-  e.pitchPeriodUm = g.positive("pitch_period_um", e.pitchPeriodUm);
-  e.cumulativeXPpm = g.number("cumulative_x_ppm", e.cumulativeXPpm);
-  e.cumulativeYPpm = g.number("cumulative_y_ppm", e.cumulativeYPpm);
-  e.squarenessRad = g.number("squareness_rad", e.squarenessRad);
-  e.thermalDriftXUm = g.number("thermal_drift_x_um", e.thermalDriftXUm);
-  e.thermalDriftYUm = g.number("thermal_drift_y_um", e.thermalDriftYUm);
-  e.thermalTimeConstantS = g.positive("thermal_time_constant_s", e.thermalTimeConstantS);
-  return e;
-}
-
 }  // namespace
 
 Result<SimulationTruth> runSimulationTruth(const Setup& setup, const RunConfig& config) {
   SimulationTruth t = SimulationTruth::forRuns(config.seed, 1.0 / config.controlHz);
-  if (config.geometricErrors) {
-    try {
-      t.geometricErrors = profileGeometricErrors(setup);
-    } catch (const std::exception& e) {
-      return Error{"bad_config", e.what()};
-    }
-  }
+  // The profile's section was validated when it was decoded (io/ProfileCodec).
+  if (config.geometricErrors) t.geometricErrors = setup.stage.geometricErrors.value_or(demoGeometricErrors());
   return t;
 }
 

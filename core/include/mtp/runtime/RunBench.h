@@ -15,7 +15,7 @@
 
 namespace mtp {
 
-/// The truth of a run's simulated bench; "bad_config" naming the key for a bad profile section.
+/// The truth of a run's simulated bench (the profile's sections are validated by its codec).
 Result<SimulationTruth> runSimulationTruth(const Setup& setup, const RunConfig& config);
 /// The run's simulated bench: that truth, and an LCD drawing the run's target (with the offset
 /// code for the digital-code protocol). `realTime`: its clock sleeps on the monotonic clock.
