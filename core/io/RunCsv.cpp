@@ -6,8 +6,25 @@
 namespace mtp {
 namespace {
 
-/// Quotes a text cell when it holds a separator, quote or line break (RFC 4180).
-std::string csvText(const std::string& s) {
+/// A plain decimal number ("-1.5", "+2e-3"), which a spreadsheet reads as a number, not a formula.
+bool plainNumber(const std::string& s) {
+  std::size_t used = 0;
+  try {
+    (void)std::stod(s, &used);
+  } catch (const std::exception&) {
+    return false;
+  }
+  return used == s.size() && s.find_first_not_of("+-.0123456789eE") == std::string::npos;
+}
+
+}  // namespace
+
+std::string csvTextCell(const std::string& text) {
+  std::string s = text;
+  // Spreadsheet formula injection: a cell starting with = + - @ (or a tab / CR, which some
+  // spreadsheets skip before looking) is run as a formula. A leading apostrophe keeps it text.
+  if (!s.empty() && std::string("=+-@\t\r").find(s.front()) != std::string::npos && !plainNumber(s)) s = "'" + s;
+  // Quotes a cell holding a separator, quote or line break (RFC 4180).
   if (s.find_first_of(",\"\r\n") == std::string::npos) return s;
   std::string q = "\"";
   for (char c : s) {
@@ -16,8 +33,6 @@ std::string csvText(const std::string& s) {
   }
   return q + '"';
 }
-
-}  // namespace
 
 bool parseRunCsvTable(const std::string& name, RunCsvTable& out) {
   if (name == "auto")
@@ -78,7 +93,7 @@ Result<long long> writeRunCsv(const RunFileReader& run, RunCsvTable table, std::
         num(f.ready_t_s);
         out << ',' << (f.ok ? 1 : 0);
         for (double v : {f.x_px, f.y_px, f.theta_rad, f.x_um, f.y_um, f.quality, f.residual_px}) num(v);
-        out << ',' << f.iterations << ',' << csvText(f.error) << '\n';
+        out << ',' << f.iterations << ',' << csvTextCell(f.error) << '\n';
         ++rows;
       }
       break;
@@ -102,12 +117,14 @@ Result<long long> writeRunCsv(const RunFileReader& run, RunCsvTable table, std::
       if (!events.ok()) return events.error();
       out << "t [s],kind [name],text [text]\n";
       for (const EventRecord& e : *events) {
-        out << formatExact(e.t_s) << ',' << csvText(e.kind) << ',' << csvText(e.text) << '\n';
+        out << formatExact(e.t_s) << ',' << csvTextCell(e.kind) << ',' << csvTextCell(e.text) << '\n';
         ++rows;
       }
       break;
     }
   }
+  out.flush();
+  if (!out) return Error{"output_write", "the CSV stream failed after " + std::to_string(rows) + " rows"};
   return rows;
 }
 

@@ -1,13 +1,16 @@
 // PDF/HTML reports of the fixture runs: page count and text checked with poppler (pdfinfo,
 // pdftotext), numbers in the C locale even under a German application locale.
 #include <gtest/gtest.h>
+#include <sys/resource.h>
 #include <unistd.h>
 
 #include <QFile>
 #include <QLocale>
 #include <array>
+#include <csignal>
 #include <cstdio>
 #include <filesystem>
+#include <fstream>
 #include <string>
 
 #include "mtp/widgets/ReportBuilder.h"
@@ -152,4 +155,40 @@ TEST(ReportRenderer, UnwritablePathIsAnError) {
   ASSERT_FALSE(st.ok());
   EXPECT_EQ(st.error().code, "report_write");
   EXPECT_NE(st.error().message.find("/nonexistent-dir/x.html"), std::string::npos);
+}
+
+TEST(ReportRenderer, AFailedWriteLeavesNoTruncatedReport) {
+  // Under a 16 KiB file-size limit (write() fails as on a full disk): both formats fail with the
+  // reason, and the file that was there before is still there, untouched.
+  auto run = RunFileReader::open(fs::path(MTP_SOURCE_DIR) / "tests/fixtures/runs/trajectory.mtprun");
+  ASSERT_TRUE(run.ok());
+  auto rep = buildRunReport(*run);
+  ASSERT_TRUE(rep.ok());
+  const fs::path dir = fs::temp_directory_path() / ("mtp-report-limit-" + std::to_string(getpid()));
+  fs::create_directories(dir);
+  std::signal(SIGXFSZ, SIG_IGN);
+  rlimit old{};
+  ASSERT_EQ(getrlimit(RLIMIT_FSIZE, &old), 0);
+  for (const char* ext : {"pdf", "html"}) {
+    const fs::path out = dir / (std::string("limited.") + ext);
+    { std::ofstream(out) << "previous"; }
+    rlimit lim = old;
+    lim.rlim_cur = 16 * 1024;
+    ASSERT_EQ(setrlimit(RLIMIT_FSIZE, &lim), 0);
+    const QString path = QString::fromStdString(out.string());
+    const Status st =
+        std::string(ext) == "pdf" ? ReportRenderer::writePdf(*rep, path) : ReportRenderer::writeHtml(*rep, path);
+    ASSERT_EQ(setrlimit(RLIMIT_FSIZE, &old), 0);
+    ASSERT_FALSE(st.ok()) << ext;
+    EXPECT_EQ(st.error().code, "report_write");
+    EXPECT_NE(st.error().message.find(out.string()), std::string::npos) << st.error().message;
+    std::ifstream in(out);
+    std::string content;
+    std::getline(in, content);
+    EXPECT_EQ(content, "previous") << ext << ": not replaced by a truncated report";
+  }
+  std::signal(SIGXFSZ, SIG_DFL);
+  for (const auto& e : fs::directory_iterator(dir))
+    EXPECT_EQ(e.path().filename().string().rfind("limited.", 0), 0u) << e.path();
+  fs::remove_all(dir);
 }

@@ -7,12 +7,11 @@
 #include <QFile>
 #include <QFontMetricsF>
 #include <QPdfWriter>
-#include <QSaveFile>
 #include <QTextStream>
 #include <algorithm>
 #include <cmath>
-#include <fstream>
 
+#include "mtp/io/AtomicOutputFile.h"
 #include "mtp/io/RunCsv.h"
 #include "mtp/widgets/ReportBuilder.h"
 
@@ -297,8 +296,30 @@ QImage ReportRenderer::renderPlot(const ReportPlot& plot, QSize size) {
   return cp.toPixmap(size.width(), size.height(), 1.0).toImage();
 }
 
+namespace {
+
+/// Writes `bytes` to `path` in one piece (AtomicOutputFile: temporary next to it, renamed when
+/// complete; replaces an existing file — the caller decides whether it may). QSaveFile is not used:
+/// it takes a short write (file-size limit, full disk) for a complete one.
+Status saveWhole(const char* what, const QString& path, const QByteArray& bytes) {
+  const std::string name = path.toStdString();
+  auto out = AtomicOutputFile::create(name, true);
+  if (!out.ok()) return Status::fail("report_write", std::string("cannot write ") + what + ": " + out.error().message);
+  out->stream().write(bytes.constData(), bytes.size());
+  if (Status st = out->commit(); !st.ok())
+    return Status::fail("report_write", std::string("cannot write ") + what + ": " + st.error().message);
+  return Ok{};
+}
+
+}  // namespace
+
+// Both writers draw into memory and write the file in one piece at the end: a failed write leaves
+// the previous file (or none), never a truncated report.
 Status ReportRenderer::writePdf(const RunReport& report, const QString& path) {
-  QPdfWriter writer(path);
+  QByteArray pdf;
+  QBuffer device(&pdf);
+  device.open(QIODevice::WriteOnly);
+  QPdfWriter writer(&device);
   writer.setPageSize(QPageSize(QPageSize::A4));
   writer.setPageMargins(QMarginsF(0, 0, 0, 0));
   writer.setResolution(72);
@@ -319,11 +340,8 @@ Status ReportRenderer::writePdf(const RunReport& report, const QString& path) {
   }
   layout.finish();
   if (!painter.end()) return Status::fail("report_write", "cannot finish PDF report '" + path.toStdString() + "'");
-  QFile check(path);
-  if (!check.exists() || check.size() == 0) {
-    return Status::fail("report_write", "cannot write PDF report '" + path.toStdString() + "'");
-  }
-  return Ok{};
+  device.close();
+  return saveWhole("PDF report", path, pdf);
 }
 
 Status ReportRenderer::writeHtml(const RunReport& report, const QString& path) {
@@ -362,23 +380,19 @@ Status ReportRenderer::writeHtml(const RunReport& report, const QString& path) {
   }
   s << "</body></html>\n";
   s.flush();
-  QSaveFile file(path);
-  if (!file.open(QIODevice::WriteOnly) || file.write(out.toUtf8()) < 0 || !file.commit()) {
-    return Status::fail("report_write", "cannot write HTML report '" + path.toStdString() + "'");
-  }
-  return Ok{};
+  return saveWhole("HTML report", path, out.toUtf8());
 }
 
 Status ReportRenderer::exportRun(const QString& runPath, const QString& format, const QString& outPath) {
   auto run = RunFileReader::open(runPath.toStdString());
   if (!run.ok()) return run.error();
   if (format == QLatin1String("csv")) {
-    std::ofstream out(outPath.toStdString(), std::ios::binary | std::ios::trunc);
-    if (!out) return Status::fail("report_write", "cannot write CSV '" + outPath.toStdString() + "'");
-    auto rows = writeRunCsv(*run, RunCsvTable::Auto, out);
-    if (!rows.ok()) return rows.error();
-    out.close();
-    if (!out) return Status::fail("report_write", "cannot write CSV '" + outPath.toStdString() + "'");
+    // The caller chose outPath (the GUI asks before replacing a file): written whole or not at all.
+    auto out = AtomicOutputFile::create(outPath.toStdString(), true);
+    if (!out.ok()) return Status::fail("report_write", out.error().message);
+    auto rows = writeRunCsv(*run, RunCsvTable::Auto, out->stream());
+    if (!rows.ok() && rows.error().code != "output_write") return rows.error();
+    if (Status st = out->commit(); !st.ok()) return Status::fail("report_write", st.error().message);
     return Ok{};
   }
   auto report = buildRunReport(*run);

@@ -1,10 +1,12 @@
 // CSV export of the fixture run files; C-locale number formatting of reports.
 #include <gtest/gtest.h>
+#include <unistd.h>
 
 #include <filesystem>
 #include <sstream>
 
 #include "mtp/io/RunCsv.h"
+#include "mtp/io/RunFileWriter.h"
 #include "mtp/io/RunReport.h"
 
 namespace fs = std::filesystem;
@@ -57,4 +59,39 @@ TEST(RunCsv, HeadersCarryUnitsAndRowsRoundTrip) {
   ASSERT_TRUE(fr.ok());
   EXPECT_EQ(*fr, 100);
   EXPECT_EQ(frames.str().rfind("t [s],ready_t [s],ok [bool]", 0), 0u);
+}
+
+TEST(RunCsv, TextCellsCannotStartAFormula) {
+  EXPECT_EQ(csvTextCell("=HYPERLINK(\"http://x\")"), "\"'=HYPERLINK(\"\"http://x\"\")\"");
+  EXPECT_EQ(csvTextCell("+cmd|' /C calc'!A0"), "'+cmd|' /C calc'!A0");
+  EXPECT_EQ(csvTextCell("-2+3"), "'-2+3");
+  EXPECT_EQ(csvTextCell("@SUM(A1:A9)"), "'@SUM(A1:A9)");
+  EXPECT_EQ(csvTextCell("\tx"), "'\tx");
+  EXPECT_EQ(csvTextCell("-1.5"), "-1.5") << "a plain number stays a number";
+  EXPECT_EQ(csvTextCell("+2e-3"), "+2e-3");
+  EXPECT_EQ(csvTextCell("phase"), "phase");
+  EXPECT_EQ(csvTextCell("a,b"), "\"a,b\"");
+
+  // Through a run file's events, as `mtp report --format csv --table events` writes them.
+  const fs::path path = fs::temp_directory_path() / ("mtp-runcsv-formula-" + std::to_string(::getpid()) + ".mtprun");
+  fs::remove(path);
+  auto w = RunFileWriter::open(path, RunProvenance{});
+  ASSERT_TRUE(w.ok()) << w.error().message;
+  (*w)->appendEvent(0.5, "=cmd", "@evil");
+  ASSERT_TRUE((*w)->finish(RunStatus::Success).ok());
+  auto run = RunFileReader::open(path);
+  ASSERT_TRUE(run.ok());
+  std::ostringstream out;
+  ASSERT_TRUE(writeRunCsv(*run, RunCsvTable::Events, out).ok());
+  EXPECT_NE(out.str().find("0.5,'=cmd,'@evil"), std::string::npos) << out.str();
+  fs::remove(path);
+}
+
+TEST(RunCsv, AFailedStreamIsAnError) {
+  auto run = fixture("resolution.mtprun");
+  std::ostringstream out;
+  out.setstate(std::ios::badbit);  // as after a write error (disk full)
+  auto rows = writeRunCsv(run, RunCsvTable::Auto, out);
+  ASSERT_FALSE(rows.ok());
+  EXPECT_EQ(rows.error().code, "output_write");
 }
