@@ -8,6 +8,7 @@
 #include "CliSupport.h"
 #include "CommandRegistry.h"
 #include "mtp/io/ConfigError.h"
+#include "mtp/io/JsonDepthLimit.h"
 #include "mtp/io/JsonFields.h"
 #include "mtp/optics/SyntheticCamera.h"
 #include "mtp/target/TargetRasterizer.h"
@@ -57,11 +58,7 @@ std::uint64_t readSeed(const JsonFields& f, const std::string& key, std::uint64_
 nlohmann::json loadJson(const std::string& path) {
   std::ifstream in(path);
   if (!in) throw ConfigError("", "cannot open pose file '" + path + "'");
-  try {
-    return nlohmann::json::parse(in);
-  } catch (const nlohmann::json::parse_error& e) {
-    throw ConfigError("", "'" + path + "' is not valid JSON: " + e.what());
-  }
+  return parseJsonDepthLimited(in, path);
 }
 
 Runner setup(CLI::App& sub) {

@@ -5,6 +5,7 @@
 #include <system_error>
 
 #include "mtp/io/ConfigError.h"
+#include "mtp/io/JsonDepthLimit.h"
 #include "mtp/io/ProfileCalibration.h"
 #include "mtp/io/ProfileHardware.h"
 
@@ -23,12 +24,7 @@ LoadedProfile parseProfile(nlohmann::json doc) {
 LoadedProfile loadProfile(const std::filesystem::path& file) {
   std::ifstream in(file);
   if (!in) throw ConfigError("", "cannot open profile '" + file.string() + "'");
-  nlohmann::json doc;
-  try {
-    doc = nlohmann::json::parse(in);
-  } catch (const nlohmann::json::parse_error& e) {
-    throw ConfigError("", "'" + file.string() + "' is not valid JSON: " + e.what());
-  }
+  nlohmann::json doc = parseJsonDepthLimited(in, file.string());  // nesting limited before any recursion
   return parseProfile(std::move(doc));
 }
 

@@ -4,6 +4,7 @@
 #include <fstream>
 #include <iterator>
 
+#include "mtp/io/JsonDepthLimit.h"
 #include "mtp/io/JsonFields.h"
 
 namespace mtp {
@@ -118,12 +119,7 @@ Setup parseSetup(const nlohmann::json& doc) {
 Setup loadSetup(const std::filesystem::path& file) {
   std::ifstream in(file);
   if (!in) throw ConfigError("", "cannot open setup file '" + file.string() + "'");
-  nlohmann::json doc;
-  try {
-    doc = nlohmann::json::parse(in);
-  } catch (const nlohmann::json::parse_error& e) {
-    throw ConfigError("", "'" + file.string() + "' is not valid JSON: " + e.what());
-  }
+  nlohmann::json doc = parseJsonDepthLimited(in, file.string());  // nesting limited before any recursion
   return parseSetup(doc);
 }
 
