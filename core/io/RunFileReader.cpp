@@ -1,13 +1,9 @@
 // RunFileReader: opens a .mtprun read-only, validates it is one, reads records in written order.
 #include "mtp/io/RunFileReader.h"
 
-#include <signal.h>
-#include <unistd.h>
-
 #include <array>
-#include <cerrno>
-#include <cstdio>
 
+#include "mtp/io/JsonDepthLimit.h"
 #include "mtp/io/RunFileSchema.h"
 #include "mtp/io/RunFileWriter.h"
 
@@ -18,21 +14,10 @@ using runfile::columnReal;
 using runfile::columnText;
 using runfile::Statement;
 
-std::string thisHost() {
-  std::array<char, 256> buf{};
-  if (gethostname(buf.data(), buf.size() - 1) != 0) return "";
-  return buf.data();
-}
-
-/// The writing process is alive (same host, pid exists). A pid on another host is unknown: dead.
-bool writerAlive(const std::string& host, std::int64_t pid) {
-  if (pid <= 0 || host != thisHost()) return false;
-  return kill(static_cast<pid_t>(pid), 0) == 0 || errno == EPERM;
-}
-
+/// A JSON column; `fallback` when it is not JSON or nests too deep (a hostile file).
 nlohmann::json parseJson(const std::string& text, nlohmann::json fallback) {
-  auto j = nlohmann::json::parse(text, nullptr, false);
-  return j.is_discarded() ? fallback : j;
+  auto j = parseJsonDepthLimited(text);
+  return j ? std::move(*j) : fallback;
 }
 
 }  // namespace
@@ -75,6 +60,9 @@ Result<RunFileReader> RunFileReader::open(const std::filesystem::path& path) {
   if (std::filesystem::file_size(path, ec) == 0) {
     return R::fail("run_file_not_sqlite", name + " is not an MTP run file (empty file)");
   }
+  // Whether a writer is live, asked before the status is read: a writer that finishes meanwhile
+  // has written its final status by the time it lets go of the lock.
+  const bool live = RunFileWriter::isLive(path);
   auto impl = std::make_unique<Impl>();
   impl->path = path;
   if (sqlite3_open_v2(path.c_str(), &impl->db, SQLITE_OPEN_READONLY | SQLITE_OPEN_NOMUTEX, nullptr) != SQLITE_OK) {
@@ -107,8 +95,7 @@ Result<RunFileReader> RunFileReader::open(const std::filesystem::path& path) {
   sum.file = path.string();
   sum.schema_version = version;
   bool haveRun = false;
-  std::string status, host;
-  std::int64_t pid = 0;
+  std::string status;
   const bool ok = impl->query(
       "SELECT uuid, kind, protocol, path_name, program_version, git_hash, host, pid, simulated, start_utc,"
       " stop_utc, status, reason, profile, calibration_ids, parameters FROM run WHERE id = 1",
@@ -121,7 +108,6 @@ Result<RunFileReader> RunFileReader::open(const std::filesystem::path& path) {
         p.program_version = columnText(s, 4);
         p.git_hash = columnText(s, 5);
         p.host = columnText(s, 6);
-        pid = sqlite3_column_int64(s, 7);
         p.simulated = sqlite3_column_int(s, 8) != 0;
         p.start_utc = columnText(s, 9);
         sum.stop_utc = columnText(s, 10);
@@ -141,7 +127,7 @@ Result<RunFileReader> RunFileReader::open(const std::filesystem::path& path) {
   if (!parseRunStatus(status, sum.status)) {
     return R::fail("run_file_damaged", "run file " + name + " has unknown status '" + status + "'");
   }
-  if (sum.status == RunStatus::Running && !writerAlive(p.host, pid)) {
+  if (sum.status == RunStatus::Running && !live) {
     sum.status = RunStatus::Interrupted;
     if (sum.reason.empty()) sum.reason = "the writing process ended without closing the run";
   }

@@ -7,12 +7,13 @@
 namespace mtp {
 namespace {
 
-constexpr std::array<std::pair<RunStatus, const char*>, 5> kStatusNames{{
+constexpr std::array<std::pair<RunStatus, const char*>, 6> kStatusNames{{
     {RunStatus::Running, "running"},
     {RunStatus::Success, "success"},
     {RunStatus::Aborted, "aborted"},
     {RunStatus::Failed, "failed"},
     {RunStatus::Interrupted, "interrupted"},
+    {RunStatus::Stopped, "stopped"},
 }};
 
 /// Equal, or both NaN ("not available" compares equal to itself).

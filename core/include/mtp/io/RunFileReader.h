@@ -25,7 +25,8 @@ class RunFileReader {
   RunFileReader& operator=(RunFileReader&&) noexcept;
   ~RunFileReader();
 
-  /// Status (Running only while the writing process is alive; else Interrupted), counts, times.
+  /// Status (Running only while a writer holds the run's lock, RunFileWriter::isLive(); else
+  /// Interrupted), counts, times.
   const RunFileSummary& summary() const;
   const RunProvenance& provenance() const;
   /// Time series in the order written. Error "run_file_damaged" when pages are unreadable.

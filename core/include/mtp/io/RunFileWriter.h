@@ -8,6 +8,15 @@
 // transaction, then commits. After a crash or kill -9, everything up to the last commit is
 // readable and the run reads as interrupted (status "running" + writer gone).
 // open()/flush()/finish() are for the thread that owns the writer; they block on the disk.
+//
+// Files: the run file is created complete (schema, provenance) under a temporary name in its folder
+// and renamed into place, so its path never holds a half-made file. While the run is live, the
+// writer holds an exclusive flock() on "RUN-wal" (created before the rename): that lock, not a PID,
+// tells a live run from a crashed one (isLive()); the kernel drops it when the process dies.
+// Write errors: the first failed commit (disk full, I/O error, a lock held by another process past
+// the busy timeout) stops recording and is visible at once through failed(); finish() then records
+// status failed with that error as the reason. A reserve of disk space held from open() is given
+// back at that moment, so the closing status still fits on a full disk.
 
 #include <filesystem>
 #include <memory>
@@ -25,6 +34,9 @@ struct RunFileWriterOptions {
   double commit_interval_s = 0.05;
   /// Replace an existing file at the path (otherwise open() fails on an existing file).
   bool overwrite = false;
+  /// How long finish() keeps trying to fold the WAL back into the file while readers hold it (s);
+  /// after that the run is closed without the final checkpoint (selfContained() false).
+  double close_timeout_s = 2.0;
 };
 
 /// Records one run into a new .mtprun file (schema RunFileWriter::kSchemaVersion).
@@ -36,7 +48,10 @@ class RunFileWriter {
   static constexpr int kApplicationId = 0x4D545052;
 
   /// Creates `path`, writes the provenance with status running and starts the writer thread.
-  /// Errors: "run_file_exists", "run_file_open" (message names the path and the cause).
+  /// Errors (message names the path and the cause): "run_file_exists" (a file is there and
+  /// !overwrite), "run_file_refused" (a directory, a dangling symbolic link, not a regular file),
+  /// "run_file_busy" (another live run writes it: never touched, even with overwrite),
+  /// "run_file_open".
   static Result<std::unique_ptr<RunFileWriter>> open(const std::filesystem::path& path, RunProvenance provenance,
                                                      RunFileWriterOptions options = {});
   ~RunFileWriter();  ///< Without finish(): flushes and leaves the run marked interrupted.
@@ -59,10 +74,22 @@ class RunFileWriter {
 
   /// Blocks until every record queued so far is committed. Returns the first write error.
   Status flush();
+  /// True once a commit failed (any thread, lock-free): recording has stopped; end the run.
+  bool failed() const;
+  /// The first write error (Ok while none).
+  Status error() const;
   /// Flushes, writes the stop time and `status` (Success, Aborted or Failed) with `reason`,
   /// checkpoints the WAL and closes the file (a finished file is one self-contained file).
-  /// Further appends are ignored. Calling it twice returns the first result.
+  /// Further appends are ignored. Calling it twice returns the first result. After a write error
+  /// the status is Failed and the reason carries the error, and the error is returned. Readers that
+  /// hold the file do not make it fail: it retries for close_timeout_s, then closes without the final
+  /// checkpoint (the data stays in "RUN-wal"; selfContained() false).
   Status finish(RunStatus status, const std::string& reason = "");
+  /// After finish(): the .mtprun alone holds the whole run (WAL folded in).
+  bool selfContained() const;
+
+  /// True while a writer (in any process on this machine) holds the run file at `path`.
+  static bool isLive(const std::filesystem::path& path);
 
   /// The provenance as written (uuid, host and start time filled in).
   const RunProvenance& provenance() const;

@@ -16,11 +16,13 @@ namespace mtp {
 /// Quiet NaN: "not available" in a record field (e.g. true_um on hardware).
 inline constexpr double kRunNotAvailable = std::numeric_limits<double>::quiet_NaN();
 
-/// Exit status of a run. Running is only ever seen while the writer is alive; a file still
-/// marked running without a live writer reads as Interrupted (crash, kill -9, power loss).
-enum class RunStatus { Running, Success, Aborted, Failed, Interrupted };
+/// Exit status of a run. Running is only ever seen while the writer is alive (it holds a lock on
+/// the file's WAL); a file still marked running without that lock reads as Interrupted (crash,
+/// kill -9, power loss). Stopped: ended on request (operator stop, SIGTERM / SIGINT) before the
+/// path was done; Aborted: ended otherwise without a fault (e.g. a cancelled calibration).
+enum class RunStatus { Running, Success, Aborted, Failed, Interrupted, Stopped };
 
-/// "running", "success", "aborted", "failed", "interrupted".
+/// "running", "success", "aborted", "failed", "interrupted", "stopped".
 std::string toString(RunStatus status);
 /// Inverse of toString(RunStatus); false for an unknown name.
 bool parseRunStatus(const std::string& name, RunStatus& out);
