@@ -90,14 +90,33 @@ void RunRecorder::onEvent(const std::string& kind, const std::string& text) {
   writer_->appendEvent(lastTS_, kind, text);
 }
 
-Status RunRecorder::finish(const RunSummary& summary, const nlohmann::json& summaryJson) {
-  const RunStatus st =
-      summary.completed ? RunStatus::Success : (summary.faults.empty() ? RunStatus::Aborted : RunStatus::Failed);
+void RunRecorder::onTicksDropped(std::uint64_t count) {
+  if (count == 0) return;
+  dropped_ += count;
+  writer_->appendEvent(lastTS_, "ticks_dropped", nlohmann::json{{"count", count}, {"total", dropped_}}.dump());
+}
+
+Status RunRecorder::finish(const RunSummary& summary, const nlohmann::json& summaryJson,
+                           const std::string& stopReason) {
+  RunStatus st = RunStatus::Aborted;
   std::string reason;
   for (Fault f : summary.faults) {
     if (!reason.empty()) reason += ',';
     reason += toString(f);
   }
+  if (dropped_ > 0) {
+    st = RunStatus::Failed;
+    reason = "record incomplete: " + std::to_string(dropped_) + " control ticks dropped before recording" +
+             (reason.empty() ? "" : "; faults: " + reason);
+  } else if (summary.completed) {
+    st = RunStatus::Success;
+  } else if (!summary.faults.empty()) {
+    st = RunStatus::Failed;
+  } else if (!stopReason.empty() || summary.finalState == RunState::Stopped) {
+    st = RunStatus::Stopped;
+    reason = stopReason.empty() ? "stopped" : stopReason;
+  }
+  if (writer_->failed()) reason.clear();  // the run ended because of the write error: that is the reason
   writer_->appendEvent(summary.completionS, "info", summaryJson.dump());
   return writer_->finish(st, reason);
 }

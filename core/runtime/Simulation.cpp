@@ -16,6 +16,7 @@ Result<RunSummary> runSimulation(const Setup& setup, const RunConfig& config, co
       c.eStop();
       break;
     }
+    if (obs.stopAt && obs.stopAt(k)) c.stop();
     c.tick();
     ++k;
   }

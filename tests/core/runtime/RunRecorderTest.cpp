@@ -3,6 +3,8 @@
 #include <gtest/gtest.h>
 
 #include <filesystem>
+#include <fstream>
+#include <functional>
 
 #include "mtp/command/PathGenerators.h"
 #include "mtp/io/RunFileReader.h"
@@ -32,6 +34,7 @@ TEST(RunRecorder, RecordsEveryTickFrameAndTargetChangeOfASimulatedRun) {
                                                      ++frames;
                                                      (*rec)->onFrame(f);
                                                    },
+                                                   {},
                                                    {}});
   ASSERT_TRUE(summary.ok()) << summary.error().message;
   ASSERT_TRUE((*rec)->finish(*summary, {{"max_dev_um", summary->maxDevUm}}).ok());
@@ -49,5 +52,79 @@ TEST(RunRecorder, RecordsEveryTickFrameAndTargetChangeOfASimulatedRun) {
   ASSERT_EQ(t->size(), ticks);
   EXPECT_DOUBLE_EQ(t->front().t_s, 0.0);
   EXPECT_NEAR(t->back().t_s, static_cast<double>(ticks - 1) * 1e-3, 1e-6);
+  std::filesystem::remove(file);
+}
+
+namespace {
+
+/// A short simulated run recorded to `file` with `beforeFinish` called on the recorder first.
+RunFileReader recordRun(const std::filesystem::path& file, const std::function<void(RunRecorder&)>& beforeFinish,
+                        const std::function<bool(std::uint64_t)>& stopAt = {}, const std::string& stopReason = "") {
+  std::filesystem::remove(file);
+  const mtp::Setup setup = defaultSetup();
+  RunConfig cfg;
+  cfg.path = linePath(600, 300, 1000);
+  cfg.vision = VisionMode::Model;
+  auto rec = RunRecorder::open(file, setup, cfg, "test", "0000");
+  EXPECT_TRUE(rec.ok()) << rec.error().message;
+  SimulationObservers obs;
+  obs.tick = [&](const TickSample& t) { (*rec)->onTick(t); };
+  obs.frame = [&](const FrameSample& f) { (*rec)->onFrame(f); };
+  obs.stopAt = stopAt;
+  auto summary = runSimulation(setup, cfg, obs);
+  EXPECT_TRUE(summary.ok());
+  beforeFinish(**rec);
+  EXPECT_TRUE((*rec)->finish(*summary, {{"ticks", summary->ticks}}, stopReason).ok());
+  auto reader = RunFileReader::open(file);
+  EXPECT_TRUE(reader.ok()) << reader.error().message;
+  return std::move(*reader);
+}
+
+}  // namespace
+
+TEST(RunRecorder, DroppedTicksAreRecordedAndTheRecordDoesNotReadAsComplete) {
+  const auto file = std::filesystem::temp_directory_path() / "mtp_run_recorder_drops.mtprun";
+  RunFileReader r = recordRun(file, [](RunRecorder& rec) {
+    rec.onTicksDropped(0);  // nothing lost: no event
+    rec.onTicksDropped(8200);
+    rec.onTicksDropped(3);
+    EXPECT_EQ(rec.ticksDropped(), 8203u);
+  });
+  EXPECT_EQ(r.summary().status, RunStatus::Failed) << "a record with a gap is not a success";
+  EXPECT_NE(r.summary().reason.find("8203"), std::string::npos) << r.summary().reason;
+  int dropEvents = 0;
+  const auto events = r.events();
+  ASSERT_TRUE(events.ok());
+  for (const EventRecord& e : events.value()) {
+    if (e.kind != "ticks_dropped") continue;
+    ++dropEvents;
+    EXPECT_TRUE(nlohmann::json::parse(e.text).contains("count")) << e.text;
+  }
+  EXPECT_EQ(dropEvents, 2);
+  std::filesystem::remove(file);
+}
+
+TEST(RunRecorder, AStoppedRunReadsStoppedWithItsReason) {
+  const auto file = std::filesystem::temp_directory_path() / "mtp_run_recorder_stop.mtprun";
+  RunFileReader r = recordRun(
+      file, [](RunRecorder&) {}, [](std::uint64_t k) { return k >= 200; }, "stopped by SIGTERM");
+  EXPECT_EQ(r.summary().status, RunStatus::Stopped);
+  EXPECT_EQ(r.summary().reason, "stopped by SIGTERM");
+  EXPECT_LT(r.summary().samples, 400) << "the loop stopped at the request";
+  std::filesystem::remove(file);
+}
+
+TEST(RunRecorder, RefusesAnExistingFileByDefault) {
+  const auto file = std::filesystem::temp_directory_path() / "mtp_run_recorder_exists.mtprun";
+  std::ofstream(file) << "precious";
+  RunConfig cfg;
+  cfg.path = linePath(600, 300, 1000);
+  auto rec = RunRecorder::open(file, defaultSetup(), cfg, "test", "0000");
+  ASSERT_FALSE(rec.ok());
+  EXPECT_EQ(rec.error().code, "run_file_exists");
+  std::ifstream in(file);
+  std::string content;
+  in >> content;
+  EXPECT_EQ(content, "precious");
   std::filesystem::remove(file);
 }

@@ -3,6 +3,9 @@
 // every frame and the closing status. The same recorder serves `mtp simulate --out` and GUI runs.
 // Threads: onTick/onFrame may be called from any one thread (they only queue records; the writer's
 // own thread commits at least every 100 ms); finish() once, after the last sample.
+// Nothing lost silently: ticks the caller could not deliver (a full queue) are reported with
+// onTicksDropped() and recorded as "ticks_dropped" events; a record with such a gap, or one whose
+// writing failed (failed(): poll it and end the run), closes as failed with the reason.
 
 #include <cstdint>
 #include <filesystem>
@@ -23,19 +26,32 @@ namespace mtp {
 class RunRecorder {
  public:
   /// Opens `path` for a trajectory run of `cfg` with profile `setup`; `version`/`gitHash` are the
-  /// program's. `parameters` lands in the provenance as given.
+  /// program's. `parameters` lands in the provenance as given. An existing file is replaced only
+  /// with `overwrite` (errors of RunFileWriter::open).
   static Result<std::unique_ptr<RunRecorder>> open(const std::filesystem::path& path, const Setup& setup,
                                                    const RunConfig& cfg, const std::string& version,
                                                    const std::string& gitHash, nlohmann::json parameters = {},
-                                                   bool overwrite = true);
+                                                   bool overwrite = false);
 
   void onTick(const TickSample& t);
   void onFrame(const FrameSample& f);
   /// An event ("estop", "parameter_change", "fault", …) at the time of the last tick.
   void onEvent(const std::string& kind, const std::string& text);
-  /// Success when the path completed, failed (reason = the faults) or aborted otherwise;
-  /// `summaryJson` is stored as the closing event.
-  Status finish(const RunSummary& summary, const nlohmann::json& summaryJson);
+  /// `count` ticks after the last one delivered were lost before reaching the recorder: a
+  /// "ticks_dropped" event {"count", "total"} at the last tick's time; the run closes as failed.
+  void onTicksDropped(std::uint64_t count);
+  /// Ticks reported lost so far.
+  std::uint64_t ticksDropped() const { return dropped_; }
+  /// True once writing the run file failed (any thread, cheap): end the run; finish() says why.
+  bool failed() const { return writer_->failed(); }
+  /// Closes the record. Status: failed when writing failed or ticks were dropped (the reason says
+  /// which), success when the path completed, failed (reason = the faults) on a fault, stopped
+  /// when the run was stopped (reason = `stopReason`, e.g. "SIGTERM"), aborted otherwise.
+  /// `summaryJson` is stored as the closing event. Returns the write error, if any.
+  Status finish(const RunSummary& summary, const nlohmann::json& summaryJson, const std::string& stopReason = "");
+  /// After finish(): the .mtprun alone holds the whole run (RunFileWriter::selfContained()).
+  bool selfContained() const { return writer_->selfContained(); }
+  const std::filesystem::path& path() const { return writer_->path(); }
 
   /// The run-file record of tick `s` (t_s from `t0Ns`).
   static TickRecord toRecord(const TickSample& s, std::int64_t t0Ns);
@@ -50,6 +66,7 @@ class RunRecorder {
   TargetPattern pattern_;
   std::int64_t t0Ns_ = -1;
   double lastTS_ = 0;
+  std::uint64_t dropped_ = 0;
   TargetPlacement lastTarget_{-1, -1};
 };
 

@@ -19,6 +19,9 @@ struct SimulationObservers {
   std::function<void(const FrameSample&)> frame;
   /// Called every tick with the tick index; return true to e-stop the run (tests, Ctrl-C).
   std::function<bool(std::uint64_t)> eStopAt;
+  /// Called every tick with the tick index; return true to stop the run (drive to zero, ends as
+  /// stopped: SIGTERM, a failed recording).
+  std::function<bool(std::uint64_t)> stopAt;
 };
 
 /// Runs `config` to completion on the virtual clock. Errors: configuration / path limits.
