@@ -1,5 +1,5 @@
 // `mtp calibrate magnification|friction|sysid|camera-target|coaxial --simulate [--seed N]
-//  [--truth-inv-magnification X] [--truth-breakaway-v V] [--profile P] [--save] [--run-file F]`:
+//  [--truth-inv-magnification X] [--truth-breakaway-v V] [--profile P] [--save] [--run-file F [--overwrite]]`:
 // runs a calibration procedure of core/calib (the same code the wizards run) on the simulated
 // bench whose truth the options set, and prints one JSON object as the last stdout line. --save
 // writes the result into the profile P with date, calibration id and the justifying figures; the
@@ -36,6 +36,7 @@ struct Args {
   std::string profile;
   bool save = false;
   std::string runFile;
+  bool overwrite = false;
   std::string restore;
   bool progress = false;
 };
@@ -87,6 +88,7 @@ int run(const Args& a) {
   if (!a.truthAxisOffsetPx.empty() && a.truthAxisOffsetPx.size() != 2)
     throw UsageError("--truth-axis-offset-px takes two numbers: U V");
 
+  if (!a.runFile.empty()) checkOutputFile("--run-file", a.runFile, a.overwrite, {{"--profile", a.profile}});
   const LoadedProfile profile = a.profile.empty() ? defaultProfile() : loadProfile(a.profile);
   SimulationTruth truth;
   truth.seed = a.seed;
@@ -108,7 +110,7 @@ int run(const Args& a) {
     CalibrationRunInfo info{kind,        true,         "mtp calibrate --simulate",
                             MTP_VERSION, MTP_GIT_HASH, calibrationSettingsJson(settings)};
     info.settings["seed"] = a.seed;
-    auto f = CalibrationRunFile::open(a.runFile, info, profile.setup, true);
+    auto f = CalibrationRunFile::open(a.runFile, info, profile.setup, a.overwrite);
     if (!f) {
       printJsonLine({{"ok", false}, {"kind", kind}, {"error", f.error().code}, {"message", f.error().message}});
       return 1;
@@ -180,13 +182,15 @@ Runner setup(CLI::App& sub) {
   sub.add_option("--truth-axis-offset-px", a->truthAxisOffsetPx, "coaxial: simulated rotation axis offset U V, px")
       ->expected(2);
   sub.add_option("--friction", a->friction, "simulated friction on|off (default: on, off for sysid)");
-  sub.add_option("--frames", a->frames, "magnification: frames for eq. 4.36 (default 50)");
-  sub.add_option("--repeats", a->repeats, "friction: ramps per axis and direction (default 5)");
+  sub.add_option("--frames", a->frames, "magnification: frames for eq. 4.36 (default 50)")->check(integerAtLeast(1));
+  sub.add_option("--repeats", a->repeats, "friction: ramps per axis and direction (default 5)")
+      ->check(integerAtLeast(1));
   sub.add_option("--axis", a->axis, "sysid: axis x|y (default x)");
   sub.add_option("--profile", a->profile, "profile JSON to start from (and to write with --save)");
   sub.add_flag("--save", a->save, "write the result into --profile (date, id, figures; previous kept restorable)");
   sub.add_option("--restore", a->restore, "undo the active calibration of KIND in --profile (no measurement)");
   sub.add_option("--run-file", a->runFile, "also record the session into this run file (.mtprun)");
+  sub.add_flag("--overwrite", a->overwrite, "replace an existing --run-file (never a live run's)");
   sub.add_flag("--progress", a->progress, "progress on stderr");
   return [a] { return run(*a); };
 }

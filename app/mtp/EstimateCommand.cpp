@@ -1,6 +1,7 @@
 // `mtp estimate [--method crosshair|checker] [--setup SETUP.json] [--dissertation] [--matched] IMAGE...`:
 // one JSON object per image (JSON Lines, input order), issue 3's contract.
 #include <chrono>
+#include <filesystem>
 #include <opencv2/core.hpp>
 
 #include "CliSupport.h"
@@ -55,7 +56,18 @@ Runner setup(CLI::App& sub) {
     PoseEstimator estimator(cfg);
     for (const std::string& file : a->images) {
       nlohmann::json out{{"file", file}};
-      auto img = readGray8(file);
+      // One line per input whatever it is: a bad one (a folder, unreadable) does not stop the rest.
+      std::error_code ec;
+      Result<cv::Mat> img = Result<cv::Mat>::fail("unreadable", "cannot open " + file);
+      if (std::filesystem::is_directory(file, ec)) {
+        img = Result<cv::Mat>::fail("unreadable", file + " is a directory, not an image");
+      } else {
+        try {
+          img = readGray8(file);
+        } catch (const std::exception& e) {
+          img = Result<cv::Mat>::fail("unreadable", "cannot read " + file + ": " + e.what());
+        }
+      }
       if (!img.ok()) {
         out["ok"] = false;
         out["error"] = img.error().code;

@@ -1,13 +1,17 @@
 // `mtp report RUN.mtprun --format pdf|html|csv --out FILE`: the measurement report of a run, drawn
 // by the same renderer as the GUI's File → Export report (widgets' ReportRenderer). The run file
 // is opened read-only and never modified. Runs without a display (Qt offscreen platform).
+// The output appears only when complete (temporary file + rename); an existing one is replaced only
+// with --overwrite, the run file itself never.
 #include <QApplication>
+#include <algorithm>
+#include <cctype>
 #include <clocale>
 #include <filesystem>
-#include <fstream>
 
 #include "CliSupport.h"
 #include "CommandRegistry.h"
+#include "mtp/io/AtomicOutputFile.h"
 #include "mtp/io/RunCsv.h"
 #include "mtp/io/RunFileReader.h"
 #include "mtp/io/RunReport.h"
@@ -22,6 +26,7 @@ struct Options {
   std::string format;
   std::string out;
   std::string table = "auto";
+  bool overwrite = false;
 };
 
 /// The QApplication QCustomPlot needs, on the offscreen platform; C locale kept for numbers.
@@ -43,10 +48,12 @@ Runner setup(CLI::App& sub) {
   sub.add_option("--out", o->out, "output file")->required();
   sub.add_option("--table", o->table, "csv only: auto (ticks, else frames), ticks, frames, targets, events")
       ->check(CLI::IsMember({"auto", "ticks", "frames", "targets", "events"}));
+  sub.add_flag("--overwrite", o->overwrite, "replace an existing --out file");
   return [o] {
     std::string format = o->format;
     if (format.empty()) {
-      const std::string ext = std::filesystem::path(o->out).extension().string();
+      std::string ext = std::filesystem::path(o->out).extension().string();
+      std::transform(ext.begin(), ext.end(), ext.begin(), [](unsigned char c) { return std::tolower(c); });
       if (ext == ".pdf")
         format = "pdf";
       else if (ext == ".html" || ext == ".htm")
@@ -56,8 +63,7 @@ Runner setup(CLI::App& sub) {
       else
         throw UsageError("--format not given and the --out extension '" + ext + "' is not .pdf, .html or .csv");
     }
-    std::error_code ec;
-    if (std::filesystem::equivalent(o->run, o->out, ec)) throw UsageError("--out must not be the run file itself");
+    checkOutputFile("--out", o->out, o->overwrite, {{"RUN", o->run}});
     auto run = RunFileReader::open(o->run);
     if (!run.ok()) throw UsageError(run.error().message);
     nlohmann::json result{{"ok", true},
@@ -69,12 +75,11 @@ Runner setup(CLI::App& sub) {
     if (format == "csv") {
       RunCsvTable table = RunCsvTable::Auto;
       parseRunCsvTable(o->table, table);
-      std::ofstream out(o->out, std::ios::binary | std::ios::trunc);
-      if (!out) throw std::runtime_error("cannot write '" + o->out + "'");
-      auto rows = writeRunCsv(*run, table, out);
-      if (!rows.ok()) throw std::runtime_error(rows.error().message);
-      out.close();
-      if (!out) throw std::runtime_error("cannot write '" + o->out + "'");
+      auto out = AtomicOutputFile::create(o->out, o->overwrite);
+      if (!out.ok()) throw std::runtime_error(out.error().message);
+      auto rows = writeRunCsv(*run, table, out->stream());
+      if (!rows.ok() && rows.error().code != "output_write") throw std::runtime_error(rows.error().message);
+      if (Status st = out->commit(); !st.ok()) throw std::runtime_error(st.error().message);
       result["rows"] = *rows;
     } else {
       auto report = buildRunReport(*run);

@@ -3,15 +3,24 @@
 // --camera SOURCE replaces the synthetic camera by a real one or a recording (hw/CameraSource.h:
 // device index, stream URL, video file, frame folder; opened by RunSession through openCamera, as
 // in the workbench): render vision (the real estimator) on real-time threads, the stage simulated.
+// --out FILE: a run file (.mtprun, any case) or CSV, never over an existing file without
+// --overwrite, never over an input of the call, never over a live run's file. A write error (disk
+// full) stops the run at the next commit; the run file then reads failed with the error; a CSV is
+// written under a temporary name and appears only when complete.
+// SIGINT / SIGTERM: the run stops (drive to zero), the run file closes as stopped, the summary is
+// printed, exit status 128 + signal; a second signal aborts at once.
+// Exit status: 0 done, 1 fault / write error / ticks lost before recording, 2 usage, 128+N signal.
 #include <chrono>
-#include <fstream>
 #include <iomanip>
 #include <iostream>
+#include <optional>
 
 #include "CliSupport.h"
 #include "CommandRegistry.h"
+#include "SignalStop.h"
 #include "mtp/command/PathGenerators.h"
 #include "mtp/command/PathLoader.h"
+#include "mtp/io/AtomicOutputFile.h"
 #include "mtp/io/ProfileHardware.h"
 #include "mtp/runtime/RunConfigProfile.h"
 #include "mtp/runtime/RunRecorder.h"
@@ -35,17 +44,23 @@ struct Options {
   bool realtime = false;
   std::string profile;
   std::string out;
+  bool overwrite = false;
   std::string threading = "lifo";
   std::string camera;
 };
+
+constexpr const char* kBuiltinPaths = "hysteresis, line, circle, raster";
 
 PathPlan resolvePath(const std::string& p) {
   if (p == "hysteresis") return hysteresisPath();
   if (p == "line") return linePath(2000, 1000, 1000);
   if (p == "circle") return circlePath(1000, 1500);
   if (p == "raster") return rasterPath(2000, 300, 5, 1500);
+  std::error_code ec;
+  if (!std::filesystem::exists(p, ec) && std::filesystem::path(p).extension().empty())
+    throw UsageError("--path '" + p + "' is not a built-in path (" + kBuiltinPaths + ") and no such file exists");
   auto loaded = loadPathFile(p);
-  if (!loaded.ok()) throw UsageError(loaded.error().message);
+  if (!loaded.ok()) throw UsageError("--path: " + loaded.error().message + " (built-in paths: " + kBuiltinPaths + ")");
   return std::move(loaded).value();
 }
 
@@ -87,10 +102,10 @@ Runner setup(CLI::App& sub) {
   sub.add_option("--protocol", o->protocol, "hybrid|digital-code")->check(CLI::IsMember({"hybrid", "digital-code"}));
   CLI::Option* visionOption =
       sub.add_option("--vision", o->vision, "ideal|render|model")->check(CLI::IsMember({"ideal", "render", "model"}));
-  sub.add_option("--vision-hz", o->visionHz, "vision block rate f_V.B., Hz")->check(CLI::PositiveNumber);
-  sub.add_option("--latency-ms", o->latencyMs, "exposure → measurement latency, ms")->check(CLI::NonNegativeNumber);
+  sub.add_option("--vision-hz", o->visionHz, "vision block rate f_V.B., Hz")->check(positiveNumber("Hz"));
+  sub.add_option("--latency-ms", o->latencyMs, "exposure → measurement latency, ms")->check(nonNegativeNumber("ms"));
   sub.add_option("--target-hz", o->targetHz, "target update rate f_T.P., Hz (default 0.95·f_V.B., eq. 6.12)")
-      ->check(CLI::NonNegativeNumber);
+      ->check(nonNegativeNumber("Hz"));
   sub.add_option("--feedback", o->feedback, "vision|encoder")->check(CLI::IsMember({"vision", "encoder"}));
   sub.add_option("--geometric-errors", o->geometric, "on|off")->check(CLI::IsMember({"on", "off"}));
   sub.add_option("--predictor", o->predictor, "on|off")->check(CLI::IsMember({"on", "off"}));
@@ -100,11 +115,13 @@ Runner setup(CLI::App& sub) {
   sub.add_flag("--realtime", o->realtime, "pace with the wall clock (real threads)");
   sub.add_option("--profile", o->profile, "profile JSON (default: built-in default)");
   sub.add_option("--out", o->out, "time series: RUN.mtprun (run file) or FILE.csv");
+  sub.add_flag("--overwrite", o->overwrite, "replace an existing --out file (never an input, never a live run)");
   sub.add_option("--camera", o->camera,
                  "camera for the vision instead of the synthetic one: device index, stream URL, video file or "
                  "frame folder (render vision, implies --realtime; exposure from the profile's "
                  "hardware.camera_exposure_s; the stage stays simulated)");
   return [o, visionOption] {
+    SignalStop signals;  // first: every thread started below inherits the blocked signals
     const Setup s = setupOrDefault(o->profile);
     RunConfig cfg = applyProfile(s);
     cfg.path = resolvePath(o->path);
@@ -131,20 +148,29 @@ Runner setup(CLI::App& sub) {
 
     // Time series output: a run file through RunRecorder, or a CSV.
     std::unique_ptr<RunRecorder> recorder;
-    std::ofstream csv;
-    const bool runFile = o->out.size() > 7 && o->out.substr(o->out.size() - 7) == ".mtprun";
+    std::optional<AtomicOutputFile> csvFile;
+    const bool runFile = hasExtension(o->out, ".mtprun");
     if (!o->out.empty()) {
+      checkOutputFile("--out", o->out, o->overwrite,
+                      {{"--profile", o->profile}, {"--path", o->path}, {"--camera", o->camera}});
       if (runFile) {
         const nlohmann::json params = {
             {"vision", o->vision},     {"vision_hz", o->visionHz},  {"latency_ms", o->latencyMs},
             {"feedback", o->feedback}, {"predictor", o->predictor}, {"geometric_errors", o->geometric},
             {"seed", o->seed},         {"target_hz", o->targetHz},  {"camera", o->camera}};
-        auto r = RunRecorder::open(o->out, s, cfg, MTP_VERSION, MTP_GIT_HASH, params);
-        if (!r.ok()) throw std::runtime_error(r.error().message);
+        auto r = RunRecorder::open(o->out, s, cfg, MTP_VERSION, MTP_GIT_HASH, params, o->overwrite);
+        if (!r.ok()) {
+          const std::string& code = r.error().code;
+          if (code == "run_file_exists" || code == "run_file_refused" || code == "run_file_busy")
+            throw UsageError("--out: " + r.error().message);
+          throw std::runtime_error(r.error().message);
+        }
         recorder = std::move(r).value();
       } else {
-        csv.open(o->out);
-        if (!csv) throw std::runtime_error("cannot write '" + o->out + "'");
+        auto f = AtomicOutputFile::create(o->out, o->overwrite);
+        if (!f.ok()) throw std::runtime_error(f.error().message);
+        csvFile.emplace(std::move(f).value());
+        std::ostream& csv = csvFile->stream();
         csv << "t_s,desired_x_um,desired_y_um,ref_x_um,ref_y_um,model_x_um,model_y_um,measured_x_um,measured_y_um,"
                "correction_x_um,correction_y_um,feedback_x_um,feedback_y_um,true_x_um,true_y_um,true_theta_rad,"
                "volt_x,volt_y,encoder_x_um,encoder_y_um,stripe,row\n";
@@ -155,22 +181,30 @@ Runner setup(CLI::App& sub) {
     auto onTick = [&](const TickSample& t) {
       if (t0 < 0) t0 = t.tNs;
       if (recorder) recorder->onTick(t);
-      if (csv.is_open())
-        csv << static_cast<double>(t.tNs - t0) * 1e-9 << ',' << t.desired.x << ',' << t.desired.y << ','
-            << t.reference.x << ',' << t.reference.y << ',' << t.model.x << ',' << t.model.y << ',' << t.measured.x
-            << ',' << t.measured.y << ',' << t.correction.x << ',' << t.correction.y << ',' << t.feedback.x << ','
-            << t.feedback.y << ',' << t.truth.x << ',' << t.truth.y << ',' << t.truth.theta << ',' << t.voltage[0]
-            << ',' << t.voltage[1] << ',' << t.encoder[0] << ',' << t.encoder[1] << ',' << t.target.stripeIndex << ','
-            << t.target.rowIndex << '\n';
+      if (csvFile)
+        csvFile->stream() << static_cast<double>(t.tNs - t0) * 1e-9 << ',' << t.desired.x << ',' << t.desired.y << ','
+                          << t.reference.x << ',' << t.reference.y << ',' << t.model.x << ',' << t.model.y << ','
+                          << t.measured.x << ',' << t.measured.y << ',' << t.correction.x << ',' << t.correction.y
+                          << ',' << t.feedback.x << ',' << t.feedback.y << ',' << t.truth.x << ',' << t.truth.y << ','
+                          << t.truth.theta << ',' << t.voltage[0] << ',' << t.voltage[1] << ',' << t.encoder[0] << ','
+                          << t.encoder[1] << ',' << t.target.stripeIndex << ',' << t.target.rowIndex << '\n';
     };
     auto onFrame = [&](const FrameSample& f) {
       if (recorder) recorder->onFrame(f);
     };
+    // Reasons to end the run early: a signal, or an output that can no longer be written.
+    auto outputFailed = [&] { return (recorder && recorder->failed()) || (csvFile && !csvFile->good()); };
+    auto mustStop = [&] { return signals.signal() != 0 || outputFailed(); };
 
     RunSummary summary;
     std::string cameraDescription;
+    std::uint64_t dropped = 0;  // ticks the session could not hand over (full queue)
     if (cfg.pacing == Pacing::VirtualClock) {
-      auto r = runSimulation(s, cfg, SimulationObservers{onTick, onFrame, {}});
+      SimulationObservers obs;
+      obs.tick = onTick;
+      obs.frame = onFrame;
+      obs.stopAt = [&](std::uint64_t) { return mustStop(); };
+      auto r = runSimulation(s, cfg, obs);
       if (!r.ok()) throw UsageError(r.error().message);
       summary = *r;
     } else {
@@ -188,21 +222,53 @@ Runner setup(CLI::App& sub) {
         rs.frames().drain(frames);
         for (const auto& t : ticks) onTick(t);
         for (const auto& f : frames) onFrame(f);
+        // Every tick lost in the queue is counted, recorded as an event and fails the record.
+        const std::uint64_t d = rs.ticks().dropped();
+        if (d > dropped && recorder) recorder->onTicksDropped(d - dropped);
+        dropped = d;
       };
+      bool stopSent = false;
       while (rs.running()) {
         std::this_thread::sleep_for(std::chrono::milliseconds(20));
         drain();
+        if (!stopSent && mustStop()) {
+          rs.stop();
+          stopSent = true;
+        }
       }
       rs.wait();
       drain();
       summary = rs.summary();
     }
+    const int signal = signals.signal();
     nlohmann::json result = summaryJson(summary, cfg);
     if (!cfg.cameraSource.empty()) result["camera"] = cameraDescription;
+    result["ticks_dropped"] = dropped;
+    if (signal != 0) result["stopped_by"] = SignalStop::name(signal);
+
+    // Close the output; its errors are reported after the summary, which is always printed.
+    std::string outputError;
     if (recorder) {
-      if (Status fs = recorder->finish(summary, result); !fs.ok()) throw std::runtime_error(fs.error().message);
+      const std::string stopReason = signal != 0 ? "stopped by " + SignalStop::name(signal) : "";
+      if (Status fs = recorder->finish(summary, result, stopReason); !fs.ok()) outputError = fs.error().message;
+      if (outputError.empty() && !recorder->selfContained())
+        std::cerr << "mtp simulate: note: '" << o->out
+                  << "' was held by a reader at the end: its data is complete together with '" << o->out
+                  << "-wal' (not folded into the file)\n";
     }
+    if (csvFile) {
+      if (Status cs = csvFile->commit(); !cs.ok()) outputError = cs.error().message;
+    }
+    if (dropped > 0 && outputError.empty() && !o->out.empty())
+      outputError = "'" + o->out + "' misses " + std::to_string(dropped) +
+                    " control ticks (the recorder fell behind: record incomplete)";
+    if (!outputError.empty()) result["output_error"] = outputError;
     printJsonLine(result);
+    if (!outputError.empty()) {
+      std::cerr << "mtp simulate: error: " << outputError << '\n';
+      return 1;
+    }
+    if (signal != 0) return 128 + signal;
     return summary.faults.empty() ? 0 : 1;
   };
 }

@@ -143,17 +143,15 @@ Runner setup(CLI::App& sub) {
   sub.add_option("--series", a->series, "displacement series along LCD x or y")->check(CLI::IsMember({"x", "y"}));
   sub.add_option("--per-step", a->perStep, "frames per step of the series (input order)")->check(CLI::PositiveNumber);
   sub.add_option("--step-um", a->stepUm, "known step, LCD µm (default: one stripe H/3 for x, one row V for y)")
-      ->check(CLI::PositiveNumber);
+      ->check(positiveNumber("µm"));
   sub.add_option("--out", a->out, "also record the test into this run file (.mtprun) for `mtp report`");
   sub.add_flag("--overwrite", a->overwrite, "replace an existing --out file");
   sub.add_option("IMAGE", a->images, "image files")->required();
   return [a] {
     if (!a->out.empty()) {
-      std::error_code ec;
-      if (std::filesystem::exists(a->out, ec) && !a->overwrite)
-        throw UsageError("--out '" + a->out + "' exists (add --overwrite to replace it)");
-      for (const std::string& img : a->images)
-        if (std::filesystem::equivalent(img, a->out, ec)) throw UsageError("--out must not be one of the images");
+      std::vector<std::pair<std::string, std::string>> inputs{{"--setup", a->setup}};
+      for (const std::string& img : a->images) inputs.emplace_back("image", img);
+      checkOutputFile("--out", a->out, a->overwrite, inputs);
     }
     if (!a->series.empty() && a->perStep <= 0) throw UsageError("--series needs --per-step N");
     if (!a->series.empty() && static_cast<int>(a->images.size()) < 2 * a->perStep)

@@ -1,7 +1,9 @@
 // mtp: the MTP Workbench command-line tool. Subcommands register themselves (CommandRegistry.h).
 #include <clocale>
+#include <csignal>
 #include <iostream>
 #include <map>
+#include <string>
 
 #include "CliSupport.h"
 #include "CommandRegistry.h"
@@ -9,6 +11,9 @@
 
 int main(int argc, char** argv) {
   std::setlocale(LC_ALL, "C");
+  // A file-size limit (ulimit -f) makes write() fail with EFBIG, reported like a full disk,
+  // instead of killing the process with a core dump.
+  std::signal(SIGXFSZ, SIG_IGN);
   CLI::App app{"MTP Workbench command-line tool: render, estimate, simulate, identify and report."};
   app.set_version_flag("--version", std::string("mtp ") + MTP_VERSION + " (" + MTP_GIT_HASH + ")");
   app.require_subcommand(1);
@@ -16,6 +21,23 @@ int main(int argc, char** argv) {
   for (const auto& c : mtp::cli::commands()) {
     CLI::App* sub = app.add_subcommand(c.name, c.help);
     runners[sub] = c.setup(*sub);
+  }
+  // The first word that is not an option names the command: an unknown one is an error, also
+  // with --help (CLI11 would print the general help and exit 0).
+  for (int i = 1; i < argc; ++i) {
+    const std::string word = argv[i];
+    if (word.empty() || word[0] == '-') continue;
+    bool known = false;
+    std::string names;
+    for (const auto& c : mtp::cli::commands()) {
+      known = known || c.name == word;
+      names += (names.empty() ? "" : ", ") + c.name;
+    }
+    if (!known) {
+      std::cerr << "mtp: unknown command '" << word << "' (commands: " << names << "; mtp --help)\n";
+      return 2;
+    }
+    break;
   }
   try {
     app.parse(argc, argv);

@@ -4,15 +4,18 @@
 // --exit-after quits with status 0 after S seconds (grabbing the window to --screenshot first).
 #include <QApplication>
 #include <QCommandLineParser>
+#include <QFileInfo>
 #include <QIcon>
 #include <QPixmap>
 #include <QStatusBar>
 #include <QTimer>
 #include <clocale>
 #include <cstdlib>
+#include <filesystem>
 #include <iostream>
 
 #include <qcustomplot.h>
+#include "mtp/command/PathLoader.h"
 #include "mtp/widgets/MainWindow.h"
 #include "mtp/widgets/PathPlot.h"
 #include "mtp/widgets/RunPanel.h"
@@ -67,7 +70,17 @@ int main(int argc, char** argv) {
   if (cli.isSet(autorun)) {
     const QString path = cli.value(autorun);
     if (!window.runPanel()->selectPath(path)) {
-      std::cerr << "mtp-workbench: --autorun " << path.toStdString() << ": path refused\n";
+      // Say why: an unknown name, or the file's own error; and what the built-ins are.
+      const std::string builtins = mtp::RunPanel::builtinPaths().join(", ").toStdString();
+      std::string why;
+      if (!QFileInfo::exists(path)) {
+        why = "not a built-in path and no such file";
+      } else {
+        auto plan = mtp::loadPathFile(std::filesystem::path(path.toStdString()));
+        why = plan ? "path refused" : plan.error().message;
+      }
+      std::cerr << "mtp-workbench: --autorun " << path.toStdString() << ": " << why << " (built-in paths: " << builtins
+                << ")\n";
       return 2;
     }
     QTimer::singleShot(300, &window, [&window] {

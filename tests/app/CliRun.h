@@ -3,6 +3,7 @@
 // integration tests. Each call is independent: ctest runs these tests in parallel processes, so any
 // temporary file is unique per process and per call.
 
+#include <spawn.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -62,6 +63,53 @@ inline Output runMtpSplit(const std::string& args) {
   std::error_code ec;
   std::filesystem::remove(errFile, ec);
   return o;
+}
+
+/// A child `mtp ARGS` started in the background (stdout and stderr to files), for signal tests.
+struct Background {
+  pid_t pid = -1;
+  std::filesystem::path outFile, errFile;
+  /// Waits for the exit; `out`/`err` hold what it wrote. `signaled` when a signal ended it.
+  Output wait(bool* signaled = nullptr) {
+    Output o;
+    int st = 0;
+    if (waitpid(pid, &st, 0) != pid) return o;
+    o.status = WIFEXITED(st) ? WEXITSTATUS(st) : -1;
+    if (signaled) *signaled = WIFSIGNALED(st);
+    auto slurp = [](const std::filesystem::path& f) {
+      std::ifstream in(f);
+      std::stringstream ss;
+      ss << in.rdbuf();
+      return ss.str();
+    };
+    o.out = slurp(outFile);
+    o.err = slurp(errFile);
+    std::istringstream in(o.out);
+    std::string line, lastLine;
+    while (std::getline(in, line))
+      if (!line.empty()) lastLine = line;
+    if (!lastLine.empty()) o.last = nlohmann::json::parse(lastLine, nullptr, false);
+    std::error_code ec;
+    std::filesystem::remove(outFile, ec);
+    std::filesystem::remove(errFile, ec);
+    return o;
+  }
+};
+
+/// Starts `mtp ARGS` (through `sh -c exec`, so the pid is mtp's own).
+inline Background startMtp(const std::string& args) {
+  static std::atomic<int> calls{0};
+  Background b;
+  const std::string stem = (std::filesystem::temp_directory_path() /
+                            ("mtp-cli-bg-" + std::to_string(::getpid()) + "-" + std::to_string(++calls)))
+                               .string();
+  b.outFile = stem + ".out";
+  b.errFile = stem + ".err";
+  const std::string cmd =
+      "exec " + std::string(MTP_CLI) + " " + args + " >'" + b.outFile.string() + "' 2>'" + b.errFile.string() + "'";
+  const char* argv[] = {"sh", "-c", cmd.c_str(), nullptr};
+  if (posix_spawn(&b.pid, "/bin/sh", nullptr, nullptr, const_cast<char* const*>(argv), environ) != 0) b.pid = -1;
+  return b;
 }
 
 }  // namespace cli_test

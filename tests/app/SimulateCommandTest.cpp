@@ -1,14 +1,21 @@
 // `mtp simulate`: last stdout line is the JSON summary; same seed → identical summary; usage and
 // path errors exit 2 with a message; --out writes CSV or a run file; --camera replays a video.
 #include <gtest/gtest.h>
+#include <signal.h>
+#include <sqlite3.h>
 #include "../core/runtime/StartSceneVideo.h"
 #include "CliRun.h"
 
+#include <chrono>
 #include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
 #include <sstream>
 #include <string>
+#include <thread>
+
+#include "mtp/io/RunFileReader.h"
+#include "mtp/io/RunFileWriter.h"
 
 namespace {
 
@@ -59,6 +66,7 @@ TEST(SimulateCommand, WritesCsvAndRunFile) {
   const auto run = dir / "run.mtprun";
   std::filesystem::remove(csv);
   std::filesystem::remove(run);
+  std::filesystem::remove(run.string() + "-wal");
   Output o = runMtp("--path line --vision model --out " + csv.string());
   ASSERT_EQ(o.status, 0) << o.err;
   std::ifstream f(csv);
@@ -102,3 +110,194 @@ TEST(SimulateCommand, CameraOptionReplaysARecordedVideoThroughTheEstimator) {
 }
 
 }  // namespace
+
+namespace {
+
+std::filesystem::path freshDir(const std::string& name) {
+  const auto dir = std::filesystem::temp_directory_path() / ("mtp-simulate-" + name + "-" + std::to_string(::getpid()));
+  std::filesystem::remove_all(dir);
+  std::filesystem::create_directories(dir);
+  return dir;
+}
+
+std::string slurp(const std::filesystem::path& p) {
+  std::ifstream in(p, std::ios::binary);
+  return {std::istreambuf_iterator<char>(in), {}};
+}
+
+/// A path that holds the start for `seconds` (a long run to interrupt).
+std::filesystem::path holdPath(const std::filesystem::path& dir, double seconds) {
+  const auto p = dir / "hold.csv";
+  std::ofstream(p) << "t_s,x_um,y_um\n0,0,0\n" << seconds << ",0,0\n";
+  return p;
+}
+
+/// Waits until a writer holds `run` (the simulation is under way).
+bool waitLive(const std::filesystem::path& run) {
+  for (int i = 0; i < 3000; ++i) {
+    if (mtp::RunFileWriter::isLive(run)) return true;
+    std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  }
+  return false;
+}
+
+}  // namespace
+
+TEST(SimulateCommand, AnExistingOutIsRefusedUnlessOverwrite) {
+  const auto dir = freshDir("exists");
+  for (const char* name : {"old.mtprun", "old.csv"}) {
+    const auto out = dir / name;
+    std::ofstream(out) << "precious";
+    Output o = runMtp("--path line --out " + out.string());
+    EXPECT_EQ(o.status, 2) << name;
+    EXPECT_NE(o.err.find(out.string()), std::string::npos) << o.err;
+    EXPECT_NE(o.err.find("--overwrite"), std::string::npos) << o.err;
+    EXPECT_EQ(slurp(out), "precious");
+    o = runMtp("--path line --out " + out.string() + " --overwrite");
+    EXPECT_EQ(o.status, 0) << o.err;
+    EXPECT_NE(slurp(out), "precious");
+  }
+  // An empty directory is never replaced, with or without --overwrite.
+  const auto folder = dir / "folder.mtprun";
+  std::filesystem::create_directories(folder);
+  Output o = runMtp("--path line --overwrite --out " + folder.string());
+  EXPECT_EQ(o.status, 2);
+  EXPECT_NE(o.err.find("directory"), std::string::npos) << o.err;
+  EXPECT_TRUE(std::filesystem::is_directory(folder));
+}
+
+TEST(SimulateCommand, NeverWritesOverAnInputOfTheCall) {
+  const auto dir = freshDir("inputs");
+  const auto profile = dir / "profile.json";
+  std::ofstream(profile) << mtp::defaultSetup().document.dump(2);
+  const std::string before = slurp(profile);
+  Output o = runMtp("--path line --profile " + profile.string() + " --out " + profile.string() + " --overwrite");
+  EXPECT_EQ(o.status, 2);
+  EXPECT_NE(o.err.find("--profile"), std::string::npos) << o.err;
+  EXPECT_EQ(slurp(profile), before);
+  const auto path = holdPath(dir, 0.2);
+  const std::string pathBefore = slurp(path);
+  o = runMtp("--path " + path.string() + " --out " + path.string() + " --overwrite");
+  EXPECT_EQ(o.status, 2);
+  EXPECT_NE(o.err.find("--path"), std::string::npos) << o.err;
+  EXPECT_EQ(slurp(path), pathBefore);
+}
+
+TEST(SimulateCommand, UpperCaseRunFileAndDanglingLinks) {
+  const auto dir = freshDir("names");
+  const auto upper = dir / "RUN.MTPRUN";
+  Output o = runMtp("--path line --out " + upper.string());
+  ASSERT_EQ(o.status, 0) << o.err;
+  auto r = mtp::RunFileReader::open(upper);
+  ASSERT_TRUE(r.ok()) << "upper-case .MTPRUN is a run file, not CSV: " << r.error().message;
+  EXPECT_EQ(r->summary().status, mtp::RunStatus::Success);
+
+  const auto link = dir / "link.csv";
+  const auto target = dir / "target-elsewhere.csv";
+  std::filesystem::create_symlink(target, link);
+  o = runMtp("--path line --out " + link.string());
+  EXPECT_EQ(o.status, 2);
+  EXPECT_NE(o.err.find("link.csv"), std::string::npos) << o.err;
+  EXPECT_FALSE(std::filesystem::exists(target)) << "a dangling link is not followed";
+}
+
+TEST(SimulateCommand, OptionErrorsAreShortAndSayWhy) {
+  Output o = runMtp("--vision-hz 0");
+  EXPECT_EQ(o.status, 2);
+  EXPECT_NE(o.err.find("--vision-hz"), std::string::npos) << o.err;
+  EXPECT_NE(o.err.find("> 0"), std::string::npos) << o.err;
+  EXPECT_LT(o.err.size(), 300u) << "no 300-digit range: " << o.err;
+  o = runMtp("--path circel");
+  EXPECT_EQ(o.status, 2);
+  EXPECT_NE(o.err.find("circel"), std::string::npos) << o.err;
+  EXPECT_NE(o.err.find("not a built-in"), std::string::npos) << o.err;
+  for (const char* builtin : {"hysteresis", "line", "circle", "raster"})
+    EXPECT_NE(o.err.find(builtin), std::string::npos) << o.err;
+}
+
+TEST(SimulateCommand, SigtermStopsTheRunClosesItAsStoppedAndPrintsTheSummary) {
+  const auto dir = freshDir("sigterm");
+  const auto run = dir / "term.mtprun";
+  cli_test::Background bg =
+      cli_test::startMtp("simulate --path " + holdPath(dir, 600).string() + " --out " + run.string());
+  ASSERT_GT(bg.pid, 0);
+  ASSERT_TRUE(waitLive(run));
+  std::this_thread::sleep_for(std::chrono::milliseconds(200));
+  ASSERT_EQ(kill(bg.pid, SIGTERM), 0);
+  const Output o = bg.wait();
+  EXPECT_EQ(o.status, 128 + SIGTERM) << o.err;
+  ASSERT_TRUE(o.last.is_object()) << o.out << o.err;
+  EXPECT_EQ(o.last["stopped_by"], "SIGTERM");
+  EXPECT_FALSE(o.last["completed"].get<bool>());
+  const Output info = cli_test::runMtp("run-info " + run.string(), "2>/dev/null");
+  ASSERT_EQ(info.status, 0) << info.out;
+  EXPECT_EQ(info.last["status"], "stopped") << info.out;
+  EXPECT_EQ(info.last["reason"], "stopped by SIGTERM");
+  EXPECT_EQ(info.last["samples"], o.last["ticks"]) << "every tick up to the stop is in the file";
+}
+
+TEST(SimulateCommand, SigintStopsARealTimeRunAndASecondSignalAborts) {
+  const auto dir = freshDir("sigint");
+  const auto run = dir / "int.mtprun";
+  const std::string hold = holdPath(dir, 60).string();
+  cli_test::Background bg = cli_test::startMtp("simulate --realtime --path " + hold + " --out " + run.string());
+  ASSERT_GT(bg.pid, 0);
+  ASSERT_TRUE(waitLive(run));
+  std::this_thread::sleep_for(std::chrono::milliseconds(300));
+  ASSERT_EQ(kill(bg.pid, SIGINT), 0);
+  Output o = bg.wait();
+  EXPECT_EQ(o.status, 128 + SIGINT) << o.err;
+  EXPECT_EQ(o.last["stopped_by"], "SIGINT") << o.out;
+  EXPECT_EQ(o.last["ticks_dropped"], 0);
+  Output info = cli_test::runMtp("run-info " + run.string(), "2>/dev/null");
+  EXPECT_EQ(info.last["status"], "stopped") << info.out;
+
+  // Two signals at once: the second does not wait for the orderly stop.
+  const auto run2 = dir / "abort.mtprun";
+  bg = cli_test::startMtp("simulate --realtime --path " + hold + " --out " + run2.string());
+  ASSERT_TRUE(waitLive(run2));
+  std::this_thread::sleep_for(std::chrono::milliseconds(300));
+  kill(bg.pid, SIGTERM);
+  std::this_thread::sleep_for(std::chrono::milliseconds(2));
+  kill(bg.pid, SIGTERM);
+  bool signaled = false;
+  o = bg.wait(&signaled);
+  EXPECT_TRUE(signaled) << o.status << ' ' << o.err;
+  info = cli_test::runMtp("run-info " + run2.string(), "2>/dev/null");
+  ASSERT_EQ(info.status, 0) << info.out;
+  EXPECT_EQ(info.last["status"], "interrupted") << info.out;
+}
+
+TEST(SimulateCommand, AReaderHoldingTheRunFileAtTheEndDoesNotFailIt) {
+  const auto dir = freshDir("reader");
+  const auto run = dir / "read.mtprun";
+  cli_test::Background bg =
+      cli_test::startMtp("simulate --realtime --path " + holdPath(dir, 1.0).string() + " --out " + run.string());
+  ASSERT_TRUE(waitLive(run));
+  std::this_thread::sleep_for(std::chrono::milliseconds(200));
+  sqlite3* db = nullptr;
+  ASSERT_EQ(sqlite3_open_v2(run.c_str(), &db, SQLITE_OPEN_READONLY, nullptr), SQLITE_OK);
+  ASSERT_EQ(sqlite3_exec(db, "BEGIN; SELECT count(*) FROM ticks;", nullptr, nullptr, nullptr), SQLITE_OK);
+  const Output o = bg.wait();  // the reader keeps its transaction open until the run has ended
+  sqlite3_exec(db, "COMMIT", nullptr, nullptr, nullptr);
+  sqlite3_close(db);
+  EXPECT_EQ(o.status, 0) << o.err;
+  ASSERT_TRUE(o.last.is_object()) << "the summary is always printed: " << o.out << o.err;
+  const Output info = cli_test::runMtp("run-info " + run.string(), "2>/dev/null");
+  EXPECT_EQ(info.last["status"], "success") << info.out;
+  EXPECT_EQ(info.last["samples"], o.last["ticks"]);
+}
+
+TEST(SimulateCommand, AFullDiskEndsTheRunWithAnErrorAndLeavesNoTruncatedCsv) {
+  // A file-size limit (ulimit -f, 512-byte blocks in sh) fails write() as a full disk does.
+  const auto dir = freshDir("full");
+  const auto csv = dir / "big.csv";
+  const Output o = cli_test::runShell("ulimit -f 64; " + std::string(MTP_CLI) + " simulate --path " +
+                                      holdPath(dir, 30).string() + " --out " + csv.string() + " 2>&1");
+  EXPECT_EQ(o.status, 1) << o.out;
+  EXPECT_NE(o.out.find(csv.string()), std::string::npos) << o.out;
+  EXPECT_NE(o.out.find("File too large"), std::string::npos) << o.out;
+  EXPECT_FALSE(std::filesystem::exists(csv)) << "no truncated CSV";
+  for (const auto& e : std::filesystem::directory_iterator(dir))
+    EXPECT_EQ(e.path().filename().string().find(".tmp-"), std::string::npos) << e.path();
+}
