@@ -12,3 +12,9 @@ endif()
 if(MTP_BUILD_FUZZERS AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/fuzz/CMakeLists.txt)
   add_subdirectory(fuzz)
 endif()
+# Fault trials of `mtp simulate --out` (kill -9 during creation and mid-run, SIGTERM, disk full):
+# a script, about 30 s; run by `scripts/test` with the rest (ctest -L slow alone, -LE slow without).
+if(TARGET mtp)
+  add_test(NAME fault_trials COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/faults/run-fault-trials.sh $<TARGET_FILE:mtp>)
+  set_tests_properties(fault_trials PROPERTIES LABELS slow TIMEOUT 240 RUN_SERIAL TRUE)
+endif()
