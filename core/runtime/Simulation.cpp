@@ -23,6 +23,7 @@ Result<RunSummary> runSimulation(const Setup& setup, const RunConfig& config, co
       c.eStop();
       eStopEndNs = c.nowNs() + static_cast<std::int64_t>(obs.eStopSimulateS * 1e9);
     }
+    if (obs.stopAt && obs.stopAt(k)) c.stop();
     if (eStopEndNs >= 0 && c.nowNs() >= eStopEndNs) c.stop();
     (void)bench.clock->waitUntil(c.nowNs(), c.periodNs());
     c.tick();

@@ -22,6 +22,9 @@ struct SimulationObservers {
   /// RunSummary::eStop*) and the run ends.
   std::function<bool(std::uint64_t)> eStopAt;
   double eStopSimulateS = 5.0;
+  /// Called every tick with the tick index; return true to stop the run (drive to zero, ends as
+  /// stopped: SIGTERM, a failed recording).
+  std::function<bool(std::uint64_t)> stopAt;
 };
 
 /// Runs `config` to completion on the virtual clock. Errors: configuration / path limits.
