@@ -48,9 +48,9 @@ TEST(Workbench, SimulatedRunFillsPlotsTakesParametersAndEStops) {
     for (double v : ticks[i].voltage) maxAfter = std::max(maxAfter, std::abs(v));
   EXPECT_LE(maxAfter, 0.2 + 1e-9);
 
-  // E-stop (Esc is the same slot): the run stops with the e-stop fault and start is refused until reset.
+  // E-stop (F1, application-wide): the run stops with the e-stop fault and start is refused until reset.
   QSignalSpy ended(w.controller(), &mtp::RunController::runEnded);
-  QTest::keyClick(&w, Qt::Key_Escape);
+  QTest::keyClick(&w, Qt::Key_F1);
   EXPECT_TRUE(w.controller()->eStopLatched());
   ASSERT_TRUE(QTest::qWaitFor([&] { return ended.count() > 0; }, 5000));
   ASSERT_TRUE(w.lastSummary().has_value());

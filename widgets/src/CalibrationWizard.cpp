@@ -22,6 +22,8 @@
 #include "mtp/io/ConfigError.h"
 #include "mtp/io/ProfileFile.h"
 #include "mtp/widgets/CalibrationWorker.h"
+#include "mtp/widgets/EStopBanner.h"
+#include "mtp/widgets/EStopState.h"
 
 namespace mtp {
 
@@ -145,15 +147,24 @@ CalibrationWizard::CalibrationWizard(std::string kind, CalibrationRig& rig, nloh
   setButtonText(QWizard::FinishButton, tr("Accept"));
   setMinimumSize(900, 620);
 
-  // Side panel: the steps and their state.
+  // Side panel: the steps and their state, and the e-stop (the application's latch).
+  eStop_ = EStopState::application();
+  if (eStop_->latched()) rig_.engageEStop();  // before the first preflight reads it
+  auto* side = new QWidget;
+  side->setFixedWidth(190);
+  auto* sl = new QVBoxLayout(side);
+  sl->setContentsMargins(0, 0, 0, 0);
   steps_ = new QListWidget;
-  steps_->setFixedWidth(190);
   steps_->setFocusPolicy(Qt::NoFocus);
   for (const char* s : {"1  Preflight", "2  Measure", "3  Results"}) steps_->addItem(QString::fromUtf8(s));
-  setSideWidget(steps_);
+  sl->addWidget(steps_, 1);
+  banner_ = new EStopBanner(eStop_, tr("wizard %1").arg(QString::fromStdString(kind_)), Qt::Vertical);
+  sl->addWidget(banner_);
+  setSideWidget(side);
+  connect(eStop_, &EStopState::changed, this, &CalibrationWizard::onEStopChanged);
 
   // Preflight page.
-  auto* pre = new CalibrationWizardPage([this] { return preflightOk_ && !worker_->busy(); });
+  auto* pre = new CalibrationWizardPage([this] { return preflightOk_ && !worker_->busy() && !eStop_->latched(); });
   pre->setTitle(tr("%1 — preflight").arg(titleFor(kind_)));
   pre->setSubTitle(procedure_ ? QString::fromStdString(procedure_->title()) : tr("unknown calibration"));
   auto* pl = new QVBoxLayout(pre);
@@ -245,6 +256,24 @@ void CalibrationWizard::cancelMeasurement() {
 
 QString CalibrationWizard::lastRunFile() const { return worker_->runFile(); }
 
+void CalibrationWizard::onEStopChanged(bool latched) {
+  if (latched) {
+    // Any thread may latch the rig; its worker's next drive() stops the stage, and the cancel ends
+    // the procedure (abort: drive 0) without blocking this thread.
+    rig_.engageEStop();
+    worker_->cancel();
+  } else {
+    rig_.resetEStop();  // the worker is idle or ending: a reset is an explicit operator action
+  }
+  // The preflight's "e-stop reset" check shows the new state.
+  if (currentId() == PreflightPage) {
+    if (worker_->busy())
+      QTimer::singleShot(50, this, [this] { onEStopChanged(eStop_->latched()); });
+    else
+      startPreflight();
+  }
+}
+
 QString CalibrationWizard::recordedText() const {
   if (!worker_->runFileError().isEmpty()) return tr("Not recorded: %1").arg(worker_->runFileError());
   if (worker_->runFile().isEmpty()) return {};
@@ -329,6 +358,13 @@ void CalibrationWizard::startMeasurement() {
   progress_->setValue(0);
   phase_->setText(tr("starting…"));
   measureStatus_->clear();
+  if (eStop_->latched()) {
+    rig_.engageEStop();
+    measureStatus_->setText(tr("E-STOP LATCHED: nothing moves. Reset the e-stop, then go Back to the preflight."));
+    setState(MeasurePage, CalibrationStepState::Failed);
+    static_cast<CalibrationWizardPage*>(page(MeasurePage))->refresh();
+    return;
+  }
   setState(MeasurePage, CalibrationStepState::Running);
   // Every session is recorded: the run file is opened by the worker before anything moves.
   if (!QDir().mkpath(runDir_)) {
@@ -358,8 +394,8 @@ void CalibrationWizard::onRunDone(bool ok) {
     setState(MeasurePage, CalibrationStepState::Done);
   } else {
     measured_ = false;
-    const QString why =
-        r && !r->ok() ? QString::fromStdString(r->error().code + ": " + r->error().message) : tr("failed");
+    QString why = r && !r->ok() ? QString::fromStdString(r->error().code + ": " + r->error().message) : tr("failed");
+    if (eStop_->latched()) why = tr("E-STOP (%1)").arg(why);
     measureStatus_->setText(
         tr("Stopped — %1. The stage is stopped (drive 0). Back restarts from the preflight.").arg(why) +
         QStringLiteral("\n") + recordedText());
@@ -421,6 +457,7 @@ bool CalibrationWizard::acceptResult() {
 }
 
 bool CalibrationWizard::validateCurrentPage() {
+  if (eStop_->latched() && currentId() == PreflightPage) return false;  // nothing moves while latched
   if (currentId() == ResultsPage) return acceptResult();
   return QWizard::validateCurrentPage();
 }

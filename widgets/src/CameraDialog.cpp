@@ -12,6 +12,8 @@
 #include <QVBoxLayout>
 
 #include "mtp/hw/CameraSource.h"
+#include "mtp/widgets/EStopBanner.h"
+#include "mtp/widgets/EStopState.h"
 #include "mtp/widgets/ImageView.h"
 
 namespace mtp {
@@ -50,6 +52,8 @@ CameraDialog::CameraDialog(const QString& current, QWidget* parent) : QDialog(pa
   buttons->addButton(QDialogButtonBox::Cancel);
 
   auto* layout = new QVBoxLayout(this);
+  // The application's e-stop works and shows here too (F1 as well).
+  layout->addWidget(new EStopBanner(EStopState::application(), tr("camera dialog"), Qt::Horizontal, this));
   layout->addWidget(intro);
   layout->addLayout(row);
   layout->addWidget(preview_, 1);

@@ -30,6 +30,7 @@
 #include "mtp/widgets/CalibrationWizard.h"
 #include "mtp/widgets/CameraDialog.h"
 #include "mtp/widgets/CameraPanel.h"
+#include "mtp/widgets/EStopShortcut.h"
 #include "mtp/widgets/ImageView.h"
 #include "mtp/widgets/JogPanel.h"
 #include "mtp/widgets/ParametersPanel.h"
@@ -122,10 +123,8 @@ MainWindow::MainWindow(QWidget* parent) : QMainWindow(parent) {
   status_->setObjectName("runStatus");
   statusBar()->addPermanentWidget(status_, 0);  // no stretch: temporary messages keep the left part
 
-  // E-stop: Esc anywhere in the application (also over the target window), always enabled.
-  auto* eStop = new QShortcut(QKeySequence(Qt::Key_Escape), this);
-  eStop->setContext(Qt::ApplicationShortcut);
-  connect(eStop, &QShortcut::activated, controller_, &RunController::eStop);
+  // E-stop: the application's one latch (EStopState), F1 in every window (EStopShortcut); Esc keeps
+  // its usual job (closes popups, cancels dialogs and wizards) and never latches.
 
   connect(controller_, &RunController::ticksDrained, this, &MainWindow::onTicks);
   connect(controller_, &RunController::framesDrained, this, &MainWindow::onFrames);
@@ -136,12 +135,14 @@ MainWindow::MainWindow(QWidget* parent) : QMainWindow(parent) {
   // instead of a second timer beating against the drain.
   connect(controller_, &RunController::drained, this, &MainWindow::refreshPlots);
   connect(controller_, &RunController::message, this, [this](const QString& m) { statusBar()->showMessage(m, 8000); });
-  connect(controller_, &RunController::eStopChanged, runPanel_, &RunPanel::setEStopLatched);
+  connect(controller_, &RunController::eStopChanged, this, &MainWindow::showEStop);
+  showEStop(controller_->eStopLatched());
   // A hardware camera opens off the GUI thread (RunController): show the wait, then the outcome.
   connect(controller_, &RunController::connectingChanged, this, [this](bool connecting, const QString& source) {
     runPanel_->setConnecting(connecting ? source : QString());
     cameraConnecting_ = connecting;
-    if (!connecting && !controller_->active()) jog_->setEnabled(true);  // cancelled / failed: nothing runs
+    if (!connecting && !controller_->active())
+      jog_->setEnabled(!controller_->eStopLatched());  // cancelled / failed: nothing runs
     updateModeBadge();
   });
   connect(controller_, &RunController::cameraConnected, this, [this](const QString&) {
@@ -274,7 +275,8 @@ void MainWindow::buildMenus() {
   run->addAction(tr("&Pause"), controller_, &RunController::pause);
   run->addAction(tr("&Resume"), controller_, &RunController::resume);
   run->addAction(tr("S&top"), controller_, &RunController::stop);
-  run->addAction(tr("&E-stop (Esc)"), controller_, &RunController::eStop);
+  // The key is EStopShortcut's (application-wide, modal dialogs included); the menu shows it.
+  run->addAction(tr("&E-stop") + QLatin1Char('\t') + EStopShortcut::keyText(), controller_, &RunController::eStop);
   run->addAction(tr("Reset e-stop"), controller_, &RunController::resetEStop);
   QMenu* hardware = menuBar()->addMenu(tr("&Hardware"));
   hardware->addAction(tr("&Camera…"), this, [this] { openCameraDialog(); });
@@ -451,7 +453,7 @@ void MainWindow::onCameraFailed(const QString& source, const QString& reason) {
   if (s)
     showVisionMessage();
   else
-    jog_->setEnabled(true);
+    jog_->setEnabled(!controller_->eStopLatched());
 }
 
 void MainWindow::showVisionMessage() {
@@ -544,12 +546,19 @@ void MainWindow::onProgress(const RunProgress& p) {
   runPanel_->showProgress(p);
   status_->showProgress(p);
   const bool active = p.state == RunState::Running;
-  jog_->setEnabled(!active);
+  jog_->setEnabled(!active && !controller_->eStopLatched());
+}
+
+void MainWindow::showEStop(bool latched) {
+  runPanel_->setEStopLatched(latched);
+  status_->setEStopLatched(latched);
+  setWindowTitle(latched ? tr("MTP Workbench — E-STOP LATCHED") : tr("MTP Workbench"));
+  jog_->setEnabled(!latched && !controller_->active() && !controller_->connecting());
 }
 
 void MainWindow::onRunEnded(const RunSummary& s) {
   lastSummary_ = s;
-  jog_->setEnabled(true);
+  jog_->setEnabled(!controller_->eStopLatched());
   QString faults;
   for (const Fault f : s.faults) faults += QString::fromStdString(toString(f)) + ' ';
   statusBar()->showMessage(tr("run %1: max dev %2 µm, rms %3 µm, %4 s%5")

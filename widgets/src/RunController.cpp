@@ -11,6 +11,7 @@
 
 #include "mtp/hw/CameraSource.h"
 #include "mtp/runtime/RunConfigProfile.h"
+#include "mtp/widgets/EStopState.h"
 
 namespace mtp {
 
@@ -35,7 +36,7 @@ struct RunController::PendingCamera {
   std::chrono::steady_clock::time_point deadline;
 };
 
-RunController::RunController(const Setup& setup, QObject* parent)
+RunController::RunController(const Setup& setup, QObject* parent, EStopState* eStop)
     : QObject(parent),
       setup_(setup),
       profileConfig_(applyProfile(setup)),
@@ -46,6 +47,8 @@ RunController::RunController(const Setup& setup, QObject* parent)
   drainTimer_.setInterval(1000 / kDrainHz);
   connect(&drainTimer_, &QTimer::timeout, this, &RunController::drain);
   drainTimer_.start();
+  eStopState_ = eStop ? eStop : EStopState::application();
+  connect(eStopState_, &EStopState::changed, this, &RunController::onEStopChanged);
   tickBuf_.reserve(4096);
   frameBuf_.reserve(256);
 }
@@ -97,7 +100,7 @@ void RunController::setCameraOpenTimeoutS(double s) {
 bool RunController::active() const { return session_ && isActive(progress_.state); }
 
 Status RunController::start(const RunConfig& configIn) {
-  if (eStopLatched_) return Status::fail("e_stop_latched", "the e-stop is latched: reset it before starting");
+  if (eStopLatched()) return Status::fail("e_stop_latched", "the e-stop is latched: reset it before starting");
   if (active()) return Status::fail("run_active", "a run is already active");
   if (pending_) return Status::fail("camera_connecting", "a camera is still connecting (stop cancels it)");
   if (session_) {
@@ -229,21 +232,30 @@ void RunController::stop() {
   if (session_) session_->stop();
 }
 
+bool RunController::eStopLatched() const { return eStopState_->latched(); }
+
 void RunController::eStop() {
-  cancelPending(tr("connection cancelled by the e-stop"));
-  if (session_) session_->eStop();
-  if (recorder_) recorder_->onEvent("estop", "operator e-stop");
-  if (!eStopLatched_) {
-    eStopLatched_ = true;
-    emit eStopChanged(true);
-    emit message(tr("E-STOP: drive set to zero; latched until reset"));
+  if (!eStopLatched()) {
+    eStopState_->engage(tr("main window"));  // onEStopChanged stops the session
+    return;
   }
+  if (session_) session_->eStop();  // latched already: stop again (idempotent)
 }
 
-void RunController::resetEStop() {
-  if (session_) session_->resetEStop();
-  if (eStopLatched_) {
-    eStopLatched_ = false;
+void RunController::resetEStop() { eStopState_->reset(); }
+
+void RunController::onEStopChanged(bool latched) {
+  if (latched) {
+    cancelPending(tr("connection cancelled by the e-stop"));
+    if (session_) session_->eStop();
+    const QString source = eStopState_->source();
+    if (recorder_)
+      recorder_->onEvent("estop", source.isEmpty() ? std::string("operator e-stop")
+                                                   : "operator e-stop (" + source.toStdString() + ")");
+    emit eStopChanged(true);
+    emit message(tr("E-STOP: drive set to zero; latched until reset"));
+  } else {
+    if (session_) session_->resetEStop();
     emit eStopChanged(false);
     emit message(tr("e-stop reset"));
   }
@@ -256,6 +268,7 @@ void RunController::setController(const ControllerParams& params) {
 }
 
 Status RunController::jog(Axis axis, double delta) {
+  if (eStopLatched()) return Status::fail("e_stop_latched", "the e-stop is latched: reset it before jogging");
   if (active() && progress_.state == RunState::Running)
     return Status::fail("run_active", "jog is disabled during a run");
   if (!session_) return Status::fail("no_session", "jog needs a session: start a run (and pause it) first");

@@ -1,5 +1,7 @@
 #include "mtp/widgets/RunPanel.h"
 
+#include "mtp/widgets/EStopShortcut.h"
+
 #include <qcustomplot.h>
 
 #include <QComboBox>
@@ -72,7 +74,7 @@ RunPanel::RunPanel(QWidget* parent) : QWidget(parent) {
   pause_->setObjectName("pauseButton");
   stop_ = new QPushButton(tr("Stop"), this);
   stop_->setObjectName("stopButton");
-  eStop_ = new QPushButton(tr("E-STOP (Esc)"), this);
+  eStop_ = new QPushButton(tr("E-STOP (%1)").arg(EStopShortcut::keyText()), this);
   eStop_->setObjectName("eStopButton");
   eStop_->setMinimumHeight(44);
   eStop_->setStyleSheet("QPushButton { background: #c00000; color: white; font-weight: bold; font-size: 13pt; }");
@@ -238,7 +240,8 @@ void RunPanel::showProgress(const RunProgress& p) {
 
 void RunPanel::setEStopLatched(bool latched) {
   latched_ = latched;
-  eStop_->setText(latched ? tr("E-STOP LATCHED") : tr("E-STOP (Esc)"));
+  eStop_->setText(latched ? tr("E-STOP LATCHED (%1)").arg(EStopShortcut::keyText())
+                          : tr("E-STOP (%1)").arg(EStopShortcut::keyText()));
   resetEStop_->setEnabled(latched);
   showProgress(last_);
 }

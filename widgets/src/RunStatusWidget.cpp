@@ -39,8 +39,20 @@ void RunStatusWidget::setModeDetail(const QString& text) { mode_->setToolTip(tex
 
 void RunStatusWidget::setCalibration(const QString& text) { calibration_->setText(tr("cal: %1").arg(text)); }
 
+void RunStatusWidget::setEStopLatched(bool latched) {
+  eStopLatched_ = latched;
+  showProgress(last_);
+}
+
 void RunStatusWidget::showProgress(const RunProgress& p) {
-  state_->setText(tr("state: %1").arg(QString::fromStdString(toString(p.state))));
+  last_ = p;
+  if (eStopLatched_) {
+    state_->setText(tr("E-STOP LATCHED (%1)").arg(QString::fromStdString(toString(p.state))));
+    state_->setStyleSheet("QLabel { background: #c00000; color: white; font-weight: bold; }");
+  } else {
+    state_->setText(tr("state: %1").arg(QString::fromStdString(toString(p.state))));
+    state_->setStyleSheet(QString());
+  }
   control_->setText(tr("f_c %1 Hz  jitter %2 / %3 µs")
                         .arg(p.controlRateHz, 0, 'f', 0)
                         .arg(p.jitterMedianUs, 0, 'f', 0)

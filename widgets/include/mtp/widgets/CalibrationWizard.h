@@ -12,6 +12,10 @@
 // Open it from the main window: `auto* w = new MagnificationWizard(rig, profileDoc, profilePath,
 // this); w->setAttribute(Qt::WA_DeleteOnClose); w->show();` (or CalibrationWizard::simulated(...)
 // for the built-in simulation) and connect calibrationAccepted to reload the profile.
+// E-stop: the wizard follows the application's EStopState (one latch for every window): its rig's
+// latch is engaged and reset with it (the preflight's "e-stop reset" check reads it and a running
+// measurement is cancelled, drive 0), Next is refused while it is latched, and the side panel
+// carries the E-STOP (F1) / Reset buttons and the latched indicator (EStopBanner).
 
 #include <QString>
 #include <QWizard>
@@ -34,6 +38,8 @@ class QPlainTextEdit;
 namespace mtp {
 
 class CalibrationWorker;
+class EStopBanner;
+class EStopState;
 
 /// State of one wizard step, as the side panel shows it.
 enum class CalibrationStepState { ToDo, Running, Done, Failed };
@@ -46,6 +52,7 @@ class CalibrationWizard : public QWizard {
 
   /// `rig` (not owned) must outlive the wizard and is used only by its worker thread while a job
   /// runs. `profile` is the document Accept extends; `profilePath` ("" = none) is where it is saved.
+  /// The e-stop followed is EStopState::application().
   CalibrationWizard(std::string kind, CalibrationRig& rig, nlohmann::json profile, QString profilePath = {},
                     CalibrationSettings settings = {}, QWidget* parent = nullptr);
   /// A wizard on the built-in simulation (it owns the simulated bench).
@@ -77,6 +84,9 @@ class CalibrationWizard : public QWizard {
   const QString& runDirectory() const { return runDir_; }
   /// Run file of the last finished measurement ("" before any).
   QString lastRunFile() const;
+  /// The application's latch this wizard follows, and its indicator.
+  EStopState* eStopState() const { return eStop_; }
+  EStopBanner* eStopBanner() const { return banner_; }
 
  signals:
   /// Accept wrote calibration `id` (and saved the profile when a path was given).
@@ -100,6 +110,8 @@ class CalibrationWizard : public QWizard {
   bool acceptResult();
   /// "Recorded in FILE." (or why not) for the last finished measurement.
   QString recordedText() const;
+  /// The application's latch changed: the rig's follows; a measurement stops; the preflight reruns.
+  void onEStopChanged(bool latched);
 
   std::string kind_;
   CalibrationRig& rig_;
@@ -110,6 +122,8 @@ class CalibrationWizard : public QWizard {
   CalibrationSettings settings_;
   std::unique_ptr<CalibrationProcedure> procedure_;
   CalibrationWorker* worker_ = nullptr;
+  EStopState* eStop_ = nullptr;
+  EStopBanner* banner_ = nullptr;
   CalibrationStepState states_[3] = {CalibrationStepState::ToDo, CalibrationStepState::ToDo,
                                      CalibrationStepState::ToDo};
   bool preflightOk_ = false;

@@ -115,6 +115,8 @@ class MainWindow : public QMainWindow {
   void updateModeBadge();
   void onCameraFailed(const QString& source, const QString& reason);
   void showVisionMessage();
+  /// The application's e-stop latch changed: run panel, status bar, window title, jog.
+  void showEStop(bool latched);
 
   RunController* controller_ = nullptr;
   RunPanel* runPanel_ = nullptr;

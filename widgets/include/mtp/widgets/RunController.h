@@ -16,6 +16,10 @@
 // the run, opens the camera on a worker thread and returns at once (connecting()); the drain timer
 // polls it, and the run starts when the camera answers, or cameraFailed() says why it did not
 // (within cameraOpenTimeoutS() + kCameraGraceS at the latest; nothing is started then).
+//
+// The e-stop is the application's EStopState (one latch for every window): eStop() engages it, and
+// whoever engages it (a wizard, F1 in any window) e-stops the session here; while it is latched
+// start() and jog() refuse.
 
 #include <QObject>
 #include <QTimer>
@@ -27,6 +31,8 @@
 #include "mtp/runtime/RunSession.h"
 
 namespace mtp {
+
+class EStopState;
 
 /// Start / pause / resume / stop / e-stop / parameters / jog, and the 60 Hz drain of a RunSession.
 class RunController : public QObject {
@@ -41,7 +47,8 @@ class RunController : public QObject {
   static constexpr double kCameraGraceS = 1.5;
 
   /// Throws ConfigError (naming the key) when the profile's run sections are refused.
-  explicit RunController(const Setup& setup, QObject* parent = nullptr);
+  /// `eStop` (not owned; default EStopState::application()) is the latch this controller follows.
+  explicit RunController(const Setup& setup, QObject* parent = nullptr, EStopState* eStop = nullptr);
   ~RunController() override;
 
   /// New profile: applyProfile(setup) is the base of the next runs and its controller parameters
@@ -74,15 +81,17 @@ class RunController : public QObject {
   void resume();
   /// Stops the run; while connecting, cancels the start (no run, no cameraFailed()).
   void stop();
-  /// Emergency stop: forwarded immediately (cancels a connecting start); latched (start refused)
-  /// until resetEStop().
+  /// Emergency stop: engages the application's latch, which forwards it to the session at once
+  /// (cancels a connecting start); start and jog are refused until resetEStop().
   void eStop();
+  /// Resets the application's latch (every window, every wizard).
   void resetEStop();
-  bool eStopLatched() const { return eStopLatched_; }
+  bool eStopLatched() const;
+  EStopState* eStopState() const { return eStopState_; }
   /// New controller parameters; reaches the loop at its next tick (the safe point).
   void setController(const ControllerParams& params);
   const ControllerParams& controller() const { return controller_; }
-  /// Jog one axis (µm, rad for θ); refused while a run is active.
+  /// Jog one axis (µm, rad for θ); refused while a run is active or the e-stop is latched.
   Status jog(Axis axis, double delta);
   /// Where the sessions' shown targets go (set on every session before it starts; not owned, must
   /// outlive this controller's sessions).
@@ -121,6 +130,8 @@ class RunController : public QObject {
   /// Checks the connecting camera (drain timer); starts the run or reports the failure.
   void pollCamera();
   void cancelPending(const QString& why);
+  /// The latch changed (from any window): e-stop / reset the session.
+  void onEStopChanged(bool latched);
 
   Setup setup_;
   RunConfig profileConfig_;
@@ -134,7 +145,7 @@ class RunController : public QObject {
   QString runFile_;
   QTimer drainTimer_;
   RunProgress progress_;
-  bool eStopLatched_ = false;
+  EStopState* eStopState_ = nullptr;
   bool endReported_ = true;
   TargetSink* sink_ = nullptr;
   std::uint64_t liveSequence_ = 0;

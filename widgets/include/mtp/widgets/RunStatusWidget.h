@@ -23,6 +23,8 @@ class RunStatusWidget : public QWidget {
   void setModeDetail(const QString& text);
   void setCalibration(const QString& text);
   void showProgress(const RunProgress& p);
+  /// While latched the state label reads "E-STOP LATCHED" (red) whatever the run state.
+  void setEStopLatched(bool latched);
   /// Current texts (for tests and the screenshot description).
   QString text() const;
 
@@ -35,6 +37,8 @@ class RunStatusWidget : public QWidget {
   QLabel* state_;
   QLabel* calibration_;
   bool simulation_ = true;
+  bool eStopLatched_ = false;
+  RunProgress last_;
 };
 
 }  // namespace mtp
