@@ -31,6 +31,7 @@
 #include "mtp/widgets/CameraDialog.h"
 #include "mtp/widgets/CameraPanel.h"
 #include "mtp/widgets/EStopShortcut.h"
+#include "mtp/widgets/GainCheck.h"
 #include "mtp/widgets/ImageView.h"
 #include "mtp/widgets/JogPanel.h"
 #include "mtp/widgets/ParametersPanel.h"
@@ -230,17 +231,44 @@ void MainWindow::buildDocks() {
   // The run panel built its default path before the connection: push it once.
   emit runPanel_->pathChanged(runPanel_->path());
 
-  connect(parameters_, &ParametersPanel::applyRequested, this, [this](const ControllerParams& p) {
-    controller_->setController(p);
-    parameters_->setStatus(controller_->hasSession() ? tr("sent to the loop (applied at the next tick)")
-                                                     : tr("stored; used by the next run"));
-  });
+  connect(parameters_, &ParametersPanel::applyRequested, this, &MainWindow::applyGains);
   connect(jog_, &JogPanel::jogRequested, this, [this](Axis axis, double delta) {
     const Status s = controller_->jog(axis, delta);
     if (!s) statusBar()->showMessage(QString::fromStdString(s.error().message), 4000);
   });
   connect(screens_, &ScreenChooser::showTargetRequested, targetWindow_, &TargetWindow::showOn);
   connect(screens_, &ScreenChooser::hideTargetRequested, targetWindow_, &QWidget::hide);
+}
+
+bool MainWindow::applyGains(const ControllerParams& p) {
+  // The margins of the loop with the profile's model Ĝ, before → after, shown before anything is
+  // applied; a change that destabilises a loop or more than doubles a gain is confirmed first.
+  RunConfig run = controller_->active() ? controller_->runConfig() : runPanel_->config(controller_->profileConfig());
+  if (!controller_->active()) run.predictor = parameters_->predictor();
+  const GainCheck check = GainCheck::evaluate(controller_->controller(), p, run);
+  if (check.needsConfirmation()) {
+    const bool yes = confirmGains_ ? confirmGains_(check) : [&] {
+      QMessageBox box(
+          QMessageBox::Warning, tr("Apply controller gains"),
+          check.unstable() ? tr("The new gains make a loop UNSTABLE.") : tr("The new gains more than double a gain."),
+          QMessageBox::Apply | QMessageBox::Cancel, this);
+      box.setObjectName("gainConfirmBox");
+      box.setInformativeText(
+          tr("%1\n\nApply anyway%2?")
+              .arg(check.text(), controller_->active() ? tr(" (reaches the loop at the next tick)") : QString()));
+      box.setDefaultButton(QMessageBox::Cancel);
+      return box.exec() == QMessageBox::Apply;
+    }();
+    if (!yes) {
+      parameters_->setStatus(tr("not applied.\n%1").arg(check.text()));
+      return false;
+    }
+  }
+  controller_->setController(p);
+  parameters_->setStatus((controller_->hasSession() ? tr("sent to the loop (applied at the next tick)")
+                                                    : tr("stored; used by the next run")) +
+                         QLatin1Char('\n') + check.text());
+  return true;
 }
 
 void MainWindow::buildMenus() {

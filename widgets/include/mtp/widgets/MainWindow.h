@@ -8,6 +8,7 @@
 #include <QMainWindow>
 #include <QString>
 #include <cstdint>
+#include <functional>
 #include <memory>
 #include <optional>
 
@@ -22,6 +23,7 @@
 namespace mtp {
 
 class CameraPanel;
+class GainCheck;
 struct LiveFrame;
 class ImageView;
 class JogPanel;
@@ -56,6 +58,12 @@ class MainWindow : public QMainWindow {
   /// true means "connecting": the camera opens off the GUI thread and the run starts when it
   /// answers, or falls back to the simulation with a message (onCameraFailed).
   bool startRun(QString* error = nullptr);
+
+  /// Parameters → Apply: shows the loop margins (GainCheck) and, when the change destabilises a loop
+  /// or more than doubles a gain, asks first (a message box, or the hook below); true = applied.
+  bool applyGains(const ControllerParams& params);
+  /// Replaces the confirmation box (tests): returns true to apply.
+  void setGainConfirmation(std::function<bool(const GainCheck&)> confirm) { confirmGains_ = std::move(confirm); }
 
   RunController* controller() const { return controller_; }
   RunPanel* runPanel() const { return runPanel_; }
@@ -132,6 +140,7 @@ class MainWindow : public QMainWindow {
   TargetWindow* targetWindow_ = nullptr;
   RunStatusWidget* status_ = nullptr;
   TargetWindowSink* targetSink_ = nullptr;
+  std::function<bool(const GainCheck&)> confirmGains_;
   QString cameraSource_;
   double cameraExposureS_ = 0;
   bool runOnHardware_ = false;     ///< the current / last run captured from cameraSource_
