@@ -1,9 +1,11 @@
-// mtp-workbench: the GUI. Refuses politely when there is no display to open.
+// mtp-workbench: the GUI. Refuses politely when there is no display to open; --help and --version
+// are answered before any display is needed (a QCoreApplication parses them).
 //   mtp-workbench [--profile P] [--autorun PATH] [--exit-after S] [--screenshot FILE]
 // --autorun starts a run on PATH (a built-in name or a CSV / G-code file) once the window is up;
 // --exit-after quits with status 0 after S seconds (grabbing the window to --screenshot first).
 #include <QApplication>
 #include <QCommandLineParser>
+#include <QCoreApplication>
 #include <QIcon>
 #include <QPixmap>
 #include <QStatusBar>
@@ -11,6 +13,7 @@
 #include <clocale>
 #include <cstdlib>
 #include <iostream>
+#include <string>
 
 #include <qcustomplot.h>
 #include "mtp/widgets/MainWindow.h"
@@ -27,9 +30,50 @@ bool haveDisplay() {
   const char* w = std::getenv("WAYLAND_DISPLAY");
   return (x && *x) || (w && *w);
 }
+
+/// The options of mtp-workbench (help and version included) on `cli`.
+struct Options {
+  QCommandLineOption profile{"profile", "Profile JSON to load.", "P"};
+  QCommandLineOption autorun{"autorun", "Start a run on PATH (built-in name or CSV/G-code file).", "PATH"};
+  QCommandLineOption exitAfter{"exit-after", "Quit with status 0 after S seconds.", "S"};
+  QCommandLineOption screenshot{"screenshot", "Grab the main window to FILE before quitting.", "FILE"};
+  void addTo(QCommandLineParser& cli) const {
+    cli.setApplicationDescription(
+        "MTP Workbench: vision-based XYθ positioning through a dynamic LCD target.\n"
+        "E-stop: F1 in every window. Without a display: xvfb-run -s \"-screen 0 1600x1000x24\" mtp-workbench");
+    cli.addHelpOption();
+    cli.addVersionOption();
+    cli.addOptions({profile, autorun, exitAfter, screenshot});
+  }
+};
+
+void describeApplication() {
+  QCoreApplication::setOrganizationName("MTP");
+  QCoreApplication::setApplicationName("mtp-workbench");
+  QCoreApplication::setApplicationVersion(QStringLiteral(MTP_VERSION " (commit " MTP_GIT_HASH ")"));
+}
+
+bool wantsHelpOrVersion(int argc, char** argv) {
+  for (int i = 1; i < argc; ++i) {
+    const std::string a = argv[i];
+    if (a == "--") break;
+    if (a == "-h" || a == "--help" || a == "-?" || a == "--help-all" || a == "-v" || a == "--version") return true;
+  }
+  return false;
+}
 }  // namespace
 
 int main(int argc, char** argv) {
+  if (wantsHelpOrVersion(argc, argv)) {
+    // No display needed: the core application parses, prints and exits (status 0).
+    QCoreApplication core(argc, argv);
+    describeApplication();
+    QCommandLineParser cli;
+    Options options;
+    options.addTo(cli);
+    cli.process(core);
+    return 0;
+  }
   if (!haveDisplay()) {
     std::cerr << "mtp-workbench: no display (DISPLAY and WAYLAND_DISPLAY are unset).\n"
                  "  Run it under a virtual display:  xvfb-run -s \"-screen 0 1600x1000x24\" mtp-workbench\n"
@@ -38,21 +82,18 @@ int main(int argc, char** argv) {
   }
   QApplication app(argc, argv);
   std::setlocale(LC_NUMERIC, "C");
-  QApplication::setOrganizationName("MTP");
-  QApplication::setApplicationName("MTP Workbench");
-  QApplication::setApplicationVersion(MTP_VERSION);
+  describeApplication();
+  QApplication::setApplicationName("MTP Workbench");  // settings folder and window titles as before
   QApplication::setWindowIcon(QIcon(":/icons/mtp-workbench.svg"));
 
   QCommandLineParser cli;
-  cli.setApplicationDescription("MTP Workbench: vision-based XYθ positioning through a dynamic LCD target");
-  cli.addHelpOption();
-  cli.addVersionOption();
-  const QCommandLineOption profile("profile", "Profile JSON to load.", "P");
-  const QCommandLineOption autorun("autorun", "Start a run on PATH (built-in name or CSV/G-code file).", "PATH");
-  const QCommandLineOption exitAfter("exit-after", "Quit with status 0 after S seconds.", "S");
-  const QCommandLineOption screenshot("screenshot", "Grab the main window to FILE before quitting.", "FILE");
-  cli.addOptions({profile, autorun, exitAfter, screenshot});
+  const Options options;
+  options.addTo(cli);
   cli.process(app);
+  const QCommandLineOption& profile = options.profile;
+  const QCommandLineOption& autorun = options.autorun;
+  const QCommandLineOption& exitAfter = options.exitAfter;
+  const QCommandLineOption& screenshot = options.screenshot;
 
   mtp::MainWindow window;
   if (cli.isSet(profile)) {

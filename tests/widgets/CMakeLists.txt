@@ -5,3 +5,14 @@ if(MTP_WIDGET_TESTS)
   mtp_add_gtest(NAME widgets_tests OWN_MAIN SOURCES ${MTP_WIDGET_TESTS} ${CMAKE_CURRENT_SOURCE_DIR}/QtTestMain.cpp
                 DEPS mtp_widgets Qt6::Test PROPERTIES ENVIRONMENT QT_QPA_PLATFORM=offscreen)
 endif()
+
+# mtp-workbench answers --help and --version without a display (no DISPLAY, WAYLAND_DISPLAY or
+# QT_QPA_PLATFORM): exit status 0 and the usage / version on stdout.
+if(TARGET mtp-workbench)
+  add_test(NAME workbench_help_without_display
+           COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/workbench-without-display.sh $<TARGET_FILE:mtp-workbench> --help
+                   "Usage: .*--autorun")
+  add_test(NAME workbench_version_without_display
+           COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/workbench-without-display.sh $<TARGET_FILE:mtp-workbench> --version
+                   "mtp-workbench [0-9]+[.][0-9]+.*commit")
+endif()
