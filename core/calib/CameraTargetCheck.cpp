@@ -37,7 +37,7 @@ double saturated(const std::array<double, 256>& h) {
   double total = 0, sat = 0;
   for (int i = 0; i < 256; ++i) {
     total += h[static_cast<std::size_t>(i)];
-    if (i >= 250) sat += h[static_cast<std::size_t>(i)];
+    if (i >= kSaturatedLevelDn) sat += h[static_cast<std::size_t>(i)];
   }
   return total > 0 ? sat / total : 0;
 }
@@ -165,6 +165,12 @@ double CameraTargetCheck::progress() const {
   return done_ ? 1.0 : (pol_[0].frames + pol_[1].frames) / total;
 }
 
+std::string exposureVerdict(double saturatedFraction, double targetDn, const CameraTargetOptions& options) {
+  if (saturatedFraction > options.maxSaturatedFraction) return "saturated: reduce exposure or LCD brightness";
+  if (targetDn < options.minTargetDn) return "dim: increase exposure";
+  return "ok";
+}
+
 std::string CameraTargetCheck::phase() const {
   if (done_) return "done";
   if (!started_) return "to do";
@@ -208,11 +214,7 @@ CalibrationReport CameraTargetCheck::makeReport() const {
     const double target = p == 0 ? hi : median;
     const double sigma = q.estimates > 0 ? q.lineSigmaPx / q.estimates : std::nan("");
     const double lapVar = q.frames > 0 ? q.laplacianVar / q.frames : 0;
-    std::string exposure = "ok";
-    if (sat > options_.maxSaturatedFraction)
-      exposure = "saturated: reduce exposure or LCD brightness";
-    else if (target < options_.minTargetDn)
-      exposure = "dim: increase exposure";
+    const std::string exposure = exposureVerdict(sat, target, options_);
     r.result[polarityName(p)] = {
         {"contrast_percent", contrast[p]},
         {"i_max_dn", iMax},

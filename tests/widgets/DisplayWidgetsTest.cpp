@@ -2,6 +2,7 @@
 #include <gtest/gtest.h>
 
 #include <QGuiApplication>
+#include <QLabel>
 #include <QPushButton>
 #include <QScreen>
 #include <QSignalSpy>
@@ -115,4 +116,29 @@ TEST(TargetWindow, ChoosesTheScreenFromTheChooser) {
   EXPECT_EQ(window.windowHandle()->screen(), chooser.selectedScreen());
   EXPECT_EQ(window.geometry(), chooser.selectedScreen()->geometry());
   EXPECT_TRUE(painted.count() > 0 || painted.wait(2000));
+}
+
+TEST(FrameHistogram, OneSaturationThresholdWithTheCameraCheck) {
+  // 0.5 % of the pixels at 255 (a normal synthetic frame): the camera & target check calls that
+  // exposure "ok", and so does the live view (it was red "SATURATED 0.5 %" at a 0.1 % limit).
+  const auto normal = mtp::FrameHistogram::of(twoLevelImage(100, 100, 20, 255, 50));
+  EXPECT_NEAR(normal.saturatedFraction, 0.005, 1e-12);
+  EXPECT_FALSE(normal.saturated());
+  EXPECT_EQ(normal.exposure(), mtp::exposureVerdict(0.005, normal.maxLevel));
+  // Levels from kSaturatedLevelDn on count, as in the check: 2 % at 252 is saturated for both.
+  const auto bright = mtp::FrameHistogram::of(twoLevelImage(100, 100, 20, 252, 200));
+  EXPECT_NEAR(bright.saturatedFraction, 0.02, 1e-12);
+  EXPECT_TRUE(bright.saturated());
+  EXPECT_EQ(bright.exposure(), "saturated: reduce exposure or LCD brightness");
+  EXPECT_EQ(bright.exposure(), mtp::exposureVerdict(0.02, 252));
+}
+
+TEST(CameraPanel, SaysWhatTheCameraCheckSaysAboutExposure) {
+  mtp::CameraPanel panel;
+  auto* warning = panel.findChild<QLabel*>("saturationWarning");
+  ASSERT_NE(warning, nullptr);
+  panel.showFrame(twoLevelImage(640, 480, 20, 255, 640 * 480 / 200), mtp::CameraOverlay{});  // 0.5 %
+  EXPECT_TRUE(warning->text().startsWith("exposure ok")) << warning->text().toStdString();
+  EXPECT_FALSE(warning->text().contains("SATURATED"));
+  EXPECT_FALSE(warning->styleSheet().contains("#ff5050"));
 }

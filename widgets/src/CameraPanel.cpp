@@ -54,7 +54,7 @@ CameraPanel::CameraPanel(QWidget* parent) : QWidget(parent) {
   contrast_->setObjectName("contrastLabel");
   warning_ = new QLabel(this);
   warning_->setObjectName("saturationWarning");
-  warning_->setStyleSheet("QLabel { color: #ff5050; font-weight: bold; }");
+
   overlayBox_ = new QCheckBox(tr("overlay"), this);
   overlayBox_->setChecked(true);
   connect(overlayBox_, &QCheckBox::toggled, view_, &ImageView::setOverlayVisible);
@@ -87,8 +87,14 @@ void CameraPanel::showFrame(const QImage& frame, const CameraOverlay& overlay) {
     histogram_->setStatistics(stats_);
     contrast_->setText(
         tr("I %1–%2  contrast %3 %").arg(stats_.minLevel).arg(stats_.maxLevel).arg(stats_.contrastPercent, 0, 'f', 1));
-    warning_->setText(stats_.saturated() ? tr("SATURATED %1 %").arg(stats_.saturatedFraction * 100.0, 0, 'f', 2)
-                                         : QString());
+    // The camera & target check's threshold and words (exposureVerdict): red only when it would
+    // say "saturated".
+    const bool bad = stats_.exposure() != "ok";
+    warning_->setText(tr("exposure %1 (%2 % ≥ %3 DN)")
+                          .arg(QString::fromStdString(stats_.exposure()))
+                          .arg(stats_.saturatedFraction * 100.0, 0, 'f', 2)
+                          .arg(kSaturatedLevelDn));
+    warning_->setStyleSheet(bad ? "QLabel { color: #ff5050; font-weight: bold; }" : "QLabel { color: palette(text); }");
   }
 }
 

@@ -30,10 +30,16 @@ FrameHistogram FrameHistogram::of(const QImage& image) {
       break;
     }
   }
-  s.saturatedFraction = static_cast<double>(s.histogram[255]) / static_cast<double>(s.pixelCount);
+  long long saturated = 0;
+  for (int level = kSaturatedLevelDn; level < 256; ++level) saturated += s.histogram[level];
+  s.saturatedFraction = static_cast<double>(saturated) / static_cast<double>(s.pixelCount);
   const int sum = s.maxLevel + s.minLevel;
   s.contrastPercent = sum > 0 ? 100.0 * (s.maxLevel - s.minLevel) / sum : 0.0;
   return s;
+}
+
+std::string FrameHistogram::exposure() const {
+  return pixelCount > 0 ? exposureVerdict(saturatedFraction, maxLevel) : std::string();
 }
 
 }  // namespace mtp

@@ -24,7 +24,7 @@ void HistogramWidget::paintEvent(QPaintEvent*) {
     const int n = stats_.histogram[level];
     if (n == 0) continue;
     const double h = (height() - 2) * std::log1p(double(n)) / logPeak;
-    const QColor c = (level == 255 && stats_.saturated()) ? QColor(255, 50, 50) : QColor(180, 180, 180);
+    const QColor c = (level >= kSaturatedLevelDn && stats_.saturated()) ? QColor(255, 50, 50) : QColor(180, 180, 180);
     p.fillRect(QRectF(level * binW, height() - h, std::max(binW, 1.0), h), c);
   }
   p.setPen(QPen(QColor(0, 200, 255), 1, Qt::DashLine));

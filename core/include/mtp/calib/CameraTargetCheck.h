@@ -12,6 +12,7 @@
 // higher contrast. No stage motion; the original layout is shown again at the end.
 
 #include <array>
+#include <string>
 #include <vector>
 
 #include "mtp/calib/CalibrationProcedure.h"
@@ -20,6 +21,9 @@
 
 namespace mtp {
 
+/// Pixels at or above this grey level count as saturated, DN (8-bit frames).
+inline constexpr int kSaturatedLevelDn = 250;
+
 /// Options of the camera & target check.
 struct CameraTargetOptions {
   int framesPerPolarity = 3;
@@ -27,6 +31,11 @@ struct CameraTargetOptions {
   double minTargetDn = 80;             ///< target level below this → "increase exposure"
   bool operator==(const CameraTargetOptions&) const = default;
 };
+
+/// The exposure verdict of the check (and of the live camera view): "saturated: reduce exposure or
+/// LCD brightness" when more than options.maxSaturatedFraction of the pixels are ≥ kSaturatedLevelDn,
+/// else "dim: increase exposure" when the target level is below options.minTargetDn, else "ok".
+std::string exposureVerdict(double saturatedFraction, double targetDn, const CameraTargetOptions& options = {});
 
 /// The camera & target check (see the file comment).
 class CameraTargetCheck final : public CalibrationProcedure {
