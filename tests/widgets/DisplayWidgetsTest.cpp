@@ -142,3 +142,16 @@ TEST(CameraPanel, SaysWhatTheCameraCheckSaysAboutExposure) {
   EXPECT_FALSE(warning->text().contains("SATURATED"));
   EXPECT_FALSE(warning->styleSheet().contains("#ff5050"));
 }
+
+TEST(TargetWindow, OnTheOnlyScreenKeepsTheCursorAndEscClosesIt) {
+  ASSERT_EQ(QGuiApplication::screens().size(), 1);  // the offscreen platform: one screen
+  mtp::TargetWindow window;
+  window.showOn(QGuiApplication::primaryScreen());
+  ASSERT_TRUE(QTest::qWaitForWindowExposed(&window));
+  EXPECT_FALSE(window.cursorHidden()) << "on the only screen the operator needs the cursor";
+  QTest::keyClick(&window, Qt::Key_Escape);
+  EXPECT_FALSE(window.isVisible()) << "Esc closes the target window";
+  window.showOn(QGuiApplication::primaryScreen());
+  EXPECT_TRUE(window.isVisible());
+  window.hide();
+}

@@ -3,6 +3,7 @@
 #include <QGuiApplication>
 #include <QKeyEvent>
 #include <QPainter>
+#include <QTimer>
 #include <QWindow>
 
 namespace mtp {
@@ -12,9 +13,16 @@ TargetWindow::TargetWindow(QWidget* parent) : QWidget(parent, Qt::Window | Qt::F
   setWindowTitle(tr("MTP target"));
   setAttribute(Qt::WA_OpaquePaintEvent);
   setAttribute(Qt::WA_NoSystemBackground);
-  setCursor(Qt::BlankCursor);
+  updateCursor();
   connect(qGuiApp, &QGuiApplication::screenRemoved, this, &TargetWindow::onScreenRemoved);
+  connect(qGuiApp, &QGuiApplication::screenAdded, this, &TargetWindow::updateCursor);
 }
+
+void TargetWindow::updateCursor() {
+  setCursor(QGuiApplication::screens().size() > 1 ? Qt::BlankCursor : Qt::ArrowCursor);
+}
+
+bool TargetWindow::cursorHidden() const { return cursor().shape() == Qt::BlankCursor; }
 
 void TargetWindow::showOn(QScreen* screen) {
   if (!screen) screen = QGuiApplication::primaryScreen();
@@ -24,6 +32,9 @@ void TargetWindow::showOn(QScreen* screen) {
   setGeometry(screen->geometry());
   showFullScreen();
   if (windowHandle()) windowHandle()->setScreen(screen);
+  updateCursor();
+  activateWindow();  // the keys (Esc closes, B blanks) reach it at once
+  raise();
 }
 
 void TargetWindow::setTargetImage(const QImage& image) {
@@ -58,6 +69,8 @@ void TargetWindow::paintEvent(QPaintEvent*) {
 void TargetWindow::keyPressEvent(QKeyEvent* e) {
   if (e->key() == Qt::Key_B) {
     setBlank(!blank_);
+  } else if (e->key() == Qt::Key_Escape) {
+    hide();  // Show target brings it back
   } else {
     QWidget::keyPressEvent(e);
   }
@@ -74,6 +87,7 @@ void TargetWindow::onScreenRemoved(QScreen* screen) {
     }
   }
   screen_ = fallback;
+  QTimer::singleShot(0, this, &TargetWindow::updateCursor);  // once the screen list has changed
   if (fallback && isVisible()) {
     setScreen(fallback);
     setGeometry(fallback->geometry());

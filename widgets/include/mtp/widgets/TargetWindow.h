@@ -1,7 +1,10 @@
 #pragma once
 // The fullscreen target window: shows the LCD image of the dynamic target pixel-exact on a chosen
 // monitor — LCD pixel (i, j) is device pixel (i, j) of that screen, whatever its devicePixelRatio.
-// Frameless, on the GUI thread (DESIGN.md "Threads"). Key B blanks it (all black); Esc is the application's e-stop.
+// Frameless, on the GUI thread (DESIGN.md "Threads"). Keys: B blanks it (all black), Esc closes it
+// (hides; Show target brings it back), F1 is the application's e-stop (EStopShortcut). The mouse
+// cursor is hidden over the target only while another screen is left for the operator; on the only
+// screen it stays visible, so the window can be left with the mouse as with the keyboard.
 // If its screen disappears it moves to the primary screen and says so (screenLost).
 
 #include <QImage>
@@ -26,6 +29,8 @@ class TargetWindow : public QWidget {
   const QImage& targetImage() const { return image_; }
   void setBlank(bool blank);
   bool isBlank() const { return blank_; }
+  /// True when the cursor is hidden over the target (another screen is available to the operator).
+  bool cursorHidden() const;
   /// Number of times the image was painted (for the "shown" notification and tests).
   long long paintCount() const { return paintCount_; }
   /// The device-pixel ratio the last paint used.
@@ -43,6 +48,8 @@ class TargetWindow : public QWidget {
 
  private:
   void onScreenRemoved(QScreen* screen);
+  /// Blank cursor while another screen exists, the normal arrow on the only screen.
+  void updateCursor();
   QPointer<QScreen> screen_;
   QImage image_;
   bool blank_ = false;
