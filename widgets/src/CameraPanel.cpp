@@ -63,16 +63,20 @@ CameraPanel::CameraPanel(QWidget* parent) : QWidget(parent) {
                                 : tr("u %1  v %2  I %3").arg(u).arg(v).arg(level));
   });
 
+  // Two rows (pixel readout | levels and exposure) so that the dock stays narrow at 1280 px.
   auto* info = new QHBoxLayout;
   info->addWidget(readout_);
   info->addStretch(1);
-  info->addWidget(contrast_);
-  info->addWidget(warning_);
   info->addWidget(overlayBox_);
+  auto* levels = new QHBoxLayout;
+  levels->addWidget(contrast_);
+  levels->addStretch(1);
+  levels->addWidget(warning_);
   auto* layout = new QVBoxLayout(this);
   layout->setContentsMargins(2, 2, 2, 2);
   layout->addWidget(view_, 1);
   layout->addLayout(info);
+  layout->addLayout(levels);
   layout->addWidget(histogram_);
   statsClock_.invalidate();
 }

@@ -38,6 +38,8 @@ JogPanel::JogPanel(QWidget* parent) : QWidget(parent) {
     auto* button = new QPushButton(QString::fromUtf8(b.text), this);
     button->setObjectName(b.name);
     button->setAutoRepeat(false);
+    button->setMinimumWidth(44);  // shrinks below the style's 80 px so the dock fits 1280 px
+    button->setSizePolicy(QSizePolicy::Preferred, QSizePolicy::Fixed);
     const Axis axis = b.axis;
     const double sign = b.sign;
     connect(button, &QPushButton::pressed, this, [this, axis, sign] { startHold(axis, sign); });

@@ -7,6 +7,7 @@
 #include <QFileInfo>
 #include <QHBoxLayout>
 #include <QLabel>
+#include <QMenu>
 #include <QMessageBox>
 #include <QTextStream>
 #include <QToolButton>
@@ -29,24 +30,27 @@ LivePlot::LivePlot(const QString& title, QWidget* parent) : QWidget(parent) {
   pauseButton_ = new QToolButton(this);
   pauseButton_->setText(tr("Pause"));
   pauseButton_->setCheckable(true);
-  auto* clearButton = new QToolButton(this);
-  clearButton->setText(tr("Clear"));
-  auto* exportButton = new QToolButton(this);
-  exportButton->setText(tr("Export…"));
-  connect(pauseButton_, &QToolButton::toggled, this, &LivePlot::setPaused);
-  connect(clearButton, &QToolButton::clicked, this, [this] {
+  // Clear and Export… sit in the ⋯ menu: the title keeps its room at 1280 px (two plots a row).
+  auto* moreButton = new QToolButton(this);
+  moreButton->setObjectName("plotMenuButton");
+  moreButton->setText(QStringLiteral("⋯"));
+  moreButton->setToolTip(tr("Clear, Export…"));
+  moreButton->setPopupMode(QToolButton::InstantPopup);
+  auto* menu = new QMenu(moreButton);
+  menu->addAction(tr("Clear"), this, [this] {
     clear();
     plot_->replot();
   });
-  connect(exportButton, &QToolButton::clicked, this, &LivePlot::exportDialog);
+  menu->addAction(tr("Export…"), this, &LivePlot::exportDialog);
+  moreButton->setMenu(menu);
+  connect(pauseButton_, &QToolButton::toggled, this, &LivePlot::setPaused);
 
   auto* bar = new QHBoxLayout;
   bar->setContentsMargins(0, 0, 0, 0);
   bar->addWidget(titleLabel);
   bar->addStretch(1);
   bar->addWidget(pauseButton_);
-  bar->addWidget(clearButton);
-  bar->addWidget(exportButton);
+  bar->addWidget(moreButton);
   auto* layout = new QVBoxLayout(this);
   layout->setContentsMargins(2, 2, 2, 2);
   layout->setSpacing(1);

@@ -10,9 +10,11 @@
 #include <QFileDialog>
 #include <QFileInfo>
 #include <QGridLayout>
+#include <QGuiApplication>
 #include <QKeySequence>
 #include <QMenuBar>
 #include <QMessageBox>
+#include <QScreen>
 #include <QSettings>
 #include <QShortcut>
 #include <QStatusBar>
@@ -160,10 +162,23 @@ MainWindow::MainWindow(QWidget* parent) : QMainWindow(parent) {
   });
 
   applySetup();
-  resize(1560, 960);
   QSettings settings;
-  restoreGeometry(settings.value("mainWindow/geometry").toByteArray());
+  settingsRestored_ = restoreGeometry(settings.value("mainWindow/geometry").toByteArray());
   restoreState(settings.value("mainWindow/state").toByteArray());
+  fitToScreen();
+}
+
+void MainWindow::fitToScreen() {
+  // 1560 × 960 where there is room, never larger than the screen's available area (a restored
+  // geometry from a larger screen included): the docks and plots fit 1280 × 800.
+  const QScreen* screen = this->screen() ? this->screen() : QGuiApplication::primaryScreen();
+  QSize size = settingsRestored_ ? this->size() : QSize(1560, 960);
+  if (screen) {
+    const QRect avail = screen->availableGeometry();
+    size = size.boundedTo(avail.size() - QSize(0, 30));  // the title bar of a window manager
+    if (!avail.contains(geometry())) move(avail.topLeft());
+  }
+  resize(size.expandedTo(minimumSizeHint()));
 }
 
 MainWindow::~MainWindow() {

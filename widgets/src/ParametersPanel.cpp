@@ -36,9 +36,11 @@ ParametersPanel::ParametersPanel(QWidget* parent) : QWidget(parent) {
   axes_[0].kp->setObjectName("kpX");
 
   saturation_ = field(this, "saturationV", 0.1, 24.0, 2, " V", tr("drive saturation ±V (Fig 6.25)"));
-  encoderAided_ = new QCheckBox(tr("encoder-aided model (friction threshold, eq. 6.14)"), this);
-  encoderAided_->setToolTip(tr("freeze the model while the encoder does not move (static friction)"));
-  predictor_ = new QCheckBox(tr("Smith predictor (eq. 5.12) — from the next start"), this);
+  encoderAided_ = new QCheckBox(tr("encoder-aided model (eq. 6.14)"), this);
+  encoderAided_->setToolTip(
+      tr("friction threshold: freeze the model while the encoder does not move (static friction)"));
+  predictor_ = new QCheckBox(tr("Smith predictor (eq. 5.12)"), this);
+  predictor_->setToolTip(tr("takes effect from the next start"));
   predictor_->setObjectName("predictorBox");
   predictor_->setChecked(true);
   apply_ = new QPushButton(tr("Apply"), this);

@@ -32,6 +32,8 @@ RunPanel::RunPanel(QWidget* parent) : QWidget(parent) {
 
   pathCombo_ = new QComboBox(this);
   pathCombo_->setObjectName("pathCombo");
+  pathCombo_->setSizeAdjustPolicy(QComboBox::AdjustToMinimumContentsLengthWithIcon);
+  pathCombo_->setMinimumContentsLength(10);
   pathCombo_->addItems(builtinPaths());
   auto* browse = new QPushButton(tr("Load…"), this);
   browse->setToolTip(tr("CSV (t_s, x_um, y_um[, theta_rad]) or G-code (.nc .gcode .ngc .tap)"));
@@ -49,10 +51,14 @@ RunPanel::RunPanel(QWidget* parent) : QWidget(parent) {
   new QCPCurve(preview_->xAxis, preview_->yAxis);
 
   protocol_ = new QComboBox(this);
+  protocol_->setSizeAdjustPolicy(QComboBox::AdjustToMinimumContentsLengthWithIcon);
+  protocol_->setMinimumContentsLength(10);
   protocol_->addItem(tr("hybrid"), int(CommandProtocol::Hybrid));
   protocol_->addItem(tr("digital code"), int(CommandProtocol::DigitalCode));
   vision_ = new QComboBox(this);
   vision_->setObjectName("visionCombo");
+  vision_->setSizeAdjustPolicy(QComboBox::AdjustToMinimumContentsLengthWithIcon);
+  vision_->setMinimumContentsLength(10);
   vision_->addItem(tr("render (synthetic camera + estimator)"), int(VisionMode::Render));
   vision_->addItem(tr("model (truth + estimator noise)"), int(VisionMode::Model));
   vision_->addItem(tr("ideal (1 kHz, no delay)"), int(VisionMode::Ideal));

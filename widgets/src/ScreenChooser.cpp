@@ -7,24 +7,33 @@
 #include <QPushButton>
 #include <QScreen>
 #include <QTimer>
+#include <QVBoxLayout>
 
 namespace mtp {
 
 ScreenChooser::ScreenChooser(QWidget* parent) : QWidget(parent) {
   combo_ = new QComboBox(this);
   combo_->setObjectName("screenCombo");
-  combo_->setSizeAdjustPolicy(QComboBox::AdjustToContents);
+  // The descriptions are long ("1: HDMI-1 — 1920×1080 px @ 60.0 Hz (dpr 1)"): the combo shrinks
+  // with its dock (full text in the drop-down) so that the window fits 1280 px.
+  combo_->setSizeAdjustPolicy(QComboBox::AdjustToMinimumContentsLengthWithIcon);
+  combo_->setMinimumContentsLength(12);
   identifyButton_ = new QPushButton(tr("Identify"), this);
   showButton_ = new QPushButton(tr("Show target"), this);
   showButton_->setObjectName("showTargetButton");
   hideButton_ = new QPushButton(tr("Hide"), this);
-  auto* layout = new QHBoxLayout(this);
+  auto* layout = new QVBoxLayout(this);
   layout->setContentsMargins(0, 0, 0, 0);
-  layout->addWidget(new QLabel(tr("Target screen:"), this));
-  layout->addWidget(combo_, 1);
-  layout->addWidget(identifyButton_);
-  layout->addWidget(showButton_);
-  layout->addWidget(hideButton_);
+  auto* top = new QHBoxLayout;
+  top->addWidget(new QLabel(tr("Target screen:"), this));
+  top->addWidget(combo_, 1);
+  auto* buttons = new QHBoxLayout;
+  buttons->addWidget(identifyButton_);
+  buttons->addWidget(showButton_);
+  buttons->addWidget(hideButton_);
+  buttons->addStretch(1);
+  layout->addLayout(top);
+  layout->addLayout(buttons);
   connect(identifyButton_, &QPushButton::clicked, this, [this] { identify(); });
   connect(showButton_, &QPushButton::clicked, this, [this] { emit showTargetRequested(selectedScreen()); });
   connect(hideButton_, &QPushButton::clicked, this, &ScreenChooser::hideTargetRequested);

@@ -106,6 +106,8 @@ class MainWindow : public QMainWindow {
 
  private:
   void buildDocks();
+  /// Initial / restored size bounded by the screen's available area (fits 1280 × 800).
+  void fitToScreen();
   void buildMenus();
   void onTicks(const std::vector<TickSample>& ticks);
   void onFrames(const std::vector<FrameSample>& frames);
@@ -143,6 +145,7 @@ class MainWindow : public QMainWindow {
   std::function<bool(const GainCheck&)> confirmGains_;
   QString cameraSource_;
   double cameraExposureS_ = 0;
+  bool settingsRestored_ = false;  ///< a saved geometry was restored
   bool runOnHardware_ = false;     ///< the current / last run captured from cameraSource_
   bool cameraConnecting_ = false;  ///< a start waits for cameraSource_
   RunConfig fallbackConfig_;       ///< the simulated config of a hardware start (used when the camera fails)
