@@ -3,12 +3,14 @@
 
 #include <qcustomplot.h>
 
+#include <QAction>
 #include <QDoubleSpinBox>
 #include <QFile>
 #include <QPushButton>
 #include <QSignalSpy>
 #include <QTemporaryDir>
 #include <QTest>
+#include <cmath>
 
 #include "mtp/widgets/JogPanel.h"
 #include "mtp/widgets/ParametersPanel.h"
@@ -40,7 +42,7 @@ TEST(TimePlot, KeepsOnlyTheLastWindowSecondsAndExportsTheVisibleRange) {
   plot.plot()->xAxis->setRange(4.0, 4.1);
   const QStringList lines = plot.visibleCsv().trimmed().split('\n');
   ASSERT_EQ(lines.size(), 1 + 11);  // header + t = 4.00 … 4.10
-  EXPECT_TRUE(lines[0].startsWith("t_s,a [µm/s],b [µm/s]"));
+  EXPECT_EQ(lines[0], "t_s,a_um_s,b_um_s");
   EXPECT_EQ(lines[1], "4,400,-400");
   EXPECT_EQ(lines[2], "4.01,401,");
 
@@ -176,4 +178,51 @@ TEST(JogPanel, MovesWhileHeldAndStopsOnRelease) {
   jog.setEnabled(false);
   QTest::mousePress(jog.findChild<QPushButton*>("jogYMinus"), Qt::LeftButton);
   EXPECT_FALSE(jog.isHolding());
+}
+
+TEST(TimePlot, CsvHeadersArePlainAsciiWithUnits) {
+  // The main window's axis labels carry the unit in brackets ("v [µm/s]"): the header was
+  // "v_x actual [v [µm/s]]".
+  mtp::TimePlot v("Velocity", "v [µm/s]");
+  v.addSeries("v_x actual", Qt::blue);
+  v.addSeries("v_y desired", Qt::red);
+  EXPECT_TRUE(v.visibleCsv().startsWith("t_s,v_x_actual_um_s,v_y_desired_um_s\n")) << v.visibleCsv().toStdString();
+  EXPECT_EQ(mtp::TimePlot::csvColumn(QString::fromUtf8("d̄_x correction"), QString::fromUtf8("µm")),
+            "dbar_x_correction_um");
+  EXPECT_EQ(mtp::TimePlot::csvColumn(QString::fromUtf8("ē_y true (simulation)"), QString::fromUtf8("µm")),
+            "ebar_y_true_simulation_um");
+  EXPECT_EQ(mtp::TimePlot::csvColumn(QString::fromUtf8("u_θ"), "V"), "u_theta_V");
+}
+
+TEST(TimePlot, AllZeroSeriesGetsAReadableAxis) {
+  mtp::TimePlot u("Control voltage", "u [V]");
+  const int a = u.addSeries("u_x", Qt::blue);
+  for (int i = 0; i < 50; ++i) u.append(a, i * 0.01, 0.0);
+  u.refresh();
+  EXPECT_NEAR(u.plot()->yAxis->range().lower, -1.0, 1e-12);  // was ±1e-9 (axis "1·10⁻⁹")
+  EXPECT_NEAR(u.plot()->yAxis->range().upper, 1.0, 1e-12);
+}
+
+TEST(PathPlot, IdlePlotShowsTheWholeDesiredPath) {
+  mtp::PathPlot plot;
+  std::vector<QPointF> circle;
+  for (int i = 0; i <= 100; ++i)
+    circle.emplace_back(500 - 500 * std::cos(i * 0.0628318), 500 * std::sin(i * 0.0628318));
+  plot.setDesiredPath(circle);  // no refresh(): idle, nothing drains
+  EXPECT_LE(plot.plot()->xAxis->range().lower, 0.0);
+  EXPECT_GE(plot.plot()->xAxis->range().upper, 1000.0);
+  EXPECT_LE(plot.plot()->yAxis->range().lower, -500.0);
+  EXPECT_GE(plot.plot()->yAxis->range().upper, 500.0);
+}
+
+TEST(TimePlot, LegendCanBeHiddenFromThePlotMenu) {
+  mtp::TimePlot v("Velocity", "v [µm/s]");
+  v.addSeries("v_x actual", Qt::blue);
+  auto* legend = v.findChild<QAction*>("legendAction");
+  ASSERT_NE(legend, nullptr);
+  EXPECT_TRUE(v.plot()->legend->visible());
+  legend->trigger();
+  EXPECT_FALSE(v.plot()->legend->visible());
+  legend->trigger();
+  EXPECT_TRUE(v.plot()->legend->visible());
 }

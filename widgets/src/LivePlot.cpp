@@ -30,7 +30,7 @@ LivePlot::LivePlot(const QString& title, QWidget* parent) : QWidget(parent) {
   pauseButton_ = new QToolButton(this);
   pauseButton_->setText(tr("Pause"));
   pauseButton_->setCheckable(true);
-  // Clear and Export… sit in the ⋯ menu: the title keeps its room at 1280 px (two plots a row).
+  // Clear, Export… and the legend toggle sit in the ⋯ menu: the title keeps its room at 1280 px (two plots a row).
   auto* moreButton = new QToolButton(this);
   moreButton->setObjectName("plotMenuButton");
   moreButton->setText(QStringLiteral("⋯"));
@@ -42,6 +42,15 @@ LivePlot::LivePlot(const QString& title, QWidget* parent) : QWidget(parent) {
     plot_->replot();
   });
   menu->addAction(tr("Export…"), this, &LivePlot::exportDialog);
+  // The legend sits inside the axis rect: it can be hidden when it covers the data.
+  QAction* legend = menu->addAction(tr("Legend"));
+  legend->setObjectName("legendAction");
+  legend->setCheckable(true);
+  legend->setChecked(true);
+  connect(legend, &QAction::toggled, this, [this](bool on) {
+    plot_->legend->setVisible(on);
+    plot_->replot();
+  });
   moreButton->setMenu(menu);
   connect(pauseButton_, &QToolButton::toggled, this, &LivePlot::setPaused);
 

@@ -3,6 +3,7 @@
 #include <qcustomplot.h>
 
 #include <QTextStream>
+#include <algorithm>
 
 namespace mtp {
 
@@ -37,6 +38,7 @@ void PathPlot::setDesiredPath(const std::vector<QPointF>& pathUm) {
   desired_->setData(t, x, y, true);
   autoRange_ = true;
   dirty_ = true;
+  refresh();  // idle (no drain replots): the axes show the whole path at once
 }
 
 void PathPlot::appendActual(double tS, double xUm, double yUm) {
@@ -71,10 +73,14 @@ void PathPlot::refresh() {
   target_->data()->removeBefore(from);
   if (autoRange_) {
     plot_->rescaleAxes();
-    // Equal scales on both axes so the path's shape is true.
-    plot_->yAxis->setScaleRatio(plot_->xAxis, 1.0);
-    plot_->xAxis->scaleRange(1.08);
-    plot_->yAxis->scaleRange(1.08);
+    // Equal scales on both axes so the path's shape is true, widening whichever axis has room so
+    // that the whole path stays in view (8 % margin).
+    const QCPRange xr = plot_->xAxis->range(), yr = plot_->yAxis->range();
+    const QRect r = plot_->axisRect()->rect();
+    const double w = r.width() > 0 ? r.width() : 1.0, h = r.height() > 0 ? r.height() : 1.0;
+    const double perPx = std::max({xr.size() / w, yr.size() / h, 1e-3}) * 1.08;
+    plot_->xAxis->setRange(xr.center() - perPx * w / 2, xr.center() + perPx * w / 2);
+    plot_->yAxis->setRange(yr.center() - perPx * h / 2, yr.center() + perPx * h / 2);
   }
   plot_->replot(QCustomPlot::rpQueuedReplot);
 }

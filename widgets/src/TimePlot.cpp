@@ -3,6 +3,7 @@
 #include <qcustomplot.h>
 
 #include <QTextStream>
+#include <cmath>
 #include <map>
 
 namespace mtp {
@@ -53,10 +54,40 @@ void TimePlot::refresh() {
     found = true;
   }
   if (found) {
-    const double pad = std::max(1e-9, 0.05 * y.size());
+    // A flat series (all 0 V before a run moves) gets ±1 unit (or ±10 % of its value), not a
+    // 1·10⁻⁹ axis.
+    const double flat = std::max(1.0, 0.1 * std::max(std::abs(y.lower), std::abs(y.upper)));
+    const double pad = y.size() > 1e-9 * flat ? 0.05 * y.size() : flat;
     plot_->yAxis->setRange(y.lower - pad, y.upper + pad);
   }
   plot_->replot(QCustomPlot::rpQueuedReplot);
+}
+
+QString TimePlot::csvColumn(const QString& name, const QString& unit) {
+  auto ascii = [](const QString& text) {
+    QString out;
+    for (const QChar c : text) {
+      const char16_t u = c.unicode();
+      if (u == 0x00B5 || u == 0x03BC)
+        out += 'u';
+      else if (u == 0x03B8)
+        out += QStringLiteral("theta");
+      else if (u == 0x0304)  // combining macron: d̄ → dbar
+        out += QStringLiteral("bar");
+      else if (u == 0x0113)  // ē
+        out += QStringLiteral("ebar");
+      else if (u < 128 && c.isLetterOrNumber())
+        out += c;
+      else
+        out += '_';
+    }
+    return out;
+  };
+  QString col = ascii(name) + '_' + ascii(unit);
+  while (col.contains(QStringLiteral("__"))) col.replace(QStringLiteral("__"), QStringLiteral("_"));
+  while (col.startsWith('_')) col.remove(0, 1);
+  while (col.endsWith('_')) col.chop(1);
+  return col;
 }
 
 int TimePlot::pointCount() const {
@@ -81,7 +112,9 @@ QString TimePlot::visibleCsv() const {
   QString out;
   QTextStream s(&out);
   s << "t_s";
-  for (const QCPGraph* g : graphs_) s << ',' << QString(g->name()).replace(',', ' ') << " [" << yUnit_ << ']';
+  const int open = yUnit_.lastIndexOf('['), close = yUnit_.lastIndexOf(']');
+  const QString unit = open >= 0 && close > open ? yUnit_.mid(open + 1, close - open - 1) : yUnit_;
+  for (const QCPGraph* g : graphs_) s << ',' << csvColumn(g->name(), unit);
   s << '\n';
   for (const auto& [t, cells] : rows) {
     s << QString::number(t, 'g', 12);

@@ -16,7 +16,13 @@ namespace mtp {
 class TimePlot : public LivePlot {
   Q_OBJECT
  public:
-  TimePlot(const QString& title, const QString& yUnit, QWidget* parent = nullptr);
+  /// `yLabel` is the y axis label; its unit is the text in its last [...] ("v [µm/s]" → µm/s), or
+  /// the whole label when it has no brackets.
+  TimePlot(const QString& title, const QString& yLabel, QWidget* parent = nullptr);
+
+  /// Plain ASCII CSV column name of series `name` with unit `unit`: µ → u, θ → theta, a macron
+  /// (d̄, ē) → "bar", every other non-alphanumeric run → "_" ("v_x actual", "µm/s" → v_x_actual_um_s).
+  static QString csvColumn(const QString& name, const QString& unit);
 
   /// Adds a series; returns its index for append().
   int addSeries(const QString& name, const QColor& color, bool dashed = false);
@@ -27,6 +33,7 @@ class TimePlot : public LivePlot {
   void clear() override;
   void refresh() override;
   int pointCount() const override;
+  /// Visible range as CSV: t_s, then one csvColumn() per series.
   QString visibleCsv() const override;
 
  private:
