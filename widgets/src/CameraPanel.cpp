@@ -54,7 +54,7 @@ CameraPanel::CameraPanel(QWidget* parent) : QWidget(parent) {
   contrast_->setObjectName("contrastLabel");
   warning_ = new QLabel(this);
   warning_->setObjectName("saturationWarning");
-  warning_->setStyleSheet("QLabel { color: #ff5050; font-weight: bold; }");
+
   overlayBox_ = new QCheckBox(tr("overlay"), this);
   overlayBox_->setChecked(true);
   connect(overlayBox_, &QCheckBox::toggled, view_, &ImageView::setOverlayVisible);
@@ -63,16 +63,20 @@ CameraPanel::CameraPanel(QWidget* parent) : QWidget(parent) {
                                 : tr("u %1  v %2  I %3").arg(u).arg(v).arg(level));
   });
 
+  // Two rows (pixel readout | levels and exposure) so that the dock stays narrow at 1280 px.
   auto* info = new QHBoxLayout;
   info->addWidget(readout_);
   info->addStretch(1);
-  info->addWidget(contrast_);
-  info->addWidget(warning_);
   info->addWidget(overlayBox_);
+  auto* levels = new QHBoxLayout;
+  levels->addWidget(contrast_);
+  levels->addStretch(1);
+  levels->addWidget(warning_);
   auto* layout = new QVBoxLayout(this);
   layout->setContentsMargins(2, 2, 2, 2);
   layout->addWidget(view_, 1);
   layout->addLayout(info);
+  layout->addLayout(levels);
   layout->addWidget(histogram_);
   statsClock_.invalidate();
 }
@@ -87,8 +91,14 @@ void CameraPanel::showFrame(const QImage& frame, const CameraOverlay& overlay) {
     histogram_->setStatistics(stats_);
     contrast_->setText(
         tr("I %1–%2  contrast %3 %").arg(stats_.minLevel).arg(stats_.maxLevel).arg(stats_.contrastPercent, 0, 'f', 1));
-    warning_->setText(stats_.saturated() ? tr("SATURATED %1 %").arg(stats_.saturatedFraction * 100.0, 0, 'f', 2)
-                                         : QString());
+    // The camera & target check's threshold and words (exposureVerdict): red only when it would
+    // say "saturated".
+    const bool bad = stats_.exposure() != "ok";
+    warning_->setText(tr("exposure %1 (%2 % ≥ %3 DN)")
+                          .arg(QString::fromStdString(stats_.exposure()))
+                          .arg(stats_.saturatedFraction * 100.0, 0, 'f', 2)
+                          .arg(kSaturatedLevelDn));
+    warning_->setStyleSheet(bad ? "QLabel { color: #ff5050; font-weight: bold; }" : "QLabel { color: palette(text); }");
   }
 }
 

@@ -10,9 +10,11 @@
 #include <QFileDialog>
 #include <QFileInfo>
 #include <QGridLayout>
+#include <QGuiApplication>
 #include <QKeySequence>
 #include <QMenuBar>
 #include <QMessageBox>
+#include <QScreen>
 #include <QSettings>
 #include <QShortcut>
 #include <QStatusBar>
@@ -30,6 +32,8 @@
 #include "mtp/widgets/CalibrationWizard.h"
 #include "mtp/widgets/CameraDialog.h"
 #include "mtp/widgets/CameraPanel.h"
+#include "mtp/widgets/EStopShortcut.h"
+#include "mtp/widgets/GainCheck.h"
 #include "mtp/widgets/ImageView.h"
 #include "mtp/widgets/JogPanel.h"
 #include "mtp/widgets/ParametersPanel.h"
@@ -122,10 +126,8 @@ MainWindow::MainWindow(QWidget* parent) : QMainWindow(parent) {
   status_->setObjectName("runStatus");
   statusBar()->addPermanentWidget(status_, 0);  // no stretch: temporary messages keep the left part
 
-  // E-stop: Esc anywhere in the application (also over the target window), always enabled.
-  auto* eStop = new QShortcut(QKeySequence(Qt::Key_Escape), this);
-  eStop->setContext(Qt::ApplicationShortcut);
-  connect(eStop, &QShortcut::activated, controller_, &RunController::eStop);
+  // E-stop: the application's one latch (EStopState), F1 in every window (EStopShortcut); Esc keeps
+  // its usual job (closes popups, cancels dialogs and wizards) and never latches.
 
   connect(controller_, &RunController::ticksDrained, this, &MainWindow::onTicks);
   connect(controller_, &RunController::framesDrained, this, &MainWindow::onFrames);
@@ -136,12 +138,14 @@ MainWindow::MainWindow(QWidget* parent) : QMainWindow(parent) {
   // instead of a second timer beating against the drain.
   connect(controller_, &RunController::drained, this, &MainWindow::refreshPlots);
   connect(controller_, &RunController::message, this, [this](const QString& m) { statusBar()->showMessage(m, 8000); });
-  connect(controller_, &RunController::eStopChanged, runPanel_, &RunPanel::setEStopLatched);
+  connect(controller_, &RunController::eStopChanged, this, &MainWindow::showEStop);
+  showEStop(controller_->eStopLatched());
   // A hardware camera opens off the GUI thread (RunController): show the wait, then the outcome.
   connect(controller_, &RunController::connectingChanged, this, [this](bool connecting, const QString& source) {
     runPanel_->setConnecting(connecting ? source : QString());
     cameraConnecting_ = connecting;
-    if (!connecting && !controller_->active()) jog_->setEnabled(true);  // cancelled / failed: nothing runs
+    if (!connecting && !controller_->active())
+      jog_->setEnabled(!controller_->eStopLatched());  // cancelled / failed: nothing runs
     updateModeBadge();
   });
   connect(controller_, &RunController::cameraConnected, this, [this](const QString&) {
@@ -158,10 +162,23 @@ MainWindow::MainWindow(QWidget* parent) : QMainWindow(parent) {
   });
 
   applySetup();
-  resize(1560, 960);
   QSettings settings;
-  restoreGeometry(settings.value("mainWindow/geometry").toByteArray());
+  settingsRestored_ = restoreGeometry(settings.value("mainWindow/geometry").toByteArray());
   restoreState(settings.value("mainWindow/state").toByteArray());
+  fitToScreen();
+}
+
+void MainWindow::fitToScreen() {
+  // 1560 × 960 where there is room, never larger than the screen's available area (a restored
+  // geometry from a larger screen included): the docks and plots fit 1280 × 800.
+  const QScreen* screen = this->screen() ? this->screen() : QGuiApplication::primaryScreen();
+  QSize size = settingsRestored_ ? this->size() : QSize(1560, 960);
+  if (screen) {
+    const QRect avail = screen->availableGeometry();
+    size = size.boundedTo(avail.size() - QSize(0, 30));  // the title bar of a window manager
+    if (!avail.contains(geometry())) move(avail.topLeft());
+  }
+  resize(size.expandedTo(minimumSizeHint()));
 }
 
 MainWindow::~MainWindow() {
@@ -229,17 +246,44 @@ void MainWindow::buildDocks() {
   // The run panel built its default path before the connection: push it once.
   emit runPanel_->pathChanged(runPanel_->path());
 
-  connect(parameters_, &ParametersPanel::applyRequested, this, [this](const ControllerParams& p) {
-    controller_->setController(p);
-    parameters_->setStatus(controller_->hasSession() ? tr("sent to the loop (applied at the next tick)")
-                                                     : tr("stored; used by the next run"));
-  });
+  connect(parameters_, &ParametersPanel::applyRequested, this, &MainWindow::applyGains);
   connect(jog_, &JogPanel::jogRequested, this, [this](Axis axis, double delta) {
     const Status s = controller_->jog(axis, delta);
     if (!s) statusBar()->showMessage(QString::fromStdString(s.error().message), 4000);
   });
   connect(screens_, &ScreenChooser::showTargetRequested, targetWindow_, &TargetWindow::showOn);
   connect(screens_, &ScreenChooser::hideTargetRequested, targetWindow_, &QWidget::hide);
+}
+
+bool MainWindow::applyGains(const ControllerParams& p) {
+  // The margins of the loop with the profile's model Ĝ, before → after, shown before anything is
+  // applied; a change that destabilises a loop or more than doubles a gain is confirmed first.
+  RunConfig run = controller_->active() ? controller_->runConfig() : runPanel_->config(controller_->profileConfig());
+  if (!controller_->active()) run.predictor = parameters_->predictor();
+  const GainCheck check = GainCheck::evaluate(controller_->controller(), p, run);
+  if (check.needsConfirmation()) {
+    const bool yes = confirmGains_ ? confirmGains_(check) : [&] {
+      QMessageBox box(
+          QMessageBox::Warning, tr("Apply controller gains"),
+          check.unstable() ? tr("The new gains make a loop UNSTABLE.") : tr("The new gains more than double a gain."),
+          QMessageBox::Apply | QMessageBox::Cancel, this);
+      box.setObjectName("gainConfirmBox");
+      box.setInformativeText(
+          tr("%1\n\nApply anyway%2?")
+              .arg(check.text(), controller_->active() ? tr(" (reaches the loop at the next tick)") : QString()));
+      box.setDefaultButton(QMessageBox::Cancel);
+      return box.exec() == QMessageBox::Apply;
+    }();
+    if (!yes) {
+      parameters_->setStatus(tr("not applied.\n%1").arg(check.text()));
+      return false;
+    }
+  }
+  controller_->setController(p);
+  parameters_->setStatus((controller_->hasSession() ? tr("sent to the loop (applied at the next tick)")
+                                                    : tr("stored; used by the next run")) +
+                         QLatin1Char('\n') + check.text());
+  return true;
 }
 
 void MainWindow::buildMenus() {
@@ -274,7 +318,8 @@ void MainWindow::buildMenus() {
   run->addAction(tr("&Pause"), controller_, &RunController::pause);
   run->addAction(tr("&Resume"), controller_, &RunController::resume);
   run->addAction(tr("S&top"), controller_, &RunController::stop);
-  run->addAction(tr("&E-stop (Esc)"), controller_, &RunController::eStop);
+  // The key is EStopShortcut's (application-wide, modal dialogs included); the menu shows it.
+  run->addAction(tr("&E-stop") + QLatin1Char('\t') + EStopShortcut::keyText(), controller_, &RunController::eStop);
   run->addAction(tr("Reset e-stop"), controller_, &RunController::resetEStop);
   QMenu* hardware = menuBar()->addMenu(tr("&Hardware"));
   hardware->addAction(tr("&Camera…"), this, [this] { openCameraDialog(); });
@@ -452,7 +497,7 @@ void MainWindow::onCameraFailed(const QString& source, const QString& reason) {
   if (s)
     showVisionMessage();
   else
-    jog_->setEnabled(true);
+    jog_->setEnabled(!controller_->eStopLatched());
 }
 
 void MainWindow::showVisionMessage() {
@@ -545,12 +590,19 @@ void MainWindow::onProgress(const RunProgress& p) {
   runPanel_->showProgress(p);
   status_->showProgress(p);
   const bool active = p.state == RunState::Running;
-  jog_->setEnabled(!active);
+  jog_->setEnabled(!active && !controller_->eStopLatched());
+}
+
+void MainWindow::showEStop(bool latched) {
+  runPanel_->setEStopLatched(latched);
+  status_->setEStopLatched(latched);
+  setWindowTitle(latched ? tr("MTP Workbench — E-STOP LATCHED") : tr("MTP Workbench"));
+  jog_->setEnabled(!latched && !controller_->active() && !controller_->connecting());
 }
 
 void MainWindow::onRunEnded(const RunSummary& s) {
   lastSummary_ = s;
-  jog_->setEnabled(true);
+  jog_->setEnabled(!controller_->eStopLatched());
   QString faults;
   for (const Fault f : s.faults) faults += QString::fromStdString(toString(f)) + ' ';
   statusBar()->showMessage(tr("run %1: max dev %2 µm, rms %3 µm, %4 s%5")

@@ -1,5 +1,7 @@
 #include "mtp/widgets/RunPanel.h"
 
+#include "mtp/widgets/EStopShortcut.h"
+
 #include <qcustomplot.h>
 
 #include <QComboBox>
@@ -30,6 +32,8 @@ RunPanel::RunPanel(QWidget* parent) : QWidget(parent) {
 
   pathCombo_ = new QComboBox(this);
   pathCombo_->setObjectName("pathCombo");
+  pathCombo_->setSizeAdjustPolicy(QComboBox::AdjustToMinimumContentsLengthWithIcon);
+  pathCombo_->setMinimumContentsLength(10);
   pathCombo_->addItems(builtinPaths());
   auto* browse = new QPushButton(tr("Load…"), this);
   browse->setToolTip(tr("CSV (t_s, x_um, y_um[, theta_rad]) or G-code (.nc .gcode .ngc .tap)"));
@@ -47,10 +51,14 @@ RunPanel::RunPanel(QWidget* parent) : QWidget(parent) {
   new QCPCurve(preview_->xAxis, preview_->yAxis);
 
   protocol_ = new QComboBox(this);
+  protocol_->setSizeAdjustPolicy(QComboBox::AdjustToMinimumContentsLengthWithIcon);
+  protocol_->setMinimumContentsLength(10);
   protocol_->addItem(tr("hybrid"), int(CommandProtocol::Hybrid));
   protocol_->addItem(tr("digital code"), int(CommandProtocol::DigitalCode));
   vision_ = new QComboBox(this);
   vision_->setObjectName("visionCombo");
+  vision_->setSizeAdjustPolicy(QComboBox::AdjustToMinimumContentsLengthWithIcon);
+  vision_->setMinimumContentsLength(10);
   vision_->addItem(tr("render (synthetic camera + estimator)"), int(VisionMode::Render));
   vision_->addItem(tr("model (truth + estimator noise)"), int(VisionMode::Model));
   vision_->addItem(tr("ideal (1 kHz, no delay)"), int(VisionMode::Ideal));
@@ -72,7 +80,7 @@ RunPanel::RunPanel(QWidget* parent) : QWidget(parent) {
   pause_->setObjectName("pauseButton");
   stop_ = new QPushButton(tr("Stop"), this);
   stop_->setObjectName("stopButton");
-  eStop_ = new QPushButton(tr("E-STOP (Esc)"), this);
+  eStop_ = new QPushButton(tr("E-STOP (%1)").arg(EStopShortcut::keyText()), this);
   eStop_->setObjectName("eStopButton");
   eStop_->setMinimumHeight(44);
   eStop_->setStyleSheet("QPushButton { background: #c00000; color: white; font-weight: bold; font-size: 13pt; }");
@@ -238,7 +246,8 @@ void RunPanel::showProgress(const RunProgress& p) {
 
 void RunPanel::setEStopLatched(bool latched) {
   latched_ = latched;
-  eStop_->setText(latched ? tr("E-STOP LATCHED") : tr("E-STOP (Esc)"));
+  eStop_->setText(latched ? tr("E-STOP LATCHED (%1)").arg(EStopShortcut::keyText())
+                          : tr("E-STOP (%1)").arg(EStopShortcut::keyText()));
   resetEStop_->setEnabled(latched);
   showProgress(last_);
 }
