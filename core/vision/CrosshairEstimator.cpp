@@ -44,6 +44,13 @@ constexpr int kMatchedLeadStep = 4;
 constexpr int kMatchedProfileStep = 4;
 // Image-line subsampling of the first (wide) refinement pass.
 constexpr int kFirstPassStep = 4;
+// Parametric-profile passes (EstimatorOptions::modelProfile): band half-width w/2 + this many σ
+// of the shape (the weights μ'/v are < 1e-3 of their peak there), at most this many steps, done
+// once a step moves the lines by less than these.
+constexpr double kShapeBandSigmas = 3.0;
+constexpr int kShapeMaxSteps = 4;
+constexpr double kShapeConvergedPx = 0.01;
+constexpr double kShapeConvergedRad = 1e-4;
 
 Result<PoseEstimate> fail(const char* code, std::string message) {
   return Result<PoseEstimate>::fail(code, std::move(message));
@@ -78,6 +85,26 @@ Expected expectedGeometry(const EstimatorConfig& c) {
     e.dotClearance = (perp - 0.5 * cell) / (1 + tol) / e.sPx - 2 * c.options.maxBlurSigmaPx;
   }
   return e;
+}
+
+// The two lines' shapes from their band widths sd (box ⊗ blur ⊗ pixel: sd² = w²/12 + σ_b² + 1/12):
+// a common magnification factor k on the nominal widths, k² = 12·(sd_X² − sd_Y²) / (w_X² − w_Y²)
+// when the nominal widths differ enough to tell (within the magnification tolerance), and the blur
+// from the narrower line. The shape's σ is √(σ_b² + 1/12) (the pixel's width as a Gaussian).
+struct LineShapes {
+  LineShape x, y;
+};
+LineShapes lineShapes(const Expected& ex, double sdX, double sdY, double tol) {
+  const double wx = ex.widthX, wy = ex.widthY;
+  double k2 = 1;
+  if (std::abs(wx * wx - wy * wy) > 0.5 * std::max(wx * wx, wy * wy))
+    k2 = std::clamp(12 * (sdX * sdX - sdY * sdY) / (wx * wx - wy * wy), 1 / ((1 + tol) * (1 + tol)),
+                    (1 + tol) * (1 + tol));
+  const bool xNarrow = wx < wy;
+  const double sdN = xNarrow ? sdX : sdY, wN = std::sqrt(k2) * (xNarrow ? wx : wy);
+  const double blur2 = std::max(0.09, sdN * sdN - wN * wN / 12 - 1.0 / 12);
+  const double sg = std::sqrt(blur2 + 1.0 / 12);
+  return {{std::sqrt(k2) * wx, sg}, {std::sqrt(k2) * wy, sg}};
 }
 
 // Bright runs along one row/column → centroid points (eq. 4.10 over the run ± 2 px).
@@ -334,23 +361,36 @@ Result<PoseEstimate> CrosshairEstimator::estimateImproved(const cv::Mat& img, Es
   // O(ε³), so the one Gauss-Newton step returns ε(1 + O(ε²/σ²)). False (the estimate unchanged):
   // the band does not sample the profile finely, or the step is implausibly large.
   const double readVar = std::max(0.25, f.stats.noiseFine * f.stats.noiseFine + 1.0 / 12);  // + 8-bit rounding
+  Eigen::Vector3d lastStep = Eigen::Vector3d::Zero();
   MatchedBandProfile profA, profB;
   std::vector<BinPoint> mA, mB;
-  auto matchedStep = [&]() {
+  // parametric: the profile is the line's shape model (LineShape: its width and blur from the band
+  // passes' widths), not the frame's measured profile.
+  auto matchedStep = [&](bool parametric) {
     const Eigen::Vector2d tA(std::cos(theta), std::sin(theta)), tB(-tA.y(), tA.x());
-    const double mhA = std::min(h0, hA + kMatchedBandExtraPx), mhB = std::min(h0, hB + kMatchedBandExtraPx);
-    BandLine la{tA, tB, 0, mhA, mhB + 1.5}, lb{tB, -tA, 0, mhB, mhA + 1.5};
-    if (mhA >= ex.dotClearance) la.exclusion = std::max(la.exclusion, ex.dotRegion);
-    if (mhB >= ex.dotClearance) lb.exclusion = std::max(lb.exclusion, ex.dotRegion);
     // Along-line LCD period (nominal M⁻¹): the lit row (LCD X) repeats its R/G/B stripes every
     // pitch_h, the lit stripe (LCD Y) its rows every pitch_v; which line is which by their widths
     // as below (irrelevant for square pixels).
     bool aIsX = sdA >= sdB;
     if (ex.widthX < ex.widthY) aIsX = !aIsX;
+    LineShape shA, shB;
+    double mhA = std::min(h0, hA + kMatchedBandExtraPx), mhB = std::min(h0, hB + kMatchedBandExtraPx);
+    if (parametric) {
+      const LineShapes sh = lineShapes(ex, aIsX ? sdA : sdB, aIsX ? sdB : sdA, opt.magnificationTolerance);
+      shA = aIsX ? sh.x : sh.y;
+      shB = aIsX ? sh.y : sh.x;
+      mhA = std::min(h0, 0.5 * shA.widthPx + kShapeBandSigmas * shA.sigmaPx);
+      mhB = std::min(h0, 0.5 * shB.widthPx + kShapeBandSigmas * shB.sigmaPx);
+    }
+    BandLine la{tA, tB, 0, mhA, mhB + 1.5}, lb{tB, -tA, 0, mhB, mhA + 1.5};
+    if (mhA >= ex.dotClearance) la.exclusion = std::max(la.exclusion, ex.dotRegion);
+    if (mhB >= ex.dotClearance) lb.exclusion = std::max(lb.exclusion, ex.dotRegion);
     const double pX = config_.lcd.pitchHUm / ex.sPx, pY = config_.lcd.pitchVUm / ex.sPx;
     const double perA = aIsX ? pX : pY, perB = aIsX ? pY : pX;
-    if (!profA.binPoints(img, bg, readVar, opt.shotNoiseDnPerDn, x0, la, binLen, mA, kMatchedProfileStep, perA) ||
-        !profB.binPoints(img, bg, readVar, opt.shotNoiseDnPerDn, x0, lb, binLen, mB, kMatchedProfileStep, perB) ||
+    if (!profA.binPoints(img, bg, readVar, opt.shotNoiseDnPerDn, x0, la, binLen, mA, kMatchedProfileStep, perA,
+                         parametric ? &shA : nullptr) ||
+        !profB.binPoints(img, bg, readVar, opt.shotNoiseDnPerDn, x0, lb, binLen, mB, kMatchedProfileStep, perB,
+                         parametric ? &shB : nullptr) ||
         mA.size() < 6 || mB.size() < 6)
       return false;
     const JointFit mf = jointPerpendicularFit(mA, mB);
@@ -361,9 +401,21 @@ Result<PoseEstimate> CrosshairEstimator::estimateImproved(const cv::Mat& img, Es
     jf = mf;
     ptsA.swap(mA);
     ptsB.swap(mB);
+    lastStep = mf.sol;
     return true;
   };
-  bool matchedTried = !opt.matchedProfile;
+  // The parametric steps to their fixed point (each is one Gauss-Newton step of a model whose
+  // width and blur are estimates: it returns the error times the model's slope error).
+  auto shapeSteps = [&]() {
+    for (int it = 0; it < kShapeMaxSteps; ++it) {
+      if (!matchedStep(true)) return it > 0;
+      if (std::abs(lastStep[0]) < kShapeConvergedPx && std::abs(lastStep[1]) < kShapeConvergedPx &&
+          std::abs(lastStep[2]) < kShapeConvergedRad)
+        break;
+    }
+    return true;
+  };
+  bool matchedTried = !opt.matchedProfile && !opt.modelProfile;
   int passEnd = firstPass + std::max(1, opt.refinePasses);
   for (int pass = firstPass; pass < passEnd; ++pass) {
     passes = pass + 1 - firstPass;
@@ -417,9 +469,13 @@ Result<PoseEstimate> CrosshairEstimator::estimateImproved(const cv::Mat& img, Es
     converged = std::abs(delta) < 1e-5 && std::abs(jf.sol[0]) < 2e-3 && std::abs(jf.sol[1]) < 2e-3;
     const bool nearLines = std::abs(delta) < kMatchedStartRad && std::abs(jf.sol[0]) < kMatchedStartPx &&
                            std::abs(jf.sol[1]) < kMatchedStartPx;
-    if (!matchedTried && pass >= 1 && nearLines) {
+    // The profile fit takes over near the lines, or after the last lead pass (a frame on which the
+    // subsampled centroid wanders, as a spot at a band's edge makes it, would otherwise end on it;
+    // a tracked start that is still moving goes cold instead).
+    if (!matchedTried && pass >= 1 && (nearLines || pass + 1 == passEnd)) {
+      if (!nearLines && tracked) return cold();
       matchedTried = true;
-      if (matchedStep()) {
+      if ((opt.matchedProfile && matchedStep(false)) || (opt.modelProfile && shapeSteps())) {
         converged = true;
         break;
       }

@@ -1,5 +1,7 @@
 #include "MatchedBandProfile.h"
 
+#include "StandardNormal.h"
+
 #include <algorithm>
 #include <cmath>
 #include <limits>
@@ -12,6 +14,8 @@ namespace {
 
 // Level (DN) below which a pixel is taken as unclipped: 255 less a few σ of read noise.
 constexpr double kUnclippedDn = 240;
+// Pixel level (DN) from which a pixel reads as clipped (parametric mode): the top of the 8-bit range.
+constexpr double kCensoredDn = 254.5;
 
 // Grid position (in nodes) → fixed point with 16 fraction bits, rounded to nearest. Over a run of
 // n pixels the step's rounding adds ≤ n/131072 node, < 1e-4 px.
@@ -47,11 +51,14 @@ int phaseDiverseStep(double shift, int maxStep) {
 
 bool MatchedBandProfile::binPoints(const cv::Mat& img, double background, double readVar, double shotDnPerDn,
                                    const Eigen::Vector2d& o, const BandLine& L, double binLen,
-                                   std::vector<BinPoint>& out, int profileStep, double periodPx) {
+                                   std::vector<BinPoint>& out, int profileStep, double periodPx,
+                                   const LineShape* shape) {
   out.clear();
   // Fixed-point positions (16 fraction bits in an int32) hold grids of up to 2¹⁴ nodes: bands
   // wider than ±1000 px (never a line of a valid setup) are left to the centroid.
   if (!(L.h > 0 && L.h <= 1000)) return false;
+  if (shape && !(shape->widthPx >= 0 && shape->sigmaPx > 0 && std::isfinite(shape->widthPx + shape->sigmaPx)))
+    return false;
   constexpr double q = 0.125, invQ = 1.0 / q;
   // Grid nodes k = 0..nT−1 at d = (k − K)·q; |d| ≤ h maps to [2, nT − 3], so node i + 1 exists.
   const int K = static_cast<int>(std::ceil(L.h * invQ)) + 2;
@@ -77,9 +84,19 @@ bool MatchedBandProfile::binPoints(const cv::Mat& img, double background, double
   nI_.assign(static_cast<std::size_t>(nT) * kPhaseBins, 0);
   std::int64_t* S = sI_.data();
   std::int64_t* N = nI_.data();
+  // ∫μ for the parametric mode: per run Σ(I − bg)·|Δd| (a full run sums the unit-spaced samples of μ).
+  double areaSum = 0;
+  int areaRuns = 0;
+  const int fullRun = static_cast<int>(std::floor(2 * L.h / std::max(std::abs(byRows ? L.n.x() : L.n.y()), 1e-9)));
   forEachBandRun(
       img, o, L,
       [&](const std::uint8_t* px, std::ptrdiff_t stride, int n, double d0, double dd, double a, bool, int) {
+        if (n >= fullRun) {
+          std::int64_t sv = 0;
+          for (int r = 0; r < n; ++r) sv += px[r * stride];
+          areaSum += (static_cast<double>(sv) - background * n) * std::abs(dd);
+          ++areaRuns;
+        }
         std::int32_t pos = fixedPos(d0 * invQ + K);
         const std::int32_t dpos = fixedPos(dd * invQ);
         std::uint32_t ph = phaseOf(a - 0.5 * (n - 1) * da);
@@ -119,8 +136,9 @@ bool MatchedBandProfile::binPoints(const cv::Mat& img, double background, double
   // Coverage: every grid node inside |d| ≤ h − 0.5 must have support from both sides' pixels.
   const int inner = static_cast<int>(std::floor((L.h - 0.5) * invQ));
   const double minSupport = 2.0 / std::max(1, profileStep);
-  for (int k = K - inner; k <= K + inner; ++k)
-    if (n_[k] < minSupport) return false;
+  if (!shape)
+    for (int k = K - inner; k <= K + inner; ++k)
+      if (n_[k] < minSupport) return false;
   // G(d) = Σ g(φ)·tent: the profile μ(d) = Σ(I − bg)·tent / G is the line's cross profile at
   // unit along-line brightness, whichever phases the pixels near d happen to sample; symmetrised
   // (nodes without support on either side: none).
@@ -138,7 +156,32 @@ bool MatchedBandProfile::binPoints(const cv::Mat& img, double background, double
       mu_[k] = (s_[k] + s_[r] - background * (n_[k] + n_[r])) / gw;
     }
   };
-  symmetrisedProfile();
+  // Parametric mode: μ and μ' (dmu_) at the nodes from the shape, A = ∫μ / w.
+  const auto parametricProfile = [&]() {
+    const double area = areaRuns > 0 ? areaSum / areaRuns : 0.0;
+    const double w = shape->widthPx, sg = shape->sigmaPx, hw = 0.5 * w, inv = 1.0 / sg;
+    // ∫ of the shape at unit height is w (w → 0: a Gaussian of unit area, A = area).
+    const double amp = area / std::max(w, 1e-6);
+    mu_.assign(nT, 0.0);
+    dmu_.assign(nT, 0.0);
+    for (int k = 0; k < nT; ++k) {
+      const double d = (k - K) * q;
+      double c0, p0, c1, p1;
+      StandardNormal::eval((d + hw) * inv, c0, p0);
+      StandardNormal::eval((d - hw) * inv, c1, p1);
+      if (w > 1e-6) {
+        mu_[k] = amp * (c0 - c1);
+        dmu_[k] = amp * (p0 - p1) * inv;
+      } else {
+        mu_[k] = area * p0 * inv;
+        dmu_[k] = -area * p0 * inv * d * inv * inv;
+      }
+    }
+  };
+  if (shape)
+    parametricProfile();
+  else
+    symmetrisedProfile();
   // g again, now against the profile on the nodes well below saturation only: g_j = Σ_k (S_kj −
   // bg·N_kj) / Σ_k μ_k·N_kj. The band mean above leaves the profile's shape in g wherever the phase
   // bins sample d unevenly, and a clipped core (flat at 255 whatever the phase) flattens it: there
@@ -163,24 +206,26 @@ bool MatchedBandProfile::binPoints(const cv::Mat& img, double background, double
         cnt += gn[j];
       }
       for (int j = 0; j < kPhaseBins; ++j) gain_[j] *= cnt / all;  // pixel-weighted mean 1
-      symmetrisedProfile();
+      if (!shape) symmetrisedProfile();
     }
   }
   // Light smoothing ([1 2 1]/4) against the profile's own noise (s_ reused), then μ' by central
   // differences; u = μ'/v and P = μ'²/v at the nodes, zero where μ is unknown or clipped (within
   // 5 DN of 255).
-  for (int k = 0; k < nT; ++k) {
-    const bool edge = k == 0 || k == nT - 1 || !std::isfinite(mu_[k - 1]) || !std::isfinite(mu_[k + 1]);
-    s_[k] = edge ? mu_[k] : 0.25 * (mu_[k - 1] + 2 * mu_[k] + mu_[k + 1]);
+  if (!shape) {
+    for (int k = 0; k < nT; ++k) {
+      const bool edge = k == 0 || k == nT - 1 || !std::isfinite(mu_[k - 1]) || !std::isfinite(mu_[k + 1]);
+      s_[k] = edge ? mu_[k] : 0.25 * (mu_[k - 1] + 2 * mu_[k] + mu_[k + 1]);
+    }
+    mu_.swap(s_);
   }
-  mu_.swap(s_);
   u_.assign(nT, 0.0);
   p_.assign(nT, 0.0);
   m_.assign(nT, 0.0);
   for (int k = 1; k + 1 < nT; ++k) {
     if (!std::isfinite(mu_[k - 1]) || !std::isfinite(mu_[k + 1]) || !std::isfinite(mu_[k])) continue;
-    if (mu_[k] + background > kUnclippedDn) continue;
-    const double der = (mu_[k + 1] - mu_[k - 1]) * (0.5 * invQ);
+    if (!shape && mu_[k] + background > kUnclippedDn) continue;
+    const double der = shape ? dmu_[k] : (mu_[k + 1] - mu_[k - 1]) * (0.5 * invQ);
     const double var = readVar + shotDnPerDn * std::max(0.0, mu_[k]);
     u_[k] = der / var;
     p_[k] = der * der / var;
@@ -224,7 +269,12 @@ bool MatchedBandProfile::binPoints(const cv::Mat& img, double background, double
         const std::int32_t dpos = fixedPos(dd * invQ);
         std::uint32_t ph = phaseOf(a - 0.5 * (n - 1) * da) - (1u << (kShift - 1));
         constexpr float kFrac = 1.0f / 65536;
-        const float bgf = static_cast<float>(background), clipAt = static_cast<float>(kUnclippedDn - background);
+        // Measured μ: it includes the clipping, and pixels it puts near 255 get no weight (clipAt).
+        // Parametric mode: the shape's amplitude comes from the clipped band, so the model cannot
+        // tell which pixels clipped: a pixel at the top of the range is censored instead.
+        const float bgf = static_cast<float>(background),
+                    clipAt = static_cast<float>(shape ? 1e9 : kUnclippedDn - background);
+        const float censorAt = static_cast<float>((shape ? kCensoredDn : 256.0) - background);
         const GainNode* GT = gainT_;
         Sums5 s0, s1;
 #if defined(__SSE2__)
@@ -232,7 +282,8 @@ bool MatchedBandProfile::binPoints(const cv::Mat& img, double background, double
         // to μ, μ', u, … vectors; lanes past the run's end get no weight (and lane 0's entry).
         __m128 ea = _mm_setzero_ps(), es = ea, aa = ea, as = ea, ssv = ea;
         const __m128i lane = _mm_set_epi32(3, 2, 1, 0), lo16 = _mm_set1_epi32(0xFFFF);
-        const __m128 fracV = _mm_set1_ps(kFrac), bgV = _mm_set1_ps(bgf), clipV = _mm_set1_ps(clipAt);
+        const __m128 fracV = _mm_set1_ps(kFrac), bgV = _mm_set1_ps(bgf), clipV = _mm_set1_ps(clipAt),
+                     censorV = _mm_set1_ps(censorAt);
         __m128i vpos = _mm_add_epi32(_mm_set1_epi32(pos), _mm_set_epi32(3 * dpos, 2 * dpos, dpos, 0));
         __m128i vph = _mm_add_epi32(
             _mm_set1_epi32(static_cast<int>(ph)),
@@ -266,8 +317,8 @@ bool MatchedBandProfile::binPoints(const cv::Mat& img, double background, double
               _mm_set_ps(rem > 3 ? q[3 * stride] : 0, rem > 2 ? q[2 * stride] : 0, rem > 1 ? q[stride] : 0, q[0]), bgV);
           const __m128 g = _mm_add_ps(gv, _mm_mul_ps(pf, dg));
           const __m128 pred = _mm_mul_ps(g, _mm_add_ps(mu, _mm_mul_ps(f, dmu)));
-          const __m128 valid =
-              _mm_and_ps(_mm_cmplt_ps(pred, clipV), _mm_castsi128_ps(_mm_cmplt_epi32(lane, _mm_set1_epi32(rem))));
+          const __m128 valid = _mm_and_ps(_mm_and_ps(_mm_cmplt_ps(pred, clipV), _mm_cmplt_ps(v, censorV)),
+                                          _mm_castsi128_ps(_mm_cmplt_epi32(lane, _mm_set1_epi32(rem))));
           const __m128 keep = _mm_and_ps(valid, g);
           const __m128 uu = _mm_mul_ps(keep, _mm_add_ps(u, _mm_mul_ps(f, du)));
           const __m128 mm = _mm_mul_ps(keep, _mm_add_ps(m, _mm_mul_ps(f, dm)));
@@ -294,7 +345,7 @@ bool MatchedBandProfile::binPoints(const cv::Mat& img, double background, double
           const float f = static_cast<float>(pos & 0xFFFF) * kFrac, v = static_cast<float>(*px) - bgf;
           const float g = gt.g + static_cast<float>((ph >> (kShift - 16)) & 0xFFFF) * kFrac * gt.dg;
           // A pixel the model puts at the clip level says nothing about s or α: no weight.
-          const float pred = g * (t.mu + f * t.dmu), keep = pred < clipAt ? g : 0.0f;
+          const float pred = g * (t.mu + f * t.dmu), keep = pred < clipAt && v < censorAt ? g : 0.0f;
           const float u = keep * (t.u + f * t.du), m = keep * (t.m + f * t.dm), e = v - pred;
           q.ea += e * m;
           q.es += e * u;

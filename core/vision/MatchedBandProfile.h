@@ -42,6 +42,12 @@ namespace mtp::detail {
 /// pixels at a time with SSE2) and sums per bin, the bin being ⌊a/binLen⌋ of the run's centre. A
 /// bin is cut by the image border (clipped), holds fewer than 60 % of the pixels of a full bin, or
 /// carries less than a quarter of the median bin's information: left out.
+/// A line's cross profile for MatchedBandProfile's parametric mode: a box of width w blurred by
+/// a Gaussian of σ (optics blur and the pixel's own width together, σ² = σ_blur² + 1/12), px.
+struct LineShape {
+  double widthPx = 0, sigmaPx = 0;
+};
+
 class MatchedBandProfile {
  public:
   /// Bin points of line L (origin o, bands as forEachBandRun), bins of binLen px along the line
@@ -53,9 +59,18 @@ class MatchedBandProfile {
   /// periodPx: P, the LCD period along the line in image px (≤ 1 or not finite: g ≡ 1). A P a
   /// fraction ε off drifts the phase by ε·(line length)/P periods: g smears towards 1 (the single
   /// profile), no worse.
+  ///
+  /// shape (parametric mode): μ(d) = A·[Φ((d + w/2)/σ) − Φ((d − w/2)/σ)] instead of the measured
+  /// profile, A from the band's mean level (Σ_r μ(d₀ + r·Δd)·Δd = ∫μ = A·w for any sub-pixel
+  /// phase of a smooth μ). It needs no sampling of the profile finely (no coverage refusal: a
+  /// line on a pixel axis sees one sub-pixel phase), and as every function the fit sums over the
+  /// pixels is smooth on the pixel scale (σ ≳ 0.6 px), the sums of its odd parts over any
+  /// unit-spaced phase vanish: the fixed point is the line's centre at every sub-pixel phase even
+  /// where w, σ or A are off (only the efficiency suffers). L.h should reach the profile's tails
+  /// (w/2 + 4σ): the band's edge then cuts no weight.
   bool binPoints(const cv::Mat& img, double background, double readVar, double shotDnPerDn, const Eigen::Vector2d& o,
-                 const BandLine& L, double binLen, std::vector<BinPoint>& out, int profileStep = 1,
-                 double periodPx = 0);
+                 const BandLine& L, double binLen, std::vector<BinPoint>& out, int profileStep = 1, double periodPx = 0,
+                 const LineShape* shape = nullptr);
 
  private:
   static constexpr int kPhaseBinsLog2 = 4, kPhaseBins = 1 << kPhaseBinsLog2;
@@ -74,7 +89,7 @@ class MatchedBandProfile {
     bool clipped = false;
   };
   std::vector<std::int64_t> sI_, nI_;
-  std::vector<double> s_, n_, g_, mu_, u_, p_, m_;
+  std::vector<double> s_, n_, g_, mu_, dmu_, u_, p_, m_;
   double gain_[kPhaseBins] = {};
   GainNode gainT_[kPhaseBins];
   std::vector<Node> nodes_;

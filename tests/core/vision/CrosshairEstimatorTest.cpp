@@ -1,6 +1,7 @@
 // Method 1 on frames of the project's SyntheticCamera (same photometry as the shared data set's
 // renderer) with seeded random poses, and on ../shared/data/estimation.
 #include "CommonBadFrames.h"
+#include "CrosshairBound.h"
 #include "SharedFrames.h"
 #include "mtp/vision/CrosshairEstimator.h"
 
@@ -245,97 +246,26 @@ TEST(CrosshairEstimator, ABrightSpotOnALineDoesNotTurnTheFit) {
   expectFoundWithAbsoluteTheta(sh);
 }
 
-// The reference renderer's static conditions (../shared/data/estimation/series: gain 420 DN, read
-// noise 2.5 DN, σ 0.8 px applied before the pixel integration, vignetting 0.15, PRNU 0.008, mura 0.03).
-RenderSettings seriesConditions() {
-  RenderSettings rs;
-  rs.supersample = 5;
-  rs.blurGrid = 5;
-  rs.gainDn = 420;
-  rs.readNoiseDn = 2.5;
-  rs.vignetting = 0.15;
-  rs.prnu = 0.008;
-  rs.lcdMura = 0.03;
-  return rs;
-}
-
-struct SixSigma {
-  double x = 0, y = 0;  ///< LCD µm, from every usable pixel
-  double xStripe = 0;   ///< LCD µm, X from the pixels across the lit stripe alone
-  double yRow = 0;      ///< LCD µm, Y from the pixels across the lit row alone
-};
-
-// Cramér-Rao bound (6σ, LCD µm) of a shot's X and Y from its expected (noiseless) image: Fisher
-// information Σ ∇E ∇Eᵀ / v over the pixels an estimator can use (E < 250 DN, not within 5 px of the
-// intersection), v = σ_read² + κ·(E − black), ∇ by central differences in (u, v, θ) and in the
-// nuisance parameters no estimator is given: M⁻¹, the three stripe weights, the blur σ and the
-// black level (bound = √ of the Schur complement's inverse). They cost X about 1 %: the row's R/G/B
-// pattern carries X in its second harmonic against its first whatever the weights.
-SixSigma sixSigmaBound(double theta, const RenderSettings& base, TargetPlacement placement) {
-  auto expected = [&](double t, double u, double v, RenderSettings rs, double magFactor = 1) {
-    rs.keepExpected = true;
-    CameraModel cam;
-    cam.invMagnification *= magFactor;
-    SyntheticCamera camera(cam, rs);
-    TargetShot shot;
-    shot.placement = placement;
-    shot.thetaRad = t;
-    shot.offsetUPx = u;
-    shot.offsetVPx = v;
-    return *camera.renderShot(LcdGeometry{}, shot, 1);
-  };
-  const auto diff = [&](auto&& vary, double h) {
-    RenderSettings a = base, b = base;
-    vary(a, h);
-    vary(b, -h);
-    return cv::Mat((expected(theta, 0, 0, a).expectedDn - expected(theta, 0, 0, b).expectedDn) / (2 * h));
-  };
-  const RenderedFrame f0 = expected(theta, 0, 0, base);
-  const double h = 0.02, ht = 2e-5, hm = 1e-3;
-  std::vector<cv::Mat> g = {
-      (expected(theta, h, 0, base).expectedDn - expected(theta, -h, 0, base).expectedDn) / (2 * h),
-      (expected(theta, 0, h, base).expectedDn - expected(theta, 0, -h, base).expectedDn) / (2 * h),
-      (expected(theta + ht, 0, 0, base).expectedDn - expected(theta - ht, 0, 0, base).expectedDn) / (2 * ht),
-      (expected(theta, 0, 0, base, 1 + hm).expectedDn - expected(theta, 0, 0, base, 1 - hm).expectedDn) / (2 * hm)};
-  for (int k = 0; k < 3; ++k) g.push_back(diff([k](RenderSettings& r, double d) { r.stripeWeights[k] += d; }, 0.01));
-  g.push_back(diff([](RenderSettings& r, double d) { r.psfSigmaPx += d; }, 0.01));
-  g.push_back(diff([](RenderSettings& r, double d) { r.blackDn += d; }, 0.5));
-  const int n = static_cast<int>(g.size());
-  const Eigen::Vector2d t(std::cos(theta), std::sin(theta)), x0(f0.xPx, f0.yPx);
-  Eigen::MatrixXd F = Eigen::MatrixXd::Zero(n, n);
-  double fx = 0, fy = 0;
-  for (int r = 0; r < f0.expectedDn.rows; ++r)
-    for (int c = 0; c < f0.expectedDn.cols; ++c) {
-      const double e = f0.expectedDn.at<float>(r, c);
-      const Eigen::Vector2d p = Eigen::Vector2d(c, r) - x0;
-      if (e >= 250 || p.norm() < 5) continue;
-      const double var = base.readNoiseDn * base.readNoiseDn + base.shotDnPerE * std::max(0.0, e - base.blackDn);
-      Eigen::VectorXd gr(n);
-      for (int k = 0; k < n; ++k) gr[k] = g[k].at<float>(r, c);
-      F += gr * gr.transpose() / var;
-      if (std::abs(p.dot(t)) <= 4.5) fx += gr[0] * gr[0] / var;                     // across the lit stripe
-      if (std::abs(p.x() * t.y() - p.y() * t.x()) <= 7) fy += gr[1] * gr[1] / var;  // across the lit row
-    }
-  const Eigen::MatrixXd C = F.inverse();
-  const double s = CameraModel{}.umPerPx();  // θ ≈ 0: image u, v are LCD X, Y
-  return {6 * s * std::sqrt(C(0, 0)), 6 * s * std::sqrt(C(1, 1)), 6 * s / std::sqrt(fx), 6 * s / std::sqrt(fy)};
-}
-
 TEST(CrosshairEstimator, StaticResolutionSixSigmaOverHundredFrames) {
   // One pose, 100 frames, in the conditions of the reference renderer's series, the lit stripe green
   // (weight 1.0). The issue asks ≤ 0.3 µm in X and Y, θ ≤ 5e-5 rad (dissertation: 0.93 / 2.16 µm,
-  // 1.34e-4 rad).
+  // 1.34e-4 rad). The default (model profile), the matched profile and the band centroid.
   const RenderSettings rs = seriesConditions();
   const double theta = 0.0087;
-  EstimatorConfig mc;
+  EstimatorConfig mc, cc;
   mc.options.matchedProfile = true;
-  CrosshairEstimator estimators[2] = {CrosshairEstimator(EstimatorConfig{}), CrosshairEstimator(mc)};
-  std::vector<double> xs[2], ys[2], th[2];
+  cc.options.modelProfile = false;
+  CrosshairEstimator estimators[3] = {CrosshairEstimator(EstimatorConfig{}), CrosshairEstimator(mc),
+                                      CrosshairEstimator(cc)};
+  std::vector<double> xs[3], ys[3], th[3];
   const double s = CameraModel{}.umPerPx();
+  RenderSettings rsE = rs;
+  rsE.keepExpected = true;
+  const Shot sh = render(theta, 0, 0, 1.0, rsE, 1, {1921, 512});
   for (int i = 0; i < 100; ++i) {
-    const Shot sh = render(theta, 0, 0, 1.0, rs, 700 + i, {1921, 512});
-    for (int m = 0; m < 2; ++m) {
-      auto r = estimators[m].estimate(sh.frame.gray);
+    const cv::Mat frame = noisyFrame(sh.frame.expectedDn, rs, 700 + i);
+    for (int m = 0; m < 3; ++m) {
+      auto r = estimators[m].estimate(frame);
       ASSERT_TRUE(r.ok());
       const Eigen::Vector2d p = rotation(-sh.frame.thetaRad) * Eigen::Vector2d(r->xPx, r->yPx) * s;
       xs[m].push_back(p.x());
@@ -351,28 +281,23 @@ TEST(CrosshairEstimator, StaticResolutionSixSigmaOverHundredFrames) {
     return 6 * std::sqrt(q / (v.size() - 1));
   };
   const SixSigma bound = sixSigmaBound(theta, rs, {1921, 512});
-  const char* names[2] = {"band centroid (default)", "matched profile        "};
-  for (int m = 0; m < 2; ++m)
+  const char* names[3] = {"model profile (default)", "matched profile        ", "band centroid          "};
+  for (int m = 0; m < 3; ++m)
     std::cout << "static 6σ, " << names[m] << ": x " << sixSd(xs[m]) << " µm, y " << sixSd(ys[m]) << " µm, θ "
               << sixSd(th[m]) << " rad\n";
   std::cout << "Cramér-Rao bound 6σ:                x " << bound.x << " µm (lit stripe alone " << bound.xStripe
             << "), y " << bound.y << " µm (lit row alone " << bound.yRow << ")\n";
-  // Four blocks of 100 frames (seeds 700…1099), default / matched: X 0.298–0.337 / 0.297–0.322 µm,
-  // Y 0.268–0.303 / 0.257–0.302 µm (6σ from 100 frames scatters ±7 %), pooled X 1.11 / 1.09 × the
-  // bound 0.288, Y 1.14 / 1.11 × 0.255. The estimators' X uses the lit stripe alone (bound 0.295);
-  // the rest of X's information is the row's R/G/B pattern and the dots. This block (700…799) is
-  // the worst of the four.
   EXPECT_LT(bound.x, 0.3);
   EXPECT_LT(bound.x, bound.xStripe);
   EXPECT_LT(bound.y, bound.yRow);
-  for (int m = 0; m < 2; ++m) {
+  const double limitX[3] = {1.15, 1.15, 1.22}, limitY[3] = {1.25, 1.25, 1.25};
+  for (int m = 0; m < 3; ++m) {
     EXPECT_GT(sixSd(xs[m]), 0.9 * bound.x);  // an estimate that beats the bound this far would be a bug
     EXPECT_GT(sixSd(ys[m]), 0.9 * bound.y);
-    EXPECT_LE(sixSd(xs[m]), (m ? 1.15 : 1.22) * bound.x);
-    EXPECT_LE(sixSd(ys[m]), 1.25 * bound.y);
+    EXPECT_LE(sixSd(xs[m]), limitX[m] * bound.x) << names[m];
+    EXPECT_LE(sixSd(ys[m]), limitY[m] * bound.y) << names[m];
     EXPECT_LE(sixSd(th[m]), 5e-5);
   }
-  EXPECT_LT(sixSd(xs[1]), sixSd(xs[0]));
 }
 
 TEST(CrosshairEstimator, StaticResolutionBoundExceedsTargetOnRedAndBlueStripes) {

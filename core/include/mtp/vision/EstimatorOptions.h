@@ -31,6 +31,13 @@ struct EstimatorOptions {
   /// stripe alone 0.303 in X); held-out seed 555 RMS / max 0.0040 / 0.013 px (centroid 0.0047 /
   /// 0.019). Off by default: ≈ 19× the threshold pass against the 20× (centroid ≈ 14×).
   bool matchedProfile = false;
+  /// Improved method: once the band passes are near the lines (and where the matched profile is
+  /// off or refuses), locate each bin by the same maximum-likelihood fit with a model profile
+  /// instead of the measured one: a box of the line's width blurred by a Gaussian (width and blur
+  /// from the band widths; MatchedBandProfile's parametric mode). Its weights are smooth on the
+  /// pixel scale, so the estimate is continuous in the sub-pixel phase, also on a pixel axis; the
+  /// band centroid's hard band edges lock it to the pixel grid there. Off: the band centroid.
+  bool modelProfile = true;
   /// Shot-noise variance per DN of signal (the camera's DN per photo-electron) for the matched
   /// weights v = σ_read² + κ·signal; σ_read is measured on the frame's background.
   double shotNoiseDnPerDn = 0.25;
