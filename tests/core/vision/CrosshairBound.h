@@ -6,6 +6,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
+#include <numbers>
 #include <vector>
 
 #include <opencv2/core.hpp>
@@ -35,13 +36,6 @@ struct SixSigma {
   double theta = 0;     ///< rad, from every usable pixel
 };
 
-// Cramér-Rao bound (6σ, LCD µm) of a shot's X and Y from its expected (noiseless) image: Fisher
-// information Σ ∇E ∇Eᵀ / v over the pixels an estimator can use (E < 250 DN, not within 5 px of the
-// intersection), v = σ_read² + κ·(E − black), ∇ by central differences in (u, v, θ) and in the
-// nuisance parameters no estimator is given: M⁻¹, the three stripe weights, the blur σ and the
-// black level (bound = √ of the Schur complement's inverse). They cost X about 1 %: the row's R/G/B
-// pattern carries X in its second harmonic against its first whatever the weights. (du, dv): the
-// shot's offset from the principal point, px.
 // Frame `seed` of the renderer's noise model on its expected level E (RenderedFrame::expectedDn,
 // black included): round(E + n·√(σ_read² + κ·(E − black))), n standard normal, clipped to 0…255.
 // The same frame as SyntheticCamera::render with that seed (same generator and model), many
@@ -64,8 +58,64 @@ inline cv::Mat noisyFrame(const cv::Mat& expectedDn, const RenderSettings& rs, s
   return out;
 }
 
+// Fisher information J(E) (1/DN²) of one pixel's reading about its expected level E, for the
+// reading the renderer makes: q = round(E + n·s) clipped to 0…255, s² = σ_read² + κ·(E − black).
+// Level k has p_k = Φ(b_k) − Φ(a_k), a_k = (k − ½ − E)/s, b_k = (k + ½ − E)/s (a_0 = −∞, b_255 = +∞),
+// and J = Σ_k (dp_k/dE)² / p_k with dp_k/dE = −φ(b)·(1 + b·s')/s + φ(a)·(1 + a·s')/s, s' = κ/(2s).
+// Unclipped and fine-grained it is 1/s² + s'²·2/s² (the level's and the spread's information); a
+// pixel far above 255 gives none, one a few s above still some (P(q = 255) moves with E).
+class PixelInformation {
+ public:
+  PixelInformation(double readNoiseDn, double shotDnPerE, double blackDn) {
+    const auto phi = [](double x) { return std::exp(-0.5 * x * x) / std::sqrt(2 * std::numbers::pi); };
+    const auto cdf = [](double x) { return 0.5 * std::erfc(-x / std::sqrt(2.0)); };
+    table_.resize(kNodes);
+    for (int i = 0; i < kNodes; ++i) {
+      const double e = kLo + i * kStep;
+      const double s = std::sqrt(readNoiseDn * readNoiseDn + shotDnPerE * std::max(0.0, e - blackDn));
+      const double ds = e > blackDn ? shotDnPerE / (2 * s) : 0.0;
+      const int k0 = std::max(0, static_cast<int>(std::floor(e - 12 * s))),
+                k1 = std::min(255, static_cast<int>(std::ceil(e + 12 * s)));
+      double j = 0;
+      for (int k = k0; k <= k1; ++k) {
+        const double a = (k - 0.5 - e) / s, b = (k + 0.5 - e) / s;
+        const double pa = k == 0 ? 0.0 : cdf(a), pb = k == 255 ? 1.0 : cdf(b);
+        const double da = k == 0 ? 0.0 : phi(a) * (1 + a * ds) / s, db = k == 255 ? 0.0 : phi(b) * (1 + b * ds) / s;
+        const double p = pb - pa, dp = da - db;
+        if (p > 1e-300) j += dp * dp / p;
+      }
+      table_[i] = j;
+    }
+  }
+  double operator()(double e) const {
+    const double x = std::clamp((e - kLo) / kStep, 0.0, kNodes - 1.001);
+    const int i = static_cast<int>(x);
+    return table_[i] + (x - i) * (table_[i + 1] - table_[i]);
+  }
+
+ private:
+  static constexpr double kLo = -20, kStep = 0.05;
+  static constexpr int kNodes = 9000;  // E up to 430 DN
+  std::vector<double> table_;
+};
+
+/// Which likelihood the bound takes for a pixel's reading.
+enum class PixelLikelihood {
+  Gaussian,          ///< unquantized Gaussian, v = σ_read² + κ·(E − black), pixels with E < 250 only
+  QuantizedClipped,  ///< the renderer's own: rounded and clipped to 0…255 (PixelInformation), every pixel
+};
+
+// Cramér-Rao bound (6σ, LCD µm) of a shot's X and Y from its expected (noiseless) image: Fisher
+// information Σ J(E)·∇E ∇Eᵀ over the pixels not within 5 px of the intersection, J = 1/v for the
+// Gaussian likelihood (v = σ_read² + κ·(E − black), pixels E < 250 DN) or PixelInformation for the
+// quantized clipped one (the default: the renderer's own); ∇ by central differences of the
+// renderer's area-integrated expected image (±0.02 px, ±2e-5 rad: a 4× smaller step changes the
+// bound by < 0.1 %) in (u, v, θ) and in the nuisance parameters no estimator is given: M⁻¹,
+// the three stripe weights, the blur σ and the black level (bound = √ of the Schur complement's
+// inverse). They cost X about 1 %: the row's R/G/B pattern carries X in its second harmonic
+// against its first whatever the weights. (du, dv): the shot's offset from the principal point, px.
 inline SixSigma sixSigmaBound(double theta, const RenderSettings& base, TargetPlacement placement, double du = 0,
-                              double dv = 0) {
+                              double dv = 0, PixelLikelihood likelihood = PixelLikelihood::QuantizedClipped) {
   auto expected = [&](double t, double u, double v, RenderSettings rs, double magFactor = 1) {
     rs.keepExpected = true;
     CameraModel cam;
@@ -97,13 +147,17 @@ inline SixSigma sixSigmaBound(double theta, const RenderSettings& base, TargetPl
   const int n = static_cast<int>(g.size());
   const Eigen::Vector2d t(std::cos(theta), std::sin(theta)), x0(f0.xPx, f0.yPx);
   Eigen::MatrixXd F = Eigen::MatrixXd::Zero(n, n);
+  const PixelInformation info(base.readNoiseDn, base.shotDnPerE, base.blackDn);
+  const bool clipped = likelihood == PixelLikelihood::QuantizedClipped;
   double fx = 0, fy = 0;
   for (int r = 0; r < f0.expectedDn.rows; ++r)
     for (int c = 0; c < f0.expectedDn.cols; ++c) {
       const double e = f0.expectedDn.at<float>(r, c);
       const Eigen::Vector2d p = Eigen::Vector2d(c, r) - x0;
-      if (e >= 250 || p.norm() < 5) continue;
-      const double var = base.readNoiseDn * base.readNoiseDn + base.shotDnPerE * std::max(0.0, e - base.blackDn);
+      if (p.norm() < 5 || (!clipped && e >= 250)) continue;
+      const double var = clipped
+                             ? 1 / info(e)
+                             : base.readNoiseDn * base.readNoiseDn + base.shotDnPerE * std::max(0.0, e - base.blackDn);
       Eigen::VectorXd gr(n);
       for (int k = 0; k < n; ++k) gr[k] = g[k].at<float>(r, c);
       F += gr * gr.transpose() / var;

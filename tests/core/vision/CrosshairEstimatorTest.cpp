@@ -249,7 +249,8 @@ TEST(CrosshairEstimator, ABrightSpotOnALineDoesNotTurnTheFit) {
 TEST(CrosshairEstimator, StaticResolutionSixSigmaOverHundredFrames) {
   // One pose, 100 frames, in the conditions of the reference renderer's series, the lit stripe green
   // (weight 1.0). The issue asks ≤ 0.3 µm in X and Y, θ ≤ 5e-5 rad (dissertation: 0.93 / 2.16 µm,
-  // 1.34e-4 rad). The default (model profile), the matched profile and the band centroid.
+  // 1.34e-4 rad). The default (model profile), the matched profile and the band centroid; frames
+  // as SyntheticCamera renders them with seeds 700…, MTP_STATIC_N of them (default 100).
   const RenderSettings rs = seriesConditions();
   const double theta = 0.0087;
   EstimatorConfig mc, cc;
@@ -262,7 +263,8 @@ TEST(CrosshairEstimator, StaticResolutionSixSigmaOverHundredFrames) {
   RenderSettings rsE = rs;
   rsE.keepExpected = true;
   const Shot sh = render(theta, 0, 0, 1.0, rsE, 1, {1921, 512});
-  for (int i = 0; i < 100; ++i) {
+  const int nFrames = std::getenv("MTP_STATIC_N") ? std::atoi(std::getenv("MTP_STATIC_N")) : 100;
+  for (int i = 0; i < nFrames; ++i) {
     const cv::Mat frame = noisyFrame(sh.frame.expectedDn, rs, 700 + i);
     for (int m = 0; m < 3; ++m) {
       auto r = estimators[m].estimate(frame);
@@ -281,12 +283,23 @@ TEST(CrosshairEstimator, StaticResolutionSixSigmaOverHundredFrames) {
     return 6 * std::sqrt(q / (v.size() - 1));
   };
   const SixSigma bound = sixSigmaBound(theta, rs, {1921, 512});
+  const SixSigma gaussian = sixSigmaBound(theta, rs, {1921, 512}, 0, 0, PixelLikelihood::Gaussian);
   const char* names[3] = {"model profile (default)", "matched profile        ", "band centroid          "};
   for (int m = 0; m < 3; ++m)
     std::cout << "static 6σ, " << names[m] << ": x " << sixSd(xs[m]) << " µm, y " << sixSd(ys[m]) << " µm, θ "
               << sixSd(th[m]) << " rad\n";
   std::cout << "Cramér-Rao bound 6σ:                x " << bound.x << " µm (lit stripe alone " << bound.xStripe
-            << "), y " << bound.y << " µm (lit row alone " << bound.yRow << ")\n";
+            << "), y " << bound.y << " µm (lit row alone " << bound.yRow << "); Gaussian, E < 250 DN: x " << gaussian.x
+            << ", y " << gaussian.y << "\n";
+  // The renderer's quantized clipped likelihood: the pixels a few σ above 255 still tell where the
+  // edge is (P(255) moves with E), the rounding costs little: X 0.2854 / Y 0.2541 µm against the
+  // Gaussian's 0.2879 / 0.2553. 400 frames (MTP_STATIC_N=400): default X 0.3095 (1.085 × the bound),
+  // Y 0.2820 (1.110 ×); matched 0.3128 / 0.2835; band centroid 0.3200 / 0.2926. This block of 100
+  // (700…799): default 0.3171 / 0.3031.
+  EXPECT_LE(bound.x, gaussian.x);
+  EXPECT_LE(bound.y, gaussian.y);
+  EXPECT_GE(bound.x, 0.97 * gaussian.x);
+  EXPECT_GE(bound.y, 0.97 * gaussian.y);
   EXPECT_LT(bound.x, 0.3);
   EXPECT_LT(bound.x, bound.xStripe);
   EXPECT_LT(bound.y, bound.yRow);
@@ -302,8 +315,8 @@ TEST(CrosshairEstimator, StaticResolutionSixSigmaOverHundredFrames) {
 
 TEST(CrosshairEstimator, StaticResolutionBoundExceedsTargetOnRedAndBlueStripes) {
   // The same conditions with the lit stripe red (weight 0.85) or blue (0.7): less light across the
-  // stripe, and the bound itself lies above the issue's 0.3 µm in X (0.309 and 0.350 µm; green
-  // 0.288): 0.3 µm in X is out of reach of any unbiased estimator there. Y stays below (the lit row
+  // stripe, and the bound itself lies above the issue's 0.3 µm in X (0.308 and 0.350 µm; green
+  // 0.285): 0.3 µm in X is out of reach of any unbiased estimator there. Y stays below (the lit row
   // holds all three colours).
   const RenderSettings rs = seriesConditions();
   const SixSigma red = sixSigmaBound(0.0087, rs, {1920, 512}), blue = sixSigmaBound(0.0087, rs, {1922, 512});
