@@ -40,6 +40,21 @@ void BM_CrosshairEstimate640x480(benchmark::State& state) {
 }
 BENCHMARK(BM_CrosshairEstimate640x480)->Arg(0)->Arg(1)->ArgName("dissertation")->Unit(benchmark::kMicrosecond);
 
+// Method 1 ending on the band centroid (EstimatorOptions::modelProfile off; the default ends on
+// the model-profile fit).
+void BM_CrosshairEstimateCentroid640x480(benchmark::State& state) {
+  const cv::Mat frame = renderFrame(mtp::TargetPattern::Crosshair);
+  mtp::EstimatorConfig cfg;
+  cfg.options.modelProfile = false;
+  mtp::CrosshairEstimator est(cfg);
+  for (auto _ : state) {
+    auto r = est.estimate(frame);
+    benchmark::DoNotOptimize(r);
+    if (!r.ok()) state.SkipWithError(r.error().message.c_str());
+  }
+}
+BENCHMARK(BM_CrosshairEstimateCentroid640x480)->Unit(benchmark::kMicrosecond);
+
 // Method 1 with the matched line profile (EstimatorOptions::matchedProfile, opt-in).
 void BM_CrosshairEstimateMatched640x480(benchmark::State& state) {
   const cv::Mat frame = renderFrame(mtp::TargetPattern::Crosshair);

@@ -62,7 +62,7 @@ void expectFoundWithAbsoluteTheta(const Shot& sh) {
 
 TEST(CrosshairEstimator, RecoversRandomRenderedPosesWithinTolerance) {
   // Held-out style: any rotation, M⁻¹ ±10 % off nominal, blur 0.6-2 px, noise, exposure up to
-  // saturation of the lines. The default band centroid and the matched profile on the same frames.
+  // saturation of the lines. The default (model profile) and the matched profile on the same frames.
   std::mt19937 rng(20261213);
   std::uniform_real_distribution<double> th(-kPi, kPi), off(-1, 1), mag(0.9, 1.1), blur(0.6, 2.0), gain(150, 1200),
       noise(2, 6);
@@ -84,7 +84,7 @@ TEST(CrosshairEstimator, RecoversRandomRenderedPosesWithinTolerance) {
     for (int k = 0; k < 2; ++k) {
       auto r = estimators[k].estimate(s.frame.gray);
       if (!r.ok()) {
-        ADD_FAILURE() << (k ? "matched" : "centroid") << " frame " << i << ": " << r.error().code << " "
+        ADD_FAILURE() << (k ? "matched" : "default") << " frame " << i << ": " << r.error().code << " "
                       << r.error().message;
         continue;
       }
@@ -103,7 +103,7 @@ TEST(CrosshairEstimator, RecoversRandomRenderedPosesWithinTolerance) {
     ASSERT_EQ(c.ok, n);
     const double rms = std::sqrt(c.se / n), thRmsDeg = std::sqrt(c.st / n) * 180 / kPi, magRms = std::sqrt(c.sm / n);
     RecordProperty(k ? "matched_rms_px" : "rms_px", std::to_string(rms));
-    std::cout << (k ? "matched:  " : "centroid: ") << "rms " << rms << " px, max " << c.maxE << " px, theta rms "
+    std::cout << (k ? "matched:  " : "default:  ") << "rms " << rms << " px, max " << c.maxE << " px, theta rms "
               << thRmsDeg << " deg, abs " << c.absOk << "/" << n << ", M^-1 rms " << magRms << "\n";
     EXPECT_LE(rms, 0.01) << k;
     EXPECT_LE(c.maxE, 0.05) << k;

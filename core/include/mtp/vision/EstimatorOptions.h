@@ -29,7 +29,7 @@ struct EstimatorOptions {
   /// within ~1e-3 rad of a pixel axis or of a low-order pixel diagonal such as 1:1 or 1:2).
   /// Static 6σ 0.322 / 0.294 µm (400 frames; centroid 0.324 / 0.321; Cramér-Rao bound of the lit
   /// stripe alone 0.303 in X); held-out seed 555 RMS / max 0.0040 / 0.013 px (centroid 0.0047 /
-  /// 0.019). Off by default: ≈ 19× the threshold pass against the 20× (centroid ≈ 14×).
+  /// 0.019). Off by default: no better than the model profile below, which needs no fine sampling.
   bool matchedProfile = false;
   /// Improved method: once the band passes are near the lines (and where the matched profile is
   /// off or refuses), locate each bin by the same maximum-likelihood fit with a model profile
