@@ -113,13 +113,15 @@ enum class PixelLikelihood {
 // bound by < 0.1 %) in (u, v, θ) and in the nuisance parameters no estimator is given: M⁻¹,
 // the three stripe weights, the blur σ and the black level (bound = √ of the Schur complement's
 // inverse). They cost X about 1 %: the row's R/G/B pattern carries X in its second harmonic
-// against its first whatever the weights. (du, dv): the shot's offset from the principal point, px.
+// against its first whatever the weights. (du, dv): the shot's offset from the principal point, px;
+// magFactor: M⁻¹ over the nominal. X and Y along the LCD axes at any θ; xStripe / yRow assume θ ≈ 0.
 inline SixSigma sixSigmaBound(double theta, const RenderSettings& base, TargetPlacement placement, double du = 0,
-                              double dv = 0, PixelLikelihood likelihood = PixelLikelihood::QuantizedClipped) {
-  auto expected = [&](double t, double u, double v, RenderSettings rs, double magFactor = 1) {
+                              double dv = 0, PixelLikelihood likelihood = PixelLikelihood::QuantizedClipped,
+                              double magFactor = 1) {
+  auto expected = [&](double t, double u, double v, RenderSettings rs, double dm = 1) {
     rs.keepExpected = true;
     CameraModel cam;
-    cam.invMagnification *= magFactor;
+    cam.invMagnification *= magFactor * dm;
     SyntheticCamera camera(cam, rs);
     TargetShot shot;
     shot.placement = placement;
@@ -165,9 +167,11 @@ inline SixSigma sixSigmaBound(double theta, const RenderSettings& base, TargetPl
       if (std::abs(p.x() * t.y() - p.y() * t.x()) <= 7) fy += gr[1] * gr[1] / var;  // across the lit row
     }
   const Eigen::MatrixXd C = F.inverse();
-  const double s = CameraModel{}.umPerPx();  // θ ≈ 0: image u, v are LCD X, Y
-  return {6 * s * std::sqrt(C(0, 0)), 6 * s * std::sqrt(C(1, 1)), 6 * s / std::sqrt(fx), 6 * s / std::sqrt(fy),
-          6 * std::sqrt(C(2, 2))};
+  const double s = CameraModel{}.umPerPx() * magFactor;
+  const Eigen::Matrix2d uv = C.topLeftCorner<2, 2>();
+  const Eigen::Vector2d nrm(-t.y(), t.x());  // LCD X along t in the image, LCD Y along t rotated +90°
+  return {6 * s * std::sqrt(t.dot(uv * t)), 6 * s * std::sqrt(nrm.dot(uv * nrm)), 6 * s / std::sqrt(fx),
+          6 * s / std::sqrt(fy), 6 * std::sqrt(C(2, 2))};
 }
 
 }  // namespace mtp
