@@ -40,12 +40,12 @@ void BM_CrosshairEstimate640x480(benchmark::State& state) {
 }
 BENCHMARK(BM_CrosshairEstimate640x480)->Arg(0)->Arg(1)->ArgName("dissertation")->Unit(benchmark::kMicrosecond);
 
-// Method 1 ending on the band centroid (EstimatorOptions::matchedProfile and modelProfile off; the
-// default ends on the matched profile, or the model profile where that refuses).
+// Method 1 ending on the band centroid (EstimatorOptions::modelProfile off; the default ends on
+// the model-profile fit).
 void BM_CrosshairEstimateCentroid640x480(benchmark::State& state) {
   const cv::Mat frame = renderFrame(mtp::TargetPattern::Crosshair);
   mtp::EstimatorConfig cfg;
-  cfg.options.matchedProfile = cfg.options.modelProfile = false;
+  cfg.options.modelProfile = false;
   mtp::CrosshairEstimator est(cfg);
   for (auto _ : state) {
     auto r = est.estimate(frame);
@@ -55,11 +55,11 @@ void BM_CrosshairEstimateCentroid640x480(benchmark::State& state) {
 }
 BENCHMARK(BM_CrosshairEstimateCentroid640x480)->Unit(benchmark::kMicrosecond);
 
-// Method 1 with the model line profile alone (EstimatorOptions::matchedProfile off).
-void BM_CrosshairEstimateModel640x480(benchmark::State& state) {
+// Method 1 with the matched line profile (EstimatorOptions::matchedProfile, opt-in).
+void BM_CrosshairEstimateMatched640x480(benchmark::State& state) {
   const cv::Mat frame = renderFrame(mtp::TargetPattern::Crosshair);
   mtp::EstimatorConfig cfg;
-  cfg.options.matchedProfile = false;
+  cfg.options.matchedProfile = true;
   mtp::CrosshairEstimator est(cfg);
   for (auto _ : state) {
     auto r = est.estimate(frame);
@@ -67,7 +67,7 @@ void BM_CrosshairEstimateModel640x480(benchmark::State& state) {
     if (!r.ok()) state.SkipWithError(r.error().message.c_str());
   }
 }
-BENCHMARK(BM_CrosshairEstimateModel640x480)->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_CrosshairEstimateMatched640x480)->Unit(benchmark::kMicrosecond);
 
 // Closed loop: ROI tracking from the previous frame's estimate (EstimatorOptions::trackRoi); the
 // first, untimed call primes it. BM_CrosshairEstimate640x480 above is the cold single-frame time.

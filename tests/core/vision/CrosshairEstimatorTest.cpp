@@ -62,12 +62,12 @@ void expectFoundWithAbsoluteTheta(const Shot& sh) {
 
 TEST(CrosshairEstimator, RecoversRandomRenderedPosesWithinTolerance) {
   // Held-out style: any rotation, M⁻¹ ±10 % off nominal, blur 0.6-2 px, noise, exposure up to
-  // saturation of the lines. The default (matched profile) and the model profile alone on the same frames.
+  // saturation of the lines. The default (model profile) and the matched profile on the same frames.
   std::mt19937 rng(20261213);
   std::uniform_real_distribution<double> th(-kPi, kPi), off(-1, 1), mag(0.9, 1.1), blur(0.6, 2.0), gain(150, 1200),
       noise(2, 6);
   EstimatorConfig matchedCfg;
-  matchedCfg.options.matchedProfile = false;  // the model profile alone
+  matchedCfg.options.matchedProfile = true;
   CrosshairEstimator estimators[2] = {CrosshairEstimator(EstimatorConfig{}), CrosshairEstimator(matchedCfg)};
   const int n = 160;
   struct Score {
@@ -84,7 +84,7 @@ TEST(CrosshairEstimator, RecoversRandomRenderedPosesWithinTolerance) {
     for (int k = 0; k < 2; ++k) {
       auto r = estimators[k].estimate(s.frame.gray);
       if (!r.ok()) {
-        ADD_FAILURE() << (k ? "model profile" : "default") << " frame " << i << ": " << r.error().code << " "
+        ADD_FAILURE() << (k ? "matched" : "default") << " frame " << i << ": " << r.error().code << " "
                       << r.error().message;
         continue;
       }
@@ -102,8 +102,8 @@ TEST(CrosshairEstimator, RecoversRandomRenderedPosesWithinTolerance) {
     const Score& c = score[k];
     ASSERT_EQ(c.ok, n);
     const double rms = std::sqrt(c.se / n), thRmsDeg = std::sqrt(c.st / n) * 180 / kPi, magRms = std::sqrt(c.sm / n);
-    RecordProperty(k ? "model_rms_px" : "rms_px", std::to_string(rms));
-    std::cout << (k ? "model:    " : "default:  ") << "rms " << rms << " px, max " << c.maxE << " px, theta rms "
+    RecordProperty(k ? "matched_rms_px" : "rms_px", std::to_string(rms));
+    std::cout << (k ? "matched:  " : "default:  ") << "rms " << rms << " px, max " << c.maxE << " px, theta rms "
               << thRmsDeg << " deg, abs " << c.absOk << "/" << n << ", M^-1 rms " << magRms << "\n";
     EXPECT_LE(rms, 0.01) << k;
     EXPECT_LE(c.maxE, 0.05) << k;
@@ -249,13 +249,13 @@ TEST(CrosshairEstimator, ABrightSpotOnALineDoesNotTurnTheFit) {
 TEST(CrosshairEstimator, StaticResolutionSixSigmaOverHundredFrames) {
   // One pose, 100 frames, in the conditions of the reference renderer's series, the lit stripe green
   // (weight 1.0). The issue asks ≤ 0.3 µm in X and Y, θ ≤ 5e-5 rad (dissertation: 0.93 / 2.16 µm,
-  // 1.34e-4 rad). The default (matched profile), the model profile alone and the band centroid; frames
+  // 1.34e-4 rad). The default (model profile), the matched profile and the band centroid; frames
   // as SyntheticCamera renders them with seeds 700…, MTP_STATIC_N of them (default 100).
   const RenderSettings rs = seriesConditions();
   const double theta = 0.0087;
   EstimatorConfig mc, cc;
-  mc.options.matchedProfile = false;  // the model profile alone
-  cc.options.matchedProfile = cc.options.modelProfile = false;
+  mc.options.matchedProfile = true;
+  cc.options.modelProfile = false;
   CrosshairEstimator estimators[3] = {CrosshairEstimator(EstimatorConfig{}), CrosshairEstimator(mc),
                                       CrosshairEstimator(cc)};
   std::vector<double> xs[3], ys[3], th[3];
@@ -284,7 +284,7 @@ TEST(CrosshairEstimator, StaticResolutionSixSigmaOverHundredFrames) {
   };
   const SixSigma bound = sixSigmaBound(theta, rs, {1921, 512});
   const SixSigma gaussian = sixSigmaBound(theta, rs, {1921, 512}, 0, 0, PixelLikelihood::Gaussian);
-  const char* names[3] = {"matched profile (default)", "model profile alone      ", "band centroid            "};
+  const char* names[3] = {"model profile (default)", "matched profile        ", "band centroid          "};
   for (int m = 0; m < 3; ++m)
     std::cout << "static 6σ, " << names[m] << ": x " << sixSd(xs[m]) << " µm, y " << sixSd(ys[m]) << " µm, θ "
               << sixSd(th[m]) << " rad\n";
@@ -293,9 +293,9 @@ TEST(CrosshairEstimator, StaticResolutionSixSigmaOverHundredFrames) {
             << ", y " << gaussian.y << "\n";
   // The renderer's quantized clipped likelihood: the pixels a few σ above 255 still tell where the
   // edge is (P(255) moves with E), the rounding costs little: X 0.2854 / Y 0.2541 µm against the
-  // Gaussian's 0.2879 / 0.2553. 400 frames (MTP_STATIC_N=400): default X 0.3128 (1.096 × the bound),
-  // Y 0.2835 (1.116 ×); model profile alone 0.3095 / 0.2820; band centroid 0.3200 / 0.2926. This
-  // block of 100 (700…799): default 0.3193 / 0.3020, model profile 0.3171 / 0.3031.
+  // Gaussian's 0.2879 / 0.2553. 400 frames (MTP_STATIC_N=400): default X 0.3095 (1.085 × the bound),
+  // Y 0.2820 (1.110 ×); matched 0.3128 / 0.2835; band centroid 0.3200 / 0.2926. This block of 100
+  // (700…799): default 0.3171 / 0.3031.
   EXPECT_LE(bound.x, gaussian.x);
   EXPECT_LE(bound.y, gaussian.y);
   EXPECT_GE(bound.x, 0.97 * gaussian.x);

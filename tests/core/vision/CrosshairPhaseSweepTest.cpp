@@ -145,8 +145,8 @@ TEST(CrosshairPhaseSweep, FullSweepWhenAsked) {
   const char* fr = std::getenv("MTP_PHASE_SWEEP_FRAMES");
   const int frames = fr ? std::max(3, std::atoi(fr)) : 60;
   EstimatorConfig cfg;
-  if (std::getenv("MTP_PHASE_SWEEP_CENTROID")) cfg.options.matchedProfile = cfg.options.modelProfile = false;
-  if (std::getenv("MTP_PHASE_SWEEP_MODEL")) cfg.options.matchedProfile = false;
+  if (std::getenv("MTP_PHASE_SWEEP_CENTROID")) cfg.options.modelProfile = false;
+  if (std::getenv("MTP_PHASE_SWEEP_MATCHED")) cfg.options.matchedProfile = true;
   const auto ps = sweepPhases(cfg, {0.0, 0.01, -0.01}, 20, frames, [](std::size_t, int) { return true; });
   const SweepCheck c = summarise(ps);
   EXPECT_LE(c.worstBias, 0.002);
