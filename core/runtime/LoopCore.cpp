@@ -232,7 +232,7 @@ RunProgress LoopCore::progress() const {
   p.fractionDone = T > 0 ? std::clamp(m.pathT / T, 0.0, 1.0) : 1.0;
   p.elapsedS = m.timeS();
   p.etaS = p.fractionDone > 1e-6 ? p.elapsedS * (1 - p.fractionDone) / p.fractionDone : 0.0;
-  p.ticks = m.tickIndex;
+  p.ticks = m.tickIndex;  // schedule slots passed, executed or skipped
   p.controlRateHz = 1.0 / m.dt;
   const double el = std::max(p.elapsedS, 1e-9);
   p.cameraFps = static_cast<double>(m.stats.framesCaptured()) / el;
@@ -255,7 +255,7 @@ RunSummary LoopCore::summary() const {
   m.stats.fill(s, m.timeS(), s.completionS);
   s.faults = m.faults;
   s.finalState = m.state;
-  s.ticks = m.tickIndex;
+  s.ticks = m.tickIndex - s.missedTicks;  // ticks executed (skipped ones are in missedTicks)
   return s;
 }
 

@@ -46,7 +46,7 @@ TEST(RunSession, RealTimeLoopNeverReplaysOrDoublesATick) {
   EXPECT_TRUE(sum.completed) << (sum.faults.empty() ? "" : toString(sum.faults.front()));
   // Every tick at most once, on the 1 ms schedule; a late wake-up skips the ticks it missed
   // (counted, never replayed back to back).
-  ASSERT_EQ(ticks.size() + sum.missedTicks, sum.ticks);
+  ASSERT_EQ(ticks.size(), sum.ticks);  // executed ticks; the skipped ones are in missedTicks
   EXPECT_EQ((*s)->ticks().dropped(), 0u);
   for (std::size_t k = 1; k < ticks.size(); ++k) {
     const std::int64_t d = ticks[k].tNs - ticks[k - 1].tNs;

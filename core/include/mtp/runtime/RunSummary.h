@@ -22,7 +22,7 @@ struct RunSummary {
                                    ///< where the plan moves (> 20 % of its mean speed), Fig 6.16 (b)
   std::vector<Fault> faults;
   RunState finalState = RunState::Idle;
-  std::uint64_t ticks = 0;
+  std::uint64_t ticks = 0;         ///< control ticks executed (missed ones: missedTicks)
   std::uint64_t frames = 0;        ///< measurements delivered
   std::uint64_t codesDecoded = 0;  ///< digital code: frames whose code was read
   std::uint64_t parityErrors = 0;  ///< digital code: frames rejected by parity

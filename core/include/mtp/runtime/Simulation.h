@@ -21,10 +21,10 @@ struct SimulationObservers {
   /// stage is then simulated for eStopSimulateS more under zero drive (its stop is measured:
   /// RunSummary::eStop*) and the run ends.
   std::function<bool(std::uint64_t)> eStopAt;
-  double eStopSimulateS = 5.0;
   /// Called every tick with the tick index; return true to stop the run (drive to zero, ends as
   /// stopped: SIGTERM, a failed recording).
   std::function<bool(std::uint64_t)> stopAt;
+  double eStopSimulateS = 5.0;
 };
 
 /// Runs `config` to completion on the virtual clock. Errors: configuration / path limits.
