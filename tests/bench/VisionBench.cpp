@@ -42,10 +42,9 @@ BENCHMARK(BM_CrosshairEstimate640x480)->Arg(0)->Arg(1)->ArgName("dissertation")-
 
 // Method 1 ending on the band centroid (EstimatorOptions::modelProfile off; the default ends on
 // the model-profile fit).
-void BM_CrosshairEstimateCentroid640x480(benchmark::State& state) {
+// Estimates the bench cross-hairs frame with `cfg` in the benchmark loop.
+void estimateCrosshair(benchmark::State& state, const mtp::EstimatorConfig& cfg) {
   const cv::Mat frame = renderFrame(mtp::TargetPattern::Crosshair);
-  mtp::EstimatorConfig cfg;
-  cfg.options.modelProfile = false;
   mtp::CrosshairEstimator est(cfg);
   for (auto _ : state) {
     auto r = est.estimate(frame);
@@ -53,19 +52,19 @@ void BM_CrosshairEstimateCentroid640x480(benchmark::State& state) {
     if (!r.ok()) state.SkipWithError(r.error().message.c_str());
   }
 }
+
+void BM_CrosshairEstimateCentroid640x480(benchmark::State& state) {
+  mtp::EstimatorConfig cfg;
+  cfg.options.modelProfile = false;
+  estimateCrosshair(state, cfg);
+}
 BENCHMARK(BM_CrosshairEstimateCentroid640x480)->Unit(benchmark::kMicrosecond);
 
 // Method 1 with the matched line profile (EstimatorOptions::matchedProfile, opt-in).
 void BM_CrosshairEstimateMatched640x480(benchmark::State& state) {
-  const cv::Mat frame = renderFrame(mtp::TargetPattern::Crosshair);
   mtp::EstimatorConfig cfg;
   cfg.options.matchedProfile = true;
-  mtp::CrosshairEstimator est(cfg);
-  for (auto _ : state) {
-    auto r = est.estimate(frame);
-    benchmark::DoNotOptimize(r);
-    if (!r.ok()) state.SkipWithError(r.error().message.c_str());
-  }
+  estimateCrosshair(state, cfg);
 }
 BENCHMARK(BM_CrosshairEstimateMatched640x480)->Unit(benchmark::kMicrosecond);
 

@@ -18,6 +18,7 @@
 #include <fstream>
 #include <thread>
 
+#include "WizardTestSupport.h"
 #include "mtp/io/RunFileReader.h"
 #include "mtp/widgets/CalibrationWizard.h"
 
@@ -58,18 +59,8 @@ QString pageText(CalibrationWizard& w) {
   return t;
 }
 
-void settle(CalibrationWizard& w) {
-  for (int i = 0; i < 3; ++i) {
-    QApplication::processEvents();
-    w.waitIdle();
-  }
-  QApplication::processEvents();
-}
-
-bool nextEnabled(CalibrationWizard& w) {
-  QAbstractButton* b = w.button(QWizard::NextButton);
-  return b && b->isEnabled();
-}
+using testing_support::nextEnabled;
+using testing_support::settle;
 
 void screenshot(CalibrationWizard& w, const std::string& name) {
   const QByteArray dir = qgetenv("MTP_SCREENSHOT_DIR");

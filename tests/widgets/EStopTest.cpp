@@ -17,6 +17,7 @@
 #include <filesystem>
 #include <thread>
 
+#include "WizardTestSupport.h"
 #include "mtp/widgets/CalibrationWizard.h"
 #include "mtp/widgets/CameraDialog.h"
 #include "mtp/widgets/EStopBanner.h"
@@ -44,18 +45,8 @@ QString runDir(const std::string& test) {
   return QString::fromStdString(d.string());
 }
 
-void settle(CalibrationWizard& w) {
-  for (int i = 0; i < 3; ++i) {
-    QApplication::processEvents();
-    w.waitIdle();
-  }
-  QApplication::processEvents();
-}
-
-bool nextEnabled(CalibrationWizard& w) {
-  QAbstractButton* b = w.button(QWizard::NextButton);
-  return b && b->isEnabled();
-}
+using testing_support::nextEnabled;
+using testing_support::settle;
 
 CalibrationSettings quick() {
   CalibrationSettings s;
