@@ -27,7 +27,8 @@ std::int64_t monoNs() {
 struct RunSession::Impl {
   Setup setup;
   RunConfig config;
-  std::unique_ptr<SimulatedBench> simulation;  // the bench (its stage; its camera unless a hardware one)
+  std::unique_ptr<SimulatedBench> simulation;  // the simulated bench (null on a hardware bench)
+  Bench bench;                                 // the bench the loop runs on
   std::unique_ptr<Camera> hardware;            // RunConfig::cameraSource, once attached
   std::unique_ptr<LoopCore> core;
   std::jthread control;
@@ -75,8 +76,6 @@ RunSession::~RunSession() {
 
 Result<std::unique_ptr<RunSession>> RunSession::create(const Setup& setup, const RunConfig& config,
                                                        CameraOpening opening) {
-  // Real-time pacing runs the vision role on its own thread (except ideal vision: every tick, inline).
-  const bool inlineVision = config.pacing == Pacing::VirtualClock || config.vision == VisionMode::Ideal;
   if (!config.cameraSource.empty() && config.vision != VisionMode::Render)
     return Error{"bad_config",
                  "a hardware camera needs render vision (the real estimator), not '" + toString(config.vision) + "'"};
@@ -88,9 +87,7 @@ Result<std::unique_ptr<RunSession>> RunSession::create(const Setup& setup, const
   if (!sim.ok()) return sim.error();
   std::unique_ptr<RunSession> s(new RunSession(setup, config));
   s->impl_->simulation = std::move(sim).value();
-  auto core = LoopCore::create(setup, config, s->impl_->simulation->bench(), s->impl_->simulation.get(), inlineVision);
-  if (!core.ok()) return core.error();
-  s->impl_->core = std::move(core).value();
+  if (Status b = s->build(s->impl_->simulation->bench()); !b.ok()) return b.error();
   s->impl_->cameraDescription = config.vision == VisionMode::Render ? "synthetic camera" : "";
   s->impl_->hardwareCamera = !config.cameraSource.empty();
   s->impl_->cameraAttached = config.cameraSource.empty();
@@ -100,6 +97,31 @@ Result<std::unique_ptr<RunSession>> RunSession::create(const Setup& setup, const
     if (Status a = s->attachCamera(std::move(cam).value()); !a.ok()) return a.error();
   }
   return s;
+}
+
+Result<std::unique_ptr<RunSession>> RunSession::create(const Setup& setup, const RunConfig& config,
+                                                       const Bench& hardware) {
+  if (config.pacing == Pacing::VirtualClock)
+    return Error{"bad_config", "a hardware bench runs in real time or on the device's clock, not a virtual clock"};
+  if (!config.cameraSource.empty())
+    return Error{"bad_config", "a hardware bench brings its own camera (RunConfig::cameraSource must be empty)"};
+  std::unique_ptr<RunSession> s(new RunSession(setup, config));
+  if (Status b = s->build(hardware); !b.ok()) return b.error();
+  s->impl_->cameraDescription = hardware.camera ? hardware.camera->describe() : "";
+  s->impl_->hardwareCamera = hardware.camera != nullptr;
+  s->impl_->cameraAttached = true;
+  return s;
+}
+
+Status RunSession::build(const Bench& bench) {
+  // Threads run the vision role on its own thread (except ideal vision: every tick, inline).
+  const RunConfig& c = impl_->config;
+  const bool inlineVision = c.pacing == Pacing::VirtualClock || c.vision == VisionMode::Ideal;
+  auto core = LoopCore::create(impl_->setup, c, bench, impl_->simulation.get(), inlineVision);
+  if (!core.ok()) return core.error();
+  impl_->core = std::move(core).value();
+  impl_->bench = bench;
+  return Ok{};
 }
 
 Status RunSession::attachCamera(std::unique_ptr<Camera> camera) {
@@ -124,18 +146,19 @@ Status RunSession::start() {
   core.onFrame([this](const FrameSample& f) { frames_.tryPush(f); });
   const bool threadedVision =
       !(impl_->config.pacing == Pacing::VirtualClock || impl_->config.vision == VisionMode::Ideal);
-  if (impl_->config.pacing == Pacing::RealTime) {
+  const bool threads = impl_->config.pacing != Pacing::VirtualClock;
+  if (threads) {
     // Pages of the loop stay in memory (no page fault in a tick); refused without the privilege.
     // Once per process (locking a large process takes a while): before the time base is taken.
     static const bool locked = mlockall(MCL_CURRENT | MCL_FUTURE) == 0;
     impl_->memoryLocked = locked;
-    const std::int64_t t0 = monoNs();
-    impl_->simulation->startAt(t0);
+    const std::int64_t t0 = impl_->simulation ? monoNs() : impl_->bench.clock->nowNs();
+    if (impl_->simulation) impl_->simulation->startAt(t0);
     core.setStartNs(t0);
   }
   impl_->control = std::jthread([this](std::stop_token st) { controlThread(st); });
   if (threadedVision) impl_->vision = std::jthread([this](std::stop_token st) { visionThread(st); });
-  if (impl_->config.pacing == Pacing::RealTime) {
+  if (threads) {
     sched_param sp{};
     sp.sched_priority = 80;
     impl_->realtimePriority = pthread_setschedparam(impl_->control.native_handle(), SCHED_FIFO, &sp) == 0;
@@ -146,8 +169,8 @@ Status RunSession::start() {
 void RunSession::controlThread(std::stop_token st) {
   Impl& m = *impl_;
   LoopCore& core = *m.core;
-  BenchClock& clock = m.simulation->clock();
-  const bool realtime = m.config.pacing == Pacing::RealTime;
+  BenchClock& clock = *m.bench.clock;
+  const bool realtime = m.config.pacing != Pacing::VirtualClock;
   if (realtime) (void)prctl(PR_SET_TIMERSLACK, 1000UL);  // 1 µs wake-up slack instead of 50 µs
   auto publish = [&] {
     RunProgress p = core.progress();

@@ -26,6 +26,7 @@
 #include <vector>
 
 #include "mtp/base/Result.h"
+#include "mtp/hw/Bench.h"
 #include "mtp/io/Setup.h"
 #include "mtp/runtime/FrameSample.h"
 #include "mtp/runtime/LiveFrame.h"
@@ -56,6 +57,11 @@ class RunSession {
   /// Error names what is wrong.
   static Result<std::unique_ptr<RunSession>> create(const Setup& setup, const RunConfig& config,
                                                     CameraOpening opening = CameraOpening::Now);
+  /// A run on a hardware bench (not owned; it outlives the session): its stage drive and clock
+  /// (RunConfig::pacing RealTime: the host's clock; Device: the drive's own frames, missed periods
+  /// counted and never replayed, a frame that does not come in time faults "stage_link"), and
+  /// its camera for render vision. Ideal / model vision need the simulated bench and are refused.
+  static Result<std::unique_ptr<RunSession>> create(const Setup& setup, const RunConfig& config, const Bench& hardware);
   /// The opened config.cameraSource of a session created with CameraOpening::Later (before start();
   /// error "camera_none" for a null camera, "bad_config" when the config names no camera).
   Status attachCamera(std::unique_ptr<Camera> camera);
@@ -113,6 +119,7 @@ class RunSession {
 
  private:
   RunSession(const Setup& setup, const RunConfig& config);
+  Status build(const Bench& bench);
   void controlThread(std::stop_token st);
   void visionThread(std::stop_token st);
 
