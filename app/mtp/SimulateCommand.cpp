@@ -227,6 +227,10 @@ Runner setup(CLI::App& sub) {
       RunSession& rs = **session;
       cameraDescription = rs.cameraDescription();
       if (Status st = rs.start(); !st.ok()) throw std::runtime_error(st.error().message);
+      if (recorder && !rs.realtimePriority())
+        recorder->onEvent("pacing", "real-time priority (SCHED_FIFO) refused: no privilege; control ticks may be late");
+      if (recorder && !rs.memoryLocked())
+        recorder->onEvent("pacing", "memory locking (mlockall) refused: no privilege; a page fault may delay a tick");
       std::vector<TickSample> ticks;
       std::vector<FrameSample> frames;
       auto drain = [&] {

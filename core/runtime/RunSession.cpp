@@ -42,8 +42,8 @@ struct RunSession::Impl {
   mutable std::mutex snapMutex;  // guards the snapshots below
   RunProgress progress;
   RunSummary summary;
-  bool realtimePriority = false;
-  bool memoryLocked = false;
+  std::atomic<bool> realtimePriority{false};  // written by start(), read by the control thread
+  std::atomic<bool> memoryLocked{false};
 
   // Latest frame for viewers: the vision thread swaps a new pointer in under liveMutex (try_lock:
   // it never waits; readers hold the lock only for a pointer copy).
@@ -292,6 +292,8 @@ std::shared_ptr<const LiveFrame> RunSession::latestFrame() const {
 
 std::string RunSession::cameraDescription() const { return impl_->cameraDescription; }
 bool RunSession::hardwareCamera() const { return impl_->hardwareCamera; }
+bool RunSession::realtimePriority() const { return impl_->realtimePriority; }
+bool RunSession::memoryLocked() const { return impl_->memoryLocked; }
 
 void RunSession::wait() {
   if (impl_->control.joinable()) impl_->control.join();

@@ -108,6 +108,10 @@ class RunSession {
   std::string cameraDescription() const;
   /// True when the vision role captures from a hardware camera (RunConfig::cameraSource).
   bool hardwareCamera() const;
+  /// After start(): whether the control thread got SCHED_FIFO and the process's memory is locked
+  /// (both need privileges; without them ticks may come late, which the run's events should say).
+  bool realtimePriority() const;
+  bool memoryLocked() const;
 
   /// Consumer side for the GUI (one consumer thread).
   SpscQueue<TickSample>& ticks() { return ticks_; }
