@@ -155,7 +155,11 @@ const RunProvenance& RunFileReader::provenance() const { return impl_->provenanc
 Result<std::vector<TickRecord>> RunFileReader::ticks() const {
   std::vector<TickRecord> out;
   out.reserve(static_cast<std::size_t>(impl_->summary.samples));
-  const std::string sql = std::string("SELECT ") + runfile::kTickColumns + " FROM ticks ORDER BY seq";
+  // Schema version 1 has no predictor-error columns: those stay NaN ("not recorded").
+  const bool withPredictorError = impl_->summary.schema_version >= 2;
+  const std::string sql = std::string("SELECT ") +
+                          (withPredictorError ? runfile::kTickColumns : runfile::kTickColumnsV1) +
+                          " FROM ticks ORDER BY seq";
   const bool ok = impl_->query(sql.c_str(), [&](sqlite3_stmt* s) {
     TickRecord t;
     t.t_s = columnReal(s, 0);
@@ -170,6 +174,10 @@ Result<std::vector<TickRecord>> RunFileReader::ticks() const {
     t.theta_measured_rad = columnReal(s, 19);
     t.theta_true_rad = columnReal(s, 20);
     t.quality = columnReal(s, 21);
+    if (withPredictorError) {
+      t.x.predictor_error_um = columnReal(s, 22);
+      t.y.predictor_error_um = columnReal(s, 23);
+    }
     out.push_back(t);
   });
   if (!ok) return impl_->damaged("ticks unreadable");

@@ -157,7 +157,7 @@ struct Batch {
 };
 
 const std::string kInsertTick = std::string("INSERT INTO ticks(") + runfile::kTickColumns +
-                                ") VALUES (?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?)";
+                                ") VALUES (?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?)";
 constexpr const char* kInsertFrame =
     "INSERT INTO frames(t_s, ready_t_s, ok, x_px, y_px, theta_rad, x_um, y_um, quality, residual_px,"
     " iterations, error) VALUES (?,?,?,?,?,?,?,?,?,?,?,?)";
@@ -246,6 +246,8 @@ struct RunFileWriter::Impl {
       bindReal(s, 20, t.theta_measured_rad);
       bindReal(s, 21, t.theta_true_rad);
       bindReal(s, 22, t.quality);
+      bindReal(s, 23, t.x.predictor_error_um);
+      bindReal(s, 24, t.y.predictor_error_um);
       ok = ok && step(s);
     }
     for (const auto& f : b.frames) {

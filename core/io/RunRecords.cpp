@@ -42,7 +42,8 @@ bool AxisTick::operator==(const AxisTick& o) const {
   return sameValue(desired_um, o.desired_um) && sameValue(reference_um, o.reference_um) &&
          sameValue(model_um, o.model_um) && sameValue(measured_um, o.measured_um) &&
          sameValue(correction_um, o.correction_um) && sameValue(feedback_um, o.feedback_um) &&
-         sameValue(voltage_v, o.voltage_v) && sameValue(encoder_um, o.encoder_um) && sameValue(true_um, o.true_um);
+         sameValue(voltage_v, o.voltage_v) && sameValue(encoder_um, o.encoder_um) && sameValue(true_um, o.true_um) &&
+         sameValue(predictor_error_um, o.predictor_error_um);
 }
 
 bool TickRecord::operator==(const TickRecord& o) const {
@@ -54,6 +55,17 @@ bool FrameRecord::operator==(const FrameRecord& o) const {
   return t_s == o.t_s && sameValue(ready_t_s, o.ready_t_s) && ok == o.ok && x_px == o.x_px && y_px == o.y_px &&
          theta_rad == o.theta_rad && x_um == o.x_um && y_um == o.y_um && sameValue(quality, o.quality) &&
          sameValue(residual_px, o.residual_px) && iterations == o.iterations && error == o.error;
+}
+
+double predictorErrorRmsUm(const std::vector<TickRecord>& ticks) {
+  double sum = 0;
+  std::size_t n = 0;
+  for (const TickRecord& t : ticks) {
+    if (!std::isfinite(t.x.predictor_error_um) || !std::isfinite(t.y.predictor_error_um)) continue;
+    sum += t.x.predictor_error_um * t.x.predictor_error_um + t.y.predictor_error_um * t.y.predictor_error_um;
+    ++n;
+  }
+  return n ? std::sqrt(sum / static_cast<double>(n)) : kRunNotAvailable;
 }
 
 nlohmann::json toJson(const RunFileSummary& s) {

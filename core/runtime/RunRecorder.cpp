@@ -4,6 +4,56 @@
 #include "mtp/target/TargetRasterizer.h"
 
 namespace mtp {
+namespace {
+
+nlohmann::json gainsJson(const AxisGains& g) {
+  return {{"kp", g.kp},
+          {"ti_s", g.tiS},
+          {"td_s", g.tdS},
+          {"deriv_filter_s", g.derivFilterS},
+          {"integral_reset_um", g.integralResetUm},
+          {"lead_s", g.leadS},
+          {"lag_s", g.lagS},
+          {"velocity_feedforward", g.velocityFeedforward}};
+}
+
+}  // namespace
+
+nlohmann::json RunRecorder::controllerJson(const ControllerParams& c) {
+  return {{"x", gainsJson(c.x)},
+          {"y", gainsJson(c.y)},
+          {"theta", gainsJson(c.theta)},
+          {"saturation_v", c.saturationV},
+          {"encoder_aided_model", c.encoderAidedModel}};
+}
+
+nlohmann::json RunRecorder::configJson(const RunConfig& cfg) {
+  return {{"path",
+           {{"name", cfg.path.name},
+            {"points", cfg.path.points.size()},
+            {"duration_s", cfg.path.durationS()},
+            {"length_um", cfg.path.lengthUm()}}},
+          {"loop",
+           {{"protocol", toString(cfg.protocol)},
+            {"feedback", toString(cfg.feedback)},
+            {"smith_predictor", cfg.predictor},
+            {"control_hz", cfg.controlHz},
+            {"target_hz", cfg.targetHz},
+            {"settle_s", cfg.settleS},
+            {"geometric_errors", cfg.geometricErrors},
+            {"seed", cfg.seed}}},
+          {"estimator",
+           {{"vision", toString(cfg.vision)},
+            {"vision_hz", cfg.visionHz},
+            {"latency_s", cfg.latencyS},
+            {"threading", cfg.threading == VisionThreading::SingleLifo ? "single_lifo" : "pool_fifo"},
+            {"vision_threads", cfg.visionThreads},
+            {"model_noise_um", cfg.modelNoiseUm},
+            {"model_noise_rad", cfg.modelNoiseRad},
+            {"camera", cfg.cameraSource.empty() ? std::string("synthetic") : cfg.cameraSource}}},
+          {"controller", controllerJson(cfg.controller)},
+          {"predictor_model", {{"friction_threshold_v", cfg.model.frictionThresholdV}}}};
+}
 
 Result<std::unique_ptr<RunRecorder>> RunRecorder::open(const std::filesystem::path& path, const Setup& setup,
                                                        const RunConfig& cfg, const std::string& version,
@@ -18,13 +68,15 @@ Result<std::unique_ptr<RunRecorder>> RunRecorder::open(const std::filesystem::pa
   prov.profile = toJson(setup);
   prov.calibration_ids = activeCalibrationIds(prov.profile);
   prov.parameters = parameters.is_object() ? std::move(parameters) : nlohmann::json::object();
+  if (!prov.parameters.contains("run_config")) prov.parameters["run_config"] = configJson(cfg);
   prov.simulated = true;
   auto w = RunFileWriter::open(path, prov, RunFileWriterOptions{0.05, overwrite});
   if (!w.ok()) return w.error();
-  return std::unique_ptr<RunRecorder>(new RunRecorder(std::move(w).value(), setup));
+  return std::unique_ptr<RunRecorder>(
+      new RunRecorder(std::move(w).value(), setup, cfg.feedback == FeedbackSource::Vision));
 }
 
-TickRecord RunRecorder::toRecord(const TickSample& s, std::int64_t t0Ns) {
+TickRecord RunRecorder::toRecord(const TickSample& s, std::int64_t t0Ns, bool predictorErrorComputed) {
   TickRecord r;
   r.t_s = static_cast<double>(s.tNs - t0Ns) * 1e-9;
   const double d[2] = {s.desired.x, s.desired.y}, ref[2] = {s.reference.x, s.reference.y},
@@ -42,6 +94,7 @@ TickRecord RunRecorder::toRecord(const TickSample& s, std::int64_t t0Ns) {
     x.voltage_v = s.voltage[static_cast<std::size_t>(a)];
     x.encoder_um = s.encoder[static_cast<std::size_t>(a)];
     x.true_um = tr[a];
+    x.predictor_error_um = predictorErrorComputed ? s.predictorErrorUm[static_cast<std::size_t>(a)] : kRunNotAvailable;
   }
   r.theta_measured_rad = s.measured.theta;
   r.theta_true_rad = s.truth.theta;
@@ -64,7 +117,7 @@ FrameRecord RunRecorder::toRecord(const FrameSample& f, std::int64_t t0Ns) {
 
 void RunRecorder::onTick(const TickSample& t) {
   if (t0Ns_ < 0) t0Ns_ = t.tNs;
-  const TickRecord rec = toRecord(t, t0Ns_);
+  const TickRecord rec = toRecord(t, t0Ns_, predictorErrorComputed_);
   lastTS_ = rec.t_s;
   writer_->appendTick(rec);
   if (t.target == lastTarget_) return;
@@ -96,6 +149,25 @@ void RunRecorder::onTicksDropped(std::uint64_t count) {
   writer_->appendEvent(lastTS_, "ticks_dropped", nlohmann::json{{"count", count}, {"total", dropped_}}.dump());
 }
 
+nlohmann::json RunRecorder::summaryRecord(const RunSummary& s, bool predictorErrorComputed) {
+  nlohmann::json faults = nlohmann::json::array();
+  for (Fault f : s.faults) faults.push_back(toString(f));
+  return {{"max_dev_um", s.maxDevUm},
+          {"rms_dev_um", s.rmsDevUm},
+          {"predictor_error_rms_um", predictorErrorComputed ? nlohmann::json(s.predictorErrorRmsUm) : nlohmann::json()},
+          {"completion_s", s.completionS},
+          {"completed", s.completed},
+          {"f_tp_hz", s.fTpHz},
+          {"f_vb_hz", s.fVbHz},
+          {"velocity_stops", s.velocityStops},
+          {"ticks", s.ticks},
+          {"missed_ticks", s.missedTicks},
+          {"frames", s.frames},
+          {"state", toString(s.finalState)},
+          {"faults", faults},
+          {"e_stopped", s.eStopped}};
+}
+
 Status RunRecorder::finish(const RunSummary& summary, const nlohmann::json& summaryJson,
                            const std::string& stopReason) {
   RunStatus st = RunStatus::Aborted;
@@ -118,6 +190,7 @@ Status RunRecorder::finish(const RunSummary& summary, const nlohmann::json& summ
   }
   if (writer_->failed()) reason.clear();  // the run ended because of the write error: that is the reason
   writer_->appendEvent(summary.completionS, "info", summaryJson.dump());
+  writer_->appendEvent(summary.completionS, "run_summary", summaryRecord(summary, predictorErrorComputed_).dump());
   return writer_->finish(st, reason);
 }
 

@@ -1,9 +1,19 @@
 // Report model (ReportBuilder) built from the fixture run files: the numbers of the tables.
 #include <gtest/gtest.h>
 
+#include <unistd.h>
+#include <QTemporaryDir>
+#include <QTest>
+#include <cmath>
 #include <filesystem>
+#include <optional>
 
+#include "mtp/command/PathGenerators.h"
+#include "mtp/io/RunFileReader.h"
+#include "mtp/runtime/RunRecorder.h"
+#include "mtp/runtime/Simulation.h"
 #include "mtp/widgets/ReportBuilder.h"
+#include "mtp/widgets/RunController.h"
 
 namespace fs = std::filesystem;
 using namespace mtp;
@@ -26,6 +36,33 @@ const ReportTable* findTable(const RunReport& r, const std::string& prefix) {
 }
 
 double cell(const ReportTable& t, std::size_t row, std::size_t col) { return std::stod(t.rows.at(row).at(col)); }
+
+/// The value column of the row of `t` whose first cell starts with `prefix` ("" when none).
+std::string rowValue(const ReportTable& t, const std::string& prefix) {
+  for (const auto& r : t.rows) {
+    if (r.at(0).rfind(prefix, 0) == 0) return r.at(1);
+  }
+  return "";
+}
+
+/// A short simulated trajectory run (vision feedback, model vision) recorded to `file`.
+RunSummary recordSimulatedRun(const fs::path& file, FeedbackSource feedback = FeedbackSource::Vision) {
+  fs::remove(file);
+  const Setup setup = defaultSetup();
+  RunConfig cfg;
+  cfg.path = linePath(600, 300, 1000);
+  cfg.vision = VisionMode::Model;
+  cfg.feedback = feedback;
+  auto rec = RunRecorder::open(file, setup, cfg, "test", "0000");
+  EXPECT_TRUE(rec.ok()) << rec.error().message;
+  SimulationObservers obs;
+  obs.tick = [&](const TickSample& t) { (*rec)->onTick(t); };
+  obs.frame = [&](const FrameSample& f) { (*rec)->onFrame(f); };
+  auto summary = runSimulation(setup, cfg, obs);
+  EXPECT_TRUE(summary.ok());
+  EXPECT_TRUE((*rec)->finish(*summary, {{"ticks", summary->ticks}}).ok());
+  return *summary;
+}
 
 }  // namespace
 
@@ -103,4 +140,82 @@ TEST(ReportBuilder, TrajectoryMarksTheLargestDeviation) {
   EXPECT_EQ(rep->sections[1].plots[0].marks.size(), 3u);
   EXPECT_NE(rep->subtitle.find("square-2mm"), std::string::npos);
   EXPECT_NE(rep->subtitle.find("hybrid"), std::string::npos);
+}
+
+TEST(ReportBuilder, TrajectoryPredictorErrorIsTheLoopsOwn) {
+  const fs::path file = fs::temp_directory_path() / ("mtp_report_pe_" + std::to_string(::getpid()) + ".mtprun");
+  const RunSummary summary = recordSimulatedRun(file);
+  ASSERT_GT(summary.predictorErrorRmsUm, 0.0);
+  ASSERT_LT(summary.predictorErrorRmsUm, 50.0) << "ē is µm-sized, not the position";
+  auto run = RunFileReader::open(file);
+  ASSERT_TRUE(run.ok()) << run.error().message;
+  auto ticks = run->ticks();
+  ASSERT_TRUE(ticks.ok());
+  // The figure the report states: the recorded per-tick ē, RMS'd as the run statistics do.
+  const double reported = predictorErrorRmsUm(*ticks);
+  EXPECT_NEAR(reported, summary.predictorErrorRmsUm, 1e-6 * summary.predictorErrorRmsUm);
+  auto rep = buildRunReport(*run);
+  ASSERT_TRUE(rep.ok()) << rep.error().message;
+  const ReportTable* stats = findTable(*rep, "Deviation statistics");
+  ASSERT_NE(stats, nullptr);
+  const std::string pe = rowValue(*stats, "predictor error ē, RMS");
+  ASSERT_FALSE(pe.empty());
+  EXPECT_NEAR(std::stod(pe), summary.predictorErrorRmsUm, 5e-4 + 1e-6 * summary.predictorErrorRmsUm) << pe;
+  // The plotted ē is the recorded one, point for point (thinned plots keep their samples).
+  const ReportPlot* plot = nullptr;
+  for (const auto& sec : rep->sections)
+    for (const auto& p : sec.plots)
+      if (p.title.rfind("Predictor error", 0) == 0) plot = &p;
+  ASSERT_NE(plot, nullptr);
+  ASSERT_EQ(plot->series.size(), 2u);
+  double maxPlotted = 0, maxRecorded = 0;
+  for (double v : plot->series[0].y) maxPlotted = std::max(maxPlotted, std::abs(v));
+  for (const auto& t : *ticks) maxRecorded = std::max(maxRecorded, std::abs(t.x.predictor_error_um));
+  EXPECT_LE(maxPlotted, maxRecorded + 1e-12);
+  EXPECT_GT(maxPlotted, 0.0);
+  fs::remove(file);
+}
+
+TEST(ReportBuilder, EncoderFeedbackRunSaysThePredictorErrorIsNotRecorded) {
+  const fs::path file = fs::temp_directory_path() / ("mtp_report_enc_" + std::to_string(::getpid()) + ".mtprun");
+  (void)recordSimulatedRun(file, FeedbackSource::Encoder);
+  auto run = RunFileReader::open(file);
+  ASSERT_TRUE(run.ok());
+  auto rep = buildRunReport(*run);
+  ASSERT_TRUE(rep.ok());
+  const ReportTable* stats = findTable(*rep, "Deviation statistics");
+  ASSERT_NE(stats, nullptr);
+  EXPECT_EQ(rowValue(*stats, "predictor error ē, RMS"), "not recorded");
+  fs::remove(file);
+}
+
+TEST(ReportBuilder, GuiRunSummaryAndReportStateTheSameDeviation) {
+  QTemporaryDir dir;
+  ASSERT_TRUE(dir.isValid());
+  RunController controller(defaultSetup());
+  controller.setRunDirectory(dir.path());
+  std::optional<RunSummary> gui;
+  QObject::connect(&controller, &RunController::runEnded, [&](const RunSummary& s) { gui = s; });
+  RunConfig cfg;
+  cfg.path = linePath(400, 200, 1000);
+  cfg.vision = VisionMode::Model;
+  ASSERT_TRUE(controller.start(cfg).ok());
+  ASSERT_TRUE(QTest::qWaitFor([&] { return gui.has_value(); }, 60000));
+  ASSERT_GT(gui->maxDevUm, 0.0);
+  auto run = RunFileReader::open(controller.lastRunFile().toStdString());
+  ASSERT_TRUE(run.ok()) << run.error().message;
+  auto rep = buildRunReport(*run);
+  ASSERT_TRUE(rep.ok()) << rep.error().message;
+  const ReportTable* stats = findTable(*rep, "Deviation statistics");
+  ASSERT_NE(stats, nullptr);
+  // The figures the status bar shows (MainWindow::onRunEnded, 2 decimals), from the one RunSummary.
+  const std::string maxRow = rowValue(*stats, "path deviation, max (run statistics)");
+  const std::string rmsRow = rowValue(*stats, "path deviation, RMS (run statistics)");
+  ASSERT_FALSE(maxRow.empty());
+  ASSERT_FALSE(rmsRow.empty());
+  EXPECT_NEAR(std::stod(maxRow), gui->maxDevUm, 0.005 + 1e-9);
+  EXPECT_NEAR(std::stod(rmsRow), gui->rmsDevUm, 0.005 + 1e-9);
+  auto ticks = run->ticks();
+  ASSERT_TRUE(ticks.ok());
+  EXPECT_NEAR(predictorErrorRmsUm(*ticks), gui->predictorErrorRmsUm, 1e-6 * gui->predictorErrorRmsUm + 1e-12);
 }

@@ -183,19 +183,56 @@ ReportSection setupSection(const RunFileReader& run) {
   }
   if (!setup.rows.empty()) sec.tables.push_back(std::move(setup));
   ReportTable ctrl;
-  ctrl.title = "Controller settings";
+  ctrl.title = "Controller settings (profile)";
   ctrl.columns = {"Key", "Value"};
   if (p.profile.contains("controller")) flatten(p.profile["controller"], "controller", ctrl.rows, 60);
   if (ctrl.rows.empty()) ctrl.rows.push_back({"controller", "- (not in the profile)"});
   sec.tables.push_back(std::move(ctrl));
-  if (p.parameters.is_object() && !p.parameters.empty()) {
-    ReportTable par;
-    par.title = "Run parameters";
-    par.columns = {"Key", "Value"};
-    flatten(p.parameters, "", par.rows, 60);
-    sec.tables.push_back(std::move(par));
+  // What the run was made with (RunRecorder::configJson): the gains it started with, the path's
+  // parameters and the estimator settings, each a table; the rest of the parameters after them.
+  nlohmann::json rest = p.parameters.is_object() ? p.parameters : nlohmann::json::object();
+  const nlohmann::json config = rest.contains("run_config") ? rest["run_config"] : nlohmann::json();
+  rest.erase("run_config");
+  auto table = [&](const std::string& title, const nlohmann::json& j, const std::string& prefix) {
+    if (!j.is_object() || j.empty()) return;
+    constexpr std::size_t kLimit = 120;
+    ReportTable t;
+    t.title = title;
+    t.columns = {"Key", "Value"};
+    flatten(j, prefix, t.rows, kLimit);
+    if (t.rows.size() >= kLimit)
+      t.rows.push_back({"(truncated)", "first " + std::to_string(kLimit) + " keys shown; the run file has them all"});
+    sec.tables.push_back(std::move(t));
+  };
+  if (config.is_object()) {
+    table("Controller gains at the start of the run (changes: see Events)",
+          config.value("controller", nlohmann::json()), "");
+    table("Path parameters", config.value("path", nlohmann::json()), "");
+    table("Estimator and vision settings", config.value("estimator", nlohmann::json()), "");
+    table("Loop settings", config.value("loop", nlohmann::json()), "");
+    table("Predictor model", config.value("predictor_model", nlohmann::json()), "");
   }
+  table("Run parameters", rest, "");
   return sec;
+}
+
+/// An event's text for a reader: JSON objects as "key = value; …" (nested keys dotted), other
+/// text as is; at most `maxChars` characters, "…" marking a cut.
+std::string readableEventText(const std::string& text, std::size_t maxChars) {
+  std::string out = text;
+  const auto j = nlohmann::json::parse(text, nullptr, false);
+  if (j.is_object()) {
+    std::vector<std::vector<std::string>> rows;
+    flatten(j, "", rows, 64);
+    out.clear();
+    for (const auto& r : rows) out += (out.empty() ? "" : "; ") + r[0] + " = " + r[1];
+  }
+  if (out.size() > maxChars) {
+    std::size_t cut = maxChars - 3;
+    while (cut > 0 && (static_cast<unsigned char>(out[cut]) & 0xC0) == 0x80) --cut;  // whole UTF-8 characters
+    out = out.substr(0, cut) + "...";
+  }
+  return out;
 }
 
 Result<ReportSection> eventsSection(const RunFileReader& run) {
@@ -203,22 +240,45 @@ Result<ReportSection> eventsSection(const RunFileReader& run) {
   if (!events.ok()) return events.error();
   ReportSection sec;
   sec.title = "Events";
+  constexpr std::size_t kShown = 40;
   ReportTable t;
-  t.title = "Events (first 40)";
+  t.title = events->size() > kShown ? "Events (first " + std::to_string(kShown) + ")" : "Events";
   t.columns = {"t [s]", "Kind", "Text"};
-  for (std::size_t i = 0; i < events->size() && i < 40; ++i) {
+  for (std::size_t i = 0; i < events->size() && i < kShown; ++i) {
     const EventRecord& e = (*events)[i];
-    t.rows.push_back({fx(e.t_s, 3), e.kind, e.text.size() > 80 ? e.text.substr(0, 77) + "..." : e.text});
+    t.rows.push_back({fx(e.t_s, 3), e.kind, readableEventText(e.text, 160)});
   }
-  if (t.rows.empty())
+  if (t.rows.empty()) {
     sec.paragraphs.push_back("No events recorded.");
-  else
+  } else {
+    if (events->size() > kShown)
+      sec.paragraphs.push_back("Showing the first " + std::to_string(kShown) + " of " + std::to_string(events->size()) +
+                               " events; the whole list: mtp report " + run.summary().file +
+                               " --format csv --table events --out EVENTS.csv");
     sec.tables.push_back(std::move(t));
+  }
   return sec;
 }
 
 /// The actual stage position per tick: simulation truth when recorded, else the measurement.
 double actual(const AxisTick& a) { return std::isfinite(a.true_um) ? a.true_um : a.measured_um; }
+
+/// The run statistics the loop computed (RunRecorder's "run_summary" event, the last one); an
+/// empty object for run files without it (older files, runs not closed).
+nlohmann::json runStatistics(const std::vector<EventRecord>& events) {
+  for (auto it = events.rbegin(); it != events.rend(); ++it) {
+    if (it->kind != "run_summary") continue;
+    auto j = nlohmann::json::parse(it->text, nullptr, false);
+    if (j.is_object()) return j;
+  }
+  return nlohmann::json::object();
+}
+
+/// A number of the run statistics; NaN when absent or not a number.
+double statistic(const nlohmann::json& stats, const char* key) {
+  const auto it = stats.find(key);
+  return it != stats.end() && it->is_number() ? it->get<double>() : kNaN;
+}
 
 // ---- trajectory (Fig 6.29/6.30)
 
@@ -227,6 +287,9 @@ Result<std::vector<ReportSection>> trajectorySections(const RunFileReader& run) 
   if (!ticksR.ok()) return ticksR.error();
   auto framesR = run.frames();
   if (!framesR.ok()) return framesR.error();
+  auto eventsR = run.events();
+  if (!eventsR.ok()) return eventsR.error();
+  const nlohmann::json runStats = runStatistics(*eventsR);
   const auto& ticks = *ticksR;
   std::vector<ReportSection> out;
   ReportSection sec;
@@ -297,7 +360,7 @@ Result<std::vector<ReportSection>> trajectorySections(const RunFileReader& run) 
   path.series.push_back(series("desired", dx, dy, ReportSeries::Style::DashedLine, 0));
   path.series.push_back(series("actual", ax, ay, ReportSeries::Style::Line, 1));
   ReportTable worstT;
-  worstT.title = "Largest deviations from the path";
+  worstT.title = "Largest deviations from the path (recorded commands)";
   worstT.columns = {"#", "t [s]", "X [µm]", "Y [µm]", "deviation [µm]"};
   for (std::size_t w = 0; w < worst.size(); ++w) {
     const std::size_t i = devIdx[worst[w]];
@@ -307,14 +370,17 @@ Result<std::vector<ReportSection>> trajectorySections(const RunFileReader& run) 
   sec.plots.push_back(std::move(path));
 
   // Deviation statistics.
-  std::vector<double> ex(n), ey(n), pex, pey;
+  std::vector<double> ex(n), ey(n), pet, pex, pey;
   for (std::size_t i = 0; i < n; ++i) {
     ex[i] = ax[i] - dx[i];
     ey[i] = ay[i] - dy[i];
-    // Predictor error ē = x̄ − (x̂ + d̄) (eq. 6.16–6.18): the ideal feedback (true position in
-    // simulation, else the held measurement) minus the predictor's feedback ŝ = x̂ + d̄.
-    pex.push_back(actual(ticks[i].x) - ticks[i].x.feedback_um);
-    pey.push_back(actual(ticks[i].y) - ticks[i].y.feedback_um);
+    // Predictor error ē (eq. 6.16–6.18) as the loop computed it each tick; ticks without it
+    // (hardware, encoder feedback, schema-1 files) are left out, never counted as 0.
+    if (std::isfinite(ticks[i].x.predictor_error_um) && std::isfinite(ticks[i].y.predictor_error_um)) {
+      pet.push_back(t[i]);
+      pex.push_back(ticks[i].x.predictor_error_um);
+      pey.push_back(ticks[i].y.predictor_error_um);
+    }
   }
   std::vector<double> sorted = dev;
   std::sort(sorted.begin(), sorted.end());
@@ -324,20 +390,37 @@ Result<std::vector<ReportSection>> trajectorySections(const RunFileReader& run) 
   ReportTable stats;
   stats.title = "Deviation statistics";
   stats.columns = {"Quantity", "Value", "Unit"};
-  stats.rows = {
-      {"path deviation, max", fx(sorted.empty() ? kNaN : sorted.back(), 2), "µm"},
-      {"path deviation, RMS", fx(rms(dev), 2), "µm"},
-      {"path deviation, mean", fx(mean(dev), 2), "µm"},
-      {"path deviation, 95th percentile", fx(p95, 2), "µm"},
-      {"following error X (actual − desired), max |e|", fx(maxAbs(ex), 2), "µm"},
-      {"following error X, RMS", fx(rms(ex), 2), "µm"},
-      {"following error Y, max |e|", fx(maxAbs(ey), 2), "µm"},
-      {"following error Y, RMS", fx(rms(ey), 2), "µm"},
-      {"predictor error X, RMS", fx(rms(pex), 3), "µm"},
-      {"predictor error Y, RMS", fx(rms(pey), 3), "µm"},
-      {"duration", fx(duration, 3), "s"},
-      {"control rate", fx(n > 1 ? static_cast<double>(n - 1) / duration : kNaN, 1), "Hz"},
-      {"vision feedback rate", fx(duration > 0 ? static_cast<double>(framesR->size()) / duration : kNaN, 3), "Hz"}};
+  // Max and RMS deviation are the run statistics the loop computed (RunStatistics: true position,
+  // jog offset removed, against the plan near its own time, until the run finished) — the figures
+  // the workbench and `mtp simulate` show. Files without them fall back to the recorded commands.
+  const double statMax = statistic(runStats, "max_dev_um"), statRms = statistic(runStats, "rms_dev_um");
+  const bool haveStats = std::isfinite(statMax) && std::isfinite(statRms);
+  if (haveStats) {
+    stats.rows = {{"path deviation, max (run statistics)", fx(statMax, 2), "µm"},
+                  {"path deviation, RMS (run statistics)", fx(statRms, 2), "µm"}};
+  } else {
+    stats.rows = {
+        {"path deviation, max (from the recorded commands; no run statistics in the file)",
+         fx(sorted.empty() ? kNaN : sorted.back(), 2), "µm"},
+        {"path deviation, RMS (from the recorded commands; no run statistics in the file)", fx(rms(dev), 2), "µm"}};
+  }
+  stats.rows.insert(
+      stats.rows.end(),
+      {{"path deviation from the recorded commands, mean", fx(mean(dev), 2), "µm"},
+       {"path deviation from the recorded commands, 95th percentile", fx(p95, 2), "µm"},
+       {"following error X (actual − desired), max |e|", fx(maxAbs(ex), 2), "µm"},
+       {"following error X, RMS", fx(rms(ex), 2), "µm"},
+       {"following error Y, max |e|", fx(maxAbs(ey), 2), "µm"},
+       {"following error Y, RMS", fx(rms(ey), 2), "µm"},
+       {"predictor error ē, RMS (planar, eq. 6.16–6.18)",
+        pex.empty() ? std::string("not recorded") : fx(predictorErrorRmsUm(ticks), 3), pex.empty() ? "" : "µm"},
+       {"predictor error ē X, RMS", pex.empty() ? std::string("not recorded") : fx(rms(pex), 3),
+        pex.empty() ? "" : "µm"},
+       {"predictor error ē Y, RMS", pey.empty() ? std::string("not recorded") : fx(rms(pey), 3),
+        pey.empty() ? "" : "µm"},
+       {"duration", fx(duration, 3), "s"},
+       {"control rate", fx(n > 1 ? static_cast<double>(n - 1) / duration : kNaN, 1), "Hz"},
+       {"vision feedback rate", fx(duration > 0 ? static_cast<double>(framesR->size()) / duration : kNaN, 3), "Hz"}});
   std::vector<double> delays;
   for (const auto& f : *framesR) {
     if (std::isfinite(f.ready_t_s)) delays.push_back(f.ready_t_s - f.t_s);
@@ -367,10 +450,16 @@ Result<std::vector<ReportSection>> trajectorySections(const RunFileReader& run) 
   vel.series.push_back(series("Y desired", vt, vdy, ReportSeries::Style::DashedLine, 2));
   vel.series.push_back(series("Y actual", vt, vy, ReportSeries::Style::Line, 3));
   dyn.plots.push_back(std::move(vel));
-  ReportPlot pe = plot("Predictor error ē = x̄ − (x̂ + d̄) (eq. 6.16–6.18)", "t [s]", "predictor error [µm]");
-  pe.series.push_back(series("X", t, pex, ReportSeries::Style::Line, 0));
-  pe.series.push_back(series("Y", t, pey, ReportSeries::Style::Line, 1));
-  dyn.plots.push_back(std::move(pe));
+  if (pex.empty()) {
+    dyn.paragraphs.push_back(
+        "Predictor error ē not recorded in this run file (hardware run, encoder feedback, or a run file of "
+        "schema version 1).");
+  } else {
+    ReportPlot pe = plot("Predictor error ē = x̄_ideal − ŝ (eq. 6.16–6.18), LCD axes", "t [s]", "ē [µm]");
+    pe.series.push_back(series("ē X", pet, pex, ReportSeries::Style::Line, 0));
+    pe.series.push_back(series("ē Y", pet, pey, ReportSeries::Style::Line, 1));
+    dyn.plots.push_back(std::move(pe));
+  }
   std::vector<double> vxv(n), vyv(n);
   for (std::size_t i = 0; i < n; ++i) {
     vxv[i] = ticks[i].x.voltage_v;

@@ -62,25 +62,11 @@ RunController::~RunController() {
   finishRecording();  // a run still going when the window closes is recorded as aborted
 }
 
-namespace {
-nlohmann::json summaryJson(const RunSummary& s) {
-  nlohmann::json faults = nlohmann::json::array();
-  for (Fault f : s.faults) faults.push_back(toString(f));
-  return {{"max_dev_um", s.maxDevUm},
-          {"rms_dev_um", s.rmsDevUm},
-          {"completion_s", s.completionS},
-          {"completed", s.completed},
-          {"f_tp_hz", s.fTpHz},
-          {"f_vb_hz", s.fVbHz},
-          {"predictor_error_rms_um", s.predictorErrorRmsUm},
-          {"faults", faults}};
-}
-}  // namespace
-
 void RunController::finishRecording() {
   if (!recorder_) return;
   const RunSummary summary = session_ ? session_->summary() : RunSummary{};
-  if (Status st = recorder_->finish(summary, summaryJson(summary)); !st.ok())
+  const nlohmann::json record = RunRecorder::summaryRecord(summary, runConfig_.feedback == FeedbackSource::Vision);
+  if (Status st = recorder_->finish(summary, record); !st.ok())
     emit message(tr("run file %1: %2").arg(runFile_, QString::fromStdString(st.error().message)));
   recorder_.reset();
 }
@@ -264,7 +250,7 @@ void RunController::onEStopChanged(bool latched) {
 void RunController::setController(const ControllerParams& params) {
   controller_ = params;
   if (session_) session_->setController(params);
-  if (recorder_) recorder_->onEvent("parameter_change", "controller parameters changed");
+  if (recorder_) recorder_->onEvent("parameter_change", RunRecorder::controllerJson(params).dump());
 }
 
 Status RunController::jog(Axis axis, double delta) {

@@ -57,6 +57,7 @@ TickRecord tick(int i, std::mt19937& rng) {
     x.desired_um = n(rng);
     x.feedback_um = n(rng);
     x.true_um = (i % 3 == 0) ? kRunNotAvailable : n(rng);
+    x.predictor_error_um = (i % 5 == 0) ? kRunNotAvailable : n(rng) * 1e-2;
   }
   t.theta_measured_rad = n(rng) * 1e-4;
   t.theta_true_rad = (i % 2 == 0) ? kRunNotAvailable : n(rng) * 1e-4;
@@ -130,8 +131,26 @@ TEST(RunFile, RoundTripKeepsEveryRecordIdentical) {
   EXPECT_EQ(*r->targets(), targets);
   EXPECT_EQ(*r->events(), events);
   EXPECT_TRUE(std::isnan((*r->ticks())[0].x.true_um));
+  EXPECT_TRUE(std::isnan((*r->ticks())[0].y.predictor_error_um)) << "not recorded stays not recorded";
+  EXPECT_DOUBLE_EQ((*r->ticks())[1].x.predictor_error_um, ticks[1].x.predictor_error_um);
+  EXPECT_EQ(s.schema_version, RunFileWriter::kSchemaVersion);
   EXPECT_EQ(toJson(s)["status"], "aborted");
   EXPECT_EQ(toJson(s)["path"], "hysteresis.json");
+}
+
+TEST(RunFile, SchemaOneFileReadsThePredictorErrorAsNotRecorded) {
+  // The fixture was written with schema version 1 (no predictor-error columns).
+  auto r = RunFileReader::open(fs::path(MTP_SOURCE_DIR) / "tests/fixtures/runs/trajectory.mtprun");
+  ASSERT_TRUE(r.ok()) << r.error().message;
+  EXPECT_EQ(r->summary().schema_version, 1);
+  auto ticks = r->ticks();
+  ASSERT_TRUE(ticks.ok()) << ticks.error().message;
+  ASSERT_FALSE(ticks->empty());
+  for (const TickRecord& t : *ticks) {
+    ASSERT_TRUE(std::isnan(t.x.predictor_error_um) && std::isnan(t.y.predictor_error_um)) << "never 0 shown as real";
+    ASSERT_TRUE(std::isfinite(t.x.desired_um));
+  }
+  EXPECT_TRUE(std::isnan(predictorErrorRmsUm(*ticks)));
 }
 
 TEST(RunFile, ProducersOnSeveralThreadsLoseNothing) {

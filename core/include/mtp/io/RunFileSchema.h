@@ -1,12 +1,14 @@
 #pragma once
-// The .mtprun file format, schema version 1 (SQLite 3; PRAGMA application_id = 'MTPR',
+// The .mtprun file format, schema version 2 (SQLite 3; PRAGMA application_id = 'MTPR',
 // PRAGMA user_version = schema version; WAL while written, rollback-journal once finished).
 //
 //   run(id = 1, uuid, kind, protocol, path_name, program_version, git_hash, host, pid,
 //       simulated, start_utc, stop_utc, status, reason, profile, calibration_ids, parameters)
 //       — one row; profile/calibration_ids/parameters are JSON text; status is toString(RunStatus).
 //   ticks(seq, t_s, {x,y}_{desired_um, reference_um, model_um, measured_um, correction_um,
-//         feedback_um, voltage_v, encoder_um, true_um}, theta_measured_rad, theta_true_rad, quality)
+//         feedback_um, voltage_v, encoder_um, true_um}, theta_measured_rad, theta_true_rad, quality,
+//         x_predictor_error_um, y_predictor_error_um)
+//         — version 1 files lack the two predictor-error columns; they read as NaN (not recorded).
 //   frames(seq, t_s, ready_t_s, ok, x_px, y_px, theta_rad, x_um, y_um, quality, residual_px,
 //          iterations, error)
 //   targets(seq, t_s, stripe_index, row_index, x_um, y_um, theta_rad, fine_x_um, fine_y_um,
@@ -22,7 +24,7 @@
 
 namespace mtp::runfile {
 
-/// DDL of schema version 1 (executed in the transaction that creates the file).
+/// DDL of schema version 2 (executed in the transaction that creates the file).
 inline constexpr const char* kSchemaSql = R"sql(
 CREATE TABLE run(
   id INTEGER PRIMARY KEY CHECK (id = 1), uuid TEXT NOT NULL, kind TEXT NOT NULL,
@@ -36,7 +38,8 @@ CREATE TABLE ticks(
   x_correction_um REAL, x_feedback_um REAL, x_voltage_v REAL, x_encoder_um REAL, x_true_um REAL,
   y_desired_um REAL, y_reference_um REAL, y_model_um REAL, y_measured_um REAL,
   y_correction_um REAL, y_feedback_um REAL, y_voltage_v REAL, y_encoder_um REAL, y_true_um REAL,
-  theta_measured_rad REAL, theta_true_rad REAL, quality REAL);
+  theta_measured_rad REAL, theta_true_rad REAL, quality REAL,
+  x_predictor_error_um REAL, y_predictor_error_um REAL);
 CREATE TABLE frames(
   seq INTEGER PRIMARY KEY, t_s REAL, ready_t_s REAL, ok INTEGER, x_px REAL, y_px REAL,
   theta_rad REAL, x_um REAL, y_um REAL, quality REAL, residual_px REAL, iterations INTEGER,
@@ -47,11 +50,17 @@ CREATE TABLE targets(
 CREATE TABLE events(seq INTEGER PRIMARY KEY, t_s REAL, kind TEXT, text TEXT);
 )sql";
 
-/// Columns of `ticks` in the order the writer binds and the reader reads them (22).
-inline constexpr const char* kTickColumns =
+/// Columns of `ticks` in schema version 1, in the order the writer binds and the reader reads them (22).
+inline constexpr const char* kTickColumnsV1 =
     "t_s, x_desired_um, x_reference_um, x_model_um, x_measured_um, x_correction_um, x_feedback_um, x_voltage_v, "
     "x_encoder_um, x_true_um, y_desired_um, y_reference_um, y_model_um, y_measured_um, y_correction_um, y_feedback_um, "
     "y_voltage_v, y_encoder_um, y_true_um, theta_measured_rad, theta_true_rad, quality";
+/// Columns of `ticks` in schema version 2: version 1's, then the predictor error (24).
+inline constexpr const char* kTickColumns =
+    "t_s, x_desired_um, x_reference_um, x_model_um, x_measured_um, x_correction_um, x_feedback_um, x_voltage_v, "
+    "x_encoder_um, x_true_um, y_desired_um, y_reference_um, y_model_um, y_measured_um, y_correction_um, y_feedback_um, "
+    "y_voltage_v, y_encoder_um, y_true_um, theta_measured_rad, theta_true_rad, quality"
+    ", x_predictor_error_um, y_predictor_error_um";
 inline constexpr int kTickAxisColumns = 9;  ///< Per-axis columns, X block then Y block.
 
 /// Binds a double; NaN becomes NULL (SQLite would do so silently; this makes it explicit).

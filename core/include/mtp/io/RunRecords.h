@@ -60,16 +60,20 @@ struct RunProvenance {
 /// One control-loop sample of one stage axis (units: µm, V). Maps 1:1 from runtime's
 /// TickSample (desired, reference, model, measured, correction, feedback, voltage, encoder, truth).
 struct AxisTick {
-  double desired_um = 0;                     ///< Path point being commanded (stage axes).
-  double reference_um = 0;                   ///< Loop reference for x̄ (hybrid: target − command).
-  double model_um = 0;                       ///< Smith-predictor model output x̂ (undelayed).
-  double measured_um = 0;                    ///< Last vision measurement x̄ held by the loop (delayed, intermittent).
-  double correction_um = 0;                  ///< Predictor correcting factor d̄ = x̄ − x̂ (eq. 6.11/6.14).
-  double feedback_um = 0;                    ///< Feedback used by the controller ŝ = x̂ + d̄ (or encoder).
-  double voltage_v = 0;                      ///< Drive output after saturation.
-  double encoder_um = 0;                     ///< Encoder-derived axis position.
-  double true_um = kRunNotAvailable;         ///< Simulation ground truth (geometric errors included); NaN on hardware.
-  bool operator==(const AxisTick& o) const;  ///< NaN == NaN for true_um.
+  double desired_um = 0;              ///< Path point being commanded (stage axes).
+  double reference_um = 0;            ///< Loop reference for x̄ (hybrid: target − command).
+  double model_um = 0;                ///< Smith-predictor model output x̂ (undelayed).
+  double measured_um = 0;             ///< Last vision measurement x̄ held by the loop (delayed, intermittent).
+  double correction_um = 0;           ///< Predictor correcting factor d̄ = x̄ − x̂ (eq. 6.11/6.14).
+  double feedback_um = 0;             ///< Feedback used by the controller ŝ = x̂ + d̄ (or encoder).
+  double voltage_v = 0;               ///< Drive output after saturation.
+  double encoder_um = 0;              ///< Encoder-derived axis position.
+  double true_um = kRunNotAvailable;  ///< Simulation ground truth (geometric errors included); NaN on hardware.
+  /// Predictor error ē = x̄_ideal − ŝ of eq. 6.16–6.18 on this LCD axis (µm), as the loop computed it
+  /// (runtime TickSample::predictorErrorUm); NaN = not recorded (hardware, encoder feedback, or a
+  /// run file of schema version 1).
+  double predictor_error_um = kRunNotAvailable;
+  bool operator==(const AxisTick& o) const;  ///< NaN == NaN.
 };
 
 /// One control tick (1 kHz): both stage axes X and Y at one instant, plus θ as measured.
@@ -119,6 +123,10 @@ struct EventRecord {
   std::string text;
   bool operator==(const EventRecord&) const = default;
 };
+
+/// Planar RMS of the recorded predictor error, sqrt(mean(ē_x² + ē_y²)) over the ticks that carry
+/// it (µm) — the same figure as the run summary's predictorErrorRmsUm; NaN when no tick has it.
+double predictorErrorRmsUm(const std::vector<TickRecord>& ticks);
 
 /// What `mtp run-info` prints: the run at a glance.
 struct RunFileSummary {
