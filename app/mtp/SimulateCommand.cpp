@@ -10,6 +10,7 @@
 // SIGINT / SIGTERM: the run stops (drive to zero), the run file closes as stopped, the summary is
 // printed, exit status 128 + signal; a second signal aborts at once.
 // Exit status: 0 done, 1 fault / write error / ticks lost before recording, 2 usage, 128+N signal.
+#include <algorithm>
 #include <chrono>
 #include <iomanip>
 #include <iostream>
@@ -50,18 +51,20 @@ struct Options {
   double estopAtS = -1;
 };
 
-constexpr const char* kBuiltinPaths = "hysteresis, line, circle, raster";
-
+/// A built-in path (core's builtinPath(), the workbench's too) or a path file.
 PathPlan resolvePath(const std::string& p) {
-  if (p == "hysteresis") return hysteresisPath();
-  if (p == "line") return linePath(2000, 1000, 1000);
-  if (p == "circle") return circlePath(1000, 1500);
-  if (p == "raster") return rasterPath(2000, 300, 5, 1500);
+  const auto& names = builtinPathNames();
+  if (std::find(names.begin(), names.end(), p) != names.end()) {
+    auto plan = builtinPath(p);
+    if (!plan.ok()) throw UsageError("--path: " + plan.error().message);
+    return std::move(plan).value();
+  }
   std::error_code ec;
   if (!std::filesystem::exists(p, ec) && std::filesystem::path(p).extension().empty())
-    throw UsageError("--path '" + p + "' is not a built-in path (" + kBuiltinPaths + ") and no such file exists");
+    throw UsageError("--path '" + p + "' is not a built-in path (" + builtinPathList() + ") and no such file exists");
   auto loaded = loadPathFile(p);
-  if (!loaded.ok()) throw UsageError("--path: " + loaded.error().message + " (built-in paths: " + kBuiltinPaths + ")");
+  if (!loaded.ok())
+    throw UsageError("--path: " + loaded.error().message + " (built-in paths: " + builtinPathList() + ")");
   return std::move(loaded).value();
 }
 
@@ -104,7 +107,8 @@ nlohmann::json summaryJson(const RunSummary& s, const RunConfig& cfg) {
 
 Runner setup(CLI::App& sub) {
   auto o = std::make_shared<Options>();
-  sub.add_option("--path", o->path, "hysteresis|line|circle|raster|FILE (.csv t_s,x_um,y_um[,theta_rad] or G-code)");
+  sub.add_option("--path", o->path,
+                 "hysteresis|line|circle|raster|point-to-point|FILE (.csv t_s,x_um,y_um[,theta_rad] or G-code)");
   sub.add_option("--protocol", o->protocol, "hybrid|digital-code")->check(CLI::IsMember({"hybrid", "digital-code"}));
   CLI::Option* visionOption =
       sub.add_option("--vision", o->vision, "ideal|render|model")->check(CLI::IsMember({"ideal", "render", "model"}));

@@ -18,6 +18,7 @@
 #include <string>
 
 #include <qcustomplot.h>
+#include "mtp/command/PathGenerators.h"
 #include "mtp/command/PathLoader.h"
 #include "mtp/widgets/MainWindow.h"
 #include "mtp/widgets/PathPlot.h"
@@ -112,7 +113,7 @@ int main(int argc, char** argv) {
     const QString path = cli.value(autorun);
     if (!window.runPanel()->selectPath(path)) {
       // Say why: an unknown name, or the file's own error; and what the built-ins are.
-      const std::string builtins = mtp::RunPanel::builtinPaths().join(", ").toStdString();
+      const std::string builtins = mtp::builtinPathList();  // the CLI's and the path chooser's list
       std::string why;
       if (!QFileInfo::exists(path)) {
         why = "not a built-in path and no such file";

@@ -87,4 +87,26 @@ PathPlan pointToPointPath(const std::vector<Pose2>& targets, double speedUmS, do
   return plan;
 }
 
+const std::vector<std::string>& builtinPathNames() {
+  static const std::vector<std::string> names{"hysteresis", "line", "circle", "raster", "point-to-point"};
+  return names;
+}
+
+std::string builtinPathList() {
+  std::string list;
+  for (const std::string& n : builtinPathNames()) list += (list.empty() ? "" : ", ") + n;
+  return list;
+}
+
+Result<PathPlan> builtinPath(const std::string& name) {
+  if (name == "hysteresis") return hysteresisPath();
+  if (name == "line") return linePath(2000, 1000, 1000);
+  if (name == "circle") return circlePath(1000, 1500);
+  if (name == "raster") return rasterPath(2000, 300, 5, 1500);
+  if (name == "point-to-point")
+    return pointToPointPath({Pose2{1000, 0, 0}, Pose2{1000, 1000, 0}, Pose2{0, 1000, 0}, Pose2{0, 0, 0}}, 1000, 0.5);
+  return Result<PathPlan>::fail("unknown_path",
+                                "'" + name + "' is not a built-in path (built-in paths: " + builtinPathList() + ")");
+}
+
 }  // namespace mtp

@@ -14,6 +14,7 @@
 #include <string>
 #include <thread>
 
+#include "mtp/command/PathGenerators.h"
 #include "mtp/io/RunFileReader.h"
 #include "mtp/io/RunFileWriter.h"
 
@@ -213,6 +214,33 @@ TEST(SimulateCommand, OptionErrorsAreShortAndSayWhy) {
   EXPECT_NE(o.err.find("not a built-in"), std::string::npos) << o.err;
   for (const char* builtin : {"hysteresis", "line", "circle", "raster"})
     EXPECT_NE(o.err.find(builtin), std::string::npos) << o.err;
+}
+
+TEST(SimulateCommand, BuiltinPathsAreCoresOneDefinitionAndTheRunFileKeepsThePredictorError) {
+  const auto dir = freshDir("builtins");
+  for (const std::string& name : mtp::builtinPathNames()) {
+    if (name == "hysteresis") continue;  // the longest; its definition never differed
+    auto plan = mtp::builtinPath(name);
+    ASSERT_TRUE(plan.ok()) << name;
+    const auto file = dir / (name + ".mtprun");
+    const Output o = runMtp("--path " + name + " --vision model --out " + file.string());
+    ASSERT_EQ(o.status, 0) << name << ": " << o.err;
+    auto run = mtp::RunFileReader::open(file);
+    ASSERT_TRUE(run.ok()) << run.error().message;
+    EXPECT_EQ(run->summary().path_name, plan->name);
+    auto ticks = run->ticks();
+    ASSERT_TRUE(ticks.ok());
+    ASSERT_FALSE(ticks->empty());
+    // Every commanded point lies on core's plan, and the run lasts at least the plan's time.
+    double off = 0;
+    for (const auto& t : *ticks) off = std::max(off, plan->distanceUm(t.x.desired_um, t.y.desired_um));
+    EXPECT_LT(off, 1e-6) << name << ": the CLI ran another geometry";
+    EXPECT_GE(o.last["completion_s"].get<double>(), plan->durationS() - 0.01) << name;
+    EXPECT_LT(o.last["completion_s"].get<double>(), plan->durationS() + 3.0) << name << ": another speed";
+    // ē recorded per tick: its RMS is the printed summary's.
+    const double printed = o.last["predictor_error_rms_um"].get<double>();
+    EXPECT_NEAR(mtp::predictorErrorRmsUm(*ticks), printed, 1e-6 * printed + 1e-12) << name;
+  }
 }
 
 TEST(SimulateCommand, SigtermStopsTheRunClosesItAsStoppedAndPrintsTheSummary) {

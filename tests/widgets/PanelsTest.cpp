@@ -4,6 +4,7 @@
 #include <qcustomplot.h>
 
 #include <QAction>
+#include <QComboBox>
 #include <QDoubleSpinBox>
 #include <QFile>
 #include <QPushButton>
@@ -12,6 +13,7 @@
 #include <QTest>
 #include <cmath>
 
+#include "mtp/command/PathGenerators.h"
 #include "mtp/widgets/JogPanel.h"
 #include "mtp/widgets/ParametersPanel.h"
 #include "mtp/widgets/PathPlot.h"
@@ -81,6 +83,33 @@ TEST(PathPlot, HoldsDesiredPathAndTrimsLiveCurves) {
   plot.clear();
   EXPECT_EQ(plot.pointCount(), 3);  // clear keeps the plan
   EXPECT_TRUE(plot.visibleCsv().startsWith("series,t_s,x_um,y_um"));
+}
+
+TEST(RunPanel, BuiltinPathsAreCoresOneDefinition) {
+  // The chooser lists core's names, in core's order, and runs core's plan for each: the same
+  // plan `mtp simulate --path NAME` and `mtp-workbench --autorun NAME` run.
+  mtp::RunPanel panel;
+  QStringList core;
+  for (const std::string& n : mtp::builtinPathNames()) core << QString::fromStdString(n);
+  EXPECT_EQ(mtp::RunPanel::builtinPaths(), core);
+  auto* combo = panel.findChild<QComboBox*>("pathCombo");
+  ASSERT_NE(combo, nullptr);
+  for (const QString& name : core) {
+    EXPECT_GE(combo->findText(name), 0) << name.toStdString();
+    ASSERT_TRUE(panel.selectPath(name)) << name.toStdString();
+    auto plan = mtp::builtinPath(name.toStdString());
+    ASSERT_TRUE(plan.ok());
+    EXPECT_TRUE(panel.path() == *plan) << name.toStdString();
+  }
+  auto circle = mtp::builtinPath("circle");
+  ASSERT_TRUE(circle.ok());
+  double maxX = 0;
+  for (const auto& p : circle->points) maxX = std::max(maxX, p.xUm);
+  EXPECT_NEAR(maxX, 2000.0, 1.0) << "radius 1000 µm";
+  auto unknown = mtp::builtinPath("circel");
+  ASSERT_FALSE(unknown.ok());
+  EXPECT_NE(unknown.error().message.find("circel"), std::string::npos);
+  EXPECT_NE(unknown.error().message.find("point-to-point"), std::string::npos);
 }
 
 TEST(RunPanel, BuiltinsLoadAndBadFilesAreRefusedWithTheirLine) {

@@ -138,18 +138,13 @@ RunPanel::RunPanel(QWidget* parent) : QWidget(parent) {
   showProgress(RunProgress{});
 }
 
-QStringList RunPanel::builtinPaths() { return {"hysteresis", "line", "circle", "raster", "point-to-point"}; }
-
-Result<PathPlan> RunPanel::builtinPath(const QString& name) {
-  // Built-ins with the CLI's parameters: modest sizes within the default travel and speed limits.
-  if (name == "hysteresis") return hysteresisPath();
-  if (name == "line") return linePath(2000, 1000, 200);
-  if (name == "circle") return circlePath(750, 200);
-  if (name == "raster") return rasterPath(2000, 250, 5, 200);
-  if (name == "point-to-point")
-    return pointToPointPath({Pose2{1000, 0, 0}, Pose2{1000, 1000, 0}, Pose2{0, 1000, 0}, Pose2{0, 0, 0}}, 200, 0.5);
-  return Result<PathPlan>::fail("unknown_path", "unknown built-in path '" + name.toStdString() + "'");
+QStringList RunPanel::builtinPaths() {
+  QStringList names;
+  for (const std::string& n : builtinPathNames()) names << QString::fromStdString(n);
+  return names;
 }
+
+Result<PathPlan> RunPanel::builtinPath(const QString& name) { return mtp::builtinPath(name.toStdString()); }
 
 bool RunPanel::selectPath(const QString& nameOrFile) {
   Result<PathPlan> plan = builtinPaths().contains(nameOrFile)

@@ -1,6 +1,10 @@
 #pragma once
 // Built-in path plans (stage axes, µm, s). All start at the origin at t = 0.
 
+#include <string>
+#include <vector>
+
+#include "mtp/base/Result.h"
 #include "mtp/command/PathPlan.h"
 
 namespace mtp {
@@ -20,5 +24,20 @@ PathPlan circlePath(double radiusUm, double speedUmS, double sampleDtS = 0.01);
 PathPlan rasterPath(double widthUm, double pitchUm, int lines, double speedUmS, double sampleDtS = 0.01);
 /// Point-to-point moves at `speedUmS` through `targets` (µm), dwelling `dwellS` at each.
 PathPlan pointToPointPath(const std::vector<Pose2>& targets, double speedUmS, double dwellS, double sampleDtS = 0.01);
+
+/// Names of the built-in paths, in menu order: "hysteresis", "line", "circle", "raster",
+/// "point-to-point". The one list the workbench's path chooser, its --autorun and `mtp simulate
+/// --path` accept.
+const std::vector<std::string>& builtinPathNames();
+/// builtinPathNames() joined with ", " (for messages).
+std::string builtinPathList();
+/// The built-in path `name` (every caller gets the identical plan):
+///   hysteresis      hysteresisPath() (Fig 6.14)
+///   line            (0, 0) → (2000, 1000) µm at 1000 µm/s
+///   circle          radius 1000 µm at 1500 µm/s
+///   raster          5 passes of 2000 µm, 300 µm apart, at 1500 µm/s
+///   point-to-point  (1000, 0) → (1000, 1000) → (0, 1000) → (0, 0) µm at 1000 µm/s, 0.5 s dwell
+/// Error "unknown_path" (naming `name` and the built-ins) for any other name.
+Result<PathPlan> builtinPath(const std::string& name);
 
 }  // namespace mtp

@@ -26,9 +26,9 @@ class RunPanel : public QWidget {
  public:
   explicit RunPanel(QWidget* parent = nullptr);
 
-  /// Built-in path names offered in the list.
+  /// Built-in path names offered in the list (core's builtinPathNames()).
   static QStringList builtinPaths();
-  /// The plan of a built-in ("hysteresis", "line", "circle", "raster", "point-to-point"), or an error.
+  /// The plan of a built-in (core's builtinPath(): the same plan `mtp simulate --path` runs), or an error.
   static Result<PathPlan> builtinPath(const QString& name);
 
   /// Selects a built-in by name or loads a CSV / G-code file; updates the preview and limits check.
