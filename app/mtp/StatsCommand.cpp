@@ -16,6 +16,7 @@
 // the measurement, and re-running the statistics over them should not pile up run files.
 #include <cmath>
 #include <filesystem>
+#include <fstream>
 #include <functional>
 
 #include "CliSupport.h"
@@ -46,6 +47,20 @@ struct Frame {
   std::string error;
 };
 
+/// True when `image` is a rendered (synthetic) frame: the ground truth NAME.json that `mtp render`
+/// and the estimation data set's renderer write beside NAME.png (an object with "x_px" and the
+/// renderer's "params"). A missing or unreadable side file means "not known to be rendered".
+bool renderedFrame(const std::string& image) {
+  std::filesystem::path truth(image);
+  truth.replace_extension(".json");
+  std::error_code ec;
+  if (truth == std::filesystem::path(image) || !std::filesystem::is_regular_file(truth, ec)) return false;
+  std::ifstream in(truth);
+  const nlohmann::json j = nlohmann::json::parse(in, nullptr, false);
+  return j.is_object() && j.contains("x_px") && j["x_px"].is_number() && j.contains("params") &&
+         j["params"].is_object();
+}
+
 /// Writes the run file of one `mtp stats` call (see the file comment). `lcdUm` maps an estimate to
 /// LCD µm in the sample's mean frame, `thetaRad` to θ unwrapped about the sample mean (as the
 /// statistics use them); `result` is the JSON printed on stdout.
@@ -65,12 +80,20 @@ Status recordStatsRun(const StatsArgs& a, const Setup& s, const std::vector<Fram
                     : "resolution-" + std::to_string(frames.size());
   p.profile = toJson(s);
   p.calibration_ids = activeCalibrationIds(s.calibrations);
-  p.simulated = false;  // frames from files: what made them is not known here
+  // Simulation when every frame was rendered (its ground truth beside it); else frames of unknown
+  // origin (a camera's, or files without their truth) are not claimed to be simulated.
+  std::size_t rendered = 0;
+  for (const std::string& img : a.images) rendered += renderedFrame(img) ? 1 : 0;
+  p.simulated = !a.images.empty() && rendered == a.images.size();
   nlohmann::json par{{"source", "mtp stats"},
                      {"setup", a.setup.empty() ? std::string("(built-in default)") : a.setup},
                      {"method", a.method.empty() ? std::string("(setup pattern)") : a.method},
                      {"images", a.images},
-                     {"time_base", "t_s = input index of the image (files carry no exposure time)"}};
+                     {"time_base", "t_s = input index of the image (files carry no exposure time)"},
+                     {"frames_rendered", rendered},
+                     {"frame_source", p.simulated    ? "rendered frames (ground truth NAME.json beside each)"
+                                      : rendered > 0 ? "mixed: some frames rendered, some of unknown origin"
+                                                     : "image files of unknown origin (no ground truth beside them)"}};
   for (const char* k : {"inv_magnification", "inv_magnification_from_dots", "lcd_um_per_px", "ok", "n"})
     if (result.contains(k)) par[k] = result[k];
   if (series) {

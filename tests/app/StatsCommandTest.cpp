@@ -190,6 +190,25 @@ TEST(StatsCommand, DisplacementSeriesIsRecordedWithItsSteps) {
   EXPECT_NE(h.find("Displacement test along LCD X"), std::string::npos);
   EXPECT_NE(h.find("Table 4.2"), std::string::npos);
   EXPECT_NE(h.find("Regression of measured on known displacement"), std::string::npos);
+  // The frames are rendered (their ground truth NAME.json beside each): a simulation.
+  EXPECT_NE(h.find("<td>Simulation</td><td>yes</td>"), std::string::npos);
+}
+
+TEST(StatsCommand, FramesWithoutTheirGroundTruthAreNotClaimedSimulated) {
+  if (!std::filesystem::exists(kSeries)) GTEST_SKIP() << "no shared data";
+  const TempDir dir("camera");
+  std::string args;
+  for (int k = 0; k < 2; ++k)
+    for (int j = 0; j < 5; ++j) {
+      const std::string name = "x" + twoDigits(k) + "_" + twoDigits(j) + ".png";
+      std::filesystem::copy_file(kSeries / name, dir / name);  // the PNG only, not its NAME.json
+      args += " " + (dir / name);
+    }
+  const std::string runFile = dir / "displacement.mtprun";
+  ASSERT_EQ(run("stats --series x --per-step 5" + args + " --out " + runFile).status, 0);
+  const std::string html = dir / "report.html";
+  ASSERT_EQ(run("report " + runFile + " --format html --out " + html).status, 0);
+  EXPECT_NE(slurp(html).find("<td>Simulation</td><td>no</td>"), std::string::npos);
 }
 
 TEST(StatsCommand, FailedTestIsRecordedAsFailed) {
