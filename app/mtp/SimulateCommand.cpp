@@ -52,7 +52,7 @@ struct Options {
 
 constexpr const char* kBuiltinPaths = "hysteresis, line, circle, raster";
 
-PathPlan resolvePath(const std::string& p) {
+PathPlan resolvePath(const std::string& p, const PathLimits& limits) {
   if (p == "hysteresis") return hysteresisPath();
   if (p == "line") return linePath(2000, 1000, 1000);
   if (p == "circle") return circlePath(1000, 1500);
@@ -60,7 +60,7 @@ PathPlan resolvePath(const std::string& p) {
   std::error_code ec;
   if (!std::filesystem::exists(p, ec) && std::filesystem::path(p).extension().empty())
     throw UsageError("--path '" + p + "' is not a built-in path (" + kBuiltinPaths + ") and no such file exists");
-  auto loaded = loadPathFile(p);
+  auto loaded = loadPathFile(p, limits);
   if (!loaded.ok()) throw UsageError("--path: " + loaded.error().message + " (built-in paths: " + kBuiltinPaths + ")");
   return std::move(loaded).value();
 }
@@ -108,10 +108,13 @@ Runner setup(CLI::App& sub) {
   sub.add_option("--protocol", o->protocol, "hybrid|digital-code")->check(CLI::IsMember({"hybrid", "digital-code"}));
   CLI::Option* visionOption =
       sub.add_option("--vision", o->vision, "ideal|render|model")->check(CLI::IsMember({"ideal", "render", "model"}));
-  sub.add_option("--vision-hz", o->visionHz, "vision block rate f_V.B., Hz")->check(positiveNumber("Hz"));
+  sub.add_option("--vision-hz", o->visionHz, "vision block rate f_V.B., Hz")
+      ->check(positiveNumber("Hz"))
+      ->check(CLI::Range(0.1, 100000.0));
   sub.add_option("--latency-ms", o->latencyMs, "exposure → measurement latency, ms")->check(nonNegativeNumber("ms"));
   sub.add_option("--target-hz", o->targetHz, "target update rate f_T.P., Hz (default 0.95·f_V.B., eq. 6.12)")
-      ->check(nonNegativeNumber("Hz"));
+      ->check(nonNegativeNumber("Hz"))
+      ->check(CLI::Range(0.0, 100000.0));
   sub.add_option("--feedback", o->feedback, "vision|encoder")->check(CLI::IsMember({"vision", "encoder"}));
   sub.add_option("--geometric-errors", o->geometric, "on|off")->check(CLI::IsMember({"on", "off"}));
   sub.add_option("--predictor", o->predictor, "on|off")->check(CLI::IsMember({"on", "off"}));
@@ -134,7 +137,7 @@ Runner setup(CLI::App& sub) {
     SignalStop signals;  // first: every thread started below inherits the blocked signals
     const Setup s = setupOrDefault(o->profile);
     RunConfig cfg = applyProfile(s);
-    cfg.path = resolvePath(o->path);
+    cfg.path = resolvePath(o->path, cfg.safety.path);
     cfg.protocol = o->protocol == "hybrid" ? CommandProtocol::Hybrid : CommandProtocol::DigitalCode;
     cfg.vision =
         o->vision == "ideal" ? VisionMode::Ideal : (o->vision == "render" ? VisionMode::Render : VisionMode::Model);

@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <cmath>
 #include <numbers>
+#include <sstream>
 
 #include "mtp/analysis/PolynomialRoots.h"
 
@@ -12,6 +13,10 @@ namespace {
 
 constexpr double kPi = std::numbers::pi;
 constexpr double kWMin = 1e-6, kWMax = 1e7;
+// The scan's steps are at most 0.05/T rad/s while the phase crossover is open, so T bounds the
+// work: 1000 s keeps it to a few thousand steps. kMaxSteps is the backstop on the loop itself.
+constexpr double kMaxDelayS = 1000.0;
+constexpr int kMaxSteps = 1000000;
 
 template <typename F>
 double bisect(F&& sideOf, double lo, double hi) {
@@ -39,6 +44,11 @@ Result<Margins> computeMargins(const TransferFunction& input) {
   const Result<TransferFunction> v = validated(input);
   if (!v) return v.error();
   const TransferFunction& tf = *v;
+  if (!(tf.delayS >= 0 && tf.delayS <= kMaxDelayS)) {
+    std::ostringstream os;
+    os << "the delay must be in [0, " << kMaxDelayS << "] s, got " << tf.delayS << " s";
+    return Error{"bad_transfer_function", os.str()};
+  }
   const LoopPhase lp(tf);
   auto logMag = [&](double w) { return std::log(std::abs(evaluate(tf, w))); };
   // Branch index of the phase relative to the odd multiples of π: crossings of −180° (mod 360°).
@@ -49,7 +59,8 @@ Result<Margins> computeMargins(const TransferFunction& input) {
   double lm = logMag(w);
   double br = branch(w);
   bool gcDone = false, pcDone = false;
-  while (w < kWMax && !(gcDone && pcDone)) {
+  for (int steps = 0; w < kWMax && !(gcDone && pcDone); ++steps) {
+    if (steps == kMaxSteps) return Error{"bad_transfer_function", "the margin scan did not reach 1e7 rad/s"};
     double step = 0.005 * w;  // ≈ 460 points per decade
     if (!pcDone && tf.delayS > 0) step = std::min(step, 0.05 / tf.delayS);
     const double wn = std::min(w + step, kWMax);

@@ -12,6 +12,14 @@ Status checkPathLimits(const PathPlan& plan, const PathLimits& lim) {
     return Status(Error{"path_limits", os.str()});
   };
   if (plan.points.empty()) return Error{"path_limits", "empty path"};
+  if (plan.points.size() > lim.maxPoints)
+    return Error{"path_limits", "the path has " + std::to_string(plan.points.size()) + " points, over the limit " +
+                                    std::to_string(lim.maxPoints)};
+  if (const double d = plan.points.back().tS - plan.points.front().tS; !(d <= lim.maxDurationS)) {
+    std::ostringstream os;
+    os << "the path lasts " << d << " s, over the limit " << lim.maxDurationS << " s";
+    return Error{"path_limits", os.str()};
+  }
   const PathPoint p0 = plan.points.front();
   double prevVx = 0, prevVy = 0, prevDt = 0;
   for (std::size_t i = 0; i < plan.points.size(); ++i) {

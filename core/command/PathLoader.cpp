@@ -7,6 +7,7 @@
 #include <fstream>
 #include <map>
 #include <numbers>
+#include <optional>
 #include <sstream>
 #include <vector>
 
@@ -40,9 +41,30 @@ Error lineError(const std::string& code, const std::string& name, int line, cons
   return Error{code, name + ": line " + std::to_string(line) + ": " + what};
 }
 
+std::string num(double v) {
+  std::ostringstream os;
+  os << v;
+  return os.str();
+}
+
+// The limits a line must keep before its samples are generated: end point (x, y) within the
+// travel from the origin, end time within the duration, the plan's points (`points` after the
+// line, as a double so a huge count cannot overflow) within the count. Empty when they hold.
+std::optional<std::string> overBudget(const PathLimits& lim, double x, double y, double endT, double points) {
+  if (!(std::abs(x) <= lim.travelXUm))
+    return "X " + num(x) + " µm is beyond the travel limit " + num(lim.travelXUm) + " µm";
+  if (!(std::abs(y) <= lim.travelYUm))
+    return "Y " + num(y) + " µm is beyond the travel limit " + num(lim.travelYUm) + " µm";
+  if (!(endT <= lim.maxDurationS))
+    return "the path would last " + num(endT) + " s, over the limit " + num(lim.maxDurationS) + " s";
+  if (!(points <= static_cast<double>(lim.maxPoints)))
+    return "the path would have " + num(points) + " points, over the limit " + std::to_string(lim.maxPoints);
+  return std::nullopt;
+}
+
 }  // namespace
 
-Result<PathPlan> parsePathCsv(const std::string& text, const std::string& name) {
+Result<PathPlan> parsePathCsv(const std::string& text, const std::string& name, const PathLimits& limits) {
   PathPlan plan{name, {}};
   std::istringstream in(text);
   std::string line;
@@ -71,13 +93,19 @@ Result<PathPlan> parsePathCsv(const std::string& text, const std::string& name) 
                          std::string("column ") + kNames[i] + " is not a number: '" + trim(cols[i]) + "'");
     if (!plan.points.empty() && v[0] <= plan.points.back().tS)
       return lineError("path_csv", name, lineNo, "t_s must increase strictly");
+    const PathPoint& p0 = plan.points.empty() ? PathPoint{v[0], v[1], v[2], v[3]} : plan.points.front();
+    if (auto over =
+            overBudget(limits, v[1] - p0.xUm, v[2] - p0.yUm, v[0] - p0.tS, static_cast<double>(plan.points.size() + 1)))
+      return lineError("path_csv", name, lineNo, *over);
     plan.points.push_back({v[0], v[1], v[2], v[3]});
   }
   if (plan.points.empty()) return Error{"path_csv", name + ": no data rows"};
   return plan;
 }
 
-Result<PathPlan> parseGcode(const std::string& text, const std::string& name, double rapidUmS, double sampleDtS) {
+Result<PathPlan> parseGcode(const std::string& text, const std::string& name, double rapidUmS, double sampleDtS,
+                            const PathLimits& limits) {
+  if (!(rapidUmS > 0) || !(sampleDtS > 0)) return Error{"gcode", name + ": rapid speed and sample step must be > 0"};
   PathPlan plan{name, {PathPoint{}}};
   bool metric = true, absolute = true;
   int motion = -1;     // modal 0..3
@@ -85,9 +113,17 @@ Result<PathPlan> parseGcode(const std::string& text, const std::string& name, do
   std::istringstream in(text);
   std::string raw;
   int lineNo = 0;
+  // Samples of a move, `minSamples` at least; the limits are checked before any is generated.
+  auto samples = [&](double dur, double minSamples) { return std::max(minSamples, std::ceil(dur / sampleDtS)); };
+  auto check = [&](double x, double y, double dur, double n) -> std::optional<Error> {
+    const double points = static_cast<double>(plan.points.size()) + n;
+    if (auto over = overBudget(limits, x, y, plan.points.back().tS + dur, points))
+      return lineError("gcode", name, lineNo, *over);
+    return std::nullopt;
+  };
   auto push = [&](double x, double y, double dur) {
     const PathPoint a = plan.points.back();
-    const int n = std::max(1, static_cast<int>(std::ceil(dur / sampleDtS)));
+    const int n = static_cast<int>(samples(dur, 1));
     for (int i = 1; i <= n; ++i) {
       const double w = static_cast<double>(i) / n;
       plan.points.push_back({a.tS + w * dur, a.xUm + w * (x - a.xUm), a.yUm + w * (y - a.yUm), a.thetaRad});
@@ -179,6 +215,7 @@ Result<PathPlan> parseGcode(const std::string& text, const std::string& name, do
     if (dwell) {
       if (!words.count('P') || words['P'] < 0) return lineError("gcode", name, lineNo, "G4 needs P<seconds> ≥ 0");
       PathPoint p = plan.points.back();
+      if (auto e = check(p.xUm, p.yUm, std::max(words['P'], 1e-6), 1)) return *e;
       p.tS += std::max(words['P'], 1e-6);
       plan.points.push_back(p);
       continue;
@@ -189,15 +226,14 @@ Result<PathPlan> parseGcode(const std::string& text, const std::string& name, do
     double x = a.xUm, y = a.yUm;
     if (words.count('X')) x = absolute ? words['X'] * unitUm : a.xUm + words['X'] * unitUm;
     if (words.count('Y')) y = absolute ? words['Y'] * unitUm : a.yUm + words['Y'] * unitUm;
-    if (motion == 0) {
-      push(x, y, std::max(std::hypot(x - a.xUm, y - a.yUm) / rapidUmS, sampleDtS));
+    if (motion == 0 || motion == 1) {
+      if (motion == 1 && feedUmS <= 0) return lineError("gcode", name, lineNo, "feed motion without F");
+      const double dur = std::max(std::hypot(x - a.xUm, y - a.yUm) / (motion == 0 ? rapidUmS : feedUmS), sampleDtS);
+      if (auto e = check(x, y, dur, samples(dur, 1))) return *e;
+      push(x, y, dur);
       continue;
     }
     if (feedUmS <= 0) return lineError("gcode", name, lineNo, "feed motion without F");
-    if (motion == 1) {
-      push(x, y, std::max(std::hypot(x - a.xUm, y - a.yUm) / feedUmS, sampleDtS));
-      continue;
-    }
     // Arcs (G2 clockwise, G3 counter-clockwise in the XY plane, centre = start + (I, J)).
     if (!words.count('I') && !words.count('J'))
       return lineError("gcode", name, lineNo, "arc without I/J (R form not supported)");
@@ -215,7 +251,9 @@ Result<PathPlan> parseGcode(const std::string& text, const std::string& name, do
       while (sweep <= 0) sweep += 2 * std::numbers::pi;
     }
     const double dur = std::max(std::abs(sweep) * r0 / feedUmS, sampleDtS);
-    const int n = std::max(4, static_cast<int>(std::ceil(dur / sampleDtS)));
+    // The whole circle must stay within the travel, not only its end point.
+    if (auto e = check(std::abs(cx) + r0, std::abs(cy) + r0, dur, samples(dur, 4))) return *e;
+    const int n = static_cast<int>(samples(dur, 4));
     for (int k = 1; k <= n; ++k) {
       const double w = static_cast<double>(k) / n;
       const double ang = a0 + w * sweep;
@@ -229,7 +267,7 @@ Result<PathPlan> parseGcode(const std::string& text, const std::string& name, do
   return plan;
 }
 
-Result<PathPlan> loadPathFile(const std::filesystem::path& file) {
+Result<PathPlan> loadPathFile(const std::filesystem::path& file, const PathLimits& limits) {
   std::ifstream f(file, std::ios::binary);
   if (!f) return Error{"path_file", "cannot read path file '" + file.string() + "'"};
   std::stringstream ss;
@@ -237,9 +275,9 @@ Result<PathPlan> loadPathFile(const std::filesystem::path& file) {
   std::string ext = file.extension().string();
   std::transform(ext.begin(), ext.end(), ext.begin(), [](unsigned char c) { return std::tolower(c); });
   const std::string name = file.filename().string();
-  if (ext == ".csv" || ext == ".txt") return parsePathCsv(ss.str(), name);
+  if (ext == ".csv" || ext == ".txt") return parsePathCsv(ss.str(), name, limits);
   if (ext == ".nc" || ext == ".gcode" || ext == ".ngc" || ext == ".tap" || ext == ".gc")
-    return parseGcode(ss.str(), name);
+    return parseGcode(ss.str(), name, 2000.0, 0.01, limits);
   return Error{"path_file", "unknown path file type '" + ext + "' (use .csv or .nc/.gcode/.ngc/.tap)"};
 }
 

@@ -69,6 +69,13 @@ Result<RunFileReader> RunFileReader::open(const std::filesystem::path& path) {
     return R::fail("run_file_not_sqlite", "cannot open run file " + name + ": " + sqlite3_errmsg(impl->db));
   }
   sqlite3_busy_timeout(impl->db, 2000);
+  // A foreign file is hostile input: no schema code runs on our behalf (defensive mode, untrusted
+  // schema), and a statement may not grow without bound.
+  sqlite3_db_config(impl->db, SQLITE_DBCONFIG_DEFENSIVE, 1, nullptr);
+  sqlite3_db_config(impl->db, SQLITE_DBCONFIG_TRUSTED_SCHEMA, 0, nullptr);
+  sqlite3_limit(impl->db, SQLITE_LIMIT_SQL_LENGTH, 100000);
+  sqlite3_limit(impl->db, SQLITE_LIMIT_EXPR_DEPTH, 100);
+  sqlite3_limit(impl->db, SQLITE_LIMIT_COMPOUND_SELECT, 10);
   std::int64_t appId = 0;
   if (!impl->query("PRAGMA application_id", [&](sqlite3_stmt* s) { appId = sqlite3_column_int64(s, 0); })) {
     const int code = sqlite3_errcode(impl->db);
@@ -89,6 +96,28 @@ Result<RunFileReader> RunFileReader::open(const std::filesystem::path& path) {
                                          std::to_string(RunFileWriter::kSchemaVersion) + " (update mtp)");
   }
   if (version < 1) return R::fail("run_file_damaged", "run file " + name + " has no schema version");
+  // The writer makes tables and indexes only: a view or trigger (a `ticks` that is a recursive
+  // view would make every read loop without bound) means the file was not written by us.
+  std::string foreign;
+  const bool schemaOk = impl->query(
+      "SELECT type, name FROM sqlite_master WHERE type NOT IN ('table', 'index') OR sql LIKE 'CREATE VIRTUAL%'",
+      [&](sqlite3_stmt* s) {
+        if (foreign.empty()) foreign = columnText(s, 0) + " '" + columnText(s, 1) + "'";
+      });
+  if (!schemaOk) return R(impl->damaged("schema unreadable"));
+  if (!foreign.empty())
+    return R::fail("run_file_foreign", "run file " + name + " has a " + foreign +
+                                           ", which MTP run files never contain (refused: it could run arbitrary "
+                                           "queries)");
+  for (const char* table : {"run", "ticks", "frames", "targets", "events"}) {
+    bool present = false;
+    Statement s(impl->db, "SELECT 1 FROM sqlite_master WHERE type = 'table' AND name = ?1");
+    if (s.ok()) {
+      sqlite3_bind_text(s.get(), 1, table, -1, SQLITE_STATIC);
+      present = sqlite3_step(s.get()) == SQLITE_ROW;
+    }
+    if (!present) return R::fail("run_file_damaged", "run file " + name + " has no table '" + table + "'");
+  }
 
   RunFileSummary& sum = impl->summary;
   RunProvenance& p = impl->provenance;

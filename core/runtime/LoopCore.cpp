@@ -21,10 +21,12 @@ double speedPerVolt(const ArxParams& arx, double outputPerRad) {
 Status checkConfig(const Setup& setup, const RunConfig& c, const Bench& bench, const SimulatedBench* sim) {
   if (!(c.controlHz >= 10 && c.controlHz <= 100000))
     return Error{"bad_config", "control rate must be in [10, 100000] Hz"};
-  if (c.vision != VisionMode::Ideal && !(c.visionHz > 0 && c.visionHz <= c.controlHz))
-    return Error{"bad_config", "vision rate must be in (0, control rate] Hz"};
+  // Rates below 0.1 Hz would stretch the run's time budget (and history) without bound.
+  if (c.vision != VisionMode::Ideal && !(c.visionHz >= 0.1 && c.visionHz <= c.controlHz))
+    return Error{"bad_config", "vision rate must be in [0.1, control rate] Hz"};
   if (!(c.latencyS >= 0 && c.latencyS < 60)) return Error{"bad_config", "latency must be in [0, 60) s"};
-  if (!(c.targetHz >= 0) || !std::isfinite(c.targetHz)) return Error{"bad_config", "target rate must be ≥ 0"};
+  if (!(c.targetHz == 0 || (c.targetHz >= 0.1 && c.targetHz <= c.controlHz)))
+    return Error{"bad_config", "target rate must be 0 (automatic) or in [0.1, control rate] Hz"};
   if (c.path.empty()) return Error{"bad_config", "empty path"};
   if (c.protocol == CommandProtocol::DigitalCode && setup.target.pattern != TargetPattern::Crosshair)
     return Error{"bad_config", "the digital-code protocol needs the cross-hairs target"};

@@ -31,6 +31,16 @@ TEST(MarginsCommand, NullWhereThereIsNoPhaseCrossover) {
   EXPECT_TRUE(j.at("gain_margin_db").is_null());
 }
 
+TEST(MarginsCommand, AnUnboundedDelayIsAUsageErrorNotAnEndlessScan) {
+  Output o = runMtp("margins --num 1 --den 1,1 --delay 1e50");
+  EXPECT_EQ(o.status, 2);
+  EXPECT_NE(o.out.find("the delay must be in [0, 1000] s, got 1e+50 s"), std::string::npos) << o.out;
+  o = runMtp("margins --num 1 --den 1,1 --delay -1");
+  EXPECT_EQ(o.status, 2);
+  o = runMtp("margins --num 38620 --den 1,88,0 --kp 0.01 --delay 1000");
+  EXPECT_EQ(o.status, 0) << o.out;
+}
+
 TEST(MarginsCommand, BadCoefficientsAreUsageErrors) {
   Output o = runMtp("margins --num 1,x --den 1,1");
   EXPECT_EQ(o.status, 2);

@@ -57,6 +57,17 @@ TEST(SimulateCommand, BadPathFileAndOptionsExitTwoWithAMessage) {
   EXPECT_NE(o.err.find("cannot read"), std::string::npos) << o.err;
   o = runMtp("--vision nonsense");
   EXPECT_EQ(o.status, 2);
+  const auto slow = dir / "slow.nc";
+  std::ofstream(slow) << "G1 X1 F0.00006\n";  // 24 bytes that asked for 1e8 samples (6.3 GB)
+  o = runMtp("--path " + slow.string());
+  EXPECT_EQ(o.status, 2);
+  EXPECT_NE(o.err.find("slow.nc: line 1: the path would last"), std::string::npos) << o.err;
+  o = runMtp("--vision-hz 1e-9");
+  EXPECT_EQ(o.status, 2);
+  EXPECT_NE(o.err.find("--vision-hz"), std::string::npos) << o.err;
+  o = runMtp("--target-hz 1e9");
+  EXPECT_EQ(o.status, 2);
+  EXPECT_NE(o.err.find("--target-hz"), std::string::npos) << o.err;
 }
 
 TEST(SimulateCommand, WritesCsvAndRunFile) {

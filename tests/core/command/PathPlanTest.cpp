@@ -128,5 +128,63 @@ TEST(PathLimits, RejectsTravelSpeedAndAcceleration) {
   EXPECT_NE(s.error().message.find("acceleration"), std::string::npos);
 }
 
+// A few bytes of path file must not make the loader sample for hours or allocate gigabytes: each
+// line is checked against the limits from its own numbers before its samples exist.
+TEST(PathLoader, GcodeLimitsAreCheckedBeforeSampling) {
+  auto e = parseGcode("G1 X1 F0.00006\n");  // 1 mm at 0.001 µm/s: 1e6 s, 1e8 samples
+  ASSERT_FALSE(e.ok());
+  EXPECT_NE(e.error().message.find("line 1: the path would last"), std::string::npos) << e.error().message;
+  EXPECT_NE(e.error().message.find("28800 s"), std::string::npos) << e.error().message;
+  e = parseGcode("G21\nG0 X1000000\n");  // 1e9 µm
+  ASSERT_FALSE(e.ok());
+  EXPECT_NE(e.error().message.find("line 2: X 1e+09 µm is beyond the travel limit 25000 µm"), std::string::npos)
+      << e.error().message;
+  e = parseGcode("G1 X1 Y-30 F100\n");
+  ASSERT_FALSE(e.ok());
+  EXPECT_NE(e.error().message.find("line 1: Y -30000 µm"), std::string::npos) << e.error().message;
+  e = parseGcode("G1 X1 F100\nG4 P1000000000\n");  // a 1e9 s hold
+  ASSERT_FALSE(e.ok());
+  EXPECT_NE(e.error().message.find("line 2: the path would last"), std::string::npos) << e.error().message;
+  e = parseGcode("G1 X1 F100\nG2 X1 Y0 I20 J0\n");  // a full circle reaching x = 41 mm
+  ASSERT_FALSE(e.ok());
+  EXPECT_NE(e.error().message.find("line 2: X"), std::string::npos) << e.error().message;
+  PathLimits few;
+  few.maxPoints = 1000;
+  e = parseGcode("G1 X1 F1\nG1 X2\n", "g", 2000, 0.01, few);  // 60 s each at 10 ms: 6000 samples
+  ASSERT_FALSE(e.ok());
+  EXPECT_NE(e.error().message.find("line 1: the path would have 6001 points, over the limit 1000"), std::string::npos)
+      << e.error().message;
+  PathLimits wide;
+  wide.travelXUm = 1e6;
+  EXPECT_TRUE(parseGcode("G0 X100\n", "g", 2000, 0.01, wide).ok()) << "the limits given are the ones applied";
+}
+
+TEST(PathLoader, CsvLimitsNameTheLine) {
+  auto e = parsePathCsv("t_s,x_um,y_um\n0,0,0\n1e9,0,0\n");
+  ASSERT_FALSE(e.ok());
+  EXPECT_NE(e.error().message.find("line 3: the path would last 1e+09 s"), std::string::npos) << e.error().message;
+  e = parsePathCsv("0,5,5\n1,5,1e9\n");
+  ASSERT_FALSE(e.ok());
+  EXPECT_NE(e.error().message.find("line 2: Y"), std::string::npos) << e.error().message;
+  PathLimits few;
+  few.maxPoints = 2;
+  e = parsePathCsv("0,0,0\n1,0,0\n2,0,0\n", "c", few);
+  ASSERT_FALSE(e.ok());
+  EXPECT_NE(e.error().message.find("line 3: the path would have 3 points"), std::string::npos) << e.error().message;
+}
+
+TEST(PathLimits, RejectsTooLongAndTooManyPointsFirst) {
+  PathLimits lim;
+  lim.maxDurationS = 1;
+  auto s = checkPathLimits(linePath(1000, 0, 100), lim);  // 10 s
+  ASSERT_FALSE(s.ok());
+  EXPECT_NE(s.error().message.find("lasts 10 s, over the limit 1 s"), std::string::npos) << s.error().message;
+  lim = PathLimits{};
+  lim.maxPoints = 10;
+  s = checkPathLimits(linePath(1000, 0, 100), lim);
+  ASSERT_FALSE(s.ok());
+  EXPECT_NE(s.error().message.find("1001 points, over the limit 10"), std::string::npos) << s.error().message;
+}
+
 }  // namespace
 }  // namespace mtp

@@ -228,3 +228,37 @@ TEST(RunFileFaults, CreationLeavesNoPartialFileAtThePath) {
   for (const auto& e : fs::directory_iterator(ok.parent_path()))
     EXPECT_EQ(e.path().filename().string().find(".tmp-"), std::string::npos) << e.path();
 }
+
+// A foreign file with a recursive view for `ticks` made every count and read loop without end; a
+// trigger or view is never in a run file we wrote, so the schema check refuses it at open.
+TEST(RunFileFaults, ViewsAndTriggersAreRefusedAtOpen) {
+  const fs::path path = tempRun("view.mtprun");
+  auto w = RunFileWriter::open(path, provenance());
+  ASSERT_TRUE(w.ok());
+  ASSERT_TRUE((*w)->finish(RunStatus::Success).ok());
+  execSql(path,
+          "DROP TABLE ticks; CREATE VIEW ticks AS WITH RECURSIVE c(seq) AS (SELECT 1 UNION ALL SELECT seq + 1 FROM c)"
+          " SELECT seq FROM c");
+  auto r = RunFileReader::open(path);
+  ASSERT_FALSE(r.ok());
+  EXPECT_EQ(r.error().code, "run_file_foreign");
+  EXPECT_NE(r.error().message.find("view 'ticks'"), std::string::npos) << r.error().message;
+
+  const fs::path trig = tempRun("trigger.mtprun");
+  auto w2 = RunFileWriter::open(trig, provenance());
+  ASSERT_TRUE(w2.ok());
+  ASSERT_TRUE((*w2)->finish(RunStatus::Success).ok());
+  execSql(trig, "CREATE TRIGGER t AFTER INSERT ON events BEGIN DELETE FROM events; END");
+  r = RunFileReader::open(trig);
+  ASSERT_FALSE(r.ok());
+  EXPECT_NE(r.error().message.find("trigger 't'"), std::string::npos) << r.error().message;
+
+  const fs::path missing = tempRun("missing.mtprun");
+  auto w3 = RunFileWriter::open(missing, provenance());
+  ASSERT_TRUE(w3.ok());
+  ASSERT_TRUE((*w3)->finish(RunStatus::Success).ok());
+  execSql(missing, "DROP TABLE frames");
+  r = RunFileReader::open(missing);
+  ASSERT_FALSE(r.ok());
+  EXPECT_NE(r.error().message.find("no table 'frames'"), std::string::npos) << r.error().message;
+}

@@ -69,6 +69,15 @@ TEST(LoopCore, RejectsBadConfigurationWithClearErrors) {
   auto r = SimulatedLoop::create(defaultSetup(), c);
   ASSERT_FALSE(r.ok());
   EXPECT_NE(r.error().message.find("vision rate"), std::string::npos);
+  c.visionHz = 1e-9;  // the run's time budget would scale with 1/f: it never finished
+  r = SimulatedLoop::create(defaultSetup(), c);
+  ASSERT_FALSE(r.ok());
+  EXPECT_NE(r.error().message.find("vision rate must be in [0.1"), std::string::npos) << r.error().message;
+  c = modelConfig(linePath(100, 0, 1000));
+  c.targetHz = 1e-9;
+  r = SimulatedLoop::create(defaultSetup(), c);
+  ASSERT_FALSE(r.ok());
+  EXPECT_NE(r.error().message.find("target rate"), std::string::npos) << r.error().message;
   c = modelConfig(linePath(30000, 0, 1000));
   r = SimulatedLoop::create(defaultSetup(), c);
   ASSERT_FALSE(r.ok());

@@ -22,7 +22,8 @@ struct Margins {
   bool operator==(const Margins&) const = default;
 };
 
-/// Computes the margins; fails with "bad_transfer_function" for invalid coefficients.
+/// Computes the margins; fails with "bad_transfer_function" for invalid coefficients or a delay
+/// outside [0, 1000] s.
 Result<Margins> computeMargins(const TransferFunction& tf);
 
 }  // namespace mtp
