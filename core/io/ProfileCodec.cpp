@@ -230,6 +230,7 @@ SafetySection decodeSafety(const JsonFields& root) {
   const JsonFields f = root.object("safety", true);
   s.followingErrorUm = optIn(f, "following_error_um", 0, 1e6);
   s.visionLossS = optIn(f, "vision_loss_s", 0, 3600);
+  s.visionLossUm = optIn(f, "vision_loss_um", 0, 1e6);
   s.visionEncoderUm = optIn(f, "vision_encoder_um", 0, 1e6);
   s.travelXUm = optPositive(f, "travel_x_um", 1e6);
   s.travelYUm = optPositive(f, "travel_y_um", 1e6);
@@ -317,6 +318,7 @@ void encodeRunSections(const Setup& s, json& doc) {
   const SafetySection& f = s.safety;
   assign(doc, {"safety", "following_error_um"}, orNull(f.followingErrorUm));
   assign(doc, {"safety", "vision_loss_s"}, orNull(f.visionLossS));
+  assign(doc, {"safety", "vision_loss_um"}, orNull(f.visionLossUm));
   assign(doc, {"safety", "vision_encoder_um"}, orNull(f.visionEncoderUm));
   assign(doc, {"safety", "travel_x_um"}, orNull(f.travelXUm));
   assign(doc, {"safety", "travel_y_um"}, orNull(f.travelYUm));

@@ -112,6 +112,15 @@ Result<std::unique_ptr<LoopCore>> LoopCore::create(const Setup& setup, const Run
   SafetyRules rules{config.safety, 0.0, static_cast<std::uint64_t>(std::max(0, config.safety.maxMissedTicks))};
   if (config.vision != VisionMode::Ideal && config.safety.visionLossS > 0)
     rules.visionLossS = std::max(config.safety.visionLossS, 3.0 / config.visionHz + config.latencyS + 0.1);
+  if (config.vision != VisionMode::Ideal && config.safety.visionLossUm > 0) {
+    // Never below what the path itself covers between two good frames.
+    double peakUmS = 0;
+    for (std::size_t i = 1; i < rel.points.size(); ++i) {
+      const PathPoint &a = rel.points[i - 1], &b = rel.points[i];
+      peakUmS = std::max(peakUmS, std::hypot(b.xUm - a.xUm, b.yUm - a.yUm) / (b.tS - a.tS));
+    }
+    rules.visionLossUm = std::max(config.safety.visionLossUm, peakUmS * (2.0 / config.visionHz + config.latencyS));
+  }
 
   std::unique_ptr<LoopCore> core(new LoopCore());
   core->impl_ = std::make_unique<Impl>(
@@ -158,8 +167,10 @@ void LoopCore::linkLost() { impl_->linkLost = true; }
 bool LoopCore::done() const {
   const RunState s = impl_->state;
   // A latched e-stop keeps the loop alive (drive held at zero) until it is reset or the run is stopped.
+  // Any other fault keeps it ticking (drive at zero, recorded) until the stage is still.
   return s == RunState::Finished || s == RunState::Stopped ||
-         (s == RunState::Faulted && (!impl_->eStopLatched || impl_->stopRequested));
+         (s == RunState::Faulted &&
+          (impl_->eStopLatched ? impl_->stopRequested : impl_->coastEnded || impl_->stopRequested));
 }
 std::int64_t LoopCore::periodNs() const { return impl_->periodNs; }
 std::int64_t LoopCore::nowNs() const { return impl_->now(); }
@@ -253,7 +264,7 @@ RunSummary LoopCore::summary() const {
   const Impl& m = *impl_;
   RunSummary s;
   s.completed = m.finished;
-  s.completionS = m.finished ? m.completionS : m.timeS();
+  s.completionS = m.finished ? m.completionS : (m.faultEndS >= 0 && !m.eStopLatched ? m.faultEndS : m.timeS());
   m.stats.fill(s, m.timeS(), s.completionS);
   s.faults = m.faults;
   s.finalState = m.state;

@@ -68,6 +68,15 @@ struct LoopCore::Impl {
   std::optional<ControllerParams> pendingParams;
 
   std::int64_t lastValidNs = 0;
+  bool sawValidFrame = false;
+  std::array<double, 2> encoderAtValid{0, 0};  // encoder X/Y when the last valid frame arrived
+  // After a fault (other than a latched e-stop) the loop keeps ticking under zero drive, recorded,
+  // until the stage is still (< 1 µm/s over 0.1 s) or 1 s has passed: how far it coasted is seen.
+  double faultEndS = -1;  // run time just after the first fault's tick
+  bool coastEnded = false;
+  std::int64_t coastRefNs = -1;
+  std::array<double, 2> coastRef{0, 0};
+  std::uint32_t faultBits = 0;
   FrameSample lastFrame;
   TickSample last;
   std::function<void(const TickSample&)> tickObs;

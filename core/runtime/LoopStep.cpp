@@ -9,6 +9,8 @@ namespace mtp {
 void LoopCore::Impl::fault(Fault f) {
   if (std::find(faults.begin(), faults.end(), f) == faults.end() && faults.size() < faults.capacity())
     faults.push_back(f);
+  faultBits |= SafetyMonitor::bit(f);
+  if (faultEndS < 0) faultEndS = timeS() + dt;
   state = RunState::Faulted;
   bench.stage->stop();
 }
@@ -40,6 +42,7 @@ void LoopCore::Impl::applyFrame(const FrameSample& f, const Eigen::Vector2d& shi
   if (frameObs) frameObs(lastFrame);
   if (!f.valid) return;
   lastValidNs = t;
+  sawValidFrame = true;
   const double meas[3] = {f.measured.x, f.measured.y, f.measured.theta};
   for (int a = 0; a < 3; ++a) {
     // X/Y: the measured axis position x = (x_target − x_offset) − x̄ at the exposure (eq. 6.1, 6.3).
@@ -68,6 +71,7 @@ void LoopCore::Impl::step() {
   // 1. Vision (exposure before the host update: the frame sees the target shown up to now).
   if (vision.expose(t, timeS())) stats.countCapture();
   vision.deliver(t, [&](const FrameSample& f, const Eigen::Vector2d& shift) { applyFrame(f, shift, t); });
+  if (lastValidNs == t) encoderAtValid = {enc.encoder[0], enc.encoder[1]};
 
   // The loop's position estimate per axis (x̂_pos + d̄, or the held measurement).
   std::array<double, 3> loopPos{};
@@ -132,6 +136,7 @@ void LoopCore::Impl::step() {
   in.stageFaults = enc.faults;
   in.visionFeedback = visionFb && !ideal;
   in.sinceValidNs = t - lastValidNs;
+  in.blindTravelUm = std::hypot(enc.encoder[0] - encoderAtValid[0], enc.encoder[1] - encoderAtValid[1]);
   in.visionPositionUm = {loopPos[0], loopPos[1]};
   in.consecutiveMissed = static_cast<std::uint64_t>(consecutiveMissed);
   std::uint32_t fired = safety.check(in);
@@ -182,13 +187,28 @@ void LoopCore::Impl::step() {
   s.target = host.shown().placement;
   s.quality = lastFrame.valid ? lastFrame.quality : 0.0;
   s.predictorErrorUm = predictorError;
+  s.faults = faultBits;
   if (tickObs) tickObs(s);
 
   ++tickIndex;
-  // Completion: path end reached and settled (|error| < 1 µm) or the settle time used up.
+  if (state == RunState::Faulted && !eStopLatched && !coastEnded) {
+    if (coastRefNs < 0 || t - coastRefNs >= 100'000'000) {
+      const bool still = coastRefNs >= 0 && std::abs(enc.encoder[0] - coastRef[0]) < 0.1 &&
+                         std::abs(enc.encoder[1] - coastRef[1]) < 0.1;
+      coastRef = {enc.encoder[0], enc.encoder[1]};
+      coastRefNs = t;
+      if (still) coastEnded = true;
+    }
+    if (timeS() - faultEndS >= 1.0) coastEnded = true;
+  }
+  // Completion: path end reached and settled (|error| < 1 µm) or the settle time used up. With
+  // vision feedback a run that never had a valid frame never saw the target: it stops, incomplete.
   if (state == RunState::Running && pathEndReached && !finished) {
     const bool settled = std::abs(err[0]) < 1.0 && std::abs(err[1]) < 1.0;
-    if (settled || timeS() - endReachedS >= cfg.settleS) {
+    if (visionFb && !ideal && !sawValidFrame && (settled || timeS() - endReachedS >= cfg.settleS)) {
+      state = RunState::Stopped;
+      bench.stage->stop();
+    } else if (settled || timeS() - endReachedS >= cfg.settleS) {
       finished = true;
       completionS = timeS();
       state = RunState::Finished;

@@ -48,6 +48,7 @@ RunConfig applyProfile(const Setup& setup, RunConfig cfg) {
   const SafetySection& s = setup.safety;
   take(s.followingErrorUm, cfg.safety.followingErrorUm);
   take(s.visionLossS, cfg.safety.visionLossS);
+  take(s.visionLossUm, cfg.safety.visionLossUm);
   take(s.visionEncoderUm, cfg.safety.visionEncoderUm);
   take(s.travelXUm, cfg.safety.path.travelXUm);
   take(s.travelYUm, cfg.safety.path.travelYUm);

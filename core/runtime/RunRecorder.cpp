@@ -67,6 +67,13 @@ void RunRecorder::onTick(const TickSample& t) {
   const TickRecord rec = toRecord(t, t0Ns_);
   lastTS_ = rec.t_s;
   writer_->appendTick(rec);
+  // Each fault once, at the tick it fired; the ticks after it show how the stage came to rest.
+  for (int f = 0; f < kFaultCount && (t.faults & ~faults_) != 0; ++f) {
+    const std::uint32_t bit = 1u << f;
+    if ((t.faults & bit) == 0 || (faults_ & bit) != 0) continue;
+    faults_ |= bit;
+    writer_->appendEvent(rec.t_s, "fault", nlohmann::json{{"fault", toString(static_cast<Fault>(f))}}.dump());
+  }
   if (t.target == lastTarget_) return;
   // The target shown on the LCD changed (Fig 6.12): a target record and its event.
   lastTarget_ = t.target;

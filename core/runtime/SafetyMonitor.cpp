@@ -43,6 +43,11 @@ constexpr Rule kRules[] = {
      [](const SafetyRules& r, const SafetyInputs& in) {
        return in.visionFeedback && r.visionLossS > 0 && static_cast<double>(in.sinceValidNs) * 1e-9 > r.visionLossS;
      }},
+    // Blind travel: the time bound alone lets a fast stage move visionLossS · speed unseen.
+    {Fault::VisionLoss, true,
+     [](const SafetyRules& r, const SafetyInputs& in) {
+       return in.visionFeedback && r.visionLossUm > 0 && in.blindTravelUm > r.visionLossUm;
+     }},
     // The loop trusts the camera; the encoders check it: the axis position behind the vision
     // feedback must stay near the encoder reading.
     {Fault::VisionEncoderMismatch, true,

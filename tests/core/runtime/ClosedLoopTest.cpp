@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <vector>
 
 #include "mtp/command/PathGenerators.h"
 #include "mtp/runtime/Simulation.h"
@@ -106,12 +107,91 @@ TEST(Safety, VisionLossWatchdogStopsTheRun) {
   RunConfig c = config(VisionMode::Model, 60, 0.0167);
   c.visionFailAfterS = 1.0;
   c.safety.visionLossS = 0.3;
-  const RunSummary s = run(c);
-  ASSERT_EQ(s.faults.size(), 1u);
-  EXPECT_EQ(s.faults[0], Fault::VisionLoss);
+  c.safety.visionLossUm = 0;  // the time rule alone
+  std::vector<TickSample> ticks;
+  SimulationObservers obs;
+  obs.tick = [&](const TickSample& t) { ticks.push_back(t); };
+  auto r = runSimulation(defaultSetup(), c, obs);
+  ASSERT_TRUE(r.ok());
+  ASSERT_EQ(r->faults.size(), 1u);
+  EXPECT_EQ(r->faults[0], Fault::VisionLoss);
   // Stopped ≈ 0.3 s after the last good frame (+ latency), not at the end of the path.
-  EXPECT_LT(s.ticks, 1500u);
-  EXPECT_GT(s.ticks, 1250u);
+  const auto first = std::find_if(ticks.begin(), ticks.end(), [](const TickSample& t) { return t.faults != 0; });
+  ASSERT_NE(first, ticks.end());
+  EXPECT_LT(first - ticks.begin(), 1500);
+  EXPECT_GT(first - ticks.begin(), 1250);
+}
+
+// The time rule lets a fast stage travel visionLossS · speed unseen; the distance rule stops it
+// after vision_loss_um of encoder travel from where the last valid frame arrived.
+TEST(Safety, VisionLossDistanceBoundsTheBlindTravel) {
+  RunConfig c = config(VisionMode::Model, 60, 0.0167);
+  c.visionFailAfterS = 1.0;
+  c.safety.visionLossS = 10;  // the time rule out of the way
+  c.safety.visionLossUm = 100;
+  std::vector<TickSample> ticks;
+  SimulationObservers obs;
+  obs.tick = [&](const TickSample& t) { ticks.push_back(t); };
+  auto r = runSimulation(defaultSetup(), c, obs);
+  ASSERT_TRUE(r.ok());
+  ASSERT_EQ(r->faults.size(), 1u);
+  EXPECT_EQ(r->faults[0], Fault::VisionLoss);
+  const auto first = std::find_if(ticks.begin(), ticks.end(), [](const TickSample& t) { return t.faults != 0; });
+  ASSERT_NE(first, ticks.end());
+  const std::ptrdiff_t k = first - ticks.begin();
+  EXPECT_GT(k, 1000);
+  EXPECT_LT(k, 1300) << "stopped by distance long before the 10 s of the time rule";
+  // Travel from the last frame exposed before the loss (t = 1.0 s, delivered 16.7 ms later) to
+  // the fault: the limit (100 µm, raised to the path's 2.5 mm/s × 50 ms = 125 µm) plus one tick.
+  const TickSample& atLoss = ticks[1017];
+  const double blind = std::hypot(first->encoder[0] - atLoss.encoder[0], first->encoder[1] - atLoss.encoder[1]);
+  EXPECT_LT(blind, 135.0);
+  EXPECT_GT(blind, 60.0);
+}
+
+// After a fault the loop keeps ticking under zero drive until the stage is still, so the record
+// shows how far it coasted; the fault is on every tick from the one it fired at.
+TEST(Safety, TicksAreRecordedAfterAFaultUntilTheStageIsStill) {
+  RunConfig c = config(VisionMode::Model, 60, 0.0167);
+  c.safety.followingErrorUm = 0.2;
+  std::vector<TickSample> ticks;
+  SimulationObservers obs;
+  obs.tick = [&](const TickSample& t) { ticks.push_back(t); };
+  auto r = runSimulation(defaultSetup(), c, obs);
+  ASSERT_TRUE(r.ok());
+  ASSERT_FALSE(r->faults.empty());
+  const auto first = std::find_if(ticks.begin(), ticks.end(), [](const TickSample& t) { return t.faults != 0; });
+  ASSERT_NE(first, ticks.end());
+  const std::size_t k = static_cast<std::size_t>(first - ticks.begin());
+  ASSERT_GT(ticks.size(), k + 100) << "at least one 0.1 s stillness window after the fault";
+  EXPECT_LE(ticks.size(), k + 1001) << "at most 1 s after the fault";
+  for (std::size_t i = k; i < ticks.size(); ++i) {
+    ASSERT_EQ(ticks[i].faults, first->faults) << i;
+    if (i > k) {
+      ASSERT_EQ(ticks[i].voltage, (std::array<double, 3>{0, 0, 0})) << i;
+    }
+  }
+  const TickSample& a = ticks[ticks.size() - 101];
+  const TickSample& b = ticks.back();
+  EXPECT_LT(std::abs(b.encoder[0] - a.encoder[0]), 0.1 + 1e-9) << "still at the end (< 1 µm/s over 0.1 s)";
+  EXPECT_LT(std::abs(b.encoder[1] - a.encoder[1]), 0.1 + 1e-9);
+  EXPECT_NEAR(r->completionS, static_cast<double>(k + 1) * 1e-3, 1e-9) << "the run ended at the fault";
+}
+
+// With every check off and no valid frame the loop ran on its model alone: never complete.
+TEST(Safety, ARunThatNeverHadAValidFrameIsNotComplete) {
+  RunConfig c = config(VisionMode::Model, 60, 5.0, linePath(200, 0, 1000));  // no frame arrives in time
+  c.safety.visionLossS = 0;
+  c.safety.visionLossUm = 0;
+  c.safety.followingErrorUm = 0;
+  c.safety.visionEncoderUm = 0;
+  const RunSummary s = run(c);
+  EXPECT_FALSE(s.completed);
+  EXPECT_EQ(s.finalState, RunState::Stopped);
+  EXPECT_GE(s.ticks, 200u) << "it ran to the end of its path";
+  // The same run with its frames is complete.
+  c.latencyS = 0.0167;
+  EXPECT_TRUE(run(c).completed);
 }
 
 TEST(Safety, TravelLimitsAreCheckedBeforeTheRun) {

@@ -166,6 +166,20 @@ TEST(RunConfigProfile, BadCalibratedValuesAreNamed) {
   EXPECT_EQ(errorKey(with("/stage/x/arx", arx)), "<no error>");
 }
 
+TEST(RunConfigProfile, VisionLossDistanceIsReadAndABadOneNamed) {
+  nlohmann::json doc = toJson(defaultSetup());
+  EXPECT_DOUBLE_EQ(applyProfile(parseSetup(doc)).safety.visionLossUm, 100.0);
+  doc["safety"] = {{"vision_loss_um", 40.0}};
+  EXPECT_DOUBLE_EQ(applyProfile(parseSetup(doc)).safety.visionLossUm, 40.0);
+  EXPECT_EQ(toJson(parseSetup(doc))["safety"]["vision_loss_um"], 40.0) << "written back";
+  doc["safety"]["vision_loss_um"] = 0;  // off
+  EXPECT_DOUBLE_EQ(applyProfile(parseSetup(doc)).safety.visionLossUm, 0.0);
+  for (const nlohmann::json& bad : {nlohmann::json(-1.0), nlohmann::json("far"), nlohmann::json(2e9)}) {
+    doc["safety"]["vision_loss_um"] = bad;
+    EXPECT_EQ(errorKey(doc), "safety.vision_loss_um") << bad.dump();
+  }
+}
+
 TEST(RunConfigProfile, VisionEncoderLimitIsReadAndABadOneNamed) {
   nlohmann::json doc = toJson(defaultSetup());
   EXPECT_DOUBLE_EQ(applyProfile(parseSetup(doc)).safety.visionEncoderUm, SafetyLimits{}.visionEncoderUm);

@@ -55,6 +55,50 @@ TEST(RunRecorder, RecordsEveryTickFrameAndTargetChangeOfASimulatedRun) {
   std::filesystem::remove(file);
 }
 
+// A fault is an event at the tick it fired, and the ticks go on after it (the stage coasting).
+TEST(RunRecorder, RecordsTheFaultEventWithItsTimeAndTheTicksAfterIt) {
+  const auto file = std::filesystem::temp_directory_path() / "mtp_run_recorder_fault_test.mtprun";
+  std::filesystem::remove(file);
+  const mtp::Setup setup = defaultSetup();
+  RunConfig cfg;
+  cfg.path = linePath(600, 300, 1000);
+  cfg.vision = VisionMode::Model;
+  cfg.safety.followingErrorUm = 0.2;  // tighter than the measurement noise
+  auto rec = RunRecorder::open(file, setup, cfg, "test", "0000", {});
+  ASSERT_TRUE(rec.ok()) << rec.error().message;
+  std::int64_t t0 = -1, faultNs = -1;
+  std::size_t ticks = 0;
+  SimulationObservers obs;
+  obs.tick = [&](const TickSample& t) {
+    if (t0 < 0) t0 = t.tNs;
+    if (t.faults != 0 && faultNs < 0) faultNs = t.tNs;
+    ++ticks;
+    (*rec)->onTick(t);
+  };
+  auto summary = runSimulation(setup, cfg, obs);
+  ASSERT_TRUE(summary.ok()) << summary.error().message;
+  ASSERT_TRUE((*rec)->finish(*summary, {}).ok());
+  ASSERT_GE(faultNs, 0);
+  auto reader = RunFileReader::open(file);
+  ASSERT_TRUE(reader.ok()) << reader.error().message;
+  EXPECT_EQ(reader->summary().status, RunStatus::Failed);
+  auto events = reader->events();
+  ASSERT_TRUE(events.ok());
+  int faults = 0;
+  for (const EventRecord& e : *events) {
+    if (e.kind != "fault") continue;
+    ++faults;
+    EXPECT_NEAR(e.t_s, static_cast<double>(faultNs - t0) * 1e-9, 1e-9);
+    EXPECT_NE(e.text.find(toString(summary->faults.front())), std::string::npos) << e.text;
+  }
+  EXPECT_EQ(faults, 1);
+  auto t = reader->ticks();
+  ASSERT_TRUE(t.ok());
+  ASSERT_EQ(t->size(), ticks);
+  EXPECT_GT(t->back().t_s, static_cast<double>(faultNs - t0) * 1e-9 + 0.09) << "ticks after the fault";
+  std::filesystem::remove(file);
+}
+
 namespace {
 
 /// A short simulated run recorded to `file` with `beforeFinish` called on the recorder first.

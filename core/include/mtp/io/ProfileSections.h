@@ -10,7 +10,7 @@
 //                  "predictor_model": "linear" | "friction_threshold" | "encoder_aided",
 //                  "x"|"y"|"theta": {"kp", "ti_s", "td_s", "derivative_filter_s", "integral_reset_um",
 //                                     "lead_s", "lag_s", "velocity_feedforward"}}
-//   "safety": {"following_error_um", "vision_loss_s", "vision_encoder_um" (0 = off),
+//   "safety": {"following_error_um", "vision_loss_s", "vision_loss_um", "vision_encoder_um" (0 = off),
 //              "travel_x_um", "travel_y_um", "max_speed_um_s", "max_accel_um_s2"}
 // Units: V, µm, s, rad; gains in V/µm (x, y) and V/rad (theta).
 
@@ -66,6 +66,7 @@ struct ControllerSection {
 struct SafetySection {
   std::optional<double> followingErrorUm;  ///< µm, 0 = off
   std::optional<double> visionLossS;       ///< s, 0 = off
+  std::optional<double> visionLossUm;      ///< µm moved blind (encoders) since the last valid frame, 0 = off
   std::optional<double> visionEncoderUm;   ///< µm, 0 = off
   std::optional<double> travelXUm;         ///< |x| from the start, µm
   std::optional<double> travelYUm;

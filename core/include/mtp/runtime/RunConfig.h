@@ -75,6 +75,9 @@ struct SafetyLimits {
   double followingErrorUm = 1000;  ///< |feedback − command| allowed, µm (0 = off)
   double visionLossS = 0.5;        ///< no valid estimate for this long → stop (0 = off); scaled up
                                    ///< automatically to ≥ 3 vision periods + latency
+  double visionLossUm = 100;       ///< encoder travel since the last valid estimate → stop, µm (0 = off);
+                                   ///< raised automatically to the path's peak speed over 2 vision
+                                   ///< periods + latency (the travel between two good frames)
   double visionEncoderUm = 500;    ///< |axis position from vision − encoder| allowed, µm (0 = off);
                                    ///< covers the stage's geometric errors with a wide margin
   PathLimits path;                 ///< travel / speed / acceleration, checked before the run and

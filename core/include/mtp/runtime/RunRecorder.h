@@ -68,6 +68,7 @@ class RunRecorder {
   double lastTS_ = 0;
   std::uint64_t dropped_ = 0;
   TargetPlacement lastTarget_{-1, -1};
+  std::uint32_t faults_ = 0;  // TickSample::faults already recorded as "fault" events
 };
 
 }  // namespace mtp

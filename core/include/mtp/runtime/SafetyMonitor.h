@@ -22,6 +22,8 @@ struct SafetyInputs {
   std::uint32_t stageFaults = 0;                 ///< StageReadout::faults
   bool visionFeedback = false;                   ///< the loop closes through the camera (not ideal vision)
   std::int64_t sinceValidNs = 0;                 ///< time since the last valid measurement
+  double blindTravelUm = 0;                      ///< encoder X/Y distance from where the last valid
+                                                 ///< measurement arrived (µm)
   std::array<double, 2> visionPositionUm{0, 0};  ///< axis position behind the vision feedback
   std::uint64_t consecutiveMissed = 0;           ///< control periods missed in a row (pacing)
 };
@@ -31,6 +33,7 @@ struct SafetyRules {
   SafetyLimits limits;
   double visionLossS = 0;            ///< effective vision-loss time (≥ 3 vision periods + latency), 0 = off
   std::uint64_t maxMissedTicks = 0;  ///< consecutive missed periods that fault (0 = off)
+  double visionLossUm = 0;           ///< effective blind-travel distance, µm, 0 = off
 };
 
 /// Checks the rules every tick.

@@ -26,6 +26,7 @@ struct TickSample {
   double quality = 0;                      ///< quality of the latest estimate (0 = none, 1 = good)
   /// ē = x̄_ideal − ŝ of eq. 6.16–6.18 (LCD axes, µm); simulated bench with vision feedback only, else 0
   std::array<double, 2> predictorErrorUm{0, 0};
+  std::uint32_t faults = 0;  ///< faults of the run so far (bit i = Fault(i)); ticks go on after a fault
   bool operator==(const TickSample&) const = default;
 };
 
