@@ -16,6 +16,9 @@ endfunction()
 mtp_add_fuzzer(fuzz_setup_parser SetupParserFuzzer.cpp mtp::io)
 # Seed corpus: corpus/profile_codec/ (copy it to a scratch folder: libFuzzer adds to the first one).
 mtp_add_fuzzer(fuzz_profile_codec ProfileCodecFuzzer.cpp mtp::io)
+# Seed corpora: corpus/path_parser/ (first byte 'c' = CSV, else G-code), corpus/run_file_reader/.
+mtp_add_fuzzer(fuzz_path_parser PathParserFuzzer.cpp mtp::command)
+mtp_add_fuzzer(fuzz_run_file_reader RunFileReaderFuzzer.cpp mtp::io)
 if(TARGET mtp_vision AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/EstimatorFrameFuzzer.cpp)
   mtp_add_fuzzer(fuzz_estimator_image EstimatorImageFuzzer.cpp mtp::vision opencv_imgcodecs)
   mtp_add_fuzzer(fuzz_estimator_frame EstimatorFrameFuzzer.cpp mtp::vision)
