@@ -21,10 +21,12 @@ double speedPerVolt(const ArxParams& arx, double outputPerRad) {
 Status checkConfig(const Setup& setup, const RunConfig& c, const Bench& bench, const SimulatedBench* sim) {
   if (!(c.controlHz >= 10 && c.controlHz <= 100000))
     return Error{"bad_config", "control rate must be in [10, 100000] Hz"};
-  if (c.vision != VisionMode::Ideal && !(c.visionHz > 0 && c.visionHz <= c.controlHz))
-    return Error{"bad_config", "vision rate must be in (0, control rate] Hz"};
+  // Rates below 0.1 Hz would stretch the run's time budget (and history) without bound.
+  if (c.vision != VisionMode::Ideal && !(c.visionHz >= 0.1 && c.visionHz <= c.controlHz))
+    return Error{"bad_config", "vision rate must be in [0.1, control rate] Hz"};
   if (!(c.latencyS >= 0 && c.latencyS < 60)) return Error{"bad_config", "latency must be in [0, 60) s"};
-  if (!(c.targetHz >= 0) || !std::isfinite(c.targetHz)) return Error{"bad_config", "target rate must be ≥ 0"};
+  if (!(c.targetHz == 0 || (c.targetHz >= 0.1 && c.targetHz <= c.controlHz)))
+    return Error{"bad_config", "target rate must be 0 (automatic) or in [0.1, control rate] Hz"};
   if (c.path.empty()) return Error{"bad_config", "empty path"};
   if (c.protocol == CommandProtocol::DigitalCode && setup.target.pattern != TargetPattern::Crosshair)
     return Error{"bad_config", "the digital-code protocol needs the cross-hairs target"};
@@ -110,6 +112,15 @@ Result<std::unique_ptr<LoopCore>> LoopCore::create(const Setup& setup, const Run
   SafetyRules rules{config.safety, 0.0, static_cast<std::uint64_t>(std::max(0, config.safety.maxMissedTicks))};
   if (config.vision != VisionMode::Ideal && config.safety.visionLossS > 0)
     rules.visionLossS = std::max(config.safety.visionLossS, 3.0 / config.visionHz + config.latencyS + 0.1);
+  if (config.vision != VisionMode::Ideal && config.safety.visionLossUm > 0) {
+    // Never below what the path itself covers between two good frames.
+    double peakUmS = 0;
+    for (std::size_t i = 1; i < rel.points.size(); ++i) {
+      const PathPoint &a = rel.points[i - 1], &b = rel.points[i];
+      peakUmS = std::max(peakUmS, std::hypot(b.xUm - a.xUm, b.yUm - a.yUm) / (b.tS - a.tS));
+    }
+    rules.visionLossUm = std::max(config.safety.visionLossUm, peakUmS * (2.0 / config.visionHz + config.latencyS));
+  }
 
   std::unique_ptr<LoopCore> core(new LoopCore());
   core->impl_ = std::make_unique<Impl>(
@@ -156,8 +167,10 @@ void LoopCore::linkLost() { impl_->linkLost = true; }
 bool LoopCore::done() const {
   const RunState s = impl_->state;
   // A latched e-stop keeps the loop alive (drive held at zero) until it is reset or the run is stopped.
+  // Any other fault keeps it ticking (drive at zero, recorded) until the stage is still.
   return s == RunState::Finished || s == RunState::Stopped ||
-         (s == RunState::Faulted && (!impl_->eStopLatched || impl_->stopRequested));
+         (s == RunState::Faulted &&
+          (impl_->eStopLatched ? impl_->stopRequested : impl_->coastEnded || impl_->stopRequested));
 }
 std::int64_t LoopCore::periodNs() const { return impl_->periodNs; }
 std::int64_t LoopCore::nowNs() const { return impl_->now(); }
@@ -251,7 +264,7 @@ RunSummary LoopCore::summary() const {
   const Impl& m = *impl_;
   RunSummary s;
   s.completed = m.finished;
-  s.completionS = m.finished ? m.completionS : m.timeS();
+  s.completionS = m.finished ? m.completionS : (m.faultEndS >= 0 && !m.eStopLatched ? m.faultEndS : m.timeS());
   m.stats.fill(s, m.timeS(), s.completionS);
   s.faults = m.faults;
   s.finalState = m.state;
