@@ -1,5 +1,5 @@
 cmake_minimum_required(VERSION 3.25)
-project(mtp-workbench VERSION 0.1.0 LANGUAGES CXX
+project(mtp-workbench VERSION 0.1.0 LANGUAGES C CXX
         DESCRIPTION "Vision-based XY-theta positioning through a dynamic LCD target (MTP)")
 
 set(CMAKE_CXX_STANDARD 20)
@@ -49,6 +49,7 @@ endif()
 # core areas in dependency order: an area may use only the areas before it.
 set(MTP_CORE_AREAS base geometry target optics vision control sysid analysis command io hw sim runtime calib)
 add_subdirectory(core)
+add_subdirectory(firmware)
 add_subdirectory(resources)
 if(MTP_BUILD_GUI)
   find_package(Qt6 REQUIRED COMPONENTS Core Gui Widgets PrintSupport Test)

@@ -1,5 +1,6 @@
 # Tests mirror the tree: tests/core/<area>/, tests/widgets/, tests/app/; benchmarks in tests/bench.
 add_subdirectory(core)
+add_subdirectory(firmware)
 if(MTP_BUILD_GUI AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/widgets/CMakeLists.txt)
   add_subdirectory(widgets)
 endif()
