@@ -90,7 +90,7 @@ void stagelink_device_tick(stagelink_device* dev, const stagelink_sample* s) {
 
   dev->status =
       (uint16_t)((s->inputs & STAGELINK_ST_INPUT_MASK) | dev->faults | (enable ? STAGELINK_ST_DRIVE_ENABLED : 0u) |
-                 (held ? STAGELINK_ST_DRIVE_HELD : 0u) | (limited ? STAGELINK_ST_DRIVE_LIMITED : 0u));
+                 (held && enable ? STAGELINK_ST_DRIVE_HELD : 0u) | (limited ? STAGELINK_ST_DRIVE_LIMITED : 0u));
 
   if (dev->state == STAGELINK_STATE_STREAMING) {
     stagelink_encoder e;

@@ -310,6 +310,23 @@ TEST_F(StageLinkDevice, HandshakeReportsTheBoardAndStartsStreaming) {
   EXPECT_EQ(last_seq, 1);
 }
 
+TEST_F(StageLinkDevice, ANewHelloRestartsTheSessionButKeepsLatchedFaults) {
+  handshake();
+  tick();
+  send(drive(last_seq, 1000, 0, 0));
+  tick();
+  board.inputs = STAGELINK_IN_AMP_FAULT;
+  tick();
+  board.inputs = 0;
+  send(hello(STAGELINK_PROTOCOL_VERSION));
+  ASSERT_EQ(board.received().size(), 1u);
+  EXPECT_EQ(board.mv[0], 0);
+  const stagelink_encoder e = tick();
+  EXPECT_EQ(last_seq, 0) << "ENCODER SEQ restarts with the session";
+  EXPECT_TRUE(e.status & STAGELINK_ST_FAULT_AMPLIFIER);
+  EXPECT_FALSE(e.status & STAGELINK_ST_AMP_FAULT_IN);
+}
+
 TEST_F(StageLinkDevice, AnotherProtocolVersionIsRefused) {
   send(hello(STAGELINK_PROTOCOL_VERSION + 1));
   auto frames = board.received();
@@ -367,6 +384,7 @@ TEST_F(StageLinkDevice, WatchdogHoldsThenZeroesAfterNMissedRepliesAndLatches) {
   EXPECT_EQ(board.mv[0], 0);
   EXPECT_EQ(board.enable, 0);
   EXPECT_TRUE(e.status & STAGELINK_ST_FAULT_WATCHDOG);
+  EXPECT_FALSE(e.status & STAGELINK_ST_DRIVE_HELD);
   EXPECT_EQ(dev.watchdog_trips, 1u);
 
   // Latched: fresh replies are not output until CLEAR_FAULT.
