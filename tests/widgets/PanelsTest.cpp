@@ -128,15 +128,15 @@ TEST(RunPanel, BuiltinsLoadAndBadFilesAreRefusedWithTheirLine) {
   auto* start = panel.findChild<QPushButton*>("startButton");
   ASSERT_NE(start, nullptr);
   EXPECT_FALSE(start->isEnabled());
-  // A path beyond the travel limit is flagged and cannot be started.
+  // A path beyond the travel limit is refused when it is loaded (limits are checked before the
+  // path is sampled) and cannot be started.
   const QString far = dir.filePath("far.csv");
   {
     QFile f(far);
     ASSERT_TRUE(f.open(QIODevice::WriteOnly));
     f.write("t_s,x_um,y_um\n0,0,0\n100,40000,0\n");
   }
-  EXPECT_TRUE(panel.selectPath(far));
-  EXPECT_FALSE(panel.pathWithinLimits());
+  EXPECT_FALSE(panel.selectPath(far));
   EXPECT_FALSE(start->isEnabled());
   EXPECT_TRUE(panel.selectPath("line"));
   EXPECT_TRUE(start->isEnabled());

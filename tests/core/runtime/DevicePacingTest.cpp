@@ -104,9 +104,14 @@ TEST(DevicePacing, ALostLinkFaultsStageLinkAtOnce) {
   EXPECT_FALSE(r.summary.completed);
   ASSERT_FALSE(r.summary.faults.empty());
   EXPECT_EQ(r.summary.faults.front(), Fault::StageLink);
-  EXPECT_LE(r.ticks.size(), 151u);  // the run ends on the tick that found no frame
-  ASSERT_FALSE(r.ticks.empty());
-  EXPECT_EQ(r.ticks.back().voltage, (std::array<double, 3>{0, 0, 0}));
+  // The fault fires on the tick that found no frame; from there the drive is zero (the loop goes on
+  // recording while the stage coasts to rest).
+  ASSERT_GT(r.ticks.size(), 150u);
+  const std::uint32_t link = 1u << static_cast<int>(Fault::StageLink);
+  EXPECT_EQ(r.ticks[149].faults & link, 0u);
+  EXPECT_NE(r.ticks[150].faults & link, 0u);
+  for (std::size_t k = 150; k < r.ticks.size(); ++k)
+    ASSERT_EQ(r.ticks[k].voltage, (std::array<double, 3>{0, 0, 0})) << k;
 }
 
 TEST(DevicePacing, AHardwareBenchRefusesSimulatedVisionAndAVirtualClock) {
