@@ -25,6 +25,20 @@ RunSummary run(const RunConfig& c) {
   return r.ok() ? *r : RunSummary{};
 }
 
+// Runs `c` recording every tick; expects exactly one fault, vision loss, and returns the index of
+// the first tick that carries it (-1 when none did).
+std::ptrdiff_t firstVisionLossTick(const RunConfig& c, std::vector<TickSample>& ticks) {
+  SimulationObservers obs;
+  obs.tick = [&](const TickSample& t) { ticks.push_back(t); };
+  auto r = runSimulation(defaultSetup(), c, obs);
+  EXPECT_TRUE(r.ok());
+  if (!r.ok()) return -1;
+  EXPECT_EQ(r->faults.size(), 1u);
+  EXPECT_TRUE(!r->faults.empty() && r->faults[0] == Fault::VisionLoss);
+  const auto first = std::find_if(ticks.begin(), ticks.end(), [](const TickSample& t) { return t.faults != 0; });
+  return first == ticks.end() ? -1 : first - ticks.begin();
+}
+
 TEST(ClosedLoop, IdealVisionFollowsHysteresisWithinThreeMicrons) {
   const RunSummary s = run(config(VisionMode::Ideal, 1000, 0));
   EXPECT_TRUE(s.completed);
@@ -109,17 +123,10 @@ TEST(Safety, VisionLossWatchdogStopsTheRun) {
   c.safety.visionLossS = 0.3;
   c.safety.visionLossUm = 0;  // the time rule alone
   std::vector<TickSample> ticks;
-  SimulationObservers obs;
-  obs.tick = [&](const TickSample& t) { ticks.push_back(t); };
-  auto r = runSimulation(defaultSetup(), c, obs);
-  ASSERT_TRUE(r.ok());
-  ASSERT_EQ(r->faults.size(), 1u);
-  EXPECT_EQ(r->faults[0], Fault::VisionLoss);
   // Stopped ≈ 0.3 s after the last good frame (+ latency), not at the end of the path.
-  const auto first = std::find_if(ticks.begin(), ticks.end(), [](const TickSample& t) { return t.faults != 0; });
-  ASSERT_NE(first, ticks.end());
-  EXPECT_LT(first - ticks.begin(), 1500);
-  EXPECT_GT(first - ticks.begin(), 1250);
+  const std::ptrdiff_t k = firstVisionLossTick(c, ticks);
+  EXPECT_LT(k, 1500);
+  EXPECT_GT(k, 1250);
 }
 
 // The time rule lets a fast stage travel visionLossS · speed unseen; the distance rule stops it
@@ -130,15 +137,9 @@ TEST(Safety, VisionLossDistanceBoundsTheBlindTravel) {
   c.safety.visionLossS = 10;  // the time rule out of the way
   c.safety.visionLossUm = 100;
   std::vector<TickSample> ticks;
-  SimulationObservers obs;
-  obs.tick = [&](const TickSample& t) { ticks.push_back(t); };
-  auto r = runSimulation(defaultSetup(), c, obs);
-  ASSERT_TRUE(r.ok());
-  ASSERT_EQ(r->faults.size(), 1u);
-  EXPECT_EQ(r->faults[0], Fault::VisionLoss);
-  const auto first = std::find_if(ticks.begin(), ticks.end(), [](const TickSample& t) { return t.faults != 0; });
-  ASSERT_NE(first, ticks.end());
-  const std::ptrdiff_t k = first - ticks.begin();
+  const std::ptrdiff_t k = firstVisionLossTick(c, ticks);
+  ASSERT_GE(k, 0);
+  const TickSample* first = &ticks[static_cast<std::size_t>(k)];
   EXPECT_GT(k, 1000);
   EXPECT_LT(k, 1300) << "stopped by distance long before the 10 s of the time rule";
   // Travel from the last frame exposed before the loss (t = 1.0 s, delivered 16.7 ms later) to
