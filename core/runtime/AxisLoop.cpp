@@ -4,9 +4,7 @@
 #include <cmath>
 
 namespace mtp {
-namespace {
-
-Status checkGains(const AxisGains& g, double saturationV, double dtS) {
+Status AxisLoop::validate(const AxisGains& g, double saturationV, double dtS) {
   auto finite = [](double v) { return std::isfinite(v); };
   if (!(saturationV > 0) || !finite(saturationV))
     return Status::fail("bad_config", "controller saturation must be > 0 V and finite");
@@ -24,8 +22,6 @@ Status checkGains(const AxisGains& g, double saturationV, double dtS) {
     return Status::fail("bad_config", s.error().message);
   return Ok{};
 }
-
-}  // namespace
 
 PidParams AxisLoop::pidParams(const AxisGains& g, double sat, double dt) {
   PidParams p;
@@ -54,7 +50,7 @@ AxisLoop::AxisLoop(const AxisGains& gains, double saturationV, double dtS, doubl
 Result<AxisLoop> AxisLoop::create(const AxisGains& gains, double saturationV, double dtS, double speedPerVolt,
                                   const SmithPredictorParams& predictor) {
   if (!(dtS > 0) || !std::isfinite(dtS)) return Error{"bad_config", "control period must be > 0"};
-  if (Status s = checkGains(gains, saturationV, dtS); !s.ok()) return s.error();
+  if (Status s = validate(gains, saturationV, dtS); !s.ok()) return s.error();
   if (!(speedPerVolt > 0) || !std::isfinite(speedPerVolt))
     return Error{"bad_config", "the controller's plant model gives no speed per volt (check stage.*.arx)"};
   try {
@@ -65,7 +61,7 @@ Result<AxisLoop> AxisLoop::create(const AxisGains& gains, double saturationV, do
 }
 
 Status AxisLoop::setGains(const AxisGains& gains, double saturationV) {
-  if (Status s = checkGains(gains, saturationV, dtS_); !s.ok()) return s;
+  if (Status s = validate(gains, saturationV, dtS_); !s.ok()) return s;
   // Both validated above: neither call can refuse now.
   (void)pid_.setParams(pidParams(gains, saturationV, dtS_));
   (void)leadLag_.setParams(LeadLagParams{1.0, gains.leadS, gains.lagS, dtS_});

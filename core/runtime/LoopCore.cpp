@@ -47,8 +47,8 @@ Status LoopCore::checkController(const ControllerParams& p, double controlHz) {
   const AxisGains* g[3] = {&p.x, &p.y, &p.theta};
   const char* names[3] = {"x", "y", "theta"};
   for (int a = 0; a < 3; ++a) {
-    auto axis = AxisLoop::create(*g[a], p.saturationV, dt, 1.0, SmithPredictorParams{});
-    if (!axis.ok()) return Error{"bad_config", std::string("controller.") + names[a] + ": " + axis.error().message};
+    if (Status s = AxisLoop::validate(*g[a], p.saturationV, dt); !s.ok())
+      return Error{"bad_config", std::string("controller.") + names[a] + ": " + s.error().message};
   }
   return Ok{};
 }

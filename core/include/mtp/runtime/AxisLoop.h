@@ -36,6 +36,9 @@ class AxisLoop {
   const AxisGains& gains() const { return gains_; }
   double integralV() const { return pid_.integralV(); }
 
+  /// Ok, or "bad_config" naming the gain that is not finite or out of range (what create() and
+  /// setGains() refuse); builds nothing.
+  static Status validate(const AxisGains& gains, double saturationV, double dtS);
   /// PID parameters of `gains` at `dtS` (kp, ki = kp/Ti, kd = kp·Td, reset threshold).
   static PidParams pidParams(const AxisGains& gains, double saturationV, double dtS);
 
