@@ -56,8 +56,6 @@ Result<long long> writeRunCsv(const RunFileReader& run, RunCsvTable table, std::
   auto num = [&](double v) { out << ',' << formatExact(v); };
   switch (table) {
     case RunCsvTable::Ticks: {
-      auto ticks = run.ticks();
-      if (!ticks.ok()) return ticks.error();
       out << "t [s]";
       for (const char* a : {"x", "y"}) {
         for (const char* q : {"desired [µm]", "reference [µm]", "model [µm]", "measured [µm]", "correction [µm]",
@@ -66,7 +64,8 @@ Result<long long> writeRunCsv(const RunFileReader& run, RunCsvTable table, std::
         }
       }
       out << ",theta_measured [rad],theta_true [rad],quality [1]\n";
-      for (const TickRecord& t : *ticks) {
+      // Streamed: memory does not grow with the run's length.
+      auto read = run.forEachTick([&](const TickRecord& t) {
         out << formatExact(t.t_s);
         for (int a = 0; a < 2; ++a) {
           const AxisTick& x = t.axis(a);
@@ -80,22 +79,24 @@ Result<long long> writeRunCsv(const RunFileReader& run, RunCsvTable table, std::
         num(t.quality);
         out << '\n';
         ++rows;
-      }
+        return static_cast<bool>(out);
+      });
+      if (!read.ok()) return read.error();
       break;
     }
     case RunCsvTable::Frames: {
-      auto frames = run.frames();
-      if (!frames.ok()) return frames.error();
       out << "t [s],ready_t [s],ok [bool],x [px],y [px],theta [rad],x [µm],y [µm],quality [1],residual [px],"
              "iterations [count],error [code]\n";
-      for (const FrameRecord& f : *frames) {
+      auto read = run.forEachFrame([&](const FrameRecord& f) {
         out << formatExact(f.t_s);
         num(f.ready_t_s);
         out << ',' << (f.ok ? 1 : 0);
         for (double v : {f.x_px, f.y_px, f.theta_rad, f.x_um, f.y_um, f.quality, f.residual_px}) num(v);
         out << ',' << f.iterations << ',' << csvTextCell(f.error) << '\n';
         ++rows;
-      }
+        return static_cast<bool>(out);
+      });
+      if (!read.ok()) return read.error();
       break;
     }
     case RunCsvTable::Targets: {

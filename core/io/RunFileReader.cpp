@@ -2,6 +2,7 @@
 #include "mtp/io/RunFileReader.h"
 
 #include <array>
+#include <type_traits>
 
 #include "mtp/io/JsonDepthLimit.h"
 #include "mtp/io/RunFileSchema.h"
@@ -34,13 +35,20 @@ struct RunFileReader::Impl {
     return Error{"run_file_damaged",
                  "run file '" + path.string() + "' is damaged (" + what + ": " + (db ? sqlite3_errmsg(db) : "") + ")"};
   }
-  /// Runs `sql`, calling row(stmt) per row. False on an SQLite error.
+  /// Runs `sql`, calling row(stmt) per row; a row callback returning bool stops the query early
+  /// on false. False on an SQLite error.
   template <typename F>
   bool query(const char* sql, F&& row) const {
     Statement s(db, sql);
     if (!s.ok()) return false;
     int rc = SQLITE_ROW;
-    while ((rc = sqlite3_step(s.get())) == SQLITE_ROW) row(s.get());
+    while ((rc = sqlite3_step(s.get())) == SQLITE_ROW) {
+      if constexpr (std::is_same_v<decltype(row(s.get())), bool>) {
+        if (!row(s.get())) return true;
+      } else {
+        row(s.get());
+      }
+    }
     return rc == SQLITE_DONE;
   }
 };
@@ -184,6 +192,15 @@ const RunProvenance& RunFileReader::provenance() const { return impl_->provenanc
 Result<std::vector<TickRecord>> RunFileReader::ticks() const {
   std::vector<TickRecord> out;
   out.reserve(static_cast<std::size_t>(impl_->summary.samples));
+  auto read = forEachTick([&](const TickRecord& t) {
+    out.push_back(t);
+    return true;
+  });
+  if (!read.ok()) return read.error();
+  return out;
+}
+
+Status RunFileReader::forEachTick(const std::function<bool(const TickRecord&)>& visit) const {
   // Schema version 1 has no predictor-error columns: those stay NaN ("not recorded").
   const bool withPredictorError = impl_->summary.schema_version >= 2;
   const std::string sql = std::string("SELECT ") +
@@ -207,15 +224,24 @@ Result<std::vector<TickRecord>> RunFileReader::ticks() const {
       t.x.predictor_error_um = columnReal(s, 22);
       t.y.predictor_error_um = columnReal(s, 23);
     }
-    out.push_back(t);
+    return visit(t);
   });
   if (!ok) return impl_->damaged("ticks unreadable");
-  return out;
+  return Ok{};
 }
 
 Result<std::vector<FrameRecord>> RunFileReader::frames() const {
   std::vector<FrameRecord> out;
   out.reserve(static_cast<std::size_t>(impl_->summary.frames));
+  auto read = forEachFrame([&](const FrameRecord& f) {
+    out.push_back(f);
+    return true;
+  });
+  if (!read.ok()) return read.error();
+  return out;
+}
+
+Status RunFileReader::forEachFrame(const std::function<bool(const FrameRecord&)>& visit) const {
   const bool ok = impl_->query(
       "SELECT t_s, ready_t_s, ok, x_px, y_px, theta_rad, x_um, y_um, quality, residual_px, iterations, error"
       " FROM frames ORDER BY seq",
@@ -233,10 +259,10 @@ Result<std::vector<FrameRecord>> RunFileReader::frames() const {
         f.residual_px = columnReal(s, 9);
         f.iterations = sqlite3_column_int(s, 10);
         f.error = columnText(s, 11);
-        out.push_back(std::move(f));
+        return visit(f);
       });
   if (!ok) return impl_->damaged("frames unreadable");
-  return out;
+  return Ok{};
 }
 
 Result<std::vector<TargetRecord>> RunFileReader::targets() const {

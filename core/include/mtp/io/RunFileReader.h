@@ -4,6 +4,7 @@
 // Not thread-safe: one reader per thread.
 
 #include <filesystem>
+#include <functional>
 #include <memory>
 #include <vector>
 
@@ -32,6 +33,11 @@ class RunFileReader {
   /// Time series in the order written. Error "run_file_damaged" when pages are unreadable.
   Result<std::vector<TickRecord>> ticks() const;
   Result<std::vector<FrameRecord>> frames() const;
+  /// Streams the ticks (frames) in the order written, one record at a time, so that the memory
+  /// used does not grow with the run's length; `visit` returns false to stop early. Error
+  /// "run_file_damaged" when pages are unreadable.
+  Status forEachTick(const std::function<bool(const TickRecord&)>& visit) const;
+  Status forEachFrame(const std::function<bool(const FrameRecord&)>& visit) const;
   Result<std::vector<TargetRecord>> targets() const;
   Result<std::vector<EventRecord>> events() const;
 
