@@ -9,6 +9,8 @@
 #include <numeric>
 
 #include "mtp/analysis/Statistics.h"
+#include "mtp/widgets/DecimatedRows.h"
+#include "mtp/widgets/TrajectoryDigest.h"
 
 namespace mtp {
 namespace {
@@ -33,12 +35,6 @@ double rms(const std::vector<double>& v) {
   double s = 0;
   for (double x : v) s += x * x;
   return std::sqrt(s / static_cast<double>(v.size()));
-}
-
-double maxAbs(const std::vector<double>& v) {
-  double m = v.empty() ? kNaN : 0.0;
-  for (double x : v) m = std::max(m, std::abs(x));
-  return m;
 }
 
 struct Fit {
@@ -283,110 +279,79 @@ double statistic(const nlohmann::json& stats, const char* key) {
 // ---- trajectory (Fig 6.29/6.30)
 
 Result<std::vector<ReportSection>> trajectorySections(const RunFileReader& run) {
-  auto ticksR = run.ticks();
-  if (!ticksR.ok()) return ticksR.error();
-  auto framesR = run.frames();
-  if (!framesR.ok()) return framesR.error();
+  // One streamed pass over ticks and frames: memory does not grow with the run's length.
+  TrajectoryDigest::Options opt;
+  opt.expectedTicks = static_cast<std::size_t>(std::max<std::int64_t>(0, run.summary().samples));
+  opt.plotPoints = kMaxPlotPoints;
+  TrajectoryDigest digest(opt);
+  auto readTicks = run.forEachTick([&](const TickRecord& k) {
+    digest.add(k);
+    return true;
+  });
+  if (!readTicks.ok()) return readTicks.error();
+  digest.finish();
+  std::size_t frames = 0;
+  TrajectoryDigest::Moments delay;
+  auto readFrames = run.forEachFrame([&](const FrameRecord& f) {
+    ++frames;
+    if (std::isfinite(f.ready_t_s)) delay.add(f.ready_t_s - f.t_s);
+    return true;
+  });
+  if (!readFrames.ok()) return readFrames.error();
   auto eventsR = run.events();
   if (!eventsR.ok()) return eventsR.error();
   const nlohmann::json runStats = runStatistics(*eventsR);
-  const auto& ticks = *ticksR;
   std::vector<ReportSection> out;
   ReportSection sec;
   sec.title = "Trajectory: desired vs actual path";
-  if (ticks.empty()) {
+  const std::size_t n = digest.ticks();
+  if (n == 0) {
     sec.paragraphs.push_back("No control ticks recorded: nothing to evaluate.");
     out.push_back(std::move(sec));
     return out;
   }
-  const bool truth = std::isfinite(ticks.front().x.true_um);
-  sec.paragraphs.push_back(
-      std::string("Path '") + run.summary().path_name + "', protocol " + run.summary().protocol +
-      ". Actual position = " + (truth ? "simulated true stage position" : "vision measurement held by the loop") +
-      "; deviation = distance of the actual position from the desired path polyline, in µm.");
-  const std::size_t n = ticks.size();
-  std::vector<double> t(n), dx(n), dy(n), ax(n), ay(n);
-  for (std::size_t i = 0; i < n; ++i) {
-    t[i] = ticks[i].t_s;
-    dx[i] = ticks[i].x.desired_um;
-    dy[i] = ticks[i].y.desired_um;
-    ax[i] = actual(ticks[i].x);
-    ay[i] = actual(ticks[i].y);
-  }
-  // Desired polyline without repeated points; poly index of each tick for a windowed search.
-  std::vector<double> px, py;
-  std::vector<std::size_t> polyOf(n);
-  for (std::size_t i = 0; i < n; ++i) {
-    if (px.empty() || dx[i] != px.back() || dy[i] != py.back()) {
-      px.push_back(dx[i]);
-      py.push_back(dy[i]);
-    }
-    polyOf[i] = px.size() - 1;
-  }
-  auto segDist = [&](std::size_t k, double x, double y) {
-    if (k + 1 >= px.size()) return std::hypot(x - px[k], y - py[k]);
-    const double ux = px[k + 1] - px[k], uy = py[k + 1] - py[k];
-    const double l2 = ux * ux + uy * uy;
-    const double s = l2 > 0 ? std::clamp(((x - px[k]) * ux + (y - py[k]) * uy) / l2, 0.0, 1.0) : 0.0;
-    return std::hypot(x - px[k] - s * ux, y - py[k] - s * uy);
-  };
-  constexpr std::size_t kWindow = 600;  // polyline points searched either side of the tick's own
-  const std::size_t stride = std::max<std::size_t>(1, n / 20000);
-  std::vector<double> dev, devT;
-  std::vector<std::size_t> devIdx;
-  for (std::size_t i = 0; i < n; i += stride) {
-    const std::size_t k0 = polyOf[i] > kWindow ? polyOf[i] - kWindow : 0;
-    const std::size_t k1 = std::min(px.size() - 1, polyOf[i] + kWindow);
-    double best = std::numeric_limits<double>::infinity();
-    for (std::size_t k = k0; k <= k1; ++k) best = std::min(best, segDist(k, ax[i], ay[i]));
-    if (!std::isfinite(best)) continue;
-    dev.push_back(best);
-    devT.push_back(t[i]);
-    devIdx.push_back(i);
-  }
+  sec.paragraphs.push_back(std::string("Path '") + run.summary().path_name + "', protocol " + run.summary().protocol +
+                           ". Actual position = " +
+                           (digest.truth() ? "simulated true stage position" : "vision measurement held by the loop") +
+                           "; deviation = distance of the actual position from the desired path polyline, in µm.");
+  const auto& devs = digest.deviations();
+  std::vector<double> dev;
+  dev.reserve(devs.size());
+  for (const auto& d : devs) dev.push_back(d.dev_um);
   // Largest deviations, at least 0.1 s apart (the rectangles of Fig 6.30 a).
-  std::vector<std::size_t> order(dev.size());
+  std::vector<std::size_t> order(devs.size());
   std::iota(order.begin(), order.end(), 0);
   std::sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) { return dev[a] > dev[b]; });
   std::vector<std::size_t> worst;
   for (std::size_t o : order) {
     if (worst.size() == 3) break;
-    if (std::all_of(worst.begin(), worst.end(), [&](std::size_t w) { return std::abs(devT[w] - devT[o]) >= 0.1; })) {
+    if (std::all_of(worst.begin(), worst.end(),
+                    [&](std::size_t w) { return std::abs(devs[w].t_s - devs[o].t_s) >= 0.1; })) {
       worst.push_back(o);
     }
   }
+  const auto& samples = digest.samples();
+  const std::vector<double> t = samples.column(0);
   ReportPlot path = plot("Desired and actual in-plane motion (cf. Fig 6.30 a)", "X [µm]", "Y [µm]");
   path.equal_axes = true;
-  path.series.push_back(series("desired", dx, dy, ReportSeries::Style::DashedLine, 0));
-  path.series.push_back(series("actual", ax, ay, ReportSeries::Style::Line, 1));
+  path.series.push_back(series("desired", samples.column(1), samples.column(2), ReportSeries::Style::DashedLine, 0));
+  path.series.push_back(series("actual", samples.column(3), samples.column(4), ReportSeries::Style::Line, 1));
   ReportTable worstT;
   worstT.title = "Largest deviations from the path (recorded commands)";
   worstT.columns = {"#", "t [s]", "X [µm]", "Y [µm]", "deviation [µm]"};
   for (std::size_t w = 0; w < worst.size(); ++w) {
-    const std::size_t i = devIdx[worst[w]];
-    path.marks.push_back({ax[i], ay[i], "#" + std::to_string(w + 1) + ": " + fx(dev[worst[w]], 1) + " µm"});
-    worstT.rows.push_back({std::to_string(w + 1), fx(t[i], 3), fx(ax[i], 1), fx(ay[i], 1), fx(dev[worst[w]], 2)});
+    const auto& d = devs[worst[w]];
+    path.marks.push_back({d.x_um, d.y_um, "#" + std::to_string(w + 1) + ": " + fx(d.dev_um, 1) + " µm"});
+    worstT.rows.push_back({std::to_string(w + 1), fx(d.t_s, 3), fx(d.x_um, 1), fx(d.y_um, 1), fx(d.dev_um, 2)});
   }
   sec.plots.push_back(std::move(path));
 
   // Deviation statistics.
-  std::vector<double> ex(n), ey(n), pet, pex, pey;
-  for (std::size_t i = 0; i < n; ++i) {
-    ex[i] = ax[i] - dx[i];
-    ey[i] = ay[i] - dy[i];
-    // Predictor error ē (eq. 6.16–6.18) as the loop computed it each tick; ticks without it
-    // (hardware, encoder feedback, schema-1 files) are left out, never counted as 0.
-    if (std::isfinite(ticks[i].x.predictor_error_um) && std::isfinite(ticks[i].y.predictor_error_um)) {
-      pet.push_back(t[i]);
-      pex.push_back(ticks[i].x.predictor_error_um);
-      pey.push_back(ticks[i].y.predictor_error_um);
-    }
-  }
   std::vector<double> sorted = dev;
   std::sort(sorted.begin(), sorted.end());
   const double p95 =
       sorted.empty() ? kNaN : sorted[static_cast<std::size_t>(0.95 * static_cast<double>(sorted.size() - 1))];
-  const double duration = t.back() - t.front();
+  const double duration = digest.lastT() - digest.firstT();
   ReportTable stats;
   stats.title = "Deviation statistics";
   stats.columns = {"Quantity", "Value", "Unit"};
@@ -404,28 +369,24 @@ Result<std::vector<ReportSection>> trajectorySections(const RunFileReader& run) 
          fx(sorted.empty() ? kNaN : sorted.back(), 2), "µm"},
         {"path deviation, RMS (from the recorded commands; no run statistics in the file)", fx(rms(dev), 2), "µm"}};
   }
+  const bool havePe = digest.predictorX().n > 0;
+  const auto peCell = [&](double v) { return havePe ? fx(v, 3) : std::string("not recorded"); };
+  const std::string peUnit = havePe ? "µm" : "";
   stats.rows.insert(
       stats.rows.end(),
       {{"path deviation from the recorded commands, mean", fx(mean(dev), 2), "µm"},
        {"path deviation from the recorded commands, 95th percentile", fx(p95, 2), "µm"},
-       {"following error X (actual − desired), max |e|", fx(maxAbs(ex), 2), "µm"},
-       {"following error X, RMS", fx(rms(ex), 2), "µm"},
-       {"following error Y, max |e|", fx(maxAbs(ey), 2), "µm"},
-       {"following error Y, RMS", fx(rms(ey), 2), "µm"},
-       {"predictor error ē, RMS (planar, eq. 6.16–6.18)",
-        pex.empty() ? std::string("not recorded") : fx(predictorErrorRmsUm(ticks), 3), pex.empty() ? "" : "µm"},
-       {"predictor error ē X, RMS", pex.empty() ? std::string("not recorded") : fx(rms(pex), 3),
-        pex.empty() ? "" : "µm"},
-       {"predictor error ē Y, RMS", pey.empty() ? std::string("not recorded") : fx(rms(pey), 3),
-        pey.empty() ? "" : "µm"},
+       {"following error X (actual − desired), max |e|", fx(digest.followingX().maxAbsOrNaN(), 2), "µm"},
+       {"following error X, RMS", fx(digest.followingX().rms(), 2), "µm"},
+       {"following error Y, max |e|", fx(digest.followingY().maxAbsOrNaN(), 2), "µm"},
+       {"following error Y, RMS", fx(digest.followingY().rms(), 2), "µm"},
+       {"predictor error ē, RMS (planar, eq. 6.16–6.18)", peCell(digest.predictorPlanarRms()), peUnit},
+       {"predictor error ē X, RMS", peCell(digest.predictorX().rms()), peUnit},
+       {"predictor error ē Y, RMS", peCell(digest.predictorY().rms()), peUnit},
        {"duration", fx(duration, 3), "s"},
        {"control rate", fx(n > 1 ? static_cast<double>(n - 1) / duration : kNaN, 1), "Hz"},
-       {"vision feedback rate", fx(duration > 0 ? static_cast<double>(framesR->size()) / duration : kNaN, 3), "Hz"}});
-  std::vector<double> delays;
-  for (const auto& f : *framesR) {
-    if (std::isfinite(f.ready_t_s)) delays.push_back(f.ready_t_s - f.t_s);
-  }
-  if (!delays.empty()) stats.rows.push_back({"vision delay (ready − exposure), mean", fx(mean(delays), 4), "s"});
+       {"vision feedback rate", fx(duration > 0 ? static_cast<double>(frames) / duration : kNaN, 3), "Hz"}});
+  if (delay.n > 0) stats.rows.push_back({"vision delay (ready − exposure), mean", fx(delay.mean(), 4), "s"});
   sec.tables.push_back(std::move(stats));
   sec.tables.push_back(std::move(worstT));
   out.push_back(std::move(sec));
@@ -433,41 +394,28 @@ Result<std::vector<ReportSection>> trajectorySections(const RunFileReader& run) 
   // Velocity, predictor error, voltage.
   ReportSection dyn;
   dyn.title = "Velocity, predictor error and control voltage";
-  const std::size_t h = 5;  // central difference over ±5 ticks
-  std::vector<double> vt, vx, vy, vdx, vdy;
-  for (std::size_t i = h; i + h < n; ++i) {
-    const double dt = t[i + h] - t[i - h];
-    if (dt <= 0) continue;
-    vt.push_back(t[i]);
-    vx.push_back((ax[i + h] - ax[i - h]) / dt);
-    vy.push_back((ay[i + h] - ay[i - h]) / dt);
-    vdx.push_back((dx[i + h] - dx[i - h]) / dt);
-    vdy.push_back((dy[i + h] - dy[i - h]) / dt);
-  }
-  ReportPlot vel = plot("Output velocity (cf. Fig 6.30 b)", "t [s]", "velocity [µm/s]");
-  vel.series.push_back(series("X desired", vt, vdx, ReportSeries::Style::DashedLine, 0));
-  vel.series.push_back(series("X actual", vt, vx, ReportSeries::Style::Line, 1));
-  vel.series.push_back(series("Y desired", vt, vdy, ReportSeries::Style::DashedLine, 2));
-  vel.series.push_back(series("Y actual", vt, vy, ReportSeries::Style::Line, 3));
-  dyn.plots.push_back(std::move(vel));
-  if (pex.empty()) {
+  const auto& vel = digest.velocity();
+  const std::vector<double> vt = vel.column(0);
+  ReportPlot velPlot = plot("Output velocity (cf. Fig 6.30 b)", "t [s]", "velocity [µm/s]");
+  velPlot.series.push_back(series("X desired", vt, vel.column(1), ReportSeries::Style::DashedLine, 0));
+  velPlot.series.push_back(series("X actual", vt, vel.column(3), ReportSeries::Style::Line, 1));
+  velPlot.series.push_back(series("Y desired", vt, vel.column(2), ReportSeries::Style::DashedLine, 2));
+  velPlot.series.push_back(series("Y actual", vt, vel.column(4), ReportSeries::Style::Line, 3));
+  dyn.plots.push_back(std::move(velPlot));
+  if (!havePe) {
     dyn.paragraphs.push_back(
         "Predictor error ē not recorded in this run file (hardware run, encoder feedback, or a run file of "
         "schema version 1).");
   } else {
-    ReportPlot pe = plot("Predictor error ē = x̄_ideal − ŝ (eq. 6.16–6.18), LCD axes", "t [s]", "ē [µm]");
-    pe.series.push_back(series("ē X", pet, pex, ReportSeries::Style::Line, 0));
-    pe.series.push_back(series("ē Y", pet, pey, ReportSeries::Style::Line, 1));
-    dyn.plots.push_back(std::move(pe));
-  }
-  std::vector<double> vxv(n), vyv(n);
-  for (std::size_t i = 0; i < n; ++i) {
-    vxv[i] = ticks[i].x.voltage_v;
-    vyv[i] = ticks[i].y.voltage_v;
+    const auto& pe = digest.predictorError();
+    ReportPlot pePlot = plot("Predictor error ē = x̄_ideal − ŝ (eq. 6.16–6.18), LCD axes", "t [s]", "ē [µm]");
+    pePlot.series.push_back(series("ē X", pe.column(0), pe.column(1), ReportSeries::Style::Line, 0));
+    pePlot.series.push_back(series("ē Y", pe.column(0), pe.column(2), ReportSeries::Style::Line, 1));
+    dyn.plots.push_back(std::move(pePlot));
   }
   ReportPlot volt = plot("Control voltage", "t [s]", "voltage [V]");
-  volt.series.push_back(series("X", t, vxv, ReportSeries::Style::Line, 0));
-  volt.series.push_back(series("Y", t, vyv, ReportSeries::Style::Line, 1));
+  volt.series.push_back(series("X", t, samples.column(5), ReportSeries::Style::Line, 0));
+  volt.series.push_back(series("Y", t, samples.column(6), ReportSeries::Style::Line, 1));
   dyn.plots.push_back(std::move(volt));
   out.push_back(std::move(dyn));
   return out;
@@ -780,36 +728,39 @@ Result<std::vector<ReportSection>> pointToPointSections(const RunFileReader& run
 // ---- anything else: time series
 
 Result<std::vector<ReportSection>> genericSections(const RunFileReader& run) {
-  auto ticksR = run.ticks();
-  if (!ticksR.ok()) return ticksR.error();
-  auto framesR = run.frames();
-  if (!framesR.ok()) return framesR.error();
+  // Streamed and decimated: memory does not grow with the run's length.
+  const auto stride = [](std::int64_t count) {
+    return std::max<std::size_t>(1, static_cast<std::size_t>(std::max<std::int64_t>(0, count)) / kMaxPlotPoints);
+  };
+  DecimatedRows<5> ticks(kMaxPlotPoints, stride(run.summary().samples));  // t, desired x/y, actual x/y
+  auto readTicks = run.forEachTick([&](const TickRecord& k) {
+    ticks.add({k.t_s, k.x.desired_um, k.y.desired_um, actual(k.x), actual(k.y)});
+    return true;
+  });
+  if (!readTicks.ok()) return readTicks.error();
+  DecimatedRows<3> frames(kMaxPlotPoints, stride(run.summary().frames));  // t, x, y of valid frames
+  auto readFrames = run.forEachFrame([&](const FrameRecord& f) {
+    if (f.ok) frames.add({f.t_s, f.x_um, f.y_um});
+    return true;
+  });
+  if (!readFrames.ok()) return readFrames.error();
   ReportSection sec;
   sec.title = "Time series";
-  for (int a = 0; a < 2 && !ticksR->empty(); ++a) {
-    std::vector<double> t, d, x;
-    for (const auto& k : *ticksR) {
-      t.push_back(k.t_s);
-      d.push_back(k.axis(a).desired_um);
-      x.push_back(actual(k.axis(a)));
+  if (!ticks.rows().empty()) {
+    const std::vector<double> t = ticks.column(0);
+    for (int a = 0; a < 2; ++a) {
+      const std::string name = a == 0 ? "X" : "Y";
+      ReportPlot p = plot("Axis " + name + ": desired and actual position", "t [s]", name + " [µm]");
+      p.series.push_back(series("desired", t, ticks.column(1 + a), ReportSeries::Style::DashedLine, 0));
+      p.series.push_back(series("actual", t, ticks.column(3 + a), ReportSeries::Style::Line, 1));
+      sec.plots.push_back(std::move(p));
     }
-    const std::string name = a == 0 ? "X" : "Y";
-    ReportPlot p = plot("Axis " + name + ": desired and actual position", "t [s]", name + " [µm]");
-    p.series.push_back(series("desired", t, d, ReportSeries::Style::DashedLine, 0));
-    p.series.push_back(series("actual", t, x, ReportSeries::Style::Line, 1));
-    sec.plots.push_back(std::move(p));
   }
-  if (!framesR->empty()) {
-    std::vector<double> t, x, y;
-    for (const auto& f : *framesR) {
-      if (!f.ok) continue;
-      t.push_back(f.t_s);
-      x.push_back(f.x_um);
-      y.push_back(f.y_um);
-    }
+  if (!frames.rows().empty()) {
+    const std::vector<double> t = frames.column(0);
     ReportPlot p = plot("Vision measurements", "t [s]", "position [µm]");
-    p.series.push_back(series("x", t, x, ReportSeries::Style::Points, 0));
-    p.series.push_back(series("y", t, y, ReportSeries::Style::Points, 1));
+    p.series.push_back(series("x", t, frames.column(1), ReportSeries::Style::Points, 0));
+    p.series.push_back(series("y", t, frames.column(2), ReportSeries::Style::Points, 1));
     sec.plots.push_back(std::move(p));
   }
   if (sec.plots.empty()) sec.paragraphs.push_back("No time series recorded.");
