@@ -311,7 +311,10 @@ struct RunFileWriter::Impl {
     Batch local;
     std::unique_lock lock(m);
     for (;;) {
-      wake.wait_for(lock, interval, [&] { return stopping || flushRequested > flushDone; });
+      wake.wait_for(lock, interval, [&] {
+        return stopping || flushRequested > flushDone || pending.ticks.size() >= kMaxPendingRecords ||
+               pending.frames.size() >= kMaxPendingRecords;
+      });
       std::swap(local, pending);
       const std::uint64_t target = flushRequested;
       const bool stop = stopping;
@@ -329,6 +332,18 @@ struct RunFileWriter::Impl {
       flushDone = target;
       written.notify_all();
       if (stop && pending.empty()) return;
+    }
+  }
+
+  /// Appender (holding `m`): while the queue holds kMaxPendingRecords ticks or frames, wakes the
+  /// writer thread and waits until it has taken them (or the recording is closed).
+  void waitForRoom(std::unique_lock<std::mutex>& lock) {
+    const auto full = [&] {
+      return pending.ticks.size() >= kMaxPendingRecords || pending.frames.size() >= kMaxPendingRecords;
+    };
+    while (!closed && !stopping && full()) {
+      wake.notify_all();
+      written.wait(lock);
     }
   }
 
@@ -518,19 +533,23 @@ RunFileWriter::~RunFileWriter() {
 }
 
 void RunFileWriter::appendTick(const TickRecord& tick) {
-  std::lock_guard lock(impl_->m);
+  std::unique_lock lock(impl_->m);
+  impl_->waitForRoom(lock);
   if (!impl_->closed) impl_->pending.ticks.push_back(tick);
 }
 void RunFileWriter::appendTicks(const std::vector<TickRecord>& ticks) {
-  std::lock_guard lock(impl_->m);
+  std::unique_lock lock(impl_->m);
+  impl_->waitForRoom(lock);
   if (!impl_->closed) impl_->pending.ticks.insert(impl_->pending.ticks.end(), ticks.begin(), ticks.end());
 }
 void RunFileWriter::appendFrame(const FrameRecord& frame) {
-  std::lock_guard lock(impl_->m);
+  std::unique_lock lock(impl_->m);
+  impl_->waitForRoom(lock);
   if (!impl_->closed) impl_->pending.frames.push_back(frame);
 }
 void RunFileWriter::appendFrames(const std::vector<FrameRecord>& frames) {
-  std::lock_guard lock(impl_->m);
+  std::unique_lock lock(impl_->m);
+  impl_->waitForRoom(lock);
   if (!impl_->closed) impl_->pending.frames.insert(impl_->pending.frames.end(), frames.begin(), frames.end());
 }
 void RunFileWriter::appendTarget(const TargetRecord& target) {

@@ -58,7 +58,11 @@ class RunFileWriter {
   RunFileWriter(const RunFileWriter&) = delete;
   RunFileWriter& operator=(const RunFileWriter&) = delete;
 
-  /// Queue records (any thread, non-blocking on disk).
+  /// Queue records (any thread). They never wait on the disk while fewer than kMaxPendingRecords
+  /// ticks or frames are queued (over a minute of a 1 kHz run); beyond that an append waits until
+  /// the writer thread has taken the queue, so a producer faster than the disk (a simulation on
+  /// the virtual clock) cannot grow the memory without bound.
+  static constexpr std::size_t kMaxPendingRecords = 65536;
   void appendTick(const TickRecord& tick);
   void appendTicks(const std::vector<TickRecord>& ticks);
   void appendFrame(const FrameRecord& frame);
