@@ -7,6 +7,7 @@
 #include <sstream>
 #include <vector>
 
+#include "mtp/io/JsonDepthLimit.h"
 #include "mtp/io/JsonFields.h"
 
 namespace mtp {
@@ -378,41 +379,6 @@ void encodeCalibrations(const ProfileCalibrations& c, json& doc) {
   doc["calibrations"] = {{"active", active}, {"history", history}};
 }
 
-// Dotted path of the parser's position, kept up to date by the parse callback.
-class PathTracker {
- public:
-  void push(bool array) { frames_.push_back({array, {}, 0}); }
-  void pop() {
-    if (!frames_.empty()) frames_.pop_back();
-    nextElement();
-  }
-  void key(const std::string& k) {
-    if (!frames_.empty()) frames_.back().key = k;
-  }
-  void nextElement() {
-    if (!frames_.empty() && frames_.back().array) ++frames_.back().index;
-  }
-  std::size_t depth() const { return frames_.size(); }
-  std::string path() const {
-    std::string p;
-    for (const auto& f : frames_) {
-      if (f.array)
-        p += "[" + std::to_string(f.index) + "]";
-      else if (!f.key.empty())
-        p += (p.empty() ? "" : ".") + f.key;
-    }
-    return p;
-  }
-
- private:
-  struct Frame {
-    bool array;
-    std::string key;
-    std::size_t index;
-  };
-  std::vector<Frame> frames_;
-};
-
 }  // namespace
 
 Setup ProfileCodec::decodeOrThrow(json doc, ProfileMigration* migration) {
@@ -448,37 +414,7 @@ json ProfileCodec::encode(const Setup& s) {
   return doc;
 }
 
-json ProfileCodec::parseText(std::string_view text, const std::string& file) {
-  PathTracker at;
-  const json::parser_callback_t track = [&](int, json::parse_event_t event, json& parsed) {
-    switch (event) {
-      case json::parse_event_t::object_start:
-      case json::parse_event_t::array_start:
-        if (at.depth() >= static_cast<std::size_t>(kMaxDepth))
-          throw ConfigError(at.path(), "nested deeper than " + std::to_string(kMaxDepth) + " levels", file);
-        at.push(event == json::parse_event_t::array_start);
-        break;
-      case json::parse_event_t::object_end:
-      case json::parse_event_t::array_end:
-        at.pop();
-        break;
-      case json::parse_event_t::key:
-        at.key(parsed.is_string() ? parsed.get<std::string>() : std::string());
-        break;
-      case json::parse_event_t::value:
-        at.nextElement();
-        break;
-    }
-    return true;
-  };
-  try {
-    return json::parse(text.begin(), text.end(), track);
-  } catch (const json::out_of_range& e) {
-    throw ConfigError(at.path(), "number too large for a double (beyond ±1.8e308)", file);
-  } catch (const json::exception& e) {
-    throw ConfigError(at.path(), std::string("not valid JSON: ") + e.what(), file);
-  }
-}
+json ProfileCodec::parseText(std::string_view text, const std::string& file) { return parseJsonText(text, file); }
 
 Setup ProfileCodec::load(const std::filesystem::path& file, ProfileMigration* migration) {
   const std::string name = file.string();

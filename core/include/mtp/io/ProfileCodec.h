@@ -29,9 +29,6 @@ namespace mtp {
 /// JSON ↔ Setup for profiles.
 class ProfileCodec {
  public:
-  /// Deepest nesting of arrays/objects accepted in a profile file (deeper: ConfigError, no recursion).
-  static constexpr int kMaxDepth = 64;
-
   /// The profile in `doc` (migrated to kProfileSchemaVersion first). Error code "bad_profile",
   /// message "KEY: what is wrong".
   static Result<Setup> decode(const nlohmann::json& doc);
@@ -42,8 +39,9 @@ class ProfileCodec {
   /// erases its key), unknown keys kept.
   static nlohmann::json encode(const Setup& profile);
 
-  /// Parses profile text: depth-limited (kMaxDepth), and a number JSON cannot hold (1e999) or a
-  /// syntax error is a ConfigError naming the dotted key where it happened and `file`.
+  /// Parses profile text with io/JsonDepthLimit's parseJsonText: depth-limited (kMaxJsonDepth), and
+  /// a number JSON cannot hold (1e999) or a syntax error is a ConfigError naming the dotted key
+  /// where it happened and `file`.
   static nlohmann::json parseText(std::string_view text, const std::string& file);
   /// Reads and decodes `file`; every ConfigError names the file.
   static Setup load(const std::filesystem::path& file, ProfileMigration* migration = nullptr);
