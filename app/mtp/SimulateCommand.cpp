@@ -216,6 +216,7 @@ Runner setup(CLI::App& sub) {
 
     RunSummary summary;
     std::string cameraDescription;
+    std::string visionError;    // the last reason a hardware camera's frame gave no measurement
     std::uint64_t dropped = 0;  // ticks the session could not hand over (full queue)
     if (cfg.pacing == Pacing::VirtualClock) {
       SimulationObservers obs;
@@ -259,6 +260,10 @@ Runner setup(CLI::App& sub) {
       while (rs.running()) {
         std::this_thread::sleep_for(std::chrono::milliseconds(20));
         drain();
+        if (!cfg.cameraSource.empty()) {
+          if (auto live = rs.latestFrame(); live && !live->error.empty() && visionError.empty())
+            visionError = live->error;
+        }
         const double el = std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
         if (o->estopAtS >= 0 && !eStopped && el >= o->estopAtS) {
           rs.eStop();
@@ -276,6 +281,7 @@ Runner setup(CLI::App& sub) {
     const int signal = signals.signal();
     nlohmann::json result = summaryJson(summary, cfg);
     if (!cfg.cameraSource.empty()) result["camera"] = cameraDescription;
+    if (!visionError.empty()) result["vision_error"] = visionError;
     result["ticks_dropped"] = dropped;
     if (signal != 0) result["stopped_by"] = SignalStop::name(signal);
 

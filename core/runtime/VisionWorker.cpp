@@ -11,6 +11,7 @@ namespace mtp {
 
 struct VisionWorker::Impl {
   RunConfig config;
+  int width = 0, height = 0;  // the profile's camera frame, px
   Camera* camera = nullptr;
   const ModelSensor* sensor = nullptr;
   std::unique_ptr<CrosshairEstimator> estimator;
@@ -22,6 +23,8 @@ struct VisionWorker::Impl {
 VisionWorker::VisionWorker(const Setup& setup, const RunConfig& config, Camera* camera, const ModelSensor* sensor)
     : impl_(std::make_unique<Impl>()) {
   impl_->config = config;
+  impl_->width = setup.camera.width;
+  impl_->height = setup.camera.height;
   impl_->camera = camera;
   impl_->sensor = sensor;
   if (config.vision == VisionMode::Render) {
@@ -47,6 +50,16 @@ void VisionWorker::Impl::render(const FrameJob& job, FrameSample& f, LiveFrame* 
   Result<CameraFrame> frame = camera->capture(job.exposureMidNs);
   if (!frame.ok()) {
     if (view) view->error = frame.error().message;
+    return;
+  }
+  // The estimator's optics (principal point, pixel pitch) are the profile's camera: a frame of
+  // another size (a camera's ROI or binning) would be measured against the wrong centre.
+  if (frame->gray.cols != width || frame->gray.rows != height) {
+    if (view) {
+      view->error = "camera '" + camera->describe() + "' delivers " + std::to_string(frame->gray.cols) + " x " +
+                    std::to_string(frame->gray.rows) + " px frames; the profile's camera is " + std::to_string(width) +
+                    " x " + std::to_string(height) + " px (camera.width, camera.height): frame refused";
+    }
     return;
   }
   f.exposureMidNs = frame->exposureMidNs;  // a hardware camera stamps its own exposure

@@ -10,6 +10,7 @@
 #include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
+#include <opencv2/imgcodecs.hpp>
 #include <sstream>
 #include <string>
 #include <thread>
@@ -119,6 +120,28 @@ TEST(SimulateCommand, CameraOptionReplaysARecordedVideoThroughTheEstimator) {
   EXPECT_NE(bad.err.find("--vision render"), std::string::npos) << bad.err;
   std::filesystem::remove(video);
   std::filesystem::remove(hold);
+}
+
+TEST(SimulateCommand, CameraFramesOfAnotherSizeThanTheProfileAreRefusedByName) {
+  // A camera delivering 320 x 240 px frames (a ROI or binning) to a 640 x 480 px profile: every
+  // frame is refused (measuring it against the profile's principal point would be wrong), the run
+  // ends with vision loss, and the summary says why.
+  const auto dir = std::filesystem::temp_directory_path() / ("mtp-small-frames-" + std::to_string(::getpid()));
+  std::filesystem::create_directories(dir);
+  for (int i = 0; i < 60; ++i) {
+    cv::imwrite((dir / ("f" + std::to_string(i) + ".png")).string(), cv::Mat(240, 320, CV_8U, cv::Scalar(40)));
+  }
+  const auto hold = dir / "hold.csv";
+  std::ofstream(hold) << "t_s,x_um,y_um\n0,0,0\n3,0,0\n";
+  const Output o = runMtp("--camera " + dir.string() + " --path " + hold.string());
+  EXPECT_NE(o.status, 0) << o.out;
+  ASSERT_TRUE(o.last.is_object()) << o.out;
+  EXPECT_FALSE(o.last["completed"].get<bool>()) << o.last.dump();
+  EXPECT_NE(o.last["faults"].dump().find("vision_loss"), std::string::npos) << o.last.dump();
+  const std::string why = o.last.value("vision_error", "");
+  EXPECT_NE(why.find("320 x 240"), std::string::npos) << o.last.dump();
+  EXPECT_NE(why.find("camera.width"), std::string::npos) << o.last.dump();
+  std::filesystem::remove_all(dir);
 }
 
 }  // namespace
