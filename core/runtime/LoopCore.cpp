@@ -6,17 +6,12 @@
 
 #include "LoopCoreImpl.h"
 #include "mtp/command/PathLimits.h"
+#include "mtp/runtime/RunAxes.h"
 
 namespace mtp {
 namespace {
 
 constexpr double kNsPerS = 1e9;
-
-// Steady-state speed per volt of a model axis: outputPerRad·β/α (eq. 5.5).
-double speedPerVolt(const ArxParams& arx, double outputPerRad) {
-  const MotorParams m = motorFromArx(arx);
-  return outputPerRad * m.betaRadPerS2PerV / m.alphaPerS;
-}
 
 Status checkConfig(const Setup& setup, const RunConfig& c, const Bench& bench, const SimulatedBench* sim) {
   if (!(c.controlHz >= 10 && c.controlHz <= 100000))
@@ -59,46 +54,13 @@ Result<std::unique_ptr<LoopCore>> LoopCore::create(const Setup& setup, const Run
   const PathPlan rel = config.path.relativeToStart();
   if (Status s = checkPathLimits(rel, config.safety.path); !s.ok()) return s.error();
   const double dt = 1.0 / config.controlHz;
-
-  // The controller's knowledge of the plant (Ĝ and the feed-forward) is the configured, possibly
-  // calibrated, model; the bench's plant keeps its own physics.
-  const AxisPlantParams thetaAxis = XYThetaStageParams::defaultThetaAxis();
-  const AxisPlantParams xyAxis;
-  const AxisGains* g[3] = {&config.controller.x, &config.controller.y, &config.controller.theta};
-  // Ĝ: the identified ARX mapped to the continuous motor (eq. 5.9 inverted) and discretised
-  // exactly, as the plant is: the published coefficients of eq. 5.10 are rounded so that
-  // 1 + a1 + a2 ≠ 0, and an ARX model taken as it stands drifts in proportion to the position it
-  // holds (a pole at z = 1.0000865), which the correction d̄ would then have to carry.
-  auto physical = [](const ArxParams& arx) { return PlantModel{PlantModelKind::Continuous, arx, motorFromArx(arx)}; };
-  const PlantModel models[3] = {physical(config.model.x), physical(config.model.y), physical(thetaAxis.model.arx)};
-  const double outputPerRad[3] = {xyAxis.outputPerRad, xyAxis.outputPerRad, thetaAxis.outputPerRad};
-  std::optional<AxisLoop> axes[3];
-  for (int a = 0; a < 3; ++a) {
-    SmithPredictorParams pp;
-    pp.model = models[a];
-    pp.dtS = dt;
-    // X/Y: the model output is the axis position (x̄ = x_target − x_offset − x̂_pos); θ: the angle.
-    pp.outputPerRad = outputPerRad[a];
-    // The friction threshold is calibrated for X and Y only; θ keeps the linear model.
-    pp.variant = config.controller.encoderAidedModel ? PredictorVariant::EncoderAided
-                 : a < 2                             ? config.model.variant
-                                                     : PredictorVariant::Linear;
-    pp.frictionThresholdV = config.model.frictionThresholdV;
-    const double maxDelay = config.latencyS + 2.0 / std::max(config.visionHz, 0.01) + 1.0;
-    pp.historyTicks = static_cast<int>(std::min(2e6, std::max(4096.0, maxDelay * config.controlHz)));
-    auto axis =
-        AxisLoop::create(*g[a], config.controller.saturationV, dt, speedPerVolt(models[a].arx, outputPerRad[a]), pp);
-    if (!axis.ok()) return axis.error();
-    axes[a].emplace(std::move(axis).value());
-  }
+  auto axes = RunAxes::create(config);
+  if (!axes.ok()) return axes.error();
 
   TargetPlacement start;  // the cross-hairs near the LCD centre, at the principal point
   start.stripeIndex = 3 * (setup.lcd.columns / 2) + 1;
   start.rowIndex = setup.lcd.rows / 2;
-  double fvb = config.vision == VisionMode::Ideal ? config.controlHz : config.visionHz;
-  if (config.vision != VisionMode::Ideal && config.threading == VisionThreading::SingleLifo && config.latencyS > 0)
-    fvb = std::min(fvb, 1.0 / config.latencyS);
-  const double ftp = config.targetHz > 0 ? config.targetHz : std::min(0.95 * fvb, 100.0);
+  const double ftp = targetPatternRateHz(config);
   HostProtocolParams hp{config.protocol, setup.lcd, setup.target.offsetCode, start, 1.0 / ftp};
 
   std::unique_ptr<VisionWorker> worker;
@@ -109,32 +71,17 @@ Result<std::unique_ptr<LoopCore>> LoopCore::create(const Setup& setup, const Run
       return Error{"bad_config", std::string("vision: ") + e.what()};
     }
   }
-  SafetyRules rules{config.safety, 0.0, static_cast<std::uint64_t>(std::max(0, config.safety.maxMissedTicks))};
-  if (config.vision != VisionMode::Ideal && config.safety.visionLossS > 0)
-    rules.visionLossS = std::max(config.safety.visionLossS, 3.0 / config.visionHz + config.latencyS + 0.1);
-  if (config.vision != VisionMode::Ideal && config.safety.visionLossUm > 0) {
-    // Never below what the path itself covers between two good frames.
-    double peakUmS = 0;
-    for (std::size_t i = 1; i < rel.points.size(); ++i) {
-      const PathPoint &a = rel.points[i - 1], &b = rel.points[i];
-      peakUmS = std::max(peakUmS, std::hypot(b.xUm - a.xUm, b.yUm - a.yUm) / (b.tS - a.tS));
-    }
-    rules.visionLossUm = std::max(config.safety.visionLossUm, peakUmS * (2.0 / config.visionHz + config.latencyS));
-  }
+  const SafetyRules rules = SafetyRules::forRun(config, rel);
 
   std::unique_ptr<LoopCore> core(new LoopCore());
-  core->impl_ = std::make_unique<Impl>(
-      setup, config, bench, sim, rel, HostProtocol(hp),
-      std::array<AxisLoop, 3>{std::move(*axes[0]), std::move(*axes[1]), std::move(*axes[2])}, rules, std::move(worker));
+  core->impl_ = std::make_unique<Impl>(setup, config, bench, sim, rel, HostProtocol(hp), std::move(axes).value(), rules,
+                                       std::move(worker));
   Impl& m = *core->impl_;
   m.dt = dt;
   m.periodNs = static_cast<std::int64_t>(std::llround(kNsPerS / config.controlHz));
   m.slotPeriodNs = static_cast<std::int64_t>(std::llround(kNsPerS / ftp));
-  for (int a = 0; a < 3; ++a) {
-    const EncoderParams enc;
-    m.countUnit[static_cast<std::size_t>(a)] = outputPerRad[a] * 2.0 * 3.14159265358979323846 / enc.countsPerRev;
-    m.ax[static_cast<std::size_t>(a)].predictor().step(0.0, 0);  // history starts at t = 0 (the model at rest)
-  }
+  m.countUnit = RunAxes::unitsPerCount();
+  for (auto& a : m.ax) a.predictor().step(0.0, 0);  // history starts at t = 0 (the model at rest)
   const double T = rel.durationS();
   m.maxDurationS =
       config.maxDurationS > 0 ? config.maxDurationS : 20.0 * T + 4.0 * (rel.lengthUm() / 98.0 + 10.0) / ftp + 10.0;

@@ -1,5 +1,6 @@
 #include "mtp/runtime/SafetyMonitor.h"
 
+#include <algorithm>
 #include <cmath>
 
 #include "mtp/hw/StageDriver.h"
@@ -68,6 +69,22 @@ std::uint32_t SafetyMonitor::check(const SafetyInputs& in) const {
     if (rule.fires(rules_, in)) fired |= bit(rule.fault);
   }
   return fired;
+}
+
+SafetyRules SafetyRules::forRun(const RunConfig& config, const PathPlan& relative) {
+  SafetyRules rules{config.safety, 0.0, static_cast<std::uint64_t>(std::max(0, config.safety.maxMissedTicks))};
+  if (config.vision != VisionMode::Ideal && config.safety.visionLossS > 0)
+    rules.visionLossS = std::max(config.safety.visionLossS, 3.0 / config.visionHz + config.latencyS + 0.1);
+  if (config.vision != VisionMode::Ideal && config.safety.visionLossUm > 0) {
+    // Never below what the path itself covers between two good frames.
+    double peakUmS = 0;
+    for (std::size_t i = 1; i < relative.points.size(); ++i) {
+      const PathPoint &a = relative.points[i - 1], &b = relative.points[i];
+      peakUmS = std::max(peakUmS, std::hypot(b.xUm - a.xUm, b.yUm - a.yUm) / (b.tS - a.tS));
+    }
+    rules.visionLossUm = std::max(config.safety.visionLossUm, peakUmS * (2.0 / config.visionHz + config.latencyS));
+  }
+  return rules;
 }
 
 }  // namespace mtp

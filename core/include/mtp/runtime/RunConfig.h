@@ -120,6 +120,12 @@ struct RunConfig {
 };
 
 /// "hybrid" / "digital-code" etc. (the CLI spellings).
+/// f_V.B. the loop gets: the control rate for ideal vision, else visionHz, and with one LIFO vision
+/// thread behind a latency at most 1/latency (one frame in flight), Hz.
+double visionBlockRateHz(const RunConfig& c);
+/// f_T.P.: targetHz when set, else 0.95·f_V.B. (eq. 6.12) capped at 100 Hz, Hz.
+double targetPatternRateHz(const RunConfig& c);
+
 std::string toString(CommandProtocol p);
 std::string toString(VisionMode v);
 std::string toString(FeedbackSource f);

@@ -9,6 +9,7 @@
 #include <array>
 #include <cstdint>
 
+#include "mtp/command/PathPlan.h"
 #include "mtp/runtime/RunConfig.h"
 #include "mtp/runtime/RunState.h"
 
@@ -34,6 +35,11 @@ struct SafetyRules {
   double visionLossS = 0;            ///< effective vision-loss time (≥ 3 vision periods + latency), 0 = off
   std::uint64_t maxMissedTicks = 0;  ///< consecutive missed periods that fault (0 = off)
   double visionLossUm = 0;           ///< effective blind-travel distance, µm, 0 = off
+
+  /// The rules of a run on `relative` (its path from the start): the vision-loss time is never
+  /// below three vision periods + latency + 0.1 s, and the blind-travel distance never below what
+  /// the path's fastest segment covers in two vision periods + latency.
+  static SafetyRules forRun(const RunConfig& config, const PathPlan& relative);
 };
 
 /// Checks the rules every tick.
