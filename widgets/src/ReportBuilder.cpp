@@ -580,58 +580,75 @@ struct Iso {
   std::vector<std::vector<double>> up, down;  // deviations per target
 };
 
-/// Stops of one axis: dwell segments of constant desired position (≥ 5 ticks); the deviation is
-/// actual − desired at the end of the dwell; the approach direction is the sign of the move from
-/// the previous dwell (or the start). `only` (when not empty) lists the target positions to keep
-/// (the run's parameters.targets_um), so overshoot positions at reversals are not targets.
-Iso isoStops(const std::vector<TickRecord>& ticks, int axis, const std::vector<double>& only) {
-  Iso iso;
-  std::map<long long, std::size_t> index;  // target rounded to 1 nm → slot
-  std::size_t i = 0;
-  double prevPos = ticks.empty() ? 0 : ticks.front().axis(axis).desired_um;
-  bool first = true;
-  while (i < ticks.size()) {
-    std::size_t j = i;
-    const double d = ticks[i].axis(axis).desired_um;
-    while (j + 1 < ticks.size() && ticks[j + 1].axis(axis).desired_um == d) ++j;
-    if (j - i + 1 >= 5) {
-      const bool moved = d != prevPos;
-      if (moved || !first) {
-        const bool wanted =
-            only.empty() || std::any_of(only.begin(), only.end(), [&](double o) { return std::abs(o - d) < 1e-3; });
-        if (moved && wanted) {
-          const long long key = std::llround(d * 1000.0);
-          auto [it, added] = index.try_emplace(key, iso.targets.size());
-          if (added) {
-            iso.targets.push_back(d);
-            iso.up.emplace_back();
-            iso.down.emplace_back();
-          }
-          const double e = actual(ticks[j].axis(axis)) - d;
-          (d > prevPos ? iso.up : iso.down)[it->second].push_back(e);
-        }
-      }
-      first = false;
-      prevPos = d;
+/// Stops of one axis, collected tick by tick (memory grows with the stops, not the ticks): dwell
+/// segments of constant desired position (≥ 5 ticks); the deviation is actual − desired at the end
+/// of the dwell; the approach direction is the sign of the move from the previous dwell (or the
+/// start). `only` (when not empty) lists the target positions to keep (the run's
+/// parameters.targets_um), so overshoot positions at reversals are not targets.
+class IsoStops {
+ public:
+  IsoStops(int axis, const std::vector<double>& only) : axis_(axis), only_(only) {}
+  void add(const TickRecord& k) {
+    const double d = k.axis(axis_).desired_um;
+    if (!started_) {
+      prevPos_ = d;
+      started_ = true;
     }
-    i = j + 1;
+    if (length_ > 0 && d == dwell_) {
+      ++length_;
+    } else {
+      close();
+      dwell_ = d;
+      length_ = 1;
+    }
+    lastActual_ = actual(k.axis(axis_));
   }
-  // Sort targets ascending.
-  std::vector<std::size_t> order(iso.targets.size());
-  std::iota(order.begin(), order.end(), 0);
-  std::sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) { return iso.targets[a] < iso.targets[b]; });
-  Iso sorted;
-  for (std::size_t o : order) {
-    sorted.targets.push_back(iso.targets[o]);
-    sorted.up.push_back(iso.up[o]);
-    sorted.down.push_back(iso.down[o]);
+  /// The stops, targets ascending; call once after the last tick.
+  Iso finish() {
+    close();
+    std::vector<std::size_t> order(iso_.targets.size());
+    std::iota(order.begin(), order.end(), 0);
+    std::sort(order.begin(), order.end(),
+              [&](std::size_t a, std::size_t b) { return iso_.targets[a] < iso_.targets[b]; });
+    Iso sorted;
+    for (std::size_t o : order) {
+      sorted.targets.push_back(iso_.targets[o]);
+      sorted.up.push_back(iso_.up[o]);
+      sorted.down.push_back(iso_.down[o]);
+    }
+    return sorted;
   }
-  return sorted;
-}
+
+ private:
+  void close() {
+    if (length_ < 5) return;
+    const double d = dwell_;
+    const bool wanted =
+        only_.empty() || std::any_of(only_.begin(), only_.end(), [&](double o) { return std::abs(o - d) < 1e-3; });
+    if (d != prevPos_ && wanted) {
+      const long long key = std::llround(d * 1000.0);
+      auto [it, added] = index_.try_emplace(key, iso_.targets.size());
+      if (added) {
+        iso_.targets.push_back(d);
+        iso_.up.emplace_back();
+        iso_.down.emplace_back();
+      }
+      (d > prevPos_ ? iso_.up : iso_.down)[it->second].push_back(lastActual_ - d);
+    }
+    prevPos_ = d;
+    length_ = 0;
+  }
+
+  int axis_;
+  const std::vector<double>& only_;
+  bool started_ = false;
+  double prevPos_ = 0, dwell_ = 0, lastActual_ = 0;
+  std::size_t length_ = 0;
+  std::map<long long, std::size_t> index_;  // target rounded to 1 nm → slot
+  Iso iso_;
+};
 
 Result<std::vector<ReportSection>> pointToPointSections(const RunFileReader& run) {
-  auto ticksR = run.ticks();
-  if (!ticksR.ok()) return ticksR.error();
   ReportSection sec;
   sec.title = "Point-to-point positioning (ISO 230-2 style)";
   sec.paragraphs.push_back(
@@ -653,9 +670,17 @@ Result<std::vector<ReportSection>> pointToPointSections(const RunFileReader& run
                      "R [µm]", "R↑ [µm]", "R↓ [µm]",    "B [µm]", "mean B [µm]"};
   std::vector<ReportTable> perTarget;
   std::vector<ReportPlot> plots;
+  // One streamed pass over the ticks for both axes.
+  IsoStops stops[2] = {IsoStops(0, only), IsoStops(1, only)};
+  auto readTicks = run.forEachTick([&](const TickRecord& k) {
+    stops[0].add(k);
+    stops[1].add(k);
+    return true;
+  });
+  if (!readTicks.ok()) return readTicks.error();
   for (int a = 0; a < 2; ++a) {
     const char* name = a == 0 ? "X" : "Y";
-    const Iso iso = isoStops(*ticksR, a, only);
+    const Iso iso = stops[a].finish();
     if (iso.targets.empty()) continue;
     ReportTable t;
     t.title = std::string("Axis ") + name + " per target position";
