@@ -7,9 +7,15 @@
 // --overwrite, never over an input of the call, never over a live run's file. A write error (disk
 // full) stops the run at the next commit; the run file then reads failed with the error; a CSV is
 // written under a temporary name and appears only when complete.
+// --stage serial:PATH|udp:HOST:PORT (or the profile's hardware.stage): the stage is a StageLink
+// drive (a board, or `mtp stage-emulator`) and the loop runs on its frames (Pacing::Device); the
+// vision renders the simulated LCD where the device's encoders put the stage (StageLinkBench.h).
+// The summary then carries "link": {"frames", "late_replies", "crc_errors", "missed_max", …}.
 // SIGINT / SIGTERM: the run stops (drive to zero), the run file closes as stopped, the summary is
 // printed, exit status 128 + signal; a second signal aborts at once.
 // Exit status: 0 done, 1 fault / write error / ticks lost before recording, 2 usage, 128+N signal.
+#include <sys/mman.h>
+
 #include <algorithm>
 #include <chrono>
 #include <iomanip>
@@ -19,6 +25,7 @@
 #include "CliSupport.h"
 #include "CommandRegistry.h"
 #include "SignalStop.h"
+#include "StageLinkBench.h"
 #include "mtp/command/PathGenerators.h"
 #include "mtp/command/PathLoader.h"
 #include "mtp/io/AtomicOutputFile.h"
@@ -48,8 +55,29 @@ struct Options {
   bool overwrite = false;
   std::string threading = "lifo";
   std::string camera;
+  std::string stage;
   double estopAtS = -1;
 };
+
+nlohmann::json linkJson(const StageLinkDriver& d) {
+  const StageLinkCounters c = d.counters();
+  nlohmann::json j = {{"device", d.describe()},
+                      {"frames", c.frames},
+                      {"late_replies", c.lateReplies},
+                      {"crc_errors", c.crcErrors},
+                      {"missed_max", c.missedMax},
+                      {"seq_gaps", c.seqGaps},
+                      {"framing_errors", c.framingErrors},
+                      {"device_crc_errors", c.deviceCrcErrors},
+                      {"replies_sent", c.repliesSent},
+                      {"send_errors", c.sendErrors},
+                      {"idle_watchdog_trips", c.idleWatchdogTrips}};
+  // Host monotonic ns (steady_clock) of the first frame with a watchdog trip: compare with the
+  // emulator's drop_started_ns.
+  if (c.watchdogSeenNs != 0) j["watchdog_seen_ns"] = c.watchdogSeenNs;
+  if (d.linkLost()) j["link_error"] = d.linkError();
+  return j;
+}
 
 /// A built-in path (core's builtinPath(), the workbench's too) or a path file, checked against
 /// `limits` before it is sampled.
@@ -94,7 +122,7 @@ nlohmann::json summaryJson(const RunSummary& s, const RunConfig& cfg) {
     j["codes_decoded"] = s.codesDecoded;
     j["parity_errors"] = s.parityErrors;
   }
-  if (cfg.pacing == Pacing::RealTime) {
+  if (cfg.pacing == Pacing::RealTime || cfg.pacing == Pacing::Device) {
     j["jitter_median_us"] = s.jitterMedianUs;
     j["jitter_p99_us"] = s.jitterP99Us;
     j["jitter_max_us"] = s.jitterMaxUs;
@@ -138,6 +166,10 @@ Runner setup(CLI::App& sub) {
                  "camera for the vision instead of the synthetic one: device index, stream URL, video file or "
                  "frame folder (render vision, implies --realtime; exposure from the profile's "
                  "hardware.camera_exposure_s; the stage stays simulated)");
+  sub.add_option("--stage", o->stage,
+                 "StageLink stage drive instead of the simulated stage: serial:/dev/ttyACM0 | udp:HOST:PORT (e.g. "
+                 "`mtp stage-emulator`); default: the profile's hardware.stage. Runs on the device's clock, render "
+                 "vision from its encoder positions");
   return [o, visionOption] {
     SignalStop signals;  // first: every thread started below inherits the blocked signals
     const Setup s = setupOrDefault(o->profile);
@@ -163,6 +195,23 @@ Runner setup(CLI::App& sub) {
       cfg.cameraSource = o->camera;
       cfg.cameraExposureS = s.hardware.cameraExposureS;
     }
+    const std::string stage = !o->stage.empty() ? o->stage : s.hardware.stage;
+    if (!stage.empty()) {
+      const std::string from = !o->stage.empty() ? "--stage" : "the profile's hardware.stage";
+      if (visionOption->count() > 0 && o->vision != "render")
+        throw UsageError(from +
+                         " needs --vision render (the camera renders where the device's encoders put the "
+                         "stage), not '" +
+                         o->vision + "'");
+      if (!o->camera.empty())
+        throw UsageError(from + " and --camera together are not supported: the camera would not see that stage");
+      if (cfg.geometricErrors)
+        throw UsageError(from +
+                         " with --geometric-errors on: the camera renders from the encoders, which cannot "
+                         "see the simulated geometric errors");
+      cfg.vision = VisionMode::Render;
+      cfg.pacing = Pacing::Device;
+    }
 
     // Time series output: a run file through RunRecorder, or a CSV.
     std::unique_ptr<RunRecorder> recorder;
@@ -175,7 +224,8 @@ Runner setup(CLI::App& sub) {
         const nlohmann::json params = {
             {"vision", o->vision},     {"vision_hz", o->visionHz},  {"latency_ms", o->latencyMs},
             {"feedback", o->feedback}, {"predictor", o->predictor}, {"geometric_errors", o->geometric},
-            {"seed", o->seed},         {"target_hz", o->targetHz},  {"camera", o->camera}};
+            {"seed", o->seed},         {"target_hz", o->targetHz},  {"camera", o->camera},
+            {"stage", stage}};
         auto r = RunRecorder::open(o->out, s, cfg, MTP_VERSION, MTP_GIT_HASH, params, o->overwrite);
         if (!r.ok()) {
           const std::string& code = r.error().code;
@@ -215,6 +265,7 @@ Runner setup(CLI::App& sub) {
     auto mustStop = [&] { return signals.signal() != 0 || outputFailed(); };
 
     RunSummary summary;
+    nlohmann::json link;  // the StageLink counters (--stage)
     std::string cameraDescription;
     std::uint64_t dropped = 0;  // ticks the session could not hand over (full queue)
     if (cfg.pacing == Pacing::VirtualClock) {
@@ -230,9 +281,26 @@ Runner setup(CLI::App& sub) {
       if (!r.ok()) throw UsageError(r.error().message);
       summary = *r;
     } else {
-      auto session = RunSession::create(s, cfg);
+      std::unique_ptr<StageLinkBench> stageBench;
+      if (!stage.empty()) {
+        // Lock the process's memory before the device's session starts (RunSession would lock it
+        // at start(): locking a large process stalls its threads for tens of ms, which the device's
+        // watchdog would see as missed replies).
+        (void)mlockall(MCL_CURRENT | MCL_FUTURE);
+        auto b = StageLinkBench::open(s, cfg, stage);
+        if (!b.ok()) {
+          const std::string& code = b.error().code;
+          if (code == "stage_spec" || code == "stage_period") throw UsageError(b.error().message);
+          throw std::runtime_error(b.error().message);
+        }
+        stageBench = std::move(b).value();
+        if (recorder) recorder->onEvent("stage", stageBench->driver().describe());
+      }
+      auto session = stageBench ? RunSession::create(s, cfg, stageBench->bench()) : RunSession::create(s, cfg);
       if (!session.ok()) throw UsageError(session.error().message);
       RunSession& rs = **session;
+      // Nobody watches live frames here; on the device's clock their copies would only cost time.
+      if (stageBench) rs.setLiveFrameRateHz(0);
       cameraDescription = rs.cameraDescription();
       if (Status st = rs.start(); !st.ok()) throw std::runtime_error(st.error().message);
       if (recorder && !rs.realtimePriority())
@@ -272,11 +340,17 @@ Runner setup(CLI::App& sub) {
       rs.wait();
       drain();
       summary = rs.summary();
+      if (stageBench) {
+        link = linkJson(stageBench->driver());
+        if (recorder && stageBench->driver().linkLost())
+          recorder->onEvent("stage_link", stageBench->driver().linkError());
+      }
     }
     const int signal = signals.signal();
     nlohmann::json result = summaryJson(summary, cfg);
     if (!cfg.cameraSource.empty()) result["camera"] = cameraDescription;
     result["ticks_dropped"] = dropped;
+    if (!link.is_null()) result["link"] = link;
     if (signal != 0) result["stopped_by"] = SignalStop::name(signal);
 
     // Close the output; its errors are reported after the summary, which is always printed.

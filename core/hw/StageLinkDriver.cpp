@@ -175,7 +175,7 @@ Status StageLinkDriver::handshakeWithDevice() {
     }
     if (streaming) {
       // The reader thread goes on with the same parser (a frame may be half-way in it).
-      std::lock_guard<std::mutex> lock(mutex_);
+      std::lock_guard<PriorityInheritanceMutex> lock(mutex_);
       counters_.crcErrors += parser.crc_errors;
       counters_.framingErrors += parser.framing_errors;
       return Ok{};
@@ -193,7 +193,7 @@ StageLinkDriver::~StageLinkDriver() {
   reader_.request_stop();
   if (reader_.joinable()) reader_.join();
   std::uint8_t f[STAGELINK_MAX_FRAME];
-  std::lock_guard<std::mutex> lock(sendMutex_);
+  std::lock_guard<PriorityInheritanceMutex> lock(sendMutex_);
   const std::size_t n = stagelink_build_stop(f, sizeof f, txSeq_++);
   if (transport_) (void)transport_->send(f, n);
 }
@@ -208,7 +208,7 @@ void StageLinkDriver::readerThread(std::stop_token st) {
     auto r = transport_->receive(buf, sizeof buf, std::min<std::int64_t>(periodNs_, 20'000'000));
     const std::int64_t now = monoNs();
     if (!r.ok()) {
-      std::lock_guard<std::mutex> lock(mutex_);
+      std::lock_guard<PriorityInheritanceMutex> lock(mutex_);
       markLostLocked(r.error().message);
       return;
     }
@@ -224,7 +224,7 @@ void StageLinkDriver::readerThread(std::stop_token st) {
       if (!controlDriving_.load() && now - lastControlTxNs_.load() > periodNs_ + periodNs_ / 2)
         sendDrive(frame.seq, {0, 0, 0}, 0);
     }
-    std::lock_guard<std::mutex> lock(mutex_);
+    std::lock_guard<PriorityInheritanceMutex> lock(mutex_);
     counters_.crcErrors += parser.crc_errors - crcSeen;
     counters_.framingErrors += parser.framing_errors - framingSeen;
     crcSeen = parser.crc_errors;
@@ -237,7 +237,7 @@ void StageLinkDriver::readerThread(std::stop_token st) {
 
 void StageLinkDriver::onEncoder(std::uint16_t seq, const void* encoder, std::int64_t receivedNs) {
   const auto& e = *static_cast<const stagelink_encoder*>(encoder);
-  std::lock_guard<std::mutex> lock(mutex_);
+  std::lock_guard<PriorityInheritanceMutex> lock(mutex_);
   if (haveFrame_) {
     const auto gap = static_cast<std::uint16_t>(seq - lastSeq_ - 1u);
     if (gap >= 0x8000u) return;  // a duplicate or a reordered datagram: older than the newest
@@ -257,6 +257,18 @@ void StageLinkDriver::onEncoder(std::uint16_t seq, const void* encoder, std::int
   frameNs_ = deviceUs_ * 1000 + offsetNs_;
   lastRxNs_ = receivedNs;
   for (std::size_t a = 0; a < 3; ++a) counts_[a] = e.counts[a];
+  // A watchdog trip while the loop was not driving (zero, disabled output: the host was slow
+  // between runs, e.g. while the process locked its memory) has no motion to stop: the loop's next
+  // drive() clears it. A trip while driving is the link fault it is meant to be.
+  const bool tripped = (e.status & STAGELINK_ST_FAULT_WATCHDOG) && !(status_ & STAGELINK_ST_FAULT_WATCHDOG);
+  if (tripped && !controlDriving_.load()) {
+    idleTrip_ = true;
+    counters_.idleWatchdogTrips += 1;
+  } else if (tripped && counters_.watchdogSeenNs == 0) {
+    counters_.watchdogSeenNs = receivedNs;
+  }
+  if (!(e.status & STAGELINK_ST_FAULT_WATCHDOG) && !idleClearSent_) idleTrip_ = false;
+  if (!(e.status & STAGELINK_ST_FAULT_WATCHDOG)) idleClearSent_ = false;
   status_ = e.status;
   counters_.frames += 1;
   counters_.missedMax = std::max<int>(counters_.missedMax, e.missed_replies);
@@ -274,7 +286,7 @@ void StageLinkDriver::markLostLocked(const std::string& why) {
 
 void StageLinkDriver::sendFrame(const std::uint8_t* bytes, std::size_t n) {
   Status s = transport_->send(bytes, n);
-  std::lock_guard<std::mutex> lock(mutex_);
+  std::lock_guard<PriorityInheritanceMutex> lock(mutex_);
   if (s.ok()) return;
   if (s.error().code == "stage_link_closed")
     markLostLocked(s.error().message);
@@ -288,10 +300,10 @@ void StageLinkDriver::sendDrive(std::uint16_t answered, const std::array<std::in
   for (std::size_t a = 0; a < 3; ++a) d.voltage_mv[a] = mv[a];
   d.flags = flags;
   std::uint8_t f[STAGELINK_MAX_FRAME];
-  std::lock_guard<std::mutex> lock(sendMutex_);
+  std::lock_guard<PriorityInheritanceMutex> lock(sendMutex_);
   const std::size_t n = stagelink_build_drive(f, sizeof f, txSeq_++, &d);
   sendFrame(f, n);
-  std::lock_guard<std::mutex> c(mutex_);
+  std::lock_guard<PriorityInheritanceMutex> c(mutex_);
   counters_.repliesSent += 1;
 }
 
@@ -303,10 +315,20 @@ Status StageLinkDriver::drive(const std::array<double, 3>& volts) {
     }
   lastControlTxNs_ = monoNs();
   std::uint8_t f[STAGELINK_MAX_FRAME];
+  bool clearIdleTrip = false;
+  {
+    std::lock_guard<PriorityInheritanceMutex> lock(mutex_);
+    if (idleTrip_ && !idleClearSent_) clearIdleTrip = idleClearSent_ = true;
+  }
+  if (clearIdleTrip) {
+    stagelink_clear_fault c{STAGELINK_ST_FAULT_WATCHDOG};
+    std::lock_guard<PriorityInheritanceMutex> lock(sendMutex_);
+    sendFrame(f, stagelink_build_clear_fault(f, sizeof f, txSeq_++, &c));
+  }
   if (selfEStop_) {
     // This host's own e-stop is over (the loop drives again): clear it, then command.
     stagelink_clear_fault c{STAGELINK_ST_FAULT_ESTOP};
-    std::lock_guard<std::mutex> lock(sendMutex_);
+    std::lock_guard<PriorityInheritanceMutex> lock(sendMutex_);
     sendFrame(f, stagelink_build_clear_fault(f, sizeof f, txSeq_++, &c));
     selfEStop_ = false;
     clearPending_ = true;
@@ -318,6 +340,7 @@ Status StageLinkDriver::drive(const std::array<double, 3>& volts) {
     mv[a] = static_cast<std::int16_t>(m);
   }
   controlDriving_ = true;
+  stopAnswered_ = false;
   sendDrive(readSeq_, mv, STAGELINK_DRIVE_ENABLE);
   driving_ = true;
   return Ok{};
@@ -331,17 +354,23 @@ void StageLinkDriver::stop() {
     selfEStop_ = true;
     driving_ = false;
   }
-  sendDrive(readSeq_, {0, 0, 0}, 0);  // zero and disabled; keeps the watchdog fed
+  // Zero and disabled, once per frame: it keeps the watchdog fed (a second answer to the same frame
+  // would only be refused as stale).
+  if (!stopAnswered_ || stopSeq_ != readSeq_) sendDrive(readSeq_, {0, 0, 0}, 0);
+  stopAnswered_ = true;
+  stopSeq_ = readSeq_;
   controlDriving_ = false;
 }
 
 StageReadout StageLinkDriver::read() const {
   std::array<std::int32_t, 3> counts;
   std::uint16_t st;
+  bool idleTrip;
   {
-    std::lock_guard<std::mutex> lock(mutex_);
+    std::lock_guard<PriorityInheritanceMutex> lock(mutex_);
     counts = counts_;
     st = status_;
+    idleTrip = idleTrip_;
     readSeq_ = lastSeq_;
   }
   StageReadout r;
@@ -350,7 +379,7 @@ StageReadout StageLinkDriver::read() const {
   if (st & (STAGELINK_ST_LIMIT_Y_NEG | STAGELINK_ST_LIMIT_Y_POS)) r.faults |= bit(StageFault::LimitY);
   if (st & (STAGELINK_ST_LIMIT_T_NEG | STAGELINK_ST_LIMIT_T_POS)) r.faults |= bit(StageFault::LimitTheta);
   if (st & (STAGELINK_ST_AMP_FAULT_IN | STAGELINK_ST_FAULT_AMPLIFIER)) r.faults |= bit(StageFault::Amplifier);
-  if (st & STAGELINK_ST_FAULT_WATCHDOG) r.faults |= bit(StageFault::Watchdog);
+  if ((st & STAGELINK_ST_FAULT_WATCHDOG) && !idleTrip) r.faults |= bit(StageFault::Watchdog);
   if (st & STAGELINK_ST_ESTOP_IN) r.faults |= bit(StageFault::EStopInput);
   if (!(st & STAGELINK_ST_FAULT_ESTOP)) clearPending_ = false;
   if ((st & STAGELINK_ST_FAULT_ESTOP) && !selfEStop_ && !clearPending_) r.faults |= bit(StageFault::EStopInput);
@@ -366,34 +395,34 @@ std::string StageLinkDriver::describe() const {
 }
 
 StageLinkCounters StageLinkDriver::counters() const {
-  std::lock_guard<std::mutex> lock(mutex_);
+  std::lock_guard<PriorityInheritanceMutex> lock(mutex_);
   return counters_;
 }
 
 std::array<double, 3> StageLinkDriver::encoderAt(std::int64_t tNs) const {
-  std::lock_guard<std::mutex> lock(mutex_);
+  std::lock_guard<PriorityInheritanceMutex> lock(mutex_);
   if (auto p = history_.at(tNs)) return *p;
   // Before the kept history: the oldest is the best there is; after it: the newest.
   return history_.latest().value_or(std::array<double, 3>{0, 0, 0});
 }
 
 std::uint16_t StageLinkDriver::deviceStatus() const {
-  std::lock_guard<std::mutex> lock(mutex_);
+  std::lock_guard<PriorityInheritanceMutex> lock(mutex_);
   return status_;
 }
 
 std::string StageLinkDriver::linkError() const {
-  std::lock_guard<std::mutex> lock(mutex_);
+  std::lock_guard<PriorityInheritanceMutex> lock(mutex_);
   return linkError_;
 }
 
 std::int64_t StageLinkDriver::newestFrameNs() const {
-  std::lock_guard<std::mutex> lock(mutex_);
+  std::lock_guard<PriorityInheritanceMutex> lock(mutex_);
   return frameNs_;
 }
 
 ClockWait StageLinkDriver::waitFrame(std::int64_t tNs, std::int64_t periodNs) {
-  std::unique_lock<std::mutex> lock(mutex_);
+  std::unique_lock<PriorityInheritanceMutex> lock(mutex_);
   const std::int64_t half = periodNs / 2;
   const std::int64_t lossNs = options_.linkLossPeriods * periodNs_;
   while (true) {

@@ -6,7 +6,17 @@ namespace mtp {
 
 SimulatedCamera::SimulatedCamera(const CameraModel& camera, const LcdGeometry& lcd, TargetPattern pattern,
                                  const SimulationTruth& truth, const SimulatedStage& stage, const SimulatedLcd& display)
-    : cam_(camera), lcd_(lcd), truth_(truth), stage_(stage), display_(display), synth_(camera, truth.render) {
+    : SimulatedCamera(
+          camera, lcd, pattern, truth, [&stage](std::int64_t t) { return stage.truePoseAt(t); }, display) {}
+
+SimulatedCamera::SimulatedCamera(const CameraModel& camera, const LcdGeometry& lcd, TargetPattern pattern,
+                                 const SimulationTruth& truth, PoseSource poseAt, const SimulatedLcd& display)
+    : cam_(camera),
+      lcd_(lcd),
+      truth_(truth),
+      poseAt_(std::move(poseAt)),
+      display_(display),
+      synth_(camera, truth.render) {
   TargetPlacement centre;
   centre.stripeIndex = 3 * (lcd_.columns / 2) + 1;
   centre.rowIndex = lcd_.rows / 2;
@@ -39,7 +49,7 @@ Result<CameraFrame> SimulatedCamera::capture(std::int64_t exposureMidNs) {
     rasterLayout_ = layout;
     haveRaster_ = true;
   }
-  const CameraPose pose = poseFor(stage_.truePoseAt(exposureMidNs));
+  const CameraPose pose = poseFor(poseAt_(exposureMidNs));
   const std::uint64_t seed = truth_.seed * 0x9E3779B97F4A7C15ull ^ static_cast<std::uint64_t>(exposureMidNs);
   auto r = synth_.render(raster_, pose, seed);
   if (!r) return r.error();

@@ -23,6 +23,9 @@
 //     the watchdog fed; later stop()s send only the zero DRIVE. The device's FAULT_ESTOP latched by
 //     this host's own e-stop is cleared (CLEAR_FAULT) before the next drive(); an e-stop input or a
 //     FAULT_ESTOP this host did not cause reports EStopInput.
+// A watchdog trip while the loop was not driving (the output was zero and disabled: the host was
+// slow between runs) is not reported; the loop's next drive() clears it (counted in
+// idleWatchdogTrips). A trip while driving is the fault Watchdog (→ stage_link).
 // Idle link: while the loop does not drive (before its first drive(), after a stop()) and has sent
 // nothing for 1.5 periods, the reader thread answers each frame with a zero, disabled DRIVE, so
 // that opening the device, building a run and the time between runs never trip the watchdog.
@@ -41,6 +44,7 @@
 #include "mtp/base/Result.h"
 #include "mtp/base/TimedRing.h"
 #include "mtp/control/MotorModel.h"
+#include "mtp/hw/PriorityInheritanceMutex.h"
 #include "mtp/hw/StageDriver.h"
 #include "mtp/hw/StageLinkClock.h"
 #include "mtp/hw/StageLinkTransport.h"
@@ -53,7 +57,9 @@ namespace mtp {
 struct StageLinkOptions {
   /// Axis output per motor radian: µm/rad for the X/Y leadscrews (L_CAM), rad/rad for θ (gearing).
   std::array<double, 3> outputPerRad{kLcamUmPerRad, kLcamUmPerRad, 0.01};
-  int linkLossPeriods = 5;         ///< no ENCODER for this many control periods = link lost
+  /// No ENCODER for this many control periods = link lost (50 ms at 1 kHz: a PC on a stock kernel
+  /// stalls for tens of ms; the device's own watchdog zeroes the drive after N periods anyway).
+  int linkLossPeriods = 50;
   double handshakeTimeoutS = 1.0;  ///< no INFO within this = refused ("stage_no_answer")
 };
 
@@ -73,15 +79,17 @@ struct StageLinkHandshake {
 
 /// Link counters (all since open()).
 struct StageLinkCounters {
-  std::uint64_t frames = 0;           ///< ENCODER frames received intact
-  std::uint64_t seqGaps = 0;          ///< ENCODER frames lost (SEQ jumps), device → host
-  std::uint64_t crcErrors = 0;        ///< frames the host dropped for a bad CRC
-  std::uint64_t framingErrors = 0;    ///< candidate frames with an unknown type or a wrong length
-  std::uint64_t deviceCrcErrors = 0;  ///< frames the device dropped for a bad CRC (host → device)
-  std::uint64_t lateReplies = 0;      ///< DRIVEs the device accepted after its next tick (device count)
-  std::uint64_t repliesSent = 0;      ///< DRIVE frames written
-  std::uint64_t sendErrors = 0;       ///< frames the transport refused (full buffer)
-  int missedMax = 0;                  ///< largest run of periods without a reply the device reported
+  std::uint64_t frames = 0;             ///< ENCODER frames received intact
+  std::uint64_t seqGaps = 0;            ///< ENCODER frames lost (SEQ jumps), device → host
+  std::uint64_t crcErrors = 0;          ///< frames the host dropped for a bad CRC
+  std::uint64_t framingErrors = 0;      ///< candidate frames with an unknown type or a wrong length
+  std::uint64_t deviceCrcErrors = 0;    ///< frames the device dropped for a bad CRC (host → device)
+  std::uint64_t lateReplies = 0;        ///< DRIVEs the device accepted after its next tick (device count)
+  std::uint64_t repliesSent = 0;        ///< DRIVE frames written
+  std::uint64_t sendErrors = 0;         ///< frames the transport refused (full buffer)
+  int missedMax = 0;                    ///< largest run of periods without a reply the device reported
+  std::int64_t watchdogSeenNs = 0;      ///< host time of the first frame showing a trip while driving (0: none)
+  std::uint64_t idleWatchdogTrips = 0;  ///< watchdog trips while the loop was not driving (cleared)
 };
 
 /// StageLink drive + its device clock.
@@ -140,8 +148,10 @@ class StageLinkDriver final : public StageDriver {
   std::array<double, 3> unitPerCount_{1, 1, 1};
 
   // Reader → control thread state (guarded by mutex_; cv_ signals a new frame or a lost link).
-  mutable std::mutex mutex_;
-  std::condition_variable cv_;
+  // Priority inheritance: the vision thread (encoderAt) and the control / reader threads
+  // (SCHED_FIFO) share these.
+  mutable PriorityInheritanceMutex mutex_;
+  std::condition_variable_any cv_;
   bool haveFrame_ = false;
   std::uint16_t lastSeq_ = 0;
   std::uint32_t lastDeviceUs_ = 0;
@@ -153,7 +163,8 @@ class StageLinkDriver final : public StageDriver {
   std::uint16_t status_ = 0;
   std::uint8_t deviceLate_ = 0;  // last late_replies byte (for unwrapping)
   std::uint16_t deviceCrc_ = 0;  // last rx_crc_errors (for unwrapping)
-  bool haveDeviceCounters_ = false;
+  bool idleTrip_ = false;        // the latched watchdog tripped while the loop was not driving
+  bool idleClearSent_ = false;   // its CLEAR_FAULT was sent, no frame without it seen yet
   StageLinkCounters counters_;
   TimedRing<std::array<double, 3>, 4096> history_;
   std::string linkError_;
@@ -163,10 +174,12 @@ class StageLinkDriver final : public StageDriver {
   mutable std::uint16_t readSeq_ = 0;  // SEQ of the frame read() returned (answered by drive())
   mutable bool clearPending_ = false;  // CLEAR_FAULT sent, no frame without FAULT_ESTOP seen yet
   bool driving_ = false;               // the last command was a drive() (stop() then sends the ESTOP flag)
-  bool selfEStop_ = false;             // this host latched FAULT_ESTOP and has not cleared it
+  bool stopAnswered_ = false;          // stop() answered stopSeq_ with a zero DRIVE
+  std::uint16_t stopSeq_ = 0;
+  bool selfEStop_ = false;  // this host latched FAULT_ESTOP and has not cleared it
 
   // Both threads send (the reader answers for an idle host, see readerThread()).
-  std::mutex sendMutex_;
+  PriorityInheritanceMutex sendMutex_;
   std::uint16_t txSeq_ = 0;                       // guarded by sendMutex_
   std::atomic<std::int64_t> lastControlTxNs_{0};  // host time of the control thread's last command
   std::atomic<bool> controlDriving_{false};       // its last command was a drive()

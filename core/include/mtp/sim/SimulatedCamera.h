@@ -7,6 +7,7 @@
 // from the camera's own rotation cameraThetaRad. Noise is seeded by (seed, exposure time): the
 // same inputs give the identical frame. Thread: one capturing thread (render buffers are reused).
 
+#include <functional>
 #include <optional>
 
 #include "mtp/hw/Camera.h"
@@ -24,6 +25,12 @@ class SimulatedCamera final : public Camera {
   /// `camera` / `lcd`: the true optics and LCD (the truth's M⁻¹ and V applied by the bench).
   SimulatedCamera(const CameraModel& camera, const LcdGeometry& lcd, TargetPattern pattern,
                   const SimulationTruth& truth, const SimulatedStage& stage, const SimulatedLcd& display);
+  /// The stage pose at an exposure time (ns, the bench's time base); any thread that captures.
+  using PoseSource = std::function<Pose2(std::int64_t)>;
+  /// A camera that sees the LCD where `poseAt` says the stage was (e.g. the encoder positions a
+  /// StageLink device reported, for a stage that is not simulated in this process).
+  SimulatedCamera(const CameraModel& camera, const LcdGeometry& lcd, TargetPattern pattern,
+                  const SimulationTruth& truth, PoseSource poseAt, const SimulatedLcd& display);
   Result<CameraFrame> capture(std::int64_t exposureMidNs) override;
   std::string describe() const override { return "synthetic camera (simulated bench)"; }
   /// Where the camera looks for a stage pose (the CameraPose of the render), for tests and truth.
@@ -33,7 +40,7 @@ class SimulatedCamera final : public Camera {
   CameraModel cam_;
   LcdGeometry lcd_;
   SimulationTruth truth_;
-  const SimulatedStage& stage_;
+  PoseSource poseAt_;
   const SimulatedLcd& display_;
   SyntheticCamera synth_;
   CameraPose home_;
