@@ -2,10 +2,12 @@
 // and UDP contracts (first line, SIGTERM), closed-loop runs through the link, the watchdog, limit
 // switches, corrupt frames, an unplugged device (run file intact), a second host, a version
 // mismatch. UDP runs in a private network namespace (root), else it is skipped.
+#include <fcntl.h>
 #include <gtest/gtest.h>
 #include <net/if.h>
 #include <sched.h>
 #include <signal.h>
+#include <sys/file.h>
 #include <sys/ioctl.h>
 #include <sys/socket.h>
 
@@ -152,19 +154,31 @@ TEST(StageEmulatorCommand, LostRepliesEndTheRunWithStageLinkAndAnIntactRunFile) 
 
 TEST(StageEmulatorCommand, AnUnpluggedDeviceIsACleanStageLinkFault) {
   const auto dir = freshDir("unplug");
-  Emulator e("--pty");
+  Emulator e("--pty --watchdog-periods 50");
   ASSERT_FALSE(e.stage().empty());
   const auto run = dir / "run.mtprun";
   cli_test::Background sim = cli_test::startMtp("simulate --stage " + e.stage() + " --vision render --path " +
                                                 shortPath(dir).string() + " --out " + run.string());
-  std::this_thread::sleep_for(std::chrono::milliseconds(700));
+  // Unplug once the run holds the device (its claim: flock) and has run for a while.
+  bool claimed = false;
+  for (int i = 0; i < 1000 && !claimed; ++i) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(10));
+    const int fd = ::open(e.first.value("device", "").c_str(), O_RDWR | O_NOCTTY | O_NONBLOCK);
+    claimed = fd >= 0 && flock(fd, LOCK_EX | LOCK_NB) != 0;
+    if (fd >= 0) ::close(fd);
+  }
+  ASSERT_TRUE(claimed) << "simulate never opened the device";
+  std::this_thread::sleep_for(std::chrono::milliseconds(400));
   (void)e.terminate(SIGKILL);  // the device is gone: its pty closes
   const Output o = sim.wait();
   EXPECT_EQ(o.status, 1) << o.err << o.out;
   ASSERT_TRUE(o.last.is_object()) << o.out << o.err;
   ASSERT_FALSE(o.last["faults"].empty()) << o.out;
   EXPECT_EQ(o.last["faults"][0], "stage_link") << o.out;
-  EXPECT_NE(o.last["link"].value("link_error", "").find("hung up"), std::string::npos) << o.out;
+  // A killed process closes its pty only after its memory is torn down: the host sees the hang-up
+  // or, first, the silence (StageLinkDriverTest checks the hang-up path on its own).
+  const std::string why = o.last["link"].value("link_error", "");
+  EXPECT_TRUE(why.find("hung up") != std::string::npos || why.find("no frame") != std::string::npos) << o.out;
   auto r = mtp::RunFileReader::open(run);
   ASSERT_TRUE(r.ok()) << r.error().message;
   EXPECT_EQ(r->summary().status, mtp::RunStatus::Failed);
