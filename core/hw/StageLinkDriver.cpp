@@ -75,12 +75,8 @@ Result<std::unique_ptr<StageLinkDriver>> StageLinkDriver::open(std::unique_ptr<S
   if (!transport) return Error{"stage_open", "no StageLink transport given"};
   if (options.linkLossPeriods < 1) return Error{"bad_config", "StageLink link-loss time must be at least one period"};
   std::unique_ptr<StageLinkDriver> d(new StageLinkDriver(std::move(transport), options));
-  if (Status h = d->handshakeWithDevice(); !h.ok()) {
-    std::uint8_t f[STAGELINK_MAX_FRAME];
-    const std::size_t n = stagelink_build_stop(f, sizeof f, 0);
-    (void)d->transport_->send(f, n);  // leave the device idle
-    return h.error();
-  }
+  // A refused device is left idle: the destructor sends STOP.
+  if (Status h = d->handshakeWithDevice(); !h.ok()) return h.error();
   d->reader_ = std::jthread([p = d.get()](std::stop_token st) { p->readerThread(st); });
   // The reader is the loop's clock source: just below the control thread (RunSession asks 80),
   // when the process may (no privilege: it stays a normal thread).
