@@ -5,7 +5,8 @@
 // writes the result into the profile P with date, calibration id and the justifying figures; the
 // previous calibration stays restorable (`--restore KIND` undoes the active one). --run-file
 // records the session (CalibrationRunFile, the wizards' code path): opened before anything moves,
-// closed with the result or with the failure / cancellation.
+// closed with the result or with the failure / cancellation; --operator, --temperature-c and --notes
+// are stored in it ("conditions") for the calibration report's operator and environment fields.
 #include <cmath>
 #include <iostream>
 #include <optional>
@@ -39,6 +40,7 @@ struct Args {
   bool overwrite = false;
   std::string restore;
   bool progress = false;
+  CalibrationConditions conditions;
 };
 
 std::string canonicalKind(std::string k) {
@@ -108,7 +110,8 @@ int run(const Args& a) {
   std::optional<CalibrationRunFile> runFile;
   if (!a.runFile.empty()) {
     CalibrationRunInfo info{kind,        true,         "mtp calibrate --simulate",
-                            MTP_VERSION, MTP_GIT_HASH, calibrationSettingsJson(settings)};
+                            MTP_VERSION, MTP_GIT_HASH, calibrationSettingsJson(settings),
+                            a.conditions};
     info.settings["seed"] = a.seed;
     auto f = CalibrationRunFile::open(a.runFile, info, profile.setup, a.overwrite);
     if (!f) {
@@ -192,6 +195,10 @@ Runner setup(CLI::App& sub) {
   sub.add_option("--run-file", a->runFile, "also record the session into this run file (.mtprun)");
   sub.add_flag("--overwrite", a->overwrite, "replace an existing --run-file (never a live run's)");
   sub.add_flag("--progress", a->progress, "progress on stderr");
+  sub.add_option("--operator", a->conditions.operatorName, "operator's name, stored with --run-file");
+  sub.add_option("--temperature-c", a->conditions.temperatureC, "ambient temperature, °C, stored with --run-file")
+      ->check(CLI::Range(-50.0, 100.0));
+  sub.add_option("--notes", a->conditions.notes, "notes on the environment, stored with --run-file");
   return [a] { return run(*a); };
 }
 

@@ -2,7 +2,8 @@
 // by the same renderer as the GUI's File → Export report (widgets' ReportRenderer). The run file
 // is opened read-only and never modified. Runs without a display (Qt offscreen platform).
 // The output appears only when complete (temporary file + rename); an existing one is replaced only
-// with --overwrite, the run file itself never.
+// with --overwrite, the run file itself never. --operator, --temperature-c and --notes fill a
+// calibration report's operator and environment fields (each replaces the run file's).
 #include <QApplication>
 #include <algorithm>
 #include <cctype>
@@ -27,6 +28,7 @@ struct Options {
   std::string out;
   std::string table = "auto";
   bool overwrite = false;
+  ReportOptions report;
 };
 
 /// The QApplication QCustomPlot needs, on the offscreen platform; C locale kept for numbers.
@@ -49,6 +51,12 @@ Runner setup(CLI::App& sub) {
   sub.add_option("--table", o->table, "csv only: auto (ticks, else frames), ticks, frames, targets, events")
       ->check(CLI::IsMember({"auto", "ticks", "frames", "targets", "events"}));
   sub.add_flag("--overwrite", o->overwrite, "replace an existing --out file");
+  sub.add_option("--operator", o->report.conditions.operatorName,
+                 "calibration reports: operator's name (replaces the run file's)");
+  sub.add_option("--temperature-c", o->report.conditions.temperatureC,
+                 "calibration reports: ambient temperature, °C (replaces the run file's)")
+      ->check(CLI::Range(-50.0, 100.0));
+  sub.add_option("--notes", o->report.conditions.notes, "calibration reports: notes (replace the run file's)");
   return [o] {
     std::string format = o->format;
     if (format.empty()) {
@@ -82,7 +90,7 @@ Runner setup(CLI::App& sub) {
       if (Status st = out->commit(); !st.ok()) throw std::runtime_error(st.error().message);
       result["rows"] = *rows;
     } else {
-      auto report = buildRunReport(*run);
+      auto report = buildRunReport(*run, o->report);
       if (!report.ok()) throw std::runtime_error(report.error().message);
       offscreenApp();
       const QString path = QString::fromStdString(o->out);

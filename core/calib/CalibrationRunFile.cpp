@@ -18,6 +18,7 @@ Result<CalibrationRunFile> CalibrationRunFile::open(const std::filesystem::path&
   p.profile = toJson(setup);
   p.calibration_ids = activeCalibrationIds(setup.calibrations);
   p.parameters = {{"calibration", info.kind}, {"source", info.source}, {"settings", info.settings}};
+  if (!info.conditions.empty()) p.parameters["conditions"] = toJson(info.conditions);
   p.simulated = info.simulated;
   RunFileWriterOptions o;
   o.overwrite = overwrite;
@@ -57,6 +58,7 @@ Status CalibrationRunFile::record(const Result<CalibrationReport>& outcome) {
     params["calibration"] = settings_.value("calibration", std::string());
     params["source"] = settings_.value("source", std::string());
     params["settings"] = settings_.value("settings", nlohmann::json::object());
+    if (settings_.contains("conditions")) params["conditions"] = settings_["conditions"];
     if (!report.profileValues.empty()) params["proposed_profile_values"] = report.profileValues;
     writer_->setFinalParameters(std::move(params));
     st = writer_->finish(RunStatus::Success);

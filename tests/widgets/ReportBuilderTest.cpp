@@ -8,6 +8,10 @@
 #include <filesystem>
 #include <optional>
 
+#include "mtp/calib/CalibrationFactory.h"
+#include "mtp/calib/CalibrationRunFile.h"
+#include "mtp/calib/CalibrationRunner.h"
+#include "mtp/calib/SimulatedRig.h"
 #include "mtp/command/PathGenerators.h"
 #include "mtp/io/RunFileReader.h"
 #include "mtp/runtime/RunRecorder.h"
@@ -64,7 +68,112 @@ RunSummary recordSimulatedRun(const fs::path& file, FeedbackSource feedback = Fe
   return *summary;
 }
 
+/// Runs the calibration `kind` on the simulated rig and records it to `file` with `conditions`.
+void recordCalibration(const fs::path& file, const std::string& kind, CalibrationSettings settings,
+                       const CalibrationConditions& conditions) {
+  fs::remove(file);
+  const Setup setup = defaultSetup();
+  SimulationTruth truth;
+  truth.seed = 5;
+  truth.friction = kind == "friction";
+  SimulatedRig sim(setup, truth);
+  auto procedure = makeCalibration(kind, sim.rig(), settings);
+  ASSERT_NE(procedure, nullptr);
+  CalibrationRunInfo info{kind, true, "test", "0", "0000", calibrationSettingsJson(settings), conditions};
+  auto f = CalibrationRunFile::open(file, info, setup);
+  ASSERT_TRUE(f.ok()) << f.error().message;
+  auto report = runCalibration(*procedure, std::stop_token{}, {});
+  ASSERT_TRUE(report.ok()) << report.error().message;
+  ASSERT_TRUE(f->record(report).ok());
+}
+
+/// The row of `t` whose first cell starts with `prefix` (nullptr when none).
+const std::vector<std::string>* rowOf(const ReportTable& t, const std::string& prefix) {
+  for (const auto& r : t.rows)
+    if (r.at(0).rfind(prefix, 0) == 0) return &r;
+  return nullptr;
+}
+
 }  // namespace
+
+TEST(ReportBuilder, CalibrationReportGivesValuesWithUncertaintyChecksAndConditions) {
+  QTemporaryDir dir;
+  const fs::path file = fs::path(dir.path().toStdString()) / "friction.mtprun";
+  CalibrationSettings settings;
+  settings.repeats = 3;
+  recordCalibration(file, "friction", settings, {"A. Operator", 21.5, "door closed"});
+  auto run = RunFileReader::open(file);
+  ASSERT_TRUE(run.ok());
+  auto rep = buildRunReport(*run);
+  ASSERT_TRUE(rep.ok()) << rep.error().message;
+  EXPECT_EQ(rep->title, "Calibration report");
+  const ReportTable* values = findTable(*rep, "Values with uncertainty");
+  ASSERT_NE(values, nullptr);
+  ASSERT_EQ(values->columns.at(2), "u");
+  ASSERT_EQ(values->columns.at(3), "U (k = 2)");
+  // Friction ramps are independent repeats: u = s/√3 and U = 2u, or undetermined when the three
+  // ramps gave the same voltage (below the ramp's resolution) — never a u of 0.
+  int stated = 0;
+  for (const auto& r : values->rows) {
+    if (r.at(0).rfind("breakaway voltage", 0) != 0) continue;
+    if (r.at(2) == "-") {
+      EXPECT_NE(r.at(6).find("below the resolution"), std::string::npos) << r.at(0) << ": " << r.at(6);
+      continue;
+    }
+    ++stated;
+    const double u = std::stod(r.at(2)), bigU = std::stod(r.at(3));
+    EXPECT_GT(u, 0);
+    EXPECT_NEAR(bigU, 2 * u, 0.06 * bigU) << "both rounded to two significant digits";
+    EXPECT_NE(r.at(6).find("type A"), std::string::npos);
+  }
+  EXPECT_GT(stated, 0) << "some direction's ramps differ";
+  const ReportTable* checks = findTable(*rep, "Checks against stated tolerances");
+  ASSERT_NE(checks, nullptr);
+  ASSERT_EQ(checks->rows.size(), 3u);
+  for (const auto& r : checks->rows) {
+    EXPECT_TRUE(r.at(4) == "pass" || r.at(4) == "FAIL") << r.at(0) << ": " << r.at(4);
+    EXPECT_EQ(r.at(5), "default");
+  }
+  const ReportTable* cond = findTable(*rep, "Conditions of the measurement");
+  ASSERT_NE(cond, nullptr);
+  EXPECT_EQ(rowValue(*cond, "Operator"), "A. Operator");
+  EXPECT_EQ(rowValue(*cond, "Ambient temperature"), "21.5");
+  EXPECT_EQ(rowValue(*cond, "Notes"), "door closed");
+
+  // Entered at export: replaces the run file's field, keeps the others.
+  ReportOptions options;
+  options.conditions.operatorName = "B. Reviewer";
+  auto again = buildRunReport(*run, options);
+  ASSERT_TRUE(again.ok());
+  EXPECT_EQ(rowValue(*findTable(*again, "Conditions of the measurement"), "Operator"), "B. Reviewer");
+  EXPECT_EQ(rowValue(*findTable(*again, "Conditions of the measurement"), "Notes"), "door closed");
+}
+
+TEST(ReportBuilder, MagnificationReportShowsTheFrameSpreadNotAnUncertainty) {
+  QTemporaryDir dir;
+  const fs::path file = fs::path(dir.path().toStdString()) / "magnification.mtprun";
+  CalibrationSettings settings;
+  settings.frames = 8;
+  settings.crossCheck = false;
+  recordCalibration(file, "magnification", settings, {});
+  auto run = RunFileReader::open(file);
+  ASSERT_TRUE(run.ok());
+  auto rep = buildRunReport(*run);
+  ASSERT_TRUE(rep.ok()) << rep.error().message;
+  const ReportTable* values = findTable(*rep, "Values with uncertainty");
+  ASSERT_NE(values, nullptr);
+  const auto* m = rowOf(*values, "M⁻¹");
+  ASSERT_NE(m, nullptr);
+  EXPECT_EQ(m->at(2), "-") << "no standard error stated by the procedure";
+  EXPECT_NE(m->at(5).find("per-frame σ, N = 8 frames"), std::string::npos) << m->at(5);
+  EXPECT_NE(m->at(6).find("inv_magnification_u"), std::string::npos);
+  const ReportTable* checks = findTable(*rep, "Checks against stated tolerances");
+  ASSERT_NE(checks, nullptr);
+  const auto* expanded = rowOf(*checks, "expanded uncertainty of M⁻¹");
+  ASSERT_NE(expanded, nullptr);
+  EXPECT_EQ(expanded->at(4), "not evaluated");
+  EXPECT_EQ(rowValue(*findTable(*rep, "Conditions of the measurement"), "Operator"), "- (not entered)");
+}
 
 TEST(ReportBuilder, ResolutionTableGivesSixSigmaOfTheFrames) {
   auto run = fixture("resolution.mtprun");

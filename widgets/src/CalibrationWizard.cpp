@@ -376,7 +376,7 @@ void CalibrationWizard::startMeasurement() {
   CalibrationRecording rec;
   rec.file = calibrationRunFileName(runDir_.toStdString(), kind_);
   rec.info = CalibrationRunInfo{kind_,        rig_.pacing() == RigPacing::Simulated, "wizard", MTP_VERSION,
-                                MTP_GIT_HASH, calibrationSettingsJson(settings_)};
+                                MTP_GIT_HASH, calibrationSettingsJson(settings_),    {}};
   rec.setup = rig_.setup();
   if (auto held = ProfileCodec::decode(profile_); held)
     rec.setup = std::move(*held);  // as the wizard holds it (with its records)

@@ -777,6 +777,117 @@ Result<std::vector<ReportSection>> pointToPointSections(const RunFileReader& run
   return std::vector<ReportSection>{std::move(sec)};
 }
 
+// ---- calibration (results with uncertainty, checks, operator and environment)
+
+/// `v` to `sig` significant digits, C locale; "n/a" for NaN, "∞" for infinity.
+std::string sigDigits(double v, int sig) {
+  if (std::isnan(v)) return "n/a";
+  if (std::isinf(v)) return v > 0 ? "∞" : "-∞";
+  if (v == 0) return "0";
+  const int mag = static_cast<int>(std::floor(std::log10(std::abs(v))));
+  if (mag >= -4 && mag < 7) return fx(v, std::max(0, sig - 1 - mag));
+  std::array<char, 64> buf{};
+  auto res = std::to_chars(buf.data(), buf.data() + buf.size(), v, std::chars_format::scientific, sig - 1);
+  return res.ec == std::errc() ? std::string(buf.data(), res.ptr) : std::string("n/a");
+}
+
+/// Decimals that show `u` with two significant digits (GUM 7.2.6), for the value beside it.
+int decimalsOf(double u) {
+  if (!std::isfinite(u) || u <= 0) return -1;
+  return std::max(0, 1 - static_cast<int>(std::floor(std::log10(u))));
+}
+
+/// The procedure's headline numbers: the last "calibration_result" event, else the run parameters.
+nlohmann::json calibrationResultJson(const RunFileReader& run, const std::vector<EventRecord>& events) {
+  for (auto it = events.rbegin(); it != events.rend(); ++it) {
+    if (it->kind != "calibration_result") continue;
+    auto j = nlohmann::json::parse(it->text, nullptr, false);
+    if (j.is_object()) return j;
+  }
+  nlohmann::json j = run.provenance().parameters.is_object() ? run.provenance().parameters : nlohmann::json::object();
+  for (const char* k : {"calibration", "source", "settings", "conditions", "proposed_profile_values"}) j.erase(k);
+  return j;
+}
+
+Result<std::vector<ReportSection>> calibrationSections(const RunFileReader& run, const ReportOptions& options) {
+  auto eventsR = run.events();
+  if (!eventsR.ok()) return eventsR.error();
+  const nlohmann::json& par = run.provenance().parameters;
+  const std::string kind =
+      par.is_object() ? par.value("calibration", run.summary().path_name) : run.summary().path_name;
+  std::vector<ReportSection> out;
+  ReportSection res;
+  res.title = "Calibration results: " + kind;
+  res.paragraphs.push_back(
+      "u: standard uncertainty; U = k·u, k = 2 (≈ 95 % coverage for a normal distribution, GUM 6.3). Where u is "
+      "undetermined the spread of the individual samples is shown in its own column: it is not the uncertainty of "
+      "the mean. Values are rounded to the decimal place of U's second significant digit.");
+  if (run.summary().status != RunStatus::Success) {
+    res.paragraphs.push_back("The calibration did not finish (status " + toString(run.summary().status) +
+                             (run.summary().reason.empty() ? std::string() : ", " + run.summary().reason) +
+                             "): no results.");
+  } else {
+    auto results = calibrationResults(kind, calibrationResultJson(run, *eventsR), run.provenance().profile);
+    if (!results.ok() && results.error().code != "calibration_kind") return results.error();
+    if (!results.ok()) {
+      res.paragraphs.push_back(results.error().message + ".");
+    } else {
+      ReportTable values;
+      values.title = "Values with uncertainty";
+      values.columns = {"Quantity", "Value", "u", "U (k = 2)", "Unit", "Spread of the samples", "Uncertainty basis"};
+      for (const CalibrationValue& v : results->values) {
+        const int d = decimalsOf(v.expandedUncertainty());
+        const bool haveU = d >= 0;
+        values.rows.push_back({v.name, haveU ? fx(v.value, d) : sigDigits(v.value, 7),
+                               haveU ? sigDigits(v.standardUncertainty, 2) : std::string("-"),
+                               haveU ? sigDigits(v.expandedUncertainty(), 2) : std::string("-"), v.unit,
+                               std::isfinite(v.spread) ? sigDigits(v.spread, 3) + " (" + v.spreadLabel + ")" : "-",
+                               v.uncertaintyBasis});
+      }
+      res.tables.push_back(std::move(values));
+      ReportTable checks;
+      checks.title = "Checks against stated tolerances";
+      checks.columns = {"Check", "Measured", "Tolerance", "Unit", "Verdict", "Tolerance from", "Note"};
+      for (const CalibrationCheck& c : results->checks) {
+        checks.rows.push_back({c.tolerance.name, sigDigits(c.measured, 4),
+                               (c.tolerance.relation == ">=" ? "≥ " : "≤ ") + sigDigits(c.tolerance.limit, 4),
+                               c.tolerance.unit, toString(c.verdict), c.tolerance.source, c.note});
+      }
+      checks.note = "Tolerances: the profile's calibration_tolerances." + kind +
+                    ".<key> where given, else the workbench defaults.";
+      res.tables.push_back(std::move(checks));
+      res.paragraphs.push_back("Overall verdict: " + toString(results->overall()) + ".");
+    }
+  }
+  std::vector<std::string> summary;
+  for (const auto& e : *eventsR)
+    if (e.kind == "info") summary.push_back(e.text);
+  if (!summary.empty()) {
+    ReportTable t;
+    t.title = "Procedure summary";
+    t.columns = {"Line"};
+    for (auto& l : summary) t.rows.push_back({l});
+    res.tables.push_back(std::move(t));
+  }
+  out.push_back(std::move(res));
+
+  const CalibrationConditions c = mergeConditions(
+      calibrationConditionsFromJson(par.is_object() ? par.value("conditions", nlohmann::json()) : nlohmann::json()),
+      options.conditions);
+  ReportSection env;
+  env.title = "Operator and environment";
+  ReportTable t;
+  t.title = "Conditions of the measurement";
+  t.columns = {"Item", "Value"};
+  const std::string none = "- (not entered)";
+  t.rows = {{"Operator", c.operatorName.empty() ? none : c.operatorName},
+            {"Ambient temperature [°C]", std::isfinite(c.temperatureC) ? fx(c.temperatureC, 1) : none},
+            {"Notes", c.notes.empty() ? none : c.notes}};
+  env.tables.push_back(std::move(t));
+  out.push_back(std::move(env));
+  return out;
+}
+
 // ---- anything else: time series
 
 Result<std::vector<ReportSection>> genericSections(const RunFileReader& run) {
@@ -818,13 +929,14 @@ Result<std::vector<ReportSection>> genericSections(const RunFileReader& run) {
 
 }  // namespace
 
-Result<RunReport> buildRunReport(const RunFileReader& run) {
+Result<RunReport> buildRunReport(const RunFileReader& run, const ReportOptions& options) {
   const RunFileSummary& s = run.summary();
   RunReport r;
   static const std::map<std::string, std::string> kTitles = {{"trajectory", "Trajectory run report"},
                                                              {"resolution", "Resolution test report"},
                                                              {"displacement", "Displacement test report"},
-                                                             {"point_to_point", "Point-to-point positioning report"}};
+                                                             {"point_to_point", "Point-to-point positioning report"},
+                                                             {"calibration", "Calibration report"}};
   const auto it = kTitles.find(s.kind);
   r.title = it != kTitles.end() ? it->second : "Run report (" + s.kind + ")";
   r.subtitle = "MTP Workbench — path '" + (s.path_name.empty() ? std::string("-") : s.path_name) + "', protocol " +
@@ -835,6 +947,7 @@ Result<RunReport> buildRunReport(const RunFileReader& run) {
                                             : s.kind == "resolution"     ? resolutionSections(run)
                                             : s.kind == "displacement"   ? displacementSections(run)
                                             : s.kind == "point_to_point" ? pointToPointSections(run)
+                                            : s.kind == "calibration"    ? calibrationSections(run, options)
                                                                          : genericSections(run);
   if (!body.ok()) return body.error();
   for (auto& sec : *body) r.sections.push_back(std::move(sec));

@@ -18,6 +18,7 @@
 #include "mtp/base/Result.h"
 #include "mtp/calib/CalibrationFactory.h"
 #include "mtp/calib/CalibrationReport.h"
+#include "mtp/calib/CalibrationResults.h"
 #include "mtp/io/RunFileWriter.h"
 #include "mtp/io/Setup.h"
 
@@ -31,6 +32,7 @@ struct CalibrationRunInfo {
   std::string programVersion;
   std::string gitHash;
   nlohmann::json settings = nlohmann::json::object();  ///< the procedure's settings (parameters until the end)
+  CalibrationConditions conditions;  ///< operator and environment: parameters "conditions" (when entered)
 };
 
 /// One calibration session's run file (see the file comment).
