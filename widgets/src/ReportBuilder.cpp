@@ -8,6 +8,7 @@
 #include <map>
 #include <numeric>
 
+#include "mtp/analysis/Iso2302.h"
 #include "mtp/analysis/Statistics.h"
 
 namespace mtp {
@@ -777,6 +778,144 @@ Result<std::vector<ReportSection>> pointToPointSections(const RunFileReader& run
   return std::vector<ReportSection>{std::move(sec)};
 }
 
+// ---- ISO 230-2 bidirectional positioning test (`mtp iso230`: analysis/Iso2302)
+
+/// A JSON array of arrays of numbers as vectors; false when it is not one.
+bool readSeries(const nlohmann::json& j, std::vector<std::vector<double>>& out) {
+  if (!j.is_array()) return false;
+  out.clear();
+  for (const auto& row : j) {
+    if (!row.is_array()) return false;
+    out.emplace_back();
+    for (const auto& v : row) {
+      if (!v.is_number()) return false;
+      out.back().push_back(v.get<double>());
+    }
+  }
+  return true;
+}
+
+Result<std::vector<ReportSection>> iso2302Sections(const RunFileReader& run) {
+  using R = Result<std::vector<ReportSection>>;
+  const nlohmann::json& par = run.provenance().parameters;
+  const nlohmann::json rec = par.is_object() ? par.value("iso230_2", nlohmann::json()) : nlohmann::json();
+  ReportSection sec;
+  const std::string axis = rec.is_object() ? rec.value("axis", std::string("x")) : std::string("x");
+  const std::string axisName = axis == "y" ? "Y" : "X";
+  sec.title = "ISO 230-2 bidirectional positioning test, axis " + axisName;
+  sec.paragraphs.push_back(
+      "Deviation x_ij = measured position − target P_i at the end of each dwell (mean over its last half), "
+      "approach ↑ (positive) or ↓ (negative), after an overrun beyond the end targets. Per target: x̄_i↑, x̄_i↓, "
+      "s_i↑, s_i↓ (n − 1), B_i = x̄_i↑ − x̄_i↓, R_i = max(2s_i↑ + 2s_i↓ + |B_i|, 4s_i↑, 4s_i↓). Axis: E↑ = range of "
+      "x̄_i↑ (E↓ alike), E = range of both, M = range of x̄_i = (x̄_i↑ + x̄_i↓)/2, R↑ = max 4s_i↑, R = max R_i, B = "
+      "max |B_i|, A = max(x̄ + 2s) − min(x̄ − 2s) over both directions. U = 2u, first-order propagation at the "
+      "extremal positions (analysis/Iso2302.h). All in µm.");
+  if (!rec.is_object()) {
+    sec.paragraphs.push_back("No ISO 230-2 record in the run parameters (the run did not finish).");
+    return std::vector<ReportSection>{std::move(sec)};
+  }
+  Iso2302Measurements vision, truth;
+  Iso2302Instrument inst;
+  const nlohmann::json instJ = rec.value("instrument", nlohmann::json::object());
+  inst.scaleRel = instJ.value("scale_u_rel", 0.0);
+  inst.deviceUm = instJ.value("device_u_um", 0.0);
+  const nlohmann::json targets = rec.value("targets_um", nlohmann::json::array());
+  for (const auto& t : targets)
+    if (t.is_number()) vision.targetsUm.push_back(t.get<double>());
+  truth.targetsUm = vision.targetsUm;
+  const nlohmann::json v = rec.value("vision", nlohmann::json::object());
+  const nlohmann::json tr = rec.value("truth", nlohmann::json::object());
+  if (!readSeries(v.value("up", nlohmann::json()), vision.up) ||
+      !readSeries(v.value("down", nlohmann::json()), vision.down))
+    return R::fail("report_input", "run file '" + run.summary().file +
+                                       "': parameters iso230_2.vision.up/down are not arrays of numbers");
+  const bool haveTruth = readSeries(tr.value("up", nlohmann::json()), truth.up) &&
+                         readSeries(tr.value("down", nlohmann::json()), truth.down);
+  auto res = evaluateIso2302(vision, inst);
+  if (!res.ok()) {
+    sec.paragraphs.push_back("The deviations cannot be evaluated: " + res.error().message + ".");
+    return std::vector<ReportSection>{std::move(sec)};
+  }
+  auto resTruth = haveTruth ? evaluateIso2302(truth, {}) : Result<Iso2302Result>::fail("none", "");
+  sec.paragraphs.push_back(
+      "Measured by the vision sensor (x_ref − x̄, the position behind the measurement); "
+      "instrument contributions to U: scale " +
+      formatExact(inst.scaleRel) + " (relative), position " + formatExact(inst.deviceUm) + " µm. " +
+      std::to_string(res->targets.size()) + " targets, " + std::to_string(res->repeats) +
+      " approaches per target and direction.");
+  ReportTable axisT;
+  axisT.title = "Axis " + axisName + " results (ISO 230-2)";
+  axisT.columns = {"Quantity", "Symbol", "Value [µm]", "U (k = 2) [µm]", "at [µm]", "simulated truth [µm]"};
+  struct Row {
+    const char* name;
+    const char* symbol;
+    Iso2302Quantity Iso2302Result::*q;
+  };
+  const Row rows[] = {{"accuracy", "A", &Iso2302Result::a},
+                      {"unidirectional accuracy ↑", "A↑", &Iso2302Result::aUp},
+                      {"unidirectional accuracy ↓", "A↓", &Iso2302Result::aDown},
+                      {"systematic positional deviation", "E", &Iso2302Result::e},
+                      {"unidirectional systematic deviation ↑", "E↑", &Iso2302Result::eUp},
+                      {"unidirectional systematic deviation ↓", "E↓", &Iso2302Result::eDown},
+                      {"mean bidirectional positional deviation", "M", &Iso2302Result::m},
+                      {"repeatability", "R", &Iso2302Result::r},
+                      {"unidirectional repeatability ↑", "R↑", &Iso2302Result::rUp},
+                      {"unidirectional repeatability ↓", "R↓", &Iso2302Result::rDown},
+                      {"reversal value", "B", &Iso2302Result::b},
+                      {"mean reversal value", "B̄", &Iso2302Result::bMean}};
+  for (const Row& r : rows) {
+    const Iso2302Quantity& q = (*res).*(r.q);
+    const std::string at = r.q == &Iso2302Result::bMean ? std::string("all")
+                           : q.atUm == q.toUm           ? fx(q.atUm, 1)
+                                                        : fx(q.atUm, 1) + " / " + fx(q.toUm, 1);
+    axisT.rows.push_back({r.name, r.symbol, fx(q.value, 3), fx(q.expandedUm, 3), at,
+                          resTruth.ok() ? fx(((*resTruth).*(r.q)).value, 3) : std::string("-")});
+  }
+  axisT.note = "at: target of the maximum / of the minimum for ranges (A, E, M), of the maximum for R and B.";
+  ReportTable perT;
+  perT.title = "Axis " + axisName + " per target position";
+  perT.columns = {"P_i [µm]", "n↑", "n↓", "x̄↑ [µm]", "x̄↓ [µm]", "s↑ [µm]", "s↓ [µm]", "B_i [µm]", "R_i [µm]"};
+  std::vector<double> px, mu, md, muHi, muLo, mdHi, mdLo, mb;
+  for (const auto& t : res->targets) {
+    perT.rows.push_back({fx(t.targetUm, 1), std::to_string(t.nUp), std::to_string(t.nDown), fx(t.meanUp, 3),
+                         fx(t.meanDown, 3), fx(t.sUp, 3), fx(t.sDown, 3), fx(t.reversal, 3), fx(t.repeat, 3)});
+    px.push_back(t.targetUm);
+    mu.push_back(t.meanUp);
+    md.push_back(t.meanDown);
+    mb.push_back(t.mean);
+    muHi.push_back(t.meanUp + 2 * t.sUp);
+    muLo.push_back(t.meanUp - 2 * t.sUp);
+    mdHi.push_back(t.meanDown + 2 * t.sDown);
+    mdLo.push_back(t.meanDown - 2 * t.sDown);
+  }
+  ReportPlot p = plot("Positional deviation versus target position, axis " + axisName + " (ISO 230-2)",
+                      "target position P [µm]", "deviation x [µm]");
+  std::vector<double> ux, uy, dxs, dys;
+  for (std::size_t i = 0; i < vision.targetsUm.size(); ++i) {
+    for (double x : vision.up[i]) {
+      ux.push_back(vision.targetsUm[i]);
+      uy.push_back(x);
+    }
+    for (double x : vision.down[i]) {
+      dxs.push_back(vision.targetsUm[i]);
+      dys.push_back(x);
+    }
+  }
+  p.series.push_back(series("x_ij↑", ux, uy, ReportSeries::Style::Points, 0));
+  p.series.push_back(series("x_ij↓", dxs, dys, ReportSeries::Style::Points, 1));
+  p.series.push_back(series("x̄↑", px, mu, ReportSeries::Style::Line, 0));
+  p.series.push_back(series("x̄↑ ± 2s↑", px, muHi, ReportSeries::Style::DashedLine, 0));
+  p.series.push_back(series("", px, muLo, ReportSeries::Style::DashedLine, 0));
+  p.series.push_back(series("x̄↓", px, md, ReportSeries::Style::Line, 1));
+  p.series.push_back(series("x̄↓ ± 2s↓", px, mdHi, ReportSeries::Style::DashedLine, 1));
+  p.series.push_back(series("", px, mdLo, ReportSeries::Style::DashedLine, 1));
+  p.series.push_back(series("x̄ (bidirectional)", px, mb, ReportSeries::Style::Line, 2));
+  sec.tables.push_back(std::move(axisT));
+  sec.tables.push_back(std::move(perT));
+  sec.plots.push_back(std::move(p));
+  return std::vector<ReportSection>{std::move(sec)};
+}
+
 // ---- calibration (results with uncertainty, checks, operator and environment)
 
 /// `v` to `sig` significant digits, C locale; "n/a" for NaN, "∞" for infinity.
@@ -932,11 +1071,10 @@ Result<std::vector<ReportSection>> genericSections(const RunFileReader& run) {
 Result<RunReport> buildRunReport(const RunFileReader& run, const ReportOptions& options) {
   const RunFileSummary& s = run.summary();
   RunReport r;
-  static const std::map<std::string, std::string> kTitles = {{"trajectory", "Trajectory run report"},
-                                                             {"resolution", "Resolution test report"},
-                                                             {"displacement", "Displacement test report"},
-                                                             {"point_to_point", "Point-to-point positioning report"},
-                                                             {"calibration", "Calibration report"}};
+  static const std::map<std::string, std::string> kTitles = {
+      {"trajectory", "Trajectory run report"},      {"resolution", "Resolution test report"},
+      {"displacement", "Displacement test report"}, {"point_to_point", "Point-to-point positioning report"},
+      {"calibration", "Calibration report"},        {"iso230_2", "ISO 230-2 positioning test report"}};
   const auto it = kTitles.find(s.kind);
   r.title = it != kTitles.end() ? it->second : "Run report (" + s.kind + ")";
   r.subtitle = "MTP Workbench — path '" + (s.path_name.empty() ? std::string("-") : s.path_name) + "', protocol " +
@@ -948,6 +1086,7 @@ Result<RunReport> buildRunReport(const RunFileReader& run, const ReportOptions& 
                                             : s.kind == "displacement"   ? displacementSections(run)
                                             : s.kind == "point_to_point" ? pointToPointSections(run)
                                             : s.kind == "calibration"    ? calibrationSections(run, options)
+                                            : s.kind == "iso230_2"       ? iso2302Sections(run)
                                                                          : genericSections(run);
   if (!body.ok()) return body.error();
   for (auto& sec : *body) r.sections.push_back(std::move(sec));

@@ -1,5 +1,6 @@
 // ISO 230-2 quantities on synthetic deviations whose answers are worked out by hand.
 #include "mtp/analysis/Iso2302.h"
+#include "mtp/analysis/Iso2302Cycle.h"
 
 #include <gtest/gtest.h>
 
@@ -134,4 +135,27 @@ TEST(Iso2302, BadInputIsAClearError) {
   one.up = {{1, 2}};
   one.down = {{1, 2}};
   EXPECT_NE(evaluateIso2302(one).error().message.find("at least 2 target"), std::string::npos);
+}
+
+TEST(Iso2302, CycleApproachesEveryTargetFromBothSidesAfterAnOverrun) {
+  auto c = iso2302Cycle({200, 0, 100}, 2, 50);
+  ASSERT_TRUE(c.ok()) << c.error().message;
+  ASSERT_EQ(c->size(), 2u * (2 * 3 + 2));
+  const std::vector<double> first{-50, 0, 100, 200, 250, 200, 100, 0};
+  for (std::size_t k = 0; k < first.size(); ++k) EXPECT_DOUBLE_EQ((*c)[k].positionUm, first[k]) << k;
+  EXPECT_EQ((*c)[0].direction, 0);
+  EXPECT_EQ((*c)[1].direction, +1);
+  EXPECT_EQ((*c)[5].direction, -1);
+  EXPECT_EQ((*c)[5].target, 2);
+  EXPECT_EQ((*c)[8].repeat, 1);
+  // Each measured stop is approached from its own side: ↑ from below, ↓ from above.
+  for (std::size_t k = 1; k < c->size(); ++k) {
+    const Iso2302Stop& s = (*c)[k];
+    if (s.direction != 0) {
+      EXPECT_EQ(s.positionUm > (*c)[k - 1].positionUm ? +1 : -1, s.direction) << k;
+    }
+  }
+  EXPECT_FALSE(iso2302Cycle({0, 100}, 1, 50).ok());
+  EXPECT_FALSE(iso2302Cycle({0, 0}, 2, 50).ok());
+  EXPECT_FALSE(iso2302Cycle({0, 100}, 2, 0).ok());
 }

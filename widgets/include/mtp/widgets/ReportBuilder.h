@@ -19,7 +19,8 @@ struct ReportOptions {
 /// velocity, predictor error, deviation statistics, controller settings), resolution (Table 4.5,
 /// Fig 4.15–4.17: 6σ, normal probability plots, distributions), displacement (Tables 4.2/4.3,
 /// Fig 4.13: steps and regression), point_to_point (ISO 230-2 accuracy, repeatability, reversal
-/// per axis), calibration (results: values with u and U (k = 2), checks against the tolerances
+/// per axis), iso230_2 (`mtp iso230`: the ISO 230-2 quantities with U from analysis/Iso2302 and
+/// the error-versus-position chart), calibration (results: values with u and U (k = 2), checks against the tolerances
 /// of the run's profile or the defaults, operator and environment; CalibrationResults.h); other
 /// kinds get provenance and time series. Errors: the reader's read errors; "calibration_tolerance"
 /// for a profile tolerance that is not a number.
