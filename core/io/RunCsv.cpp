@@ -1,4 +1,6 @@
-// CSV export of run time series (units in every header, C locale numbers).
+// CSV export of run time series (units in every header, C locale numbers). The ticks table carries
+// the predictor error ē (eq. 6.16–6.18) per axis as the loop computed it; an empty cell where it was
+// not computed (hardware, encoder feedback, schema-1 files).
 #include "mtp/io/RunCsv.h"
 
 #include "mtp/io/RunReport.h"
@@ -61,7 +63,7 @@ Result<long long> writeRunCsv(const RunFileReader& run, RunCsvTable table, std::
       out << "t [s]";
       for (const char* a : {"x", "y"}) {
         for (const char* q : {"desired [µm]", "reference [µm]", "model [µm]", "measured [µm]", "correction [µm]",
-                              "feedback [µm]", "voltage [V]", "encoder [µm]", "true [µm]"}) {
+                              "feedback [µm]", "voltage [V]", "encoder [µm]", "true [µm]", "predictor_error [µm]"}) {
           out << ',' << a << '_' << q;
         }
       }
@@ -71,7 +73,7 @@ Result<long long> writeRunCsv(const RunFileReader& run, RunCsvTable table, std::
         for (int a = 0; a < 2; ++a) {
           const AxisTick& x = t.axis(a);
           for (double v : {x.desired_um, x.reference_um, x.model_um, x.measured_um, x.correction_um, x.feedback_um,
-                           x.voltage_v, x.encoder_um, x.true_um}) {
+                           x.voltage_v, x.encoder_um, x.true_um, x.predictor_error_um}) {
             num(v);
           }
         }

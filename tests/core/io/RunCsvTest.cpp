@@ -2,6 +2,7 @@
 #include <gtest/gtest.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <filesystem>
 #include <sstream>
 
@@ -46,7 +47,7 @@ TEST(RunCsv, HeadersCarryUnitsAndRowsRoundTrip) {
     ++cols;
     EXPECT_NE(col.find('['), std::string::npos) << "unit missing in header '" << col << "'";
   }
-  EXPECT_EQ(cols, 22);
+  EXPECT_EQ(cols, 24);
   EXPECT_EQ(first.rfind("0,", 0), 0u);
   const auto ticks = *run.ticks();
   std::stringstream fs(first);
@@ -84,6 +85,50 @@ TEST(RunCsv, TextCellsCannotStartAFormula) {
   std::ostringstream out;
   ASSERT_TRUE(writeRunCsv(*run, RunCsvTable::Events, out).ok());
   EXPECT_NE(out.str().find("0.5,'=cmd,'@evil"), std::string::npos) << out.str();
+  fs::remove(path);
+}
+
+TEST(RunCsv, TicksCarryThePredictorErrorOrAnEmptyCell) {
+  const fs::path path = fs::temp_directory_path() / ("mtp-runcsv-ebar-" + std::to_string(::getpid()) + ".mtprun");
+  fs::remove(path);
+  auto w = RunFileWriter::open(path, RunProvenance{});
+  ASSERT_TRUE(w.ok()) << w.error().message;
+  TickRecord a;
+  a.t_s = 0.001;
+  a.x.predictor_error_um = 0.25;
+  a.y.predictor_error_um = -0.125;
+  TickRecord b = a;
+  b.t_s = 0.002;
+  b.x.predictor_error_um = b.y.predictor_error_um = kRunNotAvailable;  // not computed
+  (*w)->appendTick(a);
+  (*w)->appendTick(b);
+  ASSERT_TRUE((*w)->finish(RunStatus::Success).ok());
+  auto run = RunFileReader::open(path);
+  ASSERT_TRUE(run.ok());
+  std::ostringstream out;
+  ASSERT_TRUE(writeRunCsv(*run, RunCsvTable::Ticks, out).ok());
+  std::istringstream in(out.str());
+  std::string header, first, second;
+  std::getline(in, header);
+  std::getline(in, first);
+  std::getline(in, second);
+  auto cells = [](const std::string& line) {
+    std::vector<std::string> c;
+    std::stringstream ss(line);
+    std::string x;
+    while (std::getline(ss, x, ',')) c.push_back(x);
+    if (!line.empty() && line.back() == ',') c.emplace_back();
+    return c;
+  };
+  const auto h = cells(header), r1 = cells(first), r2 = cells(second);
+  const auto ix = std::find(h.begin(), h.end(), "x_predictor_error [µm]") - h.begin();
+  const auto iy = std::find(h.begin(), h.end(), "y_predictor_error [µm]") - h.begin();
+  ASSERT_LT(ix, static_cast<long>(h.size()));
+  ASSERT_LT(iy, static_cast<long>(h.size()));
+  EXPECT_EQ(r1.at(static_cast<std::size_t>(ix)), "0.25");
+  EXPECT_EQ(r1.at(static_cast<std::size_t>(iy)), "-0.125");
+  EXPECT_EQ(r2.at(static_cast<std::size_t>(ix)), "") << "not computed: empty, never 0";
+  EXPECT_EQ(r2.size(), h.size());
   fs::remove(path);
 }
 
