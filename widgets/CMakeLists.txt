@@ -10,7 +10,7 @@ foreach(area IN LISTS MTP_CORE_AREAS)
     list(APPEND MTP_WIDGET_CORE_LIBS mtp_${area})
   endif()
 endforeach()
-target_link_libraries(mtp_widgets PUBLIC ${MTP_WIDGET_CORE_LIBS} Qt6::Widgets Qt6::PrintSupport
+target_link_libraries(mtp_widgets PUBLIC ${MTP_WIDGET_CORE_LIBS} Qt6::Widgets Qt6::PrintSupport Qt6::Svg
                                          QCustomPlotQt6::QCustomPlotQt6)
 target_compile_definitions(mtp_widgets PUBLIC MTP_VERSION="${PROJECT_VERSION}" MTP_GIT_HASH="${MTP_GIT_HASH}")
 qt_add_resources(mtp_widgets "mtp_resources" PREFIX "/" BASE ${PROJECT_SOURCE_DIR}/resources

@@ -2,20 +2,26 @@
 
 #include <qcustomplot.h>
 
+#include <QDialog>
+#include <QDialogButtonBox>
 #include <QFile>
 #include <QFileDialog>
 #include <QFileInfo>
+#include <QFormLayout>
 #include <QHBoxLayout>
 #include <QLabel>
+#include <QLineEdit>
 #include <QMenu>
 #include <QMessageBox>
+#include <QSpinBox>
+#include <QSvgGenerator>
 #include <QTextStream>
 #include <QToolButton>
 #include <QVBoxLayout>
 
 namespace mtp {
 
-LivePlot::LivePlot(const QString& title, QWidget* parent) : QWidget(parent) {
+LivePlot::LivePlot(const QString& title, QWidget* parent) : QWidget(parent), title_(title) {
   plot_ = new QCustomPlot(this);
   plot_->setInteractions(QCP::iRangeDrag | QCP::iRangeZoom);
   plot_->setNoAntialiasingOnDrag(true);
@@ -75,33 +81,92 @@ void LivePlot::setPaused(bool paused) {
 
 void LivePlot::setWindowS(double seconds) { windowS_ = seconds > 0 ? seconds : windowS_; }
 
-bool LivePlot::exportTo(const QString& file, QString* error) const {
+bool LivePlot::exportTo(const QString& file, QString* error, const PlotExportOptions& options) const {
   const QString suffix = QFileInfo(file).suffix().toLower();
-  bool ok = false;
-  if (suffix == "png") {
-    ok = plot_->savePng(file, 0, 0, 2.0);
-  } else if (suffix == "pdf") {
-    ok = plot_->savePdf(file);
-  } else if (suffix == "csv") {
+  if (suffix == "csv") {
     QFile f(file);
+    bool ok = false;
     if (f.open(QIODevice::WriteOnly | QIODevice::Truncate | QIODevice::Text)) {
       QTextStream(&f) << visibleCsv();
       ok = f.error() == QFile::NoError;
     }
-  } else {
-    if (error) *error = tr("unknown export format '%1' (use .png, .pdf or .csv)").arg(suffix);
+    if (!ok && error) *error = tr("could not write %1").arg(file);
+    return ok;
+  }
+  if (suffix != "png" && suffix != "svg" && suffix != "pdf") {
+    if (error) *error = tr("unknown export format '%1' (use .png, .svg, .pdf or .csv)").arg(suffix);
     return false;
+  }
+  const QSize size = options.size;
+  if (!size.isEmpty() && (size.width() < 16 || size.height() < 16 || size.width() > 10000 || size.height() > 10000)) {
+    if (error) *error = tr("export size %1×%2 must be 16…10000 on each side").arg(size.width()).arg(size.height());
+    return false;
+  }
+  // The title is a text element above the axis rect for the export only (the widget has its own label).
+  QCPTextElement* titleElement = nullptr;
+  if (!options.title.isEmpty()) {
+    plot_->plotLayout()->insertRow(0);
+    titleElement = new QCPTextElement(plot_, options.title, QFont(font().family(), 11, QFont::Bold));
+    plot_->plotLayout()->addElement(0, 0, titleElement);
+  }
+  const int w = size.isEmpty() ? 0 : size.width(), h = size.isEmpty() ? 0 : size.height();
+  bool ok = false;
+  if (suffix == "png") {
+    ok = plot_->savePng(file, w, h, size.isEmpty() ? 2.0 : 1.0);
+  } else if (suffix == "pdf") {
+    ok = plot_->savePdf(file, w, h, QCP::epNoCosmetic, QStringLiteral("MTP Workbench"), options.title);
+  } else {
+    const int sw = w > 0 ? w : plot_->width(), sh = h > 0 ? h : plot_->height();
+    QSvgGenerator svg;
+    svg.setFileName(file);
+    svg.setSize(QSize(sw, sh));
+    svg.setViewBox(QRect(0, 0, sw, sh));
+    svg.setTitle(options.title.isEmpty() ? title_ : options.title);
+    svg.setDescription(QStringLiteral("MTP Workbench plot"));
+    QCPPainter painter;
+    if (painter.begin(&svg)) {
+      plot_->toPainter(&painter, sw, sh);
+      ok = painter.end();
+    }
+    ok = ok && QFileInfo(file).size() > 0;
+  }
+  if (titleElement) {
+    plot_->plotLayout()->remove(titleElement);
+    plot_->plotLayout()->simplify();
+    plot_->replot();
   }
   if (!ok && error) *error = tr("could not write %1").arg(file);
   return ok;
 }
 
 void LivePlot::exportDialog() {
-  const QString file = QFileDialog::getSaveFileName(this, tr("Export visible range"), QString(),
-                                                    tr("PNG image (*.png);;PDF (*.pdf);;CSV (*.csv)"));
+  QDialog dialog(this);
+  dialog.setWindowTitle(tr("Export plot"));
+  auto* form = new QFormLayout(&dialog);
+  auto* title = new QLineEdit(title_, &dialog);
+  auto* width = new QSpinBox(&dialog);
+  auto* height = new QSpinBox(&dialog);
+  for (QSpinBox* b : {width, height}) {
+    b->setRange(16, 10000);
+    b->setSuffix(tr(" px"));
+  }
+  width->setValue(std::max(16, plot_->width() * 2));
+  height->setValue(std::max(16, plot_->height() * 2));
+  form->addRow(tr("Title"), title);
+  form->addRow(tr("Width"), width);
+  form->addRow(tr("Height"), height);
+  auto* buttons = new QDialogButtonBox(QDialogButtonBox::Ok | QDialogButtonBox::Cancel, &dialog);
+  connect(buttons, &QDialogButtonBox::accepted, &dialog, &QDialog::accept);
+  connect(buttons, &QDialogButtonBox::rejected, &dialog, &QDialog::reject);
+  form->addRow(buttons);
+  if (dialog.exec() != QDialog::Accepted) return;
+  const QString file =
+      QFileDialog::getSaveFileName(this, tr("Export visible range"), QString(),
+                                   tr("PNG image (*.png);;SVG image (*.svg);;PDF (*.pdf);;CSV (*.csv)"));
   if (file.isEmpty()) return;
   QString error;
-  if (!exportTo(file, &error)) QMessageBox::warning(this, tr("Export"), error);
+  if (!exportTo(file, &error, {QSize(width->value(), height->value()), title->text()}))
+    QMessageBox::warning(this, tr("Export"), error);
 }
 
 }  // namespace mtp

@@ -1,8 +1,9 @@
 #pragma once
-// Base of the live plots: a QCustomPlot with Pause / Clear / Export (PNG, PDF, CSV of the visible
-// range) buttons. Samples are appended by the GUI thread when it drains the runtime's queues; the
-// plot keeps only the last `windowS` seconds (a ring buffer sized in seconds) and replots on refresh().
+// Base of the live plots: a QCustomPlot with Pause / Clear / Export (PNG, SVG, PDF at a chosen size
+// with a title; CSV of the visible range) buttons. Samples are appended by the GUI thread when it drains the runtime's
+// queues; the plot keeps only the last `windowS` seconds (a ring buffer sized in seconds) and replots on refresh().
 
+#include <QSize>
 #include <QString>
 #include <QWidget>
 
@@ -11,6 +12,12 @@ class QToolButton;
 class QLabel;
 
 namespace mtp {
+
+/// How a plot is drawn into an image file.
+struct PlotExportOptions {
+  QSize size;     ///< pixels (PNG, SVG) or points (PDF); empty: the widget's size (PNG at 2× scale)
+  QString title;  ///< drawn above the plot; empty: none
+};
 
 /// QCustomPlot + toolbar; subclasses own the graphs and the CSV of the visible range.
 class LivePlot : public QWidget {
@@ -35,8 +42,10 @@ class LivePlot : public QWidget {
   /// CSV (header line + rows) of the samples inside the visible axis range.
   virtual QString visibleCsv() const = 0;
 
-  /// Writes the visible range to `file`: .png, .pdf or .csv by suffix. False + `error` on failure.
-  bool exportTo(const QString& file, QString* error = nullptr) const;
+  /// Writes the visible range to `file`: .png, .svg, .pdf (drawn as `options` say) or .csv by
+  /// suffix. False + `error` on failure (unknown suffix, a size outside 16…10000, a write error).
+  bool exportTo(const QString& file, QString* error = nullptr, const PlotExportOptions& options = {}) const;
+  const QString& title() const { return title_; }
 
  protected:
   QCustomPlot* plot_;
@@ -46,6 +55,7 @@ class LivePlot : public QWidget {
  private:
   void exportDialog();
   QToolButton* pauseButton_;
+  QString title_;
 };
 
 }  // namespace mtp
