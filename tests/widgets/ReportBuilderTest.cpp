@@ -14,6 +14,7 @@
 #include "mtp/calib/SimulatedRig.h"
 #include "mtp/command/PathGenerators.h"
 #include "mtp/io/RunFileReader.h"
+#include "mtp/io/RunFileWriter.h"
 #include "mtp/runtime/RunRecorder.h"
 #include "mtp/runtime/Simulation.h"
 #include "mtp/widgets/ReportBuilder.h"
@@ -173,6 +174,48 @@ TEST(ReportBuilder, MagnificationReportShowsTheFrameSpreadNotAnUncertainty) {
   ASSERT_NE(expanded, nullptr);
   EXPECT_EQ(expanded->at(4), "not evaluated");
   EXPECT_EQ(rowValue(*findTable(*rep, "Conditions of the measurement"), "Operator"), "- (not entered)");
+}
+
+TEST(ReportBuilder, RecordsGainsPathAndEstimatorSettings) {
+  QTemporaryDir dir;
+  const fs::path file = fs::path(dir.path().toStdString()) / "run.mtprun";
+  recordSimulatedRun(file);
+  auto run = RunFileReader::open(file);
+  ASSERT_TRUE(run.ok());
+  auto rep = buildRunReport(*run);
+  ASSERT_TRUE(rep.ok()) << rep.error().message;
+  const ReportTable* gains = findTable(*rep, "Controller gains at the start of the run");
+  const ReportTable* path = findTable(*rep, "Path parameters");
+  const ReportTable* est = findTable(*rep, "Estimator and vision settings");
+  ASSERT_NE(gains, nullptr);
+  ASSERT_NE(path, nullptr);
+  ASSERT_NE(est, nullptr);
+  EXPECT_FALSE(rowValue(*gains, "x.kp").empty());
+  EXPECT_FALSE(rowValue(*path, "length_um").empty());
+  EXPECT_EQ(rowValue(*est, "vision"), "model");
+}
+
+TEST(ReportBuilder, EventListIsReadableAndSaysWhenItIsCut) {
+  QTemporaryDir dir;
+  const fs::path file = fs::path(dir.path().toStdString()) / "events.mtprun";
+  RunProvenance p;
+  p.kind = "other";
+  auto w = RunFileWriter::open(file, p);
+  ASSERT_TRUE(w.ok()) << w.error().message;
+  for (int i = 0; i < 45; ++i) (*w)->appendEvent(0.1 * i, "gains", R"({"axis": "x", "kp": {"old": 0.08, "new": 0.1}})");
+  ASSERT_TRUE((*w)->finish(RunStatus::Success).ok());
+  auto run = RunFileReader::open(file);
+  ASSERT_TRUE(run.ok());
+  auto rep = buildRunReport(*run);
+  ASSERT_TRUE(rep.ok());
+  const ReportTable* ev = findTable(*rep, "Events");
+  ASSERT_NE(ev, nullptr);
+  EXPECT_EQ(ev->rows.size(), 40u);
+  EXPECT_EQ(ev->rows[0].at(2), "axis = x; kp.new = 0.1; kp.old = 0.08") << "not raw JSON";
+  bool note = false;
+  for (const auto& s : rep->sections)
+    for (const auto& para : s.paragraphs) note = note || para.find("Showing the first 40 of 45 events") == 0;
+  EXPECT_TRUE(note) << "the cut is said";
 }
 
 TEST(ReportBuilder, ResolutionTableGivesSixSigmaOfTheFrames) {
