@@ -9,11 +9,16 @@
 #include <QAbstractButton>
 #include <QApplication>
 #include <QDir>
+#include <QDoubleSpinBox>
+#include <QFile>
 #include <QFileInfo>
 #include <QLabel>
+#include <QLineEdit>
 #include <QPixmap>
 #include <QStandardPaths>
+#include <QTest>
 #include <chrono>
+#include <cmath>
 #include <filesystem>
 #include <fstream>
 #include <thread>
@@ -216,6 +221,50 @@ TEST(CalibrationWizard, RecordsTheSessionAndSaysWhere) {
   }
   EXPECT_TRUE(result);
   EXPECT_TRUE(phase);
+  w.reset();
+  QDir(dir).removeRecursively();
+}
+
+TEST(CalibrationWizard, ResultsPageTakesOperatorAndEnvironmentIntoTheReport) {
+  const QString dir = runDir("conditions");
+  std::unique_ptr<CalibrationWizard> w = simulated("friction", dir, {}, quick());
+  w->show();
+  settle(*w);
+  EXPECT_EQ(w->exportReport(dir + "/early.html").error().code, "no_session");
+  w->next();
+  settle(*w);
+  w->next();
+  settle(*w);
+  ASSERT_EQ(w->currentId(), CalibrationWizard::ResultsPage);
+  // Typed into the results page's fields, as an operator would.
+  auto* op = w->currentPage()->findChild<QLineEdit*>("operatorName");
+  auto* temp = w->currentPage()->findChild<QDoubleSpinBox*>("temperatureC");
+  auto* notes = w->currentPage()->findChild<QLineEdit*>("notes");
+  ASSERT_TRUE(op && temp && notes);
+  EXPECT_TRUE(std::isnan(w->conditions().temperatureC)) << "not entered until typed";
+  QTest::keyClicks(op, "C. Metrologist");
+  temp->setValue(20.4);
+  QTest::keyClicks(notes, "lab B");
+  EXPECT_EQ(w->conditions().operatorName, "C. Metrologist");
+  const QString html = dir + "/friction.html";
+  const Status st = w->exportReport(html);
+  ASSERT_TRUE(st.ok()) << st.error().message;
+  QFile f(html);
+  ASSERT_TRUE(f.open(QIODevice::ReadOnly));
+  const QString page = QString::fromUtf8(f.readAll());
+  EXPECT_TRUE(page.contains("<td>Operator</td><td>C. Metrologist</td>")) << "stored in the report";
+  EXPECT_TRUE(page.contains("<td>Ambient temperature [°C]</td><td>20.4</td>"));
+  EXPECT_TRUE(page.contains("Values with uncertainty"));
+  EXPECT_EQ(w->exportReport(dir + "/friction.txt").error().code, "report_format");
+  // Retry: the next session's run file stores them.
+  w->back();
+  settle(*w);
+  w->next();
+  settle(*w);
+  ASSERT_EQ(w->currentId(), CalibrationWizard::ResultsPage);
+  auto run = RunFileReader::open(w->lastRunFile().toStdString());
+  ASSERT_TRUE(run.ok());
+  EXPECT_EQ(run->provenance().parameters["conditions"]["operator"], "C. Metrologist");
   w.reset();
   QDir(dir).removeRecursively();
 }

@@ -3,11 +3,19 @@
 #include <qcustomplot.h>
 #include <QAbstractButton>
 #include <QDir>
+#include <QDoubleSpinBox>
+#include <QFileDialog>
+#include <QFileInfo>
+#include <QFormLayout>
+#include <QGroupBox>
 #include <QHBoxLayout>
 #include <QLabel>
+#include <QLineEdit>
 #include <QListWidget>
+#include <QMessageBox>
 #include <QPlainTextEdit>
 #include <QProgressBar>
+#include <QPushButton>
 #include <QStandardPaths>
 #include <QTabWidget>
 #include <QTimer>
@@ -25,6 +33,7 @@
 #include "mtp/widgets/CalibrationWorker.h"
 #include "mtp/widgets/EStopBanner.h"
 #include "mtp/widgets/EStopState.h"
+#include "mtp/widgets/ReportRenderer.h"
 
 namespace mtp {
 
@@ -209,9 +218,37 @@ CalibrationWizard::CalibrationWizard(std::string kind, CalibrationRig& rig, nloh
   plots_ = new QTabWidget;
   resultStatus_ = new QLabel;
   resultStatus_->setWordWrap(true);
+  // Operator and environment, for the report (and the next session's run file).
+  auto* env = new QGroupBox(tr("Operator and environment (for the report)"));
+  auto* ef = new QFormLayout(env);
+  operator_ = new QLineEdit;
+  operator_->setObjectName("operatorName");
+  temperature_ = new QDoubleSpinBox;
+  temperature_->setObjectName("temperatureC");
+  temperature_->setRange(-51.0, 100.0);  // −51: "not entered"
+  temperature_->setDecimals(1);
+  temperature_->setSuffix(tr(" °C"));
+  temperature_->setSpecialValueText(tr("not entered"));
+  temperature_->setValue(-51.0);
+  notes_ = new QLineEdit;
+  notes_->setObjectName("notes");
+  auto* exportButton = new QPushButton(tr("Export report…"));
+  exportButton->setObjectName("exportReport");
+  ef->addRow(tr("Operator"), operator_);
+  ef->addRow(tr("Temperature"), temperature_);
+  ef->addRow(tr("Notes"), notes_);
+  ef->addRow(exportButton);
+  connect(exportButton, &QPushButton::clicked, this, [this] {
+    const QString out = QFileDialog::getSaveFileName(this, tr("Export calibration report"), QString(),
+                                                     tr("PDF (*.pdf);;HTML (*.html)"));
+    if (out.isEmpty()) return;
+    if (const Status st = exportReport(out); !st.ok())
+      QMessageBox::warning(this, tr("Export report"), QString::fromStdString(st.error().message));
+  });
   rl->addWidget(summary_);
   rl->addWidget(plots_, 1);
   rl->addWidget(resultStatus_);
+  rl->addWidget(env);
   setPage(ResultsPage, res);
 
   connect(worker_, &CalibrationWorker::preflightDone, this, &CalibrationWizard::onPreflightDone);
@@ -255,6 +292,32 @@ void CalibrationWizard::cancelMeasurement() {
 }
 
 QString CalibrationWizard::lastRunFile() const { return worker_->runFile(); }
+
+CalibrationConditions CalibrationWizard::conditions() const {
+  CalibrationConditions c;
+  c.operatorName = operator_->text().trimmed().toStdString();
+  if (temperature_->value() > temperature_->minimum()) c.temperatureC = temperature_->value();
+  c.notes = notes_->text().trimmed().toStdString();
+  return c;
+}
+
+void CalibrationWizard::setConditions(const CalibrationConditions& c) {
+  operator_->setText(QString::fromStdString(c.operatorName));
+  temperature_->setValue(std::isfinite(c.temperatureC) ? c.temperatureC : temperature_->minimum());
+  notes_->setText(QString::fromStdString(c.notes));
+}
+
+Status CalibrationWizard::exportReport(const QString& path) const {
+  const QString run = lastRunFile();
+  if (run.isEmpty()) return Status::fail("no_session", "no measurement recorded yet: nothing to report");
+  QString format = QFileInfo(path).suffix().toLower();
+  if (format == QLatin1String("htm")) format = QStringLiteral("html");
+  if (format != QLatin1String("pdf") && format != QLatin1String("html"))
+    return Status::fail("report_format", "the report file must end in .pdf or .html, got '" + path.toStdString() + "'");
+  ReportOptions options;
+  options.conditions = conditions();
+  return ReportRenderer::exportRun(run, format, path, options);
+}
 
 void CalibrationWizard::onEStopChanged(bool latched) {
   if (latched) {
@@ -375,8 +438,8 @@ void CalibrationWizard::startMeasurement() {
   }
   CalibrationRecording rec;
   rec.file = calibrationRunFileName(runDir_.toStdString(), kind_);
-  rec.info = CalibrationRunInfo{kind_,        rig_.pacing() == RigPacing::Simulated, "wizard", MTP_VERSION,
-                                MTP_GIT_HASH, calibrationSettingsJson(settings_),    {}};
+  rec.info = CalibrationRunInfo{kind_,        rig_.pacing() == RigPacing::Simulated, "wizard",    MTP_VERSION,
+                                MTP_GIT_HASH, calibrationSettingsJson(settings_),    conditions()};
   rec.setup = rig_.setup();
   if (auto held = ProfileCodec::decode(profile_); held)
     rec.setup = std::move(*held);  // as the wizard holds it (with its records)

@@ -383,7 +383,8 @@ Status ReportRenderer::writeHtml(const RunReport& report, const QString& path) {
   return saveWhole("HTML report", path, out.toUtf8());
 }
 
-Status ReportRenderer::exportRun(const QString& runPath, const QString& format, const QString& outPath) {
+Status ReportRenderer::exportRun(const QString& runPath, const QString& format, const QString& outPath,
+                                 const ReportOptions& options) {
   auto run = RunFileReader::open(runPath.toStdString());
   if (!run.ok()) return run.error();
   if (format == QLatin1String("csv")) {
@@ -395,7 +396,7 @@ Status ReportRenderer::exportRun(const QString& runPath, const QString& format, 
     if (Status st = out->commit(); !st.ok()) return Status::fail("report_write", st.error().message);
     return Ok{};
   }
-  auto report = buildRunReport(*run);
+  auto report = buildRunReport(*run, options);
   if (!report.ok()) return report.error();
   if (format == QLatin1String("pdf")) return writePdf(*report, outPath);
   if (format == QLatin1String("html")) return writeHtml(*report, outPath);

@@ -16,6 +16,9 @@
 // latch is engaged and reset with it (the preflight's "e-stop reset" check reads it and a running
 // measurement is cancelled, drive 0), Next is refused while it is latched, and the side panel
 // carries the E-STOP (F1) / Reset buttons and the latched indicator (EStopBanner).
+// Operator and environment: the results page asks for the operator, the ambient temperature and
+// notes; Export report… writes the session's calibration report (PDF/HTML, ReportRenderer) with
+// them, and the next measurement's run file stores them ("conditions").
 
 #include <QString>
 #include <QWizard>
@@ -24,12 +27,16 @@
 #include <optional>
 #include <string>
 
+#include "mtp/base/Result.h"
 #include "mtp/calib/CalibrationFactory.h"
+#include "mtp/calib/CalibrationResults.h"
 #include "mtp/calib/CalibrationRig.h"
 #include "mtp/calib/SimulatedRig.h"
 #include "mtp/io/ProfileCalibration.h"
 
+class QDoubleSpinBox;
 class QLabel;
+class QLineEdit;
 class QListWidget;
 class QProgressBar;
 class QTabWidget;
@@ -84,6 +91,13 @@ class CalibrationWizard : public QWizard {
   const QString& runDirectory() const { return runDir_; }
   /// Run file of the last finished measurement ("" before any).
   QString lastRunFile() const;
+  /// Operator and environment as entered on the results page.
+  CalibrationConditions conditions() const;
+  void setConditions(const CalibrationConditions& c);
+  /// Writes the last session's report to `path` (.pdf or .html) with conditions(); what Export
+  /// report… does after asking for the file. Errors from ReportRenderer::exportRun, or
+  /// "no_session" before any measurement was recorded.
+  Status exportReport(const QString& path) const;
   /// The application's latch this wizard follows, and its indicator.
   EStopState* eStopState() const { return eStop_; }
   EStopBanner* eStopBanner() const { return banner_; }
@@ -141,6 +155,9 @@ class CalibrationWizard : public QWizard {
   QPlainTextEdit* summary_ = nullptr;
   QTabWidget* plots_ = nullptr;
   QLabel* resultStatus_ = nullptr;
+  QLineEdit* operator_ = nullptr;
+  QDoubleSpinBox* temperature_ = nullptr;
+  QLineEdit* notes_ = nullptr;
 
   friend class CalibrationWizardPage;
 };

@@ -10,6 +10,7 @@
 
 #include "mtp/base/Result.h"
 #include "mtp/io/RunReport.h"
+#include "mtp/widgets/ReportBuilder.h"
 
 namespace mtp {
 
@@ -24,8 +25,10 @@ class ReportRenderer {
   /// One plot as an image of `size` pixels (white background).
   static QImage renderPlot(const ReportPlot& plot, QSize size);
   /// Convenience: opens the run, builds its report and writes `format` ("pdf", "html" or "csv";
-  /// csv = the run's full-rate time series) to `outPath`. Errors from the reader and the writers.
-  static Status exportRun(const QString& runPath, const QString& format, const QString& outPath);
+  /// csv = the run's full-rate time series) to `outPath`, with what `options` add (operator and
+  /// environment). Errors from the reader and the writers.
+  static Status exportRun(const QString& runPath, const QString& format, const QString& outPath,
+                          const ReportOptions& options = {});
 };
 
 }  // namespace mtp
