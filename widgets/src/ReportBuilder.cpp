@@ -8,6 +8,7 @@
 #include <map>
 #include <numeric>
 
+#include "mtp/analysis/Iso2302.h"
 #include "mtp/analysis/Statistics.h"
 #include "mtp/widgets/DecimatedRows.h"
 #include "mtp/widgets/TrajectoryDigest.h"
@@ -750,6 +751,255 @@ Result<std::vector<ReportSection>> pointToPointSections(const RunFileReader& run
   return std::vector<ReportSection>{std::move(sec)};
 }
 
+// ---- ISO 230-2 bidirectional positioning test (`mtp iso230`: analysis/Iso2302)
+
+/// A JSON array of arrays of numbers as vectors; false when it is not one.
+bool readSeries(const nlohmann::json& j, std::vector<std::vector<double>>& out) {
+  if (!j.is_array()) return false;
+  out.clear();
+  for (const auto& row : j) {
+    if (!row.is_array()) return false;
+    out.emplace_back();
+    for (const auto& v : row) {
+      if (!v.is_number()) return false;
+      out.back().push_back(v.get<double>());
+    }
+  }
+  return true;
+}
+
+Result<std::vector<ReportSection>> iso2302Sections(const RunFileReader& run) {
+  using R = Result<std::vector<ReportSection>>;
+  const nlohmann::json& par = run.provenance().parameters;
+  const nlohmann::json rec = par.is_object() ? par.value("iso230_2", nlohmann::json()) : nlohmann::json();
+  ReportSection sec;
+  const std::string axis = rec.is_object() ? rec.value("axis", std::string("x")) : std::string("x");
+  const std::string axisName = axis == "y" ? "Y" : "X";
+  sec.title = "ISO 230-2 bidirectional positioning test, axis " + axisName;
+  sec.paragraphs.push_back(
+      "Deviation x_ij = measured position − target P_i at the end of each dwell (mean over its last half), "
+      "approach ↑ (positive) or ↓ (negative), after an overrun beyond the end targets. Per target: x̄_i↑, x̄_i↓, "
+      "s_i↑, s_i↓ (n − 1), B_i = x̄_i↑ − x̄_i↓, R_i = max(2s_i↑ + 2s_i↓ + |B_i|, 4s_i↑, 4s_i↓). Axis: E↑ = range of "
+      "x̄_i↑ (E↓ alike), E = range of both, M = range of x̄_i = (x̄_i↑ + x̄_i↓)/2, R↑ = max 4s_i↑, R = max R_i, B = "
+      "max |B_i|, A = max(x̄ + 2s) − min(x̄ − 2s) over both directions. U = 2u, first-order propagation at the "
+      "extremal positions (analysis/Iso2302.h). All in µm.");
+  if (!rec.is_object()) {
+    sec.paragraphs.push_back("No ISO 230-2 record in the run parameters (the run did not finish).");
+    return std::vector<ReportSection>{std::move(sec)};
+  }
+  Iso2302Measurements vision, truth;
+  Iso2302Instrument inst;
+  const nlohmann::json instJ = rec.value("instrument", nlohmann::json::object());
+  inst.scaleRel = instJ.value("scale_u_rel", 0.0);
+  inst.deviceUm = instJ.value("device_u_um", 0.0);
+  const nlohmann::json targets = rec.value("targets_um", nlohmann::json::array());
+  for (const auto& t : targets)
+    if (t.is_number()) vision.targetsUm.push_back(t.get<double>());
+  truth.targetsUm = vision.targetsUm;
+  const nlohmann::json v = rec.value("vision", nlohmann::json::object());
+  const nlohmann::json tr = rec.value("truth", nlohmann::json::object());
+  if (!readSeries(v.value("up", nlohmann::json()), vision.up) ||
+      !readSeries(v.value("down", nlohmann::json()), vision.down))
+    return R::fail("report_input", "run file '" + run.summary().file +
+                                       "': parameters iso230_2.vision.up/down are not arrays of numbers");
+  const bool haveTruth = readSeries(tr.value("up", nlohmann::json()), truth.up) &&
+                         readSeries(tr.value("down", nlohmann::json()), truth.down);
+  auto res = evaluateIso2302(vision, inst);
+  if (!res.ok()) {
+    sec.paragraphs.push_back("The deviations cannot be evaluated: " + res.error().message + ".");
+    return std::vector<ReportSection>{std::move(sec)};
+  }
+  auto resTruth = haveTruth ? evaluateIso2302(truth, {}) : Result<Iso2302Result>::fail("none", "");
+  sec.paragraphs.push_back(
+      "Measured by the vision sensor (x_ref − x̄, the position behind the measurement); "
+      "instrument contributions to U: scale " +
+      formatExact(inst.scaleRel) + " (relative), position " + formatExact(inst.deviceUm) + " µm. " +
+      std::to_string(res->targets.size()) + " targets, " + std::to_string(res->repeats) +
+      " approaches per target and direction.");
+  ReportTable axisT;
+  axisT.title = "Axis " + axisName + " results (ISO 230-2)";
+  axisT.columns = {"Quantity", "Symbol", "Value [µm]", "U (k = 2) [µm]", "at [µm]", "simulated truth [µm]"};
+  struct Row {
+    const char* name;
+    const char* symbol;
+    Iso2302Quantity Iso2302Result::*q;
+  };
+  const Row rows[] = {{"accuracy", "A", &Iso2302Result::a},
+                      {"unidirectional accuracy ↑", "A↑", &Iso2302Result::aUp},
+                      {"unidirectional accuracy ↓", "A↓", &Iso2302Result::aDown},
+                      {"systematic positional deviation", "E", &Iso2302Result::e},
+                      {"unidirectional systematic deviation ↑", "E↑", &Iso2302Result::eUp},
+                      {"unidirectional systematic deviation ↓", "E↓", &Iso2302Result::eDown},
+                      {"mean bidirectional positional deviation", "M", &Iso2302Result::m},
+                      {"repeatability", "R", &Iso2302Result::r},
+                      {"unidirectional repeatability ↑", "R↑", &Iso2302Result::rUp},
+                      {"unidirectional repeatability ↓", "R↓", &Iso2302Result::rDown},
+                      {"reversal value", "B", &Iso2302Result::b},
+                      {"mean reversal value", "B̄", &Iso2302Result::bMean}};
+  for (const Row& r : rows) {
+    const Iso2302Quantity& q = (*res).*(r.q);
+    const std::string at = r.q == &Iso2302Result::bMean ? std::string("all")
+                           : q.atUm == q.toUm           ? fx(q.atUm, 1)
+                                                        : fx(q.atUm, 1) + " / " + fx(q.toUm, 1);
+    axisT.rows.push_back({r.name, r.symbol, fx(q.value, 3), fx(q.expandedUm, 3), at,
+                          resTruth.ok() ? fx(((*resTruth).*(r.q)).value, 3) : std::string("-")});
+  }
+  axisT.note = "at: target of the maximum / of the minimum for ranges (A, E, M), of the maximum for R and B.";
+  ReportTable perT;
+  perT.title = "Axis " + axisName + " per target position";
+  perT.columns = {"P_i [µm]", "n↑", "n↓", "x̄↑ [µm]", "x̄↓ [µm]", "s↑ [µm]", "s↓ [µm]", "B_i [µm]", "R_i [µm]"};
+  std::vector<double> px, mu, md, muHi, muLo, mdHi, mdLo, mb;
+  for (const auto& t : res->targets) {
+    perT.rows.push_back({fx(t.targetUm, 1), std::to_string(t.nUp), std::to_string(t.nDown), fx(t.meanUp, 3),
+                         fx(t.meanDown, 3), fx(t.sUp, 3), fx(t.sDown, 3), fx(t.reversal, 3), fx(t.repeat, 3)});
+    px.push_back(t.targetUm);
+    mu.push_back(t.meanUp);
+    md.push_back(t.meanDown);
+    mb.push_back(t.mean);
+    muHi.push_back(t.meanUp + 2 * t.sUp);
+    muLo.push_back(t.meanUp - 2 * t.sUp);
+    mdHi.push_back(t.meanDown + 2 * t.sDown);
+    mdLo.push_back(t.meanDown - 2 * t.sDown);
+  }
+  ReportPlot p = plot("Positional deviation versus target position, axis " + axisName + " (ISO 230-2)",
+                      "target position P [µm]", "deviation x [µm]");
+  std::vector<double> ux, uy, dxs, dys;
+  for (std::size_t i = 0; i < vision.targetsUm.size(); ++i) {
+    for (double x : vision.up[i]) {
+      ux.push_back(vision.targetsUm[i]);
+      uy.push_back(x);
+    }
+    for (double x : vision.down[i]) {
+      dxs.push_back(vision.targetsUm[i]);
+      dys.push_back(x);
+    }
+  }
+  p.series.push_back(series("x_ij↑", ux, uy, ReportSeries::Style::Points, 0));
+  p.series.push_back(series("x_ij↓", dxs, dys, ReportSeries::Style::Points, 1));
+  p.series.push_back(series("x̄↑", px, mu, ReportSeries::Style::Line, 0));
+  p.series.push_back(series("x̄↑ ± 2s↑", px, muHi, ReportSeries::Style::DashedLine, 0));
+  p.series.push_back(series("", px, muLo, ReportSeries::Style::DashedLine, 0));
+  p.series.push_back(series("x̄↓", px, md, ReportSeries::Style::Line, 1));
+  p.series.push_back(series("x̄↓ ± 2s↓", px, mdHi, ReportSeries::Style::DashedLine, 1));
+  p.series.push_back(series("", px, mdLo, ReportSeries::Style::DashedLine, 1));
+  p.series.push_back(series("x̄ (bidirectional)", px, mb, ReportSeries::Style::Line, 2));
+  sec.tables.push_back(std::move(axisT));
+  sec.tables.push_back(std::move(perT));
+  sec.plots.push_back(std::move(p));
+  return std::vector<ReportSection>{std::move(sec)};
+}
+
+// ---- calibration (results with uncertainty, checks, operator and environment)
+
+/// `v` to `sig` significant digits, C locale; "n/a" for NaN, "∞" for infinity.
+std::string sigDigits(double v, int sig) {
+  if (std::isnan(v)) return "n/a";
+  if (std::isinf(v)) return v > 0 ? "∞" : "-∞";
+  if (v == 0) return "0";
+  const int mag = static_cast<int>(std::floor(std::log10(std::abs(v))));
+  if (mag >= -4 && mag < 7) return fx(v, std::max(0, sig - 1 - mag));
+  std::array<char, 64> buf{};
+  auto res = std::to_chars(buf.data(), buf.data() + buf.size(), v, std::chars_format::scientific, sig - 1);
+  return res.ec == std::errc() ? std::string(buf.data(), res.ptr) : std::string("n/a");
+}
+
+/// Decimals that show `u` with two significant digits (GUM 7.2.6), for the value beside it.
+int decimalsOf(double u) {
+  if (!std::isfinite(u) || u <= 0) return -1;
+  return std::max(0, 1 - static_cast<int>(std::floor(std::log10(u))));
+}
+
+/// The procedure's headline numbers: the last "calibration_result" event, else the run parameters.
+nlohmann::json calibrationResultJson(const RunFileReader& run, const std::vector<EventRecord>& events) {
+  for (auto it = events.rbegin(); it != events.rend(); ++it) {
+    if (it->kind != "calibration_result") continue;
+    auto j = nlohmann::json::parse(it->text, nullptr, false);
+    if (j.is_object()) return j;
+  }
+  nlohmann::json j = run.provenance().parameters.is_object() ? run.provenance().parameters : nlohmann::json::object();
+  for (const char* k : {"calibration", "source", "settings", "conditions", "proposed_profile_values"}) j.erase(k);
+  return j;
+}
+
+Result<std::vector<ReportSection>> calibrationSections(const RunFileReader& run, const ReportOptions& options) {
+  auto eventsR = run.events();
+  if (!eventsR.ok()) return eventsR.error();
+  const nlohmann::json& par = run.provenance().parameters;
+  const std::string kind =
+      par.is_object() ? par.value("calibration", run.summary().path_name) : run.summary().path_name;
+  std::vector<ReportSection> out;
+  ReportSection res;
+  res.title = "Calibration results: " + kind;
+  res.paragraphs.push_back(
+      "u: standard uncertainty; U = k·u, k = 2 (≈ 95 % coverage for a normal distribution, GUM 6.3). Where u is "
+      "undetermined the spread of the individual samples is shown in its own column: it is not the uncertainty of "
+      "the mean. Values are rounded to the decimal place of U's second significant digit.");
+  if (run.summary().status != RunStatus::Success) {
+    res.paragraphs.push_back("The calibration did not finish (status " + toString(run.summary().status) +
+                             (run.summary().reason.empty() ? std::string() : ", " + run.summary().reason) +
+                             "): no results.");
+  } else {
+    auto results = calibrationResults(kind, calibrationResultJson(run, *eventsR), run.provenance().profile);
+    if (!results.ok() && results.error().code != "calibration_kind") return results.error();
+    if (!results.ok()) {
+      res.paragraphs.push_back(results.error().message + ".");
+    } else {
+      ReportTable values;
+      values.title = "Values with uncertainty";
+      values.columns = {"Quantity", "Value", "u", "U (k = 2)", "Unit", "Spread of the samples", "Uncertainty basis"};
+      for (const CalibrationValue& v : results->values) {
+        const int d = decimalsOf(v.expandedUncertainty());
+        const bool haveU = d >= 0;
+        values.rows.push_back({v.name, haveU ? fx(v.value, d) : sigDigits(v.value, 7),
+                               haveU ? sigDigits(v.standardUncertainty, 2) : std::string("-"),
+                               haveU ? sigDigits(v.expandedUncertainty(), 2) : std::string("-"), v.unit,
+                               std::isfinite(v.spread) ? sigDigits(v.spread, 3) + " (" + v.spreadLabel + ")" : "-",
+                               v.uncertaintyBasis});
+      }
+      res.tables.push_back(std::move(values));
+      ReportTable checks;
+      checks.title = "Checks against stated tolerances";
+      checks.columns = {"Check", "Measured", "Tolerance", "Unit", "Verdict", "Tolerance from", "Note"};
+      for (const CalibrationCheck& c : results->checks) {
+        checks.rows.push_back({c.tolerance.name, sigDigits(c.measured, 4),
+                               (c.tolerance.relation == ">=" ? "≥ " : "≤ ") + sigDigits(c.tolerance.limit, 4),
+                               c.tolerance.unit, toString(c.verdict), c.tolerance.source, c.note});
+      }
+      checks.note = "Tolerances: the profile's calibration_tolerances." + kind +
+                    ".<key> where given, else the workbench defaults.";
+      res.tables.push_back(std::move(checks));
+      res.paragraphs.push_back("Overall verdict: " + toString(results->overall()) + ".");
+    }
+  }
+  std::vector<std::string> summary;
+  for (const auto& e : *eventsR)
+    if (e.kind == "info") summary.push_back(e.text);
+  if (!summary.empty()) {
+    ReportTable t;
+    t.title = "Procedure summary";
+    t.columns = {"Line"};
+    for (auto& l : summary) t.rows.push_back({l});
+    res.tables.push_back(std::move(t));
+  }
+  out.push_back(std::move(res));
+
+  const CalibrationConditions c = mergeConditions(
+      calibrationConditionsFromJson(par.is_object() ? par.value("conditions", nlohmann::json()) : nlohmann::json()),
+      options.conditions);
+  ReportSection env;
+  env.title = "Operator and environment";
+  ReportTable t;
+  t.title = "Conditions of the measurement";
+  t.columns = {"Item", "Value"};
+  const std::string none = "- (not entered)";
+  t.rows = {{"Operator", c.operatorName.empty() ? none : c.operatorName},
+            {"Ambient temperature [°C]", std::isfinite(c.temperatureC) ? fx(c.temperatureC, 1) : none},
+            {"Notes", c.notes.empty() ? none : c.notes}};
+  env.tables.push_back(std::move(t));
+  out.push_back(std::move(env));
+  return out;
+}
+
 // ---- anything else: time series
 
 Result<std::vector<ReportSection>> genericSections(const RunFileReader& run) {
@@ -794,13 +1044,13 @@ Result<std::vector<ReportSection>> genericSections(const RunFileReader& run) {
 
 }  // namespace
 
-Result<RunReport> buildRunReport(const RunFileReader& run) {
+Result<RunReport> buildRunReport(const RunFileReader& run, const ReportOptions& options) {
   const RunFileSummary& s = run.summary();
   RunReport r;
-  static const std::map<std::string, std::string> kTitles = {{"trajectory", "Trajectory run report"},
-                                                             {"resolution", "Resolution test report"},
-                                                             {"displacement", "Displacement test report"},
-                                                             {"point_to_point", "Point-to-point positioning report"}};
+  static const std::map<std::string, std::string> kTitles = {
+      {"trajectory", "Trajectory run report"},      {"resolution", "Resolution test report"},
+      {"displacement", "Displacement test report"}, {"point_to_point", "Point-to-point positioning report"},
+      {"calibration", "Calibration report"},        {"iso230_2", "ISO 230-2 positioning test report"}};
   const auto it = kTitles.find(s.kind);
   r.title = it != kTitles.end() ? it->second : "Run report (" + s.kind + ")";
   r.subtitle = "MTP Workbench — path '" + (s.path_name.empty() ? std::string("-") : s.path_name) + "', protocol " +
@@ -811,6 +1061,8 @@ Result<RunReport> buildRunReport(const RunFileReader& run) {
                                             : s.kind == "resolution"     ? resolutionSections(run)
                                             : s.kind == "displacement"   ? displacementSections(run)
                                             : s.kind == "point_to_point" ? pointToPointSections(run)
+                                            : s.kind == "calibration"    ? calibrationSections(run, options)
+                                            : s.kind == "iso230_2"       ? iso2302Sections(run)
                                                                          : genericSections(run);
   if (!body.ok()) return body.error();
   for (auto& sec : *body) r.sections.push_back(std::move(sec));
