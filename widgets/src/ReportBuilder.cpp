@@ -683,54 +683,34 @@ Result<std::vector<ReportSection>> pointToPointSections(const RunFileReader& run
     const char* name = a == 0 ? "X" : "Y";
     const Iso iso = stops[a].finish();
     if (iso.targets.empty()) continue;
+    // The quantities are analysis/Iso2302's (the standard's definitions, with U at k = 2).
+    auto res = evaluateIso2302(Iso2302Measurements{iso.targets, iso.up, iso.down});
+    if (!res.ok()) {
+      sec.paragraphs.push_back(std::string("Axis ") + name + ": no ISO 230-2 quantities (" + res.error().message +
+                               ").");
+      continue;
+    }
     ReportTable t;
     t.title = std::string("Axis ") + name + " per target position";
     t.columns = {"target [µm]", "n↑", "n↓", "x̄↑ [µm]", "x̄↓ [µm]", "s↑ [µm]", "s↓ [µm]", "B_i [µm]", "R_i [µm]"};
-    double hi = -INFINITY, lo = INFINITY, eHi = -INFINITY, eLo = INFINITY, mHi = -INFINITY, mLo = INFINITY;
-    double bMax = 0, rMax = 0, ruMax = 0, rdMax = 0, bSum = 0;
-    int bCount = 0;
     std::size_t approaches = 0;
     std::vector<double> tx, mu, md, muHi, muLo, mdHi, mdLo;
-    for (std::size_t i = 0; i < iso.targets.size(); ++i) {
-      const double xu = mean(iso.up[i]), xd = mean(iso.down[i]);
-      double su = stddev(iso.up[i]), sd = stddev(iso.down[i]);
-      approaches += iso.up[i].size() + iso.down[i].size();
-      const double b = xu - xd;
-      const double su0 = std::isfinite(su) ? su : 0.0, sd0 = std::isfinite(sd) ? sd : 0.0;
-      double ri = std::max({4 * su0, 4 * sd0});
-      if (std::isfinite(b)) {
-        ri = std::max(ri, 2 * su0 + 2 * sd0 + std::abs(b));
-        bMax = std::max(bMax, std::abs(b));
-        bSum += b;
-        ++bCount;
-      }
-      rMax = std::max(rMax, ri);
-      ruMax = std::max(ruMax, 4 * su0);
-      rdMax = std::max(rdMax, 4 * sd0);
-      for (auto [x, s] : {std::pair{xu, su0}, std::pair{xd, sd0}}) {
-        if (!std::isfinite(x)) continue;
-        hi = std::max(hi, x + 2 * s);
-        lo = std::min(lo, x - 2 * s);
-        eHi = std::max(eHi, x);
-        eLo = std::min(eLo, x);
-      }
-      if (std::isfinite(xu) && std::isfinite(xd)) {
-        mHi = std::max(mHi, 0.5 * (xu + xd));
-        mLo = std::min(mLo, 0.5 * (xu + xd));
-      }
-      t.rows.push_back({fx(iso.targets[i], 3), std::to_string(iso.up[i].size()), std::to_string(iso.down[i].size()),
-                        fx(xu, 3), fx(xd, 3), fx(su, 3), fx(sd, 3), fx(b, 3), fx(ri, 3)});
-      tx.push_back(iso.targets[i]);
-      mu.push_back(xu);
-      md.push_back(xd);
-      muHi.push_back(xu + 2 * su0);
-      muLo.push_back(xu - 2 * su0);
-      mdHi.push_back(xd + 2 * sd0);
-      mdLo.push_back(xd - 2 * sd0);
+    for (const Iso2302Target& g : res->targets) {
+      approaches += static_cast<std::size_t>(g.nUp + g.nDown);
+      t.rows.push_back({fx(g.targetUm, 3), std::to_string(g.nUp), std::to_string(g.nDown), fx(g.meanUp, 3),
+                        fx(g.meanDown, 3), fx(g.sUp, 3), fx(g.sDown, 3), fx(g.reversal, 3), fx(g.repeat, 3)});
+      tx.push_back(g.targetUm);
+      mu.push_back(g.meanUp);
+      md.push_back(g.meanDown);
+      muHi.push_back(g.meanUp + 2 * g.sUp);
+      muLo.push_back(g.meanUp - 2 * g.sUp);
+      mdHi.push_back(g.meanDown + 2 * g.sDown);
+      mdLo.push_back(g.meanDown - 2 * g.sDown);
     }
-    summary.rows.push_back({name, std::to_string(iso.targets.size()), std::to_string(approaches), fx(hi - lo, 3),
-                            fx(eHi - eLo, 3), fx(mHi - mLo, 3), fx(rMax, 3), fx(ruMax, 3), fx(rdMax, 3), fx(bMax, 3),
-                            fx(bCount ? bSum / bCount : kNaN, 3)});
+    const Iso2302Result& r = *res;
+    summary.rows.push_back({name, std::to_string(r.targets.size()), std::to_string(approaches), fx(r.a.value, 3),
+                            fx(r.e.value, 3), fx(r.m.value, 3), fx(r.r.value, 3), fx(r.rUp.value, 3),
+                            fx(r.rDown.value, 3), fx(r.b.value, 3), fx(r.bMean.value, 3)});
     perTarget.push_back(std::move(t));
     ReportPlot p = plot(std::string("Positioning deviation, axis ") + name, "target position [µm]", "deviation [µm]");
     p.series.push_back(series("x̄↑", tx, mu, ReportSeries::Style::Line, 0));
@@ -742,7 +722,7 @@ Result<std::vector<ReportSection>> pointToPointSections(const RunFileReader& run
     plots.push_back(std::move(p));
   }
   if (summary.rows.empty()) {
-    sec.paragraphs.push_back("No dwell positions found in the control ticks.");
+    if (sec.paragraphs.size() == 1) sec.paragraphs.push_back("No dwell positions found in the control ticks.");
   } else {
     sec.tables.push_back(std::move(summary));
     for (auto& t : perTarget) sec.tables.push_back(std::move(t));
