@@ -4,9 +4,11 @@
 #include <qcustomplot.h>
 
 #include <QAction>
+#include <QApplication>
 #include <QComboBox>
 #include <QDoubleSpinBox>
 #include <QFile>
+#include <QKeyEvent>
 #include <QPushButton>
 #include <QSignalSpy>
 #include <QTemporaryDir>
@@ -184,29 +186,82 @@ TEST(ParametersPanel, RoundTripsControllerParamsWithinRanges) {
   EXPECT_DOUBLE_EQ(apply.first().first().value<mtp::ControllerParams>().x.kp, 0.5);
 }
 
-TEST(JogPanel, MovesWhileHeldAndStopsOnRelease) {
+TEST(JogPanel, HoldsStepsGoesToAndTakesTheDocumentedKeys) {
   mtp::JogPanel jog;
-  jog.setStepUm(10.0);
-  std::vector<std::pair<mtp::Axis, double>> moves;
-  QObject::connect(&jog, &mtp::JogPanel::jogRequested, [&](mtp::Axis a, double d) { moves.emplace_back(a, d); });
+  std::vector<std::pair<mtp::Axis, int>> holds;
+  std::vector<mtp::Axis> releases;
+  std::vector<std::pair<mtp::Axis, double>> steps;
+  std::vector<mtp::Pose2> gotos;
+  int stops = 0;
+  QObject::connect(&jog, &mtp::JogPanel::holdPressed, [&](mtp::Axis a, int s) { holds.emplace_back(a, s); });
+  QObject::connect(&jog, &mtp::JogPanel::holdReleased, [&](mtp::Axis a) { releases.push_back(a); });
+  QObject::connect(&jog, &mtp::JogPanel::stepRequested, [&](mtp::Axis a, double d) { steps.emplace_back(a, d); });
+  QObject::connect(&jog, &mtp::JogPanel::goToRequested, [&](const mtp::Pose2& p) { gotos.push_back(p); });
+  QObject::connect(&jog, &mtp::JogPanel::stopRequested, [&] { ++stops; });
+
+  // Continuous (the default): press = hold, release = brake.
+  EXPECT_EQ(jog.stepUm(), 0.0);
   auto* xPlus = jog.findChild<QPushButton*>("jogXPlus");
   ASSERT_NE(xPlus, nullptr);
   QTest::mousePress(xPlus, Qt::LeftButton);
   EXPECT_TRUE(jog.isHolding());
-  QTest::qWait(1000 / mtp::JogPanel::kRepeatHz * 3 + 20);
   QTest::mouseRelease(xPlus, Qt::LeftButton);
   EXPECT_FALSE(jog.isHolding());
-  const size_t held = moves.size();
-  EXPECT_GE(held, 2u);
-  for (const auto& [axis, d] : moves) {
-    EXPECT_EQ(axis, mtp::Axis::X);
-    EXPECT_DOUBLE_EQ(d, 10.0);
-  }
-  QTest::qWait(150);
-  EXPECT_EQ(moves.size(), held) << "no moves after release";
+  ASSERT_EQ(holds.size(), 1u);
+  EXPECT_EQ(holds[0], std::make_pair(mtp::Axis::X, +1));
+  ASSERT_EQ(releases.size(), 1u);
+
+  // Keys: arrows for X / Y, PgUp / PgDn for θ; auto-repeat ignored; Space stops.
+  QTest::keyPress(&jog, Qt::Key_Left);
+  QKeyEvent repeat(QEvent::KeyPress, Qt::Key_Left, Qt::NoModifier, QString(), true);
+  QApplication::sendEvent(&jog, &repeat);
+  QTest::keyRelease(&jog, Qt::Key_Left);
+  QTest::keyPress(&jog, Qt::Key_PageUp);
+  QTest::keyRelease(&jog, Qt::Key_PageUp);
+  QTest::keyPress(&jog, Qt::Key_Down);
+  QTest::keyRelease(&jog, Qt::Key_Down);
+  QTest::keyClick(&jog, Qt::Key_Space);
+  ASSERT_EQ(holds.size(), 4u) << "one hold per key press, repeats ignored";
+  EXPECT_EQ(holds[1], std::make_pair(mtp::Axis::X, -1));
+  EXPECT_EQ(holds[2], std::make_pair(mtp::Axis::Theta, +1));
+  EXPECT_EQ(holds[3], std::make_pair(mtp::Axis::Y, -1));
+  EXPECT_EQ(releases.size(), 4u);
+  EXPECT_EQ(stops, 1);
+  EXPECT_TRUE(mtp::JogPanel::keyHelp().contains("Page Up"));
+
+  // Step mode: one step per press (θ: size · 1e-4 rad), no hold.
+  jog.setStepUm(10.0);
+  QTest::mouseClick(jog.findChild<QPushButton*>("jogYMinus"), Qt::LeftButton);
+  QTest::keyClick(&jog, Qt::Key_PageDown);
+  ASSERT_EQ(steps.size(), 2u);
+  EXPECT_EQ(steps[0].first, mtp::Axis::Y);
+  EXPECT_DOUBLE_EQ(steps[0].second, -10.0);
+  EXPECT_EQ(steps[1].first, mtp::Axis::Theta);
+  EXPECT_DOUBLE_EQ(steps[1].second, -1e-3);
+  EXPECT_EQ(holds.size(), 4u);
+
+  // Speeds with units; go to in µm / mrad, emitted in µm / rad.
+  EXPECT_TRUE(jog.findChild<QDoubleSpinBox*>("jogSpeed")->suffix().contains("µm/s"));
+  EXPECT_TRUE(jog.findChild<QDoubleSpinBox*>("jogThetaSpeed")->suffix().contains("mrad/s"));
+  jog.findChild<QDoubleSpinBox*>("goToX")->setValue(150.0);
+  jog.findChild<QDoubleSpinBox*>("goToY")->setValue(-20.0);
+  jog.findChild<QDoubleSpinBox*>("goToTheta")->setValue(2.5);
+  QTest::mouseClick(jog.findChild<QPushButton*>("jogGoTo"), Qt::LeftButton);
+  ASSERT_EQ(gotos.size(), 1u);
+  EXPECT_DOUBLE_EQ(gotos[0].x, 150.0);
+  EXPECT_DOUBLE_EQ(gotos[0].y, -20.0);
+  EXPECT_DOUBLE_EQ(gotos[0].theta, 2.5e-3);
+
+  // Disabled: nothing; disabling during a hold releases it.
+  jog.setStepUm(0.0);
+  QTest::mousePress(xPlus, Qt::LeftButton);
+  ASSERT_TRUE(jog.isHolding());
   jog.setEnabled(false);
-  QTest::mousePress(jog.findChild<QPushButton*>("jogYMinus"), Qt::LeftButton);
   EXPECT_FALSE(jog.isHolding());
+  EXPECT_EQ(releases.size(), 5u);
+  QTest::mousePress(jog.findChild<QPushButton*>("jogYPlus"), Qt::LeftButton);
+  EXPECT_FALSE(jog.isHolding());
+  EXPECT_EQ(holds.size(), 5u);
 }
 
 TEST(TimePlot, CsvHeadersArePlainAsciiWithUnits) {

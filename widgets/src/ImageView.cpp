@@ -95,15 +95,31 @@ void ImageView::paintOverlay(QPainter& p) const {
     p.drawEllipse(c, 7, 7);
   }
   p.setRenderHint(QPainter::Antialiasing, false);
-  const QString text = o.valid ? QStringLiteral("x = %1 µm   y = %2 µm   θ = %3 mrad")
-                                     .arg(o.xUm, 0, 'f', 2)
-                                     .arg(o.yUm, 0, 'f', 2)
-                                     .arg(o.thetaRad * 1e3, 0, 'f', 3)
-                               : o.note;
-  const QRect box(6, 6, p.fontMetrics().horizontalAdvance(text) + 12, p.fontMetrics().height() + 6);
+  const QStringList lines = overlayText(o);
+  int width = 0;
+  for (const QString& l : lines) width = std::max(width, p.fontMetrics().horizontalAdvance(l));
+  const QString text = lines.join(QLatin1Char('\n'));
+  const QRect box(6, 6, width + 12, p.fontMetrics().lineSpacing() * int(lines.size()) + 6);
   p.fillRect(box, QColor(0, 0, 0, 170));
   p.setPen(o.valid ? Qt::white : QColor(255, 120, 120));
-  p.drawText(box, Qt::AlignCenter, text);
+  p.drawText(box, Qt::AlignLeft | Qt::AlignVCenter, text);
+}
+
+QStringList ImageView::overlayText(const CameraOverlay& o) {
+  if (!o.valid) return {o.note};
+  // Each coordinate names its frame: the intersection in image pixels (camera frame, u right, v
+  // down) and the estimate x̄ = target − principal point in µm, stage frame (the runtime's H_m maps
+  // stage axes onto LCD axes unrotated, α = 0).
+  QStringList lines;
+  if (o.hasIntersection)
+    lines << QStringLiteral("camera frame  u %1 px  v %2 px")
+                 .arg(o.intersection.x(), 0, 'f', 2)
+                 .arg(o.intersection.y(), 0, 'f', 2);
+  lines << QStringLiteral("stage frame  x̄ %1 µm  ȳ %2 µm  θ %3 mrad")
+               .arg(o.xUm, 0, 'f', 2)
+               .arg(o.yUm, 0, 'f', 2)
+               .arg(o.thetaRad * 1e3, 0, 'f', 3);
+  return lines;
 }
 
 void ImageView::wheelEvent(QWheelEvent* e) {

@@ -35,9 +35,11 @@
 #include "mtp/widgets/EStopShortcut.h"
 #include "mtp/widgets/GainCheck.h"
 #include "mtp/widgets/ImageView.h"
+#include "mtp/widgets/JogDriver.h"
 #include "mtp/widgets/JogPanel.h"
 #include "mtp/widgets/ParametersPanel.h"
 #include "mtp/widgets/PathPlot.h"
+#include "mtp/widgets/PositionReadout.h"
 #include "mtp/widgets/ReportRenderer.h"
 #include "mtp/widgets/RunController.h"
 #include "mtp/widgets/RunPanel.h"
@@ -144,8 +146,7 @@ MainWindow::MainWindow(QWidget* parent) : QMainWindow(parent) {
   connect(controller_, &RunController::connectingChanged, this, [this](bool connecting, const QString& source) {
     runPanel_->setConnecting(connecting ? source : QString());
     cameraConnecting_ = connecting;
-    if (!connecting && !controller_->active())
-      jog_->setEnabled(!controller_->eStopLatched());  // cancelled / failed: nothing runs
+    if (!connecting && !controller_->active()) updateJogEnabled();  // cancelled / failed: nothing runs
     updateModeBadge();
   });
   connect(controller_, &RunController::cameraConnected, this, [this](const QString&) {
@@ -208,6 +209,7 @@ void MainWindow::buildDocks() {
   parameters_ = new ParametersPanel(this);
   jog_ = new JogPanel(this);
   camera_ = new CameraPanel(this);
+  readout_ = new PositionReadout(this);
   auto* targetBox = new QWidget(this);
   auto* targetLayout = new QVBoxLayout(targetBox);
   targetLayout->setContentsMargins(2, 2, 2, 2);
@@ -218,6 +220,9 @@ void MainWindow::buildDocks() {
   targetLayout->addWidget(targetPreview_, 1);
 
   auto* runDock = dock(tr("Run"), "runDock", runPanel_, Qt::LeftDockWidgetArea);
+  // The readout stays in view under the run / parameters / jog tabs (added before the tabs: a
+  // dock split off a tabbed one joins its tabs).
+  dock(tr("Position"), "positionDock", readout_, Qt::LeftDockWidgetArea);
   auto* paramDock = dock(tr("Parameters"), "parametersDock", parameters_, Qt::LeftDockWidgetArea);
   auto* jogDock = dock(tr("Jog"), "jogDock", jog_, Qt::LeftDockWidgetArea);
   tabifyDockWidget(runDock, paramDock);
@@ -247,9 +252,29 @@ void MainWindow::buildDocks() {
   emit runPanel_->pathChanged(runPanel_->path());
 
   connect(parameters_, &ParametersPanel::applyRequested, this, &MainWindow::applyGains);
-  connect(jog_, &JogPanel::jogRequested, this, [this](Axis axis, double delta) {
-    const Status s = controller_->jog(axis, delta);
-    if (!s) statusBar()->showMessage(QString::fromStdString(s.error().message), 4000);
+  // Jog: ramped moves streamed by the driver; from idle it starts a hold run (with fresh plots).
+  jogDriver_ = new JogDriver(controller_, this);
+  jogDriver_->setHoldStarter([this] { return startHoldRun(); });
+  (void)jogDriver_->setSpeeds(jog_->speedUmS(), jog_->thetaSpeedMradS());
+  auto jogResult = [this](const Status& s) {
+    if (s) return;
+    const QString m = QString::fromStdString(s.error().message);
+    jog_->setStatus(m);
+    statusBar()->showMessage(m, 8000);
+  };
+  connect(jog_, &JogPanel::holdPressed, this,
+          [this, jogResult](Axis axis, int sign) { jogResult(jogDriver_->hold(axis, sign)); });
+  connect(jog_, &JogPanel::holdReleased, jogDriver_, &JogDriver::release);
+  connect(jog_, &JogPanel::stepRequested, this,
+          [this, jogResult](Axis axis, double delta) { jogResult(jogDriver_->step(axis, delta)); });
+  connect(jog_, &JogPanel::goToRequested, this,
+          [this, jogResult](const Pose2& target) { jogResult(jogDriver_->goTo(target)); });
+  connect(jog_, &JogPanel::stopRequested, jogDriver_, &JogDriver::stopAll);
+  connect(jog_, &JogPanel::speedsChanged, this,
+          [this, jogResult](double umS, double mradS) { jogResult(jogDriver_->setSpeeds(umS, mradS)); });
+  connect(jogDriver_, &JogDriver::message, this, [this](const QString& m) {
+    jog_->setStatus(m);
+    statusBar()->showMessage(m, 6000);
   });
   connect(screens_, &ScreenChooser::showTargetRequested, targetWindow_, &TargetWindow::showOn);
   connect(screens_, &ScreenChooser::hideTargetRequested, targetWindow_, &QWidget::hide);
@@ -435,9 +460,7 @@ void MainWindow::chooseProfile() {
   if (!loadProfile(file, &error)) QMessageBox::warning(this, tr("Profile"), error);
 }
 
-bool MainWindow::startRun(QString* error) {
-  RunConfig config = runPanel_->config(controller_->profileConfig());
-  config.predictor = parameters_->predictor();
+void MainWindow::beginRunView(const RunConfig& config) {
   runConfig_ = config;
   fallbackConfig_ = config;
   displayLayout_ = setup().target;
@@ -451,11 +474,38 @@ bool MainWindow::startRun(QString* error) {
   haveRunStart_ = false;
   haveLastPlotted_ = false;
   firstTargetUm_.reset();
+  readout_->clear();
   eSum2_ = 0;
   eCount_ = 0;
   activeReplots_ = 0;
   activeRefreshes_ = 0;
   activeWallS_ = 0;
+}
+
+Status MainWindow::startHoldRun() {
+  // The run panel's loop settings (vision, feedback, protocol, pacing) with the hold path; the
+  // simulated camera (a hardware camera would make the jog wait for it).
+  RunConfig config = runPanel_->config(controller_->profileConfig());
+  config.predictor = parameters_->predictor();
+  config.path = RunController::holdPath();
+  beginRunView(config);
+  const Status s = controller_->startHold(config);
+  if (s) showVisionMessage();
+  updateJogEnabled();
+  return s;
+}
+
+void MainWindow::updateJogEnabled() {
+  const bool moving =
+      controller_->active() && !controller_->holdRun() && controller_->progress().state == RunState::Running;
+  jog_->setEnabled(!controller_->eStopLatched() && !controller_->connecting() && !moving);
+}
+
+bool MainWindow::startRun(QString* error) {
+  controller_->endHold();  // Start replaces a hold run (its last ticks drained before the plots clear)
+  RunConfig config = runPanel_->config(controller_->profileConfig());
+  config.predictor = parameters_->predictor();
+  beginRunView(config);
   Status s = Ok{};
   runOnHardware_ = false;
   if (!cameraSource_.isEmpty()) {
@@ -497,7 +547,7 @@ void MainWindow::onCameraFailed(const QString& source, const QString& reason) {
   if (s)
     showVisionMessage();
   else
-    jog_->setEnabled(!controller_->eStopLatched());
+    updateJogEnabled();
 }
 
 void MainWindow::showVisionMessage() {
@@ -553,6 +603,23 @@ void MainWindow::onTicks(const std::vector<TickSample>& ticks) {
   const double tS = double(ticks.back().tNs - runStartNs_) * 1e-9;
   const Eigen::Vector2d rel = ref - *firstTargetUm_;
   pathPlot_->appendTarget(tS, rel.x(), rel.y());
+
+  // Readout: encoders, and the following error against the position the loop uses (the vision
+  // estimate ŝ turned into a stage position, or the encoders).
+  const TickSample& last = ticks.back();
+  lastEncoder_ = Pose2{last.encoder[0], last.encoder[1], last.encoder[2]};
+  readout_->showEncoder(lastEncoder_);
+  const Pose2 loopPos =
+      runConfig_.feedback == FeedbackSource::Vision ? stagePositionOf(last.target, last.feedback) : lastEncoder_;
+  readout_->showFollowingError(
+      Pose2{last.desired.x - loopPos.x, last.desired.y - loopPos.y, last.desired.theta - last.feedback.theta});
+}
+
+Pose2 MainWindow::stagePositionOf(const TargetPlacement& target, const Pose2& relative) const {
+  // α = 0: the runtime's H_m maps stage axes onto LCD axes unrotated, so LCD µm are stage µm.
+  const Eigen::Vector2d ref0 = firstTargetUm_ ? *firstTargetUm_ : Eigen::Vector2d(0, 0);
+  const Eigen::Vector2d t = targetReferenceUm(setup().lcd, setup().target.pattern, target) - ref0;
+  return Pose2{t.x() - target.codeOffsetXUm - relative.x, t.y() - target.codeOffsetYUm - relative.y, relative.theta};
 }
 
 void MainWindow::onTargetShown(const TargetState& state, const QImage& image) { applyTarget(state.placement, image); }
@@ -561,7 +628,11 @@ void MainWindow::onLiveFrame(const std::shared_ptr<const LiveFrame>& frame) {
   if (frame) camera_->showLiveFrame(*frame);
 }
 
-void MainWindow::onFrames(const std::vector<FrameSample>&) {}
+void MainWindow::onFrames(const std::vector<FrameSample>& frames) {
+  if (!firstTargetUm_) return;  // no tick yet: no start reference
+  for (const FrameSample& f : frames)
+    if (f.valid) readout_->addVision(stagePositionOf(f.target, f.measured), lastEncoder_);
+}
 
 long long MainWindow::monitorFrames() const { return camera_->framesShown(); }
 
@@ -589,20 +660,20 @@ void MainWindow::applyTarget(const TargetPlacement& placement, const QImage& ima
 void MainWindow::onProgress(const RunProgress& p) {
   runPanel_->showProgress(p);
   status_->showProgress(p);
-  const bool active = p.state == RunState::Running;
-  jog_->setEnabled(!active && !controller_->eStopLatched());
+  (void)p;
+  updateJogEnabled();
 }
 
 void MainWindow::showEStop(bool latched) {
   runPanel_->setEStopLatched(latched);
   status_->setEStopLatched(latched);
   setWindowTitle(latched ? tr("MTP Workbench — E-STOP LATCHED") : tr("MTP Workbench"));
-  jog_->setEnabled(!latched && !controller_->active() && !controller_->connecting());
+  updateJogEnabled();
 }
 
 void MainWindow::onRunEnded(const RunSummary& s) {
   lastSummary_ = s;
-  jog_->setEnabled(!controller_->eStopLatched());
+  updateJogEnabled();
   QString faults;
   for (const Fault f : s.faults) faults += QString::fromStdString(toString(f)) + ' ';
   statusBar()->showMessage(tr("run %1: max dev %2 µm, rms %3 µm, %4 s%5")

@@ -87,6 +87,7 @@ bool RunController::active() const { return session_ && isActive(progress_.state
 
 Status RunController::start(const RunConfig& configIn) {
   if (eStopLatched()) return Status::fail("e_stop_latched", "the e-stop is latched: reset it before starting");
+  if (configIn.path.name != holdPath().name) endHold();  // Start replaces a hold run
   if (active()) return Status::fail("run_active", "a run is already active");
   if (pending_) return Status::fail("camera_connecting", "a camera is still connecting (stop cancels it)");
   if (session_) {
@@ -140,6 +141,8 @@ Status RunController::launch(std::unique_ptr<RunSession> session, const RunConfi
   if (!rec) return rec.error();
   session_ = std::move(session);
   runConfig_ = config;
+  holdRun_ = false;
+  lastDesired_ = Pose2{};
   if (sink_) session_->setTargetSink(sink_);
   session_->setLiveFrameRateHz(kLiveFrameHz);
   liveSequence_ = 0;
@@ -206,11 +209,56 @@ void RunController::cancelPending(const QString& why) {
 }
 
 void RunController::pause() {
-  if (session_) session_->pause();
+  if (!session_ || progress_.state != RunState::Running) return;
+  session_->pause();
+  recordEvent("pause", "operator pause");
 }
 
 void RunController::resume() {
-  if (session_) session_->resume();
+  if (!session_ || progress_.state != RunState::Paused) return;
+  if (holdRun()) {
+    emit message(tr("the hold run keeps the position for jogging: Start a run, or Stop"));
+    return;
+  }
+  session_->resume();
+  recordEvent("resume", "operator resume");
+}
+
+PathPlan RunController::holdPath() {
+  PathPlan p;
+  p.name = "hold";
+  p.points = {PathPoint{0, 0, 0, 0}, PathPoint{1, 0, 0, 0}};
+  return p;
+}
+
+Status RunController::startHold(const RunConfig& base) {
+  RunConfig config = base;
+  config.path = holdPath();
+  if (Status s = start(config); !s) return s;
+  if (!session_) return Ok{};  // a hardware camera is connecting: the hold run starts later
+  session_->pause();           // applied before any jog (commands run in order at the tick boundary)
+  holdRun_ = true;
+  recordEvent("hold", "hold run: the loop holds the start position for jogging");
+  emit message(tr("hold run started: the loop holds the position for jogging"));
+  return Ok{};
+}
+
+void RunController::endHold() {
+  if (!holdRun() || !session_->running()) return;
+  // The hold run ends at its next tick; joined here (one control period), then drained so its
+  // record is finished before anything else starts.
+  session_->stop();
+  session_->wait();
+  drain();
+}
+
+void RunController::recordEvent(const std::string& kind, const std::string& text) {
+  if (recorder_) recorder_->onEvent(kind, text);
+}
+
+bool RunController::jogReady() const {
+  if (!session_ || eStopLatched() || !session_->running()) return false;
+  return holdRun_ || progress_.state == RunState::Paused;
 }
 
 void RunController::stop() {
@@ -255,9 +303,9 @@ void RunController::setController(const ControllerParams& params) {
 
 Status RunController::jog(Axis axis, double delta) {
   if (eStopLatched()) return Status::fail("e_stop_latched", "the e-stop is latched: reset it before jogging");
-  if (active() && progress_.state == RunState::Running)
-    return Status::fail("run_active", "jog is disabled during a run");
-  if (!session_) return Status::fail("no_session", "jog needs a session: start a run (and pause it) first");
+  if (!holdRun_ && active() && progress_.state == RunState::Running)
+    return Status::fail("run_active", "jog is disabled while a run moves: pause it first");
+  if (!jogReady()) return Status::fail("no_session", "jog needs a loop holding the stage: a paused run or a hold run");
   session_->jog(axis, delta);
   return Ok{};
 }
@@ -273,7 +321,10 @@ void RunController::drain() {
     for (const TickSample& t : tickBuf_) recorder_->onTick(t);
     for (const FrameSample& f : frameBuf_) recorder_->onFrame(f);
   }
-  if (!tickBuf_.empty()) emit ticksDrained(tickBuf_);
+  if (!tickBuf_.empty()) {
+    lastDesired_ = tickBuf_.back().desired;
+    emit ticksDrained(tickBuf_);
+  }
   if (!frameBuf_.empty()) emit framesDrained(frameBuf_);
   if (auto live = session_->latestFrame(); live && live->sequence != liveSequence_) {
     liveSequence_ = live->sequence;

@@ -3,6 +3,7 @@
 // GUI thread only. Mouse wheel zooms about the cursor, left-drag pans, double-click fits.
 
 #include <QImage>
+#include <QStringList>
 #include <QWidget>
 
 #include "mtp/widgets/CameraOverlay.h"
@@ -19,6 +20,9 @@ class ImageView : public QWidget {
   void setImage(const QImage& image);
   const QImage& image() const { return image_; }
   void setOverlay(const CameraOverlay& overlay);
+  /// The overlay's text lines as drawn, each naming its frame: "camera frame  u … px  v … px" and
+  /// "stage frame  x̄ … µm  ȳ … µm  θ … mrad" (or the note of an invalid estimate).
+  static QStringList overlayText(const CameraOverlay& overlay);
   const CameraOverlay& overlay() const { return overlay_; }
   void setOverlayVisible(bool on);
 

@@ -26,9 +26,11 @@ class CameraPanel;
 class GainCheck;
 struct LiveFrame;
 class ImageView;
+class JogDriver;
 class JogPanel;
 class ParametersPanel;
 class PathPlot;
+class PositionReadout;
 class RunController;
 class RunPanel;
 class RunStatusWidget;
@@ -69,7 +71,12 @@ class MainWindow : public QMainWindow {
   RunPanel* runPanel() const { return runPanel_; }
   ParametersPanel* parametersPanel() const { return parameters_; }
   JogPanel* jogPanel() const { return jog_; }
+  JogDriver* jogDriver() const { return jogDriver_; }
+  /// Starts a hold run for jogging from idle (the run panel's loop settings, the hold path).
+  Status startHoldRun();
   PathPlot* pathPlot() const { return pathPlot_; }
+  /// The digital position readout (Position dock).
+  PositionReadout* positionReadout() const { return readout_; }
   TimePlot* velocityPlot() const { return velocityPlot_; }
   TimePlot* predictorPlot() const { return predictorPlot_; }
   TimePlot* voltagePlot() const { return voltagePlot_; }
@@ -122,16 +129,25 @@ class MainWindow : public QMainWindow {
   void exportAllPlots();
   void onLiveFrame(const std::shared_ptr<const LiveFrame>& frame);
   void onTargetShown(const TargetState& state, const QImage& image);
+  /// Stage position (stage axes, µm relative to the start) of a target-relative measurement x̄
+  /// taken with `target` shown: x = (x_target − x_offset) − x̄ (eq. 6.1, 6.3); θ as measured.
+  Pose2 stagePositionOf(const TargetPlacement& target, const Pose2& relative) const;
   void updateModeBadge();
   void onCameraFailed(const QString& source, const QString& reason);
   void showVisionMessage();
   /// The application's e-stop latch changed: run panel, status bar, window title, jog.
   void showEStop(bool latched);
+  /// Plots, readout and ē cleared for a new run with `config`.
+  void beginRunView(const RunConfig& config);
+  /// Jog is enabled unless the e-stop is latched, a camera connects or a run moves its path.
+  void updateJogEnabled();
 
   RunController* controller_ = nullptr;
   RunPanel* runPanel_ = nullptr;
   ParametersPanel* parameters_ = nullptr;
   JogPanel* jog_ = nullptr;
+  JogDriver* jogDriver_ = nullptr;
+  PositionReadout* readout_ = nullptr;
   PathPlot* pathPlot_ = nullptr;
   TimePlot* velocityPlot_ = nullptr;
   TimePlot* predictorPlot_ = nullptr;
@@ -159,6 +175,7 @@ class MainWindow : public QMainWindow {
   bool haveLastPlotted_ = false;
   std::optional<TargetPlacement> shownTarget_;
   std::optional<Eigen::Vector2d> firstTargetUm_;
+  Pose2 lastEncoder_;  ///< encoders of the newest drained tick (the readout's still test)
   std::optional<RunSummary> lastSummary_;
   long long refreshCount_ = 0;
   long long replotCount_ = 0;

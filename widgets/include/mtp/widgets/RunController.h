@@ -20,6 +20,11 @@
 // The e-stop is the application's EStopState (one latch for every window): eStop() engages it, and
 // whoever engages it (a wizard, F1 in any window) e-stops the session here; while it is latched
 // start() and jog() refuse.
+//
+// Jog needs a loop that holds the stage: a paused run, or — when nothing runs — a hold run
+// (startHold(): a recorded run whose path holds the start position, paused from its first tick, so
+// the loop accepts jogs; Start replaces it). Pauses, resumes and jogs are recorded in the run's
+// events (recordEvent()).
 
 #include <QObject>
 #include <QTimer>
@@ -91,8 +96,24 @@ class RunController : public QObject {
   /// New controller parameters; reaches the loop at its next tick (the safe point).
   void setController(const ControllerParams& params);
   const ControllerParams& controller() const { return controller_; }
-  /// Jog one axis (µm, rad for θ); refused while a run is active or the e-stop is latched.
+  /// Jog one axis (µm, rad for θ); refused while a run is running (not paused), without a
+  /// session that holds the stage (jogReady()) or while the e-stop is latched.
   Status jog(Axis axis, double delta);
+  /// True when jog() reaches the loop: a paused run or a hold run, no e-stop.
+  bool jogReady() const;
+  /// Starts a hold run with `base` (its path replaced by holdPath()), paused at once; refused as
+  /// start() is. The commanded position starts at the origin (the run's start).
+  Status startHold(const RunConfig& base);
+  /// Ends a hold run (stop, join — one control period —, drain: runEnded); no-op otherwise.
+  void endHold();
+  /// The current session is a hold run (startHold()).
+  bool holdRun() const { return holdRun_ && session_ != nullptr; }
+  /// The hold run's path: the start position held (two points at the origin, 1 s apart).
+  static PathPlan holdPath();
+  /// Commanded pose of the newest drained tick (stage axes, µm / rad; origin before the first).
+  const Pose2& lastDesired() const { return lastDesired_; }
+  /// Appends an event to the current run's record (no-op without a recorded run).
+  void recordEvent(const std::string& kind, const std::string& text);
   /// Where the sessions' shown targets go (set on every session before it starts; not owned, must
   /// outlive this controller's sessions).
   void setTargetSink(TargetSink* sink) { sink_ = sink; }
@@ -147,6 +168,8 @@ class RunController : public QObject {
   RunProgress progress_;
   EStopState* eStopState_ = nullptr;
   bool endReported_ = true;
+  bool holdRun_ = false;
+  Pose2 lastDesired_;
   TargetSink* sink_ = nullptr;
   std::uint64_t liveSequence_ = 0;
   std::vector<TickSample> tickBuf_;
