@@ -91,7 +91,7 @@ TEST(Jog, FromIdleStartsAHoldRunAndGoesToARampedTarget) {
   }
   std::cout << "[ jog ] go to (200, -100) um at 400 um/s: max command step " << maxStep << " um, max |u| " << maxVolt
             << " V\n";
-  EXPECT_LE(maxStep, 400.0 * std::sqrt(2.0) * 2.0 / mtp::JogDriver::kStreamHz + 1e-6);
+  EXPECT_LE(maxStep, 400.0 * std::sqrt(2.0) * mtp::JogDriver::kMaxStepS + 1e-6);
   EXPECT_LT(maxVolt, 6.0);
 
   // A step past the travel from here is refused too.

@@ -221,6 +221,7 @@ TEST(JogPanel, HoldsStepsGoesToAndTakesTheDocumentedKeys) {
   QTest::keyPress(&jog, Qt::Key_Down);
   QTest::keyRelease(&jog, Qt::Key_Down);
   QTest::keyClick(&jog, Qt::Key_Space);
+  QTest::qWait(mtp::JogPanel::kReleaseDebounceMs + 40);
   ASSERT_EQ(holds.size(), 4u) << "one hold per key press, repeats ignored";
   EXPECT_EQ(holds[1], std::make_pair(mtp::Axis::X, -1));
   EXPECT_EQ(holds[2], std::make_pair(mtp::Axis::Theta, +1));
@@ -228,6 +229,17 @@ TEST(JogPanel, HoldsStepsGoesToAndTakesTheDocumentedKeys) {
   EXPECT_EQ(releases.size(), 4u);
   EXPECT_EQ(stops, 1);
   EXPECT_TRUE(mtp::JogPanel::keyHelp().contains("Page Up"));
+  // An auto-repeat the platform does not flag (release + press at once) keeps the hold.
+  QTest::keyPress(&jog, Qt::Key_Right);
+  QTest::keyRelease(&jog, Qt::Key_Right);
+  QTest::keyPress(&jog, Qt::Key_Right);
+  QTest::qWait(mtp::JogPanel::kReleaseDebounceMs + 40);
+  EXPECT_TRUE(jog.isHolding());
+  EXPECT_EQ(holds.size(), 5u);
+  QTest::keyRelease(&jog, Qt::Key_Right);
+  QTest::qWait(mtp::JogPanel::kReleaseDebounceMs + 40);
+  EXPECT_FALSE(jog.isHolding());
+  EXPECT_EQ(releases.size(), 5u);
 
   // Step mode: one step per press (θ: size · 1e-4 rad), no hold.
   jog.setStepUm(10.0);
@@ -238,7 +250,7 @@ TEST(JogPanel, HoldsStepsGoesToAndTakesTheDocumentedKeys) {
   EXPECT_DOUBLE_EQ(steps[0].second, -10.0);
   EXPECT_EQ(steps[1].first, mtp::Axis::Theta);
   EXPECT_DOUBLE_EQ(steps[1].second, -1e-3);
-  EXPECT_EQ(holds.size(), 4u);
+  EXPECT_EQ(holds.size(), 5u);
 
   // Speeds with units; go to in µm / mrad, emitted in µm / rad.
   EXPECT_TRUE(jog.findChild<QDoubleSpinBox*>("jogSpeed")->suffix().contains("µm/s"));
@@ -258,10 +270,10 @@ TEST(JogPanel, HoldsStepsGoesToAndTakesTheDocumentedKeys) {
   ASSERT_TRUE(jog.isHolding());
   jog.setEnabled(false);
   EXPECT_FALSE(jog.isHolding());
-  EXPECT_EQ(releases.size(), 5u);
+  EXPECT_EQ(releases.size(), 6u);
   QTest::mousePress(jog.findChild<QPushButton*>("jogYPlus"), Qt::LeftButton);
   EXPECT_FALSE(jog.isHolding());
-  EXPECT_EQ(holds.size(), 5u);
+  EXPECT_EQ(holds.size(), 6u);
 }
 
 TEST(TimePlot, CsvHeadersArePlainAsciiWithUnits) {

@@ -189,7 +189,7 @@ void JogDriver::start(const std::string& what) {
 
 void JogDriver::tick() {
   const qint64 now = clock_.nsecsElapsed();
-  const double dt = std::min(double(now - lastNs_) * 1e-9, 2.0 / kStreamHz);
+  const double dt = std::min(double(now - lastNs_) * 1e-9, kMaxStepS);
   lastNs_ = now;
   if (dt <= 0) return;
   bool rest = true;

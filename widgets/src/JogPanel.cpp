@@ -7,6 +7,7 @@
 #include <QKeyEvent>
 #include <QLabel>
 #include <QPushButton>
+#include <QTimer>
 
 namespace mtp {
 
@@ -30,6 +31,10 @@ JogPanel::JogPanel(QWidget* parent) : QWidget(parent) {
   setObjectName("jogPanel");
   setFocusPolicy(Qt::StrongFocus);  // the jog keys work while the panel has the focus
   setToolTip(keyHelp());
+  releaseDelay_ = new QTimer(this);
+  releaseDelay_->setSingleShot(true);
+  releaseDelay_->setInterval(kReleaseDebounceMs);
+  connect(releaseDelay_, &QTimer::timeout, this, &JogPanel::release);
   step_ = new QComboBox(this);
   step_->setObjectName("jogStep");
   step_->addItem(tr("continuous (hold)"), 0.0);
@@ -156,6 +161,8 @@ void JogPanel::press(Axis axis, int sign) {
 }
 
 void JogPanel::release() {
+  releaseDelay_->stop();
+  heldKey_ = 0;
   if (!held_) return;
   held_ = false;
   emit holdReleased(heldAxis_);
@@ -177,7 +184,12 @@ void JogPanel::keyPressEvent(QKeyEvent* e) {
   }
   for (const Key& k : kKeys) {
     if (e->key() != k.key) continue;
-    if (!e->isAutoRepeat()) press(k.axis, k.sign);
+    if (releaseDelay_->isActive() && heldKey_ == k.key) {
+      releaseDelay_->stop();  // an auto-repeat the platform did not flag: the hold goes on
+    } else if (!e->isAutoRepeat()) {
+      press(k.axis, k.sign);
+      if (held_) heldKey_ = k.key;
+    }
     e->accept();
     return;
   }
@@ -189,7 +201,7 @@ void JogPanel::keyReleaseEvent(QKeyEvent* e) {
   const bool jogKey = k == Qt::Key_Left || k == Qt::Key_Right || k == Qt::Key_Up || k == Qt::Key_Down ||
                       k == Qt::Key_PageUp || k == Qt::Key_PageDown;
   if (jogKey) {
-    if (!e->isAutoRepeat()) release();
+    if (!e->isAutoRepeat() && held_ && k == heldKey_) releaseDelay_->start();
     e->accept();
     return;
   }

@@ -489,6 +489,7 @@ Status MainWindow::startHoldRun() {
   config.predictor = parameters_->predictor();
   config.path = RunController::holdPath();
   beginRunView(config);
+  pathPlot_->setDesiredPath({QPointF(0, 0)});  // the hold run's path: its start
   const Status s = controller_->startHold(config);
   if (s) showVisionMessage();
   updateJogEnabled();
@@ -506,6 +507,7 @@ bool MainWindow::startRun(QString* error) {
   RunConfig config = runPanel_->config(controller_->profileConfig());
   config.predictor = parameters_->predictor();
   beginRunView(config);
+  emit runPanel_->pathChanged(runPanel_->path());  // the desired path again (after a hold run)
   Status s = Ok{};
   runOnHardware_ = false;
   if (!cameraSource_.isEmpty()) {

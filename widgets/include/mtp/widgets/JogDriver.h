@@ -2,8 +2,8 @@
 // Streams ramped jogs to the loop (GUI thread). Each axis follows a JogProfile (core/command:
 // trapezoidal velocity, acceleration a = speed / kRampS), advanced kStreamHz times a second on a
 // precise timer; the position increments reach the loop through RunController::jog(). A late timer
-// advances the profile by at most two periods, so a busy GUI slows a jog down and never sends a
-// larger step (each increment ≤ speed · 2 / kStreamHz).
+// advances the profile by at most kMaxStepS, so a busy GUI slows a jog down and never sends a
+// larger step (each increment ≤ speed · kMaxStepS).
 //
 // Works when idle: without a loop holding the stage it first starts a hold run (the hook
 // setHoldStarter(); RunController::startHold()). Refuses, with a message naming the limit, a
@@ -34,6 +34,8 @@ class JogDriver : public QObject {
   Q_OBJECT
  public:
   static constexpr int kStreamHz = 200;
+  /// Longest profile advance per timer tick, s (a late tick beyond it slows the jog down).
+  static constexpr double kMaxStepS = 0.02;
   /// Time to reach the jog speed from rest, s (a = speed / kRampS).
   static constexpr double kRampS = 0.2;
   /// A continuous jog stops this fraction of the travel limit short of it.

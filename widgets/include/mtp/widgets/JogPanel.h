@@ -4,7 +4,9 @@
 //   to brake to a stop; with a step size, each press moves one ramped step (θ: the step in
 //   mrad/10, i.e. 1 µm ↔ 0.1 mrad).
 //   Keys while the panel has the focus (click it): ← → X−/X+, ↓ ↑ Y−/Y+, PgDn/PgUp θ−/θ+, held
-//   like the buttons (auto-repeat ignored); Space stops every axis (ramped).
+//   like the buttons (auto-repeat ignored, also where the platform does not flag it: a release
+//   followed by a press of the same key within kReleaseDebounceMs is not a release); Space stops
+//   every axis (ramped).
 //   Speed: jog speed in µm/s (X, Y) and mrad/s (θ).
 //   Go to: an absolute position (stage frame, relative to the run's start) in µm / mrad.
 // Disabled while a run moves; disabling ends a hold (holdReleased for the held axis).
@@ -17,6 +19,7 @@
 class QComboBox;
 class QDoubleSpinBox;
 class QLabel;
+class QTimer;
 
 namespace mtp {
 
@@ -24,6 +27,8 @@ namespace mtp {
 class JogPanel : public QWidget {
   Q_OBJECT
  public:
+  static constexpr int kReleaseDebounceMs = 60;
+
   explicit JogPanel(QWidget* parent = nullptr);
   /// Step per press, µm (θ: step·1e-4 rad); 0 = continuous (press and hold).
   double stepUm() const;
@@ -67,6 +72,8 @@ class JogPanel : public QWidget {
   QDoubleSpinBox* goY_;
   QDoubleSpinBox* goTheta_;
   QLabel* status_;
+  QTimer* releaseDelay_;
+  int heldKey_ = 0;  ///< key holding the axis (0 = a button or none)
   bool held_ = false;
   Axis heldAxis_ = Axis::X;
 };
