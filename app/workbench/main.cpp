@@ -37,7 +37,7 @@ bool haveDisplay() {
 
 /// The options of mtp-workbench (help and version included) on `cli`.
 struct Options {
-  QCommandLineOption profile{"profile", "Profile JSON to load.", "P"};
+  QCommandLineOption profile{"profile", "Profile JSON to load (default: the profile used last).", "P"};
   QCommandLineOption autorun{"autorun", "Start a run on PATH (built-in name or CSV/G-code file).", "PATH"};
   QCommandLineOption exitAfter{"exit-after", "Quit with status 0 after S seconds.", "S"};
   QCommandLineOption screenshot{"screenshot", "Grab the main window to FILE before quitting.", "FILE"};
@@ -106,6 +106,11 @@ int main(int argc, char** argv) {
       std::cerr << "mtp-workbench: " << error.toStdString() << "\n";
       return 2;
     }
+  } else {
+    // The profile in use when the workbench last closed (QSettings), else the built-in default.
+    QString error;
+    if (!window.restoreLastProfile(&error) && !error.isEmpty())
+      std::cerr << "mtp-workbench: " << error.toStdString() << "\n";
   }
   window.show();
 

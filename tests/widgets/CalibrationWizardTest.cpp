@@ -19,6 +19,7 @@
 #include <thread>
 
 #include "WizardTestSupport.h"
+#include "mtp/io/ProfileFile.h"
 #include "mtp/io/RunFileReader.h"
 #include "mtp/widgets/CalibrationWizard.h"
 
@@ -49,6 +50,8 @@ std::unique_ptr<CalibrationWizard> simulated(const std::string& kind, const QStr
                                              const CalibrationSettings& settings) {
   std::unique_ptr<CalibrationWizard> w(CalibrationWizard::simulated(kind, defaultSetup(), truth, {}, settings));
   w->setRunDirectory(dir);
+  // The built-in profile: Accept asks where to save the calibrated profile (here: into `dir`).
+  w->setSaveAsChooser([dir, kind] { return dir + "/profile-" + QString::fromStdString(kind) + ".json"; });
   return w;
 }
 
@@ -104,8 +107,53 @@ TEST(CalibrationWizard, EachWizardRunsToAcceptOnTheSimulation) {
     ASSERT_TRUE(w->acceptedRecord().has_value()) << kind;
     EXPECT_EQ(activeCalibration(w->profileDocument(), kind)->id, w->acceptedRecord()->id) << kind;
     EXPECT_TRUE(QFileInfo::exists(w->lastRunFile())) << kind;
+    if (!w->report()->profileValues.empty()) {
+      // Never "accepted" and thrown away: the profile file holds the record as the active one.
+      ASSERT_FALSE(w->profilePath().isEmpty()) << kind;
+      const LoadedProfile saved = loadProfile(w->profilePath().toStdString());
+      EXPECT_EQ(saved.setup.calibrations.active.at(kind), w->acceptedRecord()->id) << kind;
+    }
   }
   EXPECT_EQ(QDir(dir).entryList({"*.mtprun"}, QDir::Files).size(), 5) << "one run file per session";
+  QDir(dir).removeRecursively();
+}
+
+TEST(CalibrationWizard, AcceptOnTheBuiltInProfileAsksWhereToSaveAndNeverDropsTheResult) {
+  const QString dir = runDir("builtin");
+  SimulationTruth truth;
+  truth.invMagnification = 7.9;
+  std::unique_ptr<CalibrationWizard> w = simulated("magnification", dir, truth, quick());
+  QString answer;  // first: the operator cancels the file dialog
+  int asked = 0;
+  w->setSaveAsChooser([&] {
+    ++asked;
+    return answer;
+  });
+  w->show();
+  settle(*w);
+  w->next();
+  settle(*w);
+  w->next();
+  settle(*w);
+  ASSERT_EQ(w->currentId(), CalibrationWizard::ResultsPage);
+  ASSERT_FALSE(w->report()->profileValues.empty());
+  w->button(QWizard::FinishButton)->click();
+  QApplication::processEvents();
+  EXPECT_EQ(asked, 1);
+  EXPECT_FALSE(w->acceptedRecord().has_value()) << "nothing accepted without a file";
+  EXPECT_TRUE(w->isVisible()) << "the wizard stays open with its result";
+  EXPECT_TRUE(pageText(*w).contains("Not saved")) << pageText(*w).toStdString();
+
+  answer = dir + "/calibrated.json";
+  QDir().mkpath(dir);
+  w->button(QWizard::FinishButton)->click();
+  QApplication::processEvents();
+  EXPECT_EQ(asked, 2);
+  ASSERT_TRUE(w->acceptedRecord().has_value());
+  EXPECT_EQ(w->result(), QDialog::Accepted);
+  EXPECT_EQ(w->profilePath(), answer);
+  const LoadedProfile saved = loadProfile(answer.toStdString());
+  EXPECT_EQ(saved.setup.calibrations.active.at("magnification"), w->acceptedRecord()->id);
   QDir(dir).removeRecursively();
 }
 

@@ -3,6 +3,7 @@
 #include <qcustomplot.h>
 #include <QAbstractButton>
 #include <QDir>
+#include <QFileDialog>
 #include <QHBoxLayout>
 #include <QLabel>
 #include <QListWidget>
@@ -444,7 +445,22 @@ bool CalibrationWizard::acceptResult() {
       setState(ResultsPage, CalibrationStepState::Failed);
       return false;
     }
-    if (!profilePath_.isEmpty()) saveProfile(profilePath_.toStdString(), doc);
+    // Never accepted and thrown away: the built-in profile has no file, so ask for one first.
+    QString path = profilePath_;
+    if (path.isEmpty()) {
+      path = saveAs_ ? saveAs_()
+                     : QFileDialog::getSaveFileName(this, tr("Save the calibrated profile as"),
+                                                    QDir::home().filePath(QStringLiteral("profile.json")),
+                                                    tr("Profiles (*.json)"));
+      if (path.isEmpty()) {
+        resultStatus_->setText(
+            tr("Not saved: the built-in profile has no file — Accept again and choose where to "
+               "save the calibrated profile."));
+        return false;
+      }
+    }
+    saveProfile(path.toStdString(), doc);
+    profilePath_ = path;
     profile_ = std::move(doc);
     accepted_ = *rec;
   } catch (const ConfigError& e) {

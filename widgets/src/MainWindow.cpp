@@ -5,12 +5,14 @@
 #include <QAction>
 #include <QApplication>
 #include <QCloseEvent>
+#include <QDir>
 #include <QDockWidget>
 #include <QEvent>
 #include <QFileDialog>
 #include <QFileInfo>
 #include <QGridLayout>
 #include <QGuiApplication>
+#include <QInputDialog>
 #include <QKeySequence>
 #include <QMenuBar>
 #include <QMessageBox>
@@ -314,6 +316,23 @@ bool MainWindow::applyGains(const ControllerParams& p) {
 void MainWindow::buildMenus() {
   QMenu* file = menuBar()->addMenu(tr("&File"));
   file->addAction(tr("Load &profile…"), this, &MainWindow::chooseProfile);
+  auto saveAs = [this] {
+    const QString file = QFileDialog::getSaveFileName(
+        this, tr("Save profile as"), profilePath_.isEmpty() ? QDir::home().filePath("profile.json") : profilePath_,
+        tr("Profiles (*.json)"));
+    if (file.isEmpty()) return;
+    if (const Status st = saveProfileAs(file); !st)
+      QMessageBox::warning(this, tr("Save profile"), QString::fromStdString(st.error().message));
+  };
+  file->addAction(tr("&Save profile"), QKeySequence::Save, this, [this, saveAs] {
+    if (profilePath_.isEmpty()) {
+      saveAs();  // the built-in profile has no file
+      return;
+    }
+    if (const Status st = saveProfileAs(profilePath_); !st)
+      QMessageBox::warning(this, tr("Save profile"), QString::fromStdString(st.error().message));
+  });
+  file->addAction(tr("Save profile &as…"), QKeySequence::SaveAs, this, saveAs);
   file->addAction(tr("Export &plots…"), this, &MainWindow::exportAllPlots);
   file->addAction(tr("Export &report…"), this, [this] {
     // A report of a recorded run (the last one by default): PDF, HTML or CSV by the file's suffix.
@@ -355,21 +374,30 @@ void MainWindow::buildMenus() {
                                                    {"sysid", tr("&System identification…")},
                                                    {"coaxial", tr("&Principal point / coaxial check…")}};
   for (const auto& [kind, label] : kinds) {
-    calib->addAction(label, this, [this, k = std::string(kind)] {
-      if (controller_->active() || controller_->connecting()) {
-        QMessageBox::information(this, tr("Calibration"), tr("Stop the run before calibrating."));
-        return;
-      }
-      // On the built-in simulation (the only rig without hardware), on the current profile.
-      auto* w = CalibrationWizard::simulated(k, setup(), {}, profilePath_, {}, this);
-      w->setAttribute(Qt::WA_DeleteOnClose);
-      connect(w, &CalibrationWizard::calibrationAccepted, this, [this](const QString& id) {
-        if (!profilePath_.isEmpty()) loadProfile(profilePath_, nullptr);
-        statusBar()->showMessage(tr("calibration %1 accepted").arg(id), 8000);
-      });
-      w->show();
-    });
+    calib->addAction(label, this, [this, k = std::string(kind)] { openCalibration(k); });
   }
+  calib->addSeparator();
+  calib->addAction(tr("&Restore previous calibration…"), this, [this] {
+    QStringList items;
+    for (const auto& [kind, id] : setup().calibrations.active)
+      items << QStringLiteral("%1: %2").arg(QString::fromStdString(kind), QString::fromStdString(id));
+    if (items.isEmpty()) {
+      QMessageBox::information(this, tr("Restore calibration"),
+                               tr("The profile in use (%1) has no active calibration.").arg(profileName_));
+      return;
+    }
+    bool ok = false;
+    const QString item = QInputDialog::getItem(
+        this, tr("Restore calibration"),
+        tr("Undo the active calibration of (its previous values and the calibration it replaced come back):"), items, 0,
+        false, &ok);
+    if (!ok) return;
+    const auto r = restoreCalibration(item.section(QLatin1Char(':'), 0, 0).toStdString());
+    if (!r)
+      QMessageBox::warning(this, tr("Restore calibration"), QString::fromStdString(r.error().message));
+    else
+      statusBar()->showMessage(tr("calibration %1 withdrawn; profile %2 saved").arg(r.value(), profilePath_), 8000);
+  });
   QMenu* view = menuBar()->addMenu(tr("&View"));
   for (QDockWidget* d : findChildren<QDockWidget*>()) view->addAction(d->toggleViewAction());
   view->addSeparator();
@@ -385,6 +413,7 @@ bool MainWindow::loadProfile(const QString& file, QString* error) {
     controller_->setSetup(loaded.setup);
     profileName_ = QFileInfo(file).fileName();
     profilePath_ = file;
+    QSettings().setValue("profile/path", QFileInfo(file).absoluteFilePath());  // the profile in use, next start
     setCameraSource(QString::fromStdString(hw.camera), hw.cameraExposureS);
     applySetup();
     return true;
@@ -393,6 +422,84 @@ bool MainWindow::loadProfile(const QString& file, QString* error) {
     if (error) *error = tr("profile %1 refused: %2").arg(file, QString::fromStdString(why));
     return false;
   }
+}
+
+bool MainWindow::restoreLastProfile(QString* error) {
+  const QString file = QSettings().value("profile/path").toString();
+  if (file.isEmpty()) return false;
+  if (!QFileInfo::exists(file)) {
+    if (error) *error = tr("the profile used last, %1, is gone: using the built-in default").arg(file);
+    return false;
+  }
+  return loadProfile(file, error);
+}
+
+Status MainWindow::saveProfileAs(const QString& file) {
+  // The profile in use with the gains of the parameters in force (what the next run uses).
+  Setup s = setup();
+  const ControllerParams& p = controller_->controller();
+  ControllerSection& c = s.controller;
+  c.saturationV = p.saturationV;
+  if (!c.predictorModel) c.encoderAidedModel = p.encoderAidedModel;
+  const AxisGains* g[3] = {&p.x, &p.y, &p.theta};
+  for (std::size_t a = 0; a < 3; ++a) {
+    AxisGainsSection& d = c.axis[a];
+    d.kp = g[a]->kp;
+    d.tiS = g[a]->tiS;
+    d.tdS = g[a]->tdS;
+    d.derivativeFilterS = g[a]->derivFilterS;
+    d.integralResetUm = g[a]->integralResetUm;
+    d.leadS = g[a]->leadS;
+    d.lagS = g[a]->lagS;
+    d.velocityFeedforward = g[a]->velocityFeedforward;
+  }
+  try {
+    saveProfile(std::filesystem::path(file.toStdString()), toJson(s));
+  } catch (const ConfigError& e) {
+    return Status::fail("profile_save", "profile " + file.toStdString() + " not saved: " + e.what());
+  }
+  QString error;
+  if (!loadProfile(file, &error)) return Status::fail("profile_save", error.toStdString());
+  statusBar()->showMessage(tr("profile saved: %1 (gains included)").arg(file), 8000);
+  return Ok{};
+}
+
+CalibrationWizard* MainWindow::openCalibration(const std::string& kind) {
+  if (controller_->active() || controller_->connecting()) {
+    if (!controller_->holdRun()) {
+      QMessageBox::information(this, tr("Calibration"), tr("Stop the run before calibrating."));
+      return nullptr;
+    }
+    controller_->endHold();  // a hold run only keeps the position for jogging
+  }
+  // On the built-in simulation (the only rig without hardware), on the profile in use.
+  auto* w = CalibrationWizard::simulated(kind, setup(), {}, profilePath_, {}, this);
+  w->setAttribute(Qt::WA_DeleteOnClose);
+  connect(w, &CalibrationWizard::calibrationAccepted, this, [this, w](const QString& id) {
+    // Accept saved the profile (into its file, or where the operator chose for the built-in one):
+    // it is the profile in use from now on.
+    QString error;
+    if (!w->profilePath().isEmpty() && !loadProfile(w->profilePath(), &error))
+      QMessageBox::warning(this, tr("Calibration"), error);
+    statusBar()->showMessage(tr("calibration %1 accepted and saved to %2").arg(id, w->profilePath()), 8000);
+  });
+  w->show();
+  return w;
+}
+
+Result<QString> MainWindow::restoreCalibration(const std::string& kind) {
+  if (profilePath_.isEmpty()) return Error{"no_profile_file", "the built-in profile has no calibrations to restore"};
+  nlohmann::json doc = toJson(setup());
+  auto withdrawn = restorePreviousCalibration(doc, kind);
+  if (!withdrawn) return withdrawn.error();
+  try {
+    saveProfile(std::filesystem::path(profilePath_.toStdString()), doc);
+  } catch (const ConfigError& e) {
+    return Error{"profile_save", "profile " + profilePath_.toStdString() + " not saved: " + e.what()};
+  }
+  QString error;
+  if (!loadProfile(profilePath_, &error)) return Error{"profile_load", error.toStdString()};
+  return QString::fromStdString(withdrawn.value().id);
 }
 
 void MainWindow::applySetup() {

@@ -19,6 +19,7 @@
 
 #include <QString>
 #include <QWizard>
+#include <functional>
 #include <memory>
 #include <nlohmann/json.hpp>
 #include <optional>
@@ -65,6 +66,11 @@ class CalibrationWizard : public QWizard {
   CalibrationStepState stepState(Page page) const { return states_[page]; }
   /// The profile document (with the accepted calibration after Accept).
   const nlohmann::json& profileDocument() const { return profile_; }
+  /// Where Accept saves the profile ("" = not yet: Accept asks, see setSaveAsChooser()).
+  const QString& profilePath() const { return profilePath_; }
+  /// Accept with no profile file (the built-in profile) asks where to save the calibrated profile:
+  /// a file dialog, or this hook (tests); "" = cancelled, nothing accepted, the wizard stays open.
+  void setSaveAsChooser(std::function<QString()> chooser) { saveAs_ = std::move(chooser); }
   /// The record written by Accept.
   const std::optional<CalibrationRecord>& acceptedRecord() const { return accepted_; }
   /// The last finished report (valid on the results page).
@@ -118,6 +124,7 @@ class CalibrationWizard : public QWizard {
   std::unique_ptr<SimulatedRig> ownedSim_;
   nlohmann::json profile_;
   QString profilePath_;
+  std::function<QString()> saveAs_;
   QString runDir_;
   CalibrationSettings settings_;
   std::unique_ptr<CalibrationProcedure> procedure_;

@@ -55,6 +55,22 @@ class MainWindow : public QMainWindow {
   /// `error` when it is refused (the previous profile stays active).
   bool loadProfile(const QString& file, QString* error = nullptr);
   const Setup& setup() const;
+  /// File of the profile in use ("" = the built-in default).
+  const QString& profilePath() const { return profilePath_; }
+  /// Loads the profile used last (QSettings "profile/path", written by every successful
+  /// loadProfile()); false with `error` when it is gone or refused (the built-in one stays), false
+  /// without an error when none was remembered.
+  bool restoreLastProfile(QString* error = nullptr);
+  /// File → Save profile: the profile in use with the current controller gains (Parameters) into
+  /// `file`, which becomes the profile in use. Error "profile_save" naming the file and the key.
+  Status saveProfileAs(const QString& file);
+  /// Opens the calibration wizard `kind` on the simulation and the profile in use (Accept saves
+  /// into the profile's file, or asks where when it is the built-in one, and reloads it).
+  class CalibrationWizard* openCalibration(const std::string& kind);
+  /// Calibration → Restore previous: undoes the active calibration of `kind` in the profile's file
+  /// (ProfileCalibration restorePreviousCalibration: its previous values back, the record it
+  /// replaced active again) and reloads it; returns the withdrawn record's id.
+  Result<QString> restoreCalibration(const std::string& kind);
   /// Starts a run: the profile's run configuration (RunController::profileConfig) with the run
   /// panel's fields and the parameters over it; false + `error` when refused. With a hardware camera
   /// true means "connecting": the camera opens off the GUI thread and the run starts when it
