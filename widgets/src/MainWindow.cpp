@@ -42,8 +42,10 @@
 #include "mtp/widgets/ParametersPanel.h"
 #include "mtp/widgets/PathPlot.h"
 #include "mtp/widgets/PositionReadout.h"
+#include "mtp/widgets/RecordedRun.h"
 #include "mtp/widgets/ReportRenderer.h"
 #include "mtp/widgets/RunController.h"
+#include "mtp/widgets/RunFileLoader.h"
 #include "mtp/widgets/RunPanel.h"
 #include "mtp/widgets/RunStatusWidget.h"
 #include "mtp/widgets/ScreenChooser.h"
@@ -125,6 +127,16 @@ MainWindow::MainWindow(QWidget* parent) : QMainWindow(parent) {
           [this](const QString& m) { statusBar()->showMessage(tr("target: %1").arg(m), 5000); });
   buildDocks();
   buildMenus();
+  runLoader_ = new RunFileLoader(this);
+  connect(runLoader_, &RunFileLoader::loaded, this, &MainWindow::showRecordedRun);
+  connect(runLoader_, &RunFileLoader::failed, this, [this](const QString& file, const QString& why) {
+    statusBar()->showMessage(tr("run %1 not opened: %2").arg(file, why), 10000);
+    auto* box = new QMessageBox(QMessageBox::Warning, tr("Open run"), tr("%1 not opened:\n%2").arg(file, why),
+                                QMessageBox::Ok, this);
+    box->setObjectName("openRunFailedBox");
+    box->setAttribute(Qt::WA_DeleteOnClose);
+    box->open();
+  });
 
   status_ = new RunStatusWidget(this);
   status_->setObjectName("runStatus");
@@ -333,6 +345,13 @@ void MainWindow::buildMenus() {
       QMessageBox::warning(this, tr("Save profile"), QString::fromStdString(st.error().message));
   });
   file->addAction(tr("Save profile &as…"), QKeySequence::SaveAs, this, saveAs);
+  file->addAction(tr("&Open run…"), QKeySequence::Open, this, [this] {
+    const QString run = QFileDialog::getOpenFileName(
+        this, tr("Open run"),
+        controller_->lastRunFile().isEmpty() ? controller_->runDirectory() : controller_->lastRunFile(),
+        tr("MTP runs (*.mtprun)"));
+    if (!run.isEmpty()) openRun(run);
+  });
   file->addAction(tr("Export &plots…"), this, &MainWindow::exportAllPlots);
   file->addAction(tr("Export &report…"), this, [this] {
     // A report of a recorded run (the last one by default): PDF, HTML or CSV by the file's suffix.
@@ -402,6 +421,80 @@ void MainWindow::buildMenus() {
   for (QDockWidget* d : findChildren<QDockWidget*>()) view->addAction(d->toggleViewAction());
   view->addSeparator();
   view->addAction(tr("Identify screens"), this, [this] { screens_->identify(); });
+  QMenu* help = menuBar()->addMenu(tr("&Help"));
+  help->addAction(tr("&Keyboard shortcuts"), this, [this] {
+    QMessageBox box(QMessageBox::Information, tr("Keyboard shortcuts"), tr("Keys of MTP Workbench"), QMessageBox::Ok,
+                    this);
+    box.setObjectName("shortcutsBox");
+    box.setInformativeText(keyboardShortcutsText());
+    box.exec();
+  });
+  help->addAction(tr("&About MTP Workbench"), this, [this] { QMessageBox::about(this, tr("About"), aboutText()); });
+}
+
+QString MainWindow::keyboardShortcutsText() {
+  const auto key = [](QKeySequence::StandardKey k) { return QKeySequence(k).toString(QKeySequence::NativeText); };
+  return tr("%1\temergency stop, in every window (wizards and dialogs included)\n"
+            "Esc\tcloses a popup, cancels a dialog or wizard (never an e-stop)\n"
+            "%2\topen a recorded run (.mtprun) in the plots\n"
+            "%3\tsave the profile in use (gains included)\n"
+            "%4\tsave the profile as…\n"
+            "%5\tquit\n"
+            "%6")
+      .arg(EStopShortcut::keyText(), key(QKeySequence::Open), key(QKeySequence::Save), key(QKeySequence::SaveAs),
+           key(QKeySequence::Quit), JogPanel::keyHelp());
+}
+
+QString MainWindow::aboutText() {
+  return tr("<b>MTP Workbench</b> %1<br>git commit %2<br>Qt %3<br><br>Vision-based XYθ positioning: a camera watches "
+            "a target on an LCD carried by the stage; the 1 kHz loop closes through the vision measurement with a "
+            "Smith predictor.")
+      .arg(QStringLiteral(MTP_VERSION), QStringLiteral(MTP_GIT_HASH), QString::fromLatin1(qVersion()));
+}
+
+void MainWindow::openRun(const QString& file) {
+  statusBar()->showMessage(tr("reading %1 …").arg(file), 0);
+  runLoader_->load(file);
+}
+
+void MainWindow::showRecordedRun(const RecordedRun& run) {
+  for (LivePlot* p : std::initializer_list<LivePlot*>{pathPlot_, velocityPlot_, predictorPlot_, voltagePlot_}) {
+    p->clear();
+    p->setWindowS(std::max(kPlotWindowS, run.durationS + 1.0));  // the whole run
+  }
+  std::vector<QPointF> desired;
+  desired.reserve(run.samples.size());
+  for (const RecordedRun::Sample& s : run.samples) desired.emplace_back(s.desiredXUm, s.desiredYUm);
+  pathPlot_->setDesiredPath(desired);
+  const RecordedRun::Sample* prev = nullptr;
+  for (const RecordedRun::Sample& s : run.samples) {
+    pathPlot_->appendActual(s.tS, s.xUm, s.yUm);
+    if (prev && s.tS > prev->tS) {
+      const double dt = s.tS - prev->tS;
+      velocityPlot_->append(0, s.tS, (s.xUm - prev->xUm) / dt);
+      velocityPlot_->append(1, s.tS, (s.yUm - prev->yUm) / dt);
+      velocityPlot_->append(2, s.tS, (s.desiredXUm - prev->desiredXUm) / dt);
+      velocityPlot_->append(3, s.tS, (s.desiredYUm - prev->desiredYUm) / dt);
+    }
+    predictorPlot_->append(0, s.tS, s.correctionXUm);
+    predictorPlot_->append(1, s.tS, s.correctionYUm);
+    if (std::isfinite(s.predictorErrorXUm) && std::isfinite(s.predictorErrorYUm)) {
+      predictorPlot_->append(2, s.tS, s.predictorErrorXUm);
+      predictorPlot_->append(3, s.tS, s.predictorErrorYUm);
+    }
+    voltagePlot_->append(0, s.tS, s.voltageX);
+    voltagePlot_->append(1, s.tS, s.voltageY);
+    prev = &s;
+  }
+  refreshPlots();
+  reviewedRun_ = run.file;
+  statusBar()->showMessage(
+      tr("reviewing %1: path '%2', %3, %4 ticks, %5 s (%6); Start clears it")
+          .arg(QFileInfo(run.file).fileName(), QString::fromStdString(run.pathName), QString::fromStdString(run.status))
+          .arg(run.ticks)
+          .arg(run.durationS, 0, 'f', 1)
+          .arg(run.truth ? tr("simulation truth") : tr("encoders")),
+      0);
 }
 
 const Setup& MainWindow::setup() const { return controller_->setup(); }
@@ -568,6 +661,9 @@ void MainWindow::chooseProfile() {
 }
 
 void MainWindow::beginRunView(const RunConfig& config) {
+  reviewedRun_.clear();
+  for (LivePlot* p : std::initializer_list<LivePlot*>{pathPlot_, velocityPlot_, predictorPlot_, voltagePlot_})
+    p->setWindowS(kPlotWindowS);
   runConfig_ = config;
   fallbackConfig_ = config;
   displayLayout_ = setup().target;

@@ -31,6 +31,8 @@ class JogPanel;
 class ParametersPanel;
 class PathPlot;
 class PositionReadout;
+class RunFileLoader;
+struct RecordedRun;
 class RunController;
 class RunPanel;
 class RunStatusWidget;
@@ -108,6 +110,18 @@ class MainWindow : public QMainWindow {
   void setCameraSource(const QString& source, double exposureS = 0.0);
   /// Opens the Hardware → Camera… dialog (non-modal; returns it).
   class CameraDialog* openCameraDialog();
+  /// File → Open run: reads `file` off the GUI thread (RunFileLoader) and shows it in the plots
+  /// (showRecordedRun); a run file that cannot be read is reported in a message box.
+  void openRun(const QString& file);
+  /// The recorded run in the four plots (its whole duration; the next run clears it).
+  void showRecordedRun(const RecordedRun& run);
+  RunFileLoader* runLoader() const { return runLoader_; }
+  /// File shown by File → Open run ("" = the live run).
+  const QString& reviewedRun() const { return reviewedRun_; }
+  /// Help → Keyboard shortcuts: every key of the workbench, one per line.
+  static QString keyboardShortcutsText();
+  /// Help → About: name, version, git commit, Qt version.
+  static QString aboutText();
   /// Summary of the last finished run (empty before the first).
   const std::optional<RunSummary>& lastSummary() const { return lastSummary_; }
   /// Refreshes requested (one per drain).
@@ -163,6 +177,8 @@ class MainWindow : public QMainWindow {
   ParametersPanel* parameters_ = nullptr;
   JogPanel* jog_ = nullptr;
   JogDriver* jogDriver_ = nullptr;
+  RunFileLoader* runLoader_ = nullptr;
+  QString reviewedRun_;
   PositionReadout* readout_ = nullptr;
   PathPlot* pathPlot_ = nullptr;
   TimePlot* velocityPlot_ = nullptr;
