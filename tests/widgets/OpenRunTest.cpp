@@ -81,7 +81,9 @@ TEST(OpenRun, ARecordedRunIsReadOffTheGuiThreadAndShownInThePlots) {
 
 TEST(Help, ShortcutsAndAboutNameTheKeysVersionAndCommit) {
   const QString keys = mtp::MainWindow::keyboardShortcutsText();
-  for (const char* k : {"F1", "Esc", "Page Up", "Space"}) EXPECT_TRUE(keys.contains(k)) << k;
+  for (const char* k : {"F1", "Esc", "Ctrl+O", "Ctrl+S", "Ctrl+Shift+S", "Page Up", "Space"})
+    EXPECT_TRUE(keys.contains(k)) << k << " in\n" << keys.toStdString();
+  for (const QString& line : keys.split('\n')) EXPECT_FALSE(line.startsWith('\t')) << "a line without its key";
   EXPECT_TRUE(keys.contains("open a recorded run"));
   const QString about = mtp::MainWindow::aboutText();
   EXPECT_TRUE(about.contains(QStringLiteral(MTP_VERSION)));

@@ -59,6 +59,12 @@ namespace {
 
 /// Plot decimation: one plotted sample per 10 ms of loop time (100 Hz of the 1 kHz ticks).
 constexpr std::int64_t kPlotStepNs = 10'000'000;
+/// Menu keys, spelled out (the QKeySequence::StandardKey ones are empty on some platforms: X11
+/// without a desktop, offscreen), so that Help → Keyboard shortcuts says what works everywhere.
+const QKeySequence kOpenKey(Qt::CTRL | Qt::Key_O);
+const QKeySequence kSaveKey(Qt::CTRL | Qt::Key_S);
+const QKeySequence kSaveAsKey(Qt::CTRL | Qt::SHIFT | Qt::Key_S);
+const QKeySequence kQuitKey(Qt::CTRL | Qt::Key_Q);
 /// Target preview zoom (screen px per LCD px) around the target.
 constexpr double kPreviewZoom = 4.0;
 
@@ -336,7 +342,7 @@ void MainWindow::buildMenus() {
     if (const Status st = saveProfileAs(file); !st)
       QMessageBox::warning(this, tr("Save profile"), QString::fromStdString(st.error().message));
   };
-  file->addAction(tr("&Save profile"), QKeySequence::Save, this, [this, saveAs] {
+  file->addAction(tr("&Save profile"), kSaveKey, this, [this, saveAs] {
     if (profilePath_.isEmpty()) {
       saveAs();  // the built-in profile has no file
       return;
@@ -344,8 +350,8 @@ void MainWindow::buildMenus() {
     if (const Status st = saveProfileAs(profilePath_); !st)
       QMessageBox::warning(this, tr("Save profile"), QString::fromStdString(st.error().message));
   });
-  file->addAction(tr("Save profile &as…"), QKeySequence::SaveAs, this, saveAs);
-  file->addAction(tr("&Open run…"), QKeySequence::Open, this, [this] {
+  file->addAction(tr("Save profile &as…"), kSaveAsKey, this, saveAs);
+  file->addAction(tr("&Open run…"), kOpenKey, this, [this] {
     const QString run = QFileDialog::getOpenFileName(
         this, tr("Open run"),
         controller_->lastRunFile().isEmpty() ? controller_->runDirectory() : controller_->lastRunFile(),
@@ -372,7 +378,7 @@ void MainWindow::buildMenus() {
       statusBar()->showMessage(tr("report written: %1").arg(out), 8000);
   });
   file->addSeparator();
-  file->addAction(tr("&Quit"), QKeySequence::Quit, this, &QWidget::close);
+  file->addAction(tr("&Quit"), kQuitKey, this, &QWidget::close);
   QMenu* run = menuBar()->addMenu(tr("&Run"));
   run->addAction(tr("&Start"), this, [this] {
     QString error;
@@ -433,7 +439,7 @@ void MainWindow::buildMenus() {
 }
 
 QString MainWindow::keyboardShortcutsText() {
-  const auto key = [](QKeySequence::StandardKey k) { return QKeySequence(k).toString(QKeySequence::NativeText); };
+  const auto key = [](const QKeySequence& k) { return k.toString(QKeySequence::NativeText); };
   return tr("%1\temergency stop, in every window (wizards and dialogs included)\n"
             "Esc\tcloses a popup, cancels a dialog or wizard (never an e-stop)\n"
             "%2\topen a recorded run (.mtprun) in the plots\n"
@@ -441,8 +447,7 @@ QString MainWindow::keyboardShortcutsText() {
             "%4\tsave the profile as…\n"
             "%5\tquit\n"
             "%6")
-      .arg(EStopShortcut::keyText(), key(QKeySequence::Open), key(QKeySequence::Save), key(QKeySequence::SaveAs),
-           key(QKeySequence::Quit), JogPanel::keyHelp());
+      .arg(EStopShortcut::keyText(), key(kOpenKey), key(kSaveKey), key(kSaveAsKey), key(kQuitKey), JogPanel::keyHelp());
 }
 
 QString MainWindow::aboutText() {

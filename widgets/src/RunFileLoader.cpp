@@ -32,8 +32,9 @@ Result<RecordedRun> RunFileLoader::read(const QString& file) {
   run.samples.reserve(static_cast<std::size_t>(run.durationS / RecordedRun::kStepS) + 2);
   const double t0 = t.front().t_s;
   double next = t0;
-  for (const TickRecord& r : t) {
-    if (r.t_s < next) continue;
+  for (std::size_t i = 0; i < t.size(); ++i) {
+    const TickRecord& r = t[i];
+    if (r.t_s < next && i + 1 < t.size()) continue;  // every kStepS, and the last tick (the run's end)
     next = r.t_s + RecordedRun::kStepS * (1 - 1e-9);
     RecordedRun::Sample p;
     p.tS = r.t_s - t0;
