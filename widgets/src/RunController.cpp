@@ -209,7 +209,9 @@ void RunController::cancelPending(const QString& why) {
 }
 
 void RunController::pause() {
-  if (!session_ || progress_.state != RunState::Running) return;
+  // Running, or just launched (the first drain has not reported Running yet).
+  const bool running = progress_.state == RunState::Running || progress_.state == RunState::Idle;
+  if (!session_ || !running || !session_->running()) return;
   session_->pause();
   recordEvent("pause", "operator pause");
 }
