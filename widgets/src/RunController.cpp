@@ -87,7 +87,7 @@ bool RunController::active() const { return session_ && isActive(progress_.state
 
 Status RunController::start(const RunConfig& configIn) {
   if (eStopLatched()) return Status::fail("e_stop_latched", "the e-stop is latched: reset it before starting");
-  if (configIn.path.name != holdPath().name) endHold();  // Start replaces a hold run
+  if (!startingHold_) endHold();  // Start replaces a hold run
   if (active()) return Status::fail("run_active", "a run is already active");
   if (pending_) return Status::fail("camera_connecting", "a camera is still connecting (stop cancels it)");
   if (session_) {
@@ -236,7 +236,10 @@ PathPlan RunController::holdPath() {
 Status RunController::startHold(const RunConfig& base) {
   RunConfig config = base;
   config.path = holdPath();
-  if (Status s = start(config); !s) return s;
+  startingHold_ = true;
+  const Status started = start(config);
+  startingHold_ = false;
+  if (!started) return started;
   if (!session_) return Ok{};  // a hardware camera is connecting: the hold run starts later
   session_->pause();           // applied before any jog (commands run in order at the tick boundary)
   holdRun_ = true;

@@ -169,6 +169,7 @@ class RunController : public QObject {
   EStopState* eStopState_ = nullptr;
   bool endReported_ = true;
   bool holdRun_ = false;
+  bool startingHold_ = false;  ///< start() called by startHold() (does not end the hold run)
   Pose2 lastDesired_;
   TargetSink* sink_ = nullptr;
   std::uint64_t liveSequence_ = 0;
