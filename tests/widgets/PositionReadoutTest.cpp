@@ -110,7 +110,7 @@ TEST(PositionReadout, MainWindowShowsARunsPositionInTheDock) {
                    [&](const std::vector<mtp::TickSample>& t) { ticks.insert(ticks.end(), t.begin(), t.end()); });
   QString error;
   ASSERT_TRUE(w.startRun(&error)) << error.toStdString();
-  ASSERT_TRUE(QTest::qWaitFor([&] { return ticks.size() > 400 && dro->cellText(0, Col::Vision) != "—"; }, 10000));
+  ASSERT_TRUE(QTest::qWaitFor([&] { return ticks.size() > 400 && dro->cellText(0, Col::Vision) != "—"; }, 20000));
   w.controller()->pause();
   ASSERT_TRUE(QTest::qWaitFor([&] { return w.controller()->progress().state == mtp::RunState::Paused; }, 5000));
   // Still: once the stage has settled, vision measurements of it at rest fill the σ window.

@@ -1,7 +1,9 @@
 #include "mtp/widgets/RunFileLoader.h"
 
 #include <QMetaObject>
+#include <algorithm>
 #include <cmath>
+#include <cstdint>
 
 #include "mtp/io/RunFileReader.h"
 
@@ -16,26 +18,19 @@ RunFileLoader::~RunFileLoader() {
 Result<RecordedRun> RunFileLoader::read(const QString& file) {
   auto reader = RunFileReader::open(file.toStdString());
   if (!reader) return reader.error();
-  auto ticks = reader.value().ticks();
-  if (!ticks) return ticks.error();
-  const std::vector<TickRecord>& t = ticks.value();
-  if (t.empty()) return Error{"run_file_empty", "run file " + file.toStdString() + " has no control ticks to plot"};
+  // Streamed one tick at a time (RunFileReader::forEachTick): the memory kept is the decimated
+  // samples, whatever the run's length.
   const RunFileSummary& s = reader.value().summary();
   RecordedRun run;
   run.file = file;
   run.pathName = s.path_name;
   run.kind = s.kind;
   run.status = toString(s.status);
-  run.truth = std::isfinite(t.front().x.true_um) && std::isfinite(t.front().y.true_um);
-  run.ticks = t.size();
-  run.durationS = t.back().t_s - t.front().t_s;
-  run.samples.reserve(static_cast<std::size_t>(run.durationS / RecordedRun::kStepS) + 2);
-  const double t0 = t.front().t_s;
-  double next = t0;
-  for (std::size_t i = 0; i < t.size(); ++i) {
-    const TickRecord& r = t[i];
-    if (r.t_s < next && i + 1 < t.size()) continue;  // every kStepS, and the last tick (the run's end)
-    next = r.t_s + RecordedRun::kStepS * (1 - 1e-9);
+  run.samples.reserve(static_cast<std::size_t>(std::max<std::int64_t>(s.samples, 0) / 10 + 2));
+  double t0 = 0, next = 0;
+  TickRecord last;
+  bool lastTaken = false;
+  auto take = [&run, &t0](const TickRecord& r) {
     RecordedRun::Sample p;
     p.tS = r.t_s - t0;
     p.xUm = run.truth ? r.x.true_um : r.x.encoder_um;
@@ -49,7 +44,25 @@ Result<RecordedRun> RunFileLoader::read(const QString& file) {
     p.voltageX = r.x.voltage_v;
     p.voltageY = r.y.voltage_v;
     run.samples.push_back(p);
-  }
+  };
+  const Status streamed = reader.value().forEachTick([&](const TickRecord& r) {
+    if (run.ticks++ == 0) {
+      t0 = next = r.t_s;
+      run.truth = std::isfinite(r.x.true_um) && std::isfinite(r.y.true_um);
+    }
+    last = r;
+    lastTaken = r.t_s >= next;
+    if (lastTaken) {
+      next = r.t_s + RecordedRun::kStepS * (1 - 1e-9);
+      take(r);
+    }
+    return true;
+  });
+  if (!streamed) return streamed.error();
+  if (run.ticks == 0)
+    return Error{"run_file_empty", "run file " + file.toStdString() + " has no control ticks to plot"};
+  if (!lastTaken) take(last);  // the run's end
+  run.durationS = last.t_s - t0;
   return run;
 }
 

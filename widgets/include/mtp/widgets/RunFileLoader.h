@@ -1,6 +1,7 @@
 #pragma once
 // Reads a run file for review (File → Open run) off the GUI thread: load() starts a worker thread
-// that opens the file with io/RunFileReader (read-only), decimates its ticks into a RecordedRun and
+// that opens the file with io/RunFileReader (read-only), streams its ticks (forEachTick: the memory
+// kept is the decimated samples, whatever the run's length) into a RecordedRun and
 // hands it back on the GUI thread (loaded) or says why it could not (failed: the reader's message,
 // naming the file). One load at a time: load() while one runs fails at once (the GUI never waits).
 // The destructor waits for a running read (bounded by the file's size).
