@@ -5,12 +5,14 @@
 #include <QAction>
 #include <QApplication>
 #include <QCloseEvent>
+#include <QDir>
 #include <QDockWidget>
 #include <QEvent>
 #include <QFileDialog>
 #include <QFileInfo>
 #include <QGridLayout>
 #include <QGuiApplication>
+#include <QInputDialog>
 #include <QKeySequence>
 #include <QMenuBar>
 #include <QMessageBox>
@@ -35,11 +37,15 @@
 #include "mtp/widgets/EStopShortcut.h"
 #include "mtp/widgets/GainCheck.h"
 #include "mtp/widgets/ImageView.h"
+#include "mtp/widgets/JogDriver.h"
 #include "mtp/widgets/JogPanel.h"
 #include "mtp/widgets/ParametersPanel.h"
 #include "mtp/widgets/PathPlot.h"
+#include "mtp/widgets/PositionReadout.h"
+#include "mtp/widgets/RecordedRun.h"
 #include "mtp/widgets/ReportRenderer.h"
 #include "mtp/widgets/RunController.h"
+#include "mtp/widgets/RunFileLoader.h"
 #include "mtp/widgets/RunPanel.h"
 #include "mtp/widgets/RunStatusWidget.h"
 #include "mtp/widgets/ScreenChooser.h"
@@ -53,6 +59,12 @@ namespace {
 
 /// Plot decimation: one plotted sample per 10 ms of loop time (100 Hz of the 1 kHz ticks).
 constexpr std::int64_t kPlotStepNs = 10'000'000;
+/// Menu keys, spelled out (the QKeySequence::StandardKey ones are empty on some platforms: X11
+/// without a desktop, offscreen), so that Help → Keyboard shortcuts says what works everywhere.
+const QKeySequence kOpenKey(Qt::CTRL | Qt::Key_O);
+const QKeySequence kSaveKey(Qt::CTRL | Qt::Key_S);
+const QKeySequence kSaveAsKey(Qt::CTRL | Qt::SHIFT | Qt::Key_S);
+const QKeySequence kQuitKey(Qt::CTRL | Qt::Key_Q);
 /// Target preview zoom (screen px per LCD px) around the target.
 constexpr double kPreviewZoom = 4.0;
 
@@ -121,6 +133,16 @@ MainWindow::MainWindow(QWidget* parent) : QMainWindow(parent) {
           [this](const QString& m) { statusBar()->showMessage(tr("target: %1").arg(m), 5000); });
   buildDocks();
   buildMenus();
+  runLoader_ = new RunFileLoader(this);
+  connect(runLoader_, &RunFileLoader::loaded, this, &MainWindow::showRecordedRun);
+  connect(runLoader_, &RunFileLoader::failed, this, [this](const QString& file, const QString& why) {
+    statusBar()->showMessage(tr("run %1 not opened: %2").arg(file, why), 10000);
+    auto* box = new QMessageBox(QMessageBox::Warning, tr("Open run"), tr("%1 not opened:\n%2").arg(file, why),
+                                QMessageBox::Ok, this);
+    box->setObjectName("openRunFailedBox");
+    box->setAttribute(Qt::WA_DeleteOnClose);
+    box->open();
+  });
 
   status_ = new RunStatusWidget(this);
   status_->setObjectName("runStatus");
@@ -144,8 +166,7 @@ MainWindow::MainWindow(QWidget* parent) : QMainWindow(parent) {
   connect(controller_, &RunController::connectingChanged, this, [this](bool connecting, const QString& source) {
     runPanel_->setConnecting(connecting ? source : QString());
     cameraConnecting_ = connecting;
-    if (!connecting && !controller_->active())
-      jog_->setEnabled(!controller_->eStopLatched());  // cancelled / failed: nothing runs
+    if (!connecting && !controller_->active()) updateJogEnabled();  // cancelled / failed: nothing runs
     updateModeBadge();
   });
   connect(controller_, &RunController::cameraConnected, this, [this](const QString&) {
@@ -208,6 +229,7 @@ void MainWindow::buildDocks() {
   parameters_ = new ParametersPanel(this);
   jog_ = new JogPanel(this);
   camera_ = new CameraPanel(this);
+  readout_ = new PositionReadout(this);
   auto* targetBox = new QWidget(this);
   auto* targetLayout = new QVBoxLayout(targetBox);
   targetLayout->setContentsMargins(2, 2, 2, 2);
@@ -218,6 +240,9 @@ void MainWindow::buildDocks() {
   targetLayout->addWidget(targetPreview_, 1);
 
   auto* runDock = dock(tr("Run"), "runDock", runPanel_, Qt::LeftDockWidgetArea);
+  // The readout stays in view under the run / parameters / jog tabs (added before the tabs: a
+  // dock split off a tabbed one joins its tabs).
+  dock(tr("Position"), "positionDock", readout_, Qt::LeftDockWidgetArea);
   auto* paramDock = dock(tr("Parameters"), "parametersDock", parameters_, Qt::LeftDockWidgetArea);
   auto* jogDock = dock(tr("Jog"), "jogDock", jog_, Qt::LeftDockWidgetArea);
   tabifyDockWidget(runDock, paramDock);
@@ -247,9 +272,29 @@ void MainWindow::buildDocks() {
   emit runPanel_->pathChanged(runPanel_->path());
 
   connect(parameters_, &ParametersPanel::applyRequested, this, &MainWindow::applyGains);
-  connect(jog_, &JogPanel::jogRequested, this, [this](Axis axis, double delta) {
-    const Status s = controller_->jog(axis, delta);
-    if (!s) statusBar()->showMessage(QString::fromStdString(s.error().message), 4000);
+  // Jog: ramped moves streamed by the driver; from idle it starts a hold run (with fresh plots).
+  jogDriver_ = new JogDriver(controller_, this);
+  jogDriver_->setHoldStarter([this] { return startHoldRun(); });
+  (void)jogDriver_->setSpeeds(jog_->speedUmS(), jog_->thetaSpeedMradS());
+  auto jogResult = [this](const Status& s) {
+    if (s) return;
+    const QString m = QString::fromStdString(s.error().message);
+    jog_->setStatus(m);
+    statusBar()->showMessage(m, 8000);
+  };
+  connect(jog_, &JogPanel::holdPressed, this,
+          [this, jogResult](Axis axis, int sign) { jogResult(jogDriver_->hold(axis, sign)); });
+  connect(jog_, &JogPanel::holdReleased, jogDriver_, &JogDriver::release);
+  connect(jog_, &JogPanel::stepRequested, this,
+          [this, jogResult](Axis axis, double delta) { jogResult(jogDriver_->step(axis, delta)); });
+  connect(jog_, &JogPanel::goToRequested, this,
+          [this, jogResult](const Pose2& target) { jogResult(jogDriver_->goTo(target)); });
+  connect(jog_, &JogPanel::stopRequested, jogDriver_, &JogDriver::stopAll);
+  connect(jog_, &JogPanel::speedsChanged, this,
+          [this, jogResult](double umS, double mradS) { jogResult(jogDriver_->setSpeeds(umS, mradS)); });
+  connect(jogDriver_, &JogDriver::message, this, [this](const QString& m) {
+    jog_->setStatus(m);
+    statusBar()->showMessage(m, 6000);
   });
   connect(screens_, &ScreenChooser::showTargetRequested, targetWindow_, &TargetWindow::showOn);
   connect(screens_, &ScreenChooser::hideTargetRequested, targetWindow_, &QWidget::hide);
@@ -289,6 +334,30 @@ bool MainWindow::applyGains(const ControllerParams& p) {
 void MainWindow::buildMenus() {
   QMenu* file = menuBar()->addMenu(tr("&File"));
   file->addAction(tr("Load &profile…"), this, &MainWindow::chooseProfile);
+  auto saveAs = [this] {
+    const QString file = QFileDialog::getSaveFileName(
+        this, tr("Save profile as"), profilePath_.isEmpty() ? QDir::home().filePath("profile.json") : profilePath_,
+        tr("Profiles (*.json)"));
+    if (file.isEmpty()) return;
+    if (const Status st = saveProfileAs(file); !st)
+      QMessageBox::warning(this, tr("Save profile"), QString::fromStdString(st.error().message));
+  };
+  file->addAction(tr("&Save profile"), kSaveKey, this, [this, saveAs] {
+    if (profilePath_.isEmpty()) {
+      saveAs();  // the built-in profile has no file
+      return;
+    }
+    if (const Status st = saveProfileAs(profilePath_); !st)
+      QMessageBox::warning(this, tr("Save profile"), QString::fromStdString(st.error().message));
+  });
+  file->addAction(tr("Save profile &as…"), kSaveAsKey, this, saveAs);
+  file->addAction(tr("&Open run…"), kOpenKey, this, [this] {
+    const QString run = QFileDialog::getOpenFileName(
+        this, tr("Open run"),
+        controller_->lastRunFile().isEmpty() ? controller_->runDirectory() : controller_->lastRunFile(),
+        tr("MTP runs (*.mtprun)"));
+    if (!run.isEmpty()) openRun(run);
+  });
   file->addAction(tr("Export &plots…"), this, &MainWindow::exportAllPlots);
   file->addAction(tr("Export &report…"), this, [this] {
     // A report of a recorded run (the last one by default): PDF, HTML or CSV by the file's suffix.
@@ -309,7 +378,7 @@ void MainWindow::buildMenus() {
       statusBar()->showMessage(tr("report written: %1").arg(out), 8000);
   });
   file->addSeparator();
-  file->addAction(tr("&Quit"), QKeySequence::Quit, this, &QWidget::close);
+  file->addAction(tr("&Quit"), kQuitKey, this, &QWidget::close);
   QMenu* run = menuBar()->addMenu(tr("&Run"));
   run->addAction(tr("&Start"), this, [this] {
     QString error;
@@ -330,25 +399,107 @@ void MainWindow::buildMenus() {
                                                    {"sysid", tr("&System identification…")},
                                                    {"coaxial", tr("&Principal point / coaxial check…")}};
   for (const auto& [kind, label] : kinds) {
-    calib->addAction(label, this, [this, k = std::string(kind)] {
-      if (controller_->active() || controller_->connecting()) {
-        QMessageBox::information(this, tr("Calibration"), tr("Stop the run before calibrating."));
-        return;
-      }
-      // On the built-in simulation (the only rig without hardware), on the current profile.
-      auto* w = CalibrationWizard::simulated(k, setup(), {}, profilePath_, {}, this);
-      w->setAttribute(Qt::WA_DeleteOnClose);
-      connect(w, &CalibrationWizard::calibrationAccepted, this, [this](const QString& id) {
-        if (!profilePath_.isEmpty()) loadProfile(profilePath_, nullptr);
-        statusBar()->showMessage(tr("calibration %1 accepted").arg(id), 8000);
-      });
-      w->show();
-    });
+    calib->addAction(label, this, [this, k = std::string(kind)] { openCalibration(k); });
   }
+  calib->addSeparator();
+  calib->addAction(tr("&Restore previous calibration…"), this, [this] {
+    QStringList items;
+    for (const auto& [kind, id] : setup().calibrations.active)
+      items << QStringLiteral("%1: %2").arg(QString::fromStdString(kind), QString::fromStdString(id));
+    if (items.isEmpty()) {
+      QMessageBox::information(this, tr("Restore calibration"),
+                               tr("The profile in use (%1) has no active calibration.").arg(profileName_));
+      return;
+    }
+    bool ok = false;
+    const QString item = QInputDialog::getItem(
+        this, tr("Restore calibration"),
+        tr("Undo the active calibration of (its previous values and the calibration it replaced come back):"), items, 0,
+        false, &ok);
+    if (!ok) return;
+    const auto r = restoreCalibration(item.section(QLatin1Char(':'), 0, 0).toStdString());
+    if (!r)
+      QMessageBox::warning(this, tr("Restore calibration"), QString::fromStdString(r.error().message));
+    else
+      statusBar()->showMessage(tr("calibration %1 withdrawn; profile %2 saved").arg(r.value(), profilePath_), 8000);
+  });
   QMenu* view = menuBar()->addMenu(tr("&View"));
   for (QDockWidget* d : findChildren<QDockWidget*>()) view->addAction(d->toggleViewAction());
   view->addSeparator();
   view->addAction(tr("Identify screens"), this, [this] { screens_->identify(); });
+  QMenu* help = menuBar()->addMenu(tr("&Help"));
+  help->addAction(tr("&Keyboard shortcuts"), this, [this] {
+    QMessageBox box(QMessageBox::Information, tr("Keyboard shortcuts"), tr("Keys of MTP Workbench"), QMessageBox::Ok,
+                    this);
+    box.setObjectName("shortcutsBox");
+    box.setInformativeText(keyboardShortcutsText());
+    box.exec();
+  });
+  help->addAction(tr("&About MTP Workbench"), this, [this] { QMessageBox::about(this, tr("About"), aboutText()); });
+}
+
+QString MainWindow::keyboardShortcutsText() {
+  const auto key = [](const QKeySequence& k) { return k.toString(QKeySequence::NativeText); };
+  return tr("%1\temergency stop, in every window (wizards and dialogs included)\n"
+            "Esc\tcloses a popup, cancels a dialog or wizard (never an e-stop)\n"
+            "%2\topen a recorded run (.mtprun) in the plots\n"
+            "%3\tsave the profile in use (gains included)\n"
+            "%4\tsave the profile as…\n"
+            "%5\tquit\n"
+            "%6")
+      .arg(EStopShortcut::keyText(), key(kOpenKey), key(kSaveKey), key(kSaveAsKey), key(kQuitKey), JogPanel::keyHelp());
+}
+
+QString MainWindow::aboutText() {
+  return tr("<b>MTP Workbench</b> %1<br>git commit %2<br>Qt %3<br><br>Vision-based XYθ positioning: a camera watches "
+            "a target on an LCD carried by the stage; the 1 kHz loop closes through the vision measurement with a "
+            "Smith predictor.")
+      .arg(QStringLiteral(MTP_VERSION), QStringLiteral(MTP_GIT_HASH), QString::fromLatin1(qVersion()));
+}
+
+void MainWindow::openRun(const QString& file) {
+  statusBar()->showMessage(tr("reading %1 …").arg(file), 0);
+  runLoader_->load(file);
+}
+
+void MainWindow::showRecordedRun(const RecordedRun& run) {
+  for (LivePlot* p : std::initializer_list<LivePlot*>{pathPlot_, velocityPlot_, predictorPlot_, voltagePlot_}) {
+    p->clear();
+    p->setWindowS(std::max(kPlotWindowS, run.durationS + 1.0));  // the whole run
+  }
+  std::vector<QPointF> desired;
+  desired.reserve(run.samples.size());
+  for (const RecordedRun::Sample& s : run.samples) desired.emplace_back(s.desiredXUm, s.desiredYUm);
+  pathPlot_->setDesiredPath(desired);
+  const RecordedRun::Sample* prev = nullptr;
+  for (const RecordedRun::Sample& s : run.samples) {
+    pathPlot_->appendActual(s.tS, s.xUm, s.yUm);
+    if (prev && s.tS > prev->tS) {
+      const double dt = s.tS - prev->tS;
+      velocityPlot_->append(0, s.tS, (s.xUm - prev->xUm) / dt);
+      velocityPlot_->append(1, s.tS, (s.yUm - prev->yUm) / dt);
+      velocityPlot_->append(2, s.tS, (s.desiredXUm - prev->desiredXUm) / dt);
+      velocityPlot_->append(3, s.tS, (s.desiredYUm - prev->desiredYUm) / dt);
+    }
+    predictorPlot_->append(0, s.tS, s.correctionXUm);
+    predictorPlot_->append(1, s.tS, s.correctionYUm);
+    if (std::isfinite(s.predictorErrorXUm) && std::isfinite(s.predictorErrorYUm)) {
+      predictorPlot_->append(2, s.tS, s.predictorErrorXUm);
+      predictorPlot_->append(3, s.tS, s.predictorErrorYUm);
+    }
+    voltagePlot_->append(0, s.tS, s.voltageX);
+    voltagePlot_->append(1, s.tS, s.voltageY);
+    prev = &s;
+  }
+  refreshPlots();
+  reviewedRun_ = run.file;
+  statusBar()->showMessage(
+      tr("reviewing %1: path '%2', %3, %4 ticks, %5 s (%6); Start clears it")
+          .arg(QFileInfo(run.file).fileName(), QString::fromStdString(run.pathName), QString::fromStdString(run.status))
+          .arg(run.ticks)
+          .arg(run.durationS, 0, 'f', 1)
+          .arg(run.truth ? tr("simulation truth") : tr("encoders")),
+      0);
 }
 
 const Setup& MainWindow::setup() const { return controller_->setup(); }
@@ -360,6 +511,7 @@ bool MainWindow::loadProfile(const QString& file, QString* error) {
     controller_->setSetup(loaded.setup);
     profileName_ = QFileInfo(file).fileName();
     profilePath_ = file;
+    QSettings().setValue("profile/path", QFileInfo(file).absoluteFilePath());  // the profile in use, next start
     setCameraSource(QString::fromStdString(hw.camera), hw.cameraExposureS);
     applySetup();
     return true;
@@ -368,6 +520,84 @@ bool MainWindow::loadProfile(const QString& file, QString* error) {
     if (error) *error = tr("profile %1 refused: %2").arg(file, QString::fromStdString(why));
     return false;
   }
+}
+
+bool MainWindow::restoreLastProfile(QString* error) {
+  const QString file = QSettings().value("profile/path").toString();
+  if (file.isEmpty()) return false;
+  if (!QFileInfo::exists(file)) {
+    if (error) *error = tr("the profile used last, %1, is gone: using the built-in default").arg(file);
+    return false;
+  }
+  return loadProfile(file, error);
+}
+
+Status MainWindow::saveProfileAs(const QString& file) {
+  // The profile in use with the gains of the parameters in force (what the next run uses).
+  Setup s = setup();
+  const ControllerParams& p = controller_->controller();
+  ControllerSection& c = s.controller;
+  c.saturationV = p.saturationV;
+  if (!c.predictorModel) c.encoderAidedModel = p.encoderAidedModel;
+  const AxisGains* g[3] = {&p.x, &p.y, &p.theta};
+  for (std::size_t a = 0; a < 3; ++a) {
+    AxisGainsSection& d = c.axis[a];
+    d.kp = g[a]->kp;
+    d.tiS = g[a]->tiS;
+    d.tdS = g[a]->tdS;
+    d.derivativeFilterS = g[a]->derivFilterS;
+    d.integralResetUm = g[a]->integralResetUm;
+    d.leadS = g[a]->leadS;
+    d.lagS = g[a]->lagS;
+    d.velocityFeedforward = g[a]->velocityFeedforward;
+  }
+  try {
+    saveProfile(std::filesystem::path(file.toStdString()), toJson(s));
+  } catch (const ConfigError& e) {
+    return Status::fail("profile_save", "profile " + file.toStdString() + " not saved: " + e.what());
+  }
+  QString error;
+  if (!loadProfile(file, &error)) return Status::fail("profile_save", error.toStdString());
+  statusBar()->showMessage(tr("profile saved: %1 (gains included)").arg(file), 8000);
+  return Ok{};
+}
+
+CalibrationWizard* MainWindow::openCalibration(const std::string& kind) {
+  if (controller_->active() || controller_->connecting()) {
+    if (!controller_->holdRun()) {
+      QMessageBox::information(this, tr("Calibration"), tr("Stop the run before calibrating."));
+      return nullptr;
+    }
+    controller_->endHold();  // a hold run only keeps the position for jogging
+  }
+  // On the built-in simulation (the only rig without hardware), on the profile in use.
+  auto* w = CalibrationWizard::simulated(kind, setup(), {}, profilePath_, {}, this);
+  w->setAttribute(Qt::WA_DeleteOnClose);
+  connect(w, &CalibrationWizard::calibrationAccepted, this, [this, w](const QString& id) {
+    // Accept saved the profile (into its file, or where the operator chose for the built-in one):
+    // it is the profile in use from now on.
+    QString error;
+    if (!w->profilePath().isEmpty() && !loadProfile(w->profilePath(), &error))
+      QMessageBox::warning(this, tr("Calibration"), error);
+    statusBar()->showMessage(tr("calibration %1 accepted and saved to %2").arg(id, w->profilePath()), 8000);
+  });
+  w->show();
+  return w;
+}
+
+Result<QString> MainWindow::restoreCalibration(const std::string& kind) {
+  if (profilePath_.isEmpty()) return Error{"no_profile_file", "the built-in profile has no calibrations to restore"};
+  nlohmann::json doc = toJson(setup());
+  auto withdrawn = restorePreviousCalibration(doc, kind);
+  if (!withdrawn) return withdrawn.error();
+  try {
+    saveProfile(std::filesystem::path(profilePath_.toStdString()), doc);
+  } catch (const ConfigError& e) {
+    return Error{"profile_save", "profile " + profilePath_.toStdString() + " not saved: " + e.what()};
+  }
+  QString error;
+  if (!loadProfile(profilePath_, &error)) return Error{"profile_load", error.toStdString()};
+  return QString::fromStdString(withdrawn.value().id);
 }
 
 void MainWindow::applySetup() {
@@ -435,9 +665,10 @@ void MainWindow::chooseProfile() {
   if (!loadProfile(file, &error)) QMessageBox::warning(this, tr("Profile"), error);
 }
 
-bool MainWindow::startRun(QString* error) {
-  RunConfig config = runPanel_->config(controller_->profileConfig());
-  config.predictor = parameters_->predictor();
+void MainWindow::beginRunView(const RunConfig& config) {
+  reviewedRun_.clear();
+  for (LivePlot* p : std::initializer_list<LivePlot*>{pathPlot_, velocityPlot_, predictorPlot_, voltagePlot_})
+    p->setWindowS(kPlotWindowS);
   runConfig_ = config;
   fallbackConfig_ = config;
   displayLayout_ = setup().target;
@@ -451,11 +682,40 @@ bool MainWindow::startRun(QString* error) {
   haveRunStart_ = false;
   haveLastPlotted_ = false;
   firstTargetUm_.reset();
+  readout_->clear();
   eSum2_ = 0;
   eCount_ = 0;
   activeReplots_ = 0;
   activeRefreshes_ = 0;
   activeWallS_ = 0;
+}
+
+Status MainWindow::startHoldRun() {
+  // The run panel's loop settings (vision, feedback, protocol, pacing) with the hold path; the
+  // simulated camera (a hardware camera would make the jog wait for it).
+  RunConfig config = runPanel_->config(controller_->profileConfig());
+  config.predictor = parameters_->predictor();
+  config.path = RunController::holdPath();
+  beginRunView(config);
+  pathPlot_->setDesiredPath({QPointF(0, 0)});  // the hold run's path: its start
+  const Status s = controller_->startHold(config);
+  if (s) showVisionMessage();
+  updateJogEnabled();
+  return s;
+}
+
+void MainWindow::updateJogEnabled() {
+  const bool moving =
+      controller_->active() && !controller_->holdRun() && controller_->progress().state == RunState::Running;
+  jog_->setEnabled(!controller_->eStopLatched() && !controller_->connecting() && !moving);
+}
+
+bool MainWindow::startRun(QString* error) {
+  controller_->endHold();  // Start replaces a hold run (its last ticks drained before the plots clear)
+  RunConfig config = runPanel_->config(controller_->profileConfig());
+  config.predictor = parameters_->predictor();
+  beginRunView(config);
+  emit runPanel_->pathChanged(runPanel_->path());  // the desired path again (after a hold run)
   Status s = Ok{};
   runOnHardware_ = false;
   if (!cameraSource_.isEmpty()) {
@@ -497,7 +757,7 @@ void MainWindow::onCameraFailed(const QString& source, const QString& reason) {
   if (s)
     showVisionMessage();
   else
-    jog_->setEnabled(!controller_->eStopLatched());
+    updateJogEnabled();
 }
 
 void MainWindow::showVisionMessage() {
@@ -553,6 +813,23 @@ void MainWindow::onTicks(const std::vector<TickSample>& ticks) {
   const double tS = double(ticks.back().tNs - runStartNs_) * 1e-9;
   const Eigen::Vector2d rel = ref - *firstTargetUm_;
   pathPlot_->appendTarget(tS, rel.x(), rel.y());
+
+  // Readout: encoders, and the following error against the position the loop uses (the vision
+  // estimate ŝ turned into a stage position, or the encoders).
+  const TickSample& last = ticks.back();
+  lastEncoder_ = Pose2{last.encoder[0], last.encoder[1], last.encoder[2]};
+  readout_->showEncoder(lastEncoder_);
+  const Pose2 loopPos =
+      runConfig_.feedback == FeedbackSource::Vision ? stagePositionOf(last.target, last.feedback) : lastEncoder_;
+  readout_->showFollowingError(
+      Pose2{last.desired.x - loopPos.x, last.desired.y - loopPos.y, last.desired.theta - last.feedback.theta});
+}
+
+Pose2 MainWindow::stagePositionOf(const TargetPlacement& target, const Pose2& relative) const {
+  // α = 0: the runtime's H_m maps stage axes onto LCD axes unrotated, so LCD µm are stage µm.
+  const Eigen::Vector2d ref0 = firstTargetUm_ ? *firstTargetUm_ : Eigen::Vector2d(0, 0);
+  const Eigen::Vector2d t = targetReferenceUm(setup().lcd, setup().target.pattern, target) - ref0;
+  return Pose2{t.x() - target.codeOffsetXUm - relative.x, t.y() - target.codeOffsetYUm - relative.y, relative.theta};
 }
 
 void MainWindow::onTargetShown(const TargetState& state, const QImage& image) { applyTarget(state.placement, image); }
@@ -561,7 +838,11 @@ void MainWindow::onLiveFrame(const std::shared_ptr<const LiveFrame>& frame) {
   if (frame) camera_->showLiveFrame(*frame);
 }
 
-void MainWindow::onFrames(const std::vector<FrameSample>&) {}
+void MainWindow::onFrames(const std::vector<FrameSample>& frames) {
+  if (!firstTargetUm_) return;  // no tick yet: no start reference
+  for (const FrameSample& f : frames)
+    if (f.valid) readout_->addVision(stagePositionOf(f.target, f.measured), lastEncoder_);
+}
 
 long long MainWindow::monitorFrames() const { return camera_->framesShown(); }
 
@@ -589,20 +870,20 @@ void MainWindow::applyTarget(const TargetPlacement& placement, const QImage& ima
 void MainWindow::onProgress(const RunProgress& p) {
   runPanel_->showProgress(p);
   status_->showProgress(p);
-  const bool active = p.state == RunState::Running;
-  jog_->setEnabled(!active && !controller_->eStopLatched());
+  (void)p;
+  updateJogEnabled();
 }
 
 void MainWindow::showEStop(bool latched) {
   runPanel_->setEStopLatched(latched);
   status_->setEStopLatched(latched);
   setWindowTitle(latched ? tr("MTP Workbench — E-STOP LATCHED") : tr("MTP Workbench"));
-  jog_->setEnabled(!latched && !controller_->active() && !controller_->connecting());
+  updateJogEnabled();
 }
 
 void MainWindow::onRunEnded(const RunSummary& s) {
   lastSummary_ = s;
-  jog_->setEnabled(!controller_->eStopLatched());
+  updateJogEnabled();
   QString faults;
   for (const Fault f : s.faults) faults += QString::fromStdString(toString(f)) + ' ';
   statusBar()->showMessage(tr("run %1: max dev %2 µm, rms %3 µm, %4 s%5")

@@ -26,9 +26,13 @@ class CameraPanel;
 class GainCheck;
 struct LiveFrame;
 class ImageView;
+class JogDriver;
 class JogPanel;
 class ParametersPanel;
 class PathPlot;
+class PositionReadout;
+class RunFileLoader;
+struct RecordedRun;
 class RunController;
 class RunPanel;
 class RunStatusWidget;
@@ -53,6 +57,22 @@ class MainWindow : public QMainWindow {
   /// `error` when it is refused (the previous profile stays active).
   bool loadProfile(const QString& file, QString* error = nullptr);
   const Setup& setup() const;
+  /// File of the profile in use ("" = the built-in default).
+  const QString& profilePath() const { return profilePath_; }
+  /// Loads the profile used last (QSettings "profile/path", written by every successful
+  /// loadProfile()); false with `error` when it is gone or refused (the built-in one stays), false
+  /// without an error when none was remembered.
+  bool restoreLastProfile(QString* error = nullptr);
+  /// File → Save profile: the profile in use with the current controller gains (Parameters) into
+  /// `file`, which becomes the profile in use. Error "profile_save" naming the file and the key.
+  Status saveProfileAs(const QString& file);
+  /// Opens the calibration wizard `kind` on the simulation and the profile in use (Accept saves
+  /// into the profile's file, or asks where when it is the built-in one, and reloads it).
+  class CalibrationWizard* openCalibration(const std::string& kind);
+  /// Calibration → Restore previous: undoes the active calibration of `kind` in the profile's file
+  /// (ProfileCalibration restorePreviousCalibration: its previous values back, the record it
+  /// replaced active again) and reloads it; returns the withdrawn record's id.
+  Result<QString> restoreCalibration(const std::string& kind);
   /// Starts a run: the profile's run configuration (RunController::profileConfig) with the run
   /// panel's fields and the parameters over it; false + `error` when refused. With a hardware camera
   /// true means "connecting": the camera opens off the GUI thread and the run starts when it
@@ -69,7 +89,12 @@ class MainWindow : public QMainWindow {
   RunPanel* runPanel() const { return runPanel_; }
   ParametersPanel* parametersPanel() const { return parameters_; }
   JogPanel* jogPanel() const { return jog_; }
+  JogDriver* jogDriver() const { return jogDriver_; }
+  /// Starts a hold run for jogging from idle (the run panel's loop settings, the hold path).
+  Status startHoldRun();
   PathPlot* pathPlot() const { return pathPlot_; }
+  /// The digital position readout (Position dock).
+  PositionReadout* positionReadout() const { return readout_; }
   TimePlot* velocityPlot() const { return velocityPlot_; }
   TimePlot* predictorPlot() const { return predictorPlot_; }
   TimePlot* voltagePlot() const { return voltagePlot_; }
@@ -85,6 +110,18 @@ class MainWindow : public QMainWindow {
   void setCameraSource(const QString& source, double exposureS = 0.0);
   /// Opens the Hardware → Camera… dialog (non-modal; returns it).
   class CameraDialog* openCameraDialog();
+  /// File → Open run: reads `file` off the GUI thread (RunFileLoader) and shows it in the plots
+  /// (showRecordedRun); a run file that cannot be read is reported in a message box.
+  void openRun(const QString& file);
+  /// The recorded run in the four plots (its whole duration; the next run clears it).
+  void showRecordedRun(const RecordedRun& run);
+  RunFileLoader* runLoader() const { return runLoader_; }
+  /// File shown by File → Open run ("" = the live run).
+  const QString& reviewedRun() const { return reviewedRun_; }
+  /// Help → Keyboard shortcuts: every key of the workbench, one per line.
+  static QString keyboardShortcutsText();
+  /// Help → About: name, version, git commit, Qt version.
+  static QString aboutText();
   /// Summary of the last finished run (empty before the first).
   const std::optional<RunSummary>& lastSummary() const { return lastSummary_; }
   /// Refreshes requested (one per drain).
@@ -122,16 +159,27 @@ class MainWindow : public QMainWindow {
   void exportAllPlots();
   void onLiveFrame(const std::shared_ptr<const LiveFrame>& frame);
   void onTargetShown(const TargetState& state, const QImage& image);
+  /// Stage position (stage axes, µm relative to the start) of a target-relative measurement x̄
+  /// taken with `target` shown: x = (x_target − x_offset) − x̄ (eq. 6.1, 6.3); θ as measured.
+  Pose2 stagePositionOf(const TargetPlacement& target, const Pose2& relative) const;
   void updateModeBadge();
   void onCameraFailed(const QString& source, const QString& reason);
   void showVisionMessage();
   /// The application's e-stop latch changed: run panel, status bar, window title, jog.
   void showEStop(bool latched);
+  /// Plots, readout and ē cleared for a new run with `config`.
+  void beginRunView(const RunConfig& config);
+  /// Jog is enabled unless the e-stop is latched, a camera connects or a run moves its path.
+  void updateJogEnabled();
 
   RunController* controller_ = nullptr;
   RunPanel* runPanel_ = nullptr;
   ParametersPanel* parameters_ = nullptr;
   JogPanel* jog_ = nullptr;
+  JogDriver* jogDriver_ = nullptr;
+  RunFileLoader* runLoader_ = nullptr;
+  QString reviewedRun_;
+  PositionReadout* readout_ = nullptr;
   PathPlot* pathPlot_ = nullptr;
   TimePlot* velocityPlot_ = nullptr;
   TimePlot* predictorPlot_ = nullptr;
@@ -159,6 +207,7 @@ class MainWindow : public QMainWindow {
   bool haveLastPlotted_ = false;
   std::optional<TargetPlacement> shownTarget_;
   std::optional<Eigen::Vector2d> firstTargetUm_;
+  Pose2 lastEncoder_;  ///< encoders of the newest drained tick (the readout's still test)
   std::optional<RunSummary> lastSummary_;
   long long refreshCount_ = 0;
   long long replotCount_ = 0;
