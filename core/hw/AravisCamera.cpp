@@ -1,0 +1,432 @@
+#include "mtp/hw/AravisCamera.h"
+
+#include <arpa/inet.h>
+#include <arv.h>
+#include <netinet/in.h>
+#include <sys/socket.h>
+#include <unistd.h>
+
+#include <cmath>
+#include <cstdio>
+#include <ctime>
+#include <mutex>
+
+#include "AravisFakeFill.h"
+#include "mtp/hw/FakeFrameSource.h"
+#include "mtp/hw/MonoDepth.h"
+
+namespace mtp {
+namespace {
+
+std::int64_t clockNs(clockid_t id) {
+  timespec ts{};
+  clock_gettime(id, &ts);
+  return static_cast<std::int64_t>(ts.tv_sec) * 1'000'000'000 + ts.tv_nsec;
+}
+
+// Takes the message out of a GError (and frees it); "" when there was none.
+std::string take(GError*& error) {
+  if (error == nullptr) return {};
+  std::string m = error->message != nullptr ? error->message : "unknown error";
+  g_clear_error(&error);
+  return m;
+}
+
+bool isIpv4(const std::string& s) {
+  in_addr a{};
+  return ::inet_pton(AF_INET, s.c_str(), &a) == 1;
+}
+
+// The local address the kernel would send to `device` from: a connected UDP socket sends nothing.
+std::string localAddressFor(const std::string& device) {
+  const int fd = ::socket(AF_INET, SOCK_DGRAM, 0);
+  if (fd < 0) return "0.0.0.0";
+  sockaddr_in to{};
+  to.sin_family = AF_INET;
+  to.sin_port = htons(3956);
+  ::inet_pton(AF_INET, device.c_str(), &to.sin_addr);
+  std::string out = "0.0.0.0";
+  if (::connect(fd, reinterpret_cast<sockaddr*>(&to), sizeof to) == 0) {
+    sockaddr_in me{};
+    socklen_t len = sizeof me;
+    char buf[INET_ADDRSTRLEN] = {};
+    if (::getsockname(fd, reinterpret_cast<sockaddr*>(&me), &len) == 0 &&
+        ::inet_ntop(AF_INET, &me.sin_addr, buf, sizeof buf) != nullptr)
+      out = buf;
+  }
+  ::close(fd);
+  return out;
+}
+
+const char* statusName(ArvBufferStatus s) {
+  switch (s) {
+    case ARV_BUFFER_STATUS_SUCCESS:
+      return "ok";
+    case ARV_BUFFER_STATUS_MISSING_PACKETS:
+      return "missing_packets";
+    case ARV_BUFFER_STATUS_TIMEOUT:
+      return "timeout";
+    case ARV_BUFFER_STATUS_SIZE_MISMATCH:
+      return "size_mismatch";
+    case ARV_BUFFER_STATUS_ABORTED:
+      return "aborted";
+    default:
+      return "failed";
+  }
+}
+
+// Frame ids skipped between `prev` and `id` (GigE Vision 1.x ids run 1..65535 and wrap to 1).
+std::uint64_t frameIdGap(std::uint64_t prev, std::uint64_t id) {
+  if (id > prev) return id - prev - 1;
+  if (prev <= 0xFFFF && id >= 1 && id < prev) return (0xFFFF - prev) + (id - 1);
+  return 0;  // restarted
+}
+
+// Aravis keeps which interfaces it asks in global state; opening by id asks only the
+// non-broadcasting ones. One open at a time.
+std::mutex& interfaceMutex() {
+  static std::mutex m;
+  return m;
+}
+
+}  // namespace
+
+struct AravisCamera::Impl {
+  std::string source;
+  AravisCameraSettings settings;
+  ArvCamera* camera = nullptr;
+  ArvStream* stream = nullptr;
+  bool acquiring = false;
+  bool isGv = false;
+  bool isFake = false;
+  std::string pixelFormat;
+  int bits = 8;
+  int width = 0, height = 0;
+  double exposureUs = 0;
+  std::size_t payload = 0;
+  DeviceClockMapping mapping;
+  AravisStreamStats stats;
+  bool haveFrameId = false;
+  std::uint64_t lastFrameId = 0;
+  std::uint64_t index = 0;
+  std::unique_ptr<aravis_detail::FillContext> fill;
+  std::string vendor, model, serial;
+
+  ~Impl() {
+    if (acquiring && camera != nullptr) arv_camera_stop_acquisition(camera, nullptr);
+    if (stream != nullptr) {
+      arv_stream_set_emit_signals(stream, FALSE);
+      g_object_unref(stream);
+    }
+    if (camera != nullptr) g_object_unref(camera);
+  }
+
+  Error fail(const std::string& code, const std::string& what) const {
+    return Error{code, "camera '" + source + "': " + what};
+  }
+};
+
+AravisCamera::AravisCamera(std::unique_ptr<Impl> impl) : impl_(std::move(impl)) {}
+AravisCamera::~AravisCamera() = default;
+
+Result<std::unique_ptr<AravisCamera>> AravisCamera::open(const std::string& address,
+                                                         const AravisCameraSettings& settings) {
+  auto impl = std::make_unique<Impl>();
+  impl->source = "aravis:" + address;
+  impl->settings = settings;
+  Impl& m = *impl;
+  if (address.empty()) return m.fail("camera_source", "no camera address, serial or id given");
+  const bool roiAll = settings.roiX && settings.roiY && settings.roiWidth && settings.roiHeight;
+  const bool roiAny = settings.roiX || settings.roiY || settings.roiWidth || settings.roiHeight;
+  if (roiAny && !roiAll) return m.fail("camera_config", "a region of interest needs x, y, width and height");
+  if (!settings.pixelFormat.empty()) {
+    auto b = monoFormatBits(settings.pixelFormat);
+    if (!b.ok()) return m.fail("camera_format", b.error().message);
+  }
+  GError* err = nullptr;
+  if (isIpv4(address)) {
+    // GigE Vision, straight to the camera: GVCP to ADDRESS:3956, no discovery.
+    const std::string local = localAddressFor(address);
+    GInetAddress* iface = g_inet_address_new_from_string(local.c_str());
+    GInetAddress* dev = g_inet_address_new_from_string(address.c_str());
+    ArvDevice* device = arv_gv_device_new(iface, dev, &err);
+    g_object_unref(iface);
+    g_object_unref(dev);
+    if (device == nullptr)
+      return m.fail("camera_open",
+                    "no GigE Vision camera answers at " + address + " (from " + local + "): " + take(err));
+    m.camera = arv_camera_new_with_device(device, &err);
+    g_object_unref(device);
+  } else {
+    std::lock_guard<std::mutex> lock(interfaceMutex());
+    if (settings.fakeFrames != nullptr) {
+      auto xml = aravis_detail::fakeGenicamFile();
+      if (!xml.ok()) return m.fail("camera_open", xml.error().message);
+      arv_set_fake_camera_genicam_filename(xml->c_str());
+      arv_enable_interface("Fake");
+    }
+    // Ask only the interfaces that do not broadcast: GigE cameras are named by their address.
+    std::vector<std::string> disabled;
+    for (unsigned i = 0; i < arv_get_n_interfaces(); ++i) {
+      const std::string id = arv_get_interface_id(i);
+      if (id == "GigEVision") {
+        arv_disable_interface(id.c_str());
+        disabled.push_back(id);
+      }
+    }
+    m.camera = arv_camera_new(address.c_str(), &err);
+    for (const auto& id : disabled) arv_enable_interface(id.c_str());
+    if (settings.fakeFrames == nullptr) arv_disable_interface("Fake");
+  }
+  if (m.camera == nullptr) {
+    const std::string why = take(err);
+    return m.fail("camera_open", "no such camera (" + (why.empty() ? std::string("not found") : why) +
+                                     "; a GigE Vision camera is opened by its IPv4 address, a USB3 Vision one by "
+                                     "its serial number or Aravis id; `mtp grab --list` lists them)");
+  }
+  m.isGv = arv_camera_is_gv_device(m.camera);
+  ArvDevice* device = arv_camera_get_device(m.camera);
+  m.isFake = ARV_IS_FAKE_DEVICE(device);
+  if (settings.fakeFrames != nullptr) {
+    if (!m.isFake) return m.fail("camera_open", "is not a camera of Aravis' Fake interface");
+    m.fill = std::make_unique<aravis_detail::FillContext>();
+    m.fill->source = settings.fakeFrames;
+    aravis_detail::serveFromSource(arv_fake_device_get_fake_camera(ARV_FAKE_DEVICE(device)), m.fill.get(),
+                                   settings.frameRateHz.value_or(60.0), settings.exposureUs.value_or(1000.0));
+  }
+  auto vendorName = [&](const char* s) { return std::string(s != nullptr ? s : ""); };
+  m.vendor = vendorName(arv_camera_get_vendor_name(m.camera, nullptr));
+  m.model = vendorName(arv_camera_get_model_name(m.camera, nullptr));
+  m.serial = vendorName(arv_camera_get_device_serial_number(m.camera, nullptr));
+
+  // Configuration, in the order GenICam features depend on one another.
+  if (!settings.pixelFormat.empty()) {
+    arv_camera_set_pixel_format_from_string(m.camera, settings.pixelFormat.c_str(), &err);
+    if (err) return m.fail("camera_format", "refuses pixel format " + settings.pixelFormat + ": " + take(err));
+  }
+  if (roiAll) {
+    arv_camera_set_region(m.camera, *settings.roiX, *settings.roiY, *settings.roiWidth, *settings.roiHeight, &err);
+    if (err) return m.fail("camera_config", "refuses the region of interest: " + take(err));
+  }
+  arv_camera_set_acquisition_mode(m.camera, ARV_ACQUISITION_MODE_CONTINUOUS, &err);
+  take(err);  // not every camera has the feature; continuous is the default
+  if (settings.exposureUs) {
+    arv_camera_set_exposure_time(m.camera, *settings.exposureUs, &err);
+    if (err)
+      return m.fail("camera_config", "refuses exposure " + std::to_string(*settings.exposureUs) + " µs: " + take(err));
+  }
+  if (settings.gain) {
+    arv_camera_set_gain(m.camera, *settings.gain, &err);
+    if (err) return m.fail("camera_config", "refuses gain " + std::to_string(*settings.gain) + ": " + take(err));
+  }
+  switch (settings.trigger) {
+    case TriggerMode::FreeRun:
+      arv_camera_clear_triggers(m.camera, &err);
+      take(err);
+      if (settings.frameRateHz) {
+        arv_camera_set_frame_rate(m.camera, *settings.frameRateHz, &err);
+        if (err)
+          return m.fail("camera_config",
+                        "refuses frame rate " + std::to_string(*settings.frameRateHz) + " Hz: " + take(err));
+      }
+      break;
+    case TriggerMode::Software:
+      arv_camera_set_trigger(m.camera, "Software", &err);
+      if (err) return m.fail("camera_config", "has no software trigger: " + take(err));
+      break;
+    case TriggerMode::Hardware:
+      arv_camera_set_trigger(m.camera, settings.triggerLine.c_str(), &err);
+      if (err) return m.fail("camera_config", "cannot trigger on " + settings.triggerLine + ": " + take(err));
+      break;
+  }
+
+  // What the camera now runs with.
+  const char* pf = arv_camera_get_pixel_format_as_string(m.camera, &err);
+  if (err || pf == nullptr) return m.fail("camera_format", "has no readable PixelFormat: " + take(err));
+  m.pixelFormat = pf;
+  auto bits = monoFormatBits(m.pixelFormat);
+  if (!bits.ok())
+    return m.fail("camera_format", "sends " + m.pixelFormat + ", not Mono8/10/12/16 (set the pixel format)");
+  m.bits = *bits;
+  gint x = 0, y = 0, w = 0, h = 0;
+  arv_camera_get_region(m.camera, &x, &y, &w, &h, &err);
+  if (err) return m.fail("camera_config", "has no readable region: " + take(err));
+  m.width = w, m.height = h;
+  if (static_cast<long long>(w) * h > settings.maxPixels)
+    return m.fail("camera_format", std::to_string(w) + "×" + std::to_string(h) + " frames exceed the estimators' " +
+                                       std::to_string(settings.maxPixels) + " pixels (set a region of interest)");
+  if (w < settings.minSidePx || h < settings.minSidePx)
+    return m.fail("camera_format", std::to_string(w) + "×" + std::to_string(h) + " frames are below the estimators' " +
+                                       std::to_string(settings.minSidePx) + " px per side");
+  if (arv_camera_is_exposure_time_available(m.camera, nullptr)) {
+    m.exposureUs = arv_camera_get_exposure_time(m.camera, &err);
+    take(err);
+  } else {
+    m.exposureUs = settings.exposureUs.value_or(0.0);
+  }
+  const auto exposureNs = static_cast<std::int64_t>(std::llround(m.exposureUs * 1000.0));
+  m.mapping =
+      DeviceClockMapping({.fixedDelayNs = settings.readoutDelayNs +
+                                          (settings.timestampMarks == TimestampMark::ExposureStart ? exposureNs : 0),
+                          .windowNs = settings.clockWindowNs});
+
+  if (m.isGv) {
+    if (settings.packetSizeBytes) {
+      arv_camera_gv_set_packet_size(m.camera, *settings.packetSizeBytes, &err);
+      if (err)
+        return m.fail("camera_config",
+                      "refuses packet size " + std::to_string(*settings.packetSizeBytes) + ": " + take(err));
+    }
+  }
+  m.stream = arv_camera_create_stream(m.camera, nullptr, nullptr, &err);
+  if (m.stream == nullptr) return m.fail("camera_open", "cannot open its stream: " + take(err));
+  if (ARV_IS_GV_STREAM(m.stream)) {
+    g_object_set(m.stream, "packet-resend",
+                 settings.packetResend ? ARV_GV_STREAM_PACKET_RESEND_ALWAYS : ARV_GV_STREAM_PACKET_RESEND_NEVER,
+                 nullptr);
+    if (settings.socketBufferBytes)
+      g_object_set(m.stream, "socket-buffer", ARV_GV_STREAM_SOCKET_BUFFER_FIXED, "socket-buffer-size",
+                   *settings.socketBufferBytes, nullptr);
+  }
+  m.payload = arv_camera_get_payload(m.camera, &err);
+  if (err || m.payload == 0) return m.fail("camera_open", "reports no payload size: " + take(err));
+  const std::size_t needed = static_cast<std::size_t>(w) * h * (m.bits > 8 ? 2 : 1);
+  if (m.payload < needed)
+    return m.fail("camera_format", "payload " + std::to_string(m.payload) + " bytes is less than a " +
+                                       std::to_string(w) + "×" + std::to_string(h) + " " + m.pixelFormat + " frame");
+  for (int i = 0; i < std::max(2, settings.buffers); ++i)
+    arv_stream_push_buffer(m.stream, arv_buffer_new_allocate(m.payload));
+  arv_camera_start_acquisition(m.camera, &err);
+  if (err) return m.fail("camera_open", "does not start its acquisition: " + take(err));
+  m.acquiring = true;
+  return std::unique_ptr<AravisCamera>(new AravisCamera(std::move(impl)));
+}
+
+Result<AravisFrame> AravisCamera::grab() {
+  Impl& m = *impl_;
+  GError* err = nullptr;
+  if (m.settings.trigger == TriggerMode::Software) {
+    arv_camera_software_trigger(m.camera, &err);
+    if (err) return m.fail("camera_trigger", "refuses the software trigger: " + take(err));
+  }
+  const auto timeoutUs = static_cast<guint64>(std::max(0.001, m.settings.timeoutS) * 1e6);
+  ArvBuffer* buffer = arv_stream_timeout_pop_buffer(m.stream, timeoutUs);
+  const std::int64_t realNow = clockNs(CLOCK_REALTIME), monoNow = clockNs(CLOCK_MONOTONIC);
+  if (buffer == nullptr) {
+    ++m.stats.timeouts;
+    char limit[32];
+    std::snprintf(limit, sizeof limit, "%.1f", m.settings.timeoutS);
+    return m.fail("camera_timeout", std::string("sent no frame within ") + limit + " s");
+  }
+  AravisFrame f;
+  const ArvBufferStatus status = arv_buffer_get_status(buffer);
+  f.status = statusName(status);
+  f.frameId = arv_buffer_get_frame_id(buffer);
+  f.deviceTimestampNs = static_cast<std::int64_t>(arv_buffer_get_timestamp(buffer));
+  const auto system = static_cast<std::int64_t>(arv_buffer_get_system_timestamp(buffer));
+  f.hostArrivalNs = system > 0 ? system - (realNow - monoNow) : monoNow;
+  if (m.haveFrameId) f.lostBefore = frameIdGap(m.lastFrameId, f.frameId);
+  m.haveFrameId = true;
+  m.lastFrameId = f.frameId;
+  m.stats.lost += f.lostBefore;
+  if (status == ARV_BUFFER_STATUS_SUCCESS) {
+    const int w = arv_buffer_get_image_width(buffer), h = arv_buffer_get_image_height(buffer);
+    const auto format = static_cast<std::uint32_t>(arv_buffer_get_image_pixel_format(buffer));
+    std::size_t size = 0;
+    const void* data = arv_buffer_get_image_data(buffer, &size);
+    const std::size_t needed = static_cast<std::size_t>(w) * h * (m.bits > 8 ? 2 : 1);
+    // Aravis' in-process Fake stream does not report the size a fill callback wrote (0); its
+    // buffer is ours, m.payload bytes, and Aravis checked it holds the frame before filling it.
+    if (m.isFake && size == 0 && needed <= m.payload) size = needed;
+    if (format != aravis_detail::monoPixelFormatCode(m.pixelFormat))
+      f.status = "format_changed";
+    else if (w != m.width || h != m.height || size < needed || data == nullptr)
+      f.status = "size_mismatch";
+    else {
+      const cv::Mat view(h, w, m.bits > 8 ? CV_16UC1 : CV_8UC1, const_cast<void*>(data));
+      f.raw = view.clone();
+      f.bits = m.bits;
+    }
+  }
+  arv_stream_push_buffer(m.stream, buffer);
+  if (f.status != "ok") {
+    ++m.stats.failed;
+    return f;
+  }
+  m.mapping.addArrival(f.deviceTimestampNs, f.hostArrivalNs);
+  const auto exposureNs = static_cast<std::int64_t>(std::llround(m.exposureUs * 1000.0));
+  f.midExposureNs = m.mapping.midExposureNs(f.deviceTimestampNs, exposureNs, m.settings.timestampMarks);
+  f.timestampErrorNs = m.mapping.estimatedErrorNs(f.deviceTimestampNs);
+  ++m.stats.completed;
+  return f;
+}
+
+Result<CameraFrame> AravisCamera::capture(std::int64_t /*exposureMidNs*/) {
+  // Dropped frames are skipped; the whole wait stays within one timeout.
+  const std::int64_t deadline = clockNs(CLOCK_MONOTONIC) + static_cast<std::int64_t>(impl_->settings.timeoutS * 1e9);
+  for (;;) {
+    auto f = grab();
+    if (!f.ok()) return f.error();
+    if (f->status == "ok") {
+      auto gray = scaleMonoToGray8(f->raw, f->bits);
+      if (!gray.ok()) return impl_->fail(gray.error().code, gray.error().message);
+      return CameraFrame{std::move(gray).value(), f->midExposureNs, impl_->index++};
+    }
+    if (clockNs(CLOCK_MONOTONIC) > deadline)
+      return impl_->fail("camera_timeout", "sent only damaged frames (" + f->status + ") for the whole timeout");
+  }
+}
+
+std::string AravisCamera::describe() const {
+  const Impl& m = *impl_;
+  return "GenICam " + m.vendor + " " + m.model + " (serial " + m.serial + ") " + m.source + ", " + m.pixelFormat + " " +
+         std::to_string(m.width) + "×" + std::to_string(m.height);
+}
+
+AravisStreamStats AravisCamera::statistics() const {
+  const Impl& m = *impl_;
+  AravisStreamStats s = m.stats;
+  guint64 completed = 0, failures = 0, underruns = 0;
+  arv_stream_get_statistics(m.stream, &completed, &failures, &underruns);
+  s.underruns = underruns;
+  if (ARV_IS_GV_STREAM(m.stream)) {
+    guint64 resent = 0, missing = 0;
+    arv_gv_stream_get_statistics(ARV_GV_STREAM(m.stream), &resent, &missing);
+    s.resentPackets = resent;
+    s.missingPackets = missing;
+  }
+  return s;
+}
+
+Result<long long> AravisCamera::integerFeature(const std::string& name) const {
+  GError* err = nullptr;
+  const gint64 v = arv_camera_get_integer(impl_->camera, name.c_str(), &err);
+  if (err) return impl_->fail("camera_config", "cannot read feature " + name + ": " + take(err));
+  return static_cast<long long>(v);
+}
+
+Result<bool> AravisCamera::setIntegerFeature(const std::string& name, long long value) {
+  GError* err = nullptr;
+  arv_camera_set_integer(impl_->camera, name.c_str(), value, &err);
+  if (err) return impl_->fail("camera_config", "refuses " + name + " = " + std::to_string(value) + ": " + take(err));
+  return true;
+}
+
+const DeviceClockMapping& AravisCamera::clockMapping() const { return impl_->mapping; }
+std::string AravisCamera::pixelFormat() const { return impl_->pixelFormat; }
+int AravisCamera::width() const { return impl_->width; }
+int AravisCamera::height() const { return impl_->height; }
+double AravisCamera::exposureUs() const { return impl_->exposureUs; }
+
+std::vector<AravisDeviceInfo> AravisCamera::list() {
+  std::lock_guard<std::mutex> lock(interfaceMutex());
+  arv_update_device_list();
+  std::vector<AravisDeviceInfo> out;
+  auto s = [](const char* p) { return std::string(p != nullptr ? p : ""); };
+  for (unsigned i = 0; i < arv_get_n_devices(); ++i)
+    out.push_back({s(arv_get_device_id(i)), s(arv_get_device_vendor(i)), s(arv_get_device_model(i)),
+                   s(arv_get_device_serial_nbr(i)), s(arv_get_device_address(i)), s(arv_get_device_protocol(i))});
+  return out;
+}
+
+}  // namespace mtp

@@ -1,0 +1,141 @@
+#pragma once
+// A GenICam camera (GigE Vision, USB3 Vision) through Aravis 0.8. Aravis stays inside this
+// driver: the header names no Aravis type (built with MTP_HAVE_ARAVIS, CMake option
+// MTP_WITH_ARAVIS).
+//
+// Opening. `address` is an IPv4 address (a GigE Vision camera, opened directly: no discovery
+// broadcast), or an Aravis device id / serial number, which Aravis resolves through its USB3
+// Vision interface (and the in-process Fake interface when `settings.fakeFrames` is given); a
+// GigE camera is named by its address. list() asks every interface, GigE discovery (a
+// broadcast) included: only on the user's request.
+//
+// Frames. Mono8, Mono10, Mono12, Mono16 (unpacked) are taken; grab() returns the frame as sent
+// (8- or 16-bit), capture() the estimators' 8-bit input (MonoDepth.h, eq. MD-1). A lost frame
+// (a gap in the frame ids), an incomplete or failed one (missing packets, timeout, size
+// mismatch) is dropped and counted in statistics(), never handed on.
+//
+// Time. Each frame's device timestamp goes through a DeviceClockMapping (lower envelope of host
+// arrival − device time, drift tracked) to the host monotonic clock; the mid-exposure time follows
+// from what the timestamp marks and the exposure time (DeviceClockMapping.h eq. 1–3). The host
+// arrival is the stream thread's time of the frame's first packet (Aravis' system timestamp,
+// CLOCK_REALTIME, moved to CLOCK_MONOTONIC with the two clocks' offset read at the hand-over).
+//
+// Threads: Aravis receives in its own stream thread; the object is used by one thread.
+
+#include <cstdint>
+#include <memory>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "mtp/hw/Camera.h"
+#include "mtp/hw/DeviceClockMapping.h"
+
+namespace mtp {
+
+class FakeFrameSource;
+
+/// How the camera starts its exposures.
+enum class TriggerMode {
+  FreeRun,   ///< at its frame rate
+  Software,  ///< one TriggerSoftware command per grab
+  Hardware,  ///< on an edge of `triggerLine` (e.g. from the stage drive)
+};
+
+/// What to set on the camera at open (unset: the camera's own value).
+struct AravisCameraSettings {
+  std::string pixelFormat;                             ///< "" keeps the camera's; else Mono8/10/12/16
+  std::optional<int> roiX, roiY, roiWidth, roiHeight;  ///< region of interest, px (all four or none)
+  std::optional<double> exposureUs;                    ///< exposure time, µs
+  std::optional<double> gain;                          ///< analog gain, the camera's unit (dB or raw)
+  std::optional<double> frameRateHz;                   ///< free-run frame rate
+  TriggerMode trigger = TriggerMode::FreeRun;
+  std::string triggerLine = "Line0";     ///< hardware trigger input
+  std::optional<int> packetSizeBytes;    ///< GigE packet size (unset: negotiated)
+  std::optional<int> socketBufferBytes;  ///< GigE receive socket buffer (unset: Aravis' auto)
+  bool packetResend = true;              ///< ask the camera to resend missing GigE packets
+  TimestampMark timestampMarks = TimestampMark::ExposureStart;
+  /// Delay from the end of the exposure to the first packet's arrival at the earliest (readout,
+  /// wire), ns; with the exposure (when the timestamp marks its start) it is DeviceClockMapping's L.
+  std::int64_t readoutDelayNs = 0;
+  std::int64_t clockWindowNs = 20'000'000'000;  ///< DeviceClockMapping window
+  double timeoutS = 2.0;                        ///< limit on each grab (and on the GVCP exchanges of open), s
+  int buffers = 8;                              ///< stream buffers
+  /// Frame-size limits of the estimators (profile vision options: maxPixels, minSidePx).
+  long long maxPixels = 50'000'000;
+  int minSidePx = 32;
+  /// In-process Fake interface (unit tests): frames come from this source, no sockets. Not owned.
+  FakeFrameSource* fakeFrames = nullptr;
+};
+
+/// One frame as grabbed (status "ok"), or the record of a dropped one.
+struct AravisFrame {
+  std::string status;  ///< "ok", "missing_packets", "timeout", "size_mismatch", "aborted", "failed"
+  cv::Mat raw;         ///< as sent: CV_8UC1 (Mono8) or CV_16UC1 (Mono10/12/16); empty unless ok
+  int bits = 8;        ///< significant bits of `raw`
+  std::uint64_t frameId = 0;
+  std::uint64_t lostBefore = 0;  ///< frame ids skipped since the previous frame (lost in transport)
+  std::int64_t deviceTimestampNs = 0;
+  std::int64_t hostArrivalNs = 0;     ///< monotonic
+  std::int64_t midExposureNs = 0;     ///< monotonic (0 unless ok)
+  std::int64_t timestampErrorNs = 0;  ///< DeviceClockMapping's estimate
+};
+
+/// Stream statistics since open.
+struct AravisStreamStats {
+  std::uint64_t completed = 0;       ///< frames handed on
+  std::uint64_t failed = 0;          ///< frames received incomplete or with an error status
+  std::uint64_t lost = 0;            ///< frames never seen (frame-id gaps)
+  std::uint64_t missingPackets = 0;  ///< GigE packets missing (Aravis)
+  std::uint64_t resentPackets = 0;   ///< GigE packets resent on request (Aravis)
+  std::uint64_t underruns = 0;       ///< frames dropped for want of a free buffer (Aravis)
+  std::uint64_t timeouts = 0;        ///< grabs that got no frame within timeoutS
+};
+
+/// One camera as found by list().
+struct AravisDeviceInfo {
+  std::string id, vendor, model, serial, address, protocol;
+};
+
+/// A GenICam camera through Aravis (see the file comment).
+class AravisCamera final : public Camera {
+ public:
+  /// Opens and configures `address` and starts the acquisition. Errors naming the source:
+  /// "camera_open" (no such camera, no answer), "camera_format" (pixel format not taken, frame
+  /// outside the estimators' size limits), "camera_config" (a setting the camera refuses).
+  static Result<std::unique_ptr<AravisCamera>> open(const std::string& address,
+                                                    const AravisCameraSettings& settings = {});
+  /// Every camera Aravis' interfaces find (GigE discovery broadcasts on every interface).
+  static std::vector<AravisDeviceInfo> list();
+  ~AravisCamera() override;
+  AravisCamera(const AravisCamera&) = delete;
+  AravisCamera& operator=(const AravisCamera&) = delete;
+
+  /// The next frame or dropped-frame record (a software trigger is sent first in that mode).
+  /// Error "camera_timeout" naming the source when nothing arrived within timeoutS.
+  Result<AravisFrame> grab();
+  /// The next complete frame, as the estimators' 8-bit input, stamped with its mid-exposure time;
+  /// dropped frames are skipped (and counted). `exposureMidNs` is ignored.
+  Result<CameraFrame> capture(std::int64_t exposureMidNs) override;
+  std::string describe() const override;
+
+  /// Reads / writes an integer GenICam feature by name ("Width", "GainRaw", …), for the camera
+  /// dialog and tests. Error "camera_config" naming the feature and the source.
+  Result<long long> integerFeature(const std::string& name) const;
+  Result<bool> setIntegerFeature(const std::string& name, long long value);
+
+  AravisStreamStats statistics() const;
+  const DeviceClockMapping& clockMapping() const;
+  /// What the camera runs with: pixel format, region, exposure (µs), frame rate (Hz), gain.
+  std::string pixelFormat() const;
+  int width() const;
+  int height() const;
+  double exposureUs() const;
+
+ private:
+  struct Impl;
+  explicit AravisCamera(std::unique_ptr<Impl> impl);
+  std::unique_ptr<Impl> impl_;
+};
+
+}  // namespace mtp
