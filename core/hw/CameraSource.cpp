@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <filesystem>
 
+#include "mtp/hw/GenicamSource.h"
 #include "mtp/hw/ReplayCamera.h"
 #include "mtp/hw/VideoCaptureCamera.h"
 
@@ -13,6 +14,16 @@ Result<CameraSourceKind> classifyCameraSource(const std::string& source) {
     return Error{"camera_source", "camera source is empty (give a device index, a URL, a video file or a folder)"};
   if (std::any_of(source.begin(), source.end(), [](unsigned char c) { return c < 0x20; }))
     return Error{"camera_source", "camera source contains control characters"};
+  if (source.rfind("aravis:", 0) == 0) {
+    auto g = parseGenicamSource(source.substr(7));
+    if (!g.ok()) return g.error();
+    return CameraSourceKind::Aravis;
+  }
+  if (source.rfind("gst:", 0) == 0) {
+    if (source.find_first_not_of(" \t", 4) == std::string::npos)
+      return Error{"camera_source", "gst: source names no pipeline (e.g. gst:videotestsrc ! appsink)"};
+    return CameraSourceKind::Gstreamer;
+  }
   if (source.find_first_not_of("0123456789") == std::string::npos) {
     if (source.size() > 4) return Error{"camera_source", "camera device index '" + source + "' is implausible"};
     return CameraSourceKind::DeviceIndex;
@@ -31,6 +42,25 @@ Result<CameraSourceKind> classifyCameraSource(const std::string& source) {
 Result<std::unique_ptr<Camera>> openCamera(const std::string& source, double exposureS, double openTimeoutS) {
   auto kind = classifyCameraSource(source);
   if (!kind.ok()) return kind.error();
+  if (*kind == CameraSourceKind::Aravis) {
+#ifdef MTP_HAVE_ARAVIS
+    auto g = parseGenicamSource(source.substr(7));
+    if (!g.ok()) return g.error();
+    if (openTimeoutS > 0) g->settings.timeoutS = std::min(g->settings.timeoutS, openTimeoutS);
+    auto a = AravisCamera::open(g->address, g->settings);
+    if (!a.ok()) return a.error();
+    return std::unique_ptr<Camera>(std::move(a).value());
+#else
+    return Error{"camera_source", "camera '" + source +
+                                      "': this build has no GenICam support (configure with "
+                                      "MTP_WITH_ARAVIS=ON, libaravis-dev installed)"};
+#endif
+  }
+  if (*kind == CameraSourceKind::Gstreamer) {
+    auto v = VideoCaptureCamera::openGstreamer(source.substr(4), exposureS, openTimeoutS);
+    if (!v.ok()) return Error{v.error().code, v.error().message};
+    return std::unique_ptr<Camera>(std::move(v).value());
+  }
   if (*kind == CameraSourceKind::Folder) {
     auto r = ReplayCamera::open(source);
     if (!r.ok()) return r.error();

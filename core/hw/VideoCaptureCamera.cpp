@@ -3,11 +3,16 @@
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
+#include <future>
 #include <opencv2/imgproc.hpp>
 #include <opencv2/videoio.hpp>
+#include <thread>
 #include <vector>
 
 namespace mtp {
+namespace {
+constexpr double kNoLimitS = 3600.0;
+}  // namespace
 
 VideoCaptureCamera::VideoCaptureCamera(std::unique_ptr<cv::VideoCapture> cap, std::string source, double exposureS)
     : cap_(std::move(cap)), source_(std::move(source)), exposureS_(exposureS) {}
@@ -40,6 +45,35 @@ Result<std::unique_ptr<VideoCaptureCamera>> VideoCaptureCamera::open(const std::
   if (!ok || !cap->isOpened())
     return Error{"camera_open", "cannot open camera '" + source + "' (no such device, stream or file)"};
   return std::unique_ptr<VideoCaptureCamera>(new VideoCaptureCamera(std::move(cap), source, exposureS));
+}
+
+Result<std::unique_ptr<VideoCaptureCamera>> VideoCaptureCamera::openGstreamer(const std::string& pipeline,
+                                                                              double exposureS, double timeoutS) {
+  const std::string name = "gst:" + pipeline;
+  // The helper owns the capture until it hands it over; after a timeout it releases it itself.
+  auto promise = std::make_shared<std::promise<std::unique_ptr<cv::VideoCapture>>>();
+  auto future = promise->get_future();
+  std::thread([promise, pipeline] {
+    auto cap = std::make_unique<cv::VideoCapture>();
+    try {
+      if (!cap->open(pipeline, cv::CAP_GSTREAMER) || !cap->isOpened()) cap.reset();
+    } catch (const cv::Exception&) {
+      cap.reset();
+    }
+    promise->set_value(std::move(cap));
+  }).detach();
+  const double limit = timeoutS > 0 ? std::min(timeoutS, 3600.0) : kNoLimitS;
+  if (future.wait_for(std::chrono::duration<double>(limit)) != std::future_status::ready) {
+    char text[32];
+    std::snprintf(text, sizeof text, "%.1f", limit);
+    return Error{"camera_timeout", "camera '" + name + "': the GStreamer pipeline did not start within " + text + " s"};
+  }
+  auto cap = future.get();
+  if (!cap)
+    return Error{"camera_open", "camera '" + name +
+                                    "': the GStreamer pipeline does not start (unknown element, no device, caps not "
+                                    "negotiated, or no appsink at its end)"};
+  return std::unique_ptr<VideoCaptureCamera>(new VideoCaptureCamera(std::move(cap), name, exposureS));
 }
 
 Result<CameraFrame> VideoCaptureCamera::capture(std::int64_t /*exposureMidNs*/) {

@@ -1,4 +1,5 @@
 #include "mtp/hw/CameraSource.h"
+#include "mtp/hw/GenicamSource.h"
 
 #include <arpa/inet.h>
 #include <gtest/gtest.h>
@@ -103,6 +104,70 @@ TEST(CameraSource, OpensAVideoFileAndAFrameFolder) {
   EXPECT_EQ((*r)->capture(5)->gray.at<uchar>(0, 0), 7);
   std::filesystem::remove_all(dir);
 }
+
+TEST(CameraSource, ClassifiesAravisAndGstreamerSourcesAndRefusesBadOnes) {
+  EXPECT_EQ(*classifyCameraSource("aravis:192.168.10.20"), CameraSourceKind::Aravis);
+  EXPECT_EQ(*classifyCameraSource("aravis:GV01?pixel_format=Mono12&roi=0,0,640,480&fps=60"), CameraSourceKind::Aravis);
+  EXPECT_EQ(*classifyCameraSource("gst:videotestsrc ! appsink"), CameraSourceKind::Gstreamer);
+  for (const std::string bad : {"aravis:", "aravis:cam?fps=-1", "aravis:cam?pixel_format=RGB8", "aravis:cam?roi=1,2,3",
+                                "aravis:cam?colour=red", "aravis:cam?trigger=sometimes", "gst:", "gst:   "}) {
+    auto k = classifyCameraSource(bad);
+    ASSERT_FALSE(k.ok()) << bad;
+    EXPECT_EQ(k.error().code, "camera_source") << bad;
+  }
+  EXPECT_NE(classifyCameraSource("aravis:cam?colour=red").error().message.find("colour"), std::string::npos);
+}
+
+TEST(CameraSource, GenicamSettingsAreParsed) {
+  auto g = parseGenicamSource(
+      "10.0.0.5?pixel_format=Mono10&roi=8,4,640,480&exposure_us=1500&gain=3&fps=120&trigger=Line1&packet_size=8192&"
+      "socket_buffer=1048576&resend=0&timestamp=end&readout_us=250&timeout_s=0.5&buffers=16");
+  ASSERT_TRUE(g.ok()) << g.error().message;
+  EXPECT_EQ(g->address, "10.0.0.5");
+  const AravisCameraSettings& s = g->settings;
+  EXPECT_EQ(s.pixelFormat, "Mono10");
+  EXPECT_EQ(*s.roiX, 8);
+  EXPECT_EQ(*s.roiHeight, 480);
+  EXPECT_EQ(*s.exposureUs, 1500);
+  EXPECT_EQ(*s.gain, 3);
+  EXPECT_EQ(*s.frameRateHz, 120);
+  EXPECT_EQ(s.trigger, TriggerMode::Hardware);
+  EXPECT_EQ(s.triggerLine, "Line1");
+  EXPECT_EQ(*s.packetSizeBytes, 8192);
+  EXPECT_EQ(*s.socketBufferBytes, 1048576);
+  EXPECT_FALSE(s.packetResend);
+  EXPECT_EQ(s.timestampMarks, TimestampMark::ExposureEnd);
+  EXPECT_EQ(s.readoutDelayNs, 250000);
+  EXPECT_EQ(s.timeoutS, 0.5);
+  EXPECT_EQ(s.buffers, 16);
+}
+
+TEST(CameraSource, AGstreamerPipelineOpensOrFailsNamingItWithinTheTimeout) {
+  auto ok = openCamera("gst:videotestsrc ! video/x-raw,width=64,height=48 ! videoconvert ! appsink", 0.0, 5.0);
+  ASSERT_TRUE(ok.ok()) << ok.error().message;
+  auto f = (*ok)->capture(0);
+  ASSERT_TRUE(f.ok()) << f.error().message;
+  EXPECT_EQ(f->gray.size(), cv::Size(64, 48));
+  EXPECT_EQ(f->gray.type(), CV_8UC1);
+  auto bad = openCamera("gst:nosuchelement ! appsink", 0.0, 5.0);
+  ASSERT_FALSE(bad.ok());
+  EXPECT_EQ(bad.error().code, "camera_open");
+  EXPECT_NE(bad.error().message.find("gst:nosuchelement ! appsink"), std::string::npos) << bad.error().message;
+  // A pipeline that does not preroll (identity holds its first buffer 3 s): bounded by the timeout.
+  auto slow = openCamera("gst:videotestsrc ! identity sleep-time=3000000 ! videoconvert ! appsink", 0.0, 0.5);
+  ASSERT_FALSE(slow.ok());
+  EXPECT_EQ(slow.error().code, "camera_timeout") << slow.error().message;
+  EXPECT_NE(slow.error().message.find("identity"), std::string::npos) << slow.error().message;
+}
+
+#ifdef MTP_HAVE_ARAVIS
+TEST(CameraSource, AnUnknownGenicamCameraIsNamed) {
+  auto c = openCamera("aravis:NoSuchCamera-7", 0.0, 1.0);
+  ASSERT_FALSE(c.ok());
+  EXPECT_EQ(c.error().code, "camera_open");
+  EXPECT_NE(c.error().message.find("aravis:NoSuchCamera-7"), std::string::npos) << c.error().message;
+}
+#endif
 
 }  // namespace
 }  // namespace mtp

@@ -5,6 +5,11 @@
 //   "scheme://…"          → stream URL (rtsp, http, …; VideoCaptureCamera)
 //   an existing folder    → recorded frames (ReplayCamera, sorted by name)
 //   an existing file      → video file or device node, e.g. /dev/video0 (VideoCaptureCamera)
+//   "aravis:ADDRESS[?…]"  → GenICam camera through Aravis (AravisCamera; GenicamSource.h has the
+//                           settings); error "camera_source" in a build without Aravis
+//   "gst:PIPELINE"        → a GStreamer pipeline ending in appsink, through OpenCV (CAP_GSTREAMER),
+//                           e.g. "gst:v4l2src ! videoconvert ! appsink"; its start is bounded by
+//                           `openTimeoutS`
 // Opening a file or folder is quick; a device or a stream may take as long as it needs, a stream at
 // most `openTimeoutS` (a URL to a silent server blocks OpenCV's FFmpeg back-end ≈ 30 s without it):
 // call it off the GUI thread.
@@ -18,7 +23,7 @@
 namespace mtp {
 
 /// What a source string names (syntax only; nothing is opened).
-enum class CameraSourceKind { DeviceIndex, Url, Folder, File };
+enum class CameraSourceKind { DeviceIndex, Url, Folder, File, Aravis, Gstreamer };
 
 /// Classifies `source`; error "camera_source" naming the problem (empty, missing file, …).
 Result<CameraSourceKind> classifyCameraSource(const std::string& source);

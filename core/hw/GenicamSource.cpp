@@ -1,0 +1,123 @@
+#include "mtp/hw/GenicamSource.h"
+
+#include <charconv>
+#include <cmath>
+#include <sstream>
+#include <vector>
+
+#include "mtp/hw/MonoDepth.h"
+
+namespace mtp {
+namespace {
+
+std::vector<std::string> split(const std::string& s, char sep) {
+  std::vector<std::string> out;
+  std::string part;
+  std::istringstream in(s);
+  while (std::getline(in, part, sep)) out.push_back(part);
+  if (!s.empty() && s.back() == sep) out.emplace_back();
+  return out;
+}
+
+bool toLong(const std::string& s, long long& v) {
+  const auto* end = s.data() + s.size();
+  auto r = std::from_chars(s.data(), end, v);
+  return !s.empty() && r.ec == std::errc() && r.ptr == end;
+}
+
+bool toDouble(const std::string& s, double& v) {
+  if (s.empty()) return false;
+  std::istringstream in(s);
+  in.imbue(std::locale::classic());
+  in >> v;
+  return !in.fail() && in.eof() && std::isfinite(v);
+}
+
+}  // namespace
+
+Result<GenicamSource> parseGenicamSource(const std::string& text) {
+  const std::string forms = " (aravis:ADDRESS[?key=value&…], see the README's Hardware camera section)";
+  GenicamSource g;
+  const auto q = text.find('?');
+  g.address = text.substr(0, q);
+  if (g.address.empty()) return Error{"camera_source", "aravis: source names no camera" + forms};
+  if (g.address.find_first_of(" \t&=") != std::string::npos)
+    return Error{"camera_source", "aravis camera '" + g.address + "' contains spaces, '&' or '='" + forms};
+  if (q == std::string::npos) return g;
+  AravisCameraSettings& s = g.settings;
+  for (const std::string& kv : split(text.substr(q + 1), '&')) {
+    const auto eq = kv.find('=');
+    if (eq == std::string::npos || eq == 0)
+      return Error{"camera_source", "aravis setting '" + kv + "' is not key=value" + forms};
+    const std::string key = kv.substr(0, eq), value = kv.substr(eq + 1);
+    auto bad = [&](const std::string& what) {
+      return Error{"camera_source", "aravis setting " + key + "='" + value + "': " + what};
+    };
+    long long i = 0;
+    double d = 0;
+    if (key == "pixel_format") {
+      auto b = monoFormatBits(value);
+      if (!b.ok()) return bad(b.error().message);
+      s.pixelFormat = value;
+    } else if (key == "roi") {
+      const auto parts = split(value, ',');
+      long long v[4];
+      if (parts.size() != 4) return bad("expected X,Y,W,H");
+      for (int k = 0; k < 4; ++k)
+        if (!toLong(parts[k], v[k]) || v[k] < 0 || v[k] > 100000 || (k >= 2 && v[k] == 0))
+          return bad("expected X,Y,W,H in pixels (W, H > 0)");
+      s.roiX = static_cast<int>(v[0]), s.roiY = static_cast<int>(v[1]);
+      s.roiWidth = static_cast<int>(v[2]), s.roiHeight = static_cast<int>(v[3]);
+    } else if (key == "exposure_us") {
+      if (!toDouble(value, d) || d <= 0 || d > 1e7) return bad("expected microseconds in (0, 10^7]");
+      s.exposureUs = d;
+    } else if (key == "gain") {
+      if (!toDouble(value, d)) return bad("expected a number");
+      s.gain = d;
+    } else if (key == "fps") {
+      if (!toDouble(value, d) || d <= 0 || d > 100000) return bad("expected a frame rate in (0, 100000] Hz");
+      s.frameRateHz = d;
+    } else if (key == "trigger") {
+      if (value == "free")
+        s.trigger = TriggerMode::FreeRun;
+      else if (value == "software")
+        s.trigger = TriggerMode::Software;
+      else if (value.size() > 4 && value.rfind("Line", 0) == 0 && toLong(value.substr(4), i) && i >= 0 && i < 64) {
+        s.trigger = TriggerMode::Hardware;
+        s.triggerLine = value;
+      } else {
+        return bad("expected free, software or a line (Line0, Line1, …)");
+      }
+    } else if (key == "packet_size") {
+      if (!toLong(value, i) || i < 576 || i > 16384) return bad("expected bytes in [576, 16384]");
+      s.packetSizeBytes = static_cast<int>(i);
+    } else if (key == "socket_buffer") {
+      if (!toLong(value, i) || i < 4096 || i > (1LL << 30)) return bad("expected bytes in [4096, 2^30]");
+      s.socketBufferBytes = static_cast<int>(i);
+    } else if (key == "resend") {
+      if (value != "0" && value != "1") return bad("expected 0 or 1");
+      s.packetResend = value == "1";
+    } else if (key == "timestamp") {
+      if (value == "start")
+        s.timestampMarks = TimestampMark::ExposureStart;
+      else if (value == "end")
+        s.timestampMarks = TimestampMark::ExposureEnd;
+      else
+        return bad("expected start or end (of the exposure)");
+    } else if (key == "readout_us") {
+      if (!toDouble(value, d) || d < 0 || d > 1e6) return bad("expected microseconds in [0, 10^6]");
+      s.readoutDelayNs = static_cast<std::int64_t>(std::llround(d * 1000));
+    } else if (key == "timeout_s") {
+      if (!toDouble(value, d) || d <= 0 || d > 3600) return bad("expected seconds in (0, 3600]");
+      s.timeoutS = d;
+    } else if (key == "buffers") {
+      if (!toLong(value, i) || i < 2 || i > 256) return bad("expected 2..256");
+      s.buffers = static_cast<int>(i);
+    } else {
+      return Error{"camera_source", "unknown aravis setting '" + key + "'" + forms};
+    }
+  }
+  return g;
+}
+
+}  // namespace mtp
