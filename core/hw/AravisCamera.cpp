@@ -6,6 +6,7 @@
 #include <sys/socket.h>
 #include <unistd.h>
 
+#include <array>
 #include <cmath>
 #include <cstdio>
 #include <ctime>
@@ -75,11 +76,14 @@ const char* statusName(ArvBufferStatus s) {
   }
 }
 
-// Frame ids skipped between `prev` and `id` (GigE Vision 1.x ids run 1..65535 and wrap to 1).
-std::uint64_t frameIdGap(std::uint64_t prev, std::uint64_t id) {
-  if (id > prev) return id - prev - 1;
-  if (prev <= 0xFFFF && id >= 1 && id < prev) return (0xFFFF - prev) + (id - 1);
-  return 0;  // restarted
+// Forward distance from frame id `prev` to `id`. GigE Vision 1.x ids run 1..65535 and wrap to 1
+// (0 is invalid); 64-bit ids (GigE Vision 2, USB3 Vision) do not wrap. A distance of half the id
+// space or more is an older frame completing late (a timed-out buffer), reported as < 0.
+std::int64_t frameIdStep(std::uint64_t prev, std::uint64_t id) {
+  if (prev > 0xFFFF || id > 0xFFFF) return static_cast<std::int64_t>(id - prev);
+  const std::int64_t fwd =
+      ((static_cast<std::int64_t>(id) - static_cast<std::int64_t>(prev)) % 0xFFFF + 0xFFFF) % 0xFFFF;
+  return fwd < 0x8000 ? fwd : fwd - 0xFFFF;
 }
 
 // Aravis keeps which interfaces it asks in global state; opening by id asks only the
@@ -108,6 +112,9 @@ struct AravisCamera::Impl {
   AravisStreamStats stats;
   bool haveFrameId = false;
   std::uint64_t lastFrameId = 0;
+  std::array<std::uint64_t, 64> recentLost{};  // ids counted lost lately (ring), to undo on a late arrival
+  std::size_t recentLostNext = 0;
+  std::int64_t transportDelayNs = 0;
   std::uint64_t index = 0;
   std::unique_ptr<aravis_detail::FillContext> fill;
   std::string vendor, model, serial;
@@ -265,8 +272,23 @@ Result<std::unique_ptr<AravisCamera>> AravisCamera::open(const std::string& addr
     m.exposureUs = settings.exposureUs.value_or(0.0);
   }
   const auto exposureNs = static_cast<std::int64_t>(std::llround(m.exposureUs * 1000.0));
+  if (m.isGv) {
+    // The network's share of the fixed delay: half the shortest GVCP round trip (a register
+    // read), the path a GVSP leader takes one way (symmetric-path assumption, as NTP's).
+    std::int64_t best = INT64_MAX;
+    for (int k = 0; k < 16; ++k) {
+      guint32 value = 0;
+      const std::int64_t t0 = clockNs(CLOCK_MONOTONIC);
+      if (!arv_device_read_register(device, 0x0000, &value, &err)) {
+        take(err);
+        continue;
+      }
+      best = std::min(best, clockNs(CLOCK_MONOTONIC) - t0);
+    }
+    m.transportDelayNs = best == INT64_MAX ? 0 : best / 2;
+  }
   m.mapping =
-      DeviceClockMapping({.fixedDelayNs = settings.readoutDelayNs +
+      DeviceClockMapping({.fixedDelayNs = settings.readoutDelayNs + m.transportDelayNs +
                                           (settings.timestampMarks == TimestampMark::ExposureStart ? exposureNs : 0),
                           .windowNs = settings.clockWindowNs});
 
@@ -278,6 +300,8 @@ Result<std::unique_ptr<AravisCamera>> AravisCamera::open(const std::string& addr
                       "refuses packet size " + std::to_string(*settings.packetSizeBytes) + ": " + take(err));
     }
   }
+  if (m.isGv && !settings.packetSocket)
+    arv_camera_gv_set_stream_options(m.camera, ARV_GV_STREAM_OPTION_PACKET_SOCKET_DISABLED);
   m.stream = arv_camera_create_stream(m.camera, nullptr, nullptr, &err);
   if (m.stream == nullptr) return m.fail("camera_open", "cannot open its stream: " + take(err));
   if (ARV_IS_GV_STREAM(m.stream)) {
@@ -325,10 +349,26 @@ Result<AravisFrame> AravisCamera::grab() {
   f.deviceTimestampNs = static_cast<std::int64_t>(arv_buffer_get_timestamp(buffer));
   const auto system = static_cast<std::int64_t>(arv_buffer_get_system_timestamp(buffer));
   f.hostArrivalNs = system > 0 ? system - (realNow - monoNow) : monoNow;
-  if (m.haveFrameId) f.lostBefore = frameIdGap(m.lastFrameId, f.frameId);
-  m.haveFrameId = true;
-  m.lastFrameId = f.frameId;
-  m.stats.lost += f.lostBefore;
+  if (f.frameId != 0) {  // 0: no id (invalid in GigE Vision)
+    const std::int64_t step = m.haveFrameId ? frameIdStep(m.lastFrameId, f.frameId) : 1;
+    if (step > 1) {
+      f.lostBefore = static_cast<std::uint64_t>(step - 1);
+      for (std::uint64_t k = 1; k <= f.lostBefore && k <= m.recentLost.size(); ++k)
+        m.recentLost[m.recentLostNext++ % m.recentLost.size()] = f.frameId - k;
+      m.stats.lost += f.lostBefore;
+    } else if (step < 0) {
+      // An older frame completing late: it was counted lost when its successor came.
+      for (auto& id : m.recentLost)
+        if (id == f.frameId) {
+          id = 0;
+          --m.stats.lost;
+          f.late = true;
+          break;
+        }
+    }
+    if (step > 0 || !m.haveFrameId) m.lastFrameId = f.frameId;
+    m.haveFrameId = true;
+  }
   if (status == ARV_BUFFER_STATUS_SUCCESS) {
     const int w = arv_buffer_get_image_width(buffer), h = arv_buffer_get_image_height(buffer);
     const auto format = static_cast<std::uint32_t>(arv_buffer_get_image_pixel_format(buffer));
@@ -417,6 +457,7 @@ std::string AravisCamera::pixelFormat() const { return impl_->pixelFormat; }
 int AravisCamera::width() const { return impl_->width; }
 int AravisCamera::height() const { return impl_->height; }
 double AravisCamera::exposureUs() const { return impl_->exposureUs; }
+std::int64_t AravisCamera::transportDelayNs() const { return impl_->transportDelayNs; }
 
 std::vector<AravisDeviceInfo> AravisCamera::list() {
   std::lock_guard<std::mutex> lock(interfaceMutex());

@@ -97,6 +97,9 @@ Result<GenicamSource> parseGenicamSource(const std::string& text) {
     } else if (key == "resend") {
       if (value != "0" && value != "1") return bad("expected 0 or 1");
       s.packetResend = value == "1";
+    } else if (key == "packet_socket") {
+      if (value != "0" && value != "1") return bad("expected 0 or 1");
+      s.packetSocket = value == "1";
     } else if (key == "timestamp") {
       if (value == "start")
         s.timestampMarks = TimestampMark::ExposureStart;

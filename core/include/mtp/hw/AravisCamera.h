@@ -19,6 +19,8 @@
 // from what the timestamp marks and the exposure time (DeviceClockMapping.h eq. 1–3). The host
 // arrival is the stream thread's time of the frame's first packet (Aravis' system timestamp,
 // CLOCK_REALTIME, moved to CLOCK_MONOTONIC with the two clocks' offset read at the hand-over).
+// The fixed delay L is the exposure (timestamp at its start), the configured readout delay and,
+// over GigE, half the shortest GVCP round trip measured at open (the network and both stacks).
 //
 // Threads: Aravis receives in its own stream thread; the object is used by one thread.
 
@@ -54,6 +56,10 @@ struct AravisCameraSettings {
   std::optional<int> packetSizeBytes;    ///< GigE packet size (unset: negotiated)
   std::optional<int> socketBufferBytes;  ///< GigE receive socket buffer (unset: Aravis' auto)
   bool packetResend = true;              ///< ask the camera to resend missing GigE packets
+  /// Receive GigE through Aravis' packet socket (a kernel ring, as root): less CPU at high rates,
+  /// but the ring hands packets over in blocks, late by up to its block timeout (ms), which the
+  /// arrival times then carry. Off: an ordinary UDP socket.
+  bool packetSocket = false;
   TimestampMark timestampMarks = TimestampMark::ExposureStart;
   /// Delay from the end of the exposure to the first packet's arrival at the earliest (readout,
   /// wire), ns; with the exposure (when the timestamp marks its start) it is DeviceClockMapping's L.
@@ -75,6 +81,7 @@ struct AravisFrame {
   int bits = 8;        ///< significant bits of `raw`
   std::uint64_t frameId = 0;
   std::uint64_t lostBefore = 0;  ///< frame ids skipped since the previous frame (lost in transport)
+  bool late = false;             ///< an older frame completing late, counted lost before (now failed)
   std::int64_t deviceTimestampNs = 0;
   std::int64_t hostArrivalNs = 0;     ///< monotonic
   std::int64_t midExposureNs = 0;     ///< monotonic (0 unless ok)
@@ -131,6 +138,9 @@ class AravisCamera final : public Camera {
   int width() const;
   int height() const;
   double exposureUs() const;
+  /// GigE: half the shortest of 16 GVCP register-read round trips at open, ns (0 otherwise); part
+  /// of DeviceClockMapping's fixed delay L with the exposure and readoutDelayNs.
+  std::int64_t transportDelayNs() const;
 
  private:
   struct Impl;

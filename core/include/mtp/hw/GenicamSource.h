@@ -6,7 +6,7 @@
 //   ADDRESS  IPv4 address (GigE Vision, opened directly), serial number or Aravis device id
 //   pixel_format=Mono8|Mono10|Mono12|Mono16   roi=X,Y,W,H   exposure_us=E   gain=G   fps=F
 //   trigger=free|software|LINE (e.g. Line0)    packet_size=BYTES   socket_buffer=BYTES
-//   resend=0|1   timestamp=start|end (what the camera's timestamp marks)   readout_us=R
+//   resend=0|1   packet_socket=0|1   timestamp=start|end (what the camera's timestamp marks)   readout_us=R
 //   timeout_s=T   buffers=N
 // Syntax only: nothing is opened, no Aravis needed.
 
