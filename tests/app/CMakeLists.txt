@@ -7,3 +7,9 @@ if(MTP_APP_TESTS)
   target_compile_definitions(app_tests PRIVATE MTP_CLI="$<TARGET_FILE:mtp>")
   add_dependencies(app_tests mtp)
 endif()
+# The GigE loopback clock test at its full length (60 s at 60 Hz): ctest -L slow.
+if(MTP_APP_TESTS AND MTP_WITH_ARAVIS)
+  add_test(NAME app_gige_clock_drift_60s
+           COMMAND app_tests --gtest_filter=GigeLoopback.MidExposureStaysWithin0p2msOfTheTruthWithA100ppmClock)
+  set_tests_properties(app_gige_clock_drift_60s PROPERTIES LABELS slow TIMEOUT 180 ENVIRONMENT MTP_GIGE_DRIFT_TEST_S=60)
+endif()
