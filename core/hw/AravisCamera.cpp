@@ -6,6 +6,7 @@
 #include <sys/socket.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <array>
 #include <cmath>
 #include <cstdio>
@@ -308,13 +309,18 @@ Result<std::unique_ptr<AravisCamera>> AravisCamera::open(const std::string& addr
     g_object_set(m.stream, "packet-resend",
                  settings.packetResend ? ARV_GV_STREAM_PACKET_RESEND_ALWAYS : ARV_GV_STREAM_PACKET_RESEND_NEVER,
                  nullptr);
-    if (settings.socketBufferBytes)
-      g_object_set(m.stream, "socket-buffer", ARV_GV_STREAM_SOCKET_BUFFER_FIXED, "socket-buffer-size",
-                   *settings.socketBufferBytes, nullptr);
   }
   m.payload = arv_camera_get_payload(m.camera, &err);
   if (err || m.payload == 0) return m.fail("camera_open", "reports no payload size: " + take(err));
   const std::size_t needed = static_cast<std::size_t>(w) * h * (m.bits > 8 ? 2 : 1);
+  if (ARV_IS_GV_STREAM(m.stream)) {
+    // A frame comes in a burst (at once over loopback, at wire speed on a link); the kernel books
+    // each datagram at about twice its size. Unset: eight frames, within [1, 64] MiB (the kernel
+    // caps it at net.core.rmem_max).
+    const long long fallback = std::clamp<long long>(8LL * static_cast<long long>(m.payload), 1LL << 20, 1LL << 26);
+    g_object_set(m.stream, "socket-buffer", ARV_GV_STREAM_SOCKET_BUFFER_FIXED, "socket-buffer-size",
+                 static_cast<gint>(settings.socketBufferBytes.value_or(static_cast<int>(fallback))), nullptr);
+  }
   if (m.payload < needed)
     return m.fail("camera_format", "payload " + std::to_string(m.payload) + " bytes is less than a " +
                                        std::to_string(w) + "×" + std::to_string(h) + " " + m.pixelFormat + " frame");

@@ -54,7 +54,7 @@ struct AravisCameraSettings {
   TriggerMode trigger = TriggerMode::FreeRun;
   std::string triggerLine = "Line0";     ///< hardware trigger input
   std::optional<int> packetSizeBytes;    ///< GigE packet size (unset: negotiated)
-  std::optional<int> socketBufferBytes;  ///< GigE receive socket buffer (unset: Aravis' auto)
+  std::optional<int> socketBufferBytes;  ///< GigE receive socket buffer (unset: 8 frames, 1–64 MiB)
   bool packetResend = true;              ///< ask the camera to resend missing GigE packets
   /// Receive GigE through Aravis' packet socket (a kernel ring, as root): less CPU at high rates,
   /// but the ring hands packets over in blocks, late by up to its block timeout (ms), which the
