@@ -12,6 +12,7 @@
 #include <cstdio>
 #include <ctime>
 #include <mutex>
+#include <thread>
 
 #include "AravisFakeFill.h"
 #include "mtp/hw/FakeFrameSource.h"
@@ -120,13 +121,26 @@ struct AravisCamera::Impl {
   std::unique_ptr<aravis_detail::FillContext> fill;
   std::string vendor, model, serial;
 
+  bool silent = false;  // the last grab got nothing: the camera may be gone
+
   ~Impl() {
-    if (acquiring && camera != nullptr) arv_camera_stop_acquisition(camera, nullptr);
-    if (stream != nullptr) {
-      arv_stream_set_emit_signals(stream, FALSE);
-      g_object_unref(stream);
-    }
-    if (camera != nullptr) g_object_unref(camera);
+    // Stopping a camera that no longer answers costs Aravis' GVCP retries per command (seconds):
+    // then the stop and the release run on a detached thread, and the owner does not wait.
+    ArvCamera* c = camera;
+    ArvStream* st = stream;
+    const bool stop = acquiring;
+    auto teardown = [c, st, stop] {
+      if (stop && c != nullptr) arv_camera_stop_acquisition(c, nullptr);
+      if (st != nullptr) {
+        arv_stream_set_emit_signals(st, FALSE);
+        g_object_unref(st);
+      }
+      if (c != nullptr) g_object_unref(c);
+    };
+    if (silent && isGv)
+      std::thread(teardown).detach();
+    else
+      teardown();
   }
 
   Error fail(const std::string& code, const std::string& what) const {
@@ -342,6 +356,7 @@ Result<AravisFrame> AravisCamera::grab() {
   const auto timeoutUs = static_cast<guint64>(std::max(0.001, m.settings.timeoutS) * 1e6);
   ArvBuffer* buffer = arv_stream_timeout_pop_buffer(m.stream, timeoutUs);
   const std::int64_t realNow = clockNs(CLOCK_REALTIME), monoNow = clockNs(CLOCK_MONOTONIC);
+  m.silent = buffer == nullptr;
   if (buffer == nullptr) {
     ++m.stats.timeouts;
     char limit[32];

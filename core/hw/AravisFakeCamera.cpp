@@ -12,7 +12,11 @@ struct AravisFakeCamera::Impl {
   ArvGvFakeCamera* gv = nullptr;
   aravis_detail::FillContext fill;
   ~Impl() {
-    if (gv != nullptr) g_object_unref(gv);  // joins the camera thread
+    if (gv == nullptr) return;
+    // Back to Aravis' own pattern first: set_fill_pattern takes the fill lock, so once it returns
+    // no fill of ours runs (nor touches `gv`) while the camera thread is joined in the unref.
+    arv_fake_camera_set_fill_pattern(arv_gv_fake_camera_get_fake_camera(gv), nullptr, nullptr);
+    g_object_unref(gv);
   }
 };
 

@@ -181,6 +181,28 @@ TEST(GigeLoopback, MidExposureStaysWithin0p2msOfTheTruthWithA100ppmClock) {
   fs::remove_all(work);
 }
 
+TEST(GigeLoopback, ACameraGoneMidGrabEndsItWithinTheTimeoutNamingIt) {
+  if (!canUnshareNetwork()) GTEST_SKIP() << "needs root for a private network namespace (unshare -n)";
+  const auto work = uniqueDir("gone");
+  fs::create_directories(work / "served");
+  writeFrames(work / "served", 1, 64, 48, 8);
+  const auto out = work / "out";
+  // The camera serves for 1 s; the grab wants far more frames and waits at most 1 s for each.
+  auto r = serveAndGrab("--frames '" + (work / "served").string() + "' --fps 50 --duration 1",
+                        "--frames 100000 --timeout 1 --out '" + out.string() + "'", work);
+  EXPECT_EQ(r.status, 1) << r.out;
+  EXPECT_NE(r.out.find("camera 'aravis:127.0.0.1': sent no frame within 1.0 s"), std::string::npos) << r.out;
+  // What arrived before is kept, each frame with its line.
+  const auto lines = readLines(out / "frames.jsonl");
+  EXPECT_GT(lines.size(), 0u);
+  for (const auto& j : lines) {
+    if (j.at("status") == "ok") {
+      EXPECT_TRUE(fs::exists(out / j.at("file").get<std::string>())) << j.dump();
+    }
+  }
+  fs::remove_all(work);
+}
+
 TEST(GigeLoopback, AnUnknownCameraIsNamedWithinTheTimeout) {
   if (!canUnshareNetwork()) GTEST_SKIP() << "needs root for a private network namespace (unshare -n)";
   const auto work = uniqueDir("unknown");
