@@ -31,6 +31,7 @@ struct FakeOptions {
   std::uint64_t seed = 1;
 };
 
+#ifdef MTP_HAVE_ARAVIS
 // Frames of the pose as `mtp render` draws them (its main keys), one per temporal-noise seed.
 std::vector<cv::Mat> renderPose(const FakeOptions& o) {
   Setup s = setupOrDefault(o.setup);
@@ -55,6 +56,7 @@ std::vector<cv::Mat> renderPose(const FakeOptions& o) {
   }
   return out;
 }
+#endif
 
 int run(const FakeOptions& o) {
 #ifndef MTP_HAVE_ARAVIS
