@@ -187,8 +187,8 @@ TEST(GigeLoopback, ACameraGoneMidGrabEndsItWithinTheTimeoutNamingIt) {
   fs::create_directories(work / "served");
   writeFrames(work / "served", 1, 64, 48, 8);
   const auto out = work / "out";
-  // The camera serves for 1 s; the grab wants far more frames and waits at most 1 s for each.
-  auto r = serveAndGrab("--frames '" + (work / "served").string() + "' --fps 50 --duration 1",
+  // The camera serves for 3 s; the grab wants far more frames and waits at most 1 s for each.
+  auto r = serveAndGrab("--frames '" + (work / "served").string() + "' --fps 50 --duration 3",
                         "--frames 100000 --timeout 1 --out '" + out.string() + "'", work);
   EXPECT_EQ(r.status, 1) << r.out;
   EXPECT_NE(r.out.find("camera 'aravis:127.0.0.1': sent no frame within 1.0 s"), std::string::npos) << r.out;
