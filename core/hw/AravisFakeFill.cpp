@@ -113,6 +113,14 @@ Result<std::string> fakeGenicamFile() {
   out.close();
   if (!out) return Error{"camera_open", "cannot write the fake camera description '" + file.string() + "'"};
   path = file.string();
+  // Aravis reads the file when it creates a fake camera; it goes with the process.
+  static const struct Remover {
+    std::string file;
+    ~Remover() {
+      std::error_code ec;
+      std::filesystem::remove(file, ec);
+    }
+  } remover{path};
   return path;
 }
 
