@@ -96,6 +96,11 @@ Runner setup(CLI::App& sub) {
       out["dots_measured"] = r->dotsMeasured;
       out["x_um"] = r->xUm;
       out["y_um"] = r->yUm;
+      // The frame's own uncertainty: covariance of (x_px, y_px, theta_rad) and σ in LCD µm / rad.
+      nlohmann::json cov = nlohmann::json::array();
+      for (int i = 0; i < 3; ++i) cov.push_back({r->covPx(i, 0), r->covPx(i, 1), r->covPx(i, 2)});
+      out["cov_px"] = cov;
+      out["sigma_um"] = {{"x", r->sigmaXUm}, {"y", r->sigmaYUm}, {"theta_rad", r->sigmaThetaRad}};
       out["quality"] = qualityJson(r->quality);
       out["time_ms"] = ms;
       printJsonLine(out);

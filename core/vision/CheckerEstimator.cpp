@@ -401,6 +401,7 @@ Result<Eigen::Vector2d> refineEdges(const EstimatorConfig& cfg, const cv::Mat& i
   pe.quality.residualRmsPx = jf.rms;
   pe.quality.newtonIterations = passes;
   pe.quality.converged = converged;
+  pe.covPx = poseCovariance(jf.cov, theta);
   if (overlay) {
     const Eigen::Vector2d tA(std::cos(theta), std::sin(theta)), tB(-tA.y(), tA.x());
     overlay->line1 = {x0, tA};
@@ -533,6 +534,7 @@ Result<PoseEstimate> CheckerEstimator::estimate(const cv::Mat& gray8, EstimateOv
     pe.quality.residualRmsPx = dl.rmsPx;
     pe.quality.newtonIterations = dl.iterations;
     pe.quality.converged = dl.converged;
+    pe.covPx = pointLinesCovariance(ds1, ds2, x0, theta);
     if (overlay) {
       const Eigen::Vector2d tA(std::cos(theta), std::sin(theta)), tB(-tA.y(), tA.x());
       overlay->line1 = {x0, tA};
@@ -553,6 +555,7 @@ Result<PoseEstimate> CheckerEstimator::estimate(const cv::Mat& gray8, EstimateOv
   const Eigen::Vector2d rel = rotation(-pe.thetaRad) * (x0 - config_.camera.principalPoint()) * s;
   pe.xUm = rel.x();
   pe.yUm = rel.y();
+  setPoseSigmas(pe, config_.camera.principalPoint(), s);
   pe.quality.contrastDn = lv.lit - lv.dark;
   pe.quality.noiseDn = lv.noise;
   return pe;

@@ -316,6 +316,7 @@ void finishPose(const cv::Mat& img, const EstimatorConfig& cfg, const FrontEnd& 
       rotation(-pe.thetaRad) * (Eigen::Vector2d(pe.xPx, pe.yPx) - cfg.camera.principalPoint()) * s;
   pe.xUm = rel.x();
   pe.yUm = rel.y();
+  setPoseSigmas(pe, cfg.camera.principalPoint(), s);
   pe.quality.contrastDn = f.stats.high - f.stats.background;
   pe.quality.noiseDn = f.stats.noise;
 }
@@ -511,6 +512,7 @@ Result<PoseEstimate> CrosshairEstimator::estimateImproved(const cv::Mat& img, Es
 
   pe.xPx = x0.x();
   pe.yPx = x0.y();
+  pe.covPx = poseCovariance(jf.cov, theta);
   pe.quality.pointsLine1 =
       static_cast<int>(std::count(aIsX ? keepA.begin() : keepB.begin(), aIsX ? keepA.end() : keepB.end(), 1));
   pe.quality.pointsLine2 =
@@ -601,6 +603,7 @@ Result<PoseEstimate> CrosshairEstimator::estimateDissertation(const cv::Mat& img
   pe.quality.residualRmsPx = dl.rmsPx;
   pe.quality.newtonIterations = dl.iterations;
   pe.quality.converged = dl.converged;
+  pe.covPx = pointLinesCovariance(ds1, ds2, x0, thetaA);
   // Which of DS1/DS2 is the lit row: the mean run width is not kept here, so use the coarse
   // widths only through the dots (θ candidates every π/2).
   pe.quality.pointsLine1 = static_cast<int>(ds1.size());

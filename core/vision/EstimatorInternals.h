@@ -3,6 +3,7 @@
 
 #include <Eigen/Dense>
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <cstdint>
 #include <limits>
@@ -12,6 +13,7 @@
 
 #include "mtp/geometry/Pose2.h"
 #include "mtp/vision/PerpendicularLineFit.h"
+#include "mtp/vision/PoseEstimate.h"
 
 namespace mtp::detail {
 
@@ -242,13 +244,126 @@ inline BandSums binPoints(const std::vector<Bin>& bins, double expectCount, std:
 /// 0.6 px; the points' own lines were perpendicular to 1e-5).
 struct JointFit {
   Eigen::Vector3d sol = Eigen::Vector3d::Zero();  // Δc_A, Δc_B, δ
+  /// Covariance of sol (px², px·rad, rad²), see jointFitCovariance; zero when not ok.
+  Eigen::Matrix3d cov = Eigen::Matrix3d::Zero();
   double rms = 0;
   int rejected = 0;
   std::vector<char> keepA, keepB;
   bool ok = false;
 };
 
-inline JointFit jointPerpendicularFit(const std::vector<BinPoint>& ptsA, const std::vector<BinPoint>& ptsB) {
+/// Covariance of the joint fit's (Δc_A, Δc_B, δ). Model: d_i = c_L + δ·a_i + e_i with independent
+/// e_i, Var e_i = σ_L²/ω_i, ω_i the point's own weight (the bin's Fisher information 1/Var s for the
+/// profile fits; its light Σ(I − bg) for the band centroid, ∝ 1/Var to first order), σ_L² one
+/// scale per line L. The fit uses w_i = min(ω_i, cap_L), rows x_i = (1, 0, a_i) on line A and
+/// (0, 1, a_i) on line B, N = Σ w_i·x_i·x_iᵀ. The weighted LS ĉ = N⁻¹·Σ w_i·x_i·d_i has the
+/// sandwich covariance
+///   Cov ĉ = N⁻¹·(Σ_L σ_L²·Σ_{i∈L} w_i²/ω_i·x_i·x_iᵀ)·N⁻¹     (= σ²·N⁻¹ when no weight is capped
+///                                                              and σ_A = σ_B = σ).
+/// σ_L² from the residuals r_i = d_i − ĉ_L − δ̂·a_i of the kept points, taken over blocks of
+/// kBlock consecutive points along the line (sorted by a): with W_b = Σ_b ω_i and r̄_b the
+/// ω-weighted block mean, σ̂_L² = Σ_b W_b·r̄_b² / (blocks − 1.5) (each line carries its offset and
+/// half the rotation). For independent e_i this is unbiased like Σ ω·r² / (n − 1.5); the blocks
+/// (24 px of line) average out what varies faster along the line than the fit can follow — the
+/// LCD's stripes and rows (a period of ~7 px) beating with the bins — which moves single bins
+/// but not the line. Fewer than 4 blocks: the points' own residuals. `minScale` floors σ̂_L².
+/// The along-line origin a = 0 is the current intersection, so Cov ĉ carries the correlation of
+/// the offsets with δ that an off-centre point distribution gives.
+inline Eigen::Matrix3d jointFitCovariance(const std::vector<BinPoint>& ptsA, const std::vector<BinPoint>& ptsB,
+                                          const std::vector<char>& keepA, const std::vector<char>& keepB,
+                                          const double cap[2], const Eigen::Vector3d& sol, double minScale = 0) {
+  constexpr int kBlock = 6;
+  Eigen::Matrix3d n = Eigen::Matrix3d::Zero(), m = Eigen::Matrix3d::Zero();
+  std::vector<std::array<double, 3>> line;  // (a, r, ω) of one line's kept points
+  int count = 0;
+  auto add = [&](const std::vector<BinPoint>& ps, const std::vector<char>& keep, int which) {
+    line.clear();
+    double chi2 = 0;
+    Eigen::Matrix3d mLine = Eigen::Matrix3d::Zero();
+    for (std::size_t i = 0; i < ps.size(); ++i) {
+      if (!keep[i] || !(ps[i].w > 0)) continue;
+      const double om = ps[i].w, w = std::min(om, cap[which]);
+      const Eigen::Vector3d x(which == 0 ? 1.0 : 0.0, which == 1 ? 1.0 : 0.0, ps[i].a);
+      n += w * x * x.transpose();
+      mLine += (w * w / om) * x * x.transpose();
+      const double r = ps[i].d - sol[which] - sol[2] * ps[i].a;
+      chi2 += om * r * r;
+      line.push_back({ps[i].a, r, om});
+    }
+    count += static_cast<int>(line.size());
+    // σ̂²_L from blocks of kBlock consecutive points along the line (sorted by a).
+    std::sort(line.begin(), line.end(), [](const auto& p, const auto& q) { return p[0] < q[0]; });
+    double chi2Blocks = 0;
+    int blocks = 0;
+    for (std::size_t b = 0; b + kBlock <= line.size(); b += kBlock) {
+      double sw = 0, swr = 0;
+      for (std::size_t i = b; i < b + kBlock; ++i) {
+        sw += line[i][2];
+        swr += line[i][2] * line[i][1];
+      }
+      chi2Blocks += swr * swr / sw;
+      ++blocks;
+    }
+    // Each line's offset and half the rotation come from its own points: 1.5 parameters per line.
+    const double s2 = blocks >= 4 ? chi2Blocks / (blocks - 1.5)
+                                  : (line.size() > 2 ? chi2 / (static_cast<double>(line.size()) - 1.5) : 0.0);
+    m += std::max(minScale, s2) * mLine;
+  };
+  add(ptsA, keepA, 0);
+  add(ptsB, keepB, 1);
+  if (count <= 3) return Eigen::Matrix3d::Zero();
+  const Eigen::Matrix3d ni = n.inverse();
+  const Eigen::Matrix3d c = ni * m * ni;
+  return c.allFinite() ? Eigen::Matrix3d(0.5 * (c + c.transpose())) : Eigen::Matrix3d::Zero();
+}
+
+/// The joint fit's covariance carried to the pose: the intersection moved by Δc_A·n_A + Δc_B·n_B
+/// and θ by δ (n_A = (−sin θ, cos θ), n_B = (−cos θ, −sin θ), θ line A's direction), so with
+/// J = [n_A n_B 0; 0 0 1] the covariance of (x, y, θ) is J·Cov ĉ·Jᵀ (px², px·rad, rad²).
+inline Eigen::Matrix3d poseCovariance(const Eigen::Matrix3d& cov, double theta) {
+  Eigen::Matrix3d j = Eigen::Matrix3d::Zero();
+  j(0, 0) = -std::sin(theta);
+  j(1, 0) = std::cos(theta);
+  j(0, 1) = -std::cos(theta);
+  j(1, 1) = -std::sin(theta);
+  j(2, 2) = 1;
+  return j * cov * j.transpose();
+}
+
+/// σ of the pose's LCD µm coordinates and θ from pe.covPx. (xUm, yUm) = s·R(−θ)·(p − c) (c the
+/// principal point, s = LCD µm per image px) has the Jacobian G = s·[R(−θ), R(−θ)·K·(p − c)] in
+/// (x, y, θ), K = [0 1; −1 0] (∂R(−θ)/∂θ = R(−θ)·K); Cov_µm = G·covPx·Gᵀ.
+inline void setPoseSigmas(PoseEstimate& pe, const Eigen::Vector2d& principalPoint, double umPerPx) {
+  const Eigen::Matrix2d r = rotation(-pe.thetaRad);
+  Eigen::Matrix2d k;
+  k << 0, 1, -1, 0;
+  Eigen::Matrix<double, 2, 3> g;
+  g.leftCols<2>() = umPerPx * r;
+  g.col(2) = umPerPx * (r * k * (Eigen::Vector2d(pe.xPx, pe.yPx) - principalPoint));
+  const Eigen::Matrix2d c = g * pe.covPx * g.transpose();
+  pe.sigmaXUm = std::sqrt(std::max(0.0, c(0, 0)));
+  pe.sigmaYUm = std::sqrt(std::max(0.0, c(1, 1)));
+  pe.sigmaThetaRad = std::sqrt(std::max(0.0, pe.covPx(2, 2)));
+}
+
+/// Covariance (x, y, θ) of a line pair fitted to plain points (the dissertation's transition
+/// centroids or edges, unit weights): the points in the final lines' frame (a along, d across,
+/// origin the intersection x0, line A's direction θ_A, line B's +90°) through jointFitCovariance
+/// about the fitted lines (Δc = δ = 0), then poseCovariance.
+inline Eigen::Matrix3d pointLinesCovariance(const std::vector<Eigen::Vector2d>& ds1,
+                                            const std::vector<Eigen::Vector2d>& ds2, const Eigen::Vector2d& x0,
+                                            double thetaA) {
+  const Eigen::Vector2d tA(std::cos(thetaA), std::sin(thetaA)), tB(-tA.y(), tA.x());
+  std::vector<BinPoint> a, b;
+  for (const auto& p : ds1) a.push_back({tA.dot(p - x0), tB.dot(p - x0), 1.0});
+  for (const auto& p : ds2) b.push_back({tB.dot(p - x0), -tA.dot(p - x0), 1.0});
+  const std::vector<char> ka(a.size(), 1), kb(b.size(), 1);
+  const double cap[2] = {1.0, 1.0};
+  return poseCovariance(jointFitCovariance(a, b, ka, kb, cap, Eigen::Vector3d::Zero()), thetaA);
+}
+
+inline JointFit jointPerpendicularFit(const std::vector<BinPoint>& ptsA, const std::vector<BinPoint>& ptsB,
+                                      double minScale = 0) {
   constexpr double kWeightCap = 3.0;
   JointFit f;
   f.keepA.assign(ptsA.size(), 1);
@@ -312,6 +427,7 @@ inline JointFit jointPerpendicularFit(const std::vector<BinPoint>& ptsA, const s
     reject(ptsA, f.keepA, f.sol[0]);
     reject(ptsB, f.keepB, f.sol[1]);
   }
+  f.cov = jointFitCovariance(ptsA, ptsB, f.keepA, f.keepB, cap, f.sol, minScale);
   f.ok = true;
   return f;
 }

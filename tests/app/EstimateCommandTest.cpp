@@ -3,7 +3,9 @@
 
 #include "CliRun.h"
 
+#include <cmath>
 #include <filesystem>
+#include <fstream>
 #include <nlohmann/json.hpp>
 #include <sstream>
 #include <string>
@@ -45,6 +47,48 @@ TEST(EstimateCommand, PrintsOneObjectPerImageInInputOrder) {
   EXPECT_EQ(v[1]["error"], "no_target");
   EXPECT_FALSE(v[1]["message"].get<std::string>().empty());
   EXPECT_EQ(v[3]["error"], "unreadable");
+}
+
+// cov_px is the (x, y, θ) covariance; sigma_um its image in LCD µm: the trace of the µm covariance is
+// s²·(σ_x² + σ_y²) plus the θ lever arm s²·|p − c|²·σ_θ² (Cauchy–Schwarz bounds the cross term).
+void expectUncertainty(const nlohmann::json& e, double pixelUm, double cu, double cv) {
+  ASSERT_TRUE(e.contains("cov_px") && e.contains("sigma_um")) << e.dump();
+  const auto& c = e["cov_px"];
+  ASSERT_EQ(c.size(), 3u);
+  for (int i = 0; i < 3; ++i) {
+    ASSERT_EQ(c[i].size(), 3u);
+    EXPECT_GT(c[i][i].get<double>(), 0.0) << i;
+    for (int j = 0; j < 3; ++j) EXPECT_DOUBLE_EQ(c[i][j].get<double>(), c[j][i].get<double>());
+  }
+  const double sxx = c[0][0], syy = c[1][1], stt = c[2][2];
+  EXPECT_LT(std::sqrt(sxx), 0.05);  // a clean frame: hundredths of a pixel at most
+  EXPECT_DOUBLE_EQ(e["sigma_um"]["theta_rad"].get<double>(), std::sqrt(stt));
+  const double s = pixelUm * e["inv_magnification"].get<double>();
+  const double r = std::hypot(e["x_px"].get<double>() - cu, e["y_px"].get<double>() - cv);
+  const double sx = e["sigma_um"]["x"], sy = e["sigma_um"]["y"];
+  const double tr = sx * sx + sy * sy, lo = s * s * (sxx + syy), lever = s * s * r * r * stt;
+  EXPECT_GE(tr, lo + lever - 2 * s * s * r * std::sqrt((sxx + syy) * stt) - 1e-12);
+  EXPECT_LE(tr, lo + lever + 2 * s * s * r * std::sqrt((sxx + syy) * stt) + 1e-12);
+}
+
+TEST(EstimateCommand, ReportsTheFramesCovarianceAndSigmaInMicrometres) {
+  if (!std::filesystem::exists(kData)) GTEST_SKIP() << "no shared data";
+  const auto setup = kData / "crosshair/setup.json";
+  std::ifstream in(setup);
+  const nlohmann::json sj = nlohmann::json::parse(in);
+  const double pixelUm = sj["camera"]["pixel_um"], w = sj["camera"]["width"], h = sj["camera"]["height"];
+  for (const char* extra : {"", " --dissertation"}) {
+    const cli_test::Output r = run(std::string("estimate") + extra + " --setup " + setup.string() + " " +
+                                   (kData / "crosshair/crosshair_003.png").string());
+    const auto v = lines(r.out);
+    ASSERT_EQ(v.size(), 1u);
+    ASSERT_TRUE(v[0]["ok"].get<bool>()) << v[0].dump();
+    expectUncertainty(v[0], pixelUm, 0.5 * (w - 1), 0.5 * (h - 1));
+  }
+  const auto v = lines(run("estimate --method checker " + (kData / "checker/checker_000.png").string()).out);
+  ASSERT_EQ(v.size(), 1u);
+  ASSERT_TRUE(v[0]["ok"].get<bool>());
+  expectUncertainty(v[0], 5.6, 319.5, 239.5);  // the built-in default camera
 }
 
 TEST(EstimateCommand, CheckerMethodAndUsageErrors) {
