@@ -1,10 +1,20 @@
 #pragma once
-// Optical magnification (chapter 4, Step 3): N frames of the cross-hairs with its four reference
-// dots, each solved by the vision estimator for M⁻¹ and V (eq. 4.31-4.36, H fixed from the LCD
-// datasheet) → mean ± σ and per-frame residuals. Cross-check: the target is stepped on the LCD by
-// known stripes (X, H/3 each) and rows (Y, V each), the intersection measured at each step, and the
-// affine map LCD µm → image px fitted by least squares; its column norms give M⁻¹ again
-// (independent of the dots). No stage motion.
+// Optical magnification (chapter 4, Step 3), no stage motion. Two measurements:
+//  - dots: N frames of the cross-hairs with its four reference dots, each solved by the vision
+//    estimator for M⁻¹ and V (eq. 4.31-4.36, H fixed from the LCD datasheet) → mean, per-frame
+//    spread and the standard error of the mean. A dot is one LCD pixel whose three stripes have
+//    their own brightness (the panel's mura, fixed): its centroid sits a fixed ~0.02 px off the
+//    pixel's centre along LCD X, the same in every frame, so the dots' M⁻¹ and V carry a fixed
+//    error of the order of 0.02 px / 48 px ≈ 4·10⁻⁴ that no number of frames averages away (on the
+//    simulated panel M⁻¹ 7.6673 against 7.6641, V 294.12 against 294.0 — 8 standard errors).
+//  - stepped lines (the result when crossCheck is on): the target is stepped on the LCD by known
+//    stripes (X, H/3 each) and rows (Y), the intersection measured at each step; a lit stripe's
+//    or row's centre does not depend on its brightness. The affine map (X µm, Y rows) → image px
+//    is fitted by weighted least squares, each point the weighted mean of its frames (weights
+//    1/σ² from the estimates' covariances), the fit's covariance scaled by max(1, χ²/dof) so the
+//    steps' scatter (pixel phase, fixed patterns) enters the standard error. Its columns a_X
+//    (px per µm) and a_Y (px per row) give M⁻¹ = 1 / (|a_X|·pixel) and V = |a_Y| / |a_X| µm.
+// Uncertainties are standard errors u of the result, reported expanded with k = 2 (U = 2u).
 
 #include <vector>
 
@@ -43,11 +53,11 @@ class MagnificationCalibration final : public CalibrationProcedure {
 
  private:
   struct Sample {
-    double invM, pitchV, xPx, yPx, dotResidualPx;
+    double invM, pitchV, xPx, yPx, varX, varY, dotResidualPx;
   };
   struct StepPoint {
-    double xUm, yUm;
-    std::vector<double> u, v;
+    double xUm, yRows;                 // commanded displacement: LCD X µm, LCD rows
+    std::vector<double> u, v, vu, vv;  // estimates px and their variances px²
   };
   Result<PoseEstimate> measure();
   void buildSteps();
