@@ -401,7 +401,7 @@ Result<Eigen::Vector2d> refineEdges(const EstimatorConfig& cfg, const cv::Mat& i
   pe.quality.residualRmsPx = jf.rms;
   pe.quality.newtonIterations = passes;
   pe.quality.converged = converged;
-  pe.covPx = poseCovariance(jf.cov, theta);
+  pe.covPx = poseCovariance(jointFitCovariance(ptsA, ptsB, jf.keepA, jf.keepB, jf.sol), theta);
   if (overlay) {
     const Eigen::Vector2d tA(std::cos(theta), std::sin(theta)), tB(-tA.y(), tA.x());
     overlay->line1 = {x0, tA};

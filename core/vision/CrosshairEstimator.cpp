@@ -512,7 +512,8 @@ Result<PoseEstimate> CrosshairEstimator::estimateImproved(const cv::Mat& img, Es
 
   pe.xPx = x0.x();
   pe.yPx = x0.y();
-  pe.covPx = poseCovariance(jf.cov, theta);
+  // The final fit's covariance (its points are ptsA / ptsB, measured about the lines before its step).
+  pe.covPx = poseCovariance(jointFitCovariance(ptsA, ptsB, keepA, keepB, jf.sol), theta);
   pe.quality.pointsLine1 =
       static_cast<int>(std::count(aIsX ? keepA.begin() : keepB.begin(), aIsX ? keepA.end() : keepB.end(), 1));
   pe.quality.pointsLine2 =

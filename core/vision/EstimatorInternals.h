@@ -3,7 +3,6 @@
 
 #include <Eigen/Dense>
 #include <algorithm>
-#include <array>
 #include <cmath>
 #include <cstdint>
 #include <limits>
@@ -244,13 +243,22 @@ inline BandSums binPoints(const std::vector<Bin>& bins, double expectCount, std:
 /// 0.6 px; the points' own lines were perpendicular to 1e-5).
 struct JointFit {
   Eigen::Vector3d sol = Eigen::Vector3d::Zero();  // Δc_A, Δc_B, δ
-  /// Covariance of sol (px², px·rad, rad²), see jointFitCovariance; zero when not ok.
-  Eigen::Matrix3d cov = Eigen::Matrix3d::Zero();
   double rms = 0;
   int rejected = 0;
   std::vector<char> keepA, keepB;
   bool ok = false;
 };
+
+/// The joint fit's weight cap of one line: kWeightCap × the line's median weight (see JointFit).
+inline double jointFitWeightCap(const std::vector<BinPoint>& ps) {
+  constexpr double kWeightCap = 3.0;
+  std::vector<double> w;
+  w.reserve(ps.size());
+  for (const BinPoint& p : ps) w.push_back(p.w);
+  if (w.empty()) return 0.0;
+  std::nth_element(w.begin(), w.begin() + w.size() / 2, w.end());
+  return kWeightCap * w[w.size() / 2];
+}
 
 /// Covariance of the joint fit's (Δc_A, Δc_B, δ). Model: d_i = c_L + δ·a_i + e_i with independent
 /// e_i, Var e_i = σ_L²/ω_i, ω_i the point's own weight (the bin's Fisher information 1/Var s for the
@@ -261,7 +269,8 @@ struct JointFit {
 ///   Cov ĉ = N⁻¹·(Σ_L σ_L²·Σ_{i∈L} w_i²/ω_i·x_i·x_iᵀ)·N⁻¹     (= σ²·N⁻¹ when no weight is capped
 ///                                                              and σ_A = σ_B = σ).
 /// σ_L² from the residuals r_i = d_i − ĉ_L − δ̂·a_i of the kept points, taken over blocks of
-/// kBlock consecutive points along the line (sorted by a): with W_b = Σ_b ω_i and r̄_b the
+/// kBlock consecutive points along the line (the points in along-line order on each side of the
+/// intersection, as the band and profile passes produce them): with W_b = Σ_b ω_i and r̄_b the
 /// ω-weighted block mean, σ̂_L² = Σ_b W_b·r̄_b² / (blocks − 1.5) (each line carries its offset and
 /// half the rotation). For independent e_i this is unbiased like Σ ω·r² / (n − 1.5); the blocks
 /// (24 px of line) average out what varies faster along the line than the fit can follow — the
@@ -271,14 +280,15 @@ struct JointFit {
 /// the offsets with δ that an off-centre point distribution gives.
 inline Eigen::Matrix3d jointFitCovariance(const std::vector<BinPoint>& ptsA, const std::vector<BinPoint>& ptsB,
                                           const std::vector<char>& keepA, const std::vector<char>& keepB,
-                                          const double cap[2], const Eigen::Vector3d& sol, double minScale = 0) {
+                                          const Eigen::Vector3d& sol, double minScale = 0) {
   constexpr int kBlock = 6;
+  const double cap[2] = {jointFitWeightCap(ptsA), jointFitWeightCap(ptsB)};
   Eigen::Matrix3d n = Eigen::Matrix3d::Zero(), m = Eigen::Matrix3d::Zero();
-  std::vector<std::array<double, 3>> line;  // (a, r, ω) of one line's kept points
   int count = 0;
   auto add = [&](const std::vector<BinPoint>& ps, const std::vector<char>& keep, int which) {
-    line.clear();
-    double chi2 = 0;
+    double chi2 = 0, chi2Blocks = 0, sw = 0, swr = 0;
+    int kept = 0, blocks = 0, inBlock = 0;
+    bool side = false;
     Eigen::Matrix3d mLine = Eigen::Matrix3d::Zero();
     for (std::size_t i = 0; i < ps.size(); ++i) {
       if (!keep[i] || !(ps[i].w > 0)) continue;
@@ -288,25 +298,24 @@ inline Eigen::Matrix3d jointFitCovariance(const std::vector<BinPoint>& ptsA, con
       mLine += (w * w / om) * x * x.transpose();
       const double r = ps[i].d - sol[which] - sol[2] * ps[i].a;
       chi2 += om * r * r;
-      line.push_back({ps[i].a, r, om});
-    }
-    count += static_cast<int>(line.size());
-    // σ̂²_L from blocks of kBlock consecutive points along the line (sorted by a).
-    std::sort(line.begin(), line.end(), [](const auto& p, const auto& q) { return p[0] < q[0]; });
-    double chi2Blocks = 0;
-    int blocks = 0;
-    for (std::size_t b = 0; b + kBlock <= line.size(); b += kBlock) {
-      double sw = 0, swr = 0;
-      for (std::size_t i = b; i < b + kBlock; ++i) {
-        sw += line[i][2];
-        swr += line[i][2] * line[i][1];
+      ++kept;
+      // Blocks of kBlock consecutive points on one side of the intersection (the bins come in
+      // along-line order on each side); an incomplete block is dropped.
+      if (inBlock > 0 && (ps[i].a > 0) != side) sw = swr = 0, inBlock = 0;
+      side = ps[i].a > 0;
+      sw += om;
+      swr += om * r;
+      if (++inBlock == kBlock) {
+        chi2Blocks += swr * swr / sw;
+        ++blocks;
+        sw = swr = 0;
+        inBlock = 0;
       }
-      chi2Blocks += swr * swr / sw;
-      ++blocks;
     }
+    count += kept;
     // Each line's offset and half the rotation come from its own points: 1.5 parameters per line.
-    const double s2 = blocks >= 4 ? chi2Blocks / (blocks - 1.5)
-                                  : (line.size() > 2 ? chi2 / (static_cast<double>(line.size()) - 1.5) : 0.0);
+    const double s2 =
+        blocks >= 4 ? chi2Blocks / (blocks - 1.5) : (kept > 2 ? chi2 / (static_cast<double>(kept) - 1.5) : 0.0);
     m += std::max(minScale, s2) * mLine;
   };
   add(ptsA, keepA, 0);
@@ -358,25 +367,14 @@ inline Eigen::Matrix3d pointLinesCovariance(const std::vector<Eigen::Vector2d>& 
   for (const auto& p : ds1) a.push_back({tA.dot(p - x0), tB.dot(p - x0), 1.0});
   for (const auto& p : ds2) b.push_back({tB.dot(p - x0), -tA.dot(p - x0), 1.0});
   const std::vector<char> ka(a.size(), 1), kb(b.size(), 1);
-  const double cap[2] = {1.0, 1.0};
-  return poseCovariance(jointFitCovariance(a, b, ka, kb, cap, Eigen::Vector3d::Zero()), thetaA);
+  return poseCovariance(jointFitCovariance(a, b, ka, kb, Eigen::Vector3d::Zero()), thetaA);
 }
 
-inline JointFit jointPerpendicularFit(const std::vector<BinPoint>& ptsA, const std::vector<BinPoint>& ptsB,
-                                      double minScale = 0) {
-  constexpr double kWeightCap = 3.0;
+inline JointFit jointPerpendicularFit(const std::vector<BinPoint>& ptsA, const std::vector<BinPoint>& ptsB) {
   JointFit f;
   f.keepA.assign(ptsA.size(), 1);
   f.keepB.assign(ptsB.size(), 1);
-  const auto capOf = [&](const std::vector<BinPoint>& ps) {
-    std::vector<double> w;
-    w.reserve(ps.size());
-    for (const BinPoint& p : ps) w.push_back(p.w);
-    if (w.empty()) return 0.0;
-    std::nth_element(w.begin(), w.begin() + w.size() / 2, w.end());
-    return kWeightCap * w[w.size() / 2];
-  };
-  const double cap[2] = {capOf(ptsA), capOf(ptsB)};
+  const double cap[2] = {jointFitWeightCap(ptsA), jointFitWeightCap(ptsB)};
   for (int round = 0; round < 2; ++round) {
     // Normal equations of the rows (1, 0, a) for A and (0, 1, a) for B: per line Σw, Σw·a, Σw·d,
     // and over both Σw·a², Σw·a·d.
@@ -427,7 +425,6 @@ inline JointFit jointPerpendicularFit(const std::vector<BinPoint>& ptsA, const s
     reject(ptsA, f.keepA, f.sol[0]);
     reject(ptsB, f.keepB, f.sol[1]);
   }
-  f.cov = jointFitCovariance(ptsA, ptsB, f.keepA, f.keepB, cap, f.sol, minScale);
   f.ok = true;
   return f;
 }

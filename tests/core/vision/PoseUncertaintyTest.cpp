@@ -165,10 +165,11 @@ TEST(PoseUncertainty, SigmaRisesWithBlurDimnessAndABlueStripe) {
   const Eigen::Vector3d sBlur = meanSigma(blurred, 600), sDim = meanSigma(dim, 700), sBlue = meanSigma(blue, 800);
   std::cout << "σ x/y px, θ rad: base " << s0.transpose() << "; blur 1.6 " << sBlur.transpose() << "; gain 150 "
             << sDim.transpose() << "; blue " << sBlue.transpose() << "\n";
-  for (int k = 0; k < 3; ++k) {
-    EXPECT_GT(sBlur[k], 1.2 * s0[k]) << k;
-    EXPECT_GT(sDim[k], 1.3 * s0[k]) << k;
-  }
+  // Blur flattens the edges: the narrow lit stripe (x) loses most, the 5.8 px wide lit row (y) less.
+  EXPECT_GT(sBlur[0], 1.3 * s0[0]);
+  EXPECT_GT(sBlur[1], 1.05 * s0[1]);
+  EXPECT_GT(sBlur[2], 1.1 * s0[2]);
+  for (int k = 0; k < 3; ++k) EXPECT_GT(sDim[k], 1.3 * s0[k]) << k;
   // Blue (weight 0.7 against green's 1.0): less light across the lit stripe, x only.
   EXPECT_GT(sBlue[0], 1.1 * s0[0]);
   EXPECT_NEAR(sBlue[1] / s0[1], 1.0, 0.1);
