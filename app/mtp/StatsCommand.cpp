@@ -145,6 +145,19 @@ Status recordStatsRun(const StatsArgs& a, const Setup& s, const std::vector<Fram
   return (*w)->finish(ok ? RunStatus::Success : RunStatus::Failed, ok ? "" : result["error"].get<std::string>());
 }
 
+/// RMS over the valid frames of the estimator's reported σ of axis 0 (x, LCD µm), 1 (y) or 2 (θ, rad).
+double rmsSigma(const std::vector<Frame>& frames, int axis) {
+  double s2 = 0;
+  int n = 0;
+  for (const Frame& f : frames) {
+    if (!f.ok) continue;
+    const double s = axis == 0 ? f.e.sigmaXUm : axis == 1 ? f.e.sigmaYUm : f.e.sigmaThetaRad;
+    s2 += s * s;
+    ++n;
+  }
+  return n > 0 ? std::sqrt(s2 / n) : 0.0;
+}
+
 nlohmann::json describeJson(const std::vector<double>& v) {
   auto s = describeSample(v);
   if (!s.ok()) return {{"error", s.error().code}};
@@ -260,6 +273,10 @@ Runner setup(CLI::App& sub) {
       out["x_um"] = describeJson(xs);
       out["y_um"] = describeJson(ys);
       out["theta_rad"] = describeJson(ts);
+      // The estimator's own per-frame σ (RMS over the frames), beside the sample's σ.
+      out["x_um"]["reported_sigma"] = rmsSigma(frames, 0);
+      out["y_um"]["reported_sigma"] = rmsSigma(frames, 1);
+      out["theta_rad"]["reported_sigma"] = rmsSigma(frames, 2);
       return finish(0);
     }
     step = a->stepUm > 0 ? a->stepUm : (a->series == "x" ? s.lcd.stripePitchUm() : s.lcd.pitchVUm);
@@ -288,7 +305,12 @@ Runner setup(CLI::App& sub) {
     for (std::size_t k = 0; k < means.size(); ++k) {
       known.push_back(k * step);
       measured.push_back((means[k] - means[0]).norm());
-      steps.push_back({{"known_um", known.back()}, {"measured_um", measured.back()}});
+      const auto first = frames.begin() + static_cast<std::ptrdiff_t>(k * a->perStep);
+      const std::vector<Frame> stepFrames(
+          first, frames.begin() + static_cast<std::ptrdiff_t>(std::min(frames.size(), (k + 1) * a->perStep)));
+      steps.push_back({{"known_um", known.back()},
+                       {"measured_um", measured.back()},
+                       {"reported_sigma_um", rmsSigma(stepFrames, a->series == "x" ? 0 : 1)}});
     }
     out["axis"] = a->series;
     out["step_um"] = step;

@@ -99,6 +99,7 @@ TEST(StatsCommand, StaticSampleGivesSixSigmaAndNormalPlot) {
     ASSERT_TRUE(j.contains(k));
     EXPECT_NEAR(j[k]["r6"].get<double>(), 6 * j[k]["std"].get<double>(), 1e-12);
     EXPECT_TRUE(j[k].contains("normal_plot_r"));
+    EXPECT_GT(j[k]["reported_sigma"].get<double>(), 0.0) << k;  // the estimator's own per-frame σ
   }
   EXPECT_LT(j["x_um"]["r6"].get<double>(), 2.0);  // dissertation: 0.93 µm
 }
@@ -109,6 +110,7 @@ TEST(StatsCommand, DisplacementSeriesRegression) {
   ASSERT_EQ(r.status, 0) << r.out;
   const auto& j = r.last;
   EXPECT_EQ(j["steps"].size(), 10u);
+  for (const auto& st : j["steps"]) EXPECT_GT(st["reported_sigma_um"].get<double>(), 0.0);
   EXPECT_NEAR(j["slope"].get<double>(), 1.0, 0.005);
   EXPECT_GT(j["r"].get<double>(), 0.9999);
   EXPECT_LT(j["max_dev_um"].get<double>(), 1.0);
@@ -155,6 +157,7 @@ TEST(StatsCommand, StaticSampleIsRecordedForRunInfoAndReport) {
   EXPECT_NE(h.find("Resolution test report"), std::string::npos);
   EXPECT_NE(h.find("Table 4.5"), std::string::npos);
   EXPECT_NE(h.find("5 valid frames, 0 failed"), std::string::npos);
+  EXPECT_NE(h.find("σ reported per frame by the estimator (RMS): X "), std::string::npos);
 
   // An existing run file is not replaced unless asked.
   EXPECT_EQ(run("stats --setup " + (kSeries / "setup.json").string() + frames("x", 1) + " --out " + runFile).status, 2);
@@ -190,6 +193,7 @@ TEST(StatsCommand, DisplacementSeriesIsRecordedWithItsSteps) {
   EXPECT_NE(h.find("Displacement test along LCD X"), std::string::npos);
   EXPECT_NE(h.find("Table 4.2"), std::string::npos);
   EXPECT_NE(h.find("Regression of measured on known displacement"), std::string::npos);
+  EXPECT_NE(h.find("σ reported per frame by the estimator (RMS per step) [µm]: "), std::string::npos);
   // The frames are rendered (their ground truth NAME.json beside each): a simulation.
   EXPECT_NE(h.find("<td>Simulation</td><td>yes</td>"), std::string::npos);
 }

@@ -475,6 +475,15 @@ Result<std::vector<ReportSection>> trajectorySections(const RunFileReader& run) 
 
 // ---- resolution (Table 4.5, Fig 4.15–4.17)
 
+// The printed result of `mtp stats` (its "stats_result" event), {} when the run has none.
+nlohmann::json statsResult(const RunFileReader& run) {
+  auto ev = run.events();
+  if (ev.ok())
+    for (const auto& e : *ev)
+      if (e.kind == "stats_result") return nlohmann::json::parse(e.text, nullptr, false);
+  return {};
+}
+
 Result<std::vector<ReportSection>> resolutionSections(const RunFileReader& run) {
   auto framesR = run.frames();
   if (!framesR.ok()) return framesR.error();
@@ -531,6 +540,15 @@ Result<std::vector<ReportSection>> resolutionSections(const RunFileReader& run) 
   }
   sec.tables.push_back(std::move(t));
   sec.plots = std::move(plots);
+  // The estimator's own per-frame σ (RMS over the frames), to set beside the sample's σ.
+  const nlohmann::json sr = statsResult(run);
+  const auto reported = [&](const char* k) {
+    const auto it = sr.is_object() ? sr.find(k) : sr.end();
+    return it != sr.end() && it->is_object() ? it->value("reported_sigma", kNaN) : kNaN;
+  };
+  if (std::isfinite(reported("x_um")))
+    sec.paragraphs.push_back("σ reported per frame by the estimator (RMS): X " + fx(reported("x_um"), 4) + " µm, Y " +
+                             fx(reported("y_um"), 4) + " µm, θ " + fx(reported("theta_rad"), 7) + " rad.");
   return std::vector<ReportSection>{std::move(sec)};
 }
 
@@ -601,6 +619,13 @@ Result<std::vector<ReportSection>> displacementSections(const RunFileReader& run
     measured.push_back(mu - m0);
     t.rows.push_back({std::to_string(k), fx(kn / pitch, 3), fx(kn, 2), fx(mp - p0, 3), fx(mu - m0, 2),
                       fx(mu - m0 - kn, 2), fx(stddev(steps[k].um), 3), std::to_string(steps[k].um.size())});
+  }
+  // The estimator's own per-frame σ along the axis (RMS over each step's frames), per step.
+  const nlohmann::json sr = statsResult(run);
+  if (sr.is_object() && sr.contains("steps") && sr["steps"].is_array() && !sr["steps"].empty()) {
+    std::string txt = "σ reported per frame by the estimator (RMS per step) [µm]:";
+    for (const auto& st : sr["steps"]) txt += " " + fx(st.is_object() ? st.value("reported_sigma_um", kNaN) : kNaN, 3);
+    sec.paragraphs.push_back(txt + ".");
   }
   const Fit f = regression(known, measured);
   ReportTable reg;
