@@ -289,13 +289,17 @@ inline Eigen::Matrix3d jointFitCovariance(const std::vector<BinPoint>& ptsA, con
     double chi2 = 0, chi2Blocks = 0, sw = 0, swr = 0;
     int kept = 0, blocks = 0, inBlock = 0;
     bool side = false;
-    Eigen::Matrix3d mLine = Eigen::Matrix3d::Zero();
+    // Σ w·x·xᵀ and Σ w²/ω·x·xᵀ of x = (1, 0, a) or (0, 1, a): per line Σ·1, Σ·a, Σ·a².
+    double n0 = 0, n1 = 0, n2 = 0, m0 = 0, m1 = 0, m2 = 0;
     for (std::size_t i = 0; i < ps.size(); ++i) {
       if (!keep[i] || !(ps[i].w > 0)) continue;
-      const double om = ps[i].w, w = std::min(om, cap[which]);
-      const Eigen::Vector3d x(which == 0 ? 1.0 : 0.0, which == 1 ? 1.0 : 0.0, ps[i].a);
-      n += w * x * x.transpose();
-      mLine += (w * w / om) * x * x.transpose();
+      const double om = ps[i].w, w = std::min(om, cap[which]), a = ps[i].a, v = w * w / om;
+      n0 += w;
+      n1 += w * a;
+      n2 += w * a * a;
+      m0 += v;
+      m1 += v * a;
+      m2 += v * a * a;
       const double r = ps[i].d - sol[which] - sol[2] * ps[i].a;
       chi2 += om * r * r;
       ++kept;
@@ -316,7 +320,15 @@ inline Eigen::Matrix3d jointFitCovariance(const std::vector<BinPoint>& ptsA, con
     // Each line's offset and half the rotation come from its own points: 1.5 parameters per line.
     const double s2 =
         blocks >= 4 ? chi2Blocks / (blocks - 1.5) : (kept > 2 ? chi2 / (static_cast<double>(kept) - 1.5) : 0.0);
-    m += std::max(minScale, s2) * mLine;
+    const double sc = std::max(minScale, s2);
+    n(which, which) += n0;
+    n(which, 2) += n1;
+    n(2, which) += n1;
+    n(2, 2) += n2;
+    m(which, which) += sc * m0;
+    m(which, 2) += sc * m1;
+    m(2, which) += sc * m1;
+    m(2, 2) += sc * m2;
   };
   add(ptsA, keepA, 0);
   add(ptsB, keepB, 1);
