@@ -348,7 +348,8 @@ inline Eigen::Matrix3d poseCovariance(const Eigen::Matrix3d& cov, double theta) 
   j(0, 1) = -std::cos(theta);
   j(1, 1) = -std::sin(theta);
   j(2, 2) = 1;
-  return j * cov * j.transpose();
+  const Eigen::Matrix3d c = j * cov * j.transpose();
+  return 0.5 * (c + c.transpose());  // exactly symmetric (the product is only to rounding)
 }
 
 /// σ of the pose's LCD µm coordinates and θ from pe.covPx. (xUm, yUm) = s·R(−θ)·(p − c) (c the
