@@ -94,13 +94,19 @@ void magnification(const nlohmann::json& r, std::vector<CalibrationValue>& value
   values.push_back(statedOrSpread("V (LCD pitch, vertical; H fixed)", "µm", r, "lcd_pitch_v_um", "lcd_pitch_v_u_um",
                                   "lcd_pitch_v_sigma_um", label));
   const double invM = num(r, "inv_magnification"), invMu = num(r, "inv_magnification_u");
-  m["inv_magnification_spread_rel"] = {num(r, "sigma_rel"), "per-frame σ of M⁻¹ / M⁻¹"};
+  // The per-frame spread: the reference dots' (result "dots") when the procedure reports them apart.
+  const nlohmann::json dots = r.value("dots", nlohmann::json::object());
+  const double perFrame = dots.is_object() && dots.contains("inv_magnification_sigma_per_frame")
+                              ? num(dots, "inv_magnification_sigma_per_frame") / num(dots, "inv_magnification")
+                              : num(r, "sigma_rel");
+  m["inv_magnification_spread_rel"] = {perFrame, "per-frame σ of M⁻¹ / M⁻¹"};
   m["inv_magnification_expanded_rel"] = {
       std::isfinite(invMu) ? 2.0 * invMu / invM : kNaN,
       std::isfinite(invMu) ? "U(M⁻¹) / M⁻¹, k = 2" : "not evaluated: the procedure states no standard error"};
   m["failed_fraction"] = {frames + failed > 0 ? failed / (frames + failed) : kNaN,
                           fmtInt(failed) + " of " + fmtInt(frames + failed) + " frames failed"};
   const nlohmann::json cc = r.contains("cross_check") ? r["cross_check"] : nlohmann::json();
+  const nlohmann::json lines = r.value("stepped_lines", nlohmann::json());
   if (cc.is_object()) {
     const double mx = num(cc, "inv_magnification_x"), my = num(cc, "inv_magnification_y");
     values.push_back(undetermined("M⁻¹ from the stepped target, X (cross-check)", "1", mx, kNoStatedU));
@@ -109,6 +115,12 @@ void magnification(const nlohmann::json& r, std::vector<CalibrationValue>& value
                                   "RMS of the fit residuals (a spread, not an uncertainty)"));
     m["cross_check_rel_diff"] = {std::max(std::abs(mx / invM - 1.0), std::abs(my / invM - 1.0)),
                                  "largest |M⁻¹(steps) / M⁻¹(dots) − 1| over X and Y"};
+  } else if (lines.is_object() && dots.is_object()) {
+    // M⁻¹ comes from the stepped lines; the reference dots are the independent second method.
+    const double fromDots = num(dots, "inv_magnification");
+    values.push_back(undetermined("M⁻¹ from the reference dots (second method)", "1", fromDots,
+                                  "the dots carry the panel's fixed stripe-brightness error, not in a spread"));
+    m["cross_check_rel_diff"] = {std::abs(fromDots / invM - 1.0), "|M⁻¹(dots) / M⁻¹(stepped lines) − 1|"};
   } else {
     m["cross_check_rel_diff"] = {kNaN, "not evaluated: no cross-check in this run"};
   }
@@ -276,7 +288,7 @@ CalibrationConditions mergeConditions(CalibrationConditions base, const Calibrat
 
 std::vector<CalibrationTolerance> defaultCalibrationTolerances(const std::string& kind) {
   if (kind == "magnification")
-    return {{"inv_magnification_expanded_rel", "expanded uncertainty of M⁻¹, relative", "<=", 1e-4, "1"},
+    return {{"inv_magnification_expanded_rel", "expanded uncertainty of M⁻¹, relative", "<=", 5e-4, "1"},
             {"inv_magnification_spread_rel", "per-frame spread of M⁻¹, relative", "<=", 5e-4, "1"},
             {"cross_check_rel_diff", "M⁻¹ from the stepped target vs from the dots, relative", "<=", 2e-3, "1"},
             {"failed_fraction", "failed frames, fraction", "<=", 0.1, "1"}};

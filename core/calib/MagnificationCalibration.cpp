@@ -349,8 +349,13 @@ CalibrationReport MagnificationCalibration::makeReport() const {
         "(≈ 4·10⁻⁴ of M⁻¹) is not in the uncertainty; enable the cross-check for an unbiased M⁻¹");
   }
   r.result["inv_magnification"] = invMag;
+  // Standard uncertainties (k = 1) and the per-frame spread of the frames, as the report reads them.
+  r.result["inv_magnification_u"] = invMagSe;
+  r.result["inv_magnification_sigma"] = m.sigma;
+  r.result["lcd_pitch_v_sigma_um"] = v.sigma;
   r.result["inv_magnification_u_k2"] = 2 * invMagSe;
   r.result["lcd_pitch_v_um"] = pitchVUm;
+  r.result["lcd_pitch_v_u_um"] = pitchVSe;
   r.result["lcd_pitch_v_u_k2_um"] = 2 * pitchVSe;
   r.result["sigma_rel"] = invMagSe / invMag;
   r.result["coverage_factor"] = 2;

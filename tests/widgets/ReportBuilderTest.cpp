@@ -150,7 +150,7 @@ TEST(ReportBuilder, CalibrationReportGivesValuesWithUncertaintyChecksAndConditio
   EXPECT_EQ(rowValue(*findTable(*again, "Conditions of the measurement"), "Notes"), "door closed");
 }
 
-TEST(ReportBuilder, MagnificationReportShowsTheFrameSpreadNotAnUncertainty) {
+TEST(ReportBuilder, MagnificationReportStatesTheStandardErrorBesideTheFrameSpread) {
   QTemporaryDir dir;
   const fs::path file = fs::path(dir.path().toStdString()) / "magnification.mtprun";
   CalibrationSettings settings;
@@ -165,14 +165,17 @@ TEST(ReportBuilder, MagnificationReportShowsTheFrameSpreadNotAnUncertainty) {
   ASSERT_NE(values, nullptr);
   const auto* m = rowOf(*values, "M⁻¹");
   ASSERT_NE(m, nullptr);
-  EXPECT_EQ(m->at(2), "-") << "no standard error stated by the procedure";
+  // The procedure states the standard error of the mean (u) and the frames' spread apart.
+  const double u = std::stod(m->at(2));
+  EXPECT_GT(u, 0.0);
+  EXPECT_LT(u, 0.01);
   EXPECT_NE(m->at(5).find("per-frame σ, N = 8 frames"), std::string::npos) << m->at(5);
-  EXPECT_NE(m->at(6).find("inv_magnification_u"), std::string::npos);
+  EXPECT_NE(m->at(6).find("stated by the procedure (inv_magnification_u)"), std::string::npos) << m->at(6);
   const ReportTable* checks = findTable(*rep, "Checks against stated tolerances");
   ASSERT_NE(checks, nullptr);
   const auto* expanded = rowOf(*checks, "expanded uncertainty of M⁻¹");
   ASSERT_NE(expanded, nullptr);
-  EXPECT_EQ(expanded->at(4), "not evaluated");
+  EXPECT_NE(expanded->at(4), "not evaluated");
   EXPECT_EQ(rowValue(*findTable(*rep, "Conditions of the measurement"), "Operator"), "- (not entered)");
 }
 
