@@ -9,6 +9,7 @@
 #include <QTest>
 #include <cmath>
 
+#include "mtp/runtime/LiveFrame.h"
 #include "mtp/widgets/EStopState.h"
 #include "mtp/widgets/ImageView.h"
 #include "mtp/widgets/MainWindow.h"
@@ -128,6 +129,36 @@ TEST(PositionReadout, MainWindowShowsARunsPositionInTheDock) {
   EXPECT_LT(std::abs(dro->cellText(0, Col::FollowingError).toDouble()), 50.0);
   EXPECT_GT(dro->sigma()->x, 0.05);
   EXPECT_LT(dro->sigma()->x, 1.5);
+  w.controller()->stop();
+  ASSERT_TRUE(QTest::qWaitFor([&] { return !w.controller()->active(); }, 5000));
+}
+
+TEST(PositionReadout, RenderVisionShowsTheEstimatorsOwnSigma) {
+  // With the real estimator in the loop, σ is the estimate's own (per-frame covariance through the
+  // optics), the one of the frame the camera dock shows; model vision has no estimate (running σ).
+  mtp::EStopState::application()->reset();
+  mtp::MainWindow w;
+  w.show();
+  ASSERT_TRUE(QTest::qWaitForWindowExposed(&w));
+  PositionReadout* dro = w.positionReadout();
+  auto* vision = w.runPanel()->findChild<QComboBox*>("visionCombo");
+  ASSERT_NE(vision, nullptr);
+  vision->setCurrentIndex(vision->findData(int(mtp::VisionMode::Render)));
+  ASSERT_TRUE(w.runPanel()->selectPath("line"));
+  std::shared_ptr<const mtp::LiveFrame> estimated;
+  QObject::connect(w.controller(), &mtp::RunController::liveFrame, [&](const std::shared_ptr<const mtp::LiveFrame>& f) {
+    if (f && f->estimated) estimated = f;
+  });
+  QString error;
+  ASSERT_TRUE(w.startRun(&error)) << error.toStdString();
+  ASSERT_TRUE(QTest::qWaitFor([&] { return estimated != nullptr; }, 20000)) << "no estimated live frame";
+  const std::shared_ptr<const mtp::LiveFrame> frame = estimated;
+  ASSERT_TRUE(dro->sigma().has_value());
+  EXPECT_GT(frame->estimate.sigmaXUm, 0.0);
+  EXPECT_LT(frame->estimate.sigmaXUm, 0.5) << "µm: a rendered frame's σ is far below the model's noise";
+  // The window's own slot ran first for this frame (connected in its constructor).
+  EXPECT_DOUBLE_EQ(dro->sigma()->x, frame->estimate.sigmaXUm);
+  EXPECT_DOUBLE_EQ(dro->sigma()->y, frame->estimate.sigmaYUm);
   w.controller()->stop();
   ASSERT_TRUE(QTest::qWaitFor([&] { return !w.controller()->active(); }, 5000));
 }

@@ -835,7 +835,15 @@ Pose2 MainWindow::stagePositionOf(const TargetPlacement& target, const Pose2& re
 void MainWindow::onTargetShown(const TargetState& state, const QImage& image) { applyTarget(state.placement, image); }
 
 void MainWindow::onLiveFrame(const std::shared_ptr<const LiveFrame>& frame) {
-  if (frame) camera_->showLiveFrame(*frame);
+  if (!frame) return;
+  camera_->showLiveFrame(*frame);
+  // The estimator's own σ of this frame (LCD µm = stage µm: the command splitter maps the axes
+  // unrotated); frames without an estimate (model vision, a failed frame) leave the running σ.
+  const PoseEstimate& e = frame->estimate;
+  if (frame->estimated && e.sigmaXUm > 0 && e.sigmaYUm > 0)
+    readout_->setReportedSigma(Pose2{e.sigmaXUm, e.sigmaYUm, e.sigmaThetaRad});
+  else
+    readout_->setReportedSigma(std::nullopt);
 }
 
 void MainWindow::onFrames(const std::vector<FrameSample>& frames) {
