@@ -674,6 +674,40 @@ class IsoStops {
   Iso iso_;
 };
 
+/// The per-target table of an ISO 230-2 evaluation (targets with `targetDecimals` digits).
+ReportTable isoPerTargetTable(const Iso2302Result& r, std::string title, int targetDecimals) {
+  ReportTable t;
+  t.title = std::move(title);
+  t.columns = {"P_i [µm]", "n↑", "n↓", "x̄↑ [µm]", "x̄↓ [µm]", "s↑ [µm]", "s↓ [µm]", "B_i [µm]", "R_i [µm]"};
+  for (const Iso2302Target& g : r.targets) {
+    t.rows.push_back({fx(g.targetUm, targetDecimals), std::to_string(g.nUp), std::to_string(g.nDown), fx(g.meanUp, 3),
+                      fx(g.meanDown, 3), fx(g.sUp, 3), fx(g.sDown, 3), fx(g.reversal, 3), fx(g.repeat, 3)});
+  }
+  return t;
+}
+
+/// Adds the mean deviations x̄↑, x̄↓ with their ±2s bands (and x̄ when `bidirectional`) to `p`.
+void addIsoMeanSeries(ReportPlot& p, const Iso2302Result& r, bool bidirectional) {
+  std::vector<double> px, mu, md, muHi, muLo, mdHi, mdLo, mb;
+  for (const Iso2302Target& g : r.targets) {
+    px.push_back(g.targetUm);
+    mu.push_back(g.meanUp);
+    md.push_back(g.meanDown);
+    mb.push_back(g.mean);
+    muHi.push_back(g.meanUp + 2 * g.sUp);
+    muLo.push_back(g.meanUp - 2 * g.sUp);
+    mdHi.push_back(g.meanDown + 2 * g.sDown);
+    mdLo.push_back(g.meanDown - 2 * g.sDown);
+  }
+  p.series.push_back(series("x̄↑", px, mu, ReportSeries::Style::Line, 0));
+  p.series.push_back(series("x̄↑ ± 2s↑", px, muHi, ReportSeries::Style::DashedLine, 0));
+  p.series.push_back(series("", px, muLo, ReportSeries::Style::DashedLine, 0));
+  p.series.push_back(series("x̄↓", px, md, ReportSeries::Style::Line, 1));
+  p.series.push_back(series("x̄↓ ± 2s↓", px, mdHi, ReportSeries::Style::DashedLine, 1));
+  p.series.push_back(series("", px, mdLo, ReportSeries::Style::DashedLine, 1));
+  if (bidirectional) p.series.push_back(series("x̄ (bidirectional)", px, mb, ReportSeries::Style::Line, 2));
+}
+
 Result<std::vector<ReportSection>> pointToPointSections(const RunFileReader& run) {
   ReportSection sec;
   sec.title = "Point-to-point positioning (ISO 230-2 style)";
@@ -715,35 +749,15 @@ Result<std::vector<ReportSection>> pointToPointSections(const RunFileReader& run
                                ").");
       continue;
     }
-    ReportTable t;
-    t.title = std::string("Axis ") + name + " per target position";
-    t.columns = {"target [µm]", "n↑", "n↓", "x̄↑ [µm]", "x̄↓ [µm]", "s↑ [µm]", "s↓ [µm]", "B_i [µm]", "R_i [µm]"};
-    std::size_t approaches = 0;
-    std::vector<double> tx, mu, md, muHi, muLo, mdHi, mdLo;
-    for (const Iso2302Target& g : res->targets) {
-      approaches += static_cast<std::size_t>(g.nUp + g.nDown);
-      t.rows.push_back({fx(g.targetUm, 3), std::to_string(g.nUp), std::to_string(g.nDown), fx(g.meanUp, 3),
-                        fx(g.meanDown, 3), fx(g.sUp, 3), fx(g.sDown, 3), fx(g.reversal, 3), fx(g.repeat, 3)});
-      tx.push_back(g.targetUm);
-      mu.push_back(g.meanUp);
-      md.push_back(g.meanDown);
-      muHi.push_back(g.meanUp + 2 * g.sUp);
-      muLo.push_back(g.meanUp - 2 * g.sUp);
-      mdHi.push_back(g.meanDown + 2 * g.sDown);
-      mdLo.push_back(g.meanDown - 2 * g.sDown);
-    }
     const Iso2302Result& r = *res;
+    std::size_t approaches = 0;
+    for (const Iso2302Target& g : r.targets) approaches += static_cast<std::size_t>(g.nUp + g.nDown);
     summary.rows.push_back({name, std::to_string(r.targets.size()), std::to_string(approaches), fx(r.a.value, 3),
                             fx(r.e.value, 3), fx(r.m.value, 3), fx(r.r.value, 3), fx(r.rUp.value, 3),
                             fx(r.rDown.value, 3), fx(r.b.value, 3), fx(r.bMean.value, 3)});
-    perTarget.push_back(std::move(t));
+    perTarget.push_back(isoPerTargetTable(r, std::string("Axis ") + name + " per target position", 3));
     ReportPlot p = plot(std::string("Positioning deviation, axis ") + name, "target position [µm]", "deviation [µm]");
-    p.series.push_back(series("x̄↑", tx, mu, ReportSeries::Style::Line, 0));
-    p.series.push_back(series("x̄↑ ± 2s↑", tx, muHi, ReportSeries::Style::DashedLine, 0));
-    p.series.push_back(series("", tx, muLo, ReportSeries::Style::DashedLine, 0));
-    p.series.push_back(series("x̄↓", tx, md, ReportSeries::Style::Line, 1));
-    p.series.push_back(series("x̄↓ ± 2s↓", tx, mdHi, ReportSeries::Style::DashedLine, 1));
-    p.series.push_back(series("", tx, mdLo, ReportSeries::Style::DashedLine, 1));
+    addIsoMeanSeries(p, r, false);
     plots.push_back(std::move(p));
   }
   if (summary.rows.empty()) {
@@ -850,22 +864,7 @@ Result<std::vector<ReportSection>> iso2302Sections(const RunFileReader& run) {
                           resTruth.ok() ? fx(((*resTruth).*(r.q)).value, 3) : std::string("-")});
   }
   axisT.note = "at: target of the maximum / of the minimum for ranges (A, E, M), of the maximum for R and B.";
-  ReportTable perT;
-  perT.title = "Axis " + axisName + " per target position";
-  perT.columns = {"P_i [µm]", "n↑", "n↓", "x̄↑ [µm]", "x̄↓ [µm]", "s↑ [µm]", "s↓ [µm]", "B_i [µm]", "R_i [µm]"};
-  std::vector<double> px, mu, md, muHi, muLo, mdHi, mdLo, mb;
-  for (const auto& t : res->targets) {
-    perT.rows.push_back({fx(t.targetUm, 1), std::to_string(t.nUp), std::to_string(t.nDown), fx(t.meanUp, 3),
-                         fx(t.meanDown, 3), fx(t.sUp, 3), fx(t.sDown, 3), fx(t.reversal, 3), fx(t.repeat, 3)});
-    px.push_back(t.targetUm);
-    mu.push_back(t.meanUp);
-    md.push_back(t.meanDown);
-    mb.push_back(t.mean);
-    muHi.push_back(t.meanUp + 2 * t.sUp);
-    muLo.push_back(t.meanUp - 2 * t.sUp);
-    mdHi.push_back(t.meanDown + 2 * t.sDown);
-    mdLo.push_back(t.meanDown - 2 * t.sDown);
-  }
+  ReportTable perT = isoPerTargetTable(*res, "Axis " + axisName + " per target position", 1);
   ReportPlot p = plot("Positional deviation versus target position, axis " + axisName + " (ISO 230-2)",
                       "target position P [µm]", "deviation x [µm]");
   std::vector<double> ux, uy, dxs, dys;
@@ -881,13 +880,7 @@ Result<std::vector<ReportSection>> iso2302Sections(const RunFileReader& run) {
   }
   p.series.push_back(series("x_ij↑", ux, uy, ReportSeries::Style::Points, 0));
   p.series.push_back(series("x_ij↓", dxs, dys, ReportSeries::Style::Points, 1));
-  p.series.push_back(series("x̄↑", px, mu, ReportSeries::Style::Line, 0));
-  p.series.push_back(series("x̄↑ ± 2s↑", px, muHi, ReportSeries::Style::DashedLine, 0));
-  p.series.push_back(series("", px, muLo, ReportSeries::Style::DashedLine, 0));
-  p.series.push_back(series("x̄↓", px, md, ReportSeries::Style::Line, 1));
-  p.series.push_back(series("x̄↓ ± 2s↓", px, mdHi, ReportSeries::Style::DashedLine, 1));
-  p.series.push_back(series("", px, mdLo, ReportSeries::Style::DashedLine, 1));
-  p.series.push_back(series("x̄ (bidirectional)", px, mb, ReportSeries::Style::Line, 2));
+  addIsoMeanSeries(p, *res, true);
   sec.tables.push_back(std::move(axisT));
   sec.tables.push_back(std::move(perT));
   sec.plots.push_back(std::move(p));
