@@ -19,6 +19,7 @@
 #include "mtp/widgets/ReportBuilder.h"
 #include "mtp/widgets/RunController.h"
 #include "mtp/widgets/RunPanel.h"
+#include "mtp/widgets/RunStatusWidget.h"
 
 namespace {
 
@@ -74,6 +75,8 @@ TEST(Jog, FromIdleStartsAHoldRunAndGoesToARampedTarget) {
   EXPECT_TRUE(w.controller()->holdRun());
   ASSERT_TRUE(QTest::qWaitFor([&] { return !w.jogDriver()->moving(); }, 10000));
   QTest::qWait(600);  // settle
+  EXPECT_NE(w.statusWidget()->text().indexOf("state: hold (jog)"), -1)
+      << "a hold run is not shown as a paused run: " << w.statusWidget()->text().toStdString();
   ASSERT_TRUE(QTest::qWaitFor([&] { return !b.ticks.empty(); }, 2000));
   const mtp::TickSample& last = b.ticks.back();
   EXPECT_NEAR(last.desired.x, 200.0, 1e-6);
@@ -105,6 +108,8 @@ TEST(Jog, FromIdleStartsAHoldRunAndGoesToARampedTarget) {
   QString error;
   ASSERT_TRUE(w.startRun(&error)) << error.toStdString();
   EXPECT_FALSE(w.controller()->holdRun());
+  ASSERT_TRUE(QTest::qWaitFor([&] { return w.statusWidget()->text().indexOf("hold (jog)") == -1; }, 5000))
+      << w.statusWidget()->text().toStdString();
   const auto events = eventsOf(holdFile);
   EXPECT_TRUE(hasEvent(events, "hold"));
   EXPECT_TRUE(hasEvent(events, "jog", "go to X 200.00 µm, Y -100.00 µm"));

@@ -877,8 +877,8 @@ void MainWindow::applyTarget(const TargetPlacement& placement, const QImage& ima
 
 void MainWindow::onProgress(const RunProgress& p) {
   runPanel_->showProgress(p);
+  status_->setHoldRun(controller_->holdRun());
   status_->showProgress(p);
-  (void)p;
   updateJogEnabled();
 }
 

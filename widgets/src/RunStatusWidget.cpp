@@ -44,11 +44,19 @@ void RunStatusWidget::setEStopLatched(bool latched) {
   showProgress(last_);
 }
 
+void RunStatusWidget::setHoldRun(bool hold) {
+  holdRun_ = hold;
+  showProgress(last_);
+}
+
 void RunStatusWidget::showProgress(const RunProgress& p) {
   last_ = p;
   if (eStopLatched_) {
     state_->setText(tr("E-STOP LATCHED (%1)").arg(QString::fromStdString(toString(p.state))));
     state_->setStyleSheet("QLabel { background: #c00000; color: white; font-weight: bold; }");
+  } else if (holdRun_ && p.state == RunState::Paused) {
+    state_->setText(tr("state: hold (jog)"));
+    state_->setStyleSheet(QString());
   } else {
     state_->setText(tr("state: %1").arg(QString::fromStdString(toString(p.state))));
     state_->setStyleSheet(QString());

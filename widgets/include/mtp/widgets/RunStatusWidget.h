@@ -23,6 +23,8 @@ class RunStatusWidget : public QWidget {
   void setModeDetail(const QString& text);
   void setCalibration(const QString& text);
   void showProgress(const RunProgress& p);
+  /// A hold run (started by a jog from idle, paused at once) reads "hold (jog)", not "paused".
+  void setHoldRun(bool hold);
   /// While latched the state label reads "E-STOP LATCHED" (red) whatever the run state.
   void setEStopLatched(bool latched);
   /// Current texts (for tests and the screenshot description).
@@ -38,6 +40,7 @@ class RunStatusWidget : public QWidget {
   QLabel* calibration_;
   bool simulation_ = true;
   bool eStopLatched_ = false;
+  bool holdRun_ = false;
   RunProgress last_;
 };
 
