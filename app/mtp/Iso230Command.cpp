@@ -233,16 +233,7 @@ Runner setup(CLI::App& sub) {
                                    {"run_config", RunRecorder::configJson(cfg)}};
     std::unique_ptr<RunFileWriter> writer;
     if (!o->out.empty()) {
-      RunProvenance p;
-      p.program_version = MTP_VERSION;
-      p.git_hash = MTP_GIT_HASH;
-      p.kind = "iso230_2";
-      p.protocol = toString(cfg.protocol);
-      p.path_name = cfg.path.name;
-      p.profile = toJson(s);
-      p.calibration_ids = activeCalibrationIds(s.calibrations);
-      p.parameters = params;
-      p.simulated = true;
+      const RunProvenance p = RunRecorder::provenance(s, cfg, "iso230_2", MTP_VERSION, MTP_GIT_HASH, params);
       RunFileWriterOptions wo;
       wo.overwrite = o->overwrite;
       auto w = RunFileWriter::open(o->out, p, wo);

@@ -55,14 +55,13 @@ nlohmann::json RunRecorder::configJson(const RunConfig& cfg) {
           {"predictor_model", {{"friction_threshold_v", cfg.model.frictionThresholdV}}}};
 }
 
-Result<std::unique_ptr<RunRecorder>> RunRecorder::open(const std::filesystem::path& path, const Setup& setup,
-                                                       const RunConfig& cfg, const std::string& version,
-                                                       const std::string& gitHash, nlohmann::json parameters,
-                                                       bool overwrite) {
+RunProvenance RunRecorder::provenance(const Setup& setup, const RunConfig& cfg, const std::string& kind,
+                                      const std::string& version, const std::string& gitHash,
+                                      nlohmann::json parameters) {
   RunProvenance prov;
   prov.program_version = version;
   prov.git_hash = gitHash;
-  prov.kind = "trajectory";
+  prov.kind = kind;
   prov.protocol = toString(cfg.protocol);
   prov.path_name = cfg.path.name;
   prov.profile = toJson(setup);
@@ -70,6 +69,14 @@ Result<std::unique_ptr<RunRecorder>> RunRecorder::open(const std::filesystem::pa
   prov.parameters = parameters.is_object() ? std::move(parameters) : nlohmann::json::object();
   if (!prov.parameters.contains("run_config")) prov.parameters["run_config"] = configJson(cfg);
   prov.simulated = true;
+  return prov;
+}
+
+Result<std::unique_ptr<RunRecorder>> RunRecorder::open(const std::filesystem::path& path, const Setup& setup,
+                                                       const RunConfig& cfg, const std::string& version,
+                                                       const std::string& gitHash, nlohmann::json parameters,
+                                                       bool overwrite) {
+  const RunProvenance prov = provenance(setup, cfg, "trajectory", version, gitHash, std::move(parameters));
   auto w = RunFileWriter::open(path, prov, RunFileWriterOptions{0.05, overwrite});
   if (!w.ok()) return w.error();
   return std::unique_ptr<RunRecorder>(

@@ -34,6 +34,11 @@ class RunRecorder {
                                                    const std::string& gitHash, nlohmann::json parameters = {},
                                                    bool overwrite = false);
 
+  /// The provenance of a simulated run of `cfg` with profile `setup`, of kind `kind` (the report
+  /// it gets): profile, active calibrations, path, protocol, and `parameters` plus "run_config".
+  static RunProvenance provenance(const Setup& setup, const RunConfig& cfg, const std::string& kind,
+                                  const std::string& version, const std::string& gitHash, nlohmann::json parameters);
+
   void onTick(const TickSample& t);
   void onFrame(const FrameSample& f);
   /// An event ("estop", "parameter_change", "fault", …) at the time of the last tick.
