@@ -55,7 +55,7 @@ int restoreCalibration(const Args& a) {
   nlohmann::json doc = toJson(p.setup);
   auto r = restorePreviousCalibration(doc, canonicalKind(a.restore));
   if (!r) {
-    printJsonLine({{"ok", false}, {"error", r.error().code}, {"message", r.error().message}});
+    printJsonLine({{"ok", false}, {"error", r.error().name()}, {"message", r.error().message}});
     return 1;
   }
   saveProfile(a.profile, doc);
@@ -115,7 +115,7 @@ int run(const Args& a) {
     info.settings["seed"] = a.seed;
     auto f = CalibrationRunFile::open(a.runFile, info, profile.setup, a.overwrite);
     if (!f) {
-      printJsonLine({{"ok", false}, {"kind", kind}, {"error", f.error().code}, {"message", f.error().message}});
+      printJsonLine({{"ok", false}, {"kind", kind}, {"error", f.error().name()}, {"message", f.error().message}});
       return 1;
     }
     runFile.emplace(std::move(*f));
@@ -131,13 +131,13 @@ int run(const Args& a) {
   if (a.progress) std::cerr << "\n";
   if (runFile) {
     if (auto s = runFile->record(report); !s) {
-      printJsonLine({{"ok", false}, {"kind", kind}, {"error", s.error().code}, {"message", s.error().message}});
+      printJsonLine({{"ok", false}, {"kind", kind}, {"error", s.error().name()}, {"message", s.error().message}});
       return 1;
     }
   }
   if (!report) {
     nlohmann::json fail{
-        {"ok", false}, {"kind", kind}, {"error", report.error().code}, {"message", report.error().message}};
+        {"ok", false}, {"kind", kind}, {"error", report.error().name()}, {"message", report.error().message}};
     if (!a.runFile.empty()) fail["run_file"] = a.runFile;
     printJsonLine(fail);
     return 1;
@@ -163,7 +163,7 @@ int run(const Args& a) {
     nlohmann::json doc = toJson(profile.setup);
     auto rec = acceptCalibration(doc, *report, "mtp calibrate --simulate", true);
     if (!rec) {
-      printJsonLine({{"ok", false}, {"kind", kind}, {"error", rec.error().code}, {"message", rec.error().message}});
+      printJsonLine({{"ok", false}, {"kind", kind}, {"error", rec.error().name()}, {"message", rec.error().message}});
       return 1;
     }
     saveProfile(a.profile, doc);

@@ -5,6 +5,7 @@
 #include <cmath>
 #include <iostream>
 
+#include "mtp/io/IoErrc.h"
 #include "mtp/io/OutputPath.h"
 
 namespace mtp::cli {
@@ -94,7 +95,7 @@ void checkOutputFile(const std::string& option, const std::string& path, bool ov
       throw UsageError(option + " '" + path + "' is the " + name + " file of this call (not written over)");
   }
   if (Status st = checkOutputPath(path, overwrite); !st.ok()) {
-    if (st.error().code == "output_exists")
+    if (st.error().code == IoErrc::OutputExists)
       throw UsageError(option + " '" + path + "' exists (add --overwrite to replace it)");
     throw UsageError(option + " " + st.error().message);
   }

@@ -8,6 +8,7 @@
 #include "CommandRegistry.h"
 #include "mtp/vision/FrameInput.h"
 #include "mtp/vision/PoseEstimator.h"
+#include "mtp/vision/VisionErrc.h"
 
 namespace mtp::cli {
 namespace {
@@ -58,19 +59,19 @@ Runner setup(CLI::App& sub) {
       nlohmann::json out{{"file", file}};
       // One line per input whatever it is: a bad one (a folder, unreadable) does not stop the rest.
       std::error_code ec;
-      Result<cv::Mat> img = Result<cv::Mat>::fail("unreadable", "cannot open " + file);
+      Result<cv::Mat> img = Result<cv::Mat>::fail(VisionErrc::Unreadable, "cannot open " + file);
       if (std::filesystem::is_directory(file, ec)) {
-        img = Result<cv::Mat>::fail("unreadable", file + " is a directory, not an image");
+        img = Result<cv::Mat>::fail(VisionErrc::Unreadable, file + " is a directory, not an image");
       } else {
         try {
           img = readGray8(file);
         } catch (const std::exception& e) {
-          img = Result<cv::Mat>::fail("unreadable", "cannot read " + file + ": " + e.what());
+          img = Result<cv::Mat>::fail(VisionErrc::Unreadable, "cannot read " + file + ": " + e.what());
         }
       }
       if (!img.ok()) {
         out["ok"] = false;
-        out["error"] = img.error().code;
+        out["error"] = img.error().name();
         out["message"] = img.error().message;
         printJsonLine(out);
         continue;
@@ -80,7 +81,7 @@ Runner setup(CLI::App& sub) {
       const double ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
       if (!r.ok()) {
         out["ok"] = false;
-        out["error"] = r.error().code;
+        out["error"] = r.error().name();
         out["message"] = r.error().message;
         out["time_ms"] = ms;
         printJsonLine(out);

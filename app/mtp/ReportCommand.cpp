@@ -13,6 +13,7 @@
 #include "CliSupport.h"
 #include "CommandRegistry.h"
 #include "mtp/io/AtomicOutputFile.h"
+#include "mtp/io/IoErrc.h"
 #include "mtp/io/RunCsv.h"
 #include "mtp/io/RunFileReader.h"
 #include "mtp/io/RunReport.h"
@@ -86,7 +87,7 @@ Runner setup(CLI::App& sub) {
       auto out = AtomicOutputFile::create(o->out, o->overwrite);
       if (!out.ok()) throw std::runtime_error(out.error().message);
       auto rows = writeRunCsv(*run, table, out->stream());
-      if (!rows.ok() && rows.error().code != "output_write") throw std::runtime_error(rows.error().message);
+      if (!rows.ok() && rows.error().code != IoErrc::OutputWrite) throw std::runtime_error(rows.error().message);
       if (Status st = out->commit(); !st.ok()) throw std::runtime_error(st.error().message);
       result["rows"] = *rows;
     } else {

@@ -22,13 +22,16 @@
 #include <iostream>
 #include <optional>
 
+#include "CliErrc.h"
 #include "CliSupport.h"
 #include "CommandRegistry.h"
 #include "SignalStop.h"
 #include "StageLinkBench.h"
 #include "mtp/command/PathGenerators.h"
 #include "mtp/command/PathLoader.h"
+#include "mtp/hw/HwErrc.h"
 #include "mtp/io/AtomicOutputFile.h"
+#include "mtp/io/IoErrc.h"
 #include "mtp/io/ProfileHardware.h"
 #include "mtp/runtime/RunConfigProfile.h"
 #include "mtp/runtime/RunRecorder.h"
@@ -228,8 +231,8 @@ Runner setup(CLI::App& sub) {
             {"stage", stage}};
         auto r = RunRecorder::open(o->out, s, cfg, MTP_VERSION, MTP_GIT_HASH, params, o->overwrite);
         if (!r.ok()) {
-          const std::string& code = r.error().code;
-          if (code == "run_file_exists" || code == "run_file_refused" || code == "run_file_busy")
+          const std::error_code& code = r.error().code;
+          if (code == IoErrc::RunFileExists || code == IoErrc::RunFileRefused || code == IoErrc::RunFileBusy)
             throw UsageError("--out: " + r.error().message);
           throw std::runtime_error(r.error().message);
         }
@@ -290,8 +293,8 @@ Runner setup(CLI::App& sub) {
         (void)mlockall(MCL_CURRENT | MCL_FUTURE);
         auto b = StageLinkBench::open(s, cfg, stage);
         if (!b.ok()) {
-          const std::string& code = b.error().code;
-          if (code == "stage_spec" || code == "stage_period") throw UsageError(b.error().message);
+          const std::error_code& code = b.error().code;
+          if (code == HwErrc::StageSpec || code == CliErrc::StagePeriod) throw UsageError(b.error().message);
           throw std::runtime_error(b.error().message);
         }
         stageBench = std::move(b).value();

@@ -1,4 +1,5 @@
 #include "StageEmulator.h"
+#include "CliErrc.h"
 
 #include <arpa/inet.h>
 #include <fcntl.h>
@@ -74,7 +75,7 @@ Result<std::unique_ptr<StageEmulator>> StageEmulator::openPty(const SimulationTr
   raw.c_cc[VTIME] = 0;
   char name[256] = {0};
   if (openpty(&e->fd_, &e->slaveFd_, name, &raw, nullptr) != 0)
-    return Error{"emulator_open", std::string("cannot open a pseudo-terminal: ") + std::strerror(errno)};
+    return Error{CliErrc::EmulatorOpen, std::string("cannot open a pseudo-terminal: ") + std::strerror(errno)};
   (void)fcntl(e->fd_, F_SETFL, fcntl(e->fd_, F_GETFL) | O_NONBLOCK);
   (void)fcntl(e->fd_, F_SETFD, FD_CLOEXEC);
   (void)fcntl(e->slaveFd_, F_SETFD, FD_CLOEXEC);
@@ -96,7 +97,7 @@ Result<std::unique_ptr<StageEmulator>> StageEmulator::openUdp(const std::string&
   if (host.size() > 2 && host.front() == '[' && host.back() == ']') host = host.substr(1, host.size() - 2);
   addrinfo* res = nullptr;
   if (const int r = getaddrinfo(host.c_str(), port.c_str(), &hints, &res); r != 0)
-    return Error{"emulator_open", "cannot resolve '" + address + ":" + port + "': " + gai_strerror(r)};
+    return Error{CliErrc::EmulatorOpen, "cannot resolve '" + address + ":" + port + "': " + gai_strerror(r)};
   std::string reason = "no address";
   for (addrinfo* a = res; a && e->fd_ < 0; a = a->ai_next) {
     const int fd = ::socket(a->ai_family, a->ai_socktype | SOCK_NONBLOCK | SOCK_CLOEXEC, a->ai_protocol);
@@ -112,7 +113,7 @@ Result<std::unique_ptr<StageEmulator>> StageEmulator::openUdp(const std::string&
     e->fd_ = fd;
   }
   freeaddrinfo(res);
-  if (e->fd_ < 0) return Error{"emulator_open", "cannot bind UDP " + address + ":" + port + ": " + reason};
+  if (e->fd_ < 0) return Error{CliErrc::EmulatorOpen, "cannot bind UDP " + address + ":" + port + ": " + reason};
   sockaddr_storage ss{};
   socklen_t len = sizeof ss;
   (void)getsockname(e->fd_, reinterpret_cast<sockaddr*>(&ss), &len);

@@ -49,9 +49,9 @@ struct StageEmulatorOptions {
 /// Emulated StageLink device on a pty or a UDP port.
 class StageEmulator {
  public:
-  /// A pseudo-terminal whose slave (devicePath()) the host opens; error "emulator_open".
+  /// A pseudo-terminal whose slave (devicePath()) the host opens; error CliErrc::EmulatorOpen.
   static Result<std::unique_ptr<StageEmulator>> openPty(const SimulationTruth& truth, const StageEmulatorOptions& o);
-  /// A UDP socket bound to address:port; error "emulator_open" naming it.
+  /// A UDP socket bound to address:port; error CliErrc::EmulatorOpen naming it.
   static Result<std::unique_ptr<StageEmulator>> openUdp(const std::string& address, const std::string& port,
                                                         const SimulationTruth& truth, const StageEmulatorOptions& o);
   ~StageEmulator();

@@ -12,6 +12,7 @@
 
 #include <iostream>
 
+#include "CliErrc.h"
 #include "CliSupport.h"
 #include "CommandRegistry.h"
 #include "SignalStop.h"
@@ -55,7 +56,7 @@ Runner setup(CLI::App& sub) {
     SignalStop signals;
     o->device.seed = o->seed;
     const SimulationTruth truth = SimulationTruth::forRuns(o->seed, 1.0 / o->device.controlHz);
-    Result<std::unique_ptr<StageEmulator>> e = Error{"", ""};
+    Result<std::unique_ptr<StageEmulator>> e = Error{CliErrc::EmulatorOpen, "no transport chosen"};
     if (o->pty) {
       e = StageEmulator::openPty(truth, o->device);
     } else {

@@ -2,6 +2,7 @@
 
 #include <cmath>
 
+#include "CliErrc.h"
 #include "mtp/runtime/RunBench.h"
 
 namespace mtp::cli {
@@ -17,9 +18,9 @@ Result<std::unique_ptr<StageLinkBench>> StageLinkBench::open(const Setup& setup,
   b->driver_ = std::move(d).value();
   const auto runPeriodNs = static_cast<std::int64_t>(std::llround(1e9 / config.controlHz));
   if (b->driver_->periodNs() != runPeriodNs)
-    return Error{"stage_period", b->driver_->describe() + " runs at a " +
-                                     std::to_string(b->driver_->periodNs() / 1000) + " µs period, the run at " +
-                                     std::to_string(runPeriodNs / 1000) + " µs (control.hz): they must match"};
+    return Error{CliErrc::StagePeriod, b->driver_->describe() + " runs at a " +
+                                           std::to_string(b->driver_->periodNs() / 1000) + " µs period, the run at " +
+                                           std::to_string(runPeriodNs / 1000) + " µs (control.hz): they must match"};
   const SimulatedBench& s = *b->sim_;
   CameraModel cam = setup.camera;
   cam.invMagnification = s.trueInvMagnification();

@@ -23,7 +23,7 @@ namespace mtp::cli {
 class StageLinkBench {
  public:
   /// Opens the drive (errors of StageLinkDriver::open) and checks that its control period is the
-  /// run's ("stage_period" naming both).
+  /// run's (CliErrc::StagePeriod naming both).
   static Result<std::unique_ptr<StageLinkBench>> open(const Setup& setup, const RunConfig& config,
                                                       const std::string& spec);
   Bench bench();

@@ -160,7 +160,7 @@ double rmsSigma(const std::vector<Frame>& frames, int axis) {
 
 nlohmann::json describeJson(const std::vector<double>& v) {
   auto s = describeSample(v);
-  if (!s.ok()) return {{"error", s.error().code}};
+  if (!s.ok()) return {{"error", s.error().name()}};
   nlohmann::json j{{"mean", s->mean}, {"std", s->stddev}, {"r6", s->resolution}, {"min", s->min}, {"max", s->max}};
   auto p = normalProbabilityPlot(v);
   j["normal_plot_r"] = p.ok() ? nlohmann::json(p->correlation) : nlohmann::json(nullptr);
@@ -215,12 +215,12 @@ Runner setup(CLI::App& sub) {
           thetaS += std::sin(per * r->thetaRad);
           thetaC += std::cos(per * r->thetaRad);
         } else {
-          f.error = r.error().code;
-          failed.push_back({{"file", file}, {"error", r.error().code}, {"message", r.error().message}});
+          f.error = r.error().name();
+          failed.push_back({{"file", file}, {"error", r.error().name()}, {"message", r.error().message}});
         }
       } else {
-        f.error = img.error().code;
-        failed.push_back({{"file", file}, {"error", img.error().code}, {"message", img.error().message}});
+        f.error = img.error().name();
+        failed.push_back({{"file", file}, {"error", img.error().name()}, {"message", img.error().message}});
       }
       frames.push_back(f);
     }
@@ -323,7 +323,7 @@ Runner setup(CLI::App& sub) {
       out["slope_through_origin"] = r->slopeThroughOrigin;
       out["max_dev_um"] = r->maxDeviation;
     } else {
-      out["error"] = r.error().code;
+      out["error"] = r.error().name();
     }
     return finish(0);  // a degenerate regression is reported in "error" (and the run file marks it failed)
   };

@@ -38,7 +38,7 @@ Runner setup(CLI::App& sub) {
     opt.chirp.amplitudeV = *amplitude;
     const Result<SysidReport> r = runSysidExperiment(plant, opt);
     if (!r) {
-      nlohmann::json err{{"ok", false}, {"error", r.error().code}, {"message", r.error().message}};
+      nlohmann::json err{{"ok", false}, {"error", r.error().name()}, {"message", r.error().message}};
       printJsonLine(err);
       return 1;
     }

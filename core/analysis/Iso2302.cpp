@@ -1,5 +1,6 @@
 // evaluateIso2302(): the ISO 230-2 quantities and their expanded uncertainty (see Iso2302.h).
 #include "mtp/analysis/Iso2302.h"
+#include "mtp/analysis/AnalysisErrc.h"
 
 #include <algorithm>
 #include <cmath>
@@ -9,7 +10,9 @@
 namespace mtp {
 namespace {
 
-Result<Iso2302Result> fail(const std::string& what) { return Result<Iso2302Result>::fail("iso230_input", what); }
+Result<Iso2302Result> fail(const std::string& what) {
+  return Result<Iso2302Result>::fail(AnalysisErrc::Iso230Input, what);
+}
 
 double meanOf(const std::vector<double>& v) {
   return std::accumulate(v.begin(), v.end(), 0.0) / static_cast<double>(v.size());

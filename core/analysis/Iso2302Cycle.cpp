@@ -1,5 +1,6 @@
 // iso2302Cycle(): the linear test cycle of ISO 230-2 (see Iso2302Cycle.h).
 #include "mtp/analysis/Iso2302Cycle.h"
+#include "mtp/analysis/AnalysisErrc.h"
 
 #include <algorithm>
 #include <cmath>
@@ -9,14 +10,16 @@ namespace mtp {
 
 Result<std::vector<Iso2302Stop>> iso2302Cycle(std::vector<double> targetsUm, int repeats, double overrunUm) {
   using R = Result<std::vector<Iso2302Stop>>;
-  if (targetsUm.size() < 2) return R::fail("iso230_input", "at least 2 target positions are needed");
+  if (targetsUm.size() < 2) return R::fail(AnalysisErrc::Iso230Input, "at least 2 target positions are needed");
   for (double t : targetsUm)
-    if (!std::isfinite(t)) return R::fail("iso230_input", "a target position is not a finite number");
+    if (!std::isfinite(t)) return R::fail(AnalysisErrc::Iso230Input, "a target position is not a finite number");
   std::sort(targetsUm.begin(), targetsUm.end());
   if (std::adjacent_find(targetsUm.begin(), targetsUm.end()) != targetsUm.end())
-    return R::fail("iso230_input", "a target position is given twice");
-  if (repeats < 2) return R::fail("iso230_input", "at least 2 repeats are needed, got " + std::to_string(repeats));
-  if (!(overrunUm > 0) || !std::isfinite(overrunUm)) return R::fail("iso230_input", "the overrun must be > 0 µm");
+    return R::fail(AnalysisErrc::Iso230Input, "a target position is given twice");
+  if (repeats < 2)
+    return R::fail(AnalysisErrc::Iso230Input, "at least 2 repeats are needed, got " + std::to_string(repeats));
+  if (!(overrunUm > 0) || !std::isfinite(overrunUm))
+    return R::fail(AnalysisErrc::Iso230Input, "the overrun must be > 0 µm");
   const int m = static_cast<int>(targetsUm.size());
   std::vector<Iso2302Stop> stops;
   stops.reserve(static_cast<std::size_t>(repeats * (2 * m + 2)));

@@ -6,6 +6,7 @@
 #include <numbers>
 #include <sstream>
 
+#include "mtp/analysis/AnalysisErrc.h"
 #include "mtp/analysis/PolynomialRoots.h"
 
 namespace mtp {
@@ -47,7 +48,7 @@ Result<Margins> computeMargins(const TransferFunction& input) {
   if (!(tf.delayS >= 0 && tf.delayS <= kMaxDelayS)) {
     std::ostringstream os;
     os << "the delay must be in [0, " << kMaxDelayS << "] s, got " << tf.delayS << " s";
-    return Error{"bad_transfer_function", os.str()};
+    return Error{AnalysisErrc::BadTransferFunction, os.str()};
   }
   const LoopPhase lp(tf);
   auto logMag = [&](double w) { return std::log(std::abs(evaluate(tf, w))); };
@@ -60,7 +61,7 @@ Result<Margins> computeMargins(const TransferFunction& input) {
   double br = branch(w);
   bool gcDone = false, pcDone = false;
   for (int steps = 0; w < kWMax && !(gcDone && pcDone); ++steps) {
-    if (steps == kMaxSteps) return Error{"bad_transfer_function", "the margin scan did not reach 1e7 rad/s"};
+    if (steps == kMaxSteps) return Error{AnalysisErrc::BadTransferFunction, "the margin scan did not reach 1e7 rad/s"};
     double step = 0.005 * w;  // ≈ 460 points per decade
     if (!pcDone && tf.delayS > 0) step = std::min(step, 0.05 / tf.delayS);
     const double wn = std::min(w + step, kWMax);

@@ -1,4 +1,5 @@
 #include "mtp/analysis/Statistics.h"
+#include "mtp/analysis/AnalysisErrc.h"
 
 #include <algorithm>
 #include <cmath>
@@ -32,8 +33,8 @@ double correlation(std::span<const double> a, std::span<const double> b) {
 }  // namespace
 
 Result<SampleStatistics> describeSample(std::span<const double> x) {
-  if (x.size() < 2) return Result<SampleStatistics>::fail("too_few_samples", "need at least 2 samples");
-  if (!allFinite(x)) return Result<SampleStatistics>::fail("not_finite", "sample holds NaN or infinity");
+  if (x.size() < 2) return Result<SampleStatistics>::fail(AnalysisErrc::TooFewSamples, "need at least 2 samples");
+  if (!allFinite(x)) return Result<SampleStatistics>::fail(AnalysisErrc::NotFinite, "sample holds NaN or infinity");
   SampleStatistics s;
   s.n = x.size();
   double sum = 0;
@@ -82,13 +83,14 @@ double normalQuantile(double p) {
 }
 
 Result<NormalProbabilityPlot> normalProbabilityPlot(std::span<const double> x) {
-  if (x.size() < 3) return Result<NormalProbabilityPlot>::fail("too_few_samples", "need at least 3 samples");
-  if (!allFinite(x)) return Result<NormalProbabilityPlot>::fail("not_finite", "sample holds NaN or infinity");
+  if (x.size() < 3) return Result<NormalProbabilityPlot>::fail(AnalysisErrc::TooFewSamples, "need at least 3 samples");
+  if (!allFinite(x))
+    return Result<NormalProbabilityPlot>::fail(AnalysisErrc::NotFinite, "sample holds NaN or infinity");
   NormalProbabilityPlot p;
   p.sorted.assign(x.begin(), x.end());
   std::sort(p.sorted.begin(), p.sorted.end());
   if (p.sorted.front() == p.sorted.back())
-    return Result<NormalProbabilityPlot>::fail("constant_sample", "sample has no spread");
+    return Result<NormalProbabilityPlot>::fail(AnalysisErrc::ConstantSample, "sample has no spread");
   const double n = static_cast<double>(x.size());
   p.z.resize(x.size());
   for (std::size_t i = 0; i < x.size(); ++i) p.z[i] = normalQuantile((i + 1 - 0.375) / (n + 0.25));
@@ -98,9 +100,10 @@ Result<NormalProbabilityPlot> normalProbabilityPlot(std::span<const double> x) {
 
 Result<Regression> linearRegression(std::span<const double> known, std::span<const double> measured) {
   if (known.size() < 2 || known.size() != measured.size())
-    return Result<Regression>::fail("too_few_samples", "need at least 2 (known, measured) pairs of equal count");
+    return Result<Regression>::fail(AnalysisErrc::TooFewSamples,
+                                    "need at least 2 (known, measured) pairs of equal count");
   if (!allFinite(known) || !allFinite(measured))
-    return Result<Regression>::fail("not_finite", "data hold NaN or infinity");
+    return Result<Regression>::fail(AnalysisErrc::NotFinite, "data hold NaN or infinity");
   const std::size_t n = known.size();
   double mk = 0, mm = 0;
   for (std::size_t i = 0; i < n; ++i) {
@@ -118,7 +121,7 @@ Result<Regression> linearRegression(std::span<const double> known, std::span<con
     s0km += known[i] * measured[i];
     r.maxDeviation = std::max(r.maxDeviation, std::abs(measured[i] - known[i]));
   }
-  if (!(skk > 0)) return Result<Regression>::fail("constant_sample", "known values have no spread");
+  if (!(skk > 0)) return Result<Regression>::fail(AnalysisErrc::ConstantSample, "known values have no spread");
   r.slope = skm / skk;
   r.intercept = mm - r.slope * mk;
   r.slopeThroughOrigin = s0km / s0kk;

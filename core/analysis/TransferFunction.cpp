@@ -4,6 +4,7 @@
 #include <cmath>
 #include <numbers>
 
+#include "mtp/analysis/AnalysisErrc.h"
 #include "mtp/analysis/PolynomialRoots.h"
 
 namespace mtp {
@@ -31,7 +32,7 @@ std::vector<double> polymul(const std::vector<double>& a, const std::vector<doub
 }  // namespace
 
 Result<TransferFunction> validated(const TransferFunction& tf) {
-  auto bad = [](const std::string& m) { return Result<TransferFunction>::fail("bad_transfer_function", m); };
+  auto bad = [](const std::string& m) { return Result<TransferFunction>::fail(AnalysisErrc::BadTransferFunction, m); };
   if (tf.num.empty()) return bad("numerator has no coefficients");
   if (tf.den.empty()) return bad("denominator has no coefficients");
   for (double c : tf.num)

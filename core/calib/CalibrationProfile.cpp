@@ -1,5 +1,6 @@
 #include "mtp/calib/CalibrationProfile.h"
 
+#include "mtp/calib/CalibErrc.h"
 #include "mtp/io/ProfileSchema.h"
 
 namespace mtp {
@@ -18,7 +19,7 @@ CalibrationRecord makeCalibrationRecord(const CalibrationReport& report, const s
 Result<CalibrationRecord> acceptCalibration(nlohmann::json& doc, const CalibrationReport& report,
                                             const std::string& source, bool simulated) {
   if (!report.profileValues.is_object() || report.profileValues.empty())
-    return Result<CalibrationRecord>::fail("nothing_to_save",
+    return Result<CalibrationRecord>::fail(CalibErrc::NothingToSave,
                                            report.kind + " is a check: it proposes no profile values");
   migrateProfile(doc);
   return applyCalibration(doc, makeCalibrationRecord(report, source, simulated));

@@ -5,6 +5,7 @@
 #include <cmath>
 #include <map>
 
+#include "mtp/calib/CalibErrc.h"
 #include "mtp/calib/CameraTargetCheck.h"
 
 namespace mtp {
@@ -315,11 +316,13 @@ Result<CalibrationResults> calibrationResults(const std::string& kind, const nlo
                                               const nlohmann::json& profile) {
   std::vector<CalibrationTolerance> tolerances = defaultCalibrationTolerances(kind);
   if (tolerances.empty())
-    return Result<CalibrationResults>::fail("calibration_kind", "no results section for calibration kind '" + kind +
-                                                                    "' (magnification, friction, sysid, coaxial, "
-                                                                    "camera_target)");
+    return Result<CalibrationResults>::fail(CalibErrc::CalibrationKind,
+                                            "no results section for calibration kind '" + kind +
+                                                "' (magnification, friction, sysid, coaxial, "
+                                                "camera_target)");
   if (!result.is_object())
-    return Result<CalibrationResults>::fail("calibration_result", "the " + kind + " result is not a JSON object");
+    return Result<CalibrationResults>::fail(CalibErrc::CalibrationResult,
+                                            "the " + kind + " result is not a JSON object");
   const nlohmann::json* stated = nullptr;
   if (profile.is_object() && profile.contains("calibration_tolerances") &&
       profile["calibration_tolerances"].is_object() && profile["calibration_tolerances"].contains(kind))
@@ -329,7 +332,7 @@ Result<CalibrationResults> calibrationResults(const std::string& kind, const nlo
     const std::string where = "calibration_tolerances." + kind + "." + t.key;
     const nlohmann::json& v = (*stated)[t.key];
     if (!v.is_number() || !std::isfinite(v.get<double>()))
-      return Result<CalibrationResults>::fail("calibration_tolerance",
+      return Result<CalibrationResults>::fail(CalibErrc::CalibrationTolerance,
                                               "profile key '" + where + "' must be a finite number, got " + v.dump());
     t.limit = v.get<double>();
     t.source = "profile " + where;

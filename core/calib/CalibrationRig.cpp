@@ -1,4 +1,5 @@
 #include "mtp/calib/CalibrationRig.h"
+#include "mtp/calib/CalibErrc.h"
 
 #include <cmath>
 
@@ -24,15 +25,16 @@ void CalibrationRig::tick() {
 }
 
 Status CalibrationRig::drive(const std::array<double, 3>& volts) {
-  if (!bench_.stage) return Status::fail("no_stage", "this calibration needs a stage drive and the rig has none");
+  if (!bench_.stage)
+    return Status::fail(CalibErrc::NoStage, "this calibration needs a stage drive and the rig has none");
   if (eStopEngaged()) {
     bench_.stage->stop();
-    return Status::fail("estop", "emergency stop is engaged: the stage was stopped");
+    return Status::fail(CalibErrc::Estop, "emergency stop is engaged: the stage was stopped");
   }
   for (double v : volts)
     if (!std::isfinite(v)) {
       bench_.stage->stop();
-      return Status::fail("bad_voltage", "non-finite drive voltage: the stage was stopped");
+      return Status::fail(CalibErrc::BadVoltage, "non-finite drive voltage: the stage was stopped");
     }
   return bench_.stage->drive(volts);
 }
@@ -44,7 +46,7 @@ void CalibrationRig::stop() {
 StageReadout CalibrationRig::read() const { return bench_.stage ? bench_.stage->read() : StageReadout{}; }
 
 Result<std::int64_t> CalibrationRig::showTarget(const TargetPlacement& placement) {
-  if (!bench_.target) return Result<std::int64_t>::fail("no_target_sink", "the rig has no target display");
+  if (!bench_.target) return Result<std::int64_t>::fail(CalibErrc::NoTargetSink, "the rig has no target display");
   TargetState st;
   st.placement = placement;
   st.shownNs = nowNs_;
@@ -55,7 +57,7 @@ Result<std::int64_t> CalibrationRig::showTarget(const TargetPlacement& placement
 Status CalibrationRig::setLayout(const TargetLayout& layout) {
   if (!layoutHook_) {
     if (layout == layout_) return Ok{};
-    return Status::fail("unsupported", "the target display cannot change the target layout");
+    return Status::fail(CalibErrc::Unsupported, "the target display cannot change the target layout");
   }
   auto s = layoutHook_(layout);
   if (s) layout_ = layout;
@@ -64,7 +66,7 @@ Status CalibrationRig::setLayout(const TargetLayout& layout) {
 
 Result<CameraFrame> CalibrationRig::capture() {
   if (!bench_.camera)
-    return Result<CameraFrame>::fail("no_camera", "this calibration needs a camera and the rig has none");
+    return Result<CameraFrame>::fail(CalibErrc::NoCamera, "this calibration needs a camera and the rig has none");
   return bench_.camera->capture(nowNs_);
 }
 

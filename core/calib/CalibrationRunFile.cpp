@@ -4,6 +4,7 @@
 #include <cstdio>
 #include <ctime>
 
+#include "mtp/calib/CalibErrc.h"
 #include "mtp/io/ProfileCalibration.h"
 
 namespace mtp {
@@ -47,7 +48,7 @@ void CalibrationRunFile::phase(const std::string& name) {
 
 Status CalibrationRunFile::record(const Result<CalibrationReport>& outcome) {
   if (!writer_)
-    return Status::fail("run_file_closed", "calibration run file '" + path_.string() + "' is already closed");
+    return Status::fail(CalibErrc::RunFileClosed, "calibration run file '" + path_.string() + "' is already closed");
   const double t = elapsedS();
   Status st = Ok{};
   if (outcome.ok()) {
@@ -64,9 +65,9 @@ Status CalibrationRunFile::record(const Result<CalibrationReport>& outcome) {
     st = writer_->finish(RunStatus::Success);
   } else {
     const Error& e = outcome.error();
-    const bool cancelled = e.code == "cancelled";
-    writer_->appendEvent(t, cancelled ? "info" : "fault", e.code + ": " + e.message);
-    st = writer_->finish(cancelled ? RunStatus::Aborted : RunStatus::Failed, e.code + ": " + e.message);
+    const bool cancelled = e.code == CalibErrc::Cancelled;
+    writer_->appendEvent(t, cancelled ? "info" : "fault", e.text());
+    st = writer_->finish(cancelled ? RunStatus::Aborted : RunStatus::Failed, e.text());
   }
   writer_.reset();
   return st;

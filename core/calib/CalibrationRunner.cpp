@@ -1,4 +1,5 @@
 #include "mtp/calib/CalibrationRunner.h"
+#include "mtp/calib/CalibErrc.h"
 
 namespace mtp {
 
@@ -16,7 +17,7 @@ Result<CalibrationReport> runCalibration(CalibrationProcedure& procedure, std::s
   if (options.onPreflight) options.onPreflight(checks);
   if (const std::string failed = failedChecks(checks); !failed.empty()) {
     procedure.abort();
-    return R::fail("preflight_failed", "preflight failed, nothing moved: " + failed);
+    return R::fail(CalibErrc::PreflightFailed, "preflight failed, nothing moved: " + failed);
   }
   if (auto s = procedure.start(); !s) {
     procedure.abort();
@@ -26,7 +27,7 @@ Result<CalibrationReport> runCalibration(CalibrationProcedure& procedure, std::s
   for (long long i = 0; i < options.maxSteps; ++i) {
     if (stop.stop_requested()) {
       procedure.abort();
-      return R::fail("cancelled", "cancelled at " + procedure.phase() + "; the stage is stopped");
+      return R::fail(CalibErrc::Cancelled, "cancelled at " + procedure.phase() + "; the stage is stopped");
     }
     auto done = procedure.step();
     if (!done) {
@@ -38,7 +39,7 @@ Result<CalibrationReport> runCalibration(CalibrationProcedure& procedure, std::s
     if (*done) return procedure.report();
   }
   procedure.abort();
-  return R::fail("step_limit",
+  return R::fail(CalibErrc::StepLimit,
                  procedure.kind() + " did not finish within " + std::to_string(options.maxSteps) + " steps");
 }
 

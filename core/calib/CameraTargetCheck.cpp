@@ -1,4 +1,5 @@
 #include "mtp/calib/CameraTargetCheck.h"
+#include "mtp/calib/CalibErrc.h"
 
 #include <cmath>
 #include <opencv2/imgproc.hpp>
@@ -94,7 +95,7 @@ Status CameraTargetCheck::start() {
 }
 
 Result<bool> CameraTargetCheck::step() {
-  if (!started_) return Result<bool>::fail("not_started", "start() first");
+  if (!started_) return Result<bool>::fail(CalibErrc::NotStarted, "start() first");
   if (done_) return true;
   rig_.tick();
   auto f = rig_.capture();
@@ -152,8 +153,8 @@ Result<bool> CameraTargetCheck::step() {
       if (auto s = showPolarity(1); !s) return s.error();
     } else {
       done_ = true;
-      rig_.setLayout(original_);
-      rig_.showTarget(rig_.centrePlacement());
+      if (auto s = rig_.setLayout(original_); !s) return s.error();
+      if (auto s = rig_.showTarget(rig_.centrePlacement()); !s) return s.error();
       return true;
     }
   }
@@ -182,14 +183,16 @@ std::string CameraTargetCheck::phase() const {
 void CameraTargetCheck::abort() {
   rig_.stop();
   if (started_ && !done_) {
-    rig_.setLayout(original_);
-    rig_.showTarget(rig_.centrePlacement());
+    // Best effort on the way out: abort() reports nothing, and the next procedure sets its own
+    // layout and placement before it measures.
+    if (rig_.setLayout(original_).ok()) static_cast<void>(rig_.showTarget(rig_.centrePlacement()));
   }
   started_ = false;
 }
 
 Result<CalibrationReport> CameraTargetCheck::report() const {
-  if (!done_) return Result<CalibrationReport>::fail("not_finished", "the camera & target check has not finished");
+  if (!done_)
+    return Result<CalibrationReport>::fail(CalibErrc::NotFinished, "the camera & target check has not finished");
   return makeReport();
 }
 

@@ -1,4 +1,5 @@
 #include "mtp/calib/CoaxialCheck.h"
+#include "mtp/calib/CalibErrc.h"
 
 #include <Eigen/Dense>
 #include <algorithm>
@@ -26,7 +27,7 @@ EstimatorConfig estimatorConfig(const Setup& s) {
 }  // namespace
 
 Result<CircleFit> fitCircle(const std::vector<Eigen::Vector2d>& pts) {
-  if (pts.size() < 3) return Result<CircleFit>::fail("bad_points", "a circle needs at least 3 points");
+  if (pts.size() < 3) return Result<CircleFit>::fail(CalibErrc::BadPoints, "a circle needs at least 3 points");
   Eigen::Vector2d mean = Eigen::Vector2d::Zero();
   for (const auto& p : pts) mean += p;
   mean /= static_cast<double>(pts.size());
@@ -38,12 +39,12 @@ Result<CircleFit> fitCircle(const std::vector<Eigen::Vector2d>& pts) {
     b(static_cast<Eigen::Index>(i)) = -(q.squaredNorm());
   }
   Eigen::ColPivHouseholderQR<Eigen::MatrixXd> qr(a);
-  if (qr.rank() < 3) return Result<CircleFit>::fail("bad_points", "the points are collinear");
+  if (qr.rank() < 3) return Result<CircleFit>::fail(CalibErrc::BadPoints, "the points are collinear");
   const Eigen::Vector3d s = qr.solve(b);
   CircleFit f;
   f.centre = mean + Eigen::Vector2d(-s(0) / 2, -s(1) / 2);
   const double r2 = (s(0) * s(0) + s(1) * s(1)) / 4 - s(2);
-  if (!(r2 > 0)) return Result<CircleFit>::fail("bad_points", "no real circle through the points");
+  if (!(r2 > 0)) return Result<CircleFit>::fail(CalibErrc::BadPoints, "no real circle through the points");
   f.radius = std::sqrt(r2);
   double ss = 0;
   for (const auto& p : pts) ss += std::pow((p - f.centre).norm() - f.radius, 2);
@@ -90,7 +91,7 @@ std::vector<PreflightCheck> CoaxialCheck::preflight() {
 }
 
 Status CoaxialCheck::start() {
-  if (options_.angles < 3) return Status::fail("bad_options", "the coaxial check needs at least 3 angles");
+  if (options_.angles < 3) return Status::fail(CalibErrc::BadOptions, "the coaxial check needs at least 3 angles");
   startRad_ = rig_.read().encoder[2];
   station_ = 0;
   moving_ = true;
@@ -111,11 +112,11 @@ Result<bool> CoaxialCheck::moveTick(double targetRad) {
   const StageReadout r = rig_.read();
   if (r.fault()) {
     rig_.stop();
-    return Result<bool>::fail("drive_fault", "the drive reported a fault while turning the camera");
+    return Result<bool>::fail(CalibErrc::DriveFault, "the drive reported a fault while turning the camera");
   }
   if (std::abs(r.encoder[2] - startRad_) > rig_.travel().thetaRad) {
     rig_.stop();
-    return Result<bool>::fail("travel_exceeded", "the camera mount left its allowed rotation");
+    return Result<bool>::fail(CalibErrc::TravelExceeded, "the camera mount left its allowed rotation");
   }
   const double err = targetRad - r.encoder[2];
   const double dt = rig_.controlPeriodS();
@@ -131,14 +132,14 @@ Result<bool> CoaxialCheck::moveTick(double targetRad) {
   // Timeout grows with the distance (slew ≥ 0.3 rad/s of mount angle).
   if (moveTicks_ * rig_.controlPeriodS() > options_.moveTimeoutS + moveDistance_ / 0.3) {
     rig_.stop();
-    return Result<bool>::fail("move_timeout",
+    return Result<bool>::fail(CalibErrc::MoveTimeout,
                               "the camera mount did not settle at " + fmt(targetRad * 180 / kPi, 1) + "°");
   }
   return false;
 }
 
 Result<bool> CoaxialCheck::step() {
-  if (!started_) return Result<bool>::fail("not_started", "start() first");
+  if (!started_) return Result<bool>::fail(CalibErrc::NotStarted, "start() first");
   if (done_) return true;
   const int n = options_.angles;
   const double target = station_ < n ? startRad_ + 2 * kPi * station_ / n : startRad_;
@@ -163,8 +164,8 @@ Result<bool> CoaxialCheck::step() {
   estimator_.reset();
   auto e = estimator_.estimate(f->gray);
   if (!e)
-    return Result<bool>::fail(
-        "target_lost", "no estimate at camera angle " + fmt(360.0 * station_ / n, 1) + "°: " + e.error().message);
+    return Result<bool>::fail(CalibErrc::TargetLost, "no estimate at camera angle " + fmt(360.0 * station_ / n, 1) +
+                                                         "°: " + e.error().message);
   acc_ += Eigen::Vector2d(e->xPx, e->yPx);
   if (++frames_ >= options_.framesPerAngle) {
     points_.push_back(acc_ / frames_);
@@ -198,7 +199,7 @@ void CoaxialCheck::abort() {
 }
 
 Result<CalibrationReport> CoaxialCheck::report() const {
-  if (!done_) return Result<CalibrationReport>::fail("not_finished", "the coaxial check has not finished");
+  if (!done_) return Result<CalibrationReport>::fail(CalibErrc::NotFinished, "the coaxial check has not finished");
   return makeReport();
 }
 

@@ -3,6 +3,7 @@
 #include <cmath>
 #include <sstream>
 
+#include "mtp/calib/CalibErrc.h"
 #include "mtp/calib/SampleStatistics.h"
 #include "mtp/control/MotorModel.h"
 
@@ -75,7 +76,7 @@ std::vector<PreflightCheck> FrictionCalibration::preflight() {
 
 Status FrictionCalibration::start() {
   if (options_.repeats < 1 || !(options_.rampVPerS > 0) || !(options_.maxV > 0))
-    return Status::fail("bad_options", "friction: repeats ≥ 1, ramp rate > 0 and max voltage > 0 required");
+    return Status::fail(CalibErrc::BadOptions, "friction: repeats ≥ 1, ramp rate > 0 and max voltage > 0 required");
   plan_.clear();
   for (int a : options_.axes)
     for (int k = 0; k < options_.repeats; ++k) {
@@ -105,19 +106,20 @@ Result<double> FrictionCalibration::visionPosition(int axis) {
 
 Result<bool> FrictionCalibration::step() {
   using R = Result<bool>;
-  if (!started_) return R::fail("not_started", "start() first");
+  if (!started_) return R::fail(CalibErrc::NotStarted, "start() first");
   if (done_) return true;
   const double dt = rig_.controlPeriodS();
   const Ramp& ramp = plan_[rampIndex_];
   const StageReadout now = rig_.read();
   if (now.fault()) {
     rig_.stop();
-    return R::fail("drive_fault", "the drive reported a fault during " + label(ramp.axis, ramp.direction));
+    return R::fail(CalibErrc::DriveFault, "the drive reported a fault during " + label(ramp.axis, ramp.direction));
   }
   const double tx = std::abs(now.encoder[0] - origin_[0]), ty = std::abs(now.encoder[1] - origin_[1]);
   if (tx > rig_.travel().xUm || ty > rig_.travel().yUm) {
     rig_.stop();
-    return R::fail("travel_exceeded", "the stage left its travel budget during " + label(ramp.axis, ramp.direction));
+    return R::fail(CalibErrc::TravelExceeded,
+                   "the stage left its travel budget during " + label(ramp.axis, ramp.direction));
   }
   if (resting_) {
     auto s = rig_.drive({0, 0, 0});
@@ -133,7 +135,7 @@ Result<bool> FrictionCalibration::step() {
       if (options_.detection == MotionDetection::Vision) {
         auto p = visionPosition(ramp.axis);
         if (!p)
-          return R::fail("vision_lost",
+          return R::fail(CalibErrc::VisionLost,
                          "no estimate before ramp " + label(ramp.axis, ramp.direction) + ": " + p.error().message);
         startVision_ = *p;
       }
@@ -143,8 +145,8 @@ Result<bool> FrictionCalibration::step() {
   volts_ += options_.rampVPerS * dt;
   if (volts_ > options_.maxV) {
     rig_.stop();
-    return R::fail("no_motion", "no motion on " + label(ramp.axis, ramp.direction) + " up to " + fmt(options_.maxV, 2) +
-                                    " V (axis blocked, drive off or detection broken)");
+    return R::fail(CalibErrc::NoMotion, "no motion on " + label(ramp.axis, ramp.direction) + " up to " +
+                                            fmt(options_.maxV, 2) + " V (axis blocked, drive off or detection broken)");
   }
   std::array<double, 3> v{0, 0, 0};
   v[ramp.axis] = ramp.direction * volts_;
@@ -165,7 +167,7 @@ Result<bool> FrictionCalibration::step() {
       auto p = visionPosition(ramp.axis);
       if (!p) {
         rig_.stop();
-        return R::fail("vision_lost",
+        return R::fail(CalibErrc::VisionLost,
                        "no estimate during ramp " + label(ramp.axis, ramp.direction) + ": " + p.error().message);
       }
       motion = *p - startVision_;
@@ -214,7 +216,8 @@ void FrictionCalibration::abort() {
 }
 
 Result<CalibrationReport> FrictionCalibration::report() const {
-  if (!done_) return Result<CalibrationReport>::fail("not_finished", "the friction calibration has not finished");
+  if (!done_)
+    return Result<CalibrationReport>::fail(CalibErrc::NotFinished, "the friction calibration has not finished");
   return makeReport();
 }
 

@@ -5,6 +5,7 @@
 #include <cmath>
 #include <sstream>
 
+#include "mtp/calib/CalibErrc.h"
 #include "mtp/calib/SampleStatistics.h"
 
 namespace mtp {
@@ -94,7 +95,7 @@ std::vector<PreflightCheck> MagnificationCalibration::preflight() {
     estimator_.reset();
     auto e = measure();
     if (!e)
-      visible.message = "no estimate on a test frame: " + e.error().code + " (" + e.error().message + ")";
+      visible.message = "no estimate on a test frame: " + e.error().name() + " (" + e.error().message + ")";
     else if (!e->dotsMeasured)
       visible.message = "cross-hairs found but not the reference dots";
     else {
@@ -129,7 +130,7 @@ void MagnificationCalibration::buildSteps() {
 }
 
 Status MagnificationCalibration::start() {
-  if (options_.frames < 2) return Status::fail("bad_options", "magnification needs at least 2 frames");
+  if (options_.frames < 2) return Status::fail(CalibErrc::BadOptions, "magnification needs at least 2 frames");
   samples_.clear();
   failed_ = 0;
   frameIndex_ = 0;
@@ -144,7 +145,7 @@ Status MagnificationCalibration::start() {
 }
 
 Result<bool> MagnificationCalibration::step() {
-  if (!started_) return Result<bool>::fail("not_started", "start() first");
+  if (!started_) return Result<bool>::fail(CalibErrc::NotStarted, "start() first");
   if (done_) return true;
   const int totalFrames = options_.frames;
   if (frameIndex_ < totalFrames) {
@@ -154,17 +155,17 @@ Result<bool> MagnificationCalibration::step() {
     if (!e || !e->dotsMeasured) {
       ++failed_;
       if (failed_ > options_.maxFailedFraction * totalFrames + 0.5)
-        return Result<bool>::fail("too_many_failed_frames", std::to_string(failed_) + " of " +
-                                                                std::to_string(frameIndex_) +
-                                                                " frames gave no estimate with dots" +
-                                                                (e ? "" : " (last: " + e.error().message + ")"));
+        return Result<bool>::fail(CalibErrc::TooManyFailedFrames, std::to_string(failed_) + " of " +
+                                                                      std::to_string(frameIndex_) +
+                                                                      " frames gave no estimate with dots" +
+                                                                      (e ? "" : " (last: " + e.error().message + ")"));
     } else {
       samples_.push_back({e->invMagnification, e->lcdPitchVUm, e->xPx, e->yPx, frameVariance(e->covPx(0, 0)),
                           frameVariance(e->covPx(1, 1)), e->quality.dotResidualPx});
     }
     if (frameIndex_ == totalFrames && !options_.crossCheck) {
       done_ = true;
-      rig_.showTarget(centre_);
+      if (auto s = rig_.showTarget(centre_); !s) return s.error();
     }
     if (frameIndex_ == totalFrames && options_.crossCheck) {
       auto shown = rig_.showTarget(stepPlacements_[0]);
@@ -177,8 +178,9 @@ Result<bool> MagnificationCalibration::step() {
   rig_.tick();
   auto e = measure();
   if (!e)
-    return Result<bool>::fail("cross_check_failed", "no estimate at cross-check step " +
-                                                        std::to_string(stepIndex_ + 1) + ": " + e.error().message);
+    return Result<bool>::fail(
+        CalibErrc::CrossCheckFailed,
+        "no estimate at cross-check step " + std::to_string(stepIndex_ + 1) + ": " + e.error().message);
   sp.u.push_back(e->xPx);
   sp.v.push_back(e->yPx);
   sp.vu.push_back(frameVariance(e->covPx(0, 0)));
@@ -187,7 +189,7 @@ Result<bool> MagnificationCalibration::step() {
     ++stepIndex_;
     if (stepIndex_ >= static_cast<int>(steps_.size())) {
       done_ = true;
-      rig_.showTarget(centre_);
+      if (auto s = rig_.showTarget(centre_); !s) return s.error();
       return true;
     }
     auto shown = rig_.showTarget(stepPlacements_[stepIndex_]);
@@ -218,8 +220,9 @@ void MagnificationCalibration::abort() {
 }
 
 Result<CalibrationReport> MagnificationCalibration::report() const {
-  if (!done_) return Result<CalibrationReport>::fail("not_finished", "the magnification calibration has not finished");
-  if (samples_.size() < 2) return Result<CalibrationReport>::fail("too_few_frames", "fewer than 2 valid frames");
+  if (!done_)
+    return Result<CalibrationReport>::fail(CalibErrc::NotFinished, "the magnification calibration has not finished");
+  if (samples_.size() < 2) return Result<CalibrationReport>::fail(CalibErrc::TooFewFrames, "fewer than 2 valid frames");
   return makeReport();
 }
 

@@ -6,6 +6,7 @@
 
 #include "mtp/analysis/Margins.h"
 #include "mtp/analysis/TransferFunction.h"
+#include "mtp/calib/CalibErrc.h"
 
 namespace mtp {
 namespace {
@@ -94,7 +95,7 @@ Status SysidCalibration::start() {
   if (amplitudeV_ <= 0) {
     const auto checks = preflight();
     for (const auto& c : checks)
-      if (!c.ok) return Status::fail("preflight_failed", c.name + ": " + c.message);
+      if (!c.ok) return Status::fail(CalibErrc::PreflightFailed, c.name + ": " + c.message);
   }
   const double dt = rig_.controlPeriodS();
   ChirpParams c = options_.chirp;
@@ -116,7 +117,7 @@ Status SysidCalibration::start() {
 
 Result<bool> SysidCalibration::step() {
   using R = Result<bool>;
-  if (!started_) return R::fail("not_started", "start() first");
+  if (!started_) return R::fail(CalibErrc::NotStarted, "start() first");
   if (stage_ == 3) return true;
   const double travel = options_.axis == 0 ? rig_.travel().xUm : rig_.travel().yUm;
   for (int k = 0; k < kTicksPerStep; ++k) {
@@ -145,13 +146,14 @@ Result<bool> SysidCalibration::step() {
     const StageReadout r = rig_.read();
     if (r.fault()) {
       rig_.stop();
-      return R::fail("drive_fault", "the drive reported a fault during the chirp");
+      return R::fail(CalibErrc::DriveFault, "the drive reported a fault during the chirp");
     }
     const double excursion = std::abs(r.encoder[options_.axis] - origin_);
     maxExcursionUm_ = std::max(maxExcursionUm_, excursion);
     if (excursion > travel) {
       rig_.stop();
-      return R::fail("travel_exceeded", "the chirp left the travel budget (±" + fmt(travel, 0) + " µm); stage stopped");
+      return R::fail(CalibErrc::TravelExceeded,
+                     "the chirp left the travel budget (±" + fmt(travel, 0) + " µm); stage stopped");
     }
     (stage_ == 0 ? u_ : uv_).push_back(v[options_.axis]);
     (stage_ == 0 ? y_ : yv_).push_back(r.encoder[options_.axis] / kLcamUmPerRad);
@@ -189,7 +191,8 @@ void SysidCalibration::abort() {
 }
 
 Result<CalibrationReport> SysidCalibration::report() const {
-  if (stage_ != 3) return Result<CalibrationReport>::fail("not_finished", "the identification has not finished");
+  if (stage_ != 3)
+    return Result<CalibrationReport>::fail(CalibErrc::NotFinished, "the identification has not finished");
   return makeReport();
 }
 

@@ -1,4 +1,5 @@
 #include "mtp/command/JogProfile.h"
+#include "mtp/command/CommandErrc.h"
 
 #include <algorithm>
 #include <cmath>
@@ -13,9 +14,10 @@ JogProfile::JogProfile(double position, JogLimits limits) : p_(position), goal_(
 
 Status JogProfile::setLimits(const JogLimits& l) {
   if (!std::isfinite(l.speed) || l.speed <= 0)
-    return Status::fail("bad_jog", "jog speed must be finite and > 0 (got " + std::to_string(l.speed) + ")");
+    return Status::fail(CommandErrc::BadJog, "jog speed must be finite and > 0 (got " + std::to_string(l.speed) + ")");
   if (!std::isfinite(l.accel) || l.accel <= 0)
-    return Status::fail("bad_jog", "jog acceleration must be finite and > 0 (got " + std::to_string(l.accel) + ")");
+    return Status::fail(CommandErrc::BadJog,
+                        "jog acceleration must be finite and > 0 (got " + std::to_string(l.accel) + ")");
   limits_ = l;
   return Ok{};
 }

@@ -1,4 +1,5 @@
 #include "mtp/command/PathGenerators.h"
+#include "mtp/command/CommandErrc.h"
 
 #include <algorithm>
 #include <cmath>
@@ -105,7 +106,7 @@ Result<PathPlan> builtinPath(const std::string& name) {
   if (name == "raster") return rasterPath(2000, 300, 5, 1500);
   if (name == "point-to-point")
     return pointToPointPath({Pose2{1000, 0, 0}, Pose2{1000, 1000, 0}, Pose2{0, 1000, 0}, Pose2{0, 0, 0}}, 1000, 0.5);
-  return Result<PathPlan>::fail("unknown_path",
+  return Result<PathPlan>::fail(CommandErrc::UnknownPath,
                                 "'" + name + "' is not a built-in path (built-in paths: " + builtinPathList() + ")");
 }
 

@@ -1,4 +1,5 @@
 #include "mtp/command/PathLoader.h"
+#include "mtp/command/CommandErrc.h"
 
 #include <algorithm>
 #include <cctype>
@@ -37,7 +38,7 @@ std::string quoted(char c) {
   return s;
 }
 
-Error lineError(const std::string& code, const std::string& name, int line, const std::string& what) {
+Error lineError(CommandErrc code, const std::string& name, int line, const std::string& what) {
   return Error{code, name + ": line " + std::to_string(line) + ": " + what};
 }
 
@@ -83,29 +84,30 @@ Result<PathPlan> parsePathCsv(const std::string& text, const std::string& name, 
     if (!sawData && !parseNumber(cols[0], first)) continue;  // header line
     sawData = true;
     if (cols.size() < 3 || cols.size() > 4)
-      return lineError("path_csv", name, lineNo,
+      return lineError(CommandErrc::PathCsv, name, lineNo,
                        "expected 3 or 4 columns (t_s, x_um, y_um[, theta_rad]), got " + std::to_string(cols.size()));
     double v[4] = {0, 0, 0, 0};
     static const char* kNames[] = {"t_s", "x_um", "y_um", "theta_rad"};
     for (std::size_t i = 0; i < cols.size(); ++i)
       if (!parseNumber(cols[i], v[i]))
-        return lineError("path_csv", name, lineNo,
+        return lineError(CommandErrc::PathCsv, name, lineNo,
                          std::string("column ") + kNames[i] + " is not a number: '" + trim(cols[i]) + "'");
     if (!plan.points.empty() && v[0] <= plan.points.back().tS)
-      return lineError("path_csv", name, lineNo, "t_s must increase strictly");
+      return lineError(CommandErrc::PathCsv, name, lineNo, "t_s must increase strictly");
     const PathPoint& p0 = plan.points.empty() ? PathPoint{v[0], v[1], v[2], v[3]} : plan.points.front();
     if (auto over =
             overBudget(limits, v[1] - p0.xUm, v[2] - p0.yUm, v[0] - p0.tS, static_cast<double>(plan.points.size() + 1)))
-      return lineError("path_csv", name, lineNo, *over);
+      return lineError(CommandErrc::PathCsv, name, lineNo, *over);
     plan.points.push_back({v[0], v[1], v[2], v[3]});
   }
-  if (plan.points.empty()) return Error{"path_csv", name + ": no data rows"};
+  if (plan.points.empty()) return Error{CommandErrc::PathCsv, name + ": no data rows"};
   return plan;
 }
 
 Result<PathPlan> parseGcode(const std::string& text, const std::string& name, double rapidUmS, double sampleDtS,
                             const PathLimits& limits) {
-  if (!(rapidUmS > 0) || !(sampleDtS > 0)) return Error{"gcode", name + ": rapid speed and sample step must be > 0"};
+  if (!(rapidUmS > 0) || !(sampleDtS > 0))
+    return Error{CommandErrc::Gcode, name + ": rapid speed and sample step must be > 0"};
   PathPlan plan{name, {PathPoint{}}};
   bool metric = true, absolute = true;
   int motion = -1;     // modal 0..3
@@ -118,7 +120,7 @@ Result<PathPlan> parseGcode(const std::string& text, const std::string& name, do
   auto check = [&](double x, double y, double dur, double n) -> std::optional<Error> {
     const double points = static_cast<double>(plan.points.size()) + n;
     if (auto over = overBudget(limits, x, y, plan.points.back().tS + dur, points))
-      return lineError("gcode", name, lineNo, *over);
+      return lineError(CommandErrc::Gcode, name, lineNo, *over);
     return std::nullopt;
   };
   auto push = [&](double x, double y, double dur) {
@@ -156,7 +158,7 @@ Result<PathPlan> parseGcode(const std::string& text, const std::string& name, do
       }
       const char letter = line[i];
       if (!std::isalpha(static_cast<unsigned char>(letter)))
-        return lineError("gcode", name, lineNo, "unexpected character " + quoted(letter));
+        return lineError(CommandErrc::Gcode, name, lineNo, "unexpected character " + quoted(letter));
       std::size_t j = i + 1;
       while (j < line.size() && (std::isdigit(static_cast<unsigned char>(line[j])) || line[j] == '.' ||
                                  line[j] == '-' || line[j] == '+' || line[j] == ' '))
@@ -164,7 +166,8 @@ Result<PathPlan> parseGcode(const std::string& text, const std::string& name, do
       double v = 0;
       std::string num = line.substr(i + 1, j - i - 1);
       num.erase(std::remove(num.begin(), num.end(), ' '), num.end());
-      if (!parseNumber(num, v)) return lineError("gcode", name, lineNo, "bad number after " + quoted(letter));
+      if (!parseNumber(num, v))
+        return lineError(CommandErrc::Gcode, name, lineNo, "bad number after " + quoted(letter));
       if (letter == 'G')
         gcodes.push_back(static_cast<int>(std::lround(v * 10)));
       else if (letter == 'N') {
@@ -172,7 +175,7 @@ Result<PathPlan> parseGcode(const std::string& text, const std::string& name, do
         words[letter] = v;
       else if (letter == 'M') {
       } else
-        return lineError("gcode", name, lineNo, "unsupported word " + quoted(letter));
+        return lineError(CommandErrc::Gcode, name, lineNo, "unsupported word " + quoted(letter));
       i = j;
     }
     bool dwell = false;
@@ -203,17 +206,18 @@ Result<PathPlan> parseGcode(const std::string& text, const std::string& name, do
           std::ostringstream os;
           os << "unsupported G code G" << g / 10;
           if (g % 10) os << '.' << g % 10;
-          return lineError("gcode", name, lineNo, os.str());
+          return lineError(CommandErrc::Gcode, name, lineNo, os.str());
         }
       }
     }
     const double unitUm = metric ? 1000.0 : 25400.0;
     if (words.count('F')) {
-      if (words['F'] <= 0) return lineError("gcode", name, lineNo, "F must be positive");
+      if (words['F'] <= 0) return lineError(CommandErrc::Gcode, name, lineNo, "F must be positive");
       feedUmS = words['F'] * unitUm / 60.0;
     }
     if (dwell) {
-      if (!words.count('P') || words['P'] < 0) return lineError("gcode", name, lineNo, "G4 needs P<seconds> ≥ 0");
+      if (!words.count('P') || words['P'] < 0)
+        return lineError(CommandErrc::Gcode, name, lineNo, "G4 needs P<seconds> ≥ 0");
       PathPoint p = plan.points.back();
       if (auto e = check(p.xUm, p.yUm, std::max(words['P'], 1e-6), 1)) return *e;
       p.tS += std::max(words['P'], 1e-6);
@@ -221,27 +225,28 @@ Result<PathPlan> parseGcode(const std::string& text, const std::string& name, do
       continue;
     }
     if (!words.count('X') && !words.count('Y')) continue;
-    if (motion < 0) return lineError("gcode", name, lineNo, "coordinates without a motion mode (G0/G1/G2/G3)");
+    if (motion < 0)
+      return lineError(CommandErrc::Gcode, name, lineNo, "coordinates without a motion mode (G0/G1/G2/G3)");
     const PathPoint a = plan.points.back();
     double x = a.xUm, y = a.yUm;
     if (words.count('X')) x = absolute ? words['X'] * unitUm : a.xUm + words['X'] * unitUm;
     if (words.count('Y')) y = absolute ? words['Y'] * unitUm : a.yUm + words['Y'] * unitUm;
     if (motion == 0 || motion == 1) {
-      if (motion == 1 && feedUmS <= 0) return lineError("gcode", name, lineNo, "feed motion without F");
+      if (motion == 1 && feedUmS <= 0) return lineError(CommandErrc::Gcode, name, lineNo, "feed motion without F");
       const double dur = std::max(std::hypot(x - a.xUm, y - a.yUm) / (motion == 0 ? rapidUmS : feedUmS), sampleDtS);
       if (auto e = check(x, y, dur, samples(dur, 1))) return *e;
       push(x, y, dur);
       continue;
     }
-    if (feedUmS <= 0) return lineError("gcode", name, lineNo, "feed motion without F");
+    if (feedUmS <= 0) return lineError(CommandErrc::Gcode, name, lineNo, "feed motion without F");
     // Arcs (G2 clockwise, G3 counter-clockwise in the XY plane, centre = start + (I, J)).
     if (!words.count('I') && !words.count('J'))
-      return lineError("gcode", name, lineNo, "arc without I/J (R form not supported)");
+      return lineError(CommandErrc::Gcode, name, lineNo, "arc without I/J (R form not supported)");
     const double cx = a.xUm + words['I'] * unitUm, cy = a.yUm + words['J'] * unitUm;
     const double r0 = std::hypot(a.xUm - cx, a.yUm - cy), r1 = std::hypot(x - cx, y - cy);
     if (r0 <= 0 || std::abs(r0 - r1) > std::max(1.0, 1e-3 * r0))
       return lineError(
-          "gcode", name, lineNo,
+          CommandErrc::Gcode, name, lineNo,
           "arc end point is not on the circle (radius " + std::to_string(r0) + " vs " + std::to_string(r1) + " µm)");
     const double a0 = std::atan2(a.yUm - cy, a.xUm - cx);
     double sweep = std::atan2(y - cy, x - cx) - a0;
@@ -263,13 +268,13 @@ Result<PathPlan> parseGcode(const std::string& text, const std::string& name, do
     plan.points.back().xUm = x;
     plan.points.back().yUm = y;
   }
-  if (plan.points.size() < 2) return Error{"gcode", name + ": no motion"};
+  if (plan.points.size() < 2) return Error{CommandErrc::Gcode, name + ": no motion"};
   return plan;
 }
 
 Result<PathPlan> loadPathFile(const std::filesystem::path& file, const PathLimits& limits) {
   std::ifstream f(file, std::ios::binary);
-  if (!f) return Error{"path_file", "cannot read path file '" + file.string() + "'"};
+  if (!f) return Error{CommandErrc::PathFile, "cannot read path file '" + file.string() + "'"};
   std::stringstream ss;
   ss << f.rdbuf();
   std::string ext = file.extension().string();
@@ -278,7 +283,7 @@ Result<PathPlan> loadPathFile(const std::filesystem::path& file, const PathLimit
   if (ext == ".csv" || ext == ".txt") return parsePathCsv(ss.str(), name, limits);
   if (ext == ".nc" || ext == ".gcode" || ext == ".ngc" || ext == ".tap" || ext == ".gc")
     return parseGcode(ss.str(), name, 2000.0, 0.01, limits);
-  return Error{"path_file", "unknown path file type '" + ext + "' (use .csv or .nc/.gcode/.ngc/.tap)"};
+  return Error{CommandErrc::PathFile, "unknown path file type '" + ext + "' (use .csv or .nc/.gcode/.ngc/.tap)"};
 }
 
 }  // namespace mtp

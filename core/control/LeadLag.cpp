@@ -1,5 +1,6 @@
 // Tustin discretization of the lead-lag compensator of eq. 6.15.
 #include "mtp/control/LeadLag.h"
+#include "mtp/control/ControlErrc.h"
 
 #include <cmath>
 #include <stdexcept>
@@ -7,10 +8,11 @@
 namespace mtp {
 
 Status LeadLagParams::validate() const {
-  if (!(dtS > 0) || !std::isfinite(dtS)) return Status::fail("bad_lead_lag", "lead-lag dtS must be > 0 and finite");
+  if (!(dtS > 0) || !std::isfinite(dtS))
+    return Status::fail(ControlErrc::BadLeadLag, "lead-lag dtS must be > 0 and finite");
   if (!(leadTimeS >= 0) || !(lagTimeS >= 0) || !std::isfinite(leadTimeS) || !std::isfinite(lagTimeS))
-    return Status::fail("bad_lead_lag", "lead-lag time constants must be >= 0 and finite");
-  if (!std::isfinite(gain)) return Status::fail("bad_lead_lag", "lead-lag gain must be finite");
+    return Status::fail(ControlErrc::BadLeadLag, "lead-lag time constants must be >= 0 and finite");
+  if (!std::isfinite(gain)) return Status::fail(ControlErrc::BadLeadLag, "lead-lag gain must be finite");
   return Ok{};
 }
 

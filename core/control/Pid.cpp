@@ -1,5 +1,6 @@
 // Parallel-form PID with derivative filter, anti-windup and output saturation.
 #include "mtp/control/Pid.h"
+#include "mtp/control/ControlErrc.h"
 
 #include <algorithm>
 #include <cmath>
@@ -18,7 +19,7 @@ PidParams PidParams::fromStandardMinutes(double kc, double tiMin, double tdMin, 
 
 Status PidParams::validate() const {
   auto bad = [](const char* field, const char* rule) {
-    return Status::fail("bad_pid", std::string("PID ") + field + " must be " + rule);
+    return Status::fail(ControlErrc::BadPid, std::string("PID ") + field + " must be " + rule);
   };
   auto finite = [](double v) { return std::isfinite(v); };
   if (!(dtS > 0) || !finite(dtS)) return bad("dtS", "> 0 and finite");

@@ -1,5 +1,6 @@
 // Multi-rate Smith predictor (Fig 5.9, eq. 5.12, Fig 6.13) with a fixed ring buffer of model outputs.
 #include "mtp/control/SmithPredictor.h"
+#include "mtp/control/ControlErrc.h"
 
 #include <cmath>
 #include <stdexcept>
@@ -46,7 +47,7 @@ void SmithPredictor::step(double volts, std::int64_t timeNs, std::int64_t encode
 }
 
 Result<double> SmithPredictor::modelAt(std::int64_t timeNs) const {
-  if (count_ == 0) return Result<double>::fail("no_history", "the predictor has not been stepped yet");
+  if (count_ == 0) return Result<double>::fail(ControlErrc::NoHistory, "the predictor has not been stepped yet");
   const int cap = params_.historyTicks;
   auto at = [&](int logical) -> const Sample& {
     return history_[static_cast<std::size_t>((head_ - count_ + logical + 2 * cap) % cap)];
@@ -54,16 +55,16 @@ Result<double> SmithPredictor::modelAt(std::int64_t timeNs) const {
   const Sample& oldest = at(0);
   const Sample& newest = at(count_ - 1);
   if (timeNs < oldest.timeNs)
-    return Result<double>::fail("exposure_too_old", "exposure time " + std::to_string(timeNs) +
-                                                        " ns is before the predictor history (oldest " +
-                                                        std::to_string(oldest.timeNs) + " ns)");
+    return Result<double>::fail(ControlErrc::ExposureTooOld, "exposure time " + std::to_string(timeNs) +
+                                                                 " ns is before the predictor history (oldest " +
+                                                                 std::to_string(oldest.timeNs) + " ns)");
   if (timeNs >= newest.timeNs) {
     // An exposure mid-time within the current (not yet finished) tick uses the latest model output.
     const auto slack = static_cast<std::int64_t>(params_.dtS * 1e9);
     if (timeNs - newest.timeNs <= slack) return newest.value;
-    return Result<double>::fail("exposure_in_future", "exposure time " + std::to_string(timeNs) +
-                                                          " ns is after the latest control tick (" +
-                                                          std::to_string(newest.timeNs) + " ns)");
+    return Result<double>::fail(ControlErrc::ExposureInFuture, "exposure time " + std::to_string(timeNs) +
+                                                                   " ns is after the latest control tick (" +
+                                                                   std::to_string(newest.timeNs) + " ns)");
   }
   int lo = 0, hi = count_ - 1;  // invariant: at(lo).t ≤ t < at(hi).t
   while (hi - lo > 1) {
@@ -81,7 +82,7 @@ Result<double> SmithPredictor::modelAt(std::int64_t timeNs) const {
 }
 
 Status SmithPredictor::applyMeasurement(double measured, std::int64_t exposureTimeNs) {
-  if (!std::isfinite(measured)) return Status::fail("bad_measurement", "measurement is not finite");
+  if (!std::isfinite(measured)) return Status::fail(ControlErrc::BadMeasurement, "measurement is not finite");
   const Result<double> xHat = modelAt(exposureTimeNs);
   if (!xHat) return xHat.error();
   correction_ = measured - *xHat;  // d̄ = x̄(t_exp) − x̂(t_exp), held until the next measurement

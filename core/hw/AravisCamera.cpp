@@ -16,6 +16,7 @@
 
 #include "AravisFakeFill.h"
 #include "mtp/hw/FakeFrameSource.h"
+#include "mtp/hw/HwErrc.h"
 #include "mtp/hw/MonoDepth.h"
 
 namespace mtp {
@@ -143,7 +144,7 @@ struct AravisCamera::Impl {
       teardown();
   }
 
-  Error fail(const std::string& code, const std::string& what) const {
+  Error fail(std::error_code code, const std::string& what) const {
     return Error{code, "camera '" + source + "': " + what};
   }
 };
@@ -157,13 +158,13 @@ Result<std::unique_ptr<AravisCamera>> AravisCamera::open(const std::string& addr
   impl->source = "aravis:" + address;
   impl->settings = settings;
   Impl& m = *impl;
-  if (address.empty()) return m.fail("camera_source", "no camera address, serial or id given");
+  if (address.empty()) return m.fail(HwErrc::CameraSource, "no camera address, serial or id given");
   const bool roiAll = settings.roiX && settings.roiY && settings.roiWidth && settings.roiHeight;
   const bool roiAny = settings.roiX || settings.roiY || settings.roiWidth || settings.roiHeight;
-  if (roiAny && !roiAll) return m.fail("camera_config", "a region of interest needs x, y, width and height");
+  if (roiAny && !roiAll) return m.fail(HwErrc::CameraConfig, "a region of interest needs x, y, width and height");
   if (!settings.pixelFormat.empty()) {
     auto b = monoFormatBits(settings.pixelFormat);
-    if (!b.ok()) return m.fail("camera_format", b.error().message);
+    if (!b.ok()) return m.fail(HwErrc::CameraFormat, b.error().message);
   }
   GError* err = nullptr;
   if (isIpv4(address)) {
@@ -175,7 +176,7 @@ Result<std::unique_ptr<AravisCamera>> AravisCamera::open(const std::string& addr
     g_object_unref(iface);
     g_object_unref(dev);
     if (device == nullptr)
-      return m.fail("camera_open",
+      return m.fail(HwErrc::CameraOpen,
                     "no GigE Vision camera answers at " + address + " (from " + local + "): " + take(err));
     m.camera = arv_camera_new_with_device(device, &err);
     g_object_unref(device);
@@ -183,7 +184,7 @@ Result<std::unique_ptr<AravisCamera>> AravisCamera::open(const std::string& addr
     std::lock_guard<std::mutex> lock(interfaceMutex());
     if (settings.fakeFrames != nullptr) {
       auto xml = aravis_detail::fakeGenicamFile();
-      if (!xml.ok()) return m.fail("camera_open", xml.error().message);
+      if (!xml.ok()) return m.fail(HwErrc::CameraOpen, xml.error().message);
       arv_set_fake_camera_genicam_filename(xml->c_str());
       arv_enable_interface("Fake");
     }
@@ -202,15 +203,15 @@ Result<std::unique_ptr<AravisCamera>> AravisCamera::open(const std::string& addr
   }
   if (m.camera == nullptr) {
     const std::string why = take(err);
-    return m.fail("camera_open", "no such camera (" + (why.empty() ? std::string("not found") : why) +
-                                     "; a GigE Vision camera is opened by its IPv4 address, a USB3 Vision one by "
-                                     "its serial number or Aravis id; `mtp grab --list` lists them)");
+    return m.fail(HwErrc::CameraOpen, "no such camera (" + (why.empty() ? std::string("not found") : why) +
+                                          "; a GigE Vision camera is opened by its IPv4 address, a USB3 Vision one by "
+                                          "its serial number or Aravis id; `mtp grab --list` lists them)");
   }
   m.isGv = arv_camera_is_gv_device(m.camera);
   ArvDevice* device = arv_camera_get_device(m.camera);
   m.isFake = ARV_IS_FAKE_DEVICE(device);
   if (settings.fakeFrames != nullptr) {
-    if (!m.isFake) return m.fail("camera_open", "is not a camera of Aravis' Fake interface");
+    if (!m.isFake) return m.fail(HwErrc::CameraOpen, "is not a camera of Aravis' Fake interface");
     m.fill = std::make_unique<aravis_detail::FillContext>();
     m.fill->source = settings.fakeFrames;
     aravis_detail::serveFromSource(arv_fake_device_get_fake_camera(ARV_FAKE_DEVICE(device)), m.fill.get(),
@@ -224,22 +225,23 @@ Result<std::unique_ptr<AravisCamera>> AravisCamera::open(const std::string& addr
   // Configuration, in the order GenICam features depend on one another.
   if (!settings.pixelFormat.empty()) {
     arv_camera_set_pixel_format_from_string(m.camera, settings.pixelFormat.c_str(), &err);
-    if (err) return m.fail("camera_format", "refuses pixel format " + settings.pixelFormat + ": " + take(err));
+    if (err) return m.fail(HwErrc::CameraFormat, "refuses pixel format " + settings.pixelFormat + ": " + take(err));
   }
   if (roiAll) {
     arv_camera_set_region(m.camera, *settings.roiX, *settings.roiY, *settings.roiWidth, *settings.roiHeight, &err);
-    if (err) return m.fail("camera_config", "refuses the region of interest: " + take(err));
+    if (err) return m.fail(HwErrc::CameraConfig, "refuses the region of interest: " + take(err));
   }
   arv_camera_set_acquisition_mode(m.camera, ARV_ACQUISITION_MODE_CONTINUOUS, &err);
   take(err);  // not every camera has the feature; continuous is the default
   if (settings.exposureUs) {
     arv_camera_set_exposure_time(m.camera, *settings.exposureUs, &err);
     if (err)
-      return m.fail("camera_config", "refuses exposure " + std::to_string(*settings.exposureUs) + " µs: " + take(err));
+      return m.fail(HwErrc::CameraConfig,
+                    "refuses exposure " + std::to_string(*settings.exposureUs) + " µs: " + take(err));
   }
   if (settings.gain) {
     arv_camera_set_gain(m.camera, *settings.gain, &err);
-    if (err) return m.fail("camera_config", "refuses gain " + std::to_string(*settings.gain) + ": " + take(err));
+    if (err) return m.fail(HwErrc::CameraConfig, "refuses gain " + std::to_string(*settings.gain) + ": " + take(err));
   }
   switch (settings.trigger) {
     case TriggerMode::FreeRun:
@@ -248,38 +250,40 @@ Result<std::unique_ptr<AravisCamera>> AravisCamera::open(const std::string& addr
       if (settings.frameRateHz) {
         arv_camera_set_frame_rate(m.camera, *settings.frameRateHz, &err);
         if (err)
-          return m.fail("camera_config",
+          return m.fail(HwErrc::CameraConfig,
                         "refuses frame rate " + std::to_string(*settings.frameRateHz) + " Hz: " + take(err));
       }
       break;
     case TriggerMode::Software:
       arv_camera_set_trigger(m.camera, "Software", &err);
-      if (err) return m.fail("camera_config", "has no software trigger: " + take(err));
+      if (err) return m.fail(HwErrc::CameraConfig, "has no software trigger: " + take(err));
       break;
     case TriggerMode::Hardware:
       arv_camera_set_trigger(m.camera, settings.triggerLine.c_str(), &err);
-      if (err) return m.fail("camera_config", "cannot trigger on " + settings.triggerLine + ": " + take(err));
+      if (err) return m.fail(HwErrc::CameraConfig, "cannot trigger on " + settings.triggerLine + ": " + take(err));
       break;
   }
 
   // What the camera now runs with.
   const char* pf = arv_camera_get_pixel_format_as_string(m.camera, &err);
-  if (err || pf == nullptr) return m.fail("camera_format", "has no readable PixelFormat: " + take(err));
+  if (err || pf == nullptr) return m.fail(HwErrc::CameraFormat, "has no readable PixelFormat: " + take(err));
   m.pixelFormat = pf;
   auto bits = monoFormatBits(m.pixelFormat);
   if (!bits.ok())
-    return m.fail("camera_format", "sends " + m.pixelFormat + ", not Mono8/10/12/16 (set the pixel format)");
+    return m.fail(HwErrc::CameraFormat, "sends " + m.pixelFormat + ", not Mono8/10/12/16 (set the pixel format)");
   m.bits = *bits;
   gint x = 0, y = 0, w = 0, h = 0;
   arv_camera_get_region(m.camera, &x, &y, &w, &h, &err);
-  if (err) return m.fail("camera_config", "has no readable region: " + take(err));
+  if (err) return m.fail(HwErrc::CameraConfig, "has no readable region: " + take(err));
   m.width = w, m.height = h;
   if (static_cast<long long>(w) * h > settings.maxPixels)
-    return m.fail("camera_format", std::to_string(w) + "×" + std::to_string(h) + " frames exceed the estimators' " +
-                                       std::to_string(settings.maxPixels) + " pixels (set a region of interest)");
+    return m.fail(HwErrc::CameraFormat, std::to_string(w) + "×" + std::to_string(h) +
+                                            " frames exceed the estimators' " + std::to_string(settings.maxPixels) +
+                                            " pixels (set a region of interest)");
   if (w < settings.minSidePx || h < settings.minSidePx)
-    return m.fail("camera_format", std::to_string(w) + "×" + std::to_string(h) + " frames are below the estimators' " +
-                                       std::to_string(settings.minSidePx) + " px per side");
+    return m.fail(HwErrc::CameraFormat, std::to_string(w) + "×" + std::to_string(h) +
+                                            " frames are below the estimators' " + std::to_string(settings.minSidePx) +
+                                            " px per side");
   if (arv_camera_is_exposure_time_available(m.camera, nullptr)) {
     m.exposureUs = arv_camera_get_exposure_time(m.camera, &err);
     take(err);
@@ -311,21 +315,21 @@ Result<std::unique_ptr<AravisCamera>> AravisCamera::open(const std::string& addr
     if (settings.packetSizeBytes) {
       arv_camera_gv_set_packet_size(m.camera, *settings.packetSizeBytes, &err);
       if (err)
-        return m.fail("camera_config",
+        return m.fail(HwErrc::CameraConfig,
                       "refuses packet size " + std::to_string(*settings.packetSizeBytes) + ": " + take(err));
     }
   }
   if (m.isGv && !settings.packetSocket)
     arv_camera_gv_set_stream_options(m.camera, ARV_GV_STREAM_OPTION_PACKET_SOCKET_DISABLED);
   m.stream = arv_camera_create_stream(m.camera, nullptr, nullptr, &err);
-  if (m.stream == nullptr) return m.fail("camera_open", "cannot open its stream: " + take(err));
+  if (m.stream == nullptr) return m.fail(HwErrc::CameraOpen, "cannot open its stream: " + take(err));
   if (ARV_IS_GV_STREAM(m.stream)) {
     g_object_set(m.stream, "packet-resend",
                  settings.packetResend ? ARV_GV_STREAM_PACKET_RESEND_ALWAYS : ARV_GV_STREAM_PACKET_RESEND_NEVER,
                  nullptr);
   }
   m.payload = arv_camera_get_payload(m.camera, &err);
-  if (err || m.payload == 0) return m.fail("camera_open", "reports no payload size: " + take(err));
+  if (err || m.payload == 0) return m.fail(HwErrc::CameraOpen, "reports no payload size: " + take(err));
   const std::size_t needed = static_cast<std::size_t>(w) * h * (m.bits > 8 ? 2 : 1);
   if (ARV_IS_GV_STREAM(m.stream)) {
     // A frame comes in a burst (at once over loopback, at wire speed on a link); the kernel books
@@ -336,12 +340,13 @@ Result<std::unique_ptr<AravisCamera>> AravisCamera::open(const std::string& addr
                  static_cast<gint>(settings.socketBufferBytes.value_or(static_cast<int>(fallback))), nullptr);
   }
   if (m.payload < needed)
-    return m.fail("camera_format", "payload " + std::to_string(m.payload) + " bytes is less than a " +
-                                       std::to_string(w) + "×" + std::to_string(h) + " " + m.pixelFormat + " frame");
+    return m.fail(HwErrc::CameraFormat, "payload " + std::to_string(m.payload) + " bytes is less than a " +
+                                            std::to_string(w) + "×" + std::to_string(h) + " " + m.pixelFormat +
+                                            " frame");
   for (int i = 0; i < std::max(2, settings.buffers); ++i)
     arv_stream_push_buffer(m.stream, arv_buffer_new_allocate(m.payload));
   arv_camera_start_acquisition(m.camera, &err);
-  if (err) return m.fail("camera_open", "does not start its acquisition: " + take(err));
+  if (err) return m.fail(HwErrc::CameraOpen, "does not start its acquisition: " + take(err));
   m.acquiring = true;
   return std::unique_ptr<AravisCamera>(new AravisCamera(std::move(impl)));
 }
@@ -351,7 +356,7 @@ Result<AravisFrame> AravisCamera::grab() {
   GError* err = nullptr;
   if (m.settings.trigger == TriggerMode::Software) {
     arv_camera_software_trigger(m.camera, &err);
-    if (err) return m.fail("camera_trigger", "refuses the software trigger: " + take(err));
+    if (err) return m.fail(HwErrc::CameraTrigger, "refuses the software trigger: " + take(err));
   }
   const auto timeoutUs = static_cast<guint64>(std::max(0.001, m.settings.timeoutS) * 1e6);
   ArvBuffer* buffer = arv_stream_timeout_pop_buffer(m.stream, timeoutUs);
@@ -361,7 +366,7 @@ Result<AravisFrame> AravisCamera::grab() {
     ++m.stats.timeouts;
     char limit[32];
     std::snprintf(limit, sizeof limit, "%.1f", m.settings.timeoutS);
-    return m.fail("camera_timeout", std::string("sent no frame within ") + limit + " s");
+    return m.fail(HwErrc::CameraTimeout, std::string("sent no frame within ") + limit + " s");
   }
   AravisFrame f;
   const ArvBufferStatus status = arv_buffer_get_status(buffer);
@@ -434,7 +439,7 @@ Result<CameraFrame> AravisCamera::capture(std::int64_t /*exposureMidNs*/) {
       return CameraFrame{std::move(gray).value(), f->midExposureNs, impl_->index++};
     }
     if (clockNs(CLOCK_MONOTONIC) > deadline)
-      return impl_->fail("camera_timeout", "sent only damaged frames (" + f->status + ") for the whole timeout");
+      return impl_->fail(HwErrc::CameraTimeout, "sent only damaged frames (" + f->status + ") for the whole timeout");
   }
 }
 
@@ -462,14 +467,15 @@ AravisStreamStats AravisCamera::statistics() const {
 Result<long long> AravisCamera::integerFeature(const std::string& name) const {
   GError* err = nullptr;
   const gint64 v = arv_camera_get_integer(impl_->camera, name.c_str(), &err);
-  if (err) return impl_->fail("camera_config", "cannot read feature " + name + ": " + take(err));
+  if (err) return impl_->fail(HwErrc::CameraConfig, "cannot read feature " + name + ": " + take(err));
   return static_cast<long long>(v);
 }
 
 Result<bool> AravisCamera::setIntegerFeature(const std::string& name, long long value) {
   GError* err = nullptr;
   arv_camera_set_integer(impl_->camera, name.c_str(), value, &err);
-  if (err) return impl_->fail("camera_config", "refuses " + name + " = " + std::to_string(value) + ": " + take(err));
+  if (err)
+    return impl_->fail(HwErrc::CameraConfig, "refuses " + name + " = " + std::to_string(value) + ": " + take(err));
   return true;
 }
 

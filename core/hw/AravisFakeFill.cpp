@@ -1,4 +1,5 @@
 #include "AravisFakeFill.h"
+#include "mtp/hw/HwErrc.h"
 
 #include <unistd.h>
 
@@ -92,7 +93,7 @@ Result<std::string> fakeGenicamFile() {
   // Aravis' own description, read from a throwaway fake camera with the built-in file.
   arv_set_fake_camera_genicam_filename(nullptr);
   ArvFakeCamera* probe = arv_fake_camera_new("probe");
-  if (probe == nullptr) return Error{"camera_open", "Aravis cannot create a fake camera"};
+  if (probe == nullptr) return Error{HwErrc::CameraOpen, "Aravis cannot create a fake camera"};
   size_t size = 0;
   const char* xml = arv_fake_camera_get_genicam_xml(probe, &size);
   std::string text = xml != nullptr ? std::string(xml, size) : std::string();
@@ -100,7 +101,7 @@ Result<std::string> fakeGenicamFile() {
   const auto en = text.find("<Enumeration Name=\"PixelFormat\"");
   const auto at = en == std::string::npos ? en : text.find("<pValue>PixelFormatRegister</pValue>", en);
   if (at == std::string::npos)
-    return Error{"camera_open", "Aravis' fake camera description has no PixelFormat enumeration"};
+    return Error{HwErrc::CameraOpen, "Aravis' fake camera description has no PixelFormat enumeration"};
   const std::string entries = "<EnumEntry Name=\"Mono10\" NameSpace=\"Standard\"><Value>" +
                               std::to_string(ARV_PIXEL_FORMAT_MONO_10) +
                               "</Value></EnumEntry>\n\t\t<EnumEntry Name=\"Mono12\" NameSpace=\"Standard\"><Value>" +
@@ -111,7 +112,7 @@ Result<std::string> fakeGenicamFile() {
   std::ofstream out(file, std::ios::binary | std::ios::trunc);
   out << text;
   out.close();
-  if (!out) return Error{"camera_open", "cannot write the fake camera description '" + file.string() + "'"};
+  if (!out) return Error{HwErrc::CameraOpen, "cannot write the fake camera description '" + file.string() + "'"};
   path = file.string();
   // Aravis reads the file when it creates a fake camera; it goes with the process.
   static const struct Remover {

@@ -23,7 +23,7 @@ struct FillContext {
 };
 
 /// Path of the fake camera's GenICam description: Aravis' own, with Mono10 and Mono12 added to
-/// its PixelFormat (written once per process to the temporary folder). Error "camera_open".
+/// its PixelFormat (written once per process to the temporary folder). Error HwErrc::CameraOpen.
 Result<std::string> fakeGenicamFile();
 
 /// Sets `camera`'s sensor, region and pixel format to the source's frames, its frame rate and

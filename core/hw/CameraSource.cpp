@@ -4,6 +4,7 @@
 #include <filesystem>
 
 #include "mtp/hw/GenicamSource.h"
+#include "mtp/hw/HwErrc.h"
 #include "mtp/hw/ReplayCamera.h"
 #include "mtp/hw/VideoCaptureCamera.h"
 
@@ -11,9 +12,9 @@ namespace mtp {
 
 Result<CameraSourceKind> classifyCameraSource(const std::string& source) {
   if (source.empty() || source.find_first_not_of(" \t") == std::string::npos)
-    return Error{"camera_source", "camera source is empty (give a device index, a URL, a video file or a folder)"};
+    return Error{HwErrc::CameraSource, "camera source is empty (give a device index, a URL, a video file or a folder)"};
   if (std::any_of(source.begin(), source.end(), [](unsigned char c) { return c < 0x20; }))
-    return Error{"camera_source", "camera source contains control characters"};
+    return Error{HwErrc::CameraSource, "camera source contains control characters"};
   if (source.rfind("aravis:", 0) == 0) {
     auto g = parseGenicamSource(source.substr(7));
     if (!g.ok()) return g.error();
@@ -21,11 +22,11 @@ Result<CameraSourceKind> classifyCameraSource(const std::string& source) {
   }
   if (source.rfind("gst:", 0) == 0) {
     if (source.find_first_not_of(" \t", 4) == std::string::npos)
-      return Error{"camera_source", "gst: source names no pipeline (e.g. gst:videotestsrc ! appsink)"};
+      return Error{HwErrc::CameraSource, "gst: source names no pipeline (e.g. gst:videotestsrc ! appsink)"};
     return CameraSourceKind::Gstreamer;
   }
   if (source.find_first_not_of("0123456789") == std::string::npos) {
-    if (source.size() > 4) return Error{"camera_source", "camera device index '" + source + "' is implausible"};
+    if (source.size() > 4) return Error{HwErrc::CameraSource, "camera device index '" + source + "' is implausible"};
     return CameraSourceKind::DeviceIndex;
   }
   const auto scheme = source.find("://");
@@ -35,8 +36,9 @@ Result<CameraSourceKind> classifyCameraSource(const std::string& source) {
   if (std::filesystem::is_directory(p, ec)) return CameraSourceKind::Folder;
   // A regular file, or a device node such as /dev/video0 (VideoCapture opens both by name).
   if (std::filesystem::exists(p, ec)) return CameraSourceKind::File;
-  return Error{"camera_source", "camera source '" + source +
-                                    "' is neither a device index, a URL (scheme://…) nor an existing file or folder"};
+  return Error{
+      HwErrc::CameraSource,
+      "camera source '" + source + "' is neither a device index, a URL (scheme://…) nor an existing file or folder"};
 }
 
 Result<std::unique_ptr<Camera>> openCamera(const std::string& source, double exposureS, double openTimeoutS) {
@@ -51,9 +53,9 @@ Result<std::unique_ptr<Camera>> openCamera(const std::string& source, double exp
     if (!a.ok()) return a.error();
     return std::unique_ptr<Camera>(std::move(a).value());
 #else
-    return Error{"camera_source", "camera '" + source +
-                                      "': this build has no GenICam support (configure with "
-                                      "MTP_WITH_ARAVIS=ON, libaravis-dev installed)"};
+    return Error{HwErrc::CameraSource, "camera '" + source +
+                                           "': this build has no GenICam support (configure with "
+                                           "MTP_WITH_ARAVIS=ON, libaravis-dev installed)"};
 #endif
   }
   if (*kind == CameraSourceKind::Gstreamer) {

@@ -6,6 +6,7 @@
 #include <opencv2/core.hpp>
 #include <opencv2/imgcodecs.hpp>
 
+#include "mtp/hw/HwErrc.h"
 #include "mtp/hw/MonoDepth.h"
 
 namespace mtp {
@@ -41,28 +42,30 @@ Result<std::unique_ptr<FakeFrameSource>> FakeFrameSource::fromFrames(std::vector
                                                                      const Options& options) {
   auto bits = monoFormatBits(pixelFormat);
   if (!bits.ok()) return bits.error();
-  if (frames.empty()) return Error{"camera_format", "a fake camera needs at least one frame"};
+  if (frames.empty()) return Error{HwErrc::CameraFormat, "a fake camera needs at least one frame"};
   if (!(options.lostRatio >= 0 && options.lostRatio <= 1))
-    return Error{"camera_format", "lost ratio must be in [0, 1]"};
+    return Error{HwErrc::CameraFormat, "lost ratio must be in [0, 1]"};
   if (!std::isfinite(options.driftPpm) || std::abs(options.driftPpm) > 1e5)
-    return Error{"camera_format", "clock drift must be within ±100000 ppm"};
+    return Error{HwErrc::CameraFormat, "clock drift must be within ±100000 ppm"};
   const int type = *bits == 8 ? CV_8UC1 : CV_16UC1;
   for (std::size_t i = 0; i < frames.size(); ++i) {
     const cv::Mat& f = frames[i];
     if (f.type() != type)
-      return Error{"camera_format", "frame " + std::to_string(i) + " is not " + (type == CV_8UC1 ? "8-bit" : "16-bit") +
-                                        " mono as " + pixelFormat + " needs"};
+      return Error{HwErrc::CameraFormat, "frame " + std::to_string(i) + " is not " +
+                                             (type == CV_8UC1 ? "8-bit" : "16-bit") + " mono as " + pixelFormat +
+                                             " needs"};
     if (f.size() != frames.front().size())
-      return Error{"camera_format", "frame " + std::to_string(i) + " is " + std::to_string(f.cols) + "×" +
-                                        std::to_string(f.rows) + ", the first one " +
-                                        std::to_string(frames.front().cols) + "×" +
-                                        std::to_string(frames.front().rows)};
+      return Error{HwErrc::CameraFormat, "frame " + std::to_string(i) + " is " + std::to_string(f.cols) + "×" +
+                                             std::to_string(f.rows) + ", the first one " +
+                                             std::to_string(frames.front().cols) + "×" +
+                                             std::to_string(frames.front().rows)};
     if (*bits > 8 && *bits < 16) {
       double mx = 0;
       cv::minMaxLoc(f, nullptr, &mx);
       if (mx >= static_cast<double>(1 << *bits))
-        return Error{"camera_format", "frame " + std::to_string(i) + " has values above " +
-                                          std::to_string((1 << *bits) - 1) + ", the largest " + pixelFormat + " holds"};
+        return Error{HwErrc::CameraFormat, "frame " + std::to_string(i) + " has values above " +
+                                               std::to_string((1 << *bits) - 1) + ", the largest " + pixelFormat +
+                                               " holds"};
     }
     if (!f.isContinuous()) frames[i] = f.clone();
   }
@@ -74,14 +77,15 @@ Result<std::unique_ptr<FakeFrameSource>> FakeFrameSource::fromFolder(const std::
                                                                      const Options& options) {
   std::error_code ec;
   if (!std::filesystem::is_directory(folder, ec))
-    return Error{"camera_open", "frame folder '" + folder.string() + "' does not exist"};
+    return Error{HwErrc::CameraOpen, "frame folder '" + folder.string() + "' does not exist"};
   std::vector<std::filesystem::path> files;
   for (const auto& e : std::filesystem::directory_iterator(folder, ec)) {
     std::string ext = e.path().extension().string();
     std::transform(ext.begin(), ext.end(), ext.begin(), [](unsigned char c) { return std::tolower(c); });
     if (ext == ".png" || ext == ".tif" || ext == ".tiff" || ext == ".pgm") files.push_back(e.path());
   }
-  if (files.empty()) return Error{"camera_open", "frame folder '" + folder.string() + "' holds no PNG/TIFF/PGM images"};
+  if (files.empty())
+    return Error{HwErrc::CameraOpen, "frame folder '" + folder.string() + "' holds no PNG/TIFF/PGM images"};
   std::sort(files.begin(), files.end());
   std::vector<cv::Mat> frames;
   for (const auto& f : files) {
@@ -91,9 +95,9 @@ Result<std::unique_ptr<FakeFrameSource>> FakeFrameSource::fromFolder(const std::
     } catch (const cv::Exception&) {
       m.release();
     }
-    if (m.empty()) return Error{"camera_open", "cannot read frame '" + f.string() + "'"};
+    if (m.empty()) return Error{HwErrc::CameraOpen, "cannot read frame '" + f.string() + "'"};
     if (m.channels() != 1 || (m.depth() != CV_8U && m.depth() != CV_16U))
-      return Error{"camera_format", "frame '" + f.string() + "' is not 8- or 16-bit monochrome"};
+      return Error{HwErrc::CameraFormat, "frame '" + f.string() + "' is not 8- or 16-bit monochrome"};
     frames.push_back(std::move(m));
   }
   std::string format = pixelFormat;
@@ -117,7 +121,7 @@ FakeFrameSource::Fate FakeFrameSource::drawFate() {
 
 Result<bool> FakeFrameSource::logTruthTo(const std::filesystem::path& file) {
   truth_.open(file, std::ios::out | std::ios::trunc);
-  if (!truth_) return Error{"io", "cannot write the truth log '" + file.string() + "'"};
+  if (!truth_) return Error{HwErrc::Io, "cannot write the truth log '" + file.string() + "'"};
   return true;
 }
 

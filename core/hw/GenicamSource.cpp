@@ -5,6 +5,7 @@
 #include <sstream>
 #include <vector>
 
+#include "mtp/hw/HwErrc.h"
 #include "mtp/hw/MonoDepth.h"
 
 namespace mtp {
@@ -40,18 +41,18 @@ Result<GenicamSource> parseGenicamSource(const std::string& text) {
   GenicamSource g;
   const auto q = text.find('?');
   g.address = text.substr(0, q);
-  if (g.address.empty()) return Error{"camera_source", "aravis: source names no camera" + forms};
+  if (g.address.empty()) return Error{HwErrc::CameraSource, "aravis: source names no camera" + forms};
   if (g.address.find_first_of(" \t&=") != std::string::npos)
-    return Error{"camera_source", "aravis camera '" + g.address + "' contains spaces, '&' or '='" + forms};
+    return Error{HwErrc::CameraSource, "aravis camera '" + g.address + "' contains spaces, '&' or '='" + forms};
   if (q == std::string::npos) return g;
   AravisCameraSettings& s = g.settings;
   for (const std::string& kv : split(text.substr(q + 1), '&')) {
     const auto eq = kv.find('=');
     if (eq == std::string::npos || eq == 0)
-      return Error{"camera_source", "aravis setting '" + kv + "' is not key=value" + forms};
+      return Error{HwErrc::CameraSource, "aravis setting '" + kv + "' is not key=value" + forms};
     const std::string key = kv.substr(0, eq), value = kv.substr(eq + 1);
     auto bad = [&](const std::string& what) {
-      return Error{"camera_source", "aravis setting " + key + "='" + value + "': " + what};
+      return Error{HwErrc::CameraSource, "aravis setting " + key + "='" + value + "': " + what};
     };
     long long i = 0;
     double d = 0;
@@ -117,7 +118,7 @@ Result<GenicamSource> parseGenicamSource(const std::string& text) {
       if (!toLong(value, i) || i < 2 || i > 256) return bad("expected 2..256");
       s.buffers = static_cast<int>(i);
     } else {
-      return Error{"camera_source", "unknown aravis setting '" + key + "'" + forms};
+      return Error{HwErrc::CameraSource, "unknown aravis setting '" + key + "'" + forms};
     }
   }
   return g;

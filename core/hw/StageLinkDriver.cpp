@@ -8,6 +8,7 @@
 #include <cmath>
 #include <cstdio>
 
+#include "mtp/hw/HwErrc.h"
 #include "mtp/hw/SerialTransport.h"
 #include "mtp/hw/UdpTransport.h"
 #include "stagelink_frame.h"
@@ -37,7 +38,7 @@ Result<std::unique_ptr<StageLinkTransport>> openStageLinkTransport(const std::st
   if (spec.rfind("serial:", 0) == 0) {
     const std::string path = spec.substr(7);
     if (path.size() < 2 || path[0] != '/')
-      return Error{"stage_spec", "stage '" + spec + "': the serial device is not an absolute path" + forms};
+      return Error{HwErrc::StageSpec, "stage '" + spec + "': the serial device is not an absolute path" + forms};
     auto t = SerialTransport::open(path);
     if (!t.ok()) return t.error();
     return std::unique_ptr<StageLinkTransport>(std::move(t).value());
@@ -46,16 +47,16 @@ Result<std::unique_ptr<StageLinkTransport>> openStageLinkTransport(const std::st
     const std::string rest = spec.substr(4);
     const auto colon = rest.rfind(':');
     if (colon == std::string::npos || colon == 0 || colon + 1 == rest.size())
-      return Error{"stage_spec", "stage '" + spec + "' names no host or no port" + forms};
+      return Error{HwErrc::StageSpec, "stage '" + spec + "' names no host or no port" + forms};
     const std::string port = rest.substr(colon + 1);
     if (port.size() > 5 || !std::all_of(port.begin(), port.end(), [](char c) { return c >= '0' && c <= '9'; }) ||
         std::stoi(port) < 1 || std::stoi(port) > 65535)
-      return Error{"stage_spec", "stage '" + spec + "': port '" + port + "' is not in 1..65535" + forms};
+      return Error{HwErrc::StageSpec, "stage '" + spec + "': port '" + port + "' is not in 1..65535" + forms};
     auto t = UdpTransport::open(rest.substr(0, colon), port);
     if (!t.ok()) return t.error();
     return std::unique_ptr<StageLinkTransport>(std::move(t).value());
   }
-  return Error{"stage_spec", "unknown stage '" + spec + "'" + forms};
+  return Error{HwErrc::StageSpec, "unknown stage '" + spec + "'" + forms};
 }
 
 StageLinkDriver::StageLinkDriver(std::unique_ptr<StageLinkTransport> transport, const StageLinkOptions& options)
@@ -72,8 +73,9 @@ Result<std::unique_ptr<StageLinkDriver>> StageLinkDriver::open(const std::string
 
 Result<std::unique_ptr<StageLinkDriver>> StageLinkDriver::open(std::unique_ptr<StageLinkTransport> transport,
                                                                const StageLinkOptions& options) {
-  if (!transport) return Error{"stage_open", "no StageLink transport given"};
-  if (options.linkLossPeriods < 1) return Error{"bad_config", "StageLink link-loss time must be at least one period"};
+  if (!transport) return Error{HwErrc::StageOpen, "no StageLink transport given"};
+  if (options.linkLossPeriods < 1)
+    return Error{HwErrc::BadConfig, "StageLink link-loss time must be at least one period"};
   std::unique_ptr<StageLinkDriver> d(new StageLinkDriver(std::move(transport), options));
   // A refused device is left idle: the destructor sends STOP.
   if (Status h = d->handshakeWithDevice(); !h.ok()) return h.error();
@@ -104,7 +106,7 @@ Status StageLinkDriver::handshakeWithDevice() {
       ++helloSeq;
       stagelink_hello hello{STAGELINK_PROTOCOL_VERSION};
       const std::size_t n = stagelink_build_hello(out, sizeof out, helloSeq, &hello);
-      if (Status s = transport_->send(out, n); !s.ok() && s.error().code == "stage_link_closed") return s;
+      if (Status s = transport_->send(out, n); !s.ok() && s.error().code == HwErrc::StageLinkClosed) return s;
       resendAt = monoNs() + 100'000'000;
     }
     auto r = transport_->receive(buf, sizeof buf, 10'000'000);
@@ -115,22 +117,22 @@ Status StageLinkDriver::handshakeWithDevice() {
         stagelink_info info;
         stagelink_decode_info(frame.payload, &info);
         if (info.protocol_version != STAGELINK_PROTOCOL_VERSION)
-          return Error{"stage_version", "StageLink device " + hex32(info.device_id) + " on " + dev +
-                                            " speaks protocol version " + std::to_string(info.protocol_version) +
-                                            ", this host speaks version " + std::to_string(STAGELINK_PROTOCOL_VERSION) +
-                                            ": refused"};
+          return Error{HwErrc::StageVersion, "StageLink device " + hex32(info.device_id) + " on " + dev +
+                                                 " speaks protocol version " + std::to_string(info.protocol_version) +
+                                                 ", this host speaks version " +
+                                                 std::to_string(STAGELINK_PROTOCOL_VERSION) + ": refused"};
         if (info.axes < 1 || info.axes > 3 || info.control_period_us == 0 || info.voltage_min_mv >= info.voltage_max_mv)
-          return Error{"stage_info", "StageLink device " + hex32(info.device_id) + " on " + dev +
-                                         " reports an impossible configuration (axes " + std::to_string(info.axes) +
-                                         ", period " + std::to_string(info.control_period_us) + " µs, voltage " +
-                                         std::to_string(info.voltage_min_mv) + ".." +
-                                         std::to_string(info.voltage_max_mv) + " mV)"};
+          return Error{HwErrc::StageInfo,
+                       "StageLink device " + hex32(info.device_id) + " on " + dev +
+                           " reports an impossible configuration (axes " + std::to_string(info.axes) + ", period " +
+                           std::to_string(info.control_period_us) + " µs, voltage " +
+                           std::to_string(info.voltage_min_mv) + ".." + std::to_string(info.voltage_max_mv) + " mV)"};
         for (std::size_t a = 0; a < 3; ++a)
           if (a < info.axes && info.counts_per_rev[a] == 0)
-            return Error{"stage_info", "StageLink device " + hex32(info.device_id) + " on " + dev +
-                                           " reports 0 counts "
-                                           "per revolution on axis " +
-                                           std::to_string(a)};
+            return Error{HwErrc::StageInfo, "StageLink device " + hex32(info.device_id) + " on " + dev +
+                                                " reports 0 counts "
+                                                "per revolution on axis " +
+                                                std::to_string(a)};
         StageLinkHandshake& h = handshake_;
         h.protocolVersion = info.protocol_version;
         h.deviceId = info.device_id;
@@ -178,11 +180,11 @@ Status StageLinkDriver::handshakeWithDevice() {
     }
   }
   if (haveInfo)
-    return Error{"stage_no_answer", "StageLink device " + hex32(handshake_.deviceId) + " on " + dev +
-                                        " answered HELLO but sent no ENCODER frame"};
-  return Error{"stage_no_answer", "no StageLink device answered on " + dev + " within " +
-                                      std::to_string(static_cast<int>(options_.handshakeTimeoutS * 1000)) +
-                                      " ms (no INFO frame: wrong device, not powered, or serving another host)"};
+    return Error{HwErrc::StageNoAnswer, "StageLink device " + hex32(handshake_.deviceId) + " on " + dev +
+                                            " answered HELLO but sent no ENCODER frame"};
+  return Error{HwErrc::StageNoAnswer, "no StageLink device answered on " + dev + " within " +
+                                          std::to_string(static_cast<int>(options_.handshakeTimeoutS * 1000)) +
+                                          " ms (no INFO frame: wrong device, not powered, or serving another host)"};
 }
 
 StageLinkDriver::~StageLinkDriver() {
@@ -284,7 +286,7 @@ void StageLinkDriver::sendFrame(const std::uint8_t* bytes, std::size_t n) {
   Status s = transport_->send(bytes, n);
   std::lock_guard<PriorityInheritanceMutex> lock(mutex_);
   if (s.ok()) return;
-  if (s.error().code == "stage_link_closed")
+  if (s.error().code == HwErrc::StageLinkClosed)
     markLostLocked(s.error().message);
   else
     counters_.sendErrors += 1;
@@ -307,7 +309,7 @@ Status StageLinkDriver::drive(const std::array<double, 3>& volts) {
   for (double v : volts)
     if (!std::isfinite(v)) {
       stop();
-      return Status::fail("bad_drive", "drive voltage is not finite: the StageLink stage was stopped");
+      return Status::fail(HwErrc::BadDrive, "drive voltage is not finite: the StageLink stage was stopped");
     }
   lastControlTxNs_ = monoNs();
   std::uint8_t f[STAGELINK_MAX_FRAME];

@@ -1,4 +1,5 @@
 #include "mtp/hw/UdpTransport.h"
+#include "mtp/hw/HwErrc.h"
 
 #include <netdb.h>
 #include <poll.h>
@@ -20,7 +21,7 @@ Result<std::unique_ptr<UdpTransport>> UdpTransport::open(const std::string& host
   std::string h = host;
   if (h.size() > 2 && h.front() == '[' && h.back() == ']') h = h.substr(1, h.size() - 2);
   if (const int e = getaddrinfo(h.c_str(), port.c_str(), &hints, &res); e != 0)
-    return Error{"stage_open", "cannot resolve " + name + ": " + gai_strerror(e)};
+    return Error{HwErrc::StageOpen, "cannot resolve " + name + ": " + gai_strerror(e)};
   std::string reason = "no address";
   int fd = -1;
   for (addrinfo* a = res; a; a = a->ai_next) {
@@ -35,7 +36,7 @@ Result<std::unique_ptr<UdpTransport>> UdpTransport::open(const std::string& host
     fd = -1;
   }
   freeaddrinfo(res);
-  if (fd < 0) return Error{"stage_open", "cannot open " + name + ": " + reason};
+  if (fd < 0) return Error{HwErrc::StageOpen, "cannot open " + name + ": " + reason};
   return std::unique_ptr<UdpTransport>(new UdpTransport(fd, host, port));
 }
 
@@ -47,8 +48,8 @@ Status UdpTransport::send(const std::uint8_t* bytes, std::size_t n) {
   const ssize_t w = ::send(fd_, bytes, n, 0);
   if (w == static_cast<ssize_t>(n)) return Ok{};
   if (w < 0 && errno == ECONNREFUSED)
-    return Error{"stage_link_closed", describe() + " refused the datagram: no device listens there"};
-  return Error{"stage_link_send", "send to " + describe() + " failed: " + std::strerror(errno)};
+    return Error{HwErrc::StageLinkClosed, describe() + " refused the datagram: no device listens there"};
+  return Error{HwErrc::StageLinkSend, "send to " + describe() + " failed: " + std::strerror(errno)};
 }
 
 Result<std::size_t> UdpTransport::receive(std::uint8_t* out, std::size_t capacity, std::int64_t timeoutNs) {
@@ -59,7 +60,8 @@ Result<std::size_t> UdpTransport::receive(std::uint8_t* out, std::size_t capacit
   const ssize_t n = ::recv(fd_, out, capacity, 0);
   if (n > 0) return static_cast<std::size_t>(n);
   if (n < 0 && errno == ECONNREFUSED)
-    return Error{"stage_link_closed", describe() + " is unreachable: no device listens there (ICMP port unreachable)"};
+    return Error{HwErrc::StageLinkClosed,
+                 describe() + " is unreachable: no device listens there (ICMP port unreachable)"};
   return std::size_t{0};
 }
 

@@ -1,4 +1,5 @@
 #include "mtp/hw/VideoCaptureCamera.h"
+#include "mtp/hw/HwErrc.h"
 
 #include <algorithm>
 #include <chrono>
@@ -40,10 +41,10 @@ Result<std::unique_ptr<VideoCaptureCamera>> VideoCaptureCamera::open(const std::
   if ((!ok || !cap->isOpened()) && timeoutS > 0 && waitedS >= timeoutS) {
     char limit[32];
     std::snprintf(limit, sizeof limit, "%.1f", timeoutS);
-    return Error{"camera_timeout", "camera '" + source + "' did not answer within " + limit + " s"};
+    return Error{HwErrc::CameraTimeout, "camera '" + source + "' did not answer within " + limit + " s"};
   }
   if (!ok || !cap->isOpened())
-    return Error{"camera_open", "cannot open camera '" + source + "' (no such device, stream or file)"};
+    return Error{HwErrc::CameraOpen, "cannot open camera '" + source + "' (no such device, stream or file)"};
   return std::unique_ptr<VideoCaptureCamera>(new VideoCaptureCamera(std::move(cap), source, exposureS));
 }
 
@@ -66,19 +67,21 @@ Result<std::unique_ptr<VideoCaptureCamera>> VideoCaptureCamera::openGstreamer(co
   if (future.wait_for(std::chrono::duration<double>(limit)) != std::future_status::ready) {
     char text[32];
     std::snprintf(text, sizeof text, "%.1f", limit);
-    return Error{"camera_timeout", "camera '" + name + "': the GStreamer pipeline did not start within " + text + " s"};
+    return Error{HwErrc::CameraTimeout,
+                 "camera '" + name + "': the GStreamer pipeline did not start within " + text + " s"};
   }
   auto cap = future.get();
   if (!cap)
-    return Error{"camera_open", "camera '" + name +
-                                    "': the GStreamer pipeline does not start (unknown element, no device, caps not "
-                                    "negotiated, or no appsink at its end)"};
+    return Error{HwErrc::CameraOpen,
+                 "camera '" + name +
+                     "': the GStreamer pipeline does not start (unknown element, no device, caps not "
+                     "negotiated, or no appsink at its end)"};
   return std::unique_ptr<VideoCaptureCamera>(new VideoCaptureCamera(std::move(cap), name, exposureS));
 }
 
 Result<CameraFrame> VideoCaptureCamera::capture(std::int64_t /*exposureMidNs*/) {
   cv::Mat frame;
-  if (!cap_->read(frame) || frame.empty()) return Error{"camera_end", "no more frames from '" + source_ + "'"};
+  if (!cap_->read(frame) || frame.empty()) return Error{HwErrc::CameraEnd, "no more frames from '" + source_ + "'"};
   const auto now =
       std::chrono::duration_cast<std::chrono::nanoseconds>(std::chrono::steady_clock::now().time_since_epoch()).count();
   CameraFrame f;

@@ -10,6 +10,7 @@
 #include <streambuf>
 #include <vector>
 
+#include "mtp/io/IoErrc.h"
 #include "mtp/io/OutputPath.h"
 
 namespace mtp {
@@ -89,8 +90,8 @@ struct AtomicOutputFile::Impl {
   }
   Error writeError(const std::string& what) const {
     const int e = lastErrno;
-    return Error{"output_write", "cannot write '" + path.string() + "': " + what +
-                                     (e != 0 ? std::string(" (") + std::strerror(e) + ")" : std::string())};
+    return Error{IoErrc::OutputWrite, "cannot write '" + path.string() + "': " + what +
+                                          (e != 0 ? std::string(" (") + std::strerror(e) + ")" : std::string())};
   }
 };
 

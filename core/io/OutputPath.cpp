@@ -1,5 +1,6 @@
 // Output path rules: refuse unexpected targets, publish by rename.
 #include "mtp/io/OutputPath.h"
+#include "mtp/io/IoErrc.h"
 
 #include <fcntl.h>
 #include <stdio.h>
@@ -14,22 +15,23 @@ namespace fs = std::filesystem;
 
 Status checkOutputPath(const fs::path& path, bool overwrite) {
   const std::string name = "'" + path.string() + "'";
-  if (path.empty()) return Status::fail("output_refused", "no output file named");
+  if (path.empty()) return Status::fail(IoErrc::OutputRefused, "no output file named");
   std::error_code ec;
   const fs::file_status link = fs::symlink_status(path, ec);
   if (!fs::exists(link)) return Ok{};
   if (fs::is_symlink(link)) {
     const fs::file_status target = fs::status(path, ec);
     if (!fs::exists(target))
-      return Status::fail("output_refused", name + " is a symbolic link to a missing file (refused: not followed)");
+      return Status::fail(IoErrc::OutputRefused,
+                          name + " is a symbolic link to a missing file (refused: not followed)");
     if (!fs::is_regular_file(target))
-      return Status::fail("output_refused", name + " is a symbolic link to something that is not a regular file");
+      return Status::fail(IoErrc::OutputRefused, name + " is a symbolic link to something that is not a regular file");
   } else if (fs::is_directory(link)) {
-    return Status::fail("output_refused", name + " is a directory");
+    return Status::fail(IoErrc::OutputRefused, name + " is a directory");
   } else if (!fs::is_regular_file(link)) {
-    return Status::fail("output_refused", name + " exists and is not a regular file");
+    return Status::fail(IoErrc::OutputRefused, name + " exists and is not a regular file");
   }
-  if (!overwrite) return Status::fail("output_exists", name + " exists (add --overwrite to replace it)");
+  if (!overwrite) return Status::fail(IoErrc::OutputExists, name + " exists (add --overwrite to replace it)");
   return Ok{};
 }
 
@@ -51,7 +53,7 @@ Status publishFile(const fs::path& from, const fs::path& to, bool overwrite) {
   const std::string name = "'" + to.string() + "'";
   if (overwrite) {
     if (::rename(from.c_str(), to.c_str()) != 0)
-      return Status::fail("output_write", "cannot write " + name + ": " + std::strerror(errno));
+      return Status::fail(IoErrc::OutputWrite, "cannot write " + name + ": " + std::strerror(errno));
     return syncFolder(to);
   }
   if (::renameat2(AT_FDCWD, from.c_str(), AT_FDCWD, to.c_str(), RENAME_NOREPLACE) == 0) return syncFolder(to);
@@ -64,8 +66,8 @@ Status publishFile(const fs::path& from, const fs::path& to, bool overwrite) {
     }
     err = errno;
   }
-  if (err == EEXIST) return Status::fail("output_exists", name + " exists (add --overwrite to replace it)");
-  return Status::fail("output_write", "cannot write " + name + ": " + std::strerror(err));
+  if (err == EEXIST) return Status::fail(IoErrc::OutputExists, name + " exists (add --overwrite to replace it)");
+  return Status::fail(IoErrc::OutputWrite, "cannot write " + name + ": " + std::strerror(err));
 }
 
 fs::path temporarySibling(const fs::path& path) {

@@ -7,6 +7,7 @@
 #include <set>
 
 #include "mtp/io/ConfigError.h"
+#include "mtp/io/IoErrc.h"
 #include "mtp/io/JsonFields.h"
 
 namespace mtp {
@@ -157,12 +158,13 @@ Result<CalibrationRecord> activeCalibration(const nlohmann::json& doc, const std
   const auto active = activeCalibrations(doc);
   const auto it = active.find(kind);
   if (it == active.end())
-    return Result<CalibrationRecord>::fail("no_active_calibration",
+    return Result<CalibrationRecord>::fail(IoErrc::NoActiveCalibration,
                                            "the profile has no active " + kind + " calibration");
   for (const auto& r : calibrationHistory(doc))
     if (r.id == it->second) return r;
-  return Result<CalibrationRecord>::fail("unknown_calibration_id", "calibrations.active." + kind + " names '" +
-                                                                       it->second + "', which is not in the history");
+  return Result<CalibrationRecord>::fail(
+      IoErrc::UnknownCalibrationId,
+      "calibrations.active." + kind + " names '" + it->second + "', which is not in the history");
 }
 
 std::string calibrationStatusText(const nlohmann::json& doc) {
@@ -220,13 +222,13 @@ std::string newCalibrationId(const std::string& kind, const std::string& dateUtc
 
 Result<CalibrationRecord> applyCalibration(nlohmann::json& doc, CalibrationRecord rec) {
   using R = Result<CalibrationRecord>;
-  if (!doc.is_object()) return R::fail("bad_record", "the profile document is not an object");
-  if (rec.kind.empty()) return R::fail("bad_record", "calibration record without a kind");
+  if (!doc.is_object()) return R::fail(IoErrc::BadRecord, "the profile document is not an object");
+  if (rec.kind.empty()) return R::fail(IoErrc::BadRecord, "calibration record without a kind");
   if (!rec.values.is_object() || rec.values.empty())
-    return R::fail("bad_record", "calibration record '" + rec.kind + "' sets no profile values");
+    return R::fail(IoErrc::BadRecord, "calibration record '" + rec.kind + "' sets no profile values");
   for (const auto& [key, v] : rec.values.items()) {
-    if (splitKey(key).empty()) return R::fail("bad_record", "'" + key + "' is not a dotted profile key");
-    if (v.is_null()) return R::fail("bad_record", "value of '" + key + "' is null");
+    if (splitKey(key).empty()) return R::fail(IoErrc::BadRecord, "'" + key + "' is not a dotted profile key");
+    if (v.is_null()) return R::fail(IoErrc::BadRecord, "value of '" + key + "' is null");
   }
   auto history = calibrationHistory(doc);  // validates the section (throws ConfigError)
   auto active = activeCalibrations(doc);
@@ -239,14 +241,16 @@ Result<CalibrationRecord> applyCalibration(nlohmann::json& doc, CalibrationRecor
     }
   }
   for (const auto& h : history)
-    if (h.id == rec.id) return R::fail("duplicate_id", "calibration id '" + rec.id + "' is already in the profile");
+    if (h.id == rec.id)
+      return R::fail(IoErrc::DuplicateId, "calibration id '" + rec.id + "' is already in the profile");
 
   // Check every key can be written before changing anything.
   nlohmann::json trial = doc;
   rec.previous = nlohmann::json::object();
   for (const auto& [key, v] : rec.values.items()) {
     rec.previous[key] = profileValue(doc, key);
-    if (!setValue(trial, key, v)) return R::fail("bad_record", "cannot write '" + key + "': a parent is not an object");
+    if (!setValue(trial, key, v))
+      return R::fail(IoErrc::BadRecord, "cannot write '" + key + "': a parent is not an object");
   }
   const auto it = active.find(rec.kind);
   rec.replaces = it == active.end() ? "" : it->second;
@@ -270,7 +274,7 @@ Result<CalibrationRecord> restorePreviousCalibration(nlohmann::json& doc, const 
   nlohmann::json trial = doc;
   for (const auto& [key, v] : rec.previous.items())
     if (!setValue(trial, key, v))
-      return R::fail("bad_record", "cannot restore '" + key + "': a parent is not an object");
+      return R::fail(IoErrc::BadRecord, "cannot restore '" + key + "': a parent is not an object");
   ensureSection(trial);
   auto& jh = trial["calibrations"]["history"];
   for (auto& h : jh) {

@@ -7,6 +7,7 @@
 #include <sstream>
 #include <vector>
 
+#include "mtp/io/IoErrc.h"
 #include "mtp/io/JsonDepthLimit.h"
 #include "mtp/io/JsonFields.h"
 
@@ -400,7 +401,7 @@ Result<Setup> ProfileCodec::decode(const json& doc) {
   try {
     return decodeOrThrow(doc);
   } catch (const ConfigError& e) {
-    return Result<Setup>::fail("bad_profile", e.what());
+    return Result<Setup>::fail(IoErrc::BadProfile, e.what());
   }
 }
 

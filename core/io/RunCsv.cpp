@@ -3,6 +3,7 @@
 // not computed (hardware, encoder feedback, schema-1 files).
 #include "mtp/io/RunCsv.h"
 
+#include "mtp/io/IoErrc.h"
 #include "mtp/io/RunReport.h"
 
 namespace mtp {
@@ -127,7 +128,7 @@ Result<long long> writeRunCsv(const RunFileReader& run, RunCsvTable table, std::
     }
   }
   out.flush();
-  if (!out) return Error{"output_write", "the CSV stream failed after " + std::to_string(rows) + " rows"};
+  if (!out) return Error{IoErrc::OutputWrite, "the CSV stream failed after " + std::to_string(rows) + " rows"};
   return rows;
 }
 

@@ -4,6 +4,7 @@
 #include <array>
 #include <type_traits>
 
+#include "mtp/io/IoErrc.h"
 #include "mtp/io/JsonDepthLimit.h"
 #include "mtp/io/RunFileSchema.h"
 #include "mtp/io/RunFileWriter.h"
@@ -32,7 +33,7 @@ struct RunFileReader::Impl {
     if (db) sqlite3_close(db);
   }
   Error damaged(const std::string& what) const {
-    return Error{"run_file_damaged",
+    return Error{IoErrc::RunFileDamaged,
                  "run file '" + path.string() + "' is damaged (" + what + ": " + (db ? sqlite3_errmsg(db) : "") + ")"};
   }
   /// Runs `sql`, calling row(stmt) per row; a row callback returning bool stops the query early
@@ -63,10 +64,10 @@ Result<RunFileReader> RunFileReader::open(const std::filesystem::path& path) {
   const std::string name = "'" + path.string() + "'";
   std::error_code ec;
   if (!std::filesystem::is_regular_file(path, ec)) {
-    return R::fail("run_file_missing", "run file " + name + " does not exist or is not a regular file");
+    return R::fail(IoErrc::RunFileMissing, "run file " + name + " does not exist or is not a regular file");
   }
   if (std::filesystem::file_size(path, ec) == 0) {
-    return R::fail("run_file_not_sqlite", name + " is not an MTP run file (empty file)");
+    return R::fail(IoErrc::RunFileNotSqlite, name + " is not an MTP run file (empty file)");
   }
   // Whether a writer is live, asked before the status is read: a writer that finishes meanwhile
   // has written its final status by the time it lets go of the lock.
@@ -74,7 +75,7 @@ Result<RunFileReader> RunFileReader::open(const std::filesystem::path& path) {
   auto impl = std::make_unique<Impl>();
   impl->path = path;
   if (sqlite3_open_v2(path.c_str(), &impl->db, SQLITE_OPEN_READONLY | SQLITE_OPEN_NOMUTEX, nullptr) != SQLITE_OK) {
-    return R::fail("run_file_not_sqlite", "cannot open run file " + name + ": " + sqlite3_errmsg(impl->db));
+    return R::fail(IoErrc::RunFileNotSqlite, "cannot open run file " + name + ": " + sqlite3_errmsg(impl->db));
   }
   sqlite3_busy_timeout(impl->db, 2000);
   // A foreign file is hostile input: no schema code runs on our behalf (defensive mode, untrusted
@@ -88,22 +89,22 @@ Result<RunFileReader> RunFileReader::open(const std::filesystem::path& path) {
   if (!impl->query("PRAGMA application_id", [&](sqlite3_stmt* s) { appId = sqlite3_column_int64(s, 0); })) {
     const int code = sqlite3_errcode(impl->db);
     if (code == SQLITE_NOTADB || code == SQLITE_CORRUPT) {
-      return R::fail("run_file_not_sqlite",
+      return R::fail(IoErrc::RunFileNotSqlite,
                      name + " is not an MTP run file (not an SQLite database, or its header is damaged)");
     }
-    return R::fail("run_file_not_sqlite", "cannot read run file " + name + ": " + sqlite3_errmsg(impl->db));
+    return R::fail(IoErrc::RunFileNotSqlite, "cannot read run file " + name + ": " + sqlite3_errmsg(impl->db));
   }
   if (appId != RunFileWriter::kApplicationId) {
-    return R::fail("run_file_foreign", name + " is an SQLite database but not an MTP run file");
+    return R::fail(IoErrc::RunFileForeign, name + " is an SQLite database but not an MTP run file");
   }
   int version = 0;
   impl->query("PRAGMA user_version", [&](sqlite3_stmt* s) { version = sqlite3_column_int(s, 0); });
   if (version > RunFileWriter::kSchemaVersion) {
-    return R::fail("run_file_newer", "run file " + name + " has schema version " + std::to_string(version) +
-                                         "; this program reads up to version " +
-                                         std::to_string(RunFileWriter::kSchemaVersion) + " (update mtp)");
+    return R::fail(IoErrc::RunFileNewer, "run file " + name + " has schema version " + std::to_string(version) +
+                                             "; this program reads up to version " +
+                                             std::to_string(RunFileWriter::kSchemaVersion) + " (update mtp)");
   }
-  if (version < 1) return R::fail("run_file_damaged", "run file " + name + " has no schema version");
+  if (version < 1) return R::fail(IoErrc::RunFileDamaged, "run file " + name + " has no schema version");
   // The writer makes tables and indexes only: a view or trigger (a `ticks` that is a recursive
   // view would make every read loop without bound) means the file was not written by us.
   std::string foreign;
@@ -114,9 +115,9 @@ Result<RunFileReader> RunFileReader::open(const std::filesystem::path& path) {
       });
   if (!schemaOk) return R(impl->damaged("schema unreadable"));
   if (!foreign.empty())
-    return R::fail("run_file_foreign", "run file " + name + " has a " + foreign +
-                                           ", which MTP run files never contain (refused: it could run arbitrary "
-                                           "queries)");
+    return R::fail(IoErrc::RunFileForeign, "run file " + name + " has a " + foreign +
+                                               ", which MTP run files never contain (refused: it could run arbitrary "
+                                               "queries)");
   for (const char* table : {"run", "ticks", "frames", "targets", "events"}) {
     bool present = false;
     Statement s(impl->db, "SELECT 1 FROM sqlite_master WHERE type = 'table' AND name = ?1");
@@ -124,7 +125,7 @@ Result<RunFileReader> RunFileReader::open(const std::filesystem::path& path) {
       sqlite3_bind_text(s.get(), 1, table, -1, SQLITE_STATIC);
       present = sqlite3_step(s.get()) == SQLITE_ROW;
     }
-    if (!present) return R::fail("run_file_damaged", "run file " + name + " has no table '" + table + "'");
+    if (!present) return R::fail(IoErrc::RunFileDamaged, "run file " + name + " has no table '" + table + "'");
   }
 
   RunFileSummary& sum = impl->summary;
@@ -160,9 +161,9 @@ Result<RunFileReader> RunFileReader::open(const std::filesystem::path& path) {
         p.parameters = parseJson(columnText(s, 15), nlohmann::json::object());
       });
   if (!ok) return R(impl->damaged("run table unreadable"));
-  if (!haveRun) return R::fail("run_file_damaged", "run file " + name + " has no provenance row");
+  if (!haveRun) return R::fail(IoErrc::RunFileDamaged, "run file " + name + " has no provenance row");
   if (!parseRunStatus(status, sum.status)) {
-    return R::fail("run_file_damaged", "run file " + name + " has unknown status '" + status + "'");
+    return R::fail(IoErrc::RunFileDamaged, "run file " + name + " has unknown status '" + status + "'");
   }
   if (sum.status == RunStatus::Running && !live) {
     sum.status = RunStatus::Interrupted;

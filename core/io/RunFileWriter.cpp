@@ -20,6 +20,7 @@
 #include <random>
 #include <thread>
 
+#include "mtp/io/IoErrc.h"
 #include "mtp/io/OutputPath.h"
 #include "mtp/io/RunFileSchema.h"
 
@@ -222,7 +223,7 @@ struct RunFileWriter::Impl {
   Status write(const Batch& b) {
     if (b.empty()) return Ok{};
     std::string err;
-    if (!exec("BEGIN", err)) return Status::fail("run_file_write", writeError("begin: " + err));
+    if (!exec("BEGIN", err)) return Status::fail(IoErrc::RunFileWrite, writeError("begin: " + err));
     std::string stepError;  // the first failed insert's message, taken before the reset clears it
     auto step = [&](sqlite3_stmt* s) {
       const int rc = sqlite3_step(s);
@@ -288,11 +289,11 @@ struct RunFileWriter::Impl {
     }
     if (!ok) {
       rollback();
-      return Status::fail("run_file_write", writeError("insert: " + stepError));
+      return Status::fail(IoErrc::RunFileWrite, writeError("insert: " + stepError));
     }
     if (!exec("COMMIT", err)) {
       rollback();
-      return Status::fail("run_file_write", writeError("commit: " + err));
+      return Status::fail(IoErrc::RunFileWrite, writeError("commit: " + err));
     }
     return Ok{};
   }
@@ -359,13 +360,13 @@ struct RunFileWriter::Impl {
   Status setStatus(RunStatus status, const std::string& reason, bool stop) {
     Statement up(db, stop ? "UPDATE run SET status = ?, reason = ?, stop_utc = ? WHERE id = 1"
                           : "UPDATE run SET status = ?, reason = ? WHERE id = 1");
-    if (!up.ok()) return Status::fail("run_file_write", dbError("update status"));
+    if (!up.ok()) return Status::fail(IoErrc::RunFileWrite, dbError("update status"));
     const std::string name = toString(status);
     const std::string now = utcNow();
     sqlite3_bind_text(up.get(), 1, name.c_str(), -1, SQLITE_TRANSIENT);
     sqlite3_bind_text(up.get(), 2, reason.c_str(), -1, SQLITE_TRANSIENT);
     if (stop) sqlite3_bind_text(up.get(), 3, now.c_str(), -1, SQLITE_TRANSIENT);
-    if (sqlite3_step(up.get()) != SQLITE_DONE) return Status::fail("run_file_write", dbError("update status"));
+    if (sqlite3_step(up.get()) != SQLITE_DONE) return Status::fail(IoErrc::RunFileWrite, dbError("update status"));
     return Ok{};
   }
 
@@ -407,9 +408,9 @@ Result<std::unique_ptr<RunFileWriter>> RunFileWriter::open(const std::filesystem
   using R = Result<std::unique_ptr<RunFileWriter>>;
   const std::string name = "'" + path.string() + "'";
   if (Status st = checkOutputPath(path, options.overwrite); !st.ok()) {
-    if (st.error().code == "output_exists")
-      return R::fail("run_file_exists", "run file " + name + " already exists (not overwritten; add --overwrite)");
-    return R::fail("run_file_refused", "run file " + st.error().message);
+    if (st.error().code == IoErrc::OutputExists)
+      return R::fail(IoErrc::RunFileExists, "run file " + name + " already exists (not overwritten; add --overwrite)");
+    return R::fail(IoErrc::RunFileRefused, "run file " + st.error().message);
   }
   auto impl = std::make_unique<Impl>();
   impl->path = path;
@@ -429,8 +430,8 @@ Result<std::unique_ptr<RunFileWriter>> RunFileWriter::open(const std::filesystem
   std::string err;
   impl->lockFd = acquireLock(wal, busy, err);
   if (impl->lockFd < 0) {
-    if (busy) return R::fail("run_file_busy", "run file " + name + " is being written by a live run (not touched)");
-    return R::fail("run_file_open", "cannot create run file " + name + ": " + err);
+    if (busy) return R::fail(IoErrc::RunFileBusy, "run file " + name + " is being written by a live run (not touched)");
+    return R::fail(IoErrc::RunFileOpen, "cannot create run file " + name + ": " + err);
   }
   // Ours now: a WAL or shared-memory index left there belongs to an old file at this name.
   (void)::ftruncate(impl->lockFd, 0);
@@ -454,26 +455,26 @@ Result<std::unique_ptr<RunFileWriter>> RunFileWriter::open(const std::filesystem
   int reserveErr = 0;
   impl->reserveFd = makeReserve(dir, reserveErr);
   if (impl->reserveFd < 0 && reserveErr == ENOSPC)
-    return abandon(R::fail("run_file_open", "cannot create run file " + name + ": no space left on the device"));
+    return abandon(R::fail(IoErrc::RunFileOpen, "cannot create run file " + name + ": no space left on the device"));
 
   // 3. The complete empty run (schema, provenance, status running) under a temporary name.
   if (sqlite3_open_v2(temp.c_str(), &impl->db, SQLITE_OPEN_READWRITE | SQLITE_OPEN_CREATE | SQLITE_OPEN_NOMUTEX,
                       nullptr) != SQLITE_OK) {
-    return abandon(R::fail("run_file_open", impl->dbError("cannot create")));
+    return abandon(R::fail(IoErrc::RunFileOpen, impl->dbError("cannot create")));
   }
   sqlite3_busy_timeout(impl->db, 2000);
   const std::string pragmas = "PRAGMA application_id = " + std::to_string(kApplicationId) +
                               "; PRAGMA user_version = " + std::to_string(kSchemaVersion) +
                               "; PRAGMA journal_mode = WAL;";
   if (!impl->exec(pragmas.c_str(), err) || !impl->exec("BEGIN", err) || !impl->exec(runfile::kSchemaSql, err)) {
-    return abandon(R::fail("run_file_open", "cannot create run file " + name + ": " + err));
+    return abandon(R::fail(IoErrc::RunFileOpen, "cannot create run file " + name + ": " + err));
   }
   {
     Statement ins(impl->db,
                   "INSERT INTO run(id, uuid, kind, protocol, path_name, program_version, git_hash, host, pid,"
                   " simulated, start_utc, stop_utc, status, reason, profile, calibration_ids, parameters)"
                   " VALUES (1,?,?,?,?,?,?,?,?,?,?,NULL,'running','',?,?,?)");
-    if (!ins.ok()) return abandon(R::fail("run_file_open", impl->dbError("cannot create")));
+    if (!ins.ok()) return abandon(R::fail(IoErrc::RunFileOpen, impl->dbError("cannot create")));
     const std::string profile = p.profile.dump();
     const std::string calib = nlohmann::json(p.calibration_ids).dump();
     const std::string params = p.parameters.dump();
@@ -489,33 +490,34 @@ Result<std::unique_ptr<RunFileWriter>> RunFileWriter::open(const std::filesystem
       sqlite3_bind_text(s, i++, v->c_str(), static_cast<int>(v->size()), SQLITE_TRANSIENT);
     }
     if (sqlite3_step(s) != SQLITE_DONE)
-      return abandon(R::fail("run_file_open", impl->dbError("cannot write provenance")));
+      return abandon(R::fail(IoErrc::RunFileOpen, impl->dbError("cannot write provenance")));
   }
   if (!impl->exec("COMMIT", err))
-    return abandon(R::fail("run_file_open", "cannot create run file " + name + ": " + err));
+    return abandon(R::fail(IoErrc::RunFileOpen, "cannot create run file " + name + ": " + err));
   // Closing folds the temporary's WAL in; the file stays in WAL mode (its header says so).
-  if (sqlite3_close(impl->db) != SQLITE_OK) return abandon(R::fail("run_file_open", impl->dbError("cannot create")));
+  if (sqlite3_close(impl->db) != SQLITE_OK)
+    return abandon(R::fail(IoErrc::RunFileOpen, impl->dbError("cannot create")));
   impl->db = nullptr;
 
   // 4. Publish: the path holds the complete file or nothing (never replaces unless overwrite).
   if (Status st = publishFile(temp, path, options.overwrite); !st.ok()) {
-    if (st.error().code == "output_exists")
-      return abandon(R::fail("run_file_exists", "run file " + name + " already exists (not overwritten)"));
-    return abandon(R::fail("run_file_open", st.error().message));
+    if (st.error().code == IoErrc::OutputExists)
+      return abandon(R::fail(IoErrc::RunFileExists, "run file " + name + " already exists (not overwritten)"));
+    return abandon(R::fail(IoErrc::RunFileOpen, st.error().message));
   }
 
   // 5. The live connection, on the published file and the locked WAL.
   if (sqlite3_open_v2(path.c_str(), &impl->db, SQLITE_OPEN_READWRITE | SQLITE_OPEN_NOMUTEX, nullptr) != SQLITE_OK)
-    return R::fail("run_file_open", impl->dbError("cannot open"));
+    return R::fail(IoErrc::RunFileOpen, impl->dbError("cannot open"));
   sqlite3_busy_timeout(impl->db, 2000);
   if (!impl->exec("PRAGMA synchronous = NORMAL;", err))
-    return R::fail("run_file_open", "cannot open run file " + name + ": " + err);
+    return R::fail(IoErrc::RunFileOpen, "cannot open run file " + name + ": " + err);
   impl->insTick = Statement(impl->db, kInsertTick.c_str());
   impl->insFrame = Statement(impl->db, kInsertFrame);
   impl->insTarget = Statement(impl->db, kInsertTarget);
   impl->insEvent = Statement(impl->db, kInsertEvent);
   if (!impl->insTick.ok() || !impl->insFrame.ok() || !impl->insTarget.ok() || !impl->insEvent.ok()) {
-    return R::fail("run_file_open", impl->dbError("cannot prepare inserts"));
+    return R::fail(IoErrc::RunFileOpen, impl->dbError("cannot prepare inserts"));
   }
   impl->pending.ticks.reserve(2048);
   Impl* raw = impl.get();
@@ -607,7 +609,7 @@ Status RunFileWriter::finish(RunStatus status, const std::string& reason) {
     const std::string params = impl_->finalParameters->dump();
     if (!up.ok() || sqlite3_bind_text(up.get(), 1, params.c_str(), -1, SQLITE_TRANSIENT) != SQLITE_OK ||
         sqlite3_step(up.get()) != SQLITE_DONE) {
-      result = Status::fail("run_file_write", impl_->dbError("update parameters"));
+      result = Status::fail(IoErrc::RunFileWrite, impl_->dbError("update parameters"));
     } else {
       impl_->provenance.parameters = *impl_->finalParameters;
     }
@@ -621,7 +623,7 @@ Status RunFileWriter::finish(RunStatus status, const std::string& reason) {
   // A finished run is one self-contained file: fold the WAL back in, leave WAL mode (readers allowing).
   impl_->selfContained = st.ok() && impl_->foldWal();
   if (sqlite3_close(impl_->db) != SQLITE_OK && result.ok()) {
-    result = Status::fail("run_file_write", impl_->dbError("cannot close"));
+    result = Status::fail(IoErrc::RunFileWrite, impl_->dbError("cannot close"));
   }
   impl_->db = nullptr;
   impl_->releaseReserve();

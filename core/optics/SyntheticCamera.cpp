@@ -5,6 +5,7 @@
 #include <cmath>
 #include <opencv2/imgproc.hpp>
 
+#include "mtp/optics/OpticsErrc.h"
 #include "mtp/target/TargetRasterizer.h"
 
 namespace mtp {
@@ -35,7 +36,7 @@ Status checkSettings(const RenderSettings& s) {
       s.lcdMura >= 0 && s.lcdMura < 1 &&
       std::all_of(s.stripeWeights.begin(), s.stripeWeights.end(), [](double w) { return std::isfinite(w) && w >= 0; });
   if (!ok)
-    return Status::fail("bad_render_settings",
+    return Status::fail(OpticsErrc::BadRenderSettings,
                         "render settings out of range (supersample 1…16, σ 0…50 px, non-negative gain, noise, "
                         "weights; leak, vignetting in [0, 1]; prnu, mura in [0, 1))");
   return Ok{};
@@ -101,10 +102,10 @@ Result<RenderedFrame> SyntheticCamera::render(const LcdImage& img, const CameraP
   const LcdGeometry& lcd = img.lcd;
   if (img.rgb.empty() || img.rgb.type() != CV_8UC3 || img.rgb.cols != lcd.columns || img.rgb.rows != lcd.rows ||
       !(lcd.pitchHUm > 0) || !(lcd.pitchVUm > 0))
-    return Result<RenderedFrame>::fail("bad_lcd_image", "LCD image must be CV_8UC3, lcd.columns × lcd.rows");
+    return Result<RenderedFrame>::fail(OpticsErrc::BadLcdImage, "LCD image must be CV_8UC3, lcd.columns × lcd.rows");
   if (camera_.width <= 0 || camera_.height <= 0 || !(camera_.umPerPx() > 0) || !std::isfinite(pose.theta) ||
       !std::isfinite(pose.tXUm) || !std::isfinite(pose.tYUm))
-    return Result<RenderedFrame>::fail("bad_render_settings", "camera model or pose is not finite/positive");
+    return Result<RenderedFrame>::fail(OpticsErrc::BadRenderSettings, "camera model or pose is not finite/positive");
   if (gainMap_.cols != camera_.width || gainMap_.rows != camera_.height) rebuildGainMap();
 
   const int W = camera_.width, H = camera_.height, S = settings_.supersample;

@@ -1,4 +1,5 @@
 #include "mtp/runtime/AxisLoop.h"
+#include "mtp/runtime/RuntimeErrc.h"
 
 #include <algorithm>
 #include <cmath>
@@ -7,19 +8,23 @@ namespace mtp {
 Status AxisLoop::validate(const AxisGains& g, double saturationV, double dtS) {
   auto finite = [](double v) { return std::isfinite(v); };
   if (!(saturationV > 0) || !finite(saturationV))
-    return Status::fail("bad_config", "controller saturation must be > 0 V and finite");
-  if (!(g.kp >= 0) || !finite(g.kp)) return Status::fail("bad_config", "controller kp must be >= 0 and finite");
-  if (!(g.tiS >= 0) || !finite(g.tiS)) return Status::fail("bad_config", "controller ti_s must be >= 0 and finite");
-  if (!(g.tdS >= 0) || !finite(g.tdS)) return Status::fail("bad_config", "controller td_s must be >= 0 and finite");
+    return Status::fail(RuntimeErrc::BadConfig, "controller saturation must be > 0 V and finite");
+  if (!(g.kp >= 0) || !finite(g.kp))
+    return Status::fail(RuntimeErrc::BadConfig, "controller kp must be >= 0 and finite");
+  if (!(g.tiS >= 0) || !finite(g.tiS))
+    return Status::fail(RuntimeErrc::BadConfig, "controller ti_s must be >= 0 and finite");
+  if (!(g.tdS >= 0) || !finite(g.tdS))
+    return Status::fail(RuntimeErrc::BadConfig, "controller td_s must be >= 0 and finite");
   if (!(g.derivFilterS >= 0) || !finite(g.derivFilterS))
-    return Status::fail("bad_config", "controller deriv_filter_s must be >= 0 and finite");
-  if (!(g.integralResetUm >= 0)) return Status::fail("bad_config", "controller integral_reset_um must be >= 0");
+    return Status::fail(RuntimeErrc::BadConfig, "controller deriv_filter_s must be >= 0 and finite");
+  if (!(g.integralResetUm >= 0))
+    return Status::fail(RuntimeErrc::BadConfig, "controller integral_reset_um must be >= 0");
   if (!(g.leadS >= 0) || !(g.lagS >= 0) || !finite(g.leadS) || !finite(g.lagS))
-    return Status::fail("bad_config", "controller lead_s / lag_s must be >= 0 and finite");
+    return Status::fail(RuntimeErrc::BadConfig, "controller lead_s / lag_s must be >= 0 and finite");
   if (!finite(g.velocityFeedforward))
-    return Status::fail("bad_config", "controller velocity_feedforward must be finite");
+    return Status::fail(RuntimeErrc::BadConfig, "controller velocity_feedforward must be finite");
   if (Status s = AxisLoop::pidParams(g, saturationV, dtS).validate(); !s.ok())
-    return Status::fail("bad_config", s.error().message);
+    return Status::fail(RuntimeErrc::BadConfig, s.error().message);
   return Ok{};
 }
 
@@ -49,14 +54,14 @@ AxisLoop::AxisLoop(const AxisGains& gains, double saturationV, double dtS, doubl
 
 Result<AxisLoop> AxisLoop::create(const AxisGains& gains, double saturationV, double dtS, double speedPerVolt,
                                   const SmithPredictorParams& predictor) {
-  if (!(dtS > 0) || !std::isfinite(dtS)) return Error{"bad_config", "control period must be > 0"};
+  if (!(dtS > 0) || !std::isfinite(dtS)) return Error{RuntimeErrc::BadConfig, "control period must be > 0"};
   if (Status s = validate(gains, saturationV, dtS); !s.ok()) return s.error();
   if (!(speedPerVolt > 0) || !std::isfinite(speedPerVolt))
-    return Error{"bad_config", "the controller's plant model gives no speed per volt (check stage.*.arx)"};
+    return Error{RuntimeErrc::BadConfig, "the controller's plant model gives no speed per volt (check stage.*.arx)"};
   try {
     return AxisLoop(gains, saturationV, dtS, speedPerVolt, predictor);
   } catch (const std::exception& e) {  // the predictor's own checks (configuration time)
-    return Error{"bad_config", e.what()};
+    return Error{RuntimeErrc::BadConfig, e.what()};
   }
 }
 

@@ -7,6 +7,7 @@
 #include "LoopCoreImpl.h"
 #include "mtp/command/PathLimits.h"
 #include "mtp/runtime/RunAxes.h"
+#include "mtp/runtime/RuntimeErrc.h"
 
 namespace mtp {
 namespace {
@@ -15,20 +16,21 @@ constexpr double kNsPerS = 1e9;
 
 Status checkConfig(const Setup& setup, const RunConfig& c, const Bench& bench, const SimulatedBench* sim) {
   if (!(c.controlHz >= 10 && c.controlHz <= 100000))
-    return Error{"bad_config", "control rate must be in [10, 100000] Hz"};
+    return Error{RuntimeErrc::BadConfig, "control rate must be in [10, 100000] Hz"};
   // Rates below 0.1 Hz would stretch the run's time budget (and history) without bound.
   if (c.vision != VisionMode::Ideal && !(c.visionHz >= 0.1 && c.visionHz <= c.controlHz))
-    return Error{"bad_config", "vision rate must be in [0.1, control rate] Hz"};
-  if (!(c.latencyS >= 0 && c.latencyS < 60)) return Error{"bad_config", "latency must be in [0, 60) s"};
+    return Error{RuntimeErrc::BadConfig, "vision rate must be in [0.1, control rate] Hz"};
+  if (!(c.latencyS >= 0 && c.latencyS < 60)) return Error{RuntimeErrc::BadConfig, "latency must be in [0, 60) s"};
   if (!(c.targetHz == 0 || (c.targetHz >= 0.1 && c.targetHz <= c.controlHz)))
-    return Error{"bad_config", "target rate must be 0 (automatic) or in [0.1, control rate] Hz"};
-  if (c.path.empty()) return Error{"bad_config", "empty path"};
+    return Error{RuntimeErrc::BadConfig, "target rate must be 0 (automatic) or in [0.1, control rate] Hz"};
+  if (c.path.empty()) return Error{RuntimeErrc::BadConfig, "empty path"};
   if (c.protocol == CommandProtocol::DigitalCode && setup.target.pattern != TargetPattern::Crosshair)
-    return Error{"bad_config", "the digital-code protocol needs the cross-hairs target"};
-  if (!bench.stage || !bench.clock) return Error{"bad_config", "the bench has no stage drive or no clock"};
-  if (c.vision == VisionMode::Render && !bench.camera) return Error{"bad_config", "render vision needs a camera"};
+    return Error{RuntimeErrc::BadConfig, "the digital-code protocol needs the cross-hairs target"};
+  if (!bench.stage || !bench.clock) return Error{RuntimeErrc::BadConfig, "the bench has no stage drive or no clock"};
+  if (c.vision == VisionMode::Render && !bench.camera)
+    return Error{RuntimeErrc::BadConfig, "render vision needs a camera"};
   if (c.vision != VisionMode::Render && !sim)
-    return Error{"bad_config", "'" + toString(c.vision) + "' vision exists only on the simulated bench"};
+    return Error{RuntimeErrc::BadConfig, "'" + toString(c.vision) + "' vision exists only on the simulated bench"};
   return LoopCore::checkController(c.controller, c.controlHz);
 }
 
@@ -43,7 +45,7 @@ Status LoopCore::checkController(const ControllerParams& p, double controlHz) {
   const char* names[3] = {"x", "y", "theta"};
   for (int a = 0; a < 3; ++a) {
     if (Status s = AxisLoop::validate(*g[a], p.saturationV, dt); !s.ok())
-      return Error{"bad_config", std::string("controller.") + names[a] + ": " + s.error().message};
+      return Error{RuntimeErrc::BadConfig, std::string("controller.") + names[a] + ": " + s.error().message};
   }
   return Ok{};
 }
@@ -68,7 +70,7 @@ Result<std::unique_ptr<LoopCore>> LoopCore::create(const Setup& setup, const Run
     try {
       worker = std::make_unique<VisionWorker>(setup, config, bench.camera, sim ? &sim->modelSensor() : nullptr);
     } catch (const std::exception& e) {
-      return Error{"bad_config", std::string("vision: ") + e.what()};
+      return Error{RuntimeErrc::BadConfig, std::string("vision: ") + e.what()};
     }
   }
   const SafetyRules rules = SafetyRules::forRun(config, rel);

@@ -12,6 +12,7 @@
 #include "mtp/hw/CameraSource.h"
 #include "mtp/runtime/LoopCore.h"
 #include "mtp/runtime/RunBench.h"
+#include "mtp/runtime/RuntimeErrc.h"
 #include "mtp/sim/SimulatedBench.h"
 
 namespace mtp {
@@ -77,12 +78,14 @@ RunSession::~RunSession() {
 Result<std::unique_ptr<RunSession>> RunSession::create(const Setup& setup, const RunConfig& config,
                                                        CameraOpening opening) {
   if (!config.cameraSource.empty() && config.vision != VisionMode::Render)
-    return Error{"bad_config",
+    return Error{RuntimeErrc::BadConfig,
                  "a hardware camera needs render vision (the real estimator), not '" + toString(config.vision) + "'"};
   if (!config.cameraSource.empty() && config.pacing != Pacing::RealTime)
-    return Error{"bad_config", "a hardware camera needs real-time pacing (it stamps frames on the wall clock)"};
+    return Error{RuntimeErrc::BadConfig,
+                 "a hardware camera needs real-time pacing (it stamps frames on the wall clock)"};
   if (config.pacing == Pacing::Device)
-    return Error{"bad_config", "device pacing needs a hardware stage drive that owns the clock (none is configured)"};
+    return Error{RuntimeErrc::BadConfig,
+                 "device pacing needs a hardware stage drive that owns the clock (none is configured)"};
   auto sim = makeRunBench(setup, config, config.pacing == Pacing::RealTime);
   if (!sim.ok()) return sim.error();
   std::unique_ptr<RunSession> s(new RunSession(setup, config));
@@ -102,9 +105,11 @@ Result<std::unique_ptr<RunSession>> RunSession::create(const Setup& setup, const
 Result<std::unique_ptr<RunSession>> RunSession::create(const Setup& setup, const RunConfig& config,
                                                        const Bench& hardware) {
   if (config.pacing == Pacing::VirtualClock)
-    return Error{"bad_config", "a hardware bench runs in real time or on the device's clock, not a virtual clock"};
+    return Error{RuntimeErrc::BadConfig,
+                 "a hardware bench runs in real time or on the device's clock, not a virtual clock"};
   if (!config.cameraSource.empty())
-    return Error{"bad_config", "a hardware bench brings its own camera (RunConfig::cameraSource must be empty)"};
+    return Error{RuntimeErrc::BadConfig,
+                 "a hardware bench brings its own camera (RunConfig::cameraSource must be empty)"};
   std::unique_ptr<RunSession> s(new RunSession(setup, config));
   if (Status b = s->build(hardware); !b.ok()) return b.error();
   s->impl_->cameraDescription = hardware.camera ? hardware.camera->describe() : "";
@@ -125,10 +130,10 @@ Status RunSession::build(const Bench& bench) {
 }
 
 Status RunSession::attachCamera(std::unique_ptr<Camera> camera) {
-  if (impl_->started) return Error{"already_started", "the camera must be attached before start()"};
+  if (impl_->started) return Error{RuntimeErrc::AlreadyStarted, "the camera must be attached before start()"};
   if (impl_->config.cameraSource.empty())
-    return Error{"bad_config", "this run has no hardware camera (RunConfig::cameraSource is empty)"};
-  if (!camera) return Error{"camera_none", "no camera given for '" + impl_->config.cameraSource + "'"};
+    return Error{RuntimeErrc::BadConfig, "this run has no hardware camera (RunConfig::cameraSource is empty)"};
+  if (!camera) return Error{RuntimeErrc::CameraNone, "no camera given for '" + impl_->config.cameraSource + "'"};
   impl_->cameraDescription = camera->describe();
   impl_->hardware = std::move(camera);
   impl_->core->setCamera(impl_->hardware.get());
@@ -138,8 +143,9 @@ Status RunSession::attachCamera(std::unique_ptr<Camera> camera) {
 
 Status RunSession::start() {
   if (!impl_->cameraAttached)
-    return Error{"camera_none", "the camera '" + impl_->config.cameraSource + "' was not opened (attachCamera)"};
-  if (impl_->started.exchange(true)) return Error{"already_started", "the run was already started"};
+    return Error{RuntimeErrc::CameraNone,
+                 "the camera '" + impl_->config.cameraSource + "' was not opened (attachCamera)"};
+  if (impl_->started.exchange(true)) return Error{RuntimeErrc::AlreadyStarted, "the run was already started"};
   impl_->running = true;
   LoopCore& core = *impl_->core;
   core.onTick([this](const TickSample& s) { ticks_.tryPush(s); });

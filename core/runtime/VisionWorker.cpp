@@ -4,6 +4,7 @@
 
 #include "mtp/hw/Camera.h"
 #include "mtp/sim/ModelSensor.h"
+#include "mtp/target/TargetErrc.h"
 #include "mtp/vision/CrosshairEstimator.h"
 #include "mtp/vision/OffsetCodeReader.h"
 
@@ -79,7 +80,8 @@ void VisionWorker::Impl::render(const FrameJob& job, FrameSample& f, LiveFrame* 
   if (config.protocol == CommandProtocol::DigitalCode) {
     auto code = reader->read(frame->gray, *est);
     if (!code.ok()) {
-      f.parityError = code.error().code.rfind("parity", 0) == 0 || code.error().code == "invalid_symbol";
+      f.parityError = code.error().code == TargetErrc::ParityErrorX || code.error().code == TargetErrc::ParityErrorY ||
+                      code.error().code == TargetErrc::InvalidSymbol;
       if (view) view->error = "offset code: " + code.error().message;
       return;
     }

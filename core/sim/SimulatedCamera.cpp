@@ -1,5 +1,6 @@
 #include "mtp/sim/SimulatedCamera.h"
 
+#include "mtp/sim/SimErrc.h"
 #include "mtp/target/TargetRasterizer.h"
 
 namespace mtp {
@@ -39,7 +40,7 @@ CameraPose SimulatedCamera::poseFor(const Pose2& p) const {
 
 Result<CameraFrame> SimulatedCamera::capture(std::int64_t exposureMidNs) {
   const std::optional<TargetState> shown = display_.stateAt(exposureMidNs);
-  if (!shown) return Result<CameraFrame>::fail("camera_no_target", "nothing is shown on the simulated LCD");
+  if (!shown) return Result<CameraFrame>::fail(SimErrc::CameraNoTarget, "nothing is shown on the simulated LCD");
   const TargetLayout layout = display_.layout();
   if (!haveRaster_ || !(shown->placement == rasterPlacement_) || !(layout == rasterLayout_)) {
     auto img = rasterizeTarget(lcd_, layout, shown->placement);

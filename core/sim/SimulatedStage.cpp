@@ -1,4 +1,5 @@
 #include "mtp/sim/SimulatedStage.h"
+#include "mtp/hw/HwErrc.h"
 
 #include <cmath>
 
@@ -42,7 +43,7 @@ Status SimulatedStage::drive(const std::array<double, 3>& volts) {
   for (double v : volts)
     if (!std::isfinite(v)) {
       stop();
-      return Status::fail("bad_drive", "drive voltage is not finite: the stage was stopped");
+      return Status::fail(HwErrc::BadDrive, "drive voltage is not finite: the stage was stopped");
     }
   volts_ = volts;
   return Ok{};

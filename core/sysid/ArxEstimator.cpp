@@ -1,5 +1,6 @@
 // ARX(2,1) least squares with instrumental-variable refinement (eq. 5.8).
 #include "mtp/sysid/ArxEstimator.h"
+#include "mtp/sysid/SysidErrc.h"
 
 #include <Eigen/Dense>
 #include <algorithm>
@@ -28,10 +29,12 @@ std::vector<double> simulateArx(const ArxParams& arx, std::span<const double> u,
 
 Result<ArxParams> estimateArx21(std::span<const double> u, std::span<const double> y, double dtS,
                                 const ArxEstimatorOptions& options) {
-  if (u.size() != y.size()) return Result<ArxParams>::fail("bad_input", "input and output records differ in length");
-  if (u.size() < 10) return Result<ArxParams>::fail("bad_input", "need at least 10 samples");
-  if (!(dtS > 0)) return Result<ArxParams>::fail("bad_input", "sample period must be > 0");
-  if (!allFinite(u) || !allFinite(y)) return Result<ArxParams>::fail("bad_input", "records contain non-finite values");
+  if (u.size() != y.size())
+    return Result<ArxParams>::fail(SysidErrc::BadInput, "input and output records differ in length");
+  if (u.size() < 10) return Result<ArxParams>::fail(SysidErrc::BadInput, "need at least 10 samples");
+  if (!(dtS > 0)) return Result<ArxParams>::fail(SysidErrc::BadInput, "sample period must be > 0");
+  if (!allFinite(u) || !allFinite(y))
+    return Result<ArxParams>::fail(SysidErrc::BadInput, "records contain non-finite values");
 
   const Eigen::Index m = static_cast<Eigen::Index>(u.size()) - 2;
   Eigen::MatrixX3d phi(m, 3);
@@ -45,7 +48,8 @@ Result<ArxParams> estimateArx21(std::span<const double> u, std::span<const doubl
   const Eigen::Array3d scale = phi.colwise().norm().array().max(1e-300);
   const Eigen::MatrixX3d phiS = phi.array().rowwise() / scale.transpose();
   auto qr = phiS.colPivHouseholderQr();
-  if (qr.rank() < 3) return Result<ArxParams>::fail("singular", "regressors are not persistently exciting (rank < 3)");
+  if (qr.rank() < 3)
+    return Result<ArxParams>::fail(SysidErrc::Singular, "regressors are not persistently exciting (rank < 3)");
   Eigen::Vector3d theta = (qr.solve(target).array() / scale).matrix();
 
   // Instrumental variables: z_n = [−ŷ_{n−1}, −ŷ_{n−2}, u_n] with ŷ the noise-free output of the

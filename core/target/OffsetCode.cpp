@@ -1,4 +1,5 @@
 #include "mtp/target/OffsetCode.h"
+#include "mtp/target/TargetErrc.h"
 
 #include <cmath>
 #include <string>
@@ -26,8 +27,9 @@ std::vector<bool> toBits(int code, int wordBits) {
 
 Result<int> fromBits(const std::vector<bool>& bits, int wordBits, const char* axis) {
   if (static_cast<int>(bits.size()) != wordBits + 1)
-    return Result<int>::fail("bad_bit_count", std::string(axis) + " code: expected " + std::to_string(wordBits + 1) +
-                                                  " bits (word + parity), got " + std::to_string(bits.size()));
+    return Result<int>::fail(TargetErrc::BadBitCount, std::string(axis) + " code: expected " +
+                                                          std::to_string(wordBits + 1) + " bits (word + parity), got " +
+                                                          std::to_string(bits.size()));
   int code = 0;
   bool parity = false;
   for (int i = 0; i < wordBits; ++i) {
@@ -35,7 +37,7 @@ Result<int> fromBits(const std::vector<bool>& bits, int wordBits, const char* ax
     parity = parity != bits[i];
   }
   if (parity != bits[wordBits])
-    return Result<int>::fail(std::string("parity_error_") + (axis[0] == 'X' ? "x" : "y"),
+    return Result<int>::fail(axis[0] == 'X' ? TargetErrc::ParityErrorX : TargetErrc::ParityErrorY,
                              std::string(axis) + " code: parity bit does not match the word bits");
   return code;
 }
@@ -53,14 +55,16 @@ int maxOffsetCodeY(const LcdGeometry& lcd, const OffsetCodeLayout& layout) {
 Result<OffsetCodeWord> encodeOffset(double xUm, double yUm, const LcdGeometry& lcd, const OffsetCodeLayout& layout) {
   const int maxX = maxOffsetCodeX(lcd, layout), maxY = maxOffsetCodeY(lcd, layout);
   if (!std::isfinite(xUm) || !std::isfinite(yUm) || maxX < 0 || maxY < 0)
-    return Result<OffsetCodeWord>::fail("offset_out_of_range", "offset or code layout is not usable");
+    return Result<OffsetCodeWord>::fail(TargetErrc::OffsetOutOfRange, "offset or code layout is not usable");
   const long xc = std::lround(xUm / layout.stepUm), yc = std::lround(yUm / layout.stepUm);
   if (xc < 0 || xc > maxX)
-    return Result<OffsetCodeWord>::fail("offset_out_of_range", "X offset " + std::to_string(xUm) + " µm outside [0, " +
-                                                                   std::to_string(maxX * layout.stepUm) + "] µm");
+    return Result<OffsetCodeWord>::fail(
+        TargetErrc::OffsetOutOfRange,
+        "X offset " + std::to_string(xUm) + " µm outside [0, " + std::to_string(maxX * layout.stepUm) + "] µm");
   if (yc < 0 || yc > maxY)
-    return Result<OffsetCodeWord>::fail("offset_out_of_range", "Y offset " + std::to_string(yUm) + " µm outside [0, " +
-                                                                   std::to_string(maxY * layout.stepUm) + "] µm");
+    return Result<OffsetCodeWord>::fail(
+        TargetErrc::OffsetOutOfRange,
+        "Y offset " + std::to_string(yUm) + " µm outside [0, " + std::to_string(maxY * layout.stepUm) + "] µm");
   OffsetCodeWord w;
   w.xCode = static_cast<int>(xc);
   w.yCode = static_cast<int>(yc);
@@ -78,7 +82,7 @@ Result<OffsetCodeWord> decodeOffsetBits(const OffsetCodeBits& bits, const LcdGeo
   const Result<int> yc = fromBits(bits.y, layout.yWordBits, "Y");
   if (!yc) return yc.error();
   if (*xc > maxOffsetCodeX(lcd, layout) || *yc > maxOffsetCodeY(lcd, layout))
-    return Result<OffsetCodeWord>::fail("offset_out_of_range", "decoded code exceeds the range of Table 6.1");
+    return Result<OffsetCodeWord>::fail(TargetErrc::OffsetOutOfRange, "decoded code exceeds the range of Table 6.1");
   OffsetCodeWord w;
   w.xCode = *xc;
   w.yCode = *yc;
@@ -95,7 +99,7 @@ std::array<bool, 3> offsetSymbolElements(bool bit) {
 Result<bool> decodeOffsetSymbol(const std::array<bool, 3>& e) {
   if (e == offsetSymbolElements(true)) return true;
   if (e == offsetSymbolElements(false)) return false;
-  return Result<bool>::fail("invalid_symbol", "elements are neither (1,0,1) nor (0,1,0)");
+  return Result<bool>::fail(TargetErrc::InvalidSymbol, "elements are neither (1,0,1) nor (0,1,0)");
 }
 
 std::vector<OffsetCodeCell> offsetCodeCells(const OffsetCodeWord& word, const OffsetCodeLayout& layout) {

@@ -1,4 +1,5 @@
 #include "mtp/target/TargetRasterizer.h"
+#include "mtp/target/TargetErrc.h"
 
 #include <string>
 
@@ -29,15 +30,15 @@ Eigen::Vector2d targetReferenceUm(const LcdGeometry& lcd, TargetPattern pattern,
 
 Result<LcdImage> rasterizeTarget(const LcdGeometry& lcd, const TargetLayout& layout, const TargetPlacement& p) {
   if (lcd.columns <= 0 || lcd.rows <= 0 || lcd.columns > 20000 || lcd.rows > 20000)
-    return Result<LcdImage>::fail("bad_lcd", "LCD resolution must be 1…20000 pixels per axis");
+    return Result<LcdImage>::fail(TargetErrc::BadLcd, "LCD resolution must be 1…20000 pixels per axis");
   if (p.stripeIndex < 0 || p.stripeIndex >= 3 * lcd.columns || p.rowIndex < 0 || p.rowIndex >= lcd.rows)
-    return Result<LcdImage>::fail("placement_out_of_lcd", "stripe_index " + std::to_string(p.stripeIndex) +
-                                                              " / row_index " + std::to_string(p.rowIndex) +
-                                                              " outside the " + std::to_string(lcd.columns) + "×" +
-                                                              std::to_string(lcd.rows) + " LCD");
+    return Result<LcdImage>::fail(TargetErrc::PlacementOutOfLcd, "stripe_index " + std::to_string(p.stripeIndex) +
+                                                                     " / row_index " + std::to_string(p.rowIndex) +
+                                                                     " outside the " + std::to_string(lcd.columns) +
+                                                                     "×" + std::to_string(lcd.rows) + " LCD");
   if (!validLevel(layout.lineIntensity) || !validLevel(layout.dotIntensity) ||
       !validLevel(layout.backgroundIntensity) || !validLevel(layout.offsetCode.intensity))
-    return Result<LcdImage>::fail("bad_intensity", "element intensities must be 0…255");
+    return Result<LcdImage>::fail(TargetErrc::BadIntensity, "element intensities must be 0…255");
 
   LcdImage out;
   out.lcd = lcd;

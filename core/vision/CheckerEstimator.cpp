@@ -14,6 +14,7 @@
 #include "StandardNormal.h"
 #include "mtp/vision/CoarseLines.h"
 #include "mtp/vision/GaussianLogFit.h"
+#include "mtp/vision/VisionErrc.h"
 
 namespace mtp {
 namespace {
@@ -23,7 +24,7 @@ using namespace detail;
 /// Lit-window fraction at 255 above which the edges are treated as clipped (blooming).
 constexpr double kClippedFraction = 0.01;
 
-Result<PoseEstimate> fail(const char* code, std::string message) {
+Result<PoseEstimate> fail(std::error_code code, std::string message) {
   return Result<PoseEstimate>::fail(code, std::move(message));
 }
 
@@ -240,10 +241,10 @@ Result<Eigen::Vector2d> refineEdges(const EstimatorConfig& cfg, const cv::Mat& i
   const double pNom = std::max(cfg.lcd.pitchHUm, cfg.lcd.pitchVUm) / s0;
   const double pMin = std::min(cfg.lcd.pitchHUm, cfg.lcd.pitchVUm) / s0;
   if (!(pMin >= 2.5 && pNom <= 100))
-    return Result<Eigen::Vector2d>::fail("bad_setup", "LCD pitch of " + std::to_string(pMin) + "…" +
-                                                          std::to_string(pNom) +
-                                                          " image px per LCD pixel is outside 2.5…100 (setup's pitch, "
-                                                          "pixel size and M⁻¹)");
+    return Result<Eigen::Vector2d>::fail(VisionErrc::BadSetup,
+                                         "LCD pitch of " + std::to_string(pMin) + "…" + std::to_string(pNom) +
+                                             " image px per LCD pixel is outside 2.5…100 (setup's pitch, "
+                                             "pixel size and M⁻¹)");
   // (1) Lit diagonal: box-smoothed levels along the four diagonals, 2…12 pitches out, their median
   // per quadrant (a bright spot on a dark diagonal covers a sample or two: its mean made a dim
   // checker's quadrants "not alternate"). With the polarity and mirror this gives a first guess of
@@ -261,7 +262,8 @@ Result<Eigen::Vector2d> refineEdges(const EstimatorConfig& cfg, const cv::Mat& i
         if (p.x() < 0 || p.y() < 0 || p.x() > img.cols - 1 || p.y() > img.rows - 1) continue;
         vals.push_back(smooth.at<float>(static_cast<int>(std::lround(p.y())), static_cast<int>(std::lround(p.x()))));
       }
-      if (vals.empty()) return Result<Eigen::Vector2d>::fail("one_line", "the corner's quadrants are not all visible");
+      if (vals.empty())
+        return Result<Eigen::Vector2d>::fail(VisionErrc::OneLine, "the corner's quadrants are not all visible");
       std::sort(vals.begin(), vals.end());
       const std::size_t m = vals.size() / 2;
       qm[q] = vals.size() % 2 ? vals[m] : 0.5 * (vals[m - 1] + vals[m]);
@@ -274,7 +276,8 @@ Result<Eigen::Vector2d> refineEdges(const EstimatorConfig& cfg, const cv::Mat& i
   // A checker's two lit quadrants both stand above both dark ones by most of the contrast; a
   // single bright rectangle's corner, noise or a texture does not.
   if (litMin - darkMax < 0.5 * contrastDn)
-    return Result<Eigen::Vector2d>::fail("no_target", "no checker: the quadrants around the corner do not alternate");
+    return Result<Eigen::Vector2d>::fail(VisionErrc::NoTarget,
+                                         "no checker: the quadrants around the corner do not alternate");
   const bool flip = (cfg.layout.polarity == TargetPolarity::BlackOnWhite) != cfg.camera.mirror;
   CheckerTextureInput tin;
   tin.lcdXAlongA = litSameSign != flip;
@@ -337,17 +340,17 @@ Result<Eigen::Vector2d> refineEdges(const EstimatorConfig& cfg, const cv::Mat& i
     edgeBand(img, x0, tB, -tA, *kerB, exclusion, binB, outerStep, ptsB);
     if (clipped) removeHalfStep(ptsA), removeHalfStep(ptsB);
     if (ptsA.size() < 6 || ptsB.size() < 6)
-      return Result<Eigen::Vector2d>::fail("one_line", "too little of one edge is visible for the fit");
+      return Result<Eigen::Vector2d>::fail(VisionErrc::OneLine, "too little of one edge is visible for the fit");
     jf = jointPerpendicularFit(ptsA, ptsB);
-    if (!jf.ok) return Result<Eigen::Vector2d>::fail("fit_failed", "edge fit is degenerate");
+    if (!jf.ok) return Result<Eigen::Vector2d>::fail(VisionErrc::FitFailed, "edge fit is degenerate");
     if (pass > 0 && !(jf.rms < 1.5))
-      return Result<Eigen::Vector2d>::fail("no_target", "no straight checker edges (edge points scatter " +
-                                                            std::to_string(jf.rms) + " px about the lines)");
+      return Result<Eigen::Vector2d>::fail(VisionErrc::NoTarget, "no straight checker edges (edge points scatter " +
+                                                                     std::to_string(jf.rms) + " px about the lines)");
     theta += jf.sol[2];
     const Eigen::Vector2d nA(-std::sin(theta), std::cos(theta)), nB(-std::cos(theta), -std::sin(theta));
     x0 += jf.sol[0] * nA + jf.sol[1] * nB;
     if (!insideImage(x0, img.cols, img.rows))
-      return Result<Eigen::Vector2d>::fail("intersection_outside", "the edges intersect outside the image");
+      return Result<Eigen::Vector2d>::fail(VisionErrc::IntersectionOutside, "the edges intersect outside the image");
     // Settled: the last pass moved the lines by less than the band's insensitivity range (its
     // move is then the full-resolution points' own scatter about the half-sampled ones).
     converged = std::abs(jf.sol[2]) < 1e-3 && std::abs(jf.sol[0]) < 0.05 && std::abs(jf.sol[1]) < 0.05;
@@ -420,19 +423,21 @@ CheckerEstimator::CheckerEstimator(EstimatorConfig config) : config_(std::move(c
 
 Result<PoseEstimate> CheckerEstimator::estimate(const cv::Mat& gray8, EstimateOverlay* overlay) {
   const auto& opt = config_.options;
-  if (gray8.empty()) return fail("bad_format", "empty frame");
-  if (gray8.type() != CV_8UC1) return fail("bad_format", "frame is not 8-bit single-channel (convert with toGray8)");
+  if (gray8.empty()) return fail(VisionErrc::BadFormat, "empty frame");
+  if (gray8.type() != CV_8UC1)
+    return fail(VisionErrc::BadFormat, "frame is not 8-bit single-channel (convert with toGray8)");
   if (gray8.cols < opt.minSidePx || gray8.rows < opt.minSidePx)
-    return fail("too_small", "frame " + std::to_string(gray8.cols) + "x" + std::to_string(gray8.rows) +
-                                 " is smaller than " + std::to_string(opt.minSidePx) + " px per side");
+    return fail(VisionErrc::TooSmall, "frame " + std::to_string(gray8.cols) + "x" + std::to_string(gray8.rows) +
+                                          " is smaller than " + std::to_string(opt.minSidePx) + " px per side");
   if (static_cast<long long>(gray8.cols) * gray8.rows > opt.maxPixels)
-    return fail("too_large", "frame has more than " + std::to_string(opt.maxPixels) + " pixels");
+    return fail(VisionErrc::TooLarge, "frame has more than " + std::to_string(opt.maxPixels) + " pixels");
   if (overlay) overlay->clear();
   const cv::Mat& img = gray8;
   const CheckerLevels lv = levels(img);
-  if (lv.dark >= 245) return fail("saturated", "frame is saturated");
+  if (lv.dark >= 245) return fail(VisionErrc::Saturated, "frame is saturated");
   if (lv.lit - lv.dark < std::max(15.0, 8.0 * lv.noise))
-    return fail("no_target", "no checker: lit and dark areas differ by " + std::to_string(lv.lit - lv.dark) + " DN");
+    return fail(VisionErrc::NoTarget,
+                "no checker: lit and dark areas differ by " + std::to_string(lv.lit - lv.dark) + " DN");
 
   // Texture suppression: a box of one LCD pixel (in image px) averages the black matrix and the
   // stripe pattern away, and being symmetric it leaves the equivalent step of each edge in place.
@@ -453,17 +458,17 @@ Result<PoseEstimate> CheckerEstimator::estimate(const cv::Mat& gray8, EstimateOv
     scanCrossings(smooth.ptr<float>(0) + u, static_cast<std::ptrdiff_t>(smooth.step[0] / sizeof(float)), img.rows,
                   margin, mid, u, false, points_);
   auto coarse = findPerpendicularLines(points_, 2.5, 12, 0.2 * std::min(img.cols, img.rows));
-  if (!coarse.ok()) return fail(coarse.error().code.c_str(), coarse.error().message);
+  if (!coarse.ok()) return fail(coarse.error().code, coarse.error().message);
   Eigen::Vector2d x0 = coarse->intersection();
   if (!insideImage(x0, img.cols, img.rows))
-    return fail("intersection_outside", "the edges intersect outside the image");
+    return fail(VisionErrc::IntersectionOutside, "the edges intersect outside the image");
   double theta = std::atan2(coarse->a.direction.y(), coarse->a.direction.x());
 
   PoseEstimate pe;
   pe.invMagnification = config_.camera.invMagnification;
   if (!opt.dissertationMethod) {
     const Result<Eigen::Vector2d> r = refineEdges(config_, img, smooth, lv.lit - lv.dark, x0, theta, pe, overlay);
-    if (!r.ok()) return fail(r.error().code.c_str(), r.error().message);
+    if (!r.ok()) return fail(r.error().code, r.error().message);
     x0 = *r;
   } else {
     // Dissertation: Prewitt gradient, valid edges (Fig 4.21), Gaussian log-fit (appendix C).
@@ -524,9 +529,9 @@ Result<PoseEstimate> CheckerEstimator::estimate(const cv::Mat& gray8, EstimateOv
     for (int v = 1; v < img.rows - 1; ++v) scan(gu.ptr<float>(v), 1, img.cols, v, true, gmax);
     for (int u = 1; u < img.cols - 1; ++u)
       scan(gv.ptr<float>(0) + u, static_cast<std::ptrdiff_t>(gv.step[0] / sizeof(float)), img.rows, u, false, gmaxV);
-    if (ds1.size() < 6 || ds2.size() < 6) return fail("one_line", "too few valid edges on one of the lines");
+    if (ds1.size() < 6 || ds2.size() < 6) return fail(VisionErrc::OneLine, "too few valid edges on one of the lines");
     const DissertationLines dl = fitDissertationLines(ds1, ds2, theta, x0, opt.maxNewtonIterations, opt.newtonEpsilon);
-    if (!dl.valid) return fail("fit_failed", "edge fit is degenerate");
+    if (!dl.valid) return fail(VisionErrc::FitFailed, "edge fit is degenerate");
     x0 = dl.intersection;
     theta = dl.thetaA;
     pe.quality.pointsLine1 = static_cast<int>(ds1.size());
@@ -544,7 +549,7 @@ Result<PoseEstimate> CheckerEstimator::estimate(const cv::Mat& gray8, EstimateOv
     }
   }
   if (!insideImage(x0, img.cols, img.rows))
-    return fail("intersection_outside", "the edges intersect outside the image");
+    return fail(VisionErrc::IntersectionOutside, "the edges intersect outside the image");
   if (overlay) overlay->intersection = x0;
   pe.xPx = x0.x();
   pe.yPx = x0.y();

@@ -1,4 +1,5 @@
 #include "mtp/vision/CoarseLines.h"
+#include "mtp/vision/VisionErrc.h"
 
 #include <Eigen/Eigenvalues>
 #include <algorithm>
@@ -58,7 +59,7 @@ Eigen::Vector2d CoarseLinePair::intersection() const {
 Result<CoarseLinePair> findPerpendicularLines(std::span<const Eigen::Vector2d> pts, double tol, int minPoints,
                                               double minExtentPx, unsigned seed) {
   const int n = static_cast<int>(pts.size());
-  if (n < minPoints) return Result<CoarseLinePair>::fail("no_target", "too few bright transitions for a line");
+  if (n < minPoints) return Result<CoarseLinePair>::fail(VisionErrc::NoTarget, "too few bright transitions for a line");
   std::minstd_rand rng(seed);
   std::uniform_int_distribution<int> pick(0, n - 1);
   std::vector<char> none(n, 0);
@@ -81,14 +82,14 @@ Result<CoarseLinePair> findPerpendicularLines(std::span<const Eigen::Vector2d> p
     }
   }
   if (bestCount < minPoints)
-    return Result<CoarseLinePair>::fail("no_target", "no straight line of bright transitions found");
+    return Result<CoarseLinePair>::fail(VisionErrc::NoTarget, "no straight line of bright transitions found");
   CoarseLinePair r;
   r.inliersA = inliersOf(pts, best, tol, none);
   r.a = tlsLine(pts, r.inliersA);
   r.inliersA = inliersOf(pts, r.a, tol, none);
   r.a = tlsLine(pts, r.inliersA);
   if (extent(pts, r.a, r.inliersA) < minExtentPx)
-    return Result<CoarseLinePair>::fail("no_target", "bright transitions do not form a long enough line");
+    return Result<CoarseLinePair>::fail(VisionErrc::NoTarget, "bright transitions do not form a long enough line");
 
   // Line b ⟂ a: one point fixes it; count support among the rest.
   std::vector<char> used(n, 0);
@@ -98,7 +99,7 @@ Result<CoarseLinePair> findPerpendicularLines(std::span<const Eigen::Vector2d> p
   for (int i = 0; i < n; ++i)
     if (!used[i]) rest.push_back(i);
   if (static_cast<int>(rest.size()) < minPoints)
-    return Result<CoarseLinePair>::fail("one_line", "only one line of the cross-hairs was found");
+    return Result<CoarseLinePair>::fail(VisionErrc::OneLine, "only one line of the cross-hairs was found");
   // Project the rest on a's direction: b is where they pile up.
   std::vector<double> proj;
   proj.reserve(rest.size());
@@ -118,13 +119,13 @@ Result<CoarseLinePair> findPerpendicularLines(std::span<const Eigen::Vector2d> p
   ImageLine lb{r.a.point + bestPos * r.a.direction, dirB};
   r.inliersB = inliersOf(pts, lb, tol, used);
   if (static_cast<int>(r.inliersB.size()) < minPoints || extent(pts, lb, r.inliersB) < minExtentPx)
-    return Result<CoarseLinePair>::fail("one_line", "only one line of the cross-hairs was found");
+    return Result<CoarseLinePair>::fail(VisionErrc::OneLine, "only one line of the cross-hairs was found");
   r.b = tlsLine(pts, r.inliersB);
   // Keep b exactly perpendicular to a through its inliers' mean.
   r.b.direction = dirB;
   r.inliersB = inliersOf(pts, r.b, tol, used);
   if (static_cast<int>(r.inliersB.size()) < minPoints)
-    return Result<CoarseLinePair>::fail("one_line", "only one line of the cross-hairs was found");
+    return Result<CoarseLinePair>::fail(VisionErrc::OneLine, "only one line of the cross-hairs was found");
   return r;
 }
 

@@ -16,6 +16,7 @@
 #include "mtp/vision/FrameStatistics.h"
 #include "mtp/vision/PerpendicularLineFit.h"
 #include "mtp/vision/ReferenceDots.h"
+#include "mtp/vision/VisionErrc.h"
 
 namespace mtp {
 namespace {
@@ -52,7 +53,7 @@ constexpr int kShapeMaxSteps = 4;
 constexpr double kShapeConvergedPx = 0.01;
 constexpr double kShapeConvergedRad = 1e-4;
 
-Result<PoseEstimate> fail(const char* code, std::string message) {
+Result<PoseEstimate> fail(std::error_code code, std::string message) {
   return Result<PoseEstimate>::fail(code, std::move(message));
 }
 
@@ -152,13 +153,14 @@ CrosshairEstimator::CrosshairEstimator(EstimatorConfig config) : config_(std::mo
 
 Result<PoseEstimate> CrosshairEstimator::estimate(const cv::Mat& gray8, EstimateOverlay* overlay) {
   const auto& opt = config_.options;
-  if (gray8.empty()) return fail("bad_format", "empty frame");
-  if (gray8.type() != CV_8UC1) return fail("bad_format", "frame is not 8-bit single-channel (convert with toGray8)");
+  if (gray8.empty()) return fail(VisionErrc::BadFormat, "empty frame");
+  if (gray8.type() != CV_8UC1)
+    return fail(VisionErrc::BadFormat, "frame is not 8-bit single-channel (convert with toGray8)");
   if (gray8.cols < opt.minSidePx || gray8.rows < opt.minSidePx)
-    return fail("too_small", "frame " + std::to_string(gray8.cols) + "x" + std::to_string(gray8.rows) +
-                                 " is smaller than " + std::to_string(opt.minSidePx) + " px per side");
+    return fail(VisionErrc::TooSmall, "frame " + std::to_string(gray8.cols) + "x" + std::to_string(gray8.rows) +
+                                          " is smaller than " + std::to_string(opt.minSidePx) + " px per side");
   if (static_cast<long long>(gray8.cols) * gray8.rows > opt.maxPixels)
-    return fail("too_large", "frame has more than " + std::to_string(opt.maxPixels) + " pixels");
+    return fail(VisionErrc::TooLarge, "frame has more than " + std::to_string(opt.maxPixels) + " pixels");
   const cv::Mat* img = &gray8;
   if (config_.layout.polarity == TargetPolarity::BlackOnWhite) {
     cv::bitwise_not(gray8, inverted_);
@@ -190,11 +192,12 @@ Result<FrontEnd> frameLevels(const cv::Mat& img) {
   FrontEnd f;
   f.stats = measureFrame(img);
   if (f.stats.saturatedFraction > 0.5 || f.stats.background >= 250)
-    return Result<FrontEnd>::fail("saturated", "frame is saturated (background at the top of the range)");
+    return Result<FrontEnd>::fail(VisionErrc::Saturated, "frame is saturated (background at the top of the range)");
   const double contrast = f.stats.high - f.stats.background;
   if (contrast < std::max(15.0, 8.0 * f.stats.noise))
-    return Result<FrontEnd>::fail("no_target", "no target: contrast " + std::to_string(static_cast<int>(contrast)) +
-                                                   " DN against noise " + std::to_string(f.stats.noise) + " DN");
+    return Result<FrontEnd>::fail(VisionErrc::NoTarget,
+                                  "no target: contrast " + std::to_string(static_cast<int>(contrast)) +
+                                      " DN against noise " + std::to_string(f.stats.noise) + " DN");
   f.threshold = f.stats.background + std::max(6.0 * f.stats.noise, 0.3 * contrast);
   return f;
 }
@@ -237,7 +240,7 @@ Result<FrontEnd> frontEnd(const cv::Mat& img, const EstimatorConfig& cfg, const 
       f.coarse = std::move(c.value());
       f.x0 = f.coarse.intersection();
       if (!(f.x0.x() >= -0.5 && f.x0.x() <= img.cols - 0.5 && f.x0.y() >= -0.5 && f.x0.y() <= img.rows - 0.5))
-        return Result<FrontEnd>::fail("intersection_outside", "the lines intersect outside the image");
+        return Result<FrontEnd>::fail(VisionErrc::IntersectionOutside, "the lines intersect outside the image");
       return f;
     }
     if (!dense) {
@@ -250,7 +253,7 @@ Result<FrontEnd> frontEnd(const cv::Mat& img, const EstimatorConfig& cfg, const 
       dense = false;
       continue;
     }
-    if (c.error().code == "one_line" && !smoothed) {
+    if (c.error().code == VisionErrc::OneLine && !smoothed) {
       // One line found, the other below the threshold: the lit stripe (one sub-pixel, 1/3 of the
       // row's light per unit length, less under heavy blur) can peak below 30 % of the brightest
       // line or spot's contrast (held-out-style frame: gain 148, σ 1.66 px, stripe peak ≈ 42 DN
@@ -271,8 +274,8 @@ Result<FrontEnd> frontEnd(const cv::Mat& img, const EstimatorConfig& cfg, const 
       smoothed = true;
       continue;
     }
-    if (c.error().code == "no_target" && wide >= 12)
-      return Result<FrontEnd>::fail("line_too_wide", "bright bands are wider than the setup's lines allow");
+    if (c.error().code == VisionErrc::NoTarget && wide >= 12)
+      return Result<FrontEnd>::fail(VisionErrc::LineTooWide, "bright bands are wider than the setup's lines allow");
     return Result<FrontEnd>::fail(c.error().code, c.error().message);
   }
 }
@@ -332,7 +335,7 @@ Result<PoseEstimate> CrosshairEstimator::estimateImproved(const cv::Mat& img, Es
   // convergence) falls back to the cold path on the same frame.
   const bool tracked = opt.trackRoi && track_.has_value();
   Result<FrontEnd> fe = tracked ? frameLevels(img) : frontEnd(img, config_, ex, previous_, points_);
-  if (!fe.ok()) return fail(fe.error().code.c_str(), fe.error().message);
+  if (!fe.ok()) return fail(fe.error().code, fe.error().message);
   const FrontEnd& f = *fe;
   auto cold = [&]() {
     track_.reset();
@@ -440,14 +443,14 @@ Result<PoseEstimate> CrosshairEstimator::estimateImproved(const cv::Mat& img, Es
     }
     if (ptsA.size() < 6 || ptsB.size() < 6) {
       if (tracked) return cold();
-      return fail("one_line", "too little of one line is visible for the fit");
+      return fail(VisionErrc::OneLine, "too little of one line is visible for the fit");
     }
     sdA = sa.sd();
     sdB = sb.sd();
     jf = jointPerpendicularFit(ptsA, ptsB);
     if (!jf.ok) {
       if (tracked) return cold();
-      return fail("fit_failed", "line fit is degenerate");
+      return fail(VisionErrc::FitFailed, "line fit is degenerate");
     }
     // A tracked start more than a fraction of the narrow band away: the bands may have cut the lines.
     if (tracked && pass == firstPass &&
@@ -491,7 +494,7 @@ Result<PoseEstimate> CrosshairEstimator::estimateImproved(const cv::Mat& img, Es
   const double rms = jf.rms;
   const int rejected = jf.rejected;
   if (!(x0.x() >= -0.5 && x0.x() <= img.cols - 0.5 && x0.y() >= -0.5 && x0.y() <= img.rows - 0.5))
-    return fail("intersection_outside", "the lines intersect outside the image");
+    return fail(VisionErrc::IntersectionOutside, "the lines intersect outside the image");
 
   // Which line is the lit row (LCD X) and which the lit stripe (LCD Y): their widths.
   const double pix2 = 1.0 / 12.0, blur2 = opt.maxBlurSigmaPx * opt.maxBlurSigmaPx;
@@ -506,7 +509,8 @@ Result<PoseEstimate> CrosshairEstimator::estimateImproved(const cv::Mat& img, Es
   const double sdMax = std::max(sdX, sdY);
   // 1.25: room for noise in the profile's second moment; the blur allowance is already in maxSd.
   if (sdMax > 1.25 * std::max(maxSdX, maxSdY))
-    return fail("line_too_wide", "lines are far wider than the setup allows (σ " + std::to_string(sdMax) + " px)");
+    return fail(VisionErrc::LineTooWide,
+                "lines are far wider than the setup allows (σ " + std::to_string(sdMax) + " px)");
   // Blur estimate from the narrower line: σ² = sd² − w²/12 − 1/12.
   const double blur = std::sqrt(std::max(0.25, sdY * sdY - ex.widthY * ex.widthY / 12 - pix2));
 
@@ -549,7 +553,7 @@ Result<PoseEstimate> CrosshairEstimator::estimateDissertation(const cv::Mat& img
   const auto& opt = config_.options;
   const Expected ex = expectedGeometry(config_);
   auto fe = frontEnd(img, config_, ex, previous_, points_);
-  if (!fe.ok()) return fail(fe.error().code.c_str(), fe.error().message);
+  if (!fe.ok()) return fail(fe.error().code, fe.error().message);
   const FrontEnd& f = *fe;
   // Remark 4.1: low-intensity threshold slightly above the noise of the black regions.
   const double noiseThr = opt.noiseThresholdDn >= 0 ? f.stats.background + opt.noiseThresholdDn
@@ -591,12 +595,13 @@ Result<PoseEstimate> CrosshairEstimator::estimateDissertation(const cv::Mat& img
   if (both)
     for (int u = 0; u < img.cols; ++u)
       scan(img.ptr<std::uint8_t>(0) + u, static_cast<std::ptrdiff_t>(img.step[0]), img.rows, u, false);
-  if (ds1.size() < 6 || ds2.size() < 6) return fail("one_line", "too few transition points on one of the lines");
+  if (ds1.size() < 6 || ds2.size() < 6)
+    return fail(VisionErrc::OneLine, "too few transition points on one of the lines");
   const DissertationLines dl = fitDissertationLines(ds1, ds2, thA, f.x0, opt.maxNewtonIterations, opt.newtonEpsilon);
-  if (!dl.valid) return fail("fit_failed", "line fit is degenerate");
+  if (!dl.valid) return fail(VisionErrc::FitFailed, "line fit is degenerate");
   const Eigen::Vector2d x0 = dl.intersection;
   if (!insideImage(x0, img.cols, img.rows))
-    return fail("intersection_outside", "the lines intersect outside the image");
+    return fail(VisionErrc::IntersectionOutside, "the lines intersect outside the image");
   const double thetaA = dl.thetaA;
   PoseEstimate pe;
   pe.xPx = x0.x();

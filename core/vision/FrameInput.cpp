@@ -1,4 +1,5 @@
 #include "mtp/vision/FrameInput.h"
+#include "mtp/vision/VisionErrc.h"
 
 #include <algorithm>
 #include <cctype>
@@ -12,8 +13,8 @@
 namespace mtp {
 
 Result<cv::Mat> toGray8(const cv::Mat& image) {
-  if (image.empty()) return Result<cv::Mat>::fail("unreadable", "empty image");
-  if (image.dims != 2) return Result<cv::Mat>::fail("unsupported_format", "image is not two-dimensional");
+  if (image.empty()) return Result<cv::Mat>::fail(VisionErrc::Unreadable, "empty image");
+  if (image.dims != 2) return Result<cv::Mat>::fail(VisionErrc::UnsupportedFormat, "image is not two-dimensional");
   cv::Mat gray;
   const int ch = image.channels();
   if (ch == 1) {
@@ -23,7 +24,7 @@ Result<cv::Mat> toGray8(const cv::Mat& image) {
   } else if (ch == 4) {
     cv::cvtColor(image, gray, cv::COLOR_BGRA2GRAY);
   } else {
-    return Result<cv::Mat>::fail("unsupported_format", std::to_string(ch) + "-channel image");
+    return Result<cv::Mat>::fail(VisionErrc::UnsupportedFormat, std::to_string(ch) + "-channel image");
   }
   switch (gray.depth()) {
     case CV_8U:
@@ -40,7 +41,7 @@ Result<cv::Mat> toGray8(const cv::Mat& image) {
       return out;
     }
     default:
-      return Result<cv::Mat>::fail("unsupported_format", "pixel depth is not 8-bit, 16-bit or float");
+      return Result<cv::Mat>::fail(VisionErrc::UnsupportedFormat, "pixel depth is not 8-bit, 16-bit or float");
   }
 }
 
@@ -74,12 +75,12 @@ bool isCameraFrameFormat(std::span<const unsigned char> b) {
 }  // namespace
 
 Result<cv::Mat> decodeGray8(std::span<const unsigned char> bytes, const std::string& name) {
-  if (bytes.empty()) return Result<cv::Mat>::fail("unreadable", "empty file " + name);
+  if (bytes.empty()) return Result<cv::Mat>::fail(VisionErrc::Unreadable, "empty file " + name);
   if (!isCameraFrameFormat(bytes))
-    return Result<cv::Mat>::fail("unreadable",
+    return Result<cv::Mat>::fail(VisionErrc::Unreadable,
                                  "not a PNG, JPEG, TIFF, BMP, PNM or WebP image (file signature): " + name);
   if (foreignMarker(bytes))
-    return Result<cv::Mat>::fail("unreadable",
+    return Result<cv::Mat>::fail(VisionErrc::Unreadable,
                                  "carries a DICOM or DTED marker (byte 128/140) that OpenCV would decode as "
                                  "such, not as the image its signature names: " +
                                      name);
@@ -88,15 +89,16 @@ Result<cv::Mat> decodeGray8(std::span<const unsigned char> bytes, const std::str
     img = cv::imdecode(cv::Mat(1, static_cast<int>(bytes.size()), CV_8UC1, const_cast<unsigned char*>(bytes.data())),
                        cv::IMREAD_UNCHANGED);
   } catch (const cv::Exception& e) {
-    return Result<cv::Mat>::fail("unreadable", "cannot decode " + name + ": " + e.what());
+    return Result<cv::Mat>::fail(VisionErrc::Unreadable, "cannot decode " + name + ": " + e.what());
   }
-  if (img.empty()) return Result<cv::Mat>::fail("unreadable", "not a decodable image (or truncated): " + name);
+  if (img.empty())
+    return Result<cv::Mat>::fail(VisionErrc::Unreadable, "not a decodable image (or truncated): " + name);
   return toGray8(img);
 }
 
 Result<cv::Mat> readGray8(const std::filesystem::path& file) {
   std::ifstream in(file, std::ios::binary);
-  if (!in) return Result<cv::Mat>::fail("unreadable", "cannot open " + file.string());
+  if (!in) return Result<cv::Mat>::fail(VisionErrc::Unreadable, "cannot open " + file.string());
   const std::vector<unsigned char> bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
   return decodeGray8(bytes, file.string());
 }

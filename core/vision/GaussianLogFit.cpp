@@ -1,4 +1,5 @@
 #include "mtp/vision/GaussianLogFit.h"
+#include "mtp/vision/VisionErrc.h"
 
 #include <Eigen/Dense>
 #include <cmath>
@@ -14,7 +15,8 @@ Result<GaussianFit> fitGaussianLog(std::span<const double> x, std::span<const do
       xm += x[i];
       ++m;
     }
-  if (m < 3) return Result<GaussianFit>::fail("bad_profile", "fewer than 3 positive samples for the Gaussian fit");
+  if (m < 3)
+    return Result<GaussianFit>::fail(VisionErrc::BadProfile, "fewer than 3 positive samples for the Gaussian fit");
   xm /= m;
   // Normal equations of eq. C.7 (Vandermonde of eq. C.5 in centred x).
   Eigen::Matrix3d ata = Eigen::Matrix3d::Zero();
@@ -29,7 +31,7 @@ Result<GaussianFit> fitGaussianLog(std::span<const double> x, std::span<const do
   const Eigen::Vector3d abc = ata.ldlt().solve(aty);
   const double a = abc[0], b = abc[1], c = abc[2];
   if (!(c < -1e-9) || !std::isfinite(a) || !std::isfinite(b))
-    return Result<GaussianFit>::fail("bad_profile", "log-parabola is not concave: no Gaussian peak");
+    return Result<GaussianFit>::fail(VisionErrc::BadProfile, "log-parabola is not concave: no Gaussian peak");
   GaussianFit g;  // eq. C.4
   g.sigma = std::sqrt(-1.0 / (2.0 * c));
   g.mean = -b / (2.0 * c) + xm;

@@ -5,6 +5,8 @@
 #include <limits>
 
 #include "mtp/geometry/Pose2.h"
+#include "mtp/target/TargetErrc.h"
+#include "mtp/vision/VisionErrc.h"
 
 namespace mtp {
 namespace {
@@ -51,7 +53,7 @@ Result<OffsetCodeWord> OffsetCodeReader::readPhase(const cv::Mat& img, const Pos
         d.y() *= mirror;
         const Eigen::Vector2d p = Eigen::Vector2d(est.xPx, est.yPx) + rot * d;
         const double val = bilinear(img, p.x(), p.y());
-        if (std::isnan(val)) return Error{"code_not_found", "offset code lies outside the frame"};
+        if (std::isnan(val)) return Error{VisionErrc::CodeNotFound, "offset code lies outside the frame"};
         sum += val;
         ++n;
       }
@@ -72,7 +74,7 @@ Result<OffsetCodeWord> OffsetCodeReader::readPhase(const cv::Mat& img, const Pos
   const double thr = 0.5 * (startMean + darkest);
   *startContrast = startMean - darkest;
   if (startN == 0 || startMean - darkest < 8.0 || startMin < thr)
-    return Error{"code_not_found", "offset code start marker not found"};
+    return Error{VisionErrc::CodeNotFound, "offset code start marker not found"};
   OffsetCodeBits bits;
   bits.x.assign(static_cast<std::size_t>(layout_.xWordBits + 1), false);
   bits.y.assign(static_cast<std::size_t>(layout_.yWordBits + 1), false);
@@ -86,12 +88,14 @@ Result<OffsetCodeWord> OffsetCodeReader::readPhase(const cv::Mat& img, const Pos
   }
   for (std::size_t b = 0; b < symX.size(); ++b) {
     const auto bit = decodeOffsetSymbol(symX[b]);
-    if (!bit.ok()) return Error{"invalid_symbol", "X code symbol " + std::to_string(b) + " is not a valid bit"};
+    if (!bit.ok())
+      return Error{TargetErrc::InvalidSymbol, "X code symbol " + std::to_string(b) + " is not a valid bit"};
     bits.x[b] = *bit;
   }
   for (std::size_t b = 0; b < symY.size(); ++b) {
     const auto bit = decodeOffsetSymbol(symY[b]);
-    if (!bit.ok()) return Error{"invalid_symbol", "Y code symbol " + std::to_string(b) + " is not a valid bit"};
+    if (!bit.ok())
+      return Error{TargetErrc::InvalidSymbol, "Y code symbol " + std::to_string(b) + " is not a valid bit"};
     bits.y[b] = *bit;
   }
   return decodeOffsetBits(bits, lcd_, layout_);
@@ -100,12 +104,12 @@ Result<OffsetCodeWord> OffsetCodeReader::readPhase(const cv::Mat& img, const Pos
 Result<OffsetCodeWord> OffsetCodeReader::read(const cv::Mat& gray8, const PoseEstimate& estimate,
                                               std::optional<int> stripePhase) const {
   if (gray8.empty() || gray8.type() != CV_8UC1)
-    return Error{"bad_format", "offset code reader needs an 8-bit mono frame"};
+    return Error{VisionErrc::BadFormat, "offset code reader needs an 8-bit mono frame"};
   if (stripePhase) {
     double c = 0;
     return readPhase(gray8, estimate, ((*stripePhase % 3) + 3) % 3, &c);
   }
-  Result<OffsetCodeWord> best = Error{"code_not_found", "offset code start marker not found"};
+  Result<OffsetCodeWord> best = Error{VisionErrc::CodeNotFound, "offset code start marker not found"};
   double bestContrast = -1;
   for (int phase = 0; phase < 3; ++phase) {
     double c = 0;

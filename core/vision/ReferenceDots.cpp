@@ -9,6 +9,7 @@
 #include <opencv2/imgproc.hpp>
 
 #include "mtp/geometry/Pose2.h"
+#include "mtp/vision/VisionErrc.h"
 
 namespace mtp {
 namespace {
@@ -92,7 +93,7 @@ Result<ReferenceDotsFit> findReferenceDots(const cv::Mat& img, const Eigen::Vect
                                            std::span<const double> candidates, const DotSearchContext& ctx) {
   const auto& dots = ctx.layout.referenceElements;
   const int nd = static_cast<int>(dots.size());
-  if (nd < 2) return Result<ReferenceDotsFit>::fail("no_dots", "layout has fewer than 2 reference elements");
+  if (nd < 2) return Result<ReferenceDotsFit>::fail(VisionErrc::NoDots, "layout has fewer than 2 reference elements");
   const double s0 = ctx.camera.umPerPx();
   const double tol = ctx.magnificationTolerance;
   std::vector<Eigen::Vector2d> offsets;  // nominal image offsets in the LCD frame, px
@@ -109,7 +110,7 @@ Result<ReferenceDotsFit> findReferenceDots(const cv::Mat& img, const Eigen::Vect
       cv::Rect(static_cast<int>(std::floor(x0.x() - radius)), static_cast<int>(std::floor(x0.y() - radius)),
                static_cast<int>(2 * radius + 2), static_cast<int>(2 * radius + 2)) &
       cv::Rect(0, 0, img.cols, img.rows);
-  if (roi.area() <= 0) return Result<ReferenceDotsFit>::fail("no_dots", "dot search window outside the image");
+  if (roi.area() <= 0) return Result<ReferenceDotsFit>::fail(VisionErrc::NoDots, "dot search window outside the image");
 
   // Candidate blobs: pixels above threshold outside both line bands.
   cv::Mat mask;
@@ -142,7 +143,7 @@ Result<ReferenceDotsFit> findReferenceDots(const cv::Mat& img, const Eigen::Vect
   }
   if (static_cast<int>(blobs.size()) < nd)
     return Result<ReferenceDotsFit>::fail(
-        "no_dots", "found " + std::to_string(blobs.size()) + " of " + std::to_string(nd) + " reference dots");
+        VisionErrc::NoDots, "found " + std::to_string(blobs.size()) + " of " + std::to_string(nd) + " reference dots");
 
   ReferenceDotsFit best;
   best.residualPx = std::numeric_limits<double>::infinity();
@@ -211,7 +212,7 @@ Result<ReferenceDotsFit> findReferenceDots(const cv::Mat& img, const Eigen::Vect
       best.runnerUpResidualPx = std::min(best.runnerUpResidualPx, rms);
     }
   }
-  if (!have) return Result<ReferenceDotsFit>::fail("no_dots", "reference dots do not match the layout");
+  if (!have) return Result<ReferenceDotsFit>::fail(VisionErrc::NoDots, "reference dots do not match the layout");
   return best;
 }
 
@@ -220,7 +221,7 @@ Result<MagnificationFit> solveMagnification(std::span<const Eigen::Vector2d> dot
                                             const TargetLayout& layout, bool dissertationPairs) {
   const auto& el = layout.referenceElements;
   const int n = static_cast<int>(std::min(dotsPx.size(), el.size()));
-  if (n < 2) return Result<MagnificationFit>::fail("bad_layout", "need at least 2 reference dots");
+  if (n < 2) return Result<MagnificationFit>::fail(VisionErrc::BadLayout, "need at least 2 reference dots");
   // eq. 4.31: P̂ = S·R(−θ)·P, sensor µm in LCD-aligned axes.
   const Eigen::Matrix2d rinv = rotation(-theta);
   std::vector<Eigen::Vector2d> ph(n);
@@ -269,10 +270,10 @@ Result<MagnificationFit> solveMagnification(std::span<const Eigen::Vector2d> dot
   }
   const Eigen::Matrix2d btb = b.transpose() * b;
   if (!(std::abs(btb.determinant()) > 1e-12))
-    return Result<MagnificationFit>::fail("bad_layout", "reference dots have no spread in X or in Y");
+    return Result<MagnificationFit>::fail(VisionErrc::BadLayout, "reference dots have no spread in X or in Y");
   const Eigen::Vector2d v = -btb.ldlt().solve(b.transpose() * w);  // eq. 4.36
   if (!(v[0] > 0) || !(v[1] > 0))
-    return Result<MagnificationFit>::fail("bad_layout", "reference dots give a non-positive magnification");
+    return Result<MagnificationFit>::fail(VisionErrc::BadLayout, "reference dots give a non-positive magnification");
   return MagnificationFit{v[0], v[1]};
 }
 

@@ -27,6 +27,7 @@
 #include "mtp/io/ProfileFile.h"
 #include "mtp/io/RunFileReader.h"
 #include "mtp/widgets/CalibrationWizard.h"
+#include "mtp/widgets/WorkbenchErrc.h"
 
 using namespace mtp;
 
@@ -278,7 +279,7 @@ TEST(CalibrationWizard, ResultsPageTakesOperatorAndEnvironmentIntoTheReport) {
   std::unique_ptr<CalibrationWizard> w = simulated("friction", dir, {}, quick());
   w->show();
   settle(*w);
-  EXPECT_EQ(w->exportReport(dir + "/early.html").error().code, "no_session");
+  EXPECT_EQ(w->exportReport(dir + "/early.html").error().code, WorkbenchErrc::NoSession);
   w->next();
   settle(*w);
   w->next();
@@ -303,7 +304,7 @@ TEST(CalibrationWizard, ResultsPageTakesOperatorAndEnvironmentIntoTheReport) {
   EXPECT_TRUE(page.contains("<td>Operator</td><td>C. Metrologist</td>")) << "stored in the report";
   EXPECT_TRUE(page.contains("<td>Ambient temperature [°C]</td><td>20.4</td>"));
   EXPECT_TRUE(page.contains("Values with uncertainty"));
-  EXPECT_EQ(w->exportReport(dir + "/friction.txt").error().code, "report_format");
+  EXPECT_EQ(w->exportReport(dir + "/friction.txt").error().code, WorkbenchErrc::ReportFormat);
   // Retry: the next session's run file stores them.
   w->back();
   settle(*w);

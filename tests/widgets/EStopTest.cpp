@@ -26,6 +26,7 @@
 #include "mtp/widgets/RunController.h"
 #include "mtp/widgets/RunPanel.h"
 #include "mtp/widgets/RunStatusWidget.h"
+#include "mtp/widgets/WorkbenchErrc.h"
 
 using namespace mtp;
 
@@ -120,7 +121,7 @@ TEST_F(EStop, F1InAWizardStopsItsMeasurementAndLatchesEveryWindow) {
   EXPECT_TRUE(error.contains("e-stop")) << error.toStdString();
   const Status jog = main.controller()->jog(Axis::X, 1.0);
   ASSERT_FALSE(jog.ok());
-  EXPECT_EQ(jog.error().code, "e_stop_latched");
+  EXPECT_EQ(jog.error().code, WorkbenchErrc::EStopLatched);
   w.reset();
   QDir(dir).removeRecursively();
 }

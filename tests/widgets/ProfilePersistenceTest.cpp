@@ -66,7 +66,7 @@ TEST(ProfilePersistence, SaveKeepsGainsRestartRemembersAcceptWritesAndRestoreUnd
     mtp::ControllerParams p = w.controller()->controller();
     p.x.kp = 0.123;
     p.theta.kp = 17.5;
-    w.controller()->setController(p);
+    ASSERT_TRUE(w.controller()->setController(p).ok());
     const mtp::Status saved = w.saveProfileAs(file);
     ASSERT_TRUE(saved.ok()) << saved.error().message;
     EXPECT_EQ(w.profilePath(), file);

@@ -15,6 +15,7 @@
 
 #include "mtp/widgets/ReportBuilder.h"
 #include "mtp/widgets/ReportRenderer.h"
+#include "mtp/widgets/WorkbenchErrc.h"
 
 namespace fs = std::filesystem;
 using namespace mtp;
@@ -153,7 +154,7 @@ TEST(ReportRenderer, UnwritablePathIsAnError) {
   r.title = "x";
   const Status st = ReportRenderer::writeHtml(r, "/nonexistent-dir/x.html");
   ASSERT_FALSE(st.ok());
-  EXPECT_EQ(st.error().code, "report_write");
+  EXPECT_EQ(st.error().code, WorkbenchErrc::ReportWrite);
   EXPECT_NE(st.error().message.find("/nonexistent-dir/x.html"), std::string::npos);
 }
 
@@ -180,7 +181,7 @@ TEST(ReportRenderer, AFailedWriteLeavesNoTruncatedReport) {
         std::string(ext) == "pdf" ? ReportRenderer::writePdf(*rep, path) : ReportRenderer::writeHtml(*rep, path);
     ASSERT_EQ(setrlimit(RLIMIT_FSIZE, &old), 0);
     ASSERT_FALSE(st.ok()) << ext;
-    EXPECT_EQ(st.error().code, "report_write");
+    EXPECT_EQ(st.error().code, WorkbenchErrc::ReportWrite);
     EXPECT_NE(st.error().message.find(out.string()), std::string::npos) << st.error().message;
     std::ifstream in(out);
     std::string content;

@@ -34,6 +34,7 @@
 #include "mtp/widgets/EStopBanner.h"
 #include "mtp/widgets/EStopState.h"
 #include "mtp/widgets/ReportRenderer.h"
+#include "mtp/widgets/WorkbenchErrc.h"
 
 namespace mtp {
 
@@ -309,11 +310,12 @@ void CalibrationWizard::setConditions(const CalibrationConditions& c) {
 
 Status CalibrationWizard::exportReport(const QString& path) const {
   const QString run = lastRunFile();
-  if (run.isEmpty()) return Status::fail("no_session", "no measurement recorded yet: nothing to report");
+  if (run.isEmpty()) return Status::fail(WorkbenchErrc::NoSession, "no measurement recorded yet: nothing to report");
   QString format = QFileInfo(path).suffix().toLower();
   if (format == QLatin1String("htm")) format = QStringLiteral("html");
   if (format != QLatin1String("pdf") && format != QLatin1String("html"))
-    return Status::fail("report_format", "the report file must end in .pdf or .html, got '" + path.toStdString() + "'");
+    return Status::fail(WorkbenchErrc::ReportFormat,
+                        "the report file must end in .pdf or .html, got '" + path.toStdString() + "'");
   ReportOptions options;
   options.conditions = conditions();
   return ReportRenderer::exportRun(run, format, path, options);
@@ -458,7 +460,7 @@ void CalibrationWizard::onRunDone(bool ok) {
     setState(MeasurePage, CalibrationStepState::Done);
   } else {
     measured_ = false;
-    QString why = r && !r->ok() ? QString::fromStdString(r->error().code + ": " + r->error().message) : tr("failed");
+    QString why = r && !r->ok() ? QString::fromStdString(r->error().name() + ": " + r->error().message) : tr("failed");
     if (eStop_->latched()) why = tr("E-STOP (%1)").arg(why);
     measureStatus_->setText(
         tr("Stopped — %1. The stage is stopped (drive 0). Back restarts from the preflight.").arg(why) +

@@ -4,6 +4,7 @@
 #include <QPointer>
 
 #include "mtp/calib/CalibrationRunner.h"
+#include "mtp/io/IoErrc.h"
 
 namespace mtp {
 
@@ -53,7 +54,7 @@ bool CalibrationWorker::startRun(CalibrationProcedure* procedure, std::optional<
       if (!f) {
         pendingRunFileError_ = f.error().message;
         pendingResult_ = Result<CalibrationReport>::fail(
-            "run_file_open", "the session cannot be recorded, nothing moved: " + f.error().message);
+            IoErrc::RunFileOpen, "the session cannot be recorded, nothing moved: " + f.error().message);
         procedure->abort();
       } else {
         runFile.emplace(std::move(*f));

@@ -3,7 +3,9 @@
 #include <algorithm>
 #include <cmath>
 
+#include "mtp/command/CommandErrc.h"
 #include "mtp/widgets/RunController.h"
+#include "mtp/widgets/WorkbenchErrc.h"
 
 namespace mtp {
 
@@ -50,14 +52,14 @@ PathLimits JogDriver::limits() const {
 
 Status JogDriver::setSpeeds(double umS, double mradS) {
   if (!std::isfinite(umS) || umS <= 0 || !std::isfinite(mradS) || mradS <= 0)
-    return Status::fail("bad_jog", "jog speeds must be finite and > 0");
+    return Status::fail(CommandErrc::BadJog, "jog speeds must be finite and > 0");
   const double vmax = limits().maxSpeedUmS;
   if (umS > vmax)
-    return Status::fail("bad_jog", QStringLiteral("jog speed %1 µm/s is above the profile's limit %2 µm/s "
-                                                  "(safety.max_speed_um_s)")
-                                       .arg(umS, 0, 'f', 0)
-                                       .arg(vmax, 0, 'f', 0)
-                                       .toStdString());
+    return Status::fail(CommandErrc::BadJog, QStringLiteral("jog speed %1 µm/s is above the profile's limit %2 µm/s "
+                                                            "(safety.max_speed_um_s)")
+                                                 .arg(umS, 0, 'f', 0)
+                                                 .arg(vmax, 0, 'f', 0)
+                                                 .toStdString());
   speedUmS_ = umS;
   thetaSpeedMradS_ = mradS;
   for (Axis a : {Axis::X, Axis::Y, Axis::Theta}) (void)axes_[static_cast<int>(a)].setLimits(limitsOf(a));
@@ -78,28 +80,31 @@ Pose2 JogDriver::command() const { return Pose2{sent_[0], sent_[1], sent_[2]}; }
 
 Status JogDriver::checkTarget(Axis axis, double target) const {
   if (!std::isfinite(target))
-    return Status::fail("jog_travel", std::string("jog target of ") + axisName(axis) + " is not a number");
+    return Status::fail(WorkbenchErrc::JogTravel, std::string("jog target of ") + axisName(axis) + " is not a number");
   const PathLimits l = limits();
   const double limit = axis == Axis::X ? l.travelXUm : axis == Axis::Y ? l.travelYUm : kThetaRangeRad;
   if (std::abs(target) <= limit) return Ok{};
   if (axis == Axis::Theta)
-    return Status::fail("jog_travel", "jog refused: " + axisValue(axis, target) + " is outside the jog range ±" +
-                                          QString::number(kThetaRangeRad * 1e3, 'f', 0).toStdString() + " mrad");
-  return Status::fail("jog_travel", "jog refused: " + axisValue(axis, target) + " is outside the travel limit ±" +
-                                        QString::number(limit, 'f', 0).toStdString() + " µm (safety.travel_" +
-                                        (axis == Axis::X ? "x" : "y") + "_um of the profile, from the run's start)");
+    return Status::fail(WorkbenchErrc::JogTravel,
+                        "jog refused: " + axisValue(axis, target) + " is outside the jog range ±" +
+                            QString::number(kThetaRangeRad * 1e3, 'f', 0).toStdString() + " mrad");
+  return Status::fail(WorkbenchErrc::JogTravel,
+                      "jog refused: " + axisValue(axis, target) + " is outside the travel limit ±" +
+                          QString::number(limit, 'f', 0).toStdString() + " µm (safety.travel_" +
+                          (axis == Axis::X ? "x" : "y") + "_um of the profile, from the run's start)");
 }
 
 Status JogDriver::prepare() {
   if (controller_->eStopLatched())
-    return Status::fail("e_stop_latched", "the e-stop is latched: reset it before jogging");
+    return Status::fail(WorkbenchErrc::EStopLatched, "the e-stop is latched: reset it before jogging");
   if (!controller_->jogReady()) {
     if (controller_->active() && !controller_->holdRun())
-      return Status::fail("run_active", "jog is disabled while a run moves: pause it first");
-    if (!holdStarter_) return Status::fail("no_session", "no loop holds the stage: start a run and pause it");
+      return Status::fail(WorkbenchErrc::RunActive, "jog is disabled while a run moves: pause it first");
+    if (!holdStarter_)
+      return Status::fail(WorkbenchErrc::NoSession, "no loop holds the stage: start a run and pause it");
     if (Status s = holdStarter_(); !s) return s;
     if (!controller_->jogReady())
-      return Status::fail("no_session",
+      return Status::fail(WorkbenchErrc::NoSession,
                           "the hold run has not started yet (camera connecting?): jog again when it runs");
     for (auto& a : axes_) a.reset(0.0);
     sent_ = {0, 0, 0};
@@ -123,7 +128,8 @@ Status JogDriver::hold(Axis axis, int sign) {
   const double goal = (sign < 0 ? -1.0 : 1.0) * reach;
   JogProfile& p = axes_[static_cast<int>(axis)];
   if ((goal - p.position()) * (sign < 0 ? -1.0 : 1.0) <= 0)
-    return Status::fail("jog_travel", "jog refused: " + axisValue(axis, p.position()) + " is at the travel limit");
+    return Status::fail(WorkbenchErrc::JogTravel,
+                        "jog refused: " + axisValue(axis, p.position()) + " is at the travel limit");
   p.moveTo(goal);
   const JogLimits jl = p.limits();
   start(QStringLiteral("%1%2 continuous at %3 from %4")

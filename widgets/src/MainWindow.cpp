@@ -52,6 +52,7 @@
 #include "mtp/widgets/TargetWindow.h"
 #include "mtp/widgets/TargetWindowSink.h"
 #include "mtp/widgets/TimePlot.h"
+#include "mtp/widgets/WorkbenchErrc.h"
 
 namespace mtp {
 
@@ -324,7 +325,10 @@ bool MainWindow::applyGains(const ControllerParams& p) {
       return false;
     }
   }
-  controller_->setController(p);
+  if (Status s = controller_->setController(p); !s) {
+    parameters_->setStatus(tr("not applied: %1").arg(QString::fromStdString(s.error().message)));
+    return false;
+  }
   parameters_->setStatus((controller_->hasSession() ? tr("sent to the loop (applied at the next tick)")
                                                     : tr("stored; used by the next run")) +
                          QLatin1Char('\n') + check.text());
@@ -554,10 +558,10 @@ Status MainWindow::saveProfileAs(const QString& file) {
   try {
     saveProfile(std::filesystem::path(file.toStdString()), toJson(s));
   } catch (const ConfigError& e) {
-    return Status::fail("profile_save", "profile " + file.toStdString() + " not saved: " + e.what());
+    return Status::fail(WorkbenchErrc::ProfileSave, "profile " + file.toStdString() + " not saved: " + e.what());
   }
   QString error;
-  if (!loadProfile(file, &error)) return Status::fail("profile_save", error.toStdString());
+  if (!loadProfile(file, &error)) return Status::fail(WorkbenchErrc::ProfileSave, error.toStdString());
   statusBar()->showMessage(tr("profile saved: %1 (gains included)").arg(file), 8000);
   return Ok{};
 }
@@ -586,17 +590,18 @@ CalibrationWizard* MainWindow::openCalibration(const std::string& kind) {
 }
 
 Result<QString> MainWindow::restoreCalibration(const std::string& kind) {
-  if (profilePath_.isEmpty()) return Error{"no_profile_file", "the built-in profile has no calibrations to restore"};
+  if (profilePath_.isEmpty())
+    return Error{WorkbenchErrc::NoProfileFile, "the built-in profile has no calibrations to restore"};
   nlohmann::json doc = toJson(setup());
   auto withdrawn = restorePreviousCalibration(doc, kind);
   if (!withdrawn) return withdrawn.error();
   try {
     saveProfile(std::filesystem::path(profilePath_.toStdString()), doc);
   } catch (const ConfigError& e) {
-    return Error{"profile_save", "profile " + profilePath_.toStdString() + " not saved: " + e.what()};
+    return Error{WorkbenchErrc::ProfileSave, "profile " + profilePath_.toStdString() + " not saved: " + e.what()};
   }
   QString error;
-  if (!loadProfile(profilePath_, &error)) return Error{"profile_load", error.toStdString()};
+  if (!loadProfile(profilePath_, &error)) return Error{WorkbenchErrc::ProfileLoad, error.toStdString()};
   return QString::fromStdString(withdrawn.value().id);
 }
 

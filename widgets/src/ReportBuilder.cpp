@@ -7,11 +7,14 @@
 #include <cmath>
 #include <map>
 #include <numeric>
+#include <optional>
 
 #include "mtp/analysis/Iso2302.h"
 #include "mtp/analysis/Statistics.h"
+#include "mtp/calib/CalibErrc.h"
 #include "mtp/widgets/DecimatedRows.h"
 #include "mtp/widgets/TrajectoryDigest.h"
+#include "mtp/widgets/WorkbenchErrc.h"
 
 namespace mtp {
 namespace {
@@ -819,8 +822,8 @@ Result<std::vector<ReportSection>> iso2302Sections(const RunFileReader& run) {
   const nlohmann::json tr = rec.value("truth", nlohmann::json::object());
   if (!readSeries(v.value("up", nlohmann::json()), vision.up) ||
       !readSeries(v.value("down", nlohmann::json()), vision.down))
-    return R::fail("report_input", "run file '" + run.summary().file +
-                                       "': parameters iso230_2.vision.up/down are not arrays of numbers");
+    return R::fail(WorkbenchErrc::ReportInput, "run file '" + run.summary().file +
+                                                   "': parameters iso230_2.vision.up/down are not arrays of numbers");
   const bool haveTruth = readSeries(tr.value("up", nlohmann::json()), truth.up) &&
                          readSeries(tr.value("down", nlohmann::json()), truth.down);
   auto res = evaluateIso2302(vision, inst);
@@ -828,7 +831,9 @@ Result<std::vector<ReportSection>> iso2302Sections(const RunFileReader& run) {
     sec.paragraphs.push_back("The deviations cannot be evaluated: " + res.error().message + ".");
     return std::vector<ReportSection>{std::move(sec)};
   }
-  auto resTruth = haveTruth ? evaluateIso2302(truth, {}) : Result<Iso2302Result>::fail("none", "");
+  std::optional<Iso2302Result> resTruth;
+  if (haveTruth)
+    if (auto t = evaluateIso2302(truth, {}); t.ok()) resTruth = std::move(t).value();
   sec.paragraphs.push_back(
       "Measured by the vision sensor (x_ref − x̄, the position behind the measurement); "
       "instrument contributions to U: scale " +
@@ -861,7 +866,7 @@ Result<std::vector<ReportSection>> iso2302Sections(const RunFileReader& run) {
                            : q.atUm == q.toUm           ? fx(q.atUm, 1)
                                                         : fx(q.atUm, 1) + " / " + fx(q.toUm, 1);
     axisT.rows.push_back({r.name, r.symbol, fx(q.value, 3), fx(q.expandedUm, 3), at,
-                          resTruth.ok() ? fx(((*resTruth).*(r.q)).value, 3) : std::string("-")});
+                          resTruth ? fx(((*resTruth).*(r.q)).value, 3) : std::string("-")});
   }
   axisT.note = "at: target of the maximum / of the minimum for ranges (A, E, M), of the maximum for R and B.";
   ReportTable perT = isoPerTargetTable(*res, "Axis " + axisName + " per target position", 1);
@@ -938,7 +943,7 @@ Result<std::vector<ReportSection>> calibrationSections(const RunFileReader& run,
                              "): no results.");
   } else {
     auto results = calibrationResults(kind, calibrationResultJson(run, *eventsR), run.provenance().profile);
-    if (!results.ok() && results.error().code != "calibration_kind") return results.error();
+    if (!results.ok() && results.error().code != CalibErrc::CalibrationKind) return results.error();
     if (!results.ok()) {
       res.paragraphs.push_back(results.error().message + ".");
     } else {

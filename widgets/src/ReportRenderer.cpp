@@ -12,8 +12,10 @@
 #include <cmath>
 
 #include "mtp/io/AtomicOutputFile.h"
+#include "mtp/io/IoErrc.h"
 #include "mtp/io/RunCsv.h"
 #include "mtp/widgets/ReportBuilder.h"
+#include "mtp/widgets/WorkbenchErrc.h"
 
 namespace mtp {
 namespace {
@@ -304,10 +306,11 @@ namespace {
 Status saveWhole(const char* what, const QString& path, const QByteArray& bytes) {
   const std::string name = path.toStdString();
   auto out = AtomicOutputFile::create(name, true);
-  if (!out.ok()) return Status::fail("report_write", std::string("cannot write ") + what + ": " + out.error().message);
+  if (!out.ok())
+    return Status::fail(WorkbenchErrc::ReportWrite, std::string("cannot write ") + what + ": " + out.error().message);
   out->stream().write(bytes.constData(), bytes.size());
   if (Status st = out->commit(); !st.ok())
-    return Status::fail("report_write", std::string("cannot write ") + what + ": " + st.error().message);
+    return Status::fail(WorkbenchErrc::ReportWrite, std::string("cannot write ") + what + ": " + st.error().message);
   return Ok{};
 }
 
@@ -327,7 +330,7 @@ Status ReportRenderer::writePdf(const RunReport& report, const QString& path) {
   writer.setCreator(QStringLiteral("MTP Workbench " MTP_VERSION " (" MTP_GIT_HASH ")"));
   QCPPainter painter;
   if (!painter.begin(&writer)) {
-    return Status::fail("report_write", "cannot write PDF report '" + path.toStdString() + "'");
+    return Status::fail(WorkbenchErrc::ReportWrite, "cannot write PDF report '" + path.toStdString() + "'");
   }
   painter.setRenderHint(QPainter::Antialiasing);
   PdfLayout layout(writer, painter);
@@ -339,7 +342,8 @@ Status ReportRenderer::writePdf(const RunReport& report, const QString& path) {
     for (const auto& p : s.plots) layout.plot(p);
   }
   layout.finish();
-  if (!painter.end()) return Status::fail("report_write", "cannot finish PDF report '" + path.toStdString() + "'");
+  if (!painter.end())
+    return Status::fail(WorkbenchErrc::ReportWrite, "cannot finish PDF report '" + path.toStdString() + "'");
   device.close();
   return saveWhole("PDF report", path, pdf);
 }
@@ -390,17 +394,18 @@ Status ReportRenderer::exportRun(const QString& runPath, const QString& format, 
   if (format == QLatin1String("csv")) {
     // The caller chose outPath (the GUI asks before replacing a file): written whole or not at all.
     auto out = AtomicOutputFile::create(outPath.toStdString(), true);
-    if (!out.ok()) return Status::fail("report_write", out.error().message);
+    if (!out.ok()) return Status::fail(WorkbenchErrc::ReportWrite, out.error().message);
     auto rows = writeRunCsv(*run, RunCsvTable::Auto, out->stream());
-    if (!rows.ok() && rows.error().code != "output_write") return rows.error();
-    if (Status st = out->commit(); !st.ok()) return Status::fail("report_write", st.error().message);
+    if (!rows.ok() && rows.error().code != IoErrc::OutputWrite) return rows.error();
+    if (Status st = out->commit(); !st.ok()) return Status::fail(WorkbenchErrc::ReportWrite, st.error().message);
     return Ok{};
   }
   auto report = buildRunReport(*run, options);
   if (!report.ok()) return report.error();
   if (format == QLatin1String("pdf")) return writePdf(*report, outPath);
   if (format == QLatin1String("html")) return writeHtml(*report, outPath);
-  return Status::fail("report_format", "unknown report format '" + format.toStdString() + "' (pdf, html or csv)");
+  return Status::fail(WorkbenchErrc::ReportFormat,
+                      "unknown report format '" + format.toStdString() + "' (pdf, html or csv)");
 }
 
 }  // namespace mtp

@@ -10,8 +10,10 @@
 #include <thread>
 
 #include "mtp/hw/CameraSource.h"
+#include "mtp/hw/HwErrc.h"
 #include "mtp/runtime/RunConfigProfile.h"
 #include "mtp/widgets/EStopState.h"
+#include "mtp/widgets/WorkbenchErrc.h"
 
 namespace mtp {
 
@@ -86,10 +88,11 @@ void RunController::setCameraOpenTimeoutS(double s) {
 bool RunController::active() const { return session_ && isActive(progress_.state); }
 
 Status RunController::start(const RunConfig& configIn) {
-  if (eStopLatched()) return Status::fail("e_stop_latched", "the e-stop is latched: reset it before starting");
+  if (eStopLatched())
+    return Status::fail(WorkbenchErrc::EStopLatched, "the e-stop is latched: reset it before starting");
   if (!startingHold_) endHold();  // Start replaces a hold run
-  if (active()) return Status::fail("run_active", "a run is already active");
-  if (pending_) return Status::fail("camera_connecting", "a camera is still connecting (stop cancels it)");
+  if (active()) return Status::fail(WorkbenchErrc::RunActive, "a run is already active");
+  if (pending_) return Status::fail(WorkbenchErrc::CameraConnecting, "a camera is still connecting (stop cancels it)");
   if (session_) {
     drain();
     finishRecording();
@@ -122,7 +125,7 @@ Status RunController::start(const RunConfig& configIn) {
       result->done = true;
     }).detach();
   } catch (const std::system_error& e) {
-    return Status::fail("camera_open", std::string("cannot start the camera thread: ") + e.what());
+    return Status::fail(HwErrc::CameraOpen, std::string("cannot start the camera thread: ") + e.what());
   }
   const QString source = pending->source;
   pending_ = std::move(pending);
@@ -133,7 +136,8 @@ Status RunController::start(const RunConfig& configIn) {
 
 Status RunController::launch(std::unique_ptr<RunSession> session, const RunConfig& config) {
   // Every run is recorded (nothing lost): no run without its run file.
-  if (!QDir().mkpath(runDir_)) return Status::fail("run_file", "cannot create the run folder " + runDir_.toStdString());
+  if (!QDir().mkpath(runDir_))
+    return Status::fail(WorkbenchErrc::RunFile, "cannot create the run folder " + runDir_.toStdString());
   const QString file =
       runDir_ + QStringLiteral("/run-%1.mtprun")
                     .arg(QDateTime::currentDateTimeUtc().toString(QStringLiteral("yyyyMMdd-HHmmss-zzz")));
@@ -177,8 +181,8 @@ void RunController::pollCamera() {
   }
   if (!camera && !error) {
     if (std::chrono::steady_clock::now() < pending_->deadline) return;
-    error = Error{"camera_timeout", "camera '" + pending_->config.cameraSource + "' did not answer within " +
-                                        QString::number(cameraOpenTimeoutS_, 'f', 1).toStdString() + " s"};
+    error = Error{HwErrc::CameraTimeout, "camera '" + pending_->config.cameraSource + "' did not answer within " +
+                                             QString::number(cameraOpenTimeoutS_, 'f', 1).toStdString() + " s"};
   }
   std::unique_ptr<PendingCamera> p = std::move(pending_);
   emit connectingChanged(false, p->source);
@@ -189,7 +193,8 @@ void RunController::pollCamera() {
   const QString description = QString::fromStdString(camera->describe());
   if (!(p->config.controller == controller_)) {  // parameters applied while connecting
     p->config.controller = controller_;
-    p->session->setController(controller_);
+    if (Status s = p->session->setController(controller_); !s)
+      emit message(tr("controller parameters not applied: %1").arg(QString::fromStdString(s.error().message)));
   }
   Status s = p->session->attachCamera(std::move(camera));
   if (s) s = launch(std::move(p->session), p->config);
@@ -300,17 +305,21 @@ void RunController::onEStopChanged(bool latched) {
   }
 }
 
-void RunController::setController(const ControllerParams& params) {
+Status RunController::setController(const ControllerParams& params) {
+  if (session_)
+    if (Status s = session_->setController(params); !s) return s;
   controller_ = params;
-  if (session_) session_->setController(params);
   if (recorder_) recorder_->onEvent("parameter_change", RunRecorder::controllerJson(params).dump());
+  return Ok{};
 }
 
 Status RunController::jog(Axis axis, double delta) {
-  if (eStopLatched()) return Status::fail("e_stop_latched", "the e-stop is latched: reset it before jogging");
+  if (eStopLatched())
+    return Status::fail(WorkbenchErrc::EStopLatched, "the e-stop is latched: reset it before jogging");
   if (!holdRun_ && active() && progress_.state == RunState::Running)
-    return Status::fail("run_active", "jog is disabled while a run moves: pause it first");
-  if (!jogReady()) return Status::fail("no_session", "jog needs a loop holding the stage: a paused run or a hold run");
+    return Status::fail(WorkbenchErrc::RunActive, "jog is disabled while a run moves: pause it first");
+  if (!jogReady())
+    return Status::fail(WorkbenchErrc::NoSession, "jog needs a loop holding the stage: a paused run or a hold run");
   session_->jog(axis, delta);
   return Ok{};
 }

@@ -6,6 +6,7 @@
 #include <cstdint>
 
 #include "mtp/io/RunFileReader.h"
+#include "mtp/widgets/WorkbenchErrc.h"
 
 namespace mtp {
 
@@ -60,7 +61,7 @@ Result<RecordedRun> RunFileLoader::read(const QString& file) {
   });
   if (!streamed) return streamed.error();
   if (run.ticks == 0)
-    return Error{"run_file_empty", "run file " + file.toStdString() + " has no control ticks to plot"};
+    return Error{WorkbenchErrc::RunFileEmpty, "run file " + file.toStdString() + " has no control ticks to plot"};
   if (!lastTaken) take(last);  // the run's end
   run.durationS = last.t_s - t0;
   return run;

@@ -1,4 +1,5 @@
 // ISO 230-2 quantities on synthetic deviations whose answers are worked out by hand.
+#include "mtp/analysis/AnalysisErrc.h"
 #include "mtp/analysis/Iso2302.h"
 #include "mtp/analysis/Iso2302Cycle.h"
 
@@ -114,7 +115,7 @@ TEST(Iso2302, BadInputIsAClearError) {
   d.up[1] = {1.0};
   auto r = evaluateIso2302(d);
   ASSERT_FALSE(r.ok());
-  EXPECT_EQ(r.error().code, "iso230_input");
+  EXPECT_EQ(r.error().code, AnalysisErrc::Iso230Input);
   EXPECT_NE(r.error().message.find("at least 2 in each direction"), std::string::npos) << r.error().message;
 
   d = worked();

@@ -1,3 +1,4 @@
+#include "mtp/analysis/AnalysisErrc.h"
 #include "mtp/analysis/Margins.h"
 
 #include <gtest/gtest.h>
@@ -71,10 +72,10 @@ TEST(Margins, NoGainCrossoverWhenLoopGainIsBelowOne) {
 }
 
 TEST(Margins, RejectsInvalidTransferFunctions) {
-  EXPECT_EQ(computeMargins({{1.0}, {0.0, 0.0}, 1.0, 0.0}).error().code, "bad_transfer_function");
-  EXPECT_EQ(computeMargins({{1.0}, {}, 1.0, 0.0}).error().code, "bad_transfer_function");
-  EXPECT_EQ(computeMargins({{1.0}, {1.0, 1.0}, 1.0, -0.1}).error().code, "bad_transfer_function");
-  EXPECT_EQ(computeMargins({{std::nan("")}, {1.0, 1.0}, 1.0, 0.0}).error().code, "bad_transfer_function");
+  EXPECT_EQ(computeMargins({{1.0}, {0.0, 0.0}, 1.0, 0.0}).error().code, AnalysisErrc::BadTransferFunction);
+  EXPECT_EQ(computeMargins({{1.0}, {}, 1.0, 0.0}).error().code, AnalysisErrc::BadTransferFunction);
+  EXPECT_EQ(computeMargins({{1.0}, {1.0, 1.0}, 1.0, -0.1}).error().code, AnalysisErrc::BadTransferFunction);
+  EXPECT_EQ(computeMargins({{std::nan("")}, {1.0, 1.0}, 1.0, 0.0}).error().code, AnalysisErrc::BadTransferFunction);
   EXPECT_TRUE(computeMargins({{0.0, 2.0}, {0.0, 1.0, 1.0}, 1.0, 0.0}).ok());  // leading zeros trimmed
 }
 

@@ -1,3 +1,4 @@
+#include "mtp/analysis/AnalysisErrc.h"
 #include "mtp/analysis/Statistics.h"
 
 #include <gtest/gtest.h>
@@ -21,10 +22,11 @@ TEST(Statistics, DescribesSampleWithUnbiasedSigmaAndSixSigmaResolution) {
 }
 
 TEST(Statistics, RejectsTooFewOrNonFiniteSamples) {
-  EXPECT_EQ(describeSample(std::vector<double>{1.0}).error().code, "too_few_samples");
-  EXPECT_EQ(describeSample(std::vector<double>{1.0, NAN}).error().code, "not_finite");
-  EXPECT_EQ(normalProbabilityPlot(std::vector<double>{2, 2, 2, 2}).error().code, "constant_sample");
-  EXPECT_EQ(linearRegression(std::vector<double>{1, 1}, std::vector<double>{1, 2}).error().code, "constant_sample");
+  EXPECT_EQ(describeSample(std::vector<double>{1.0}).error().code, AnalysisErrc::TooFewSamples);
+  EXPECT_EQ(describeSample(std::vector<double>{1.0, NAN}).error().code, AnalysisErrc::NotFinite);
+  EXPECT_EQ(normalProbabilityPlot(std::vector<double>{2, 2, 2, 2}).error().code, AnalysisErrc::ConstantSample);
+  EXPECT_EQ(linearRegression(std::vector<double>{1, 1}, std::vector<double>{1, 2}).error().code,
+            AnalysisErrc::ConstantSample);
 }
 
 TEST(Statistics, NormalQuantileMatchesKnownValues) {

@@ -1,4 +1,5 @@
 // The results section of calibration reports: u, U = 2u and the checks, on results with known answers.
+#include "mtp/calib/CalibErrc.h"
 #include "mtp/calib/CalibrationResults.h"
 
 #include <gtest/gtest.h>
@@ -86,7 +87,7 @@ TEST(CalibrationResults, ProfileTolerancesReplaceTheDefaultsAndAreNamed) {
   const nlohmann::json bad = {{"calibration_tolerances", {{"friction", {{"threshold_spread_v", "small"}}}}}};
   auto e = calibrationResults("friction", frictionResult(), bad);
   ASSERT_FALSE(e.ok());
-  EXPECT_EQ(e.error().code, "calibration_tolerance");
+  EXPECT_EQ(e.error().code, CalibErrc::CalibrationTolerance);
   EXPECT_NE(e.error().message.find("calibration_tolerances.friction.threshold_spread_v"), std::string::npos);
 }
 
@@ -146,10 +147,10 @@ TEST(CalibrationResults, SysidMarginWithoutCrossoverIsUnboundedAndPasses) {
 TEST(CalibrationResults, UnknownKindAndBadResultAreClearErrors) {
   auto k = calibrationResults("focus", nlohmann::json::object());
   ASSERT_FALSE(k.ok());
-  EXPECT_EQ(k.error().code, "calibration_kind");
+  EXPECT_EQ(k.error().code, CalibErrc::CalibrationKind);
   auto j = calibrationResults("friction", nlohmann::json::array());
   ASSERT_FALSE(j.ok());
-  EXPECT_EQ(j.error().code, "calibration_result");
+  EXPECT_EQ(j.error().code, CalibErrc::CalibrationResult);
 }
 
 TEST(CalibrationResults, ConditionsRoundTripAndMergeFieldByField) {

@@ -34,7 +34,7 @@ TEST(CoaxialCheck, FindsTheRotationAxisOffsetFromThePrincipalPoint) {
   o.framesPerAngle = 1;
   CoaxialCheck check(sim.rig(), o);
   auto r = runCalibration(check, std::stop_token{});
-  ASSERT_TRUE(r.ok()) << r.error().code << ": " << r.error().message;
+  ASSERT_TRUE(r.ok()) << r.error().name() << ": " << r.error().message;
   EXPECT_NEAR(r->result["axis_offset_px"][0].get<double>(), 4.0, 0.05);
   EXPECT_NEAR(r->result["axis_offset_px"][1].get<double>(), -2.5, 0.05);
   EXPECT_LT(r->result["residual_rms_px"].get<double>(), 0.05);

@@ -2,6 +2,7 @@
 
 #include <gtest/gtest.h>
 
+#include "mtp/calib/CalibErrc.h"
 #include "mtp/calib/CalibrationRunner.h"
 #include "mtp/calib/SimulatedRig.h"
 
@@ -15,7 +16,7 @@ TEST(FrictionCalibration, FindsSimulatedBreakawayPerAxisAndDirection) {
   opt.repeats = 3;
   FrictionCalibration cal(sim.rig(), opt);
   auto r = runCalibration(cal, std::stop_token{});
-  ASSERT_TRUE(r.ok()) << r.error().code << ": " << r.error().message;
+  ASSERT_TRUE(r.ok()) << r.error().name() << ": " << r.error().message;
   for (const char* k : {"x+", "x-", "y+", "y-"}) {
     const double v = r->result["threshold_v"][k].get<double>();
     EXPECT_NEAR(v / 1.6 - 1.0, 0.0, 0.05) << k << " " << v;
@@ -38,7 +39,7 @@ TEST(FrictionCalibration, CancelMidRampLeavesTheDriveAtZero) {
   };
   auto r = runCalibration(cal, stop.get_token(), ro);
   ASSERT_FALSE(r.ok());
-  EXPECT_EQ(r.error().code, "cancelled");
+  EXPECT_EQ(r.error().code, CalibErrc::Cancelled);
   sim.rig().tick();  // the plant applies whatever the drive holds now
   EXPECT_EQ(sim.plant().axisX().appliedVolts(), 0.0);
   EXPECT_EQ(sim.plant().axisY().appliedVolts(), 0.0);
@@ -50,7 +51,7 @@ TEST(FrictionCalibration, RefusesToMoveWhileTheEStopIsLatched) {
   FrictionCalibration cal(sim.rig(), FrictionOptions{});
   auto r = runCalibration(cal, std::stop_token{});
   ASSERT_FALSE(r.ok());
-  EXPECT_EQ(r.error().code, "preflight_failed");
+  EXPECT_EQ(r.error().code, CalibErrc::PreflightFailed);
   EXPECT_NE(r.error().message.find("e-stop"), std::string::npos);
   EXPECT_EQ(sim.plant().axisX().angleRad(), 0.0);
 }

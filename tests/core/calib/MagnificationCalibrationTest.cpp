@@ -19,7 +19,7 @@ TEST(MagnificationCalibration, RecoversSimulatedTruthFromReferenceDots) {
   opt.frames = 20;
   MagnificationCalibration cal(sim.rig(), opt);
   auto r = runCalibration(cal, std::stop_token{});
-  ASSERT_TRUE(r.ok()) << r.error().code << ": " << r.error().message;
+  ASSERT_TRUE(r.ok()) << r.error().name() << ": " << r.error().message;
   const double invM = r->result["inv_magnification"].get<double>();
   EXPECT_NEAR(invM / 7.9 - 1.0, 0.0, 1e-3) << invM;
   EXPECT_NEAR(r->result["lcd_pitch_v_um"].get<double>() / 294.0 - 1.0, 0.0, 2e-3);
@@ -47,7 +47,7 @@ TEST(MagnificationCalibration, SteppedLinesAreUnbiasedWithinTheirStandardError) 
     opt.frames = 20;
     MagnificationCalibration cal(sim.rig(), opt);
     auto r = runCalibration(cal, std::stop_token{});
-    ASSERT_TRUE(r.ok()) << r.error().code << ": " << r.error().message;
+    ASSERT_TRUE(r.ok()) << r.error().name() << ": " << r.error().message;
     const double invM = r->result["inv_magnification"], uM = r->result["inv_magnification_u_k2"];
     const double v = r->result["lcd_pitch_v_um"], uV = r->result["lcd_pitch_v_u_k2_um"];
     std::cout << "seed " << truth.seed << ": M⁻¹ " << invM << " ± " << uM << " (truth " << sim.trueInvMagnification()
@@ -76,7 +76,7 @@ TEST(MagnificationCalibration, DotsAloneReportTheStandardErrorOfTheirMean) {
   opt.crossCheck = false;
   MagnificationCalibration cal(sim.rig(), opt);
   auto r = runCalibration(cal, std::stop_token{});
-  ASSERT_TRUE(r.ok()) << r.error().code << ": " << r.error().message;
+  ASSERT_TRUE(r.ok()) << r.error().name() << ": " << r.error().message;
   EXPECT_EQ(r->result["method"], "dots");
   const double spread = r->result["dots"]["inv_magnification_sigma_per_frame"];
   EXPECT_NEAR(r->result["inv_magnification_u_k2"].get<double>(), 2 * spread / 4.0, 1e-12);  // 2σ/√16

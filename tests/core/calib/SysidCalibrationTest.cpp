@@ -13,7 +13,7 @@ TEST(SysidCalibration, IdentifiesTheSimulatedPlantWithinOnePercent) {
   SimulatedRig sim(defaultSetup(), truth);
   SysidCalibration cal(sim.rig());
   auto r = runCalibration(cal, std::stop_token{});
-  ASSERT_TRUE(r.ok()) << r.error().code << ": " << r.error().message;
+  ASSERT_TRUE(r.ok()) << r.error().name() << ": " << r.error().message;
   const ArxParams plant = sim.stageParams().x.model.arx;
   EXPECT_NEAR(r->result["a1"].get<double>() / plant.a1, 1.0, 0.01);
   EXPECT_NEAR(r->result["a2"].get<double>() / plant.a2, 1.0, 0.01);

@@ -1,3 +1,4 @@
+#include "mtp/command/CommandErrc.h"
 #include "mtp/command/JogProfile.h"
 
 #include <gtest/gtest.h>
@@ -96,7 +97,7 @@ TEST(JogProfile, RefusesBadLimitsAndKeepsTheOldOnes) {
   EXPECT_FALSE(j.setLimits({.speed = 100, .accel = std::nan("")}).ok());
   const Status s = j.setLimits({.speed = -5, .accel = 1});
   ASSERT_FALSE(s.ok());
-  EXPECT_EQ(s.error().code, "bad_jog");
+  EXPECT_EQ(s.error().code, CommandErrc::BadJog);
   EXPECT_NE(s.error().message.find("speed"), std::string::npos);
   EXPECT_DOUBLE_EQ(j.limits().speed, 100.0);
   j.moveTo(std::nan(""));  // ignored

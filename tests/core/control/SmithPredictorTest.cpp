@@ -5,6 +5,7 @@
 #include <cmath>
 
 #include "mtp/control/AxisPlant.h"
+#include "mtp/control/ControlErrc.h"
 
 namespace mtp {
 namespace {
@@ -52,9 +53,9 @@ TEST(SmithPredictor, RejectsExposuresOutsideHistory) {
   for (int n = 1; n <= 100; ++n) sp.step(1.0, n * kTickNs);
   const Status old = sp.applyMeasurement(1.0, 50 * kTickNs);
   ASSERT_FALSE(old.ok());
-  EXPECT_EQ(old.error().code, "exposure_too_old");
-  EXPECT_EQ(sp.applyMeasurement(1.0, 200 * kTickNs).error().code, "exposure_in_future");
-  EXPECT_EQ(sp.applyMeasurement(std::nan(""), 95 * kTickNs).error().code, "bad_measurement");
+  EXPECT_EQ(old.error().code, ControlErrc::ExposureTooOld);
+  EXPECT_EQ(sp.applyMeasurement(1.0, 200 * kTickNs).error().code, ControlErrc::ExposureInFuture);
+  EXPECT_EQ(sp.applyMeasurement(std::nan(""), 95 * kTickNs).error().code, ControlErrc::BadMeasurement);
   EXPECT_FALSE(sp.hasMeasurement());
   EXPECT_TRUE(sp.applyMeasurement(1.0, 90 * kTickNs).ok());
 }

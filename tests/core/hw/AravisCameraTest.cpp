@@ -11,6 +11,7 @@
 #include <random>
 
 #include "mtp/hw/FakeFrameSource.h"
+#include "mtp/hw/HwErrc.h"
 #include "mtp/hw/MonoDepth.h"
 
 namespace mtp {
@@ -174,7 +175,7 @@ TEST(AravisCamera, BadInputIsRefusedNamingTheSource) {
     s.pixelFormat = "RGB8";
     auto cam = AravisCamera::open(kFakeId, s);
     ASSERT_FALSE(cam.ok());
-    EXPECT_EQ(cam.error().code, "camera_format");
+    EXPECT_EQ(cam.error().code, HwErrc::CameraFormat);
     EXPECT_NE(cam.error().message.find("aravis:Fake_1"), std::string::npos) << cam.error().message;
     EXPECT_NE(cam.error().message.find("RGB8"), std::string::npos) << cam.error().message;
   }
@@ -183,17 +184,17 @@ TEST(AravisCamera, BadInputIsRefusedNamingTheSource) {
     s.maxPixels = 1000;
     auto cam = AravisCamera::open(kFakeId, s);
     ASSERT_FALSE(cam.ok());
-    EXPECT_EQ(cam.error().code, "camera_format");
+    EXPECT_EQ(cam.error().code, HwErrc::CameraFormat);
     EXPECT_NE(cam.error().message.find("64×48"), std::string::npos) << cam.error().message;
   }
   {
     auto s = fakeSettings(**src);
     s.roiX = 0;  // only one of the four
-    EXPECT_EQ(AravisCamera::open(kFakeId, s).error().code, "camera_config");
+    EXPECT_EQ(AravisCamera::open(kFakeId, s).error().code, HwErrc::CameraConfig);
   }
   auto none = AravisCamera::open("NoSuchCamera-42", {});
   ASSERT_FALSE(none.ok());
-  EXPECT_EQ(none.error().code, "camera_open");
+  EXPECT_EQ(none.error().code, HwErrc::CameraOpen);
   EXPECT_NE(none.error().message.find("aravis:NoSuchCamera-42"), std::string::npos) << none.error().message;
 }
 
@@ -201,7 +202,7 @@ TEST(FakeFrameSource, RefusesFramesThatDoNotFitTheFormat) {
   EXPECT_FALSE(FakeFrameSource::fromFrames({}, "Mono8", {}).ok());
   EXPECT_FALSE(FakeFrameSource::fromFrames(randomFrames(1, 40, 40, 8, 1), "Mono12", {}).ok());
   auto tooBig = randomFrames(1, 40, 40, 16, 1);
-  EXPECT_EQ(FakeFrameSource::fromFrames(tooBig, "Mono12", {}).error().code, "camera_format");
+  EXPECT_EQ(FakeFrameSource::fromFrames(tooBig, "Mono12", {}).error().code, HwErrc::CameraFormat);
   EXPECT_FALSE(FakeFrameSource::fromFrames(randomFrames(1, 40, 40, 8, 1), "BayerRG8", {}).ok());
   EXPECT_FALSE(FakeFrameSource::fromFolder("/no/such/folder", "", {}).ok());
 }

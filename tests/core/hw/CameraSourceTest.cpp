@@ -1,5 +1,6 @@
 #include "mtp/hw/CameraSource.h"
 #include "mtp/hw/GenicamSource.h"
+#include "mtp/hw/HwErrc.h"
 
 #include <arpa/inet.h>
 #include <gtest/gtest.h>
@@ -51,7 +52,7 @@ TEST(CameraSource, AStreamThatNeverAnswersTimesOutNamingIt) {
   auto c = openCamera(url, 0.0, 0.3);
   ::close(fd);
   ASSERT_FALSE(c.ok());
-  EXPECT_EQ(c.error().code, "camera_timeout") << c.error().message;
+  EXPECT_EQ(c.error().code, HwErrc::CameraTimeout) << c.error().message;
   EXPECT_NE(c.error().message.find(url), std::string::npos);
   EXPECT_NE(c.error().message.find("0.3 s"), std::string::npos) << c.error().message;
 }
@@ -60,7 +61,7 @@ TEST(CameraSource, BadSourcesAreRefusedWithAMessageNamingThem) {
   for (const std::string bad : {"", "   ", "123456", "/no/such/clip.avi", "line\nbreak"}) {
     auto k = classifyCameraSource(bad);
     ASSERT_FALSE(k.ok()) << bad;
-    EXPECT_EQ(k.error().code, "camera_source");
+    EXPECT_EQ(k.error().code, HwErrc::CameraSource);
     auto c = openCamera(bad);
     ASSERT_FALSE(c.ok());
     EXPECT_FALSE(c.error().message.empty());
@@ -71,13 +72,13 @@ TEST(CameraSource, BadSourcesAreRefusedWithAMessageNamingThem) {
   std::ofstream(junk) << "not a video";
   auto c = openCamera(junk.string());
   ASSERT_FALSE(c.ok());
-  EXPECT_EQ(c.error().code, "camera_open");
+  EXPECT_EQ(c.error().code, HwErrc::CameraOpen);
   EXPECT_NE(c.error().message.find(junk.string()), std::string::npos);
   std::filesystem::remove(junk);
   // A device index with no device behind it (9999 never exists here).
   auto d = openCamera("9999");
   ASSERT_FALSE(d.ok());
-  EXPECT_EQ(d.error().code, "camera_open");
+  EXPECT_EQ(d.error().code, HwErrc::CameraOpen);
 }
 
 TEST(CameraSource, OpensAVideoFileAndAFrameFolder) {
@@ -98,7 +99,7 @@ TEST(CameraSource, OpensAVideoFileAndAFrameFolder) {
     EXPECT_EQ(f->gray.type(), CV_8UC1);
     EXPECT_NEAR(f->gray.at<uchar>(24, 32), 40 + 80 * i, 4);  // MJPEG is lossy, flat frames nearly exact
   }
-  EXPECT_EQ((*v)->capture(0).error().code, "camera_end");
+  EXPECT_EQ((*v)->capture(0).error().code, HwErrc::CameraEnd);
   auto r = openCamera((dir / "frames").string());
   ASSERT_TRUE(r.ok()) << r.error().message;
   EXPECT_EQ((*r)->capture(5)->gray.at<uchar>(0, 0), 7);
@@ -113,7 +114,7 @@ TEST(CameraSource, ClassifiesAravisAndGstreamerSourcesAndRefusesBadOnes) {
                                 "aravis:cam?colour=red", "aravis:cam?trigger=sometimes", "gst:", "gst:   "}) {
     auto k = classifyCameraSource(bad);
     ASSERT_FALSE(k.ok()) << bad;
-    EXPECT_EQ(k.error().code, "camera_source") << bad;
+    EXPECT_EQ(k.error().code, HwErrc::CameraSource) << bad;
   }
   EXPECT_NE(classifyCameraSource("aravis:cam?colour=red").error().message.find("colour"), std::string::npos);
 }
@@ -151,12 +152,12 @@ TEST(CameraSource, AGstreamerPipelineOpensOrFailsNamingItWithinTheTimeout) {
   EXPECT_EQ(f->gray.type(), CV_8UC1);
   auto bad = openCamera("gst:nosuchelement ! appsink", 0.0, 5.0);
   ASSERT_FALSE(bad.ok());
-  EXPECT_EQ(bad.error().code, "camera_open");
+  EXPECT_EQ(bad.error().code, HwErrc::CameraOpen);
   EXPECT_NE(bad.error().message.find("gst:nosuchelement ! appsink"), std::string::npos) << bad.error().message;
   // A pipeline that does not preroll (identity holds its first buffer 3 s): bounded by the timeout.
   auto slow = openCamera("gst:videotestsrc ! identity sleep-time=3000000 ! videoconvert ! appsink", 0.0, 0.5);
   ASSERT_FALSE(slow.ok());
-  EXPECT_EQ(slow.error().code, "camera_timeout") << slow.error().message;
+  EXPECT_EQ(slow.error().code, HwErrc::CameraTimeout) << slow.error().message;
   EXPECT_NE(slow.error().message.find("identity"), std::string::npos) << slow.error().message;
 }
 
@@ -164,7 +165,7 @@ TEST(CameraSource, AGstreamerPipelineOpensOrFailsNamingItWithinTheTimeout) {
 TEST(CameraSource, AnUnknownGenicamCameraIsNamed) {
   auto c = openCamera("aravis:NoSuchCamera-7", 0.0, 1.0);
   ASSERT_FALSE(c.ok());
-  EXPECT_EQ(c.error().code, "camera_open");
+  EXPECT_EQ(c.error().code, HwErrc::CameraOpen);
   EXPECT_NE(c.error().message.find("aravis:NoSuchCamera-7"), std::string::npos) << c.error().message;
 }
 #endif

@@ -5,6 +5,7 @@
 #include <limits>
 #include <opencv2/imgcodecs.hpp>
 
+#include "mtp/hw/HwErrc.h"
 #include "mtp/hw/MonotonicClock.h"
 #include "mtp/hw/ReplayCamera.h"
 #include "mtp/hw/VideoCaptureCamera.h"
@@ -15,11 +16,11 @@ namespace {
 TEST(Cameras, MissingHardwareAndFilesGiveClearErrors) {
   auto v = VideoCaptureCamera::open("/nonexistent/video.avi");
   ASSERT_FALSE(v.ok());
-  EXPECT_EQ(v.error().code, "camera_open");
+  EXPECT_EQ(v.error().code, HwErrc::CameraOpen);
   EXPECT_NE(v.error().message.find("/nonexistent/video.avi"), std::string::npos);
   auto r = ReplayCamera::open("/nonexistent/frames");
   ASSERT_FALSE(r.ok());
-  EXPECT_EQ(r.error().code, "camera_open");
+  EXPECT_EQ(r.error().code, HwErrc::CameraOpen);
 }
 
 TEST(Cameras, ReplayReturnsRecordedFramesInOrderThenEnds) {
@@ -35,7 +36,7 @@ TEST(Cameras, ReplayReturnsRecordedFramesInOrderThenEnds) {
     EXPECT_EQ(f->gray.at<uchar>(0, 0), 10 * i);
     EXPECT_EQ(f->exposureMidNs, 1000 * i);
   }
-  EXPECT_EQ((*cam)->capture(0).error().code, "camera_end");
+  EXPECT_EQ((*cam)->capture(0).error().code, HwErrc::CameraEnd);
 }
 
 TEST(MonotonicClock, SleepsToAnAbsoluteTimeAndCountsMissedPeriods) {

@@ -1,3 +1,4 @@
+#include "mtp/hw/HwErrc.h"
 #include "mtp/hw/MonoDepth.h"
 
 #include <gtest/gtest.h>
@@ -28,7 +29,7 @@ TEST(MonoDepth, OtherFormatsAreRefusedByName) {
   EXPECT_EQ(*monoFormatBits("Mono12"), 12);
   auto bad = monoFormatBits("Mono12Packed");
   ASSERT_FALSE(bad.ok());
-  EXPECT_EQ(bad.error().code, "camera_format");
+  EXPECT_EQ(bad.error().code, HwErrc::CameraFormat);
   EXPECT_NE(bad.error().message.find("Mono12Packed"), std::string::npos);
   EXPECT_FALSE(scaleMonoToGray8(cv::Mat(2, 2, CV_8UC3), 8).ok());
   EXPECT_FALSE(scaleMonoToGray8(cv::Mat(2, 2, CV_8UC1), 12).ok());

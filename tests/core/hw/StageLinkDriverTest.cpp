@@ -10,6 +10,7 @@
 #include <functional>
 
 #include "StageLinkPeer.h"
+#include "mtp/hw/HwErrc.h"
 #include "mtp/hw/StageLinkDriver.h"
 
 namespace mtp {
@@ -107,7 +108,7 @@ TEST(StageLinkDriver, AnotherProtocolVersionIsRefusedNamingDeviceAndVersions) {
   ASSERT_TRUE(peer);
   auto d = StageLinkDriver::open(peer->spec(), tolerant());
   ASSERT_FALSE(d.ok());
-  EXPECT_EQ(d.error().code, "stage_version");
+  EXPECT_EQ(d.error().code, HwErrc::StageVersion);
   const std::string& m = d.error().message;
   EXPECT_NE(m.find("version 2"), std::string::npos) << m;
   EXPECT_NE(m.find("version 1"), std::string::npos) << m;
@@ -123,7 +124,7 @@ TEST(StageLinkDriver, ASilentDeviceIsRefusedAfterTheHandshakeTimeout) {
   o.handshakeTimeoutS = 0.3;
   auto d = StageLinkDriver::open(peer->spec(), o);
   ASSERT_FALSE(d.ok());
-  EXPECT_EQ(d.error().code, "stage_no_answer");
+  EXPECT_EQ(d.error().code, HwErrc::StageNoAnswer);
   EXPECT_NE(d.error().message.find(peer->path()), std::string::npos) << d.error().message;
 }
 
@@ -134,7 +135,7 @@ TEST(StageLinkDriver, ASecondHostIsRefused) {
   ASSERT_TRUE(first);
   auto second = StageLinkDriver::open(peer->spec(), tolerant());
   ASSERT_FALSE(second.ok());
-  EXPECT_EQ(second.error().code, "stage_busy");
+  EXPECT_EQ(second.error().code, HwErrc::StageBusy);
   EXPECT_NE(second.error().message.find(peer->path()), std::string::npos) << second.error().message;
   EXPECT_NE(second.error().message.find("another host"), std::string::npos) << second.error().message;
   // The first host is unaffected; once it closes, the device can be opened again.
@@ -304,20 +305,20 @@ TEST(StageLinkDriver, ADeviceThatStopsTickingIsALinkLossAfterKPeriods) {
 TEST(StageLinkDriver, BadSpecsAndDevicesAreRefusedByName) {
   auto a = StageLinkDriver::open("tcp:host:1");
   ASSERT_FALSE(a.ok());
-  EXPECT_EQ(a.error().code, "stage_spec");
+  EXPECT_EQ(a.error().code, HwErrc::StageSpec);
   auto b = StageLinkDriver::open("serial:dev/ttyACM0");
   ASSERT_FALSE(b.ok());
-  EXPECT_EQ(b.error().code, "stage_spec");
+  EXPECT_EQ(b.error().code, HwErrc::StageSpec);
   auto c = StageLinkDriver::open("serial:/nonexistent/ttyACM9");
   ASSERT_FALSE(c.ok());
-  EXPECT_EQ(c.error().code, "stage_open");
+  EXPECT_EQ(c.error().code, HwErrc::StageOpen);
   EXPECT_NE(c.error().message.find("/nonexistent/ttyACM9"), std::string::npos) << c.error().message;
   auto n = StageLinkDriver::open("serial:/dev/null");
   ASSERT_FALSE(n.ok());
-  EXPECT_EQ(n.error().code, "stage_not_serial");
+  EXPECT_EQ(n.error().code, HwErrc::StageNotSerial);
   auto u = StageLinkDriver::open("udp:127.0.0.1:99999");
   ASSERT_FALSE(u.ok());
-  EXPECT_EQ(u.error().code, "stage_spec");
+  EXPECT_EQ(u.error().code, HwErrc::StageSpec);
 }
 
 // UDP opens sockets: only in a private network namespace with its own loopback (root).
@@ -381,7 +382,7 @@ TEST(StageLinkDriverUdp, NoDeviceOnThePortIsRefused) {
   o.handshakeTimeoutS = 0.3;
   auto d = StageLinkDriver::open("udp:127.0.0.1:9", o);
   ASSERT_FALSE(d.ok());
-  EXPECT_TRUE(d.error().code == "stage_no_answer" || d.error().code == "stage_link_closed") << d.error().code;
+  EXPECT_TRUE(d.error().code == HwErrc::StageNoAnswer || d.error().code == HwErrc::StageLinkClosed) << d.error().name();
   EXPECT_NE(d.error().message.find("udp:127.0.0.1:9"), std::string::npos) << d.error().message;
 }
 

@@ -11,6 +11,7 @@
 #include <fstream>
 #include <string>
 
+#include "mtp/io/IoErrc.h"
 #include "mtp/io/OutputPath.h"
 
 namespace fs = std::filesystem;
@@ -35,16 +36,16 @@ TEST(OutputPath, RefusesWhatIsNotANewOrReplaceableFile) {
   const fs::path d = tempDir();
   EXPECT_TRUE(checkOutputPath(d / "new.csv", false).ok());
   std::ofstream(d / "old.csv") << "x";
-  EXPECT_EQ(checkOutputPath(d / "old.csv", false).error().code, "output_exists");
+  EXPECT_EQ(checkOutputPath(d / "old.csv", false).error().code, IoErrc::OutputExists);
   EXPECT_TRUE(checkOutputPath(d / "old.csv", true).ok());
   fs::create_directories(d / "dir.csv");
-  EXPECT_EQ(checkOutputPath(d / "dir.csv", true).error().code, "output_refused");
+  EXPECT_EQ(checkOutputPath(d / "dir.csv", true).error().code, IoErrc::OutputRefused);
   fs::remove(d / "dangling.csv");
   fs::create_symlink(d / "missing-target.csv", d / "dangling.csv");
   const Status dangling = checkOutputPath(d / "dangling.csv", true);
   ASSERT_FALSE(dangling.ok());
   EXPECT_NE(dangling.error().message.find("dangling.csv"), std::string::npos);
-  EXPECT_EQ(checkOutputPath("/dev/null", true).error().code, "output_refused");
+  EXPECT_EQ(checkOutputPath("/dev/null", true).error().code, IoErrc::OutputRefused);
 }
 
 TEST(AtomicOutputFile, TheFileAppearsOnlyWhenComplete) {
@@ -75,7 +76,7 @@ TEST(AtomicOutputFile, TheFileAppearsOnlyWhenComplete) {
   std::ofstream(q) << "someone else";
   const Status st = k->commit();
   ASSERT_FALSE(st.ok());
-  EXPECT_EQ(st.error().code, "output_exists");
+  EXPECT_EQ(st.error().code, IoErrc::OutputExists);
   EXPECT_EQ(readAll(q), "someone else");
 }
 

@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include "mtp/io/ConfigError.h"
+#include "mtp/io/IoErrc.h"
 #include "mtp/io/ProfileSchema.h"
 #include "mtp/io/Setup.h"
 
@@ -63,7 +64,7 @@ TEST(ProfileCalibration, RestoreBringsBackThePreviousCalibrationThenTheUncalibra
   EXPECT_EQ(calibrationHistory(doc).size(), 2u) << "history is kept";
   auto none = restorePreviousCalibration(doc, "magnification");
   ASSERT_FALSE(none.ok());
-  EXPECT_EQ(none.error().code, "no_active_calibration");
+  EXPECT_EQ(none.error().code, IoErrc::NoActiveCalibration);
 }
 
 TEST(ProfileCalibration, RestoringAKeyThatWasAbsentRemovesIt) {
@@ -82,20 +83,20 @@ TEST(ProfileCalibration, RefusesBadRecordsWithoutTouchingTheProfile) {
   const json before = doc;
   CalibrationRecord noValues;
   noValues.kind = "magnification";
-  EXPECT_EQ(applyCalibration(doc, noValues).error().code, "bad_record");
+  EXPECT_EQ(applyCalibration(doc, noValues).error().code, IoErrc::BadRecord);
   CalibrationRecord badKey = magnification(7.9, 294);
   badKey.values["optics..x"] = 1;
-  EXPECT_EQ(applyCalibration(doc, badKey).error().code, "bad_record");
+  EXPECT_EQ(applyCalibration(doc, badKey).error().code, IoErrc::BadRecord);
   CalibrationRecord throughNumber = magnification(7.9, 294);
   throughNumber.values["optics.inv_magnification.sub"] = 1;  // parent is a number
-  EXPECT_EQ(applyCalibration(doc, throughNumber).error().code, "bad_record");
+  EXPECT_EQ(applyCalibration(doc, throughNumber).error().code, IoErrc::BadRecord);
   EXPECT_EQ(doc, before);
 
   auto first = applyCalibration(doc, magnification(7.9, 294));
   ASSERT_TRUE(first.ok());
   CalibrationRecord dup = magnification(7.8, 294);
   dup.id = first->id;
-  EXPECT_EQ(applyCalibration(doc, dup).error().code, "duplicate_id");
+  EXPECT_EQ(applyCalibration(doc, dup).error().code, IoErrc::DuplicateId);
 }
 
 TEST(ProfileCalibration, MalformedHistoryIsAConfigErrorNamingTheKey) {

@@ -10,6 +10,7 @@
 #include <filesystem>
 #include <fstream>
 
+#include "mtp/io/IoErrc.h"
 #include "mtp/io/ProfileFile.h"
 
 namespace mtp {
@@ -200,7 +201,7 @@ TEST(ProfileCodec, ImplausibleValuesAreRefusedWithTheirKey) {
 TEST(ProfileCodec, DecodeReturnsAnErrorNamingTheKey) {
   const auto bad = ProfileCodec::decode(with(fullDoc(), "/controller/x/kp", 1e308));
   ASSERT_FALSE(bad.ok());
-  EXPECT_EQ(bad.error().code, "bad_profile");
+  EXPECT_EQ(bad.error().code, IoErrc::BadProfile);
   EXPECT_EQ(bad.error().message.rfind("controller.x.kp: ", 0), 0u) << bad.error().message;
   EXPECT_TRUE(ProfileCodec::decode(fullDoc()).ok());
 }

@@ -6,6 +6,7 @@
 #include <filesystem>
 #include <sstream>
 
+#include "mtp/io/IoErrc.h"
 #include "mtp/io/RunCsv.h"
 #include "mtp/io/RunFileWriter.h"
 #include "mtp/io/RunReport.h"
@@ -138,5 +139,5 @@ TEST(RunCsv, AFailedStreamIsAnError) {
   out.setstate(std::ios::badbit);  // as after a write error (disk full)
   auto rows = writeRunCsv(run, RunCsvTable::Auto, out);
   ASSERT_FALSE(rows.ok());
-  EXPECT_EQ(rows.error().code, "output_write");
+  EXPECT_EQ(rows.error().code, IoErrc::OutputWrite);
 }

@@ -11,6 +11,7 @@
 #include <fstream>
 #include <thread>
 
+#include "mtp/io/IoErrc.h"
 #include "mtp/io/RunFileReader.h"
 #include "mtp/io/RunFileWriter.h"
 
@@ -65,7 +66,7 @@ TEST(RunFileFaults, RefusesDirectoriesDanglingLinksAndOtherFiles) {
   fs::create_directories(dir);
   auto w = RunFileWriter::open(dir, provenance(), {.overwrite = true});
   ASSERT_FALSE(w.ok());
-  EXPECT_EQ(w.error().code, "run_file_refused");
+  EXPECT_EQ(w.error().code, IoErrc::RunFileRefused);
   EXPECT_NE(w.error().message.find("a-directory.mtprun"), std::string::npos) << w.error().message;
   EXPECT_TRUE(fs::is_directory(dir)) << "an empty directory at the path stays";
 
@@ -74,7 +75,7 @@ TEST(RunFileFaults, RefusesDirectoriesDanglingLinksAndOtherFiles) {
   fs::create_symlink(target, link);
   auto w2 = RunFileWriter::open(link, provenance());
   ASSERT_FALSE(w2.ok());
-  EXPECT_EQ(w2.error().code, "run_file_refused");
+  EXPECT_EQ(w2.error().code, IoErrc::RunFileRefused);
   EXPECT_FALSE(fs::exists(target)) << "the link is not followed";
   fs::remove(link);
 }
@@ -89,7 +90,7 @@ TEST(RunFileFaults, ALiveRunIsNeverTouchedEvenWithOverwrite) {
 
   auto other = RunFileWriter::open(path, provenance(), {.overwrite = true});
   ASSERT_FALSE(other.ok());
-  EXPECT_EQ(other.error().code, "run_file_busy");
+  EXPECT_EQ(other.error().code, IoErrc::RunFileBusy);
   EXPECT_NE(other.error().message.find("live.mtprun"), std::string::npos);
 
   for (int i = 500; i < 1000; ++i) (*w)->appendTick(tick(i));
@@ -241,7 +242,7 @@ TEST(RunFileFaults, ViewsAndTriggersAreRefusedAtOpen) {
           " SELECT seq FROM c");
   auto r = RunFileReader::open(path);
   ASSERT_FALSE(r.ok());
-  EXPECT_EQ(r.error().code, "run_file_foreign");
+  EXPECT_EQ(r.error().code, IoErrc::RunFileForeign);
   EXPECT_NE(r.error().message.find("view 'ticks'"), std::string::npos) << r.error().message;
 
   const fs::path trig = tempRun("trigger.mtprun");

@@ -11,6 +11,7 @@
 #include <random>
 #include <thread>
 
+#include "mtp/io/IoErrc.h"
 #include "mtp/io/RunFileReader.h"
 #include "mtp/io/RunFileWriter.h"
 #include "mtp/io/Setup.h"
@@ -210,7 +211,7 @@ TEST(RunFile, RefusesToOverwriteUnlessAsked) {
   std::ofstream(path) << "x";
   auto w = RunFileWriter::open(path, provenance());
   ASSERT_FALSE(w.ok());
-  EXPECT_EQ(w.error().code, "run_file_exists");
+  EXPECT_EQ(w.error().code, IoErrc::RunFileExists);
   auto w2 = RunFileWriter::open(path, provenance(), {.overwrite = true});
   ASSERT_TRUE(w2.ok()) << w2.error().message;
   EXPECT_TRUE((*w2)->finish(RunStatus::Success).ok());
@@ -293,18 +294,18 @@ TEST(RunFile, DamagedOrForeignFilesGiveClearErrors) {
   const fs::path missing = tempRun("missing.mtprun");
   auto r0 = RunFileReader::open(missing);
   ASSERT_FALSE(r0.ok());
-  EXPECT_EQ(r0.error().code, "run_file_missing");
+  EXPECT_EQ(r0.error().code, IoErrc::RunFileMissing);
   EXPECT_NE(r0.error().message.find("missing.mtprun"), std::string::npos);
 
   const fs::path empty = tempRun("empty.mtprun");
   std::ofstream(empty).close();
-  EXPECT_EQ(RunFileReader::open(empty).error().code, "run_file_not_sqlite");
+  EXPECT_EQ(RunFileReader::open(empty).error().code, IoErrc::RunFileNotSqlite);
 
   const fs::path text = tempRun("text.mtprun");
   std::ofstream(text) << std::string(5000, 'j') << "this is not a database";
   auto r1 = RunFileReader::open(text);
   ASSERT_FALSE(r1.ok());
-  EXPECT_EQ(r1.error().code, "run_file_not_sqlite");
+  EXPECT_EQ(r1.error().code, IoErrc::RunFileNotSqlite);
   EXPECT_NE(r1.error().message.find("not an MTP run file"), std::string::npos);
 
   const fs::path foreign = tempRun("foreign.sqlite");
@@ -314,7 +315,7 @@ TEST(RunFile, DamagedOrForeignFilesGiveClearErrors) {
     sqlite3_exec(db, "CREATE TABLE t(a); INSERT INTO t VALUES (1);", nullptr, nullptr, nullptr);
     sqlite3_close(db);
   }
-  EXPECT_EQ(RunFileReader::open(foreign).error().code, "run_file_foreign");
+  EXPECT_EQ(RunFileReader::open(foreign).error().code, IoErrc::RunFileForeign);
 
   // A run file from a newer program.
   const fs::path newer = tempRun("newer.mtprun");
@@ -327,7 +328,7 @@ TEST(RunFile, DamagedOrForeignFilesGiveClearErrors) {
   }
   auto r2 = RunFileReader::open(newer);
   ASSERT_FALSE(r2.ok());
-  EXPECT_EQ(r2.error().code, "run_file_newer");
+  EXPECT_EQ(r2.error().code, IoErrc::RunFileNewer);
   EXPECT_NE(r2.error().message.find("99"), std::string::npos);
 
   // A truncated run file: header intact, pages missing.
@@ -348,8 +349,9 @@ TEST(RunFile, DamagedOrForeignFilesGiveClearErrors) {
   if (r3.ok()) {
     auto t = r3->ticks();
     ASSERT_FALSE(t.ok()) << "truncated ticks must not read as complete";
-    EXPECT_EQ(t.error().code, "run_file_damaged");
+    EXPECT_EQ(t.error().code, IoErrc::RunFileDamaged);
   } else {
-    EXPECT_TRUE(r3.error().code == "run_file_damaged" || r3.error().code == "run_file_not_sqlite") << r3.error().code;
+    EXPECT_TRUE(r3.error().code == IoErrc::RunFileDamaged || r3.error().code == IoErrc::RunFileNotSqlite)
+        << r3.error().name();
   }
 }

@@ -4,6 +4,8 @@
 
 #include <cmath>
 
+#include "mtp/optics/OpticsErrc.h"
+#include "mtp/target/TargetErrc.h"
 #include "mtp/target/TargetRasterizer.h"
 
 using namespace mtp;
@@ -246,15 +248,15 @@ TEST(SyntheticCamera, RejectsBadSettingsAndImages) {
   SyntheticCamera camera(cam, s);
   LcdImage img;
   img.rgb = cv::Mat(img.lcd.rows, img.lcd.columns, CV_8UC3, cv::Scalar::all(0));
-  EXPECT_EQ(camera.render(img, {}, 1).error().code, "bad_render_settings");
+  EXPECT_EQ(camera.render(img, {}, 1).error().code, OpticsErrc::BadRenderSettings);
   camera.setSettings({});
   EXPECT_TRUE(camera.render(img, {}, 1).ok());
   img.rgb = cv::Mat(10, 10, CV_8UC1);
-  EXPECT_EQ(camera.render(img, {}, 1).error().code, "bad_lcd_image");
-  EXPECT_EQ(camera.render(img, {std::nan(""), 0, 0}, 1).error().code, "bad_lcd_image");
+  EXPECT_EQ(camera.render(img, {}, 1).error().code, OpticsErrc::BadLcdImage);
+  EXPECT_EQ(camera.render(img, {std::nan(""), 0, 0}, 1).error().code, OpticsErrc::BadLcdImage);
   TargetShot shot;
   shot.placement = {-5, 0};
-  EXPECT_EQ(camera.renderShot(LcdGeometry{}, shot, 1).error().code, "placement_out_of_lcd");
+  EXPECT_EQ(camera.renderShot(LcdGeometry{}, shot, 1).error().code, TargetErrc::PlacementOutOfLcd);
 }
 
 TEST(SyntheticCamera, LineCentroidBiasIsSmallAtAnySubpixelPhase) {

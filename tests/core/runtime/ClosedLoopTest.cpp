@@ -4,6 +4,7 @@
 #include <cmath>
 #include <vector>
 
+#include "mtp/command/CommandErrc.h"
 #include "mtp/command/PathGenerators.h"
 #include "mtp/runtime/Simulation.h"
 
@@ -200,7 +201,7 @@ TEST(Safety, TravelLimitsAreCheckedBeforeTheRun) {
   c.safety.path.travelXUm = 2000;  // the hysteresis path spans 3 mm in X
   auto r = runSimulation(defaultSetup(), c);
   ASSERT_FALSE(r.ok());
-  EXPECT_EQ(r.error().code, "path_limits");
+  EXPECT_EQ(r.error().code, CommandErrc::PathLimits);
   EXPECT_NE(r.error().message.find("X travel"), std::string::npos);
 }
 

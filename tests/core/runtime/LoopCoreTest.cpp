@@ -5,6 +5,7 @@
 #include <cmath>
 
 #include "SimulatedLoop.h"
+#include "mtp/command/CommandErrc.h"
 #include "mtp/command/PathGenerators.h"
 #include "mtp/runtime/Simulation.h"
 
@@ -81,7 +82,7 @@ TEST(LoopCore, RejectsBadConfigurationWithClearErrors) {
   c = modelConfig(linePath(30000, 0, 1000));
   r = SimulatedLoop::create(defaultSetup(), c);
   ASSERT_FALSE(r.ok());
-  EXPECT_EQ(r.error().code, "path_limits");
+  EXPECT_EQ(r.error().code, CommandErrc::PathLimits);
   c = modelConfig(PathPlan{});
   EXPECT_FALSE(SimulatedLoop::create(defaultSetup(), c).ok());
 }

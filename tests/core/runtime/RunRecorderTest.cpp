@@ -7,6 +7,7 @@
 #include <functional>
 
 #include "mtp/command/PathGenerators.h"
+#include "mtp/io/IoErrc.h"
 #include "mtp/io/RunFileReader.h"
 #include "mtp/runtime/Simulation.h"
 
@@ -165,7 +166,7 @@ TEST(RunRecorder, RefusesAnExistingFileByDefault) {
   cfg.path = linePath(600, 300, 1000);
   auto rec = RunRecorder::open(file, defaultSetup(), cfg, "test", "0000");
   ASSERT_FALSE(rec.ok());
-  EXPECT_EQ(rec.error().code, "run_file_exists");
+  EXPECT_EQ(rec.error().code, IoErrc::RunFileExists);
   std::ifstream in(file);
   std::string content;
   in >> content;

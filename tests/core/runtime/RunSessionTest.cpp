@@ -10,6 +10,8 @@
 #include "StartSceneVideo.h"
 #include "mtp/command/PathGenerators.h"
 #include "mtp/hw/CameraSource.h"
+#include "mtp/hw/HwErrc.h"
+#include "mtp/runtime/RuntimeErrc.h"
 #include "mtp/vision/CrosshairEstimator.h"
 
 namespace mtp {
@@ -241,7 +243,7 @@ TEST(RunSession, MissingOrMisusedHardwareCameraIsRefusedClearly) {
   c.cameraSource = "/no/such/camera.avi";
   auto s = RunSession::create(defaultSetup(), c);
   ASSERT_FALSE(s.ok());
-  EXPECT_EQ(s.error().code, "camera_source");
+  EXPECT_EQ(s.error().code, HwErrc::CameraSource);
   EXPECT_NE(s.error().message.find("/no/such/camera.avi"), std::string::npos);
   c.cameraSource = "0";
   c.vision = VisionMode::Model;
@@ -266,9 +268,9 @@ TEST(RunSession, ACameraOpenedLaterMustBeAttachedBeforeStart) {
   EXPECT_TRUE((*s)->hardwareCamera());
   const Status started = (*s)->start();
   ASSERT_FALSE(started.ok());
-  EXPECT_EQ(started.error().code, "camera_none");
+  EXPECT_EQ(started.error().code, RuntimeErrc::CameraNone);
   EXPECT_NE(started.error().message.find("/no/such/camera.avi"), std::string::npos);
-  EXPECT_EQ((*s)->attachCamera(nullptr).error().code, "camera_none");
+  EXPECT_EQ((*s)->attachCamera(nullptr).error().code, RuntimeErrc::CameraNone);
   EXPECT_FALSE((*s)->running());
   // A run without a hardware camera has nothing to attach.
   auto plain = RunSession::create(defaultSetup(), shortRun(Pacing::RealTime), CameraOpening::Later);
@@ -277,7 +279,7 @@ TEST(RunSession, ACameraOpenedLaterMustBeAttachedBeforeStart) {
   ASSERT_FALSE(video.empty());
   auto cam = openCamera(video.string());
   ASSERT_TRUE(cam.ok()) << cam.error().message;
-  EXPECT_EQ((*plain)->attachCamera(std::move(cam).value()).error().code, "bad_config");
+  EXPECT_EQ((*plain)->attachCamera(std::move(cam).value()).error().code, RuntimeErrc::BadConfig);
   std::filesystem::remove(video);
 }
 

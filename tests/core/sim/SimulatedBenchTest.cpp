@@ -7,6 +7,8 @@
 #include <opencv2/core.hpp>
 
 #include "mtp/control/StateSpace2.h"
+#include "mtp/hw/HwErrc.h"
+#include "mtp/sim/SimErrc.h"
 #include "mtp/target/TargetRasterizer.h"
 
 namespace mtp {
@@ -69,13 +71,13 @@ TEST(SimulatedStage, LimitSwitchZeroesTheDriveAndIsReported) {
 
 TEST(SimulatedStage, RefusesNonFiniteDrive) {
   SimulatedBench b(defaultSetup(), runTruth());
-  EXPECT_EQ(b.stage().drive({std::numeric_limits<double>::quiet_NaN(), 0, 0}).error().code, "bad_drive");
+  EXPECT_EQ(b.stage().drive({std::numeric_limits<double>::quiet_NaN(), 0, 0}).error().code, HwErrc::BadDrive);
   EXPECT_EQ(b.stage().volts()[0], 0.0);
 }
 
 TEST(SimulatedCamera, RendersTheLcdWhereTheStageWasAtTheExposure) {
   SimulatedBench b(defaultSetup(), runTruth());
-  EXPECT_EQ(b.camera().capture(0).error().code, "camera_no_target");
+  EXPECT_EQ(b.camera().capture(0).error().code, SimErrc::CameraNoTarget);
   TargetState s;
   s.placement = b.centrePlacement();
   (void)b.lcd().show(s);

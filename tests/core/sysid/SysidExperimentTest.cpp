@@ -1,3 +1,4 @@
+#include "mtp/sysid/SysidErrc.h"
 #include "mtp/sysid/SysidExperiment.h"
 
 #include <gtest/gtest.h>
@@ -63,10 +64,10 @@ TEST(SysidExperiment, FrictionBiasesTheLinearModel) {
 
 TEST(ArxEstimator, RejectsBadInput) {
   std::vector<double> u(100, 0.0), y(100, 0.0);
-  EXPECT_EQ(estimateArx21(u, y, 0.001).error().code, "singular");
-  EXPECT_EQ(estimateArx21(u, std::span<const double>(y).first(50), 0.001).error().code, "bad_input");
+  EXPECT_EQ(estimateArx21(u, y, 0.001).error().code, SysidErrc::Singular);
+  EXPECT_EQ(estimateArx21(u, std::span<const double>(y).first(50), 0.001).error().code, SysidErrc::BadInput);
   y[3] = std::nan("");
-  EXPECT_EQ(estimateArx21(u, y, 0.001).error().code, "bad_input");
+  EXPECT_EQ(estimateArx21(u, y, 0.001).error().code, SysidErrc::BadInput);
 }
 
 TEST(ArxEstimator, ExactOnNoiseFreeData) {

@@ -1,4 +1,5 @@
 #include "mtp/target/OffsetCode.h"
+#include "mtp/target/TargetErrc.h"
 
 #include <gtest/gtest.h>
 
@@ -39,9 +40,9 @@ TEST(OffsetCode, WordBitsAreMsbFirstWithEvenParity) {
 
 TEST(OffsetCode, RejectsOffsetsOutsideTheRange) {
   const LcdGeometry lcd;
-  EXPECT_EQ(encodeOffset(-2.0, 0.0, lcd).error().code, "offset_out_of_range");
-  EXPECT_EQ(encodeOffset(96.0, 0.0, lcd).error().code, "offset_out_of_range");
-  EXPECT_EQ(encodeOffset(0.0, 293.0, lcd).error().code, "offset_out_of_range");
+  EXPECT_EQ(encodeOffset(-2.0, 0.0, lcd).error().code, TargetErrc::OffsetOutOfRange);
+  EXPECT_EQ(encodeOffset(96.0, 0.0, lcd).error().code, TargetErrc::OffsetOutOfRange);
+  EXPECT_EQ(encodeOffset(0.0, 293.0, lcd).error().code, TargetErrc::OffsetOutOfRange);
   EXPECT_TRUE(encodeOffset(94.0, 292.0, lcd).ok());
 }
 
@@ -52,19 +53,19 @@ TEST(OffsetCode, EverySingleBitErrorIsReported) {
   for (std::size_t i = 0; i < w->bits.x.size(); ++i) {
     OffsetCodeBits b = w->bits;
     b.x[i] = !b.x[i];
-    EXPECT_EQ(decodeOffsetBits(b, lcd).error().code, "parity_error_x");
+    EXPECT_EQ(decodeOffsetBits(b, lcd).error().code, TargetErrc::ParityErrorX);
   }
   for (std::size_t i = 0; i < w->bits.y.size(); ++i) {
     OffsetCodeBits b = w->bits;
     b.y[i] = !b.y[i];
-    EXPECT_EQ(decodeOffsetBits(b, lcd).error().code, "parity_error_y");
+    EXPECT_EQ(decodeOffsetBits(b, lcd).error().code, TargetErrc::ParityErrorY);
   }
   OffsetCodeBits shortBits = w->bits;
   shortBits.x.pop_back();
-  EXPECT_EQ(decodeOffsetBits(shortBits, lcd).error().code, "bad_bit_count");
+  EXPECT_EQ(decodeOffsetBits(shortBits, lcd).error().code, TargetErrc::BadBitCount);
   // 7 word bits can say 127 but the range ends at 97.
   OffsetCodeBits big{w->bits.x, {true, true, true, true, true, true, true, true}};
-  EXPECT_EQ(decodeOffsetBits(big, lcd).error().code, "offset_out_of_range");
+  EXPECT_EQ(decodeOffsetBits(big, lcd).error().code, TargetErrc::OffsetOutOfRange);
 }
 
 TEST(OffsetCode, SymbolsAreComplementaryTriples) {
@@ -72,7 +73,7 @@ TEST(OffsetCode, SymbolsAreComplementaryTriples) {
   EXPECT_EQ(offsetSymbolElements(false), (std::array<bool, 3>{false, true, false}));
   EXPECT_TRUE(*decodeOffsetSymbol({true, false, true}));
   EXPECT_FALSE(*decodeOffsetSymbol({false, true, false}));
-  EXPECT_EQ(decodeOffsetSymbol({true, true, true}).error().code, "invalid_symbol");
+  EXPECT_EQ(decodeOffsetSymbol({true, true, true}).error().code, TargetErrc::InvalidSymbol);
 }
 
 TEST(OffsetCode, DefaultCellsAvoidLinesAndDotsAndDoNotOverlap) {

@@ -1,3 +1,4 @@
+#include "mtp/target/TargetErrc.h"
 #include "mtp/target/TargetRasterizer.h"
 
 #include <gtest/gtest.h>
@@ -104,12 +105,12 @@ TEST(TargetRasterizer, BlackOnWhiteInvertsEveryLevel) {
 
 TEST(TargetRasterizer, RejectsPlacementOutsideTheLcd) {
   const LcdGeometry lcd = smallLcd();
-  EXPECT_EQ(rasterizeTarget(lcd, {}, {60, 0}).error().code, "placement_out_of_lcd");
-  EXPECT_EQ(rasterizeTarget(lcd, {}, {0, 16}).error().code, "placement_out_of_lcd");
-  EXPECT_EQ(rasterizeTarget(lcd, {}, {-1, 3}).error().code, "placement_out_of_lcd");
+  EXPECT_EQ(rasterizeTarget(lcd, {}, {60, 0}).error().code, TargetErrc::PlacementOutOfLcd);
+  EXPECT_EQ(rasterizeTarget(lcd, {}, {0, 16}).error().code, TargetErrc::PlacementOutOfLcd);
+  EXPECT_EQ(rasterizeTarget(lcd, {}, {-1, 3}).error().code, TargetErrc::PlacementOutOfLcd);
   TargetLayout bad;
   bad.lineIntensity = 300;
-  EXPECT_EQ(rasterizeTarget(lcd, bad, {10, 3}).error().code, "bad_intensity");
+  EXPECT_EQ(rasterizeTarget(lcd, bad, {10, 3}).error().code, TargetErrc::BadIntensity);
 }
 
 TEST(TargetRasterizer, DrawsTheOffsetCodeCellsWhenEnabled) {
@@ -135,5 +136,5 @@ TEST(TargetRasterizer, DrawsTheOffsetCodeCellsWhenEnabled) {
   }
   EXPECT_GT(litCells, 10);
   layout.offsetCode.enabled = true;
-  EXPECT_EQ(rasterizeTarget(lcd, layout, {61, 20, 200.0, 0.0}).error().code, "offset_out_of_range");
+  EXPECT_EQ(rasterizeTarget(lcd, layout, {61, 20, 200.0, 0.0}).error().code, TargetErrc::OffsetOutOfRange);
 }

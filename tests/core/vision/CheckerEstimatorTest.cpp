@@ -18,6 +18,7 @@
 
 #include "mtp/optics/SyntheticCamera.h"
 #include "mtp/vision/FrameInput.h"
+#include "mtp/vision/VisionErrc.h"
 
 namespace mtp {
 namespace {
@@ -96,7 +97,7 @@ TEST(CheckerEstimator, RecoversRandomRenderedCheckersWithinTolerance) {
     const auto pol = i % 3 == 2 ? TargetPolarity::BlackOnWhite : TargetPolarity::WhiteOnBlack;
     const CheckerShot shot = randomChecker(rng, {}, 500 + i, pol);
     auto r = est.estimate(shot.frame.gray);
-    ASSERT_TRUE(r.ok()) << "frame " << i << ": " << r.error().code << " " << r.error().message;
+    ASSERT_TRUE(r.ok()) << "frame " << i << ": " << r.error().name() << " " << r.error().message;
     const double e = std::hypot(r->xPx - shot.frame.xPx, r->yPx - shot.frame.yPx);
     se += e * e;
     maxE = std::max(maxE, e);
@@ -126,7 +127,7 @@ TEST(CheckerEstimator, SaturatedCheckersStayOnTheCorner) {
     const CheckerShot shot =
         randomChecker(rng, {.magSpan = 0.07, .blurHi = 1.8, .gainLo = 450, .gainHi = 1400}, 900 + i);
     auto r = est.estimate(shot.frame.gray);
-    ASSERT_TRUE(r.ok()) << "frame " << i << ": " << r.error().code << " " << r.error().message;
+    ASSERT_TRUE(r.ok()) << "frame " << i << ": " << r.error().name() << " " << r.error().message;
     const double e = std::hypot(r->xPx - shot.frame.xPx, r->yPx - shot.frame.yPx);
     se += e * e;
     maxE = std::max(maxE, e);
@@ -215,7 +216,7 @@ TEST(CheckerEstimator, RowEdgeOfNoisyUnclippedCheckersUsesTheSymmetricBand) {
     const CheckerShot shot = randomChecker(
         rng, {.blurLo = 0.5, .blurHi = 1.8, .gainLo = 130, .gainHi = 250, .noiseLo = 5, .noiseHi = 8}, 3100 + i);
     auto r = est.estimate(shot.frame.gray);
-    ASSERT_TRUE(r.ok()) << "frame " << i << ": " << r.error().code << " " << r.error().message;
+    ASSERT_TRUE(r.ok()) << "frame " << i << ": " << r.error().name() << " " << r.error().message;
     const double dx = r->xPx - shot.frame.xPx, dy = r->yPx - shot.frame.yPx, t = shot.frame.thetaRad;
     sx += std::pow(std::cos(t) * dx + std::sin(t) * dy, 2);
     sy += std::pow(-std::sin(t) * dx + std::cos(t) * dy, 2);
@@ -268,7 +269,7 @@ TEST(CheckerEstimator, BadFramesComeBackWithErrorCodes) {
   EstimatorConfig small = checkerConfig();
   small.options.maxPixels = 10'000'000;
   CheckerEstimator capped(small);
-  EXPECT_EQ(capped.estimate(cv::Mat(6000, 8000, CV_8UC1, cv::Scalar(0))).error().code, "too_large");
+  EXPECT_EQ(capped.estimate(cv::Mat(6000, 8000, CV_8UC1, cv::Scalar(0))).error().code, VisionErrc::TooLarge);
 }
 
 // ../shared/data/estimation/checker, scored like score_estimates.py (issue 3: RMS ≤ 0.03 px).

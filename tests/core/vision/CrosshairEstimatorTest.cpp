@@ -22,6 +22,7 @@
 #include "mtp/vision/FrameInput.h"
 #include "mtp/vision/PoseEstimator.h"
 #include "mtp/vision/ReferenceDots.h"
+#include "mtp/vision/VisionErrc.h"
 
 namespace mtp {
 namespace {
@@ -84,7 +85,7 @@ TEST(CrosshairEstimator, RecoversRandomRenderedPosesWithinTolerance) {
     for (int k = 0; k < 2; ++k) {
       auto r = estimators[k].estimate(s.frame.gray);
       if (!r.ok()) {
-        ADD_FAILURE() << (k ? "matched" : "default") << " frame " << i << ": " << r.error().code << " "
+        ADD_FAILURE() << (k ? "matched" : "default") << " frame " << i << ": " << r.error().name() << " "
                       << r.error().message;
         continue;
       }
@@ -224,7 +225,7 @@ TEST(CrosshairEstimator, FindsAStripeWithinThePixelNoise) {
   noisy.convertTo(one, CV_8U);
   const auto r1 = est.estimate(one);
   ASSERT_FALSE(r1.ok());
-  EXPECT_EQ(r1.error().code, "one_line");
+  EXPECT_EQ(r1.error().code, VisionErrc::OneLine);
 }
 
 TEST(CrosshairEstimator, ABrightSpotOnALineDoesNotTurnTheFit) {
@@ -374,7 +375,7 @@ TEST(CrosshairEstimator, BadFramesComeBackWithErrorCodes) {
   // One line only.
   cv::Mat one(480, 640, CV_8UC1, cv::Scalar(5));
   cv::line(one, {300, 0}, {340, 479}, cv::Scalar(250), 2);
-  EXPECT_EQ(est.estimate(one).error().code, "one_line");
+  EXPECT_EQ(est.estimate(one).error().code, VisionErrc::OneLine);
   // Lines far wider than the setup allows.
   cv::Mat wide(480, 640, CV_8UC1, cv::Scalar(5));
   cv::line(wide, {0, 200}, {639, 230}, cv::Scalar(250), 40);
@@ -386,7 +387,7 @@ TEST(CrosshairEstimator, BadFramesComeBackWithErrorCodes) {
     const Shot big = render(-0.42, 10, 5, invMag / CameraModel{}.invMagnification, RenderSettings{}, 31);
     const auto rb = est.estimate(big.frame.gray);
     ASSERT_FALSE(rb.ok()) << "M⁻¹ " << invMag;
-    EXPECT_EQ(rb.error().code, "line_too_wide") << "M⁻¹ " << invMag;
+    EXPECT_EQ(rb.error().code, VisionErrc::LineTooWide) << "M⁻¹ " << invMag;
   }
   // Intersection outside the image.
   const Shot out = render(0.3, 400, 0, 1.0, RenderSettings{}, 9);
@@ -396,10 +397,10 @@ TEST(CrosshairEstimator, BadFramesComeBackWithErrorCodes) {
   EstimatorConfig small;
   small.options.maxPixels = 10'000'000;
   CrosshairEstimator capped(small);
-  EXPECT_EQ(capped.estimate(cv::Mat(6000, 8000, CV_8UC1, cv::Scalar(0))).error().code, "too_large");
+  EXPECT_EQ(capped.estimate(cv::Mat(6000, 8000, CV_8UC1, cv::Scalar(0))).error().code, VisionErrc::TooLarge);
   // Under the default 50 Mpx limit an 8000×6000 frame is processed (O(pixels) passes; timed in
   // mtp-bench BM_CrosshairEstimate8000x6000): a blank one comes back "no_target".
-  EXPECT_EQ(est.estimate(cv::Mat(6000, 8000, CV_8UC1, cv::Scalar(5))).error().code, "no_target");
+  EXPECT_EQ(est.estimate(cv::Mat(6000, 8000, CV_8UC1, cv::Scalar(5))).error().code, VisionErrc::NoTarget);
 }
 
 TEST(CrosshairEstimator, ColourAndSixteenBitFramesAreConverted) {
@@ -412,7 +413,7 @@ TEST(CrosshairEstimator, ColourAndSixteenBitFramesAreConverted) {
   ASSERT_TRUE(a.ok() && b.ok() && c.ok());
   EXPECT_NEAR(a->xPx, c->xPx, 1e-9);
   EXPECT_NEAR(b->xPx, c->xPx, 1e-9);
-  EXPECT_EQ(pe.estimate(cv::Mat(10, 10, CV_8UC2)).error().code, "unsupported_format");
+  EXPECT_EQ(pe.estimate(cv::Mat(10, 10, CV_8UC2)).error().code, VisionErrc::UnsupportedFormat);
 }
 
 TEST(CrosshairEstimator, RoiTrackingGivesTheSameEstimate) {

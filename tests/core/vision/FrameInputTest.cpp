@@ -1,4 +1,5 @@
 #include "mtp/vision/FrameInput.h"
+#include "mtp/vision/VisionErrc.h"
 
 #include <gtest/gtest.h>
 
@@ -55,7 +56,7 @@ TEST(FrameInputTest, RefusesOtherFormatsWithoutDecodingThem) {
       0xd9, 0xea, 0x24, 0x6f, 0x9d, 0x48, 0x35, 0xb8, 0xc0, 0x44, 0x49, 0x43, 0x4d, 0xf0, 0x4e, 0x82};
   auto r = mtp::decodeGray8(dicomLike, "crash.bin");
   ASSERT_FALSE(r.ok());
-  EXPECT_EQ(r.error().code, "unreadable");
+  EXPECT_EQ(r.error().code, mtp::VisionErrc::Unreadable);
   EXPECT_NE(r.error().message.find("crash.bin"), std::string::npos);
   // Prefixes OpenCV's own decoders reject (PGM magic without white space, a WebP header that does
   // not parse) fall through to its DICOM decoder when "DICM" sits at byte 128.
@@ -66,23 +67,23 @@ TEST(FrameInputTest, RefusesOtherFormatsWithoutDecodingThem) {
     std::copy_n("DICM", 4, b.begin() + 128);
     auto m = mtp::decodeGray8(b, "marked.pgm");
     ASSERT_FALSE(m.ok()) << prefix;
-    EXPECT_EQ(m.error().code, "unreadable");
+    EXPECT_EQ(m.error().code, mtp::VisionErrc::Unreadable);
     EXPECT_TRUE(m.error().message.find("file signature") != std::string::npos ||
                 m.error().message.find("DICOM") != std::string::npos)
         << m.error().message;
   }
   const std::vector<unsigned char> text = {'h', 'e', 'l', 'l', 'o'};
-  EXPECT_EQ(mtp::decodeGray8(text, "t").error().code, "unreadable");
+  EXPECT_EQ(mtp::decodeGray8(text, "t").error().code, mtp::VisionErrc::Unreadable);
 }
 
 TEST(FrameInputTest, EmptyAndTruncatedFilesAreUnreadable) {
-  EXPECT_EQ(mtp::decodeGray8({}, "e").error().code, "unreadable");
+  EXPECT_EQ(mtp::decodeGray8({}, "e").error().code, mtp::VisionErrc::Unreadable);
   std::vector<unsigned char> png = encode(ramp(CV_8UC1, 255), ".png");
   png.resize(png.size() / 3);
   auto r = mtp::decodeGray8(png, "cut.png");
   ASSERT_FALSE(r.ok());
-  EXPECT_EQ(r.error().code, "unreadable");
-  EXPECT_EQ(mtp::readGray8("/nonexistent/frame.png").error().code, "unreadable");
+  EXPECT_EQ(r.error().code, mtp::VisionErrc::Unreadable);
+  EXPECT_EQ(mtp::readGray8("/nonexistent/frame.png").error().code, mtp::VisionErrc::Unreadable);
 }
 
 }  // namespace

@@ -1,4 +1,5 @@
 #include "mtp/vision/GaussianLogFit.h"
+#include "mtp/vision/VisionErrc.h"
 
 #include <gtest/gtest.h>
 
@@ -26,9 +27,9 @@ TEST(GaussianLogFit, SkipsNonPositiveSamplesAndRejectsFlatOrConvexData) {
   auto g = fitGaussianLog(x, y);
   ASSERT_TRUE(g.ok());
   EXPECT_NEAR(g->mean, 2.0, 1e-12);
-  EXPECT_EQ(fitGaussianLog(x, std::vector<double>{5, 5, 5, 5, 5}).error().code, "bad_profile");
-  EXPECT_EQ(fitGaussianLog(x, std::vector<double>{30, 10, 5, 10, 30}).error().code, "bad_profile");
-  EXPECT_EQ(fitGaussianLog(std::vector<double>{1, 2}, std::vector<double>{1, 2}).error().code, "bad_profile");
+  EXPECT_EQ(fitGaussianLog(x, std::vector<double>{5, 5, 5, 5, 5}).error().code, VisionErrc::BadProfile);
+  EXPECT_EQ(fitGaussianLog(x, std::vector<double>{30, 10, 5, 10, 30}).error().code, VisionErrc::BadProfile);
+  EXPECT_EQ(fitGaussianLog(std::vector<double>{1, 2}, std::vector<double>{1, 2}).error().code, VisionErrc::BadProfile);
 }
 
 }  // namespace

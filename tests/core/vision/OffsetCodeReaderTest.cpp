@@ -5,8 +5,10 @@
 #include <cmath>
 
 #include "mtp/optics/SyntheticCamera.h"
+#include "mtp/target/TargetErrc.h"
 #include "mtp/target/TargetRasterizer.h"
 #include "mtp/vision/CrosshairEstimator.h"
+#include "mtp/vision/VisionErrc.h"
 
 namespace mtp {
 namespace {
@@ -78,9 +80,9 @@ TEST(OffsetCodeReader, ReportsAMissingCode) {
   codeLayout.enabled = true;
   auto w = OffsetCodeReader(rig.camera, rig.lcd, codeLayout).read(frame->gray, *e);
   ASSERT_FALSE(w.ok());
-  EXPECT_EQ(w.error().code, "code_not_found");
+  EXPECT_EQ(w.error().code, VisionErrc::CodeNotFound);
   cv::Mat color(10, 10, CV_8UC3);
-  EXPECT_EQ(OffsetCodeReader(rig.camera, rig.lcd, codeLayout).read(color, *e).error().code, "bad_format");
+  EXPECT_EQ(OffsetCodeReader(rig.camera, rig.lcd, codeLayout).read(color, *e).error().code, VisionErrc::BadFormat);
 }
 
 TEST(OffsetCodeReader, ParityCatchesACorruptedBit) {
@@ -107,7 +109,7 @@ TEST(OffsetCodeReader, ParityCatchesACorruptedBit) {
   ASSERT_TRUE(e.ok());
   auto w = OffsetCodeReader(rig.camera, rig.lcd, rig.layout.offsetCode).read(frame->gray, *e);
   ASSERT_FALSE(w.ok());
-  EXPECT_EQ(w.error().code, "parity_error_x");
+  EXPECT_EQ(w.error().code, TargetErrc::ParityErrorX);
 }
 
 }  // namespace

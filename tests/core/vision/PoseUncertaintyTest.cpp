@@ -105,7 +105,7 @@ ZScores heldOutZScores(TargetPattern pattern, std::uint64_t seed, int n) {
     auto r = pattern == TargetPattern::Checker ? CheckerEstimator(c.config).estimate(c.frame.gray)
                                                : CrosshairEstimator(c.config).estimate(c.frame.gray);
     if (!r.ok()) {
-      ADD_FAILURE() << "frame " << i << ": " << r.error().code << " " << r.error().message;
+      ADD_FAILURE() << "frame " << i << ": " << r.error().name() << " " << r.error().message;
       continue;
     }
     const double sx = std::sqrt(r->covPx(0, 0)), sy = std::sqrt(r->covPx(1, 1)), st = std::sqrt(r->covPx(2, 2));

@@ -81,7 +81,7 @@ struct Iso2302Result {
   static constexpr double kCoverage = 2.0;
 };
 
-/// Evaluates the test. Errors "iso230_input" naming what is wrong: sizes of up/down differ from
+/// Evaluates the test. Errors AnalysisErrc::Iso230Input naming what is wrong: sizes of up/down differ from
 /// the targets, fewer than 2 targets, a target with fewer than 2 approaches in a direction,
 /// repeated or non-finite targets or deviations, negative instrument uncertainties.
 Result<Iso2302Result> evaluateIso2302(const Iso2302Measurements& data, const Iso2302Instrument& instrument = {});

@@ -19,7 +19,7 @@ struct Iso2302Stop {
 };
 
 /// The cycle through `targetsUm` (any order; sorted ascending here), `repeats` times, with
-/// overruns `overrunUm` beyond the ends. Errors "iso230_input": fewer than 2 targets, repeated
+/// overruns `overrunUm` beyond the ends. Errors AnalysisErrc::Iso230Input: fewer than 2 targets, repeated
 /// or non-finite targets, repeats < 2, overrun ≤ 0 or not finite.
 Result<std::vector<Iso2302Stop>> iso2302Cycle(std::vector<double> targetsUm, int repeats, double overrunUm);
 

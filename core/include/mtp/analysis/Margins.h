@@ -22,7 +22,7 @@ struct Margins {
   bool operator==(const Margins&) const = default;
 };
 
-/// Computes the margins; fails with "bad_transfer_function" for invalid coefficients or a delay
+/// Computes the margins; fails with AnalysisErrc::BadTransferFunction for invalid coefficients or a delay
 /// outside [0, 1000] s.
 Result<Margins> computeMargins(const TransferFunction& tf);
 

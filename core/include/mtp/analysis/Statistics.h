@@ -21,7 +21,7 @@ struct SampleStatistics {
   bool operator==(const SampleStatistics&) const = default;
 };
 
-/// Statistics of `x`. Errors: "too_few_samples" (n < 2), "not_finite".
+/// Statistics of `x`. Errors: AnalysisErrc::TooFewSamples (n < 2), AnalysisErrc::NotFinite.
 Result<SampleStatistics> describeSample(std::span<const double> x);
 
 /// Φ⁻¹(p), the standard normal quantile, p in (0, 1) (Acklam's rational approximation refined by
@@ -36,7 +36,7 @@ struct NormalProbabilityPlot {
   double correlation = 0;
 };
 
-/// Errors: "too_few_samples" (n < 3), "not_finite", "constant_sample" (σ = 0).
+/// Errors: AnalysisErrc::TooFewSamples (n < 3), AnalysisErrc::NotFinite, AnalysisErrc::ConstantSample (σ = 0).
 Result<NormalProbabilityPlot> normalProbabilityPlot(std::span<const double> x);
 
 /// Least-squares line measured = intercept + slope·known, correlation r, the slope of the line
@@ -50,7 +50,8 @@ struct Regression {
   bool operator==(const Regression&) const = default;
 };
 
-/// Errors: "too_few_samples" (n < 2 or sizes differ), "not_finite", "constant_sample" (no spread in known).
+/// Errors: AnalysisErrc::TooFewSamples (n < 2 or sizes differ), AnalysisErrc::NotFinite, AnalysisErrc::ConstantSample
+/// (no spread in known).
 Result<Regression> linearRegression(std::span<const double> known, std::span<const double> measured);
 
 }  // namespace mtp

@@ -23,7 +23,7 @@ struct TransferFunction {
 };
 
 /// Checks the coefficients (finite, non-empty, leading coefficients non-zero after trimming leading
-/// zeros, delay ≥ 0, gain finite) and returns the trimmed function; error code "bad_transfer_function".
+/// zeros, delay ≥ 0, gain finite) and returns the trimmed function; error code AnalysisErrc::BadTransferFunction.
 Result<TransferFunction> validated(const TransferFunction& tf);
 /// L(jω).
 std::complex<double> evaluate(const TransferFunction& tf, double omegaRadS);

@@ -35,7 +35,7 @@ class CalibrationProcedure {
   virtual std::string phase() const = 0;
   /// Stops all motion (drive 0); the procedure must be start()ed again afterwards.
   virtual void abort() = 0;
-  /// The result once step() returned true. Error "not_finished" before.
+  /// The result once step() returned true. Error CalibErrc::NotFinished before.
   virtual Result<CalibrationReport> report() const = 0;
 };
 

@@ -15,7 +15,7 @@ namespace mtp {
 /// The record for `report` (id and date are filled by applyCalibration()).
 CalibrationRecord makeCalibrationRecord(const CalibrationReport& report, const std::string& source, bool simulated);
 
-/// Applies `report` to `doc` (migrated to the current schema first). Error "nothing_to_save" for a
+/// Applies `report` to `doc` (migrated to the current schema first). Error CalibErrc::NothingToSave for a
 /// check that proposes no values, else applyCalibration()'s errors.
 Result<CalibrationRecord> acceptCalibration(nlohmann::json& doc, const CalibrationReport& report,
                                             const std::string& source, bool simulated);

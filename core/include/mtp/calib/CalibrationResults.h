@@ -98,9 +98,9 @@ std::vector<CalibrationTolerance> defaultCalibrationTolerances(const std::string
 
 /// Values and checks of a `kind` calibration from its `result` JSON, with the tolerances of
 /// `profile`'s "calibration_tolerances.<kind>" overriding the defaults (`profile` may be any JSON;
-/// a missing key means the default). Errors "calibration_kind" for an unknown kind,
-/// "calibration_tolerance" naming the key when a profile tolerance is not a finite number,
-/// "calibration_result" when `result` is not an object.
+/// a missing key means the default). Errors CalibErrc::CalibrationKind for an unknown kind,
+/// CalibErrc::CalibrationTolerance naming the key when a profile tolerance is not a finite number,
+/// CalibErrc::CalibrationResult when `result` is not an object.
 Result<CalibrationResults> calibrationResults(const std::string& kind, const nlohmann::json& result,
                                               const nlohmann::json& profile = nlohmann::json::object());
 

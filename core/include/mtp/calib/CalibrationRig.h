@@ -58,7 +58,7 @@ class CalibrationRig {
   std::int64_t nowNs() const { return nowNs_; }
 
   /// Sets drive voltages (clamped to the profile's saturation by the caller); refuses with
-  /// "estop" while the e-stop is latched (and stops the stage), "no_stage" without a stage.
+  /// CalibErrc::Estop while the e-stop is latched (and stops the stage), CalibErrc::NoStage without a stage.
   Status drive(const std::array<double, 3>& volts);
   /// Drive 0 on every axis, immediately.
   void stop();
@@ -67,7 +67,7 @@ class CalibrationRig {
 
   /// Shows the target at `placement` with the current layout; returns when it is visible.
   Result<std::int64_t> showTarget(const TargetPlacement& placement);
-  /// Changes the layout (polarity) of the displayed target; "unsupported" when the sink cannot.
+  /// Changes the layout (polarity) of the displayed target; CalibErrc::Unsupported when the sink cannot.
   Status setLayout(const TargetLayout& layout);
   const TargetLayout& layout() const { return layout_; }
   /// The hook that applies a layout change to the sink (the simulated rig / the target window).

@@ -32,8 +32,8 @@ struct RunnerOptions {
   long long maxSteps = 50'000'000;
 };
 
-/// Preflight → start → steps → report. Errors: "preflight_failed" (message lists the failing
-/// checks), "cancelled", "step_limit", or the procedure's own error; every error path has called
+/// Preflight → start → steps → report. Errors: CalibErrc::PreflightFailed (message lists the failing
+/// checks), CalibErrc::Cancelled, CalibErrc::StepLimit, or the procedure's own error; every error path has called
 /// procedure.abort().
 Result<CalibrationReport> runCalibration(CalibrationProcedure& procedure, std::stop_token stop,
                                          const RunnerOptions& options = {});

@@ -39,7 +39,7 @@ struct CircleFit {
   double residualRms = 0;
   bool operator==(const CircleFit&) const = default;
 };
-/// Algebraic least-squares circle (Kåsa): x² + y² + D·x + E·y + F = 0. Error "bad_points" for
+/// Algebraic least-squares circle (Kåsa): x² + y² + D·x + E·y + F = 0. Error CalibErrc::BadPoints for
 /// fewer than 3 points or collinear points.
 Result<CircleFit> fitCircle(const std::vector<Eigen::Vector2d>& points);
 

@@ -24,7 +24,7 @@ enum class MotionDetection { Encoder, Vision };
 struct FrictionOptions {
   int repeats = 5;                 ///< ramps per axis and direction
   double rampVPerS = 0.25;         ///< ramp rate, V/s
-  double maxV = 6.0;               ///< no motion below this → error "no_motion"
+  double maxV = 6.0;               ///< no motion below this → error CalibErrc::NoMotion
   int detectCounts = 1;            ///< encoder change that counts as motion
   double visionThresholdUm = 1.0;  ///< vision: displacement that counts as motion, µm
   double visionPeriodS = 0.02;     ///< vision: one frame every this, s

@@ -27,7 +27,7 @@ class JogProfile {
   /// At rest at `position`, goal = position.
   explicit JogProfile(double position = 0.0, JogLimits limits = {});
 
-  /// New speed and acceleration (used from the next advance()); error "bad_jog" naming the value
+  /// New speed and acceleration (used from the next advance()); error CommandErrc::BadJog naming the value
   /// when one is not finite or ≤ 0 (the limits stay).
   Status setLimits(const JogLimits& limits);
   const JogLimits& limits() const { return limits_; }

@@ -37,7 +37,7 @@ std::string builtinPathList();
 ///   circle          radius 1000 µm at 1500 µm/s
 ///   raster          5 passes of 2000 µm, 300 µm apart, at 1500 µm/s
 ///   point-to-point  (1000, 0) → (1000, 1000) → (0, 1000) → (0, 0) µm at 1000 µm/s, 0.5 s dwell
-/// Error "unknown_path" (naming `name` and the built-ins) for any other name.
+/// Error CommandErrc::UnknownPath (naming `name` and the built-ins) for any other name.
 Result<PathPlan> builtinPath(const std::string& name);
 
 }  // namespace mtp

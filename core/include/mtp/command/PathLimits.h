@@ -19,7 +19,7 @@ struct PathLimits {
   bool operator==(const PathLimits&) const = default;
 };
 
-/// Ok, or error "path_limits" naming the first violating point (index, time, value, limit), or
+/// Ok, or error CommandErrc::PathLimits naming the first violating point (index, time, value, limit), or
 /// the plan's point count or duration over its limit (checked first, in O(1)).
 Status checkPathLimits(const PathPlan& plan, const PathLimits& limits);
 

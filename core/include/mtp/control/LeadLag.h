@@ -16,7 +16,7 @@ struct LeadLagParams {
   double lagTimeS = 3.005e-1;
   double dtS = 0.001;
   bool operator==(const LeadLagParams&) const = default;
-  /// Ok, or "bad_lead_lag" naming the field (dtS > 0, time constants ≥ 0, all finite).
+  /// Ok, or ControlErrc::BadLeadLag naming the field (dtS > 0, time constants ≥ 0, all finite).
   Status validate() const;
 };
 

@@ -25,7 +25,7 @@ struct PidParams {
   /// From the dissertation's / LabVIEW's standard form u = Kc·(e + 1/Ti·∫e + Td·ė) with Ti, Td in
   /// minutes (Ti = 0 disables the integral). Other fields keep their defaults.
   static PidParams fromStandardMinutes(double kc, double tiMin, double tdMin, double dtS = 0.001);
-  /// Ok, or "bad_pid" naming the first field that is not finite or out of range (dtS, limits > 0;
+  /// Ok, or ControlErrc::BadPid naming the first field that is not finite or out of range (dtS, limits > 0;
   /// gains, filter and reset threshold ≥ 0).
   Status validate() const;
 };

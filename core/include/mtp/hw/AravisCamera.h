@@ -108,8 +108,8 @@ struct AravisDeviceInfo {
 class AravisCamera final : public Camera {
  public:
   /// Opens and configures `address` and starts the acquisition. Errors naming the source:
-  /// "camera_open" (no such camera, no answer), "camera_format" (pixel format not taken, frame
-  /// outside the estimators' size limits), "camera_config" (a setting the camera refuses).
+  /// HwErrc::CameraOpen (no such camera, no answer), HwErrc::CameraFormat (pixel format not taken, frame
+  /// outside the estimators' size limits), HwErrc::CameraConfig (a setting the camera refuses).
   static Result<std::unique_ptr<AravisCamera>> open(const std::string& address,
                                                     const AravisCameraSettings& settings = {});
   /// Every camera Aravis' interfaces find (GigE discovery broadcasts on every interface).
@@ -119,7 +119,7 @@ class AravisCamera final : public Camera {
   AravisCamera& operator=(const AravisCamera&) = delete;
 
   /// The next frame or dropped-frame record (a software trigger is sent first in that mode).
-  /// Error "camera_timeout" naming the source when nothing arrived within timeoutS.
+  /// Error HwErrc::CameraTimeout naming the source when nothing arrived within timeoutS.
   Result<AravisFrame> grab();
   /// The next complete frame, as the estimators' 8-bit input, stamped with its mid-exposure time;
   /// dropped frames are skipped (and counted). `exposureMidNs` is ignored.
@@ -127,7 +127,7 @@ class AravisCamera final : public Camera {
   std::string describe() const override;
 
   /// Reads / writes an integer GenICam feature by name ("Width", "GainRaw", …), for the camera
-  /// dialog and tests. Error "camera_config" naming the feature and the source.
+  /// dialog and tests. Error HwErrc::CameraConfig naming the feature and the source.
   Result<long long> integerFeature(const std::string& name) const;
   Result<bool> setIntegerFeature(const std::string& name, long long value);
 

@@ -25,7 +25,7 @@ class AravisFakeCamera {
     std::string serial = "MTP0001";
   };
   /// Listens on `listenAddress` (an IPv4 address of a local interface, or its name, e.g. "lo").
-  /// Error "camera_open" naming it when Aravis cannot listen there (no such interface, port
+  /// Error HwErrc::CameraOpen naming it when Aravis cannot listen there (no such interface, port
   /// 3956 taken). `source` must outlive the camera.
   static Result<std::unique_ptr<AravisFakeCamera>> start(const std::string& listenAddress, FakeFrameSource& source,
                                                          const Options& options);

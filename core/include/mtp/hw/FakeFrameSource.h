@@ -39,12 +39,12 @@ class FakeFrameSource {
 
   /// Frames (all CV_8UC1, or all CV_16UC1), served in order and cycled; `pixelFormat` is Mono8
   /// for 8-bit frames, Mono10/12/16 for 16-bit ones (values must fit the bits). Error
-  /// "camera_format" naming the problem.
+  /// HwErrc::CameraFormat naming the problem.
   static Result<std::unique_ptr<FakeFrameSource>> fromFrames(std::vector<cv::Mat> frames,
                                                              const std::string& pixelFormat, const Options& options);
   /// The images of `folder` (PNG, TIFF, PGM; sorted by name), decoded as stored (8- or 16-bit
   /// mono, bit-exact); 16-bit frames are served as Mono16 unless `pixelFormat` says Mono10/12.
-  /// Errors "camera_open" (missing, empty, unreadable, sizes or depths differ), "camera_format".
+  /// Errors HwErrc::CameraOpen (missing, empty, unreadable, sizes or depths differ), HwErrc::CameraFormat.
   static Result<std::unique_ptr<FakeFrameSource>> fromFolder(const std::filesystem::path& folder,
                                                              const std::string& pixelFormat, const Options& options);
 
@@ -61,7 +61,7 @@ class FakeFrameSource {
   Fate drawFate();
 
   /// Writes one JSON line per served frame to `file`: n, frame_id, device_timestamp,
-  /// true_mid_exposure_ns (monotonic), fate. Error "io" naming the file.
+  /// true_mid_exposure_ns (monotonic), fate. Error HwErrc::Io naming the file.
   Result<bool> logTruthTo(const std::filesystem::path& file);
   void record(std::uint64_t n, std::uint64_t frameId, std::int64_t deviceNs, std::int64_t trueMidNs, Fate fate);
 

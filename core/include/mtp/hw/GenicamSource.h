@@ -23,7 +23,7 @@ struct GenicamSource {
   AravisCameraSettings settings;
 };
 
-/// Parses `text` (the source without "aravis:"); error "camera_source" naming the key or value.
+/// Parses `text` (the source without "aravis:"); error HwErrc::CameraSource naming the key or value.
 Result<GenicamSource> parseGenicamSource(const std::string& text);
 
 }  // namespace mtp

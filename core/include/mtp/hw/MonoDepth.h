@@ -14,11 +14,11 @@
 namespace mtp {
 
 /// Significant bits per pixel of a mono pixel format name ("Mono8" 8, "Mono10" 10, "Mono12" 12,
-/// "Mono16" 16); error "camera_format" naming it for anything else (packed, colour, Bayer).
+/// "Mono16" 16); error HwErrc::CameraFormat naming it for anything else (packed, colour, Bayer).
 Result<int> monoFormatBits(const std::string& pixelFormat);
 
 /// `raw` (CV_8UC1 with bits = 8, CV_16UC1 with bits 9..16) scaled to CV_8UC1 by eq. MD-1; a
-/// CV_8UC1 frame is returned as is (shared data). Error "camera_format" for other types.
+/// CV_8UC1 frame is returned as is (shared data). Error HwErrc::CameraFormat for other types.
 Result<cv::Mat> scaleMonoToGray8(const cv::Mat& raw, int bits);
 
 }  // namespace mtp

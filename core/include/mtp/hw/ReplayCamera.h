@@ -1,7 +1,7 @@
 #pragma once
 // Replays recorded frames (a folder of PNG/TIFF images, sorted by name) as a camera. Frames are
 // stamped with the requested exposure time, so a replay runs on the virtual clock like the
-// synthetic camera. After the last frame: error "camera_end" (or wrap around with loop = true).
+// synthetic camera. After the last frame: error HwErrc::CameraEnd (or wrap around with loop = true).
 
 #include <filesystem>
 #include <memory>
@@ -14,7 +14,7 @@ namespace mtp {
 /// Camera reading recorded frames from a folder.
 class ReplayCamera final : public Camera {
  public:
-  /// Lists the images in `folder`; error "camera_open" when it is missing or holds no images.
+  /// Lists the images in `folder`; error HwErrc::CameraOpen when it is missing or holds no images.
   static Result<std::unique_ptr<ReplayCamera>> open(const std::filesystem::path& folder, bool loop = false);
   Result<CameraFrame> capture(std::int64_t exposureMidNs) override;
   std::string describe() const override { return "replay " + folder_.string(); }

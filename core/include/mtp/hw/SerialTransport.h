@@ -2,7 +2,7 @@
 // A StageLink link on a serial device (/dev/ttyACM*, /dev/ttyUSB*, a pseudo-terminal): POSIX
 // termios raw mode (cfmakeraw, 8N1, VMIN 1 / VTIME 0, no flow control, 921 600 baud where the
 // line has a rate), and an exclusive claim — flock(LOCK_EX) on the device node plus TIOCEXCL — so
-// a second host opening the same device is refused ("stage_busy") instead of stealing frames.
+// a second host opening the same device is refused (HwErrc::StageBusy) instead of stealing frames.
 // Threads: see StageLinkTransport.h.
 
 #include <memory>
@@ -14,8 +14,8 @@ namespace mtp {
 /// Serial device transport (owns the descriptor; closing releases the claim).
 class SerialTransport final : public StageLinkTransport {
  public:
-  /// Opens `path` (error "stage_open" naming it and the system's reason, "stage_not_serial" when it
-  /// is not a terminal device, "stage_busy" when another process holds it).
+  /// Opens `path` (error HwErrc::StageOpen naming it and the system's reason, HwErrc::StageNotSerial when it
+  /// is not a terminal device, HwErrc::StageBusy when another process holds it).
   static Result<std::unique_ptr<SerialTransport>> open(const std::string& path);
   ~SerialTransport() override;
   SerialTransport(const SerialTransport&) = delete;

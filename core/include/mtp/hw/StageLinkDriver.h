@@ -60,7 +60,7 @@ struct StageLinkOptions {
   /// No ENCODER for this many control periods = link lost (50 ms at 1 kHz: a PC on a stock kernel
   /// stalls for tens of ms; the device's own watchdog zeroes the drive after N periods anyway).
   int linkLossPeriods = 50;
-  double handshakeTimeoutS = 1.0;  ///< no INFO within this = refused ("stage_no_answer")
+  double handshakeTimeoutS = 1.0;  ///< no INFO within this = refused (HwErrc::StageNoAnswer)
 };
 
 /// What the device said in its INFO frame (§3), plus the faults it had latched at connection.
@@ -96,8 +96,8 @@ struct StageLinkCounters {
 class StageLinkDriver final : public StageDriver {
  public:
   /// `spec`: "serial:/dev/ttyACM0" or "udp:HOST:PORT" (the profile's hardware.stage). Errors name
-  /// the device: "stage_spec", "stage_open", "stage_busy", "stage_not_serial", "stage_no_answer",
-  /// "stage_version".
+  /// the device: HwErrc::StageSpec, HwErrc::StageOpen, HwErrc::StageBusy, HwErrc::StageNotSerial,
+  /// HwErrc::StageNoAnswer, HwErrc::StageVersion.
   static Result<std::unique_ptr<StageLinkDriver>> open(const std::string& spec, const StageLinkOptions& options = {});
   /// Over an opened transport (tests, other links).
   static Result<std::unique_ptr<StageLinkDriver>> open(std::unique_ptr<StageLinkTransport> transport,

@@ -16,11 +16,11 @@ namespace mtp {
 class StageLinkTransport {
  public:
   virtual ~StageLinkTransport() = default;
-  /// Queues one whole frame without waiting (a full buffer is an error "stage_link_send", the frame
-  /// dropped); error "stage_link_closed" when the device is gone.
+  /// Queues one whole frame without waiting (a full buffer is an error HwErrc::StageLinkSend, the frame
+  /// dropped); error HwErrc::StageLinkClosed when the device is gone.
   virtual Status send(const std::uint8_t* bytes, std::size_t n) = 0;
   /// Waits at most timeoutNs for bytes and reads up to `capacity` of them: the count, 0 on timeout;
-  /// error "stage_link_closed" naming the device when it hung up (unplugged, emulator gone).
+  /// error HwErrc::StageLinkClosed naming the device when it hung up (unplugged, emulator gone).
   virtual Result<std::size_t> receive(std::uint8_t* out, std::size_t capacity, std::int64_t timeoutNs) = 0;
   /// Drops bytes received but not read yet (stale frames of an earlier session).
   virtual void discardInput() = 0;

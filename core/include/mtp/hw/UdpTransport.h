@@ -13,7 +13,7 @@ namespace mtp {
 /// UDP datagram transport (owns the socket).
 class UdpTransport final : public StageLinkTransport {
  public:
-  /// Resolves and connects (error "stage_open" naming HOST:PORT and the reason).
+  /// Resolves and connects (error HwErrc::StageOpen naming HOST:PORT and the reason).
   static Result<std::unique_ptr<UdpTransport>> open(const std::string& host, const std::string& port);
   ~UdpTransport() override;
   UdpTransport(const UdpTransport&) = delete;

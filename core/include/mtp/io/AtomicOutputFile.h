@@ -15,8 +15,8 @@ namespace mtp {
 /// A file written in one piece: create() → stream() … → commit().
 class AtomicOutputFile {
  public:
-  /// Checks `path` (checkOutputPath) and opens the temporary. Errors "output_exists",
-  /// "output_refused", "output_write" (message names `path`).
+  /// Checks `path` (checkOutputPath) and opens the temporary. Errors IoErrc::OutputExists,
+  /// IoErrc::OutputRefused, IoErrc::OutputWrite (message names `path`).
   static Result<AtomicOutputFile> create(const std::filesystem::path& path, bool overwrite);
   AtomicOutputFile(AtomicOutputFile&&) noexcept;
   AtomicOutputFile& operator=(AtomicOutputFile&&) noexcept;
@@ -27,7 +27,7 @@ class AtomicOutputFile {
   /// False once a write failed (checked cheaply by long writers, e.g. every tick).
   bool good() const;
   /// Flushes, syncs and renames the temporary to the path (replacing it only with `overwrite`).
-  /// Error "output_write" naming the path and the cause (e.g. "No space left on device").
+  /// Error IoErrc::OutputWrite naming the path and the cause (e.g. "No space left on device").
   Status commit();
   const std::filesystem::path& path() const;
 

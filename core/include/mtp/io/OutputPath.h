@@ -11,14 +11,14 @@ namespace mtp {
 
 /// May `path` be created (or, with `overwrite`, replaced) as an output file? Refused: a directory,
 /// a symbolic link that points nowhere, anything that is not a regular file (FIFO, device, socket),
-/// and an existing file unless `overwrite`. Errors "output_exists" (message: add --overwrite) and
-/// "output_refused"; the message names the path.
+/// and an existing file unless `overwrite`. Errors IoErrc::OutputExists (message: add --overwrite) and
+/// IoErrc::OutputRefused; the message names the path.
 Status checkOutputPath(const std::filesystem::path& path, bool overwrite);
 
 /// Renames `from` to `to` in one step (same file system). Replaces an existing `to` only with
-/// `overwrite`; otherwise fails with "output_exists" when `to` appeared in the meantime
+/// `overwrite`; otherwise fails with IoErrc::OutputExists when `to` appeared in the meantime
 /// (renameat2 RENAME_NOREPLACE, or link + unlink where the file system lacks it). The folder is
-/// synced so the new name survives a power loss. Error "output_write" names `to` and the cause.
+/// synced so the new name survives a power loss. Error IoErrc::OutputWrite names `to` and the cause.
 Status publishFile(const std::filesystem::path& from, const std::filesystem::path& to, bool overwrite);
 
 /// A fresh, unused temporary name next to `path` (same folder, hidden): ".NAME.tmp-XXXXXX".

@@ -77,12 +77,12 @@ std::string newCalibrationId(const std::string& kind, const std::string& dateUtc
 /// Writes `record.values` into `doc`, fills record.previous/replaces (and id/date when empty),
 /// appends it to the history as active (the previous active record of its kind becomes
 /// superseded) and returns the record as stored. `doc` must be at kProfileSchemaVersion
-/// (migrateProfile()). Errors: "bad_record" (no kind, no values, a value key that is not a
-/// dotted path into objects), "duplicate_id".
+/// (migrateProfile()). Errors: IoErrc::BadRecord (no kind, no values, a value key that is not a
+/// dotted path into objects), IoErrc::DuplicateId.
 Result<CalibrationRecord> applyCalibration(nlohmann::json& doc, CalibrationRecord record);
 /// Undoes the active calibration of `kind`: writes its previous values back, marks it withdrawn
 /// and re-activates the record it replaced (or none). Returns the withdrawn record.
-/// Error "no_active_calibration" when `kind` has none.
+/// Error IoErrc::NoActiveCalibration when `kind` has none.
 Result<CalibrationRecord> restorePreviousCalibration(nlohmann::json& doc, const std::string& kind);
 
 /// Value at dotted key `key` ("optics.inv_magnification") in `doc`, or null when absent.

@@ -29,7 +29,7 @@ namespace mtp {
 /// JSON ↔ Setup for profiles.
 class ProfileCodec {
  public:
-  /// The profile in `doc` (migrated to kProfileSchemaVersion first). Error code "bad_profile",
+  /// The profile in `doc` (migrated to kProfileSchemaVersion first). Error code IoErrc::BadProfile,
   /// message "KEY: what is wrong".
   static Result<Setup> decode(const nlohmann::json& doc);
   /// As decode(); throws ConfigError naming the key. `migration` (if given) receives what the

@@ -21,7 +21,7 @@ bool parseRunCsvTable(const std::string& name, RunCsvTable& out);
 std::string csvTextCell(const std::string& text);
 
 /// Writes `table` of `run` as CSV to `out`. Auto: ticks when the run has any, else frames.
-/// Returns the number of data rows written, or the reader's error, or "output_write" when the
+/// Returns the number of data rows written, or the reader's error, or IoErrc::OutputWrite when the
 /// stream failed (disk full: the caller must not keep the file).
 Result<long long> writeRunCsv(const RunFileReader& run, RunCsvTable table, std::ostream& out);
 

@@ -17,9 +17,9 @@ namespace mtp {
 class RunFileReader {
  public:
   /// Opens `path` read-only. Errors (code, message naming the path):
-  /// "run_file_missing", "run_file_not_sqlite" (not a database / damaged header),
-  /// "run_file_foreign" (SQLite but not an MTP run), "run_file_newer" (schema too new),
-  /// "run_file_damaged" (corrupt pages, missing tables).
+  /// IoErrc::RunFileMissing, IoErrc::RunFileNotSqlite (not a database / damaged header),
+  /// IoErrc::RunFileForeign (SQLite but not an MTP run), IoErrc::RunFileNewer (schema too new),
+  /// IoErrc::RunFileDamaged (corrupt pages, missing tables).
   static Result<RunFileReader> open(const std::filesystem::path& path);
 
   RunFileReader(RunFileReader&&) noexcept;
@@ -30,12 +30,12 @@ class RunFileReader {
   /// Interrupted), counts, times.
   const RunFileSummary& summary() const;
   const RunProvenance& provenance() const;
-  /// Time series in the order written. Error "run_file_damaged" when pages are unreadable.
+  /// Time series in the order written. Error IoErrc::RunFileDamaged when pages are unreadable.
   Result<std::vector<TickRecord>> ticks() const;
   Result<std::vector<FrameRecord>> frames() const;
   /// Streams the ticks (frames) in the order written, one record at a time, so that the memory
   /// used does not grow with the run's length; `visit` returns false to stop early. Error
-  /// "run_file_damaged" when pages are unreadable.
+  /// IoErrc::RunFileDamaged when pages are unreadable.
   Status forEachTick(const std::function<bool(const TickRecord&)>& visit) const;
   Status forEachFrame(const std::function<bool(const FrameRecord&)>& visit) const;
   Result<std::vector<TargetRecord>> targets() const;

@@ -48,10 +48,10 @@ class RunFileWriter {
   static constexpr int kApplicationId = 0x4D545052;
 
   /// Creates `path`, writes the provenance with status running and starts the writer thread.
-  /// Errors (message names the path and the cause): "run_file_exists" (a file is there and
-  /// !overwrite), "run_file_refused" (a directory, a dangling symbolic link, not a regular file),
-  /// "run_file_busy" (another live run writes it: never touched, even with overwrite),
-  /// "run_file_open".
+  /// Errors (message names the path and the cause): IoErrc::RunFileExists (a file is there and
+  /// !overwrite), IoErrc::RunFileRefused (a directory, a dangling symbolic link, not a regular file),
+  /// IoErrc::RunFileBusy (another live run writes it: never touched, even with overwrite),
+  /// IoErrc::RunFileOpen.
   static Result<std::unique_ptr<RunFileWriter>> open(const std::filesystem::path& path, RunProvenance provenance,
                                                      RunFileWriterOptions options = {});
   ~RunFileWriter();  ///< Without finish(): flushes and leaves the run marked interrupted.

@@ -61,7 +61,7 @@ class SyntheticCamera {
   void setCamera(const CameraModel& camera);
 
   /// Renders `lcd` seen with extrinsics `pose`; `seed` seeds the temporal noise (same seed and
-  /// inputs → identical frame). Errors: "bad_render_settings", "bad_lcd_image".
+  /// inputs → identical frame). Errors: OpticsErrc::BadRenderSettings, OpticsErrc::BadLcdImage.
   Result<RenderedFrame> render(const LcdImage& lcd, const CameraPose& pose, std::uint64_t seed);
   /// Rasterises `shot` on `lcd` (cached while unchanged) and renders it at shotPose().
   Result<RenderedFrame> renderShot(const LcdGeometry& lcd, const TargetShot& shot, std::uint64_t seed);

@@ -17,7 +17,7 @@ namespace mtp {
 /// One controlled axis.
 class AxisLoop {
  public:
-  /// Validates `gains` (error "bad_config" naming the gain) and builds the axis. `speedPerVolt`:
+  /// Validates `gains` (error RuntimeErrc::BadConfig naming the gain) and builds the axis. `speedPerVolt`:
   /// the model's steady-state axis speed per volt (µm/s/V or rad/s/V), for the feed-forward.
   static Result<AxisLoop> create(const AxisGains& gains, double saturationV, double dtS, double speedPerVolt,
                                  const SmithPredictorParams& predictor);
@@ -36,7 +36,7 @@ class AxisLoop {
   const AxisGains& gains() const { return gains_; }
   double integralV() const { return pid_.integralV(); }
 
-  /// Ok, or "bad_config" naming the gain that is not finite or out of range (what create() and
+  /// Ok, or RuntimeErrc::BadConfig naming the gain that is not finite or out of range (what create() and
   /// setGains() refuse); builds nothing.
   static Status validate(const AxisGains& gains, double saturationV, double dtS);
   /// PID parameters of `gains` at `dtS` (kp, ki = kp/Ti, kd = kp·Td, reset threshold).

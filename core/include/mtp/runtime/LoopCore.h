@@ -72,7 +72,7 @@ class LoopCore {
   /// safety rules still watch the stage) until stop() or resetEStop().
   void eStop();
   void resetEStop();
-  /// New gains, applied at the next tick with integrators kept; "bad_config" naming the gain (and
+  /// New gains, applied at the next tick with integrators kept; RuntimeErrc::BadConfig naming the gain (and
   /// nothing changed) when a gain is not finite or out of range.
   Status setController(const ControllerParams& params);
   /// Checks controller parameters as setController() does (any thread).

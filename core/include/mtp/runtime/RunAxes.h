@@ -14,7 +14,7 @@ namespace mtp {
 class RunAxes {
  public:
   /// X, Y, θ at the run's control period, each with its Smith predictor (eq. 5.12) over its own
-  /// model. Error "bad_config" naming the gain (AxisLoop::validate).
+  /// model. Error RuntimeErrc::BadConfig naming the gain (AxisLoop::validate).
   static Result<std::array<AxisLoop, 3>> create(const RunConfig& config);
   /// Axis unit per encoder count: µm for X and Y, rad for θ.
   static std::array<double, 3> unitsPerCount();

@@ -63,7 +63,7 @@ class RunSession {
   /// its camera for render vision. Ideal / model vision need the simulated bench and are refused.
   static Result<std::unique_ptr<RunSession>> create(const Setup& setup, const RunConfig& config, const Bench& hardware);
   /// The opened config.cameraSource of a session created with CameraOpening::Later (before start();
-  /// error "camera_none" for a null camera, "bad_config" when the config names no camera).
+  /// error RuntimeErrc::CameraNone for a null camera, RuntimeErrc::BadConfig when the config names no camera).
   Status attachCamera(std::unique_ptr<Camera> camera);
   ~RunSession();
   RunSession(const RunSession&) = delete;
@@ -74,7 +74,7 @@ class RunSession {
   void setTargetSink(TargetSink* sink);
 
   /// Starts the threads (pacing from config: RealTime = wall clock, VirtualClock = as fast as
-  /// possible); error "camera_none" when config.cameraSource was never opened (CameraOpening::Later).
+  /// possible); error RuntimeErrc::CameraNone when config.cameraSource was never opened (CameraOpening::Later).
   Status start();
   void pause();
   void resume();
@@ -86,7 +86,7 @@ class RunSession {
   /// Clears a latched e-stop: the run ends as stopped (the e-stop stays in its faults).
   void resetEStop();
   /// New controller parameters, applied at the next tick boundary (integrators kept); refused
-  /// ("bad_config" naming the gain, nothing changed) when a gain is not finite or out of range.
+  /// (RuntimeErrc::BadConfig naming the gain, nothing changed) when a gain is not finite or out of range.
   Status setController(const ControllerParams& params);
   /// Moves the commanded position of one axis by `deltaUm` (µm, or rad for θ) while paused or idle.
   void jog(Axis axis, double delta);

@@ -19,7 +19,7 @@ struct ArxEstimatorOptions {
 };
 
 /// y_n + a1·y_{n−1} + a2·y_{n−2} = b0·u_n from records u, y of equal length (≥ 10 samples, finite,
-/// persistently exciting). Error codes: "bad_input", "singular".
+/// persistently exciting). Error codes: SysidErrc::BadInput, SysidErrc::Singular.
 Result<ArxParams> estimateArx21(std::span<const double> u, std::span<const double> y, double dtS,
                                 const ArxEstimatorOptions& options = {});
 

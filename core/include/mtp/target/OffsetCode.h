@@ -96,16 +96,16 @@ struct OffsetCodeWord {
 /// Largest valid X / Y code for this LCD and layout (see "Quantisation" above).
 int maxOffsetCodeX(const LcdGeometry& lcd, const OffsetCodeLayout& layout);
 int maxOffsetCodeY(const LcdGeometry& lcd, const OffsetCodeLayout& layout);
-/// Quantises (xUm, yUm) to the nearest code and builds its bits; error "offset_out_of_range".
+/// Quantises (xUm, yUm) to the nearest code and builds its bits; error TargetErrc::OffsetOutOfRange.
 Result<OffsetCodeWord> encodeOffset(double xUm, double yUm, const LcdGeometry& lcd,
                                     const OffsetCodeLayout& layout = {});
-/// Decodes word + parity bits; errors "bad_bit_count", "parity_error_x"/"parity_error_y",
-/// "offset_out_of_range".
+/// Decodes word + parity bits; errors TargetErrc::BadBitCount, TargetErrc::ParityErrorX/TargetErrc::ParityErrorY,
+/// TargetErrc::OffsetOutOfRange.
 Result<OffsetCodeWord> decodeOffsetBits(const OffsetCodeBits& bits, const LcdGeometry& lcd,
                                         const OffsetCodeLayout& layout = {});
 /// The 3 elements (lit?) of one symbol (Fig 6.5): 1 → (1, 0, 1), 0 → (0, 1, 0).
 std::array<bool, 3> offsetSymbolElements(bool bit);
-/// The bit of 3 read elements; error "invalid_symbol" for any other pattern.
+/// The bit of 3 read elements; error TargetErrc::InvalidSymbol for any other pattern.
 Result<bool> decodeOffsetSymbol(const std::array<bool, 3>& elements);
 /// Every element (lit and dark) of both codes for `word`, start markers first.
 std::vector<OffsetCodeCell> offsetCodeCells(const OffsetCodeWord& word, const OffsetCodeLayout& layout = {});

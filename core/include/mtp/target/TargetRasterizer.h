@@ -13,8 +13,8 @@ namespace mtp {
 /// row `rowIndex`; checker = left edge of that stripe × top edge of that row.
 Eigen::Vector2d targetReferenceUm(const LcdGeometry& lcd, TargetPattern pattern, const TargetPlacement& placement);
 
-/// Draws the target on a full LCD raster (lcd.columns × lcd.rows). Errors: "placement_out_of_lcd",
-/// "bad_intensity", "offset_out_of_range" (offset code enabled with an offset it cannot carry).
+/// Draws the target on a full LCD raster (lcd.columns × lcd.rows). Errors: TargetErrc::PlacementOutOfLcd,
+/// TargetErrc::BadIntensity, TargetErrc::OffsetOutOfRange (offset code enabled with an offset it cannot carry).
 /// Element levels: background = layout.backgroundIntensity, lines / dots / code at their
 /// intensities; BlackOnWhite inverts every level (v → 255 − v). Thread-safe, allocates the raster.
 Result<LcdImage> rasterizeTarget(const LcdGeometry& lcd, const TargetLayout& layout, const TargetPlacement& placement);

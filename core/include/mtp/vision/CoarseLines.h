@@ -22,7 +22,7 @@ struct CoarseLinePair {
 
 /// Seeded RANSAC: line a from point pairs, then b ⟂ a through single points, each refined by
 /// total least squares over its inliers (within `tolerancePx`). A line needs ≥ `minPoints`
-/// inliers spanning ≥ `minExtentPx`. Errors: "no_target" (no line), "one_line" (no second line).
+/// inliers spanning ≥ `minExtentPx`. Errors: VisionErrc::NoTarget (no line), VisionErrc::OneLine (no second line).
 Result<CoarseLinePair> findPerpendicularLines(std::span<const Eigen::Vector2d> points, double tolerancePx,
                                               int minPoints, double minExtentPx, unsigned seed = 20260101u);
 

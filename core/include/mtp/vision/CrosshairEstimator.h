@@ -19,9 +19,10 @@ class CrosshairEstimator {
  public:
   explicit CrosshairEstimator(EstimatorConfig config);
 
-  /// Estimates the pose in an 8-bit monochrome frame (CV_8UC1). Errors (code): "bad_format",
-  /// "too_small", "too_large", "saturated", "no_target", "one_line", "line_too_wide",
-  /// "intersection_outside", "fit_failed". `overlay` (optional) receives lines, points, dots.
+  /// Estimates the pose in an 8-bit monochrome frame (CV_8UC1). Errors (code): VisionErrc::BadFormat,
+  /// VisionErrc::TooSmall, VisionErrc::TooLarge, VisionErrc::Saturated, VisionErrc::NoTarget, VisionErrc::OneLine,
+  /// VisionErrc::LineTooWide, VisionErrc::IntersectionOutside, VisionErrc::FitFailed. `overlay` (optional) receives
+  /// lines, points, dots.
   Result<PoseEstimate> estimate(const cv::Mat& gray8, EstimateOverlay* overlay = nullptr);
 
   /// Forgets the previous frame (ROI tracking and the tracked start begin from the full frame again).

@@ -16,7 +16,7 @@ struct GaussianFit {
 };
 
 /// Eq. C.5-C.7 then C.4 over samples (x_i, y_i), y_i > 0 (others skipped); x is centred
-/// internally for conditioning. Fails with "bad_profile" when < 3 positive samples or c ≥ 0.
+/// internally for conditioning. Fails with VisionErrc::BadProfile when < 3 positive samples or c ≥ 0.
 Result<GaussianFit> fitGaussianLog(std::span<const double> x, std::span<const double> y);
 
 }  // namespace mtp

@@ -26,8 +26,8 @@ class OffsetCodeReader {
   /// Decodes the code next to the intersection found by `estimate` in `gray8` (CV_8UC1).
   /// `stripePhase` = stripeIndex mod 3 of the vertical line when known; otherwise all three phases
   /// are tried and the one with the clearest start marker is used.
-  /// Errors: "bad_format", "code_not_found" (start marker missing / outside the frame),
-  /// "invalid_symbol", "parity_error_x", "parity_error_y", "offset_out_of_range".
+  /// Errors: VisionErrc::BadFormat, VisionErrc::CodeNotFound (start marker missing / outside the frame),
+  /// TargetErrc::InvalidSymbol, TargetErrc::ParityErrorX, TargetErrc::ParityErrorY, TargetErrc::OffsetOutOfRange.
   Result<OffsetCodeWord> read(const cv::Mat& gray8, const PoseEstimate& estimate,
                               std::optional<int> stripePhase = std::nullopt) const;
 

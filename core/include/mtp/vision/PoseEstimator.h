@@ -14,7 +14,7 @@ namespace mtp {
 class PoseEstimator {
  public:
   explicit PoseEstimator(const EstimatorConfig& config);
-  /// Converts the frame with toGray8 (errors: "unreadable", "unsupported_format"), then estimates.
+  /// Converts the frame with toGray8 (errors: VisionErrc::Unreadable, VisionErrc::UnsupportedFormat), then estimates.
   Result<PoseEstimate> estimate(const cv::Mat& image, EstimateOverlay* overlay = nullptr);
   const EstimatorConfig& config() const { return crosshair_.config(); }
 

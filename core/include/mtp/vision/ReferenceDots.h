@@ -40,7 +40,7 @@ struct ReferenceDotsFit {
 };
 
 /// Finds the layout's dots around `intersection` and picks the θ candidate they fit. Errors:
-/// "no_dots" (fewer blobs than dots, or no candidate matches every dot).
+/// VisionErrc::NoDots (fewer blobs than dots, or no candidate matches every dot).
 Result<ReferenceDotsFit> findReferenceDots(const cv::Mat& gray8, const Eigen::Vector2d& intersection,
                                            std::span<const double> thetaCandidates, const DotSearchContext& ctx);
 
@@ -54,7 +54,7 @@ struct MagnificationFit {
 /// Eq. 4.31 (P̂ = S·R(−θ)·P) then the least squares of eq. 4.34-4.36 with H fixed. With
 /// `dissertationPairs` and a 4-dot layout of two rows, exactly the four differences of eq. 4.32;
 /// otherwise every dot relative to the dots' mean (same unknowns, all the information).
-/// Errors: "bad_layout" (fewer than 2 dots, or no spread in X or Y).
+/// Errors: VisionErrc::BadLayout (fewer than 2 dots, or no spread in X or Y).
 Result<MagnificationFit> solveMagnification(std::span<const Eigen::Vector2d> dotsPx, double theta,
                                             const CameraModel& camera, const LcdGeometry& lcd,
                                             const TargetLayout& layout, bool dissertationPairs = false);

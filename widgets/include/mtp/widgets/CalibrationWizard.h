@@ -102,7 +102,7 @@ class CalibrationWizard : public QWizard {
   void setConditions(const CalibrationConditions& c);
   /// Writes the last session's report to `path` (.pdf or .html) with conditions(); what Export
   /// report… does after asking for the file. Errors from ReportRenderer::exportRun, or
-  /// "no_session" before any measurement was recorded.
+  /// WorkbenchErrc::NoSession before any measurement was recorded.
   Status exportReport(const QString& path) const;
   /// The application's latch this wizard follows, and its indicator.
   EStopState* eStopState() const { return eStop_; }

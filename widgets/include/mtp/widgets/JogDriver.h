@@ -47,7 +47,7 @@ class JogDriver : public QObject {
 
   /// Starts the hold run when jogging from idle (the main window resets its plots and starts it).
   void setHoldStarter(std::function<Status()> starter) { holdStarter_ = std::move(starter); }
-  /// Jog speeds: X / Y µm/s (≤ the profile's safety.max_speed), θ mrad/s; error "bad_jog".
+  /// Jog speeds: X / Y µm/s (≤ the profile's safety.max_speed), θ mrad/s; error CommandErrc::BadJog.
   Status setSpeeds(double umS, double mradS);
   double speedUmS() const { return speedUmS_; }
   double thetaSpeedMradS() const { return thetaSpeedMradS_; }

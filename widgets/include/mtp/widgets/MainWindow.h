@@ -64,7 +64,7 @@ class MainWindow : public QMainWindow {
   /// without an error when none was remembered.
   bool restoreLastProfile(QString* error = nullptr);
   /// File → Save profile: the profile in use with the current controller gains (Parameters) into
-  /// `file`, which becomes the profile in use. Error "profile_save" naming the file and the key.
+  /// `file`, which becomes the profile in use. Error WorkbenchErrc::ProfileSave naming the file and the key.
   Status saveProfileAs(const QString& file);
   /// Opens the calibration wizard `kind` on the simulation and the profile in use (Accept saves
   /// into the profile's file, or asks where when it is the built-in one, and reloads it).

@@ -22,7 +22,7 @@ struct ReportOptions {
 /// per axis), iso230_2 (`mtp iso230`: the ISO 230-2 quantities with U from analysis/Iso2302 and
 /// the error-versus-position chart), calibration (results: values with u and U (k = 2), checks against the tolerances
 /// of the run's profile or the defaults, operator and environment; CalibrationResults.h); other
-/// kinds get provenance and time series. Errors: the reader's read errors; "calibration_tolerance"
+/// kinds get provenance and time series. Errors: the reader's read errors; CalibErrc::CalibrationTolerance
 /// for a profile tolerance that is not a number.
 Result<RunReport> buildRunReport(const RunFileReader& run, const ReportOptions& options = {});
 

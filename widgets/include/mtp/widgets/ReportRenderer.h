@@ -18,7 +18,7 @@ namespace mtp {
 class ReportRenderer {
  public:
   /// Writes `report` as a PDF to `path` (A4 portrait, vector plots, selectable text).
-  /// Error "report_write" naming the path when the file cannot be written.
+  /// Error WorkbenchErrc::ReportWrite naming the path when the file cannot be written.
   static Status writePdf(const RunReport& report, const QString& path);
   /// Writes `report` as one HTML file (UTF-8, tables as <table>, plots as embedded PNG).
   static Status writeHtml(const RunReport& report, const QString& path);

@@ -93,8 +93,9 @@ class RunController : public QObject {
   void resetEStop();
   bool eStopLatched() const;
   EStopState* eStopState() const { return eStopState_; }
-  /// New controller parameters; reaches the loop at its next tick (the safe point).
-  void setController(const ControllerParams& params);
+  /// New controller parameters; reaches the loop at its next tick (the safe point). During a run
+  /// the loop validates them first: a refused set (its error names the gain) changes nothing.
+  Status setController(const ControllerParams& params);
   const ControllerParams& controller() const { return controller_; }
   /// Jog one axis (µm, rad for θ); refused while a run is running (not paused), without a
   /// session that holds the stage (jogReady()) or while the e-stop is latched.

@@ -25,7 +25,7 @@ class RunFileLoader : public QObject {
   ~RunFileLoader() override;
 
   /// The whole read, on the calling thread (the worker's job; tests). Errors: the reader's
-  /// ("run_file_missing", "run_file_not_sqlite", …), "run_file_empty" for a file without ticks.
+  /// (IoErrc::RunFileMissing, IoErrc::RunFileNotSqlite, …), WorkbenchErrc::RunFileEmpty for a file without ticks.
   static Result<RecordedRun> read(const QString& file);
   /// Starts reading `file` on a worker thread; loaded / failed follow on the GUI thread.
   void load(const QString& file);
