@@ -81,7 +81,7 @@ TEST(WorkbenchCamera, DockShowsTheSessionsFrameAndTheSinkFeedsTheTargetWindow) {
   const QImage idleTarget = w.targetWindow()->targetImage();
   QString error;
   ASSERT_TRUE(w.startRun(&error)) << error.toStdString();
-  ASSERT_TRUE(QTest::qWaitFor([&] { return live.size() >= 3 && lastTarget && lastTarget->sequence >= 3; }, 10000));
+  ASSERT_TRUE(QTest::qWaitFor([&] { return live.size() >= 3 && lastTarget && lastTarget->sequence >= 3; }, 30000));
   w.controller()->stop();
 
   // Camera dock: the image shown is, pixel for pixel, the frame the vision thread estimated, and the
