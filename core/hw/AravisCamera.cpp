@@ -12,6 +12,7 @@
 #include <cstdio>
 #include <ctime>
 #include <mutex>
+#include <optional>
 #include <thread>
 
 #include "AravisFakeFill.h"
@@ -146,25 +147,30 @@ struct AravisCamera::Impl {
   Error fail(const std::string& code, const std::string& what) const {
     return Error{code, "camera '" + source + "': " + what};
   }
+
+  // The stages of open(): find the camera (no stream yet), set the features of `s` on it.
+  std::optional<Error> check(const AravisCameraSettings& s) const;
+  std::optional<Error> connect(const std::string& address);
+  std::optional<Error> configure(const AravisCameraSettings& s);
 };
+
+// Settings that are refused before any camera is asked.
+std::optional<Error> AravisCamera::Impl::check(const AravisCameraSettings& s) const {
+  const bool roiAll = s.roiX && s.roiY && s.roiWidth && s.roiHeight;
+  const bool roiAny = s.roiX || s.roiY || s.roiWidth || s.roiHeight;
+  if (roiAny && !roiAll) return fail("camera_config", "a region of interest needs x, y, width and height");
+  if (!s.pixelFormat.empty()) {
+    auto b = monoFormatBits(s.pixelFormat);
+    if (!b.ok()) return fail("camera_format", b.error().message);
+  }
+  return std::nullopt;
+}
 
 AravisCamera::AravisCamera(std::unique_ptr<Impl> impl) : impl_(std::move(impl)) {}
 AravisCamera::~AravisCamera() = default;
 
-Result<std::unique_ptr<AravisCamera>> AravisCamera::open(const std::string& address,
-                                                         const AravisCameraSettings& settings) {
-  auto impl = std::make_unique<Impl>();
-  impl->source = "aravis:" + address;
-  impl->settings = settings;
-  Impl& m = *impl;
-  if (address.empty()) return m.fail("camera_source", "no camera address, serial or id given");
-  const bool roiAll = settings.roiX && settings.roiY && settings.roiWidth && settings.roiHeight;
-  const bool roiAny = settings.roiX || settings.roiY || settings.roiWidth || settings.roiHeight;
-  if (roiAny && !roiAll) return m.fail("camera_config", "a region of interest needs x, y, width and height");
-  if (!settings.pixelFormat.empty()) {
-    auto b = monoFormatBits(settings.pixelFormat);
-    if (!b.ok()) return m.fail("camera_format", b.error().message);
-  }
+std::optional<Error> AravisCamera::Impl::connect(const std::string& address) {
+  if (address.empty()) return fail("camera_source", "no camera address, serial or id given");
   GError* err = nullptr;
   if (isIpv4(address)) {
     // GigE Vision, straight to the camera: GVCP to ADDRESS:3956, no discovery.
@@ -175,16 +181,18 @@ Result<std::unique_ptr<AravisCamera>> AravisCamera::open(const std::string& addr
     g_object_unref(iface);
     g_object_unref(dev);
     if (device == nullptr)
-      return m.fail("camera_open",
-                    "no GigE Vision camera answers at " + address + " (from " + local + "): " + take(err));
-    m.camera = arv_camera_new_with_device(device, &err);
+      return fail("camera_open", "no GigE Vision camera answers at " + address + " (from " + local + "): " + take(err));
+    camera = arv_camera_new_with_device(device, &err);
     g_object_unref(device);
   } else {
     std::lock_guard<std::mutex> lock(interfaceMutex());
     if (settings.fakeFrames != nullptr) {
       auto xml = aravis_detail::fakeGenicamFile();
-      if (!xml.ok()) return m.fail("camera_open", xml.error().message);
+      if (!xml.ok()) return fail("camera_open", xml.error().message);
       arv_set_fake_camera_genicam_filename(xml->c_str());
+      arv_enable_interface("Fake");
+    } else if (settings.fakeInterface) {
+      arv_set_fake_camera_genicam_filename(nullptr);  // Aravis' own camera and test pattern
       arv_enable_interface("Fake");
     }
     // Ask only the interfaces that do not broadcast: GigE cameras are named by their address.
@@ -196,71 +204,90 @@ Result<std::unique_ptr<AravisCamera>> AravisCamera::open(const std::string& addr
         disabled.push_back(id);
       }
     }
-    m.camera = arv_camera_new(address.c_str(), &err);
+    camera = arv_camera_new(address.c_str(), &err);
     for (const auto& id : disabled) arv_enable_interface(id.c_str());
-    if (settings.fakeFrames == nullptr) arv_disable_interface("Fake");
+    arv_disable_interface("Fake");  // Aravis' default again: the next open asks it only when told to
   }
-  if (m.camera == nullptr) {
+  if (camera == nullptr) {
     const std::string why = take(err);
-    return m.fail("camera_open", "no such camera (" + (why.empty() ? std::string("not found") : why) +
-                                     "; a GigE Vision camera is opened by its IPv4 address, a USB3 Vision one by "
-                                     "its serial number or Aravis id; `mtp grab --list` lists them)");
+    return fail("camera_open", "no such camera (" + (why.empty() ? std::string("not found") : why) +
+                                   "; a GigE Vision camera is opened by its IPv4 address, a USB3 Vision one by "
+                                   "its serial number or Aravis id; `mtp grab --list` lists them)");
   }
-  m.isGv = arv_camera_is_gv_device(m.camera);
-  ArvDevice* device = arv_camera_get_device(m.camera);
-  m.isFake = ARV_IS_FAKE_DEVICE(device);
+  // A value outside a feature's min/max (or off its increment) is refused, not written (Aravis'
+  // default writes it and leaves the camera to clamp it, or not).
+  arv_camera_set_range_check_policy(camera, ARV_RANGE_CHECK_POLICY_ENABLE);
+  isGv = arv_camera_is_gv_device(camera);
+  ArvDevice* device = arv_camera_get_device(camera);
+  isFake = ARV_IS_FAKE_DEVICE(device);
   if (settings.fakeFrames != nullptr) {
-    if (!m.isFake) return m.fail("camera_open", "is not a camera of Aravis' Fake interface");
-    m.fill = std::make_unique<aravis_detail::FillContext>();
-    m.fill->source = settings.fakeFrames;
-    aravis_detail::serveFromSource(arv_fake_device_get_fake_camera(ARV_FAKE_DEVICE(device)), m.fill.get(),
+    if (!isFake) return fail("camera_open", "is not a camera of Aravis' Fake interface");
+    fill = std::make_unique<aravis_detail::FillContext>();
+    fill->source = settings.fakeFrames;
+    aravis_detail::serveFromSource(arv_fake_device_get_fake_camera(ARV_FAKE_DEVICE(device)), fill.get(),
                                    settings.frameRateHz.value_or(60.0), settings.exposureUs.value_or(1000.0));
   }
   auto vendorName = [&](const char* s) { return std::string(s != nullptr ? s : ""); };
-  m.vendor = vendorName(arv_camera_get_vendor_name(m.camera, nullptr));
-  m.model = vendorName(arv_camera_get_model_name(m.camera, nullptr));
-  m.serial = vendorName(arv_camera_get_device_serial_number(m.camera, nullptr));
+  vendor = vendorName(arv_camera_get_vendor_name(camera, nullptr));
+  model = vendorName(arv_camera_get_model_name(camera, nullptr));
+  serial = vendorName(arv_camera_get_device_serial_number(camera, nullptr));
+  return std::nullopt;
+}
 
-  // Configuration, in the order GenICam features depend on one another.
-  if (!settings.pixelFormat.empty()) {
-    arv_camera_set_pixel_format_from_string(m.camera, settings.pixelFormat.c_str(), &err);
-    if (err) return m.fail("camera_format", "refuses pixel format " + settings.pixelFormat + ": " + take(err));
+// Configuration, in the order GenICam features depend on one another.
+std::optional<Error> AravisCamera::Impl::configure(const AravisCameraSettings& s) {
+  GError* err = nullptr;
+  if (!s.pixelFormat.empty()) {
+    arv_camera_set_pixel_format_from_string(camera, s.pixelFormat.c_str(), &err);
+    if (err) return fail("camera_format", "refuses pixel format " + s.pixelFormat + ": " + take(err));
   }
-  if (roiAll) {
-    arv_camera_set_region(m.camera, *settings.roiX, *settings.roiY, *settings.roiWidth, *settings.roiHeight, &err);
-    if (err) return m.fail("camera_config", "refuses the region of interest: " + take(err));
+  if (s.roiX && s.roiY && s.roiWidth && s.roiHeight) {
+    arv_camera_set_region(camera, *s.roiX, *s.roiY, *s.roiWidth, *s.roiHeight, &err);
+    if (err) return fail("camera_config", "refuses the region of interest: " + take(err));
   }
-  arv_camera_set_acquisition_mode(m.camera, ARV_ACQUISITION_MODE_CONTINUOUS, &err);
+  arv_camera_set_acquisition_mode(camera, ARV_ACQUISITION_MODE_CONTINUOUS, &err);
   take(err);  // not every camera has the feature; continuous is the default
-  if (settings.exposureUs) {
-    arv_camera_set_exposure_time(m.camera, *settings.exposureUs, &err);
-    if (err)
-      return m.fail("camera_config", "refuses exposure " + std::to_string(*settings.exposureUs) + " µs: " + take(err));
+  if (s.exposureUs) {
+    arv_camera_set_exposure_time(camera, *s.exposureUs, &err);
+    if (err) return fail("camera_config", "refuses exposure " + std::to_string(*s.exposureUs) + " µs: " + take(err));
   }
-  if (settings.gain) {
-    arv_camera_set_gain(m.camera, *settings.gain, &err);
-    if (err) return m.fail("camera_config", "refuses gain " + std::to_string(*settings.gain) + ": " + take(err));
+  if (s.gain) {
+    arv_camera_set_gain(camera, *s.gain, &err);
+    if (err) return fail("camera_config", "refuses gain " + std::to_string(*s.gain) + ": " + take(err));
   }
-  switch (settings.trigger) {
+  switch (s.trigger) {
     case TriggerMode::FreeRun:
-      arv_camera_clear_triggers(m.camera, &err);
+      arv_camera_clear_triggers(camera, &err);
       take(err);
-      if (settings.frameRateHz) {
-        arv_camera_set_frame_rate(m.camera, *settings.frameRateHz, &err);
+      if (s.frameRateHz) {
+        arv_camera_set_frame_rate(camera, *s.frameRateHz, &err);
         if (err)
-          return m.fail("camera_config",
-                        "refuses frame rate " + std::to_string(*settings.frameRateHz) + " Hz: " + take(err));
+          return fail("camera_config", "refuses frame rate " + std::to_string(*s.frameRateHz) + " Hz: " + take(err));
       }
       break;
     case TriggerMode::Software:
-      arv_camera_set_trigger(m.camera, "Software", &err);
-      if (err) return m.fail("camera_config", "has no software trigger: " + take(err));
+      arv_camera_set_trigger(camera, "Software", &err);
+      if (err) return fail("camera_config", "has no software trigger: " + take(err));
       break;
     case TriggerMode::Hardware:
-      arv_camera_set_trigger(m.camera, settings.triggerLine.c_str(), &err);
-      if (err) return m.fail("camera_config", "cannot trigger on " + settings.triggerLine + ": " + take(err));
+      arv_camera_set_trigger(camera, s.triggerLine.c_str(), &err);
+      if (err) return fail("camera_config", "cannot trigger on " + s.triggerLine + ": " + take(err));
       break;
   }
+  return std::nullopt;
+}
+
+Result<std::unique_ptr<AravisCamera>> AravisCamera::open(const std::string& address,
+                                                         const AravisCameraSettings& settings) {
+  auto impl = std::make_unique<Impl>();
+  impl->source = "aravis:" + address;
+  impl->settings = settings;
+  Impl& m = *impl;
+  if (auto e = m.check(settings)) return *e;
+  if (auto e = m.connect(address)) return *e;
+  if (auto e = m.configure(settings)) return *e;
+  GError* err = nullptr;
+  ArvDevice* device = arv_camera_get_device(m.camera);
 
   // What the camera now runs with.
   const char* pf = arv_camera_get_pixel_format_as_string(m.camera, &err);
@@ -346,8 +373,28 @@ Result<std::unique_ptr<AravisCamera>> AravisCamera::open(const std::string& addr
   return std::unique_ptr<AravisCamera>(new AravisCamera(std::move(impl)));
 }
 
+Result<std::unique_ptr<AravisCamera>> AravisCamera::openControl(const std::string& address,
+                                                                const AravisCameraSettings& settings) {
+  auto impl = std::make_unique<Impl>();
+  impl->source = "aravis:" + address;
+  impl->settings = settings;
+  Impl& m = *impl;
+  if (auto e = m.check(settings)) return *e;
+  if (auto e = m.connect(address)) return *e;
+  if (auto e = m.configure(settings)) return *e;
+  GError* err = nullptr;
+  const char* pf = arv_camera_get_pixel_format_as_string(m.camera, &err);
+  m.pixelFormat = pf != nullptr ? pf : "";
+  take(err);
+  gint x = 0, y = 0;
+  arv_camera_get_region(m.camera, &x, &y, &m.width, &m.height, &err);
+  take(err);
+  return std::unique_ptr<AravisCamera>(new AravisCamera(std::move(impl)));
+}
+
 Result<AravisFrame> AravisCamera::grab() {
   Impl& m = *impl_;
+  if (m.stream == nullptr) return m.fail("camera_config", "is open for its features only (no stream)");
   GError* err = nullptr;
   if (m.settings.trigger == TriggerMode::Software) {
     arv_camera_software_trigger(m.camera, &err);
@@ -447,6 +494,7 @@ std::string AravisCamera::describe() const {
 AravisStreamStats AravisCamera::statistics() const {
   const Impl& m = *impl_;
   AravisStreamStats s = m.stats;
+  if (m.stream == nullptr) return s;
   guint64 completed = 0, failures = 0, underruns = 0;
   arv_stream_get_statistics(m.stream, &completed, &failures, &underruns);
   s.underruns = underruns;
@@ -473,6 +521,114 @@ Result<bool> AravisCamera::setIntegerFeature(const std::string& name, long long 
   return true;
 }
 
+namespace {
+
+// The first of `names` the camera has (its GenICam feature for one job differs by SFNC version).
+std::string firstFeature(ArvCamera* c, std::initializer_list<const char*> names) {
+  for (const char* n : names) {
+    GError* err = nullptr;
+    const bool has = arv_camera_is_feature_available(c, n, &err);
+    take(err);
+    if (has) return n;
+  }
+  return {};
+}
+
+// Value, bounds and increment of a numeric feature (a Float or an Integer node).
+GenicamNumber numberFeature(ArvCamera* c, const std::string& name, const std::string& unit) {
+  GenicamNumber f;
+  if (name.empty()) return f;
+  f.feature = name;
+  f.unit = unit;
+  GError* err = nullptr;
+  ArvGcNode* node = arv_device_get_feature(arv_camera_get_device(c), name.c_str());
+  if (ARV_IS_GC_FLOAT(node)) {
+    f.value = arv_camera_get_float(c, name.c_str(), &err);
+    if (err) {
+      take(err);
+      return f;
+    }
+    arv_camera_get_float_bounds(c, name.c_str(), &f.min, &f.max, &err);
+    take(err);
+    f.increment = arv_camera_get_float_increment(c, name.c_str(), &err);
+    if (err || !std::isfinite(f.increment) || f.increment < 0) f.increment = 0;
+    take(err);
+    const char* u = arv_gc_float_get_unit(ARV_GC_FLOAT(node));
+    if (unit.empty() && u != nullptr) f.unit = u;
+  } else if (ARV_IS_GC_INTEGER(node)) {
+    f.value = static_cast<double>(arv_camera_get_integer(c, name.c_str(), &err));
+    if (err) {
+      take(err);
+      return f;
+    }
+    gint64 lo = 0, hi = 0;
+    arv_camera_get_integer_bounds(c, name.c_str(), &lo, &hi, &err);
+    take(err);
+    f.min = static_cast<double>(lo), f.max = static_cast<double>(hi);
+    const gint64 inc = arv_camera_get_integer_increment(c, name.c_str(), &err);
+    f.increment = err || inc < 1 ? 1 : static_cast<double>(inc);
+    take(err);
+  } else {
+    return f;
+  }
+  f.available = true;
+  return f;
+}
+
+std::vector<std::string> takeStrings(const char** list, guint n) {
+  std::vector<std::string> out;
+  for (guint i = 0; list != nullptr && i < n; ++i)
+    if (list[i] != nullptr) out.emplace_back(list[i]);
+  g_free(static_cast<gpointer>(list));
+  return out;
+}
+
+}  // namespace
+
+GenicamFeatures AravisCamera::features() const {
+  const Impl& m = *impl_;
+  ArvCamera* c = m.camera;
+  GenicamFeatures f;
+  f.vendor = m.vendor, f.model = m.model, f.serial = m.serial;
+  f.exposureUs = numberFeature(c, firstFeature(c, {"ExposureTime", "ExposureTimeAbs"}), "µs");
+  f.gain = numberFeature(c, firstFeature(c, {"Gain", "GainRaw", "GainAbs"}), "");
+  f.frameRateHz = numberFeature(c, firstFeature(c, {"AcquisitionFrameRate", "AcquisitionFrameRateAbs"}), "Hz");
+  f.roiX = numberFeature(c, firstFeature(c, {"OffsetX"}), "px");
+  f.roiY = numberFeature(c, firstFeature(c, {"OffsetY"}), "px");
+  f.roiWidth = numberFeature(c, firstFeature(c, {"Width"}), "px");
+  f.roiHeight = numberFeature(c, firstFeature(c, {"Height"}), "px");
+  GError* err = nullptr;
+  guint n = 0;
+  const char** formats = arv_camera_dup_available_pixel_formats_as_strings(c, &n, &err);
+  f.pixelFormat.entries = takeStrings(formats, n);
+  take(err);
+  const char* pf = arv_camera_get_pixel_format_as_string(c, &err);
+  take(err);
+  f.pixelFormat.feature = "PixelFormat";
+  f.pixelFormat.value = pf != nullptr ? pf : "";
+  f.pixelFormat.available = !f.pixelFormat.value.empty();
+  // Trigger: TriggerMode Off is free-run; On starts each frame on TriggerSource.
+  f.trigger.feature = "TriggerMode";
+  f.trigger.entries = {"free"};
+  n = 0;
+  const char** sources = arv_camera_dup_available_trigger_sources(c, &n, &err);
+  for (const std::string& src : takeStrings(sources, n))
+    if (src == "Software" || src.rfind("Line", 0) == 0)  // what GenicamSource's trigger= names
+      f.trigger.entries.push_back(src == "Software" ? "software" : src);
+  take(err);
+  const char* mode = arv_camera_get_string(c, "TriggerMode", &err);
+  const bool on = !err && mode != nullptr && std::string(mode) == "On";
+  take(err);
+  f.trigger.value = "free";
+  if (on) {
+    const char* src = arv_camera_get_string(c, "TriggerSource", &err);
+    if (!err && src != nullptr) f.trigger.value = std::string(src) == "Software" ? "software" : src;
+    take(err);
+  }
+  f.trigger.available = true;
+  return f;
+}
+
 const DeviceClockMapping& AravisCamera::clockMapping() const { return impl_->mapping; }
 std::string AravisCamera::pixelFormat() const { return impl_->pixelFormat; }
 int AravisCamera::width() const { return impl_->width; }
@@ -480,14 +636,23 @@ int AravisCamera::height() const { return impl_->height; }
 double AravisCamera::exposureUs() const { return impl_->exposureUs; }
 std::int64_t AravisCamera::transportDelayNs() const { return impl_->transportDelayNs; }
 
-std::vector<AravisDeviceInfo> AravisCamera::list() {
+std::vector<AravisDeviceInfo> AravisCamera::list(const GenicamSearch& search) {
   std::lock_guard<std::mutex> lock(interfaceMutex());
+  // Aravis asks only the enabled interfaces; afterwards its default again (all but Fake).
+  auto enable = [](const char* id, bool on) { on ? arv_enable_interface(id) : arv_disable_interface(id); };
+  if (search.fake) arv_set_fake_camera_genicam_filename(nullptr);
+  enable("GigEVision", search.gigeVision);
+  enable("USB3Vision", search.usb3Vision);
+  enable("Fake", search.fake);
   arv_update_device_list();
   std::vector<AravisDeviceInfo> out;
   auto s = [](const char* p) { return std::string(p != nullptr ? p : ""); };
   for (unsigned i = 0; i < arv_get_n_devices(); ++i)
     out.push_back({s(arv_get_device_id(i)), s(arv_get_device_vendor(i)), s(arv_get_device_model(i)),
                    s(arv_get_device_serial_nbr(i)), s(arv_get_device_address(i)), s(arv_get_device_protocol(i))});
+  enable("GigEVision", true);
+  enable("USB3Vision", true);
+  enable("Fake", false);
   return out;
 }
 

@@ -1,5 +1,6 @@
 #include "mtp/hw/GenicamSource.h"
 
+#include <array>
 #include <charconv>
 #include <cmath>
 #include <sstream>
@@ -33,7 +34,43 @@ bool toDouble(const std::string& s, double& v) {
   return !in.fail() && in.eof() && std::isfinite(v);
 }
 
+// The shortest text that reads back as `v` (std::to_chars), in the classic locale.
+std::string number(double v) {
+  std::array<char, 32> buf{};
+  auto r = std::to_chars(buf.data(), buf.data() + buf.size(), v);
+  return std::string(buf.data(), r.ptr);
+}
+
 }  // namespace
+
+std::string formatGenicamSource(const GenicamSource& g) {
+  const AravisCameraSettings& s = g.settings;
+  const AravisCameraSettings d;
+  std::vector<std::string> kv;
+  if (!s.pixelFormat.empty()) kv.push_back("pixel_format=" + s.pixelFormat);
+  if (s.roiX && s.roiY && s.roiWidth && s.roiHeight)
+    kv.push_back("roi=" + std::to_string(*s.roiX) + "," + std::to_string(*s.roiY) + "," + std::to_string(*s.roiWidth) +
+                 "," + std::to_string(*s.roiHeight));
+  if (s.exposureUs) kv.push_back("exposure_us=" + number(*s.exposureUs));
+  if (s.gain) kv.push_back("gain=" + number(*s.gain));
+  if (s.frameRateHz) kv.push_back("fps=" + number(*s.frameRateHz));
+  if (s.trigger == TriggerMode::Software) kv.push_back("trigger=software");
+  if (s.trigger == TriggerMode::Hardware) kv.push_back("trigger=" + s.triggerLine);
+  if (s.packetSizeBytes) kv.push_back("packet_size=" + std::to_string(*s.packetSizeBytes));
+  if (s.socketBufferBytes) kv.push_back("socket_buffer=" + std::to_string(*s.socketBufferBytes));
+  if (s.packetResend != d.packetResend) kv.push_back(std::string("resend=") + (s.packetResend ? "1" : "0"));
+  if (s.packetSocket != d.packetSocket) kv.push_back(std::string("packet_socket=") + (s.packetSocket ? "1" : "0"));
+  if (s.timestampMarks != d.timestampMarks)
+    kv.push_back(std::string("timestamp=") + (s.timestampMarks == TimestampMark::ExposureEnd ? "end" : "start"));
+  if (s.readoutDelayNs != d.readoutDelayNs)
+    kv.push_back("readout_us=" + number(static_cast<double>(s.readoutDelayNs) / 1000.0));
+  if (s.timeoutS != d.timeoutS) kv.push_back("timeout_s=" + number(s.timeoutS));
+  if (s.buffers != d.buffers) kv.push_back("buffers=" + std::to_string(s.buffers));
+  if (s.fakeInterface) kv.push_back("fake=1");
+  std::string out = g.address;
+  for (std::size_t i = 0; i < kv.size(); ++i) out += (i == 0 ? "?" : "&") + kv[i];
+  return out;
+}
 
 Result<GenicamSource> parseGenicamSource(const std::string& text) {
   const std::string forms = " (aravis:ADDRESS[?key=value&…], see the README's Hardware camera section)";
@@ -113,6 +150,9 @@ Result<GenicamSource> parseGenicamSource(const std::string& text) {
     } else if (key == "timeout_s") {
       if (!toDouble(value, d) || d <= 0 || d > 3600) return bad("expected seconds in (0, 3600]");
       s.timeoutS = d;
+    } else if (key == "fake") {
+      if (value != "0" && value != "1") return bad("expected 0 or 1");
+      s.fakeInterface = value == "1";
     } else if (key == "buffers") {
       if (!toLong(value, i) || i < 2 || i > 256) return bad("expected 2..256");
       s.buffers = static_cast<int>(i);

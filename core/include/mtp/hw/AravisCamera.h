@@ -7,7 +7,8 @@
 // broadcast), or an Aravis device id / serial number, which Aravis resolves through its USB3
 // Vision interface (and the in-process Fake interface when `settings.fakeFrames` is given); a
 // GigE camera is named by its address. list() asks every interface, GigE discovery (a
-// broadcast) included: only on the user's request.
+// broadcast) included: only on the user's request. openControl() opens a camera for its features
+// only (the Camera dialog): no stream, no acquisition; features() reads them with their limits.
 //
 // Frames. Mono8, Mono10, Mono12, Mono16 (unpacked) are taken; grab() returns the frame as sent
 // (8- or 16-bit), capture() the estimators' 8-bit input (MonoDepth.h, eq. MD-1). A lost frame
@@ -32,6 +33,7 @@
 
 #include "mtp/hw/Camera.h"
 #include "mtp/hw/DeviceClockMapping.h"
+#include "mtp/hw/GenicamFeatures.h"
 
 namespace mtp {
 
@@ -72,6 +74,9 @@ struct AravisCameraSettings {
   int minSidePx = 32;
   /// In-process Fake interface (unit tests): frames come from this source, no sockets. Not owned.
   FakeFrameSource* fakeFrames = nullptr;
+  /// Also ask Aravis' in-process Fake interface for the camera (Aravis' own test pattern; no
+  /// hardware, no sockets): demonstrations and tests of the Camera dialog.
+  bool fakeInterface = false;
 };
 
 /// One frame as grabbed (status "ok"), or the record of a dropped one.
@@ -101,7 +106,14 @@ struct AravisStreamStats {
 
 /// One camera as found by list().
 struct AravisDeviceInfo {
-  std::string id, vendor, model, serial, address, protocol;
+  std::string id, vendor, model, serial, address, protocol;  ///< protocol: "GigEVision", "USB3Vision", "Fake"
+};
+
+/// Which of Aravis' interfaces list() asks.
+struct GenicamSearch {
+  bool gigeVision = true;  ///< GigE Vision discovery: a broadcast on every network interface
+  bool usb3Vision = true;  ///< the USB bus
+  bool fake = false;       ///< Aravis' in-process Fake camera (a test pattern, no hardware, no sockets)
 };
 
 /// A GenICam camera through Aravis (see the file comment).
@@ -112,8 +124,13 @@ class AravisCamera final : public Camera {
   /// outside the estimators' size limits), "camera_config" (a setting the camera refuses).
   static Result<std::unique_ptr<AravisCamera>> open(const std::string& address,
                                                     const AravisCameraSettings& settings = {});
-  /// Every camera Aravis' interfaces find (GigE discovery broadcasts on every interface).
-  static std::vector<AravisDeviceInfo> list();
+  /// Opens and configures `address` as open() does, without a stream or an acquisition: for
+  /// features() (the Camera dialog). grab() and capture() refuse ("camera_config"). The pixel
+  /// format and frame size are not checked against the estimators' limits here.
+  static Result<std::unique_ptr<AravisCamera>> openControl(const std::string& address,
+                                                           const AravisCameraSettings& settings = {});
+  /// Every camera the interfaces of `search` find (GigE discovery broadcasts on every interface).
+  static std::vector<AravisDeviceInfo> list(const GenicamSearch& search = {});
   ~AravisCamera() override;
   AravisCamera(const AravisCamera&) = delete;
   AravisCamera& operator=(const AravisCamera&) = delete;
@@ -130,6 +147,10 @@ class AravisCamera final : public Camera {
   /// dialog and tests. Error "camera_config" naming the feature and the source.
   Result<long long> integerFeature(const std::string& name) const;
   Result<bool> setIntegerFeature(const std::string& name, long long value);
+
+  /// The camera's identity, and the features of GenicamFeatures.h with their current values and
+  /// limits (a feature the camera lacks is `available = false`).
+  GenicamFeatures features() const;
 
   AravisStreamStats statistics() const;
   const DeviceClockMapping& clockMapping() const;

@@ -7,7 +7,7 @@
 //   pixel_format=Mono8|Mono10|Mono12|Mono16   roi=X,Y,W,H   exposure_us=E   gain=G   fps=F
 //   trigger=free|software|LINE (e.g. Line0)    packet_size=BYTES   socket_buffer=BYTES
 //   resend=0|1   packet_socket=0|1   timestamp=start|end (what the camera's timestamp marks)   readout_us=R
-//   timeout_s=T   buffers=N
+//   timeout_s=T   buffers=N   fake=0|1 (also ask Aravis' in-process Fake camera: no hardware)
 // Syntax only: nothing is opened, no Aravis needed.
 
 #include <string>
@@ -25,5 +25,9 @@ struct GenicamSource {
 
 /// Parses `text` (the source without "aravis:"); error "camera_source" naming the key or value.
 Result<GenicamSource> parseGenicamSource(const std::string& text);
+
+/// The text parseGenicamSource() reads back as `source` (without "aravis:"): the address, then the
+/// settings that differ from AravisCameraSettings' defaults, in the order of the list above.
+std::string formatGenicamSource(const GenicamSource& source);
 
 }  // namespace mtp
