@@ -365,7 +365,14 @@ void encodeOptical(const Setup& s, json& doc) {
 // in a record) stays as written.
 void encodeHardware(const HardwareConfig& h, json& doc) {
   if (h == hardwareConfig(doc)) return;
-  assign(doc, {"hardware", "camera"}, h.camera.empty() ? json() : json(h.camera));
+  const CameraEntry camera = cameraEntry(h.camera);
+  assign(doc, {"hardware", "camera"}, camera.camera);
+  for (const std::string& key : cameraOptionKeys())
+    assign(doc, {"hardware", "camera_options", key.c_str()},
+           camera.options.is_object() ? camera.options.value(key, json()) : json());
+  if (doc.contains("hardware") && doc["hardware"].is_object() && doc["hardware"].contains("camera_options") &&
+      doc["hardware"]["camera_options"].is_object() && doc["hardware"]["camera_options"].empty())
+    doc["hardware"].erase("camera_options");
   assign(doc, {"hardware", "camera_exposure_s"}, h.cameraExposureS > 0 ? json(h.cameraExposureS) : json());
   assign(doc, {"hardware", "stage"}, h.stage.empty() ? json() : json(h.stage));
 }
