@@ -533,8 +533,10 @@ bool MainWindow::restoreLastProfile(QString* error) {
 }
 
 Status MainWindow::saveProfileAs(const QString& file) {
-  // The profile in use with the gains of the parameters in force (what the next run uses).
+  // The profile in use with the gains of the parameters in force and the camera chosen (what the
+  // next run uses).
   Setup s = setup();
+  s.hardware.camera = cameraSource_.toStdString();
   const ControllerParams& p = controller_->controller();
   ControllerSection& c = s.controller;
   c.saturationV = p.saturationV;
