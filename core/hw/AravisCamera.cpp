@@ -551,7 +551,8 @@ GenicamNumber numberFeature(ArvCamera* c, const std::string& name, const std::st
     arv_camera_get_float_bounds(c, name.c_str(), &f.min, &f.max, &err);
     take(err);
     f.increment = arv_camera_get_float_increment(c, name.c_str(), &err);
-    if (err || !std::isfinite(f.increment) || f.increment < 0) f.increment = 0;
+    // Aravis answers G_MINDOUBLE for a Float without an increment: any value in [min, max].
+    if (err || !std::isfinite(f.increment) || f.increment < 1e-12) f.increment = 0;
     take(err);
     const char* u = arv_gc_float_get_unit(ARV_GC_FLOAT(node));
     if (unit.empty() && u != nullptr) f.unit = u;

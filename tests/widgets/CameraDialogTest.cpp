@@ -39,11 +39,11 @@ T* child(QObject& parent, const char* name) {
   return w;
 }
 
+#ifdef MTP_HAVE_ARAVIS
+
 bool waitIdle(mtp::CameraDialog& d) {
   return QTest::qWaitFor([&] { return !d.genicamBusy(); }, 10000);
 }
-
-#ifdef MTP_HAVE_ARAVIS
 
 TEST(CameraDialog, ListsTheFakeCameraInTheBackgroundAndShowsItsFeaturesWithTheirLimits) {
   mtp::CameraDialog d("");
@@ -77,11 +77,12 @@ TEST(CameraDialog, ListsTheFakeCameraInTheBackgroundAndShowsItsFeaturesWithTheir
   EXPECT_DOUBLE_EQ(exposure->minimum(), 10.0);
   EXPECT_DOUBLE_EQ(exposure->maximum(), 1e7);
   EXPECT_EQ(exposure->suffix(), " µs");
-  EXPECT_TRUE(child<QLabel>(d, "genicamExposureLimits")->text().contains("10 … 10000000 µs"))
+  EXPECT_TRUE(child<QLabel>(d, "genicamExposureLimits")->text().startsWith("10 … 10000000 µs  (ExposureTimeAbs)"))
       << child<QLabel>(d, "genicamExposureLimits")->text().toStdString();
   auto* gain = child<QDoubleSpinBox>(d, "genicamGain");
   EXPECT_DOUBLE_EQ(gain->maximum(), 10.0);
   EXPECT_EQ(gain->suffix(), " (raw)");  // the fake camera's GainRaw has no unit
+  EXPECT_EQ(child<QLabel>(d, "genicamGainLimits")->text(), "0 … 10, step 1  (GainRaw)");
   auto* width = child<QSpinBox>(d, "genicamRoiWidth");
   EXPECT_EQ(width->minimum(), 1);
   EXPECT_GE(width->maximum(), 320);

@@ -55,16 +55,16 @@ CameraDialog::CameraDialog(const QString& current, QWidget* parent) : QDialog(pa
 
   // GenICam: the list on request, the features of the chosen camera.
   auto* genicam = new QGroupBox(tr("GenICam cameras (GigE Vision, USB3 Vision)"), this);
-  listButton_ = new QPushButton(tr("List GenICam cameras"), genicam);
+  listButton_ = new QPushButton(tr("&List GenICam cameras"), genicam);
   listButton_->setObjectName("genicamList");
   listButton_->setToolTip(tr("Asks every network interface (GigE Vision discovery broadcast) and the USB bus"));
-  searchGige_ = new QCheckBox(tr("GigE Vision (broadcast)"), genicam);
+  searchGige_ = new QCheckBox(tr("&GigE Vision (broadcast)"), genicam);
   searchGige_->setObjectName("genicamSearchGige");
   searchGige_->setChecked(true);
-  searchUsb_ = new QCheckBox(tr("USB3 Vision"), genicam);
+  searchUsb_ = new QCheckBox(tr("&USB3 Vision"), genicam);
   searchUsb_->setObjectName("genicamSearchUsb");
   searchUsb_->setChecked(true);
-  searchFake_ = new QCheckBox(tr("Aravis' simulated camera"), genicam);
+  searchFake_ = new QCheckBox(tr("Aravis' &simulated camera"), genicam);
   searchFake_->setObjectName("genicamSearchFake");
   searchFake_->setToolTip(tr("Aravis' in-process Fake camera: a GenICam camera with a test pattern, no hardware"));
   busyBar_ = new QProgressBar(genicam);
@@ -81,9 +81,9 @@ CameraDialog::CameraDialog(const QString& current, QWidget* parent) : QDialog(pa
   genicamStatus_->setWordWrap(true);
   genicamStatus_->setTextInteractionFlags(Qt::TextSelectableByMouse);
   features_ = new GenicamFeaturesPanel(genicam);
-  readButton_ = new QPushButton(tr("Read features"), genicam);
+  readButton_ = new QPushButton(tr("&Read features"), genicam);
   readButton_->setObjectName("genicamRead");
-  applyButton_ = new QPushButton(tr("Apply to camera"), genicam);
+  applyButton_ = new QPushButton(tr("&Apply to camera"), genicam);
   applyButton_->setObjectName("genicamApply");
   auto* listRow = new QHBoxLayout;
   listRow->addWidget(listButton_);
@@ -136,11 +136,14 @@ CameraDialog::CameraDialog(const QString& current, QWidget* parent) : QDialog(pa
   connect(listButton_, &QPushButton::clicked, this, &CameraDialog::listGenicamCameras);
   connect(readButton_, &QPushButton::clicked, this, &CameraDialog::readGenicamFeatures);
   connect(applyButton_, &QPushButton::clicked, this, &CameraDialog::applyGenicamFeatures);
-  connect(cameras_, &QListWidget::itemClicked, this, [this](QListWidgetItem* item) {
-    if (genicamBusy_) return;
+  // Picking a camera (a click, or Enter on it) names it and reads its features.
+  auto pick = [this](QListWidgetItem* item) {
+    if (genicamBusy_ || item == nullptr) return;
     edit_->setText(item->data(Qt::UserRole).toString());
     readGenicamFeatures();
-  });
+  };
+  connect(cameras_, &QListWidget::itemClicked, this, pick);
+  connect(cameras_, &QListWidget::itemActivated, this, pick);
   // Another source: the features shown belong to the old one.
   connect(edit_, &QLineEdit::textEdited, this, [this] { features_->clear(); });
   connect(edit_, &QLineEdit::textChanged, this, [this] { setGenicamBusy(genicamBusy_); });
@@ -258,7 +261,8 @@ void CameraDialog::listGenicamCameras() {
       d.genicamStatus_->setText(
           n == 0 ? tr("no GenICam camera found (GigE Vision cameras answer on the local networks — check the cable, "
                       "the interface's address and the firewall; USB3 Vision ones need access to the USB device)")
-                 : tr("%n camera(s) found: pick one to read its features", "", n));
+                 : (n == 1 ? tr("1 camera found: pick it to read its features")
+                           : tr("%1 cameras found: pick one to read its features").arg(n)));
       emit d.genicamListed(n, d.genicamStatus_->text());
     });
   });

@@ -20,7 +20,8 @@ QString limits(const GenicamNumber& n) {
   if (!n.available)
     return QObject::tr("the camera has no %1")
         .arg(QString::fromStdString(n.feature.empty() ? "such feature" : n.feature));
-  QString s = QStringLiteral("%1 … %2 %3").arg(num(n.min), num(n.max), QString::fromStdString(n.unit));
+  QString s = QStringLiteral("%1 … %2").arg(num(n.min), num(n.max));
+  if (!n.unit.empty()) s += " " + QString::fromStdString(n.unit);
   if (n.increment > 0) s += QObject::tr(", step %1").arg(num(n.increment));
   return s + QStringLiteral("  (%1)").arg(QString::fromStdString(n.feature));
 }

@@ -87,6 +87,7 @@ TEST(GenicamControl, ReadsTheFeaturesWithTheCamerasLimits) {
   EXPECT_EQ(f->exposureUs.unit, "µs");
   EXPECT_DOUBLE_EQ(f->exposureUs.min, 10.0);
   EXPECT_DOUBLE_EQ(f->exposureUs.max, 1e7);
+  EXPECT_DOUBLE_EQ(f->exposureUs.increment, 0.0);  // a Float without <Inc>: any value
   EXPECT_GE(f->exposureUs.value, f->exposureUs.min);
   EXPECT_LE(f->exposureUs.value, f->exposureUs.max);
   ASSERT_TRUE(f->gain.available);
