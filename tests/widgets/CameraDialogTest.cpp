@@ -206,6 +206,18 @@ TEST(CameraDialog, ACameraThatRefusesOrIsNotThereSaysWhyAndKeepsTheSource) {
   d.readGenicamFeatures();
   EXPECT_TRUE(d.genicamStatus().contains("not a GenICam camera"));
 
+  // Only the USB bus (no sockets): on a machine without a USB3 Vision camera the list is empty and
+  // says where to look.
+  d.setSearch({.gigeVision = false, .usb3Vision = true, .fake = false});
+  QSignalSpy usb(&d, &mtp::CameraDialog::genicamListed);
+  d.listGenicamCameras();
+  ASSERT_TRUE(QTest::qWaitFor([&] { return usb.count() > 0; }, 10000));
+  const int found = usb.at(0).at(0).toInt();
+  EXPECT_EQ(child<QListWidget>(d, "genicamCameras")->count(), found);
+  if (found == 0) {
+    EXPECT_TRUE(d.genicamStatus().contains("no GenICam camera found")) << d.genicamStatus().toStdString();
+  }
+
   // Nothing ticked: nothing asked.
   d.setSearch({.gigeVision = false, .usb3Vision = false, .fake = false});
   QSignalSpy listed(&d, &mtp::CameraDialog::genicamListed);
