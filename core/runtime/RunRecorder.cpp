@@ -75,8 +75,8 @@ RunProvenance RunRecorder::provenance(const Setup& setup, const RunConfig& cfg, 
 Result<std::unique_ptr<RunRecorder>> RunRecorder::open(const std::filesystem::path& path, const Setup& setup,
                                                        const RunConfig& cfg, const std::string& version,
                                                        const std::string& gitHash, nlohmann::json parameters,
-                                                       bool overwrite) {
-  const RunProvenance prov = provenance(setup, cfg, "trajectory", version, gitHash, std::move(parameters));
+                                                       bool overwrite, const std::string& kind) {
+  const RunProvenance prov = provenance(setup, cfg, kind, version, gitHash, std::move(parameters));
   auto w = RunFileWriter::open(path, prov, RunFileWriterOptions{0.05, overwrite});
   if (!w.ok()) return w.error();
   return std::unique_ptr<RunRecorder>(

@@ -28,11 +28,12 @@ class RunRecorder {
   /// Opens `path` for a trajectory run of `cfg` with profile `setup`; `version`/`gitHash` are the
   /// program's. `parameters` lands in the provenance as given, plus "run_config": configJson(cfg)
   /// (the path's parameters, loop and estimator settings and the controller gains the run starts with). An existing
-  /// file is replaced only with `overwrite` (errors of RunFileWriter::open).
+  /// file is replaced only with `overwrite` (errors of RunFileWriter::open). `kind` is the
+  /// provenance's kind (the report the run gets: "trajectory", "iso230_2").
   static Result<std::unique_ptr<RunRecorder>> open(const std::filesystem::path& path, const Setup& setup,
                                                    const RunConfig& cfg, const std::string& version,
                                                    const std::string& gitHash, nlohmann::json parameters = {},
-                                                   bool overwrite = false);
+                                                   bool overwrite = false, const std::string& kind = "trajectory");
 
   /// The provenance of a simulated run of `cfg` with profile `setup`, of kind `kind` (the report
   /// it gets): profile, active calibrations, path, protocol, and `parameters` plus "run_config".
@@ -41,6 +42,9 @@ class RunRecorder {
 
   void onTick(const TickSample& t);
   void onFrame(const FrameSample& f);
+  /// Parameters known at the end only (a test's results): they replace the provenance's parameters
+  /// at finish() (RunFileWriter::setFinalParameters). The thread of onTick().
+  void setFinalParameters(nlohmann::json parameters) { writer_->setFinalParameters(std::move(parameters)); }
   /// An event ("estop", "parameter_change", "fault", …) at the time of the last tick.
   void onEvent(const std::string& kind, const std::string& text);
   /// `count` ticks after the last one delivered were lost before reaching the recorder: a
