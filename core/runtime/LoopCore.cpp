@@ -168,17 +168,28 @@ Status LoopCore::setController(const ControllerParams& p) {
 
 void LoopCore::jog(int axis, double delta) {
   Impl& m = *impl_;
+  ++m.jogCommands;
   if (m.state != RunState::Paused && m.state != RunState::Idle) return;
-  if (!std::isfinite(delta)) return;
-  if (axis == 0)
-    m.jog.x() += delta;
-  else if (axis == 1)
-    m.jog.y() += delta;
-  else if (axis == 2)
-    m.jogTheta += delta;
-  // Hybrid: re-issue the target for the jogged command at once (the host would do so at its slot).
-  if (axis < 2 && m.host.reissue(m.hostInput({0, 0, 0}), m.pathT)) m.showTarget(m.now());
-  if (axis < 2) m.host.jogDigital(axis, delta);
+  if (m.eStopLatched) return;
+  m.jogAxes.moveBy(axis, delta);
+}
+
+void LoopCore::jogTo(int axis, double position) {
+  Impl& m = *impl_;
+  ++m.jogCommands;
+  if ((m.state != RunState::Paused && m.state != RunState::Idle) || m.eStopLatched) return;
+  if (axis < 0 || axis > 2) return;
+  m.jogAxes.moveTo(axis, position - m.pathCommand[static_cast<std::size_t>(axis)]);
+}
+
+void LoopCore::jogStop(int axis) {
+  ++impl_->jogCommands;
+  impl_->jogAxes.stop(axis);
+}
+
+Status LoopCore::setJogLimits(int axis, const JogLimits& limits) {
+  ++impl_->jogCommands;
+  return impl_->jogAxes.setLimits(axis, limits);
 }
 
 RunState LoopCore::state() const { return impl_->state; }
@@ -194,6 +205,8 @@ RunProgress LoopCore::progress() const {
   p.etaS = p.fractionDone > 1e-6 ? p.elapsedS * (1 - p.fractionDone) / p.fractionDone : 0.0;
   p.ticks = m.tickIndex;  // schedule slots passed, executed or skipped
   p.controlRateHz = 1.0 / m.dt;
+  p.jogging = !m.jogAxes.done();
+  p.jogCommands = m.jogCommands;
   const double el = std::max(p.elapsedS, 1e-9);
   p.cameraFps = static_cast<double>(m.stats.framesCaptured()) / el;
   p.fVbHz = static_cast<double>(m.stats.framesDelivered()) / el;

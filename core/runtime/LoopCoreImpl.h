@@ -7,6 +7,7 @@
 
 #include "mtp/command/HostProtocol.h"
 #include "mtp/runtime/AxisLoop.h"
+#include "mtp/runtime/JogAxes.h"
 #include "mtp/runtime/LoopCore.h"
 #include "mtp/runtime/RunStatistics.h"
 #include "mtp/runtime/SafetyMonitor.h"
@@ -52,9 +53,12 @@ struct LoopCore::Impl {
   double pathT = 0;  // path progress τ, s
   bool pathEndReached = false;
   double endReachedS = 0;
-  Eigen::Vector2d jog{0, 0};
-  double jogTheta = 0;
-  std::array<double, 3> countUnit{1, 1, 1};  // encoder count size per axis (µm, µm, rad)
+  JogAxes jogAxes;                             // the ramped jog, stepped in step() while paused / idle
+  std::uint64_t jogCommands = 0;               // jog commands taken (applied or refused)
+  Eigen::Vector2d jog{0, 0};                   // = jogAxes' X/Y offsets after this tick's step, µm
+  double jogTheta = 0;                         // = jogAxes' θ offset, rad
+  std::array<double, 3> pathCommand{0, 0, 0};  // last tick's command without the jog (µm, µm, rad)
+  std::array<double, 3> countUnit{1, 1, 1};    // encoder count size per axis (µm, µm, rad)
 
   RunState state = RunState::Running;
   bool eStopLatched = false;
@@ -89,6 +93,9 @@ struct LoopCore::Impl {
   void showTarget(std::int64_t t);
   void applyFrame(const FrameSample& f, const Eigen::Vector2d& shiftAtExposure, std::int64_t t);
   void applyPendingParams();
+  /// Advances the jog one period (paused or idle with the drive on; otherwise it holds still);
+  /// re-issues the target for the jogged command. Returns the jog velocity of X, Y, θ.
+  std::array<double, 3> stepJog(std::int64_t t, const std::array<double, 3>& loopPosition);
   void step();
 };
 

@@ -62,6 +62,26 @@ void LoopCore::Impl::applyPendingParams() {
   pendingParams.reset();
 }
 
+std::array<double, 3> LoopCore::Impl::stepJog(std::int64_t t, const std::array<double, 3>& loopPosition) {
+  if (jogAxes.done()) return {0, 0, 0};
+  if ((state != RunState::Paused && state != RunState::Idle) || eStopLatched) {
+    jogAxes.hold();  // running again, faulted or e-stopped: no motion carried over
+    return {0, 0, 0};
+  }
+  jogAxes.step(dt);
+  const Eigen::Vector2d moved = Eigen::Vector2d(jogAxes.offset(0), jogAxes.offset(1)) - jog;
+  jog = {jogAxes.offset(0), jogAxes.offset(1)};
+  jogTheta = jogAxes.offset(2);
+  if (moved.x() != 0 || moved.y() != 0) {
+    // Hybrid: the target for the jogged command (shown only when it changes); digital code: the
+    // carried command moves with the jog.
+    if (host.reissue(hostInput(loopPosition), pathT)) showTarget(t);
+    for (int a = 0; a < 2; ++a)
+      if (moved[a] != 0) host.jogDigital(a, moved[a]);
+  }
+  return {jogAxes.velocity(0), jogAxes.velocity(1), jogAxes.velocity(2)};
+}
+
 void LoopCore::Impl::step() {
   const std::int64_t t = now();
   const StageReadout enc = bench.stage->read();
@@ -77,7 +97,8 @@ void LoopCore::Impl::step() {
   std::array<double, 3> loopPos{};
   for (std::size_t a = 0; a < 3; ++a) loopPos[a] = cfg.predictor ? ax[a].predictor().feedback() : ax[a].held();
 
-  // 2. Host at f_T.P.
+  // 2. Jog (paused / idle): the ramped offsets advance one period. Host at f_T.P.
+  const std::array<double, 3> jogVel = stepJog(t, loopPos);
   const bool running = state == RunState::Running;
   if (running && t >= nextSlotNs) {
     if (host.slot(t, hostInput(loopPos), pathT)) showTarget(t);
@@ -107,11 +128,13 @@ void LoopCore::Impl::step() {
     cmdStage = host.digitalCommandUm() + jog;
     if (running && pathT < T) pathVel = host.digitalVelocity();
   }
+  if (!running) pathVel = {jogVel[0], jogVel[1]};  // the jog's velocity feeds forward as the path's does
   if (!pathEndReached && pathT >= T) {
     pathEndReached = true;
     endReachedS = timeS();
   }
   const double thetaCmd = path.sample(pathT).thetaRad + jogTheta;
+  pathCommand = {cmdStage.x() - jog.x(), cmdStage.y() - jog.y(), thetaCmd - jogTheta};
   const Eigen::Vector2d cmdLcd = sp.toLcd(cmdStage);
   const Eigen::Vector2d ref =
       cfg.protocol == CommandProtocol::Hybrid ? Eigen::Vector2d(host.targetUm() - cmdLcd) : Eigen::Vector2d(0, 0);
@@ -147,7 +170,8 @@ void LoopCore::Impl::step() {
   std::array<double, 3> volts{0, 0, 0};
   const bool driving = (state == RunState::Running || state == RunState::Paused) && !eStopLatched;
   if (driving) {
-    for (std::size_t a = 0; a < 3; ++a) volts[a] = ax[a].step(err[a], a < 2 ? pathVel[static_cast<int>(a)] : 0.0);
+    for (std::size_t a = 0; a < 3; ++a)
+      volts[a] = ax[a].step(err[a], a < 2 ? pathVel[static_cast<int>(a)] : running ? 0.0 : jogVel[2]);
     if (!bench.stage->drive(volts).ok()) {
       volts = {0, 0, 0};
       fault(Fault::Hardware);

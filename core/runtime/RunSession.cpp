@@ -279,6 +279,21 @@ void RunSession::jog(Axis axis, double delta) {
   impl_->post([axis, delta](LoopCore& c) { c.jog(static_cast<int>(axis), delta); });
 }
 
+void RunSession::jogTo(Axis axis, double position) {
+  impl_->post([axis, position](LoopCore& c) { c.jogTo(static_cast<int>(axis), position); });
+}
+
+void RunSession::jogStop(Axis axis) {
+  impl_->post([axis](LoopCore& c) { c.jogStop(static_cast<int>(axis)); });
+}
+
+Status RunSession::setJogLimits(Axis axis, const JogLimits& limits) {
+  JogProfile check;
+  if (Status s = check.setLimits(limits); !s) return s;
+  impl_->post([axis, limits](LoopCore& c) { (void)c.setJogLimits(static_cast<int>(axis), limits); });
+  return Ok{};
+}
+
 bool RunSession::running() const { return impl_->running; }
 
 void RunSession::setLiveFrameRateHz(double hz) {

@@ -84,17 +84,23 @@ TEST(Jog, FromIdleStartsAHoldRunAndGoesToARampedTarget) {
   EXPECT_NEAR(last.encoder[0], 200.0, 2.0);
   EXPECT_NEAR(last.encoder[1], -100.0, 2.0);
 
-  // Ramped: the command never steps by more than speed · 2 periods of the stream; the drive stays
+  // Ramped in the loop at its period: the commanded velocity (each axis at ≤ 400 µm/s, so the
+  // diagonal at ≤ 400·√2) never spikes, the stage's velocity over 5 ms neither, and the drive stays
   // far below saturation (a raw 200 µm step drove 11.5 V).
-  double maxStep = 0, maxVolt = 0;
+  double maxStep = 0, maxVolt = 0, maxTrueV = 0;
   for (size_t i = 1; i < b.ticks.size(); ++i) {
     maxStep = std::max(maxStep, std::hypot(b.ticks[i].desired.x - b.ticks[i - 1].desired.x,
                                            b.ticks[i].desired.y - b.ticks[i - 1].desired.y));
     for (double v : b.ticks[i].voltage) maxVolt = std::max(maxVolt, std::abs(v));
+    if (i >= 5 && b.ticks[i].tNs - b.ticks[i - 5].tNs == 5'000'000)  // five consecutive periods
+      maxTrueV = std::max(
+          maxTrueV,
+          std::hypot(b.ticks[i].truth.x - b.ticks[i - 5].truth.x, b.ticks[i].truth.y - b.ticks[i - 5].truth.y) / 5e-3);
   }
-  std::cout << "[ jog ] go to (200, -100) um at 400 um/s: max command step " << maxStep << " um, max |u| " << maxVolt
-            << " V\n";
-  EXPECT_LE(maxStep, 400.0 * std::sqrt(2.0) * mtp::JogDriver::kMaxStepS + 1e-6);
+  std::cout << "[ jog ] go to (200, -100) um at 400 um/s: max command step " << maxStep << " um/tick, stage "
+            << maxTrueV << " um/s, max |u| " << maxVolt << " V\n";
+  EXPECT_LE(maxStep, 400.0 * std::sqrt(2.0) * 1e-3 * (1 + 1e-9)) << "≤ the jog speed per 1 ms period";
+  EXPECT_LE(maxTrueV, 400.0 * std::sqrt(2.0) * 1.1) << "no velocity spike on the stage";
   EXPECT_LT(maxVolt, 6.0);
 
   // A step past the travel from here is refused too.

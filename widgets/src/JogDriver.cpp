@@ -23,9 +23,7 @@ std::string axisValue(Axis a, double v) {
 }  // namespace
 
 JogDriver::JogDriver(RunController* controller, QObject* parent) : QObject(parent), controller_(controller) {
-  timer_.setTimerType(Qt::PreciseTimer);
-  timer_.setInterval(1000 / kStreamHz);
-  connect(&timer_, &QTimer::timeout, this, &JogDriver::tick);
+  connect(controller_, &RunController::drained, this, &JogDriver::poll);
   // The commanded position is only known while the loop holds it: a run that moves its path, ends
   // or is e-stopped invalidates it (the next jog syncs again from the newest tick).
   connect(controller_, &RunController::progressChanged, this, [this](const RunProgress& p) {
@@ -60,7 +58,8 @@ Status JogDriver::setSpeeds(double umS, double mradS) {
                                        .toStdString());
   speedUmS_ = umS;
   thetaSpeedMradS_ = mradS;
-  for (Axis a : {Axis::X, Axis::Y, Axis::Theta}) (void)axes_[static_cast<int>(a)].setLimits(limitsOf(a));
+  if (controller_->jogReady())  // a jog in progress goes on at the new speed
+    for (Axis a : {Axis::X, Axis::Y, Axis::Theta}) (void)controller_->setJogLimits(a, limitsOf(a));
   return Ok{};
 }
 
@@ -74,7 +73,7 @@ JogLimits JogDriver::limitsOf(Axis axis) const {
   return {.speed = v, .accel = std::min(v / kRampS, l.maxAccelUmS2)};
 }
 
-Pose2 JogDriver::command() const { return Pose2{sent_[0], sent_[1], sent_[2]}; }
+Pose2 JogDriver::command() const { return Pose2{goal_[0], goal_[1], goal_[2]}; }
 
 Status JogDriver::checkTarget(Axis axis, double target) const {
   if (!std::isfinite(target))
@@ -101,16 +100,17 @@ Status JogDriver::prepare() {
     if (!controller_->jogReady())
       return Status::fail("no_session",
                           "the hold run has not started yet (camera connecting?): jog again when it runs");
-    for (auto& a : axes_) a.reset(0.0);
-    sent_ = {0, 0, 0};
+    goal_ = {0, 0, 0};  // the hold run holds the start
+    known_ = {true, true, true};
     synced_ = true;
   } else if (!synced_) {
     const Pose2 d = controller_->lastDesired();
-    sent_ = {d.x, d.y, d.theta};
-    for (int a = 0; a < 3; ++a) axes_[static_cast<std::size_t>(a)].reset(sent_[static_cast<std::size_t>(a)]);
+    goal_ = {d.x, d.y, d.theta};
+    known_ = {true, true, true};
     synced_ = true;
   }
-  for (Axis a : {Axis::X, Axis::Y, Axis::Theta}) (void)axes_[static_cast<int>(a)].setLimits(limitsOf(a));
+  for (Axis a : {Axis::X, Axis::Y, Axis::Theta})
+    if (Status s = controller_->setJogLimits(a, limitsOf(a)); !s) return s;
   return Ok{};
 }
 
@@ -121,37 +121,42 @@ Status JogDriver::hold(Axis axis, int sign) {
                        : axis == Axis::Y ? l.travelYUm * (1 - kTravelMargin)
                                          : kThetaRangeRad;
   const double goal = (sign < 0 ? -1.0 : 1.0) * reach;
-  JogProfile& p = axes_[static_cast<int>(axis)];
-  if ((goal - p.position()) * (sign < 0 ? -1.0 : 1.0) <= 0)
-    return Status::fail("jog_travel", "jog refused: " + axisValue(axis, p.position()) + " is at the travel limit");
-  p.moveTo(goal);
-  const JogLimits jl = p.limits();
+  const auto i = static_cast<std::size_t>(axis);
+  const double from = known_[i] ? goal_[i] : held(axis);
+  if ((goal - from) * (sign < 0 ? -1.0 : 1.0) <= 0)
+    return Status::fail("jog_travel", "jog refused: " + axisValue(axis, from) + " is at the travel limit");
+  if (!send(axis, goal)) return Status::fail("jog_refused", "the loop refused the jog");
+  const JogLimits jl = limitsOf(axis);
   start(QStringLiteral("%1%2 continuous at %3 from %4")
             .arg(QString::fromUtf8(axisName(axis)), sign < 0 ? QStringLiteral("−") : QStringLiteral("+"))
             .arg(axis == Axis::Theta ? QStringLiteral("%1 mrad/s").arg(jl.speed * 1e3, 0, 'f', 1)
                                      : QStringLiteral("%1 µm/s").arg(jl.speed, 0, 'f', 0))
-            .arg(QString::fromStdString(axisValue(axis, p.position())))
+            .arg(QString::fromStdString(axisValue(axis, from)))
             .toStdString());
   return Ok{};
 }
 
 void JogDriver::release(Axis axis) {
-  if (moving()) axes_[static_cast<int>(axis)].stop();
+  if (!moving()) return;
+  controller_->jogStop(axis);  // brakes at a: the loop's stopping point becomes the goal
+  known_[static_cast<std::size_t>(axis)] = false;
+}
+
+double JogDriver::held(Axis axis) const {
+  const Pose2 d = controller_->lastDesired();
+  return axis == Axis::X ? d.x : axis == Axis::Y ? d.y : d.theta;
 }
 
 Status JogDriver::step(Axis axis, double delta) {
   const auto i = static_cast<std::size_t>(axis);
   // Checked before a hold run is started for it: from the goal being streamed, the held command,
   // or the start of a new hold run.
-  const Pose2 d = controller_->lastDesired();
-  const double held[3] = {d.x, d.y, d.theta};
-  const double from = synced_ ? axes_[i].goal() : controller_->jogReady() ? held[i] : 0.0;
+  const double from = synced_ && known_[i] ? goal_[i] : controller_->jogReady() ? held(axis) : 0.0;
   if (Status s = checkTarget(axis, from + delta); !s) return s;
   if (Status s = prepare(); !s) return s;
-  JogProfile& p = axes_[i];
-  const double target = p.goal() + delta;
+  const double target = (known_[i] ? goal_[i] : held(axis)) + delta;
   if (Status s = checkTarget(axis, target); !s) return s;
-  p.moveTo(target);
+  if (!send(axis, target)) return Status::fail("jog_refused", "the loop refused the jog");
   start(QStringLiteral("step %1 %2 to %3")
             .arg(QString::fromUtf8(axisName(axis)))
             .arg(axis == Axis::Theta ? QStringLiteral("%1 mrad").arg(delta * 1e3, 0, 'f', 3)
@@ -166,64 +171,56 @@ Status JogDriver::goTo(const Pose2& target) {
   for (Axis a : {Axis::X, Axis::Y, Axis::Theta})
     if (Status s = checkTarget(a, t[static_cast<int>(a)]); !s) return s;
   if (Status s = prepare(); !s) return s;
-  for (int a = 0; a < 3; ++a) axes_[static_cast<std::size_t>(a)].moveTo(t[a]);
+  for (Axis a : {Axis::X, Axis::Y, Axis::Theta})
+    if (!send(a, t[static_cast<int>(a)])) return Status::fail("jog_refused", "the loop refused the jog");
   start("go to " + axisValue(Axis::X, t[0]) + ", " + axisValue(Axis::Y, t[1]) + ", " + axisValue(Axis::Theta, t[2]) +
-        " at " + QString::number(axes_[0].limits().speed, 'f', 0).toStdString() + " µm/s");
+        " at " + QString::number(limitsOf(Axis::X).speed, 'f', 0).toStdString() + " µm/s");
   return Ok{};
 }
 
 void JogDriver::stopAll() {
   if (!moving()) return;
-  for (auto& a : axes_) a.stop();
+  for (Axis a : {Axis::X, Axis::Y, Axis::Theta}) release(a);
+}
+
+bool JogDriver::send(Axis axis, double goal) {
+  if (Status s = controller_->jogTo(axis, goal); !s) {
+    abort(QString::fromStdString(s.error().message));
+    return false;
+  }
+  goal_[static_cast<std::size_t>(axis)] = goal;
+  known_[static_cast<std::size_t>(axis)] = true;
+  return true;
 }
 
 void JogDriver::start(const std::string& what) {
   controller_->recordEvent("jog", what);
   emit message(QString::fromStdString(what));
-  if (timer_.isActive()) return;
-  clock_.start();
-  lastNs_ = 0;
-  timer_.start();
+  if (moving_) return;
+  moving_ = true;
   emit movingChanged(true);
 }
 
-void JogDriver::tick() {
-  const qint64 now = clock_.nsecsElapsed();
-  const double dt = std::min(double(now - lastNs_) * 1e-9, kMaxStepS);
-  lastNs_ = now;
-  if (dt <= 0) return;
-  bool rest = true;
-  for (Axis a : {Axis::X, Axis::Y, Axis::Theta}) {
-    const auto i = static_cast<std::size_t>(a);
-    JogProfile& p = axes_[i];
-    if (p.done()) continue;
-    const double pos = p.advance(dt);
-    const double d = pos - sent_[i];
-    if (d != 0) {
-      if (Status s = controller_->jog(a, d); !s) {
-        abort(QString::fromStdString(s.error().message));
-        return;
-      }
-      sent_[i] = pos;
-    }
-    rest = rest && p.done();
-  }
-  if (!rest) return;
-  timer_.stop();
+void JogDriver::poll() {
+  if (!moving_ || controller_->jogBusy()) return;
+  moving_ = false;
+  const Pose2 d = controller_->lastDesired();
+  goal_ = {d.x, d.y, d.theta};  // at rest: the goal is where the command is (a release's stop included)
+  known_ = {true, true, true};
   const std::string at =
-      axisValue(Axis::X, sent_[0]) + ", " + axisValue(Axis::Y, sent_[1]) + ", " + axisValue(Axis::Theta, sent_[2]);
+      axisValue(Axis::X, goal_[0]) + ", " + axisValue(Axis::Y, goal_[1]) + ", " + axisValue(Axis::Theta, goal_[2]);
   controller_->recordEvent("jog_end", "at " + at);
   emit message(tr("jog done: at %1").arg(QString::fromStdString(at)));
   emit movingChanged(false);
 }
 
 void JogDriver::abort(const QString& why) {
-  timer_.stop();
-  for (std::size_t i = 0; i < 3; ++i) axes_[i].reset(sent_[i]);
+  const bool was = moving_;
+  moving_ = false;
   synced_ = false;
   controller_->recordEvent("jog_end", "aborted: " + why.toStdString());
   emit message(why);
-  emit movingChanged(false);
+  if (was) emit movingChanged(false);
 }
 
 }  // namespace mtp

@@ -142,6 +142,7 @@ Status RunController::launch(std::unique_ptr<RunSession> session, const RunConfi
   session_ = std::move(session);
   runConfig_ = config;
   holdRun_ = false;
+  jogSent_ = 0;
   lastDesired_ = Pose2{};
   if (sink_) session_->setTargetSink(sink_);
   session_->setLiveFrameRateHz(kLiveFrameHz);
@@ -307,13 +308,41 @@ void RunController::setController(const ControllerParams& params) {
 }
 
 Status RunController::jog(Axis axis, double delta) {
+  if (Status s = jogAllowed(); !s) return s;
+  session_->jog(axis, delta);
+  ++jogSent_;
+  return Ok{};
+}
+
+Status RunController::jogTo(Axis axis, double position) {
+  if (Status s = jogAllowed(); !s) return s;
+  session_->jogTo(axis, position);
+  ++jogSent_;
+  return Ok{};
+}
+
+Status RunController::jogAllowed() const {
   if (eStopLatched()) return Status::fail("e_stop_latched", "the e-stop is latched: reset it before jogging");
   if (!holdRun_ && active() && progress_.state == RunState::Running)
     return Status::fail("run_active", "jog is disabled while a run moves: pause it first");
   if (!jogReady()) return Status::fail("no_session", "jog needs a loop holding the stage: a paused run or a hold run");
-  session_->jog(axis, delta);
   return Ok{};
 }
+
+void RunController::jogStop(Axis axis) {
+  if (!session_) return;
+  session_->jogStop(axis);
+  ++jogSent_;
+}
+
+Status RunController::setJogLimits(Axis axis, const JogLimits& limits) {
+  if (!session_) return Status::fail("no_session", "jog limits need a session");
+  if (Status s = session_->setJogLimits(axis, limits); !s) return s;
+  ++jogSent_;
+  return Ok{};
+}
+
+bool RunController::jogBusy() const { return session_ && (progress_.jogCommands < jogSent_ || progress_.jogging); }
 
 void RunController::drain() {
   pollCamera();

@@ -21,6 +21,7 @@
 #include <memory>
 
 #include "mtp/base/Result.h"
+#include "mtp/command/JogProfile.h"
 #include "mtp/hw/Bench.h"
 #include "mtp/io/Setup.h"
 #include "mtp/runtime/FrameSample.h"
@@ -77,7 +78,17 @@ class LoopCore {
   Status setController(const ControllerParams& params);
   /// Checks controller parameters as setController() does (any thread).
   static Status checkController(const ControllerParams& params, double controlHz);
+  /// Jog (paused or idle, no e-stop; refused otherwise): the goal of `axis` (0 X, 1 Y, 2 θ) moves
+  /// by `delta` (µm, rad) from the path's command; the loop ramps to it (runtime/JogAxes, stepped
+  /// every tick, its velocity fed forward). Every jog command counts in progress().jogCommands.
   void jog(int axis, double delta);
+  /// Jog (as jog()) of `axis` to the commanded `position` (stage frame from the run's start, µm /
+  /// rad: TickSample::desired), i.e. the jog goal = position − the path's command held now.
+  void jogTo(int axis, double position);
+  /// The jog of `axis` brakes to a stop.
+  void jogStop(int axis);
+  /// Jog speed and acceleration of `axis`; "bad_jog" naming the value (nothing changes).
+  Status setJogLimits(int axis, const JogLimits& limits);
 
   RunState state() const;
   RunProgress progress() const;

@@ -24,6 +24,8 @@ struct RunProgress {
   double fVbHz = 0;                  ///< measurements delivered per second
   double fTpHz = 0;                  ///< target updates per second
   std::uint64_t droppedSamples = 0;  ///< samples lost because the GUI queue was full
+  bool jogging = false;              ///< a jog axis is moving (LoopCore::jog)
+  std::uint64_t jogCommands = 0;     ///< jog commands the loop has taken (jog, jogStop, setJogLimits)
   bool operator==(const RunProgress&) const = default;
 };
 

@@ -26,6 +26,7 @@
 #include <vector>
 
 #include "mtp/base/Result.h"
+#include "mtp/command/JogProfile.h"
 #include "mtp/hw/Bench.h"
 #include "mtp/io/Setup.h"
 #include "mtp/runtime/FrameSample.h"
@@ -88,8 +89,15 @@ class RunSession {
   /// New controller parameters, applied at the next tick boundary (integrators kept); refused
   /// ("bad_config" naming the gain, nothing changed) when a gain is not finite or out of range.
   Status setController(const ControllerParams& params);
-  /// Moves the commanded position of one axis by `deltaUm` (µm, or rad for θ) while paused or idle.
+  /// Moves the jog goal of one axis by `delta` (µm, or rad for θ) while paused or idle; the loop
+  /// ramps the command to it (LoopCore::jog). Counted in progress().jogCommands when taken.
   void jog(Axis axis, double delta);
+  /// Jogs `axis` to the commanded `position` (µm / rad from the run's start; LoopCore::jogTo).
+  void jogTo(Axis axis, double position);
+  /// The jog of `axis` brakes to a stop (LoopCore::jogStop).
+  void jogStop(Axis axis);
+  /// Jog speed and acceleration of `axis` (checked here: "bad_jog" naming the value, nothing sent).
+  Status setJogLimits(Axis axis, const JogLimits& limits);
 
   /// True while the control thread runs.
   bool running() const;

@@ -1,9 +1,10 @@
 #pragma once
-// Streams ramped jogs to the loop (GUI thread). Each axis follows a JogProfile (core/command:
-// trapezoidal velocity, acceleration a = speed / kRampS), advanced kStreamHz times a second on a
-// precise timer; the position increments reach the loop through RunController::jog(). A late timer
-// advances the profile by at most kMaxStepS, so a busy GUI slows a jog down and never sends a
-// larger step (each increment ≤ speed · kMaxStepS).
+// Sends jog goals to the loop (GUI thread). The loop ramps its command to them itself (runtime/
+// JogAxes in LoopCore's tick: trapezoidal velocity at the jog speed, acceleration a = speed /
+// kRampS, stepped every control period), so the commanded velocity is smooth at the loop's rate
+// whatever the GUI's timing; this object only sends absolute goals (RunController::jogTo), brake
+// commands (jogStop) and the limits, and follows the drained progress to know when every axis is at
+// rest (RunController::jogBusy()).
 //
 // Works when idle: without a loop holding the stage it first starts a hold run (the hook
 // setHoldStarter(); RunController::startHold()). Refuses, with a message naming the limit, a
@@ -13,9 +14,7 @@
 // ("jog" when it starts, "jog_end" with the commanded position when every axis is at rest).
 // Positions: stage frame, µm / rad, relative to the run's start (TickSample::desired).
 
-#include <QElapsedTimer>
 #include <QObject>
-#include <QTimer>
 #include <array>
 #include <functional>
 
@@ -33,9 +32,6 @@ class RunController;
 class JogDriver : public QObject {
   Q_OBJECT
  public:
-  static constexpr int kStreamHz = 200;
-  /// Longest profile advance per timer tick, s (a late tick beyond it slows the jog down).
-  static constexpr double kMaxStepS = 0.02;
   /// Time to reach the jog speed from rest, s (a = speed / kRampS).
   static constexpr double kRampS = 0.2;
   /// A continuous jog stops this fraction of the travel limit short of it.
@@ -63,8 +59,9 @@ class JogDriver : public QObject {
   /// Every axis brakes to a stop.
   void stopAll();
 
-  bool moving() const { return timer_.isActive(); }
-  /// Commanded pose as streamed so far.
+  /// A jog was sent and the loop has not reported every axis at rest yet.
+  bool moving() const { return moving_; }
+  /// Commanded goal pose (where the jog goes; the held command at rest).
   Pose2 command() const;
   /// The travel limits in use (the active run's, else the profile's).
   PathLimits limits() const;
@@ -79,20 +76,23 @@ class JogDriver : public QObject {
   /// Ok when `target` is inside the travel limits; else the message names the axis and the limit.
   Status checkTarget(Axis axis, double target) const;
   JogLimits limitsOf(Axis axis) const;
+  /// The held command of `axis` (newest drained tick).
+  double held(Axis axis) const;
+  /// Sends the goal of `axis` to the loop; false (and abort) when refused.
+  bool send(Axis axis, double goal);
   void start(const std::string& what);
-  void tick();
+  /// After a drain: the jog has ended when the loop has taken every command and is at rest.
+  void poll();
   void abort(const QString& why);
 
   RunController* controller_;
   std::function<Status()> holdStarter_;
-  std::array<JogProfile, 3> axes_;
-  std::array<double, 3> sent_{0, 0, 0};
+  std::array<double, 3> goal_{0, 0, 0};          ///< commanded goal per axis (stage frame, µm / rad)
+  std::array<bool, 3> known_{true, true, true};  ///< false after a release until at rest (the loop's stopping point)
   bool synced_ = false;
+  bool moving_ = false;
   double speedUmS_ = 500;
   double thetaSpeedMradS_ = 5;
-  QTimer timer_;
-  QElapsedTimer clock_;
-  qint64 lastNs_ = 0;
 };
 
 }  // namespace mtp

@@ -28,7 +28,9 @@
 
 #include <QObject>
 #include <QTimer>
+#include <functional>
 #include <memory>
+#include <string>
 #include <vector>
 
 #include "mtp/io/Setup.h"
@@ -96,9 +98,19 @@ class RunController : public QObject {
   /// New controller parameters; reaches the loop at its next tick (the safe point).
   void setController(const ControllerParams& params);
   const ControllerParams& controller() const { return controller_; }
-  /// Jog one axis (µm, rad for θ); refused while a run is running (not paused), without a
-  /// session that holds the stage (jogReady()) or while the e-stop is latched.
+  /// Jog one axis by `delta` (µm, rad for θ): the loop ramps its command to the new goal at the
+  /// jog limits (LoopCore::jog); refused while a run is running (not paused), without a session
+  /// that holds the stage (jogReady()) or while the e-stop is latched.
   Status jog(Axis axis, double delta);
+  /// Jogs `axis` to the commanded `position` (µm / rad from the run's start), refused as jog().
+  Status jogTo(Axis axis, double position);
+  /// The jog of `axis` brakes to a stop (no-op without a session).
+  void jogStop(Axis axis);
+  /// Jog speed and acceleration of `axis` for the session ("bad_jog" naming the value).
+  Status setJogLimits(Axis axis, const JogLimits& limits);
+  /// Jog commands sent to the session are not all taken yet, or an axis still moves (the drained
+  /// progress, ≤ 200 ms old).
+  bool jogBusy() const;
   /// True when jog() reaches the loop: a paused run or a hold run, no e-stop.
   bool jogReady() const;
   /// Starts a hold run with `base` (its path replaced by holdPath()), paused at once; refused as
@@ -153,6 +165,8 @@ class RunController : public QObject {
   void cancelPending(const QString& why);
   /// The latch changed (from any window): e-stop / reset the session.
   void onEStopChanged(bool latched);
+  /// Ok when a jog reaches the loop (see jog()); else why not.
+  Status jogAllowed() const;
 
   Setup setup_;
   RunConfig profileConfig_;
@@ -169,6 +183,7 @@ class RunController : public QObject {
   EStopState* eStopState_ = nullptr;
   bool endReported_ = true;
   bool holdRun_ = false;
+  std::uint64_t jogSent_ = 0;  ///< jog commands sent to the current session
   bool startingHold_ = false;  ///< start() called by startHold() (does not end the hold run)
   Pose2 lastDesired_;
   TargetSink* sink_ = nullptr;
