@@ -37,6 +37,7 @@
 #include "mtp/widgets/EStopShortcut.h"
 #include "mtp/widgets/GainCheck.h"
 #include "mtp/widgets/ImageView.h"
+#include "mtp/widgets/Iso2302Dialog.h"
 #include "mtp/widgets/JogDriver.h"
 #include "mtp/widgets/JogPanel.h"
 #include "mtp/widgets/ParametersPanel.h"
@@ -402,6 +403,7 @@ void MainWindow::buildMenus() {
     calib->addAction(label, this, [this, k = std::string(kind)] { openCalibration(k); });
   }
   calib->addSeparator();
+  calib->addAction(tr("&ISO 230-2 positioning test…"), this, [this] { openIso2302Test(); });
   calib->addAction(tr("&Restore previous calibration…"), this, [this] {
     QStringList items;
     for (const auto& [kind, id] : setup().calibrations.active)
@@ -583,6 +585,30 @@ CalibrationWizard* MainWindow::openCalibration(const std::string& kind) {
   });
   w->show();
   return w;
+}
+
+Iso2302Dialog* MainWindow::openIso2302Test() {
+  if (controller_->active() && !controller_->holdRun()) {
+    QMessageBox::information(this, tr("ISO 230-2 test"), tr("Stop the run before the positioning test."));
+    return nullptr;
+  }
+  auto* d = new Iso2302Dialog(
+      controller_,
+      [this] {
+        RunConfig c = runPanel_->config(controller_->profileConfig());
+        c.predictor = parameters_->predictor();
+        return c;
+      },
+      this);
+  d->setAttribute(Qt::WA_DeleteOnClose);
+  connect(d, &Iso2302Dialog::testStarting, this, [this](const RunConfig& c) {
+    beginRunView(c);
+    std::vector<QPointF> path;
+    for (const PathPoint& p : c.path.points) path.push_back(QPointF(p.xUm, p.yUm));
+    pathPlot_->setDesiredPath(path);
+  });
+  d->show();
+  return d;
 }
 
 Result<QString> MainWindow::restoreCalibration(const std::string& kind) {

@@ -32,6 +32,7 @@ struct RunController::PendingCamera {
   std::shared_ptr<Result> result = std::make_shared<Result>();
   std::unique_ptr<RunSession> session;  // created (validated), not started
   RunConfig config;
+  RunRecording recording;
   QString source;
   std::chrono::steady_clock::time_point deadline;
 };
@@ -66,6 +67,8 @@ void RunController::finishRecording() {
   if (!recorder_) return;
   const RunSummary summary = session_ ? session_->summary() : RunSummary{};
   const nlohmann::json record = RunRecorder::summaryRecord(summary, runConfig_.feedback == FeedbackSource::Vision);
+  if (recording_.beforeFinish) recording_.beforeFinish(*recorder_, summary);
+  recording_ = RunRecording{};
   if (Status st = recorder_->finish(summary, record); !st.ok())
     emit message(tr("run file %1: %2").arg(runFile_, QString::fromStdString(st.error().message)));
   recorder_.reset();
@@ -85,7 +88,7 @@ void RunController::setCameraOpenTimeoutS(double s) {
 
 bool RunController::active() const { return session_ && isActive(progress_.state); }
 
-Status RunController::start(const RunConfig& configIn) {
+Status RunController::start(const RunConfig& configIn, RunRecording recording) {
   if (eStopLatched()) return Status::fail("e_stop_latched", "the e-stop is latched: reset it before starting");
   if (!startingHold_) endHold();  // Start replaces a hold run
   if (active()) return Status::fail("run_active", "a run is already active");
@@ -101,11 +104,12 @@ Status RunController::start(const RunConfig& configIn) {
   // Validated here, on the GUI thread (no device is touched): a refused config is refused at once.
   auto created = RunSession::create(setup_, config, hardware ? CameraOpening::Later : CameraOpening::Now);
   if (!created) return created.error();
-  if (!hardware) return launch(std::move(created).value(), config);
+  if (!hardware) return launch(std::move(created).value(), config, std::move(recording));
 
   auto pending = std::make_unique<PendingCamera>();
   pending->session = std::move(created).value();
   pending->config = config;
+  pending->recording = std::move(recording);
   pending->source = QString::fromStdString(config.cameraSource);
   pending->deadline =
       std::chrono::steady_clock::now() + std::chrono::duration_cast<std::chrono::steady_clock::duration>(
@@ -131,13 +135,14 @@ Status RunController::start(const RunConfig& configIn) {
   return Ok{};
 }
 
-Status RunController::launch(std::unique_ptr<RunSession> session, const RunConfig& config) {
+Status RunController::launch(std::unique_ptr<RunSession> session, const RunConfig& config, RunRecording recording) {
   // Every run is recorded (nothing lost): no run without its run file.
   if (!QDir().mkpath(runDir_)) return Status::fail("run_file", "cannot create the run folder " + runDir_.toStdString());
   const QString file =
       runDir_ + QStringLiteral("/run-%1.mtprun")
                     .arg(QDateTime::currentDateTimeUtc().toString(QStringLiteral("yyyyMMdd-HHmmss-zzz")));
-  auto rec = RunRecorder::open(file.toStdString(), setup_, config, MTP_VERSION, MTP_GIT_HASH, {}, false);
+  auto rec = RunRecorder::open(file.toStdString(), setup_, config, MTP_VERSION, MTP_GIT_HASH,
+                               std::move(recording.parameters), false, recording.kind);
   if (!rec) return rec.error();
   session_ = std::move(session);
   runConfig_ = config;
@@ -154,6 +159,7 @@ Status RunController::launch(std::unique_ptr<RunSession> session, const RunConfi
     return started;
   }
   recorder_ = std::move(rec.value());
+  recording_ = std::move(recording);
   runFile_ = file;
   endReported_ = false;
   progress_ = session_->progress();
@@ -193,7 +199,7 @@ void RunController::pollCamera() {
     p->session->setController(controller_);
   }
   Status s = p->session->attachCamera(std::move(camera));
-  if (s) s = launch(std::move(p->session), p->config);
+  if (s) s = launch(std::move(p->session), p->config, std::move(p->recording));
   if (!s) {
     emit message(tr("start refused: %1").arg(QString::fromStdString(s.error().message)));
     return;

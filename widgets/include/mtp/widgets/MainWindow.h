@@ -69,6 +69,10 @@ class MainWindow : public QMainWindow {
   /// Opens the calibration wizard `kind` on the simulation and the profile in use (Accept saves
   /// into the profile's file, or asks where when it is the built-in one, and reloads it).
   class CalibrationWizard* openCalibration(const std::string& kind);
+  /// Calibration → ISO 230-2 positioning test…: the test dialog (non-modal) on this window's run
+  /// controller, with the run panel's loop settings; its runs show in the plots. Null (and a
+  /// message) while another run is active.
+  class Iso2302Dialog* openIso2302Test();
   /// Calibration → Restore previous: undoes the active calibration of `kind` in the profile's file
   /// (ProfileCalibration restorePreviousCalibration: its previous values back, the record it
   /// replaced active again) and reloads it; returns the withdrawn record's id.

@@ -41,6 +41,15 @@ namespace mtp {
 
 class EStopState;
 
+/// How a RunController run is recorded: the provenance's kind and parameters, and a hook called on
+/// the GUI thread with the recorder and the run's summary just before the record closes (after its
+/// last tick was drained): a procedure stores its results there (setFinalParameters, onEvent).
+struct RunRecording {
+  std::string kind = "trajectory";
+  nlohmann::json parameters;
+  std::function<void(RunRecorder&, const RunSummary&)> beforeFinish;
+};
+
 /// Start / pause / resume / stop / e-stop / parameters / jog, and the 60 Hz drain of a RunSession.
 class RunController : public QObject {
   Q_OBJECT
@@ -79,11 +88,11 @@ class RunController : public QObject {
   /// Run file of the current or last run ("" before the first).
   const QString& lastRunFile() const { return runFile_; }
 
-  /// Creates, records and starts a session with `config` (its controller replaced by controller());
-  /// error (and nothing started) when the config is refused, the run file cannot be created, the
-  /// e-stop is latched or a run is active / connecting. With config.cameraSource: Ok means
-  /// connecting (see above); the run starts later, or cameraFailed() is emitted.
-  Status start(const RunConfig& config);
+  /// Creates, records (`recording`) and starts a session with `config` (its controller replaced by
+  /// controller()); error (and nothing started) when the config is refused, the run file cannot be
+  /// created, the e-stop is latched or a run is active / connecting. With config.cameraSource: Ok
+  /// means connecting (see above); the run starts later, or cameraFailed() is emitted.
+  Status start(const RunConfig& config, RunRecording recording = {});
   void pause();
   void resume();
   /// Stops the run; while connecting, cancels the start (no run, no cameraFailed()).
@@ -159,7 +168,7 @@ class RunController : public QObject {
   struct PendingCamera;
   void finishRecording();
   /// Records and starts a created session (the common end of start() and of a camera's answer).
-  Status launch(std::unique_ptr<RunSession> session, const RunConfig& config);
+  Status launch(std::unique_ptr<RunSession> session, const RunConfig& config, RunRecording recording);
   /// Checks the connecting camera (drain timer); starts the run or reports the failure.
   void pollCamera();
   void cancelPending(const QString& why);
@@ -176,6 +185,7 @@ class RunController : public QObject {
   std::unique_ptr<PendingCamera> pending_;
   std::unique_ptr<RunSession> session_;
   std::unique_ptr<RunRecorder> recorder_;
+  RunRecording recording_;  ///< of the recorded run (its beforeFinish hook)
   QString runDir_;
   QString runFile_;
   QTimer drainTimer_;
