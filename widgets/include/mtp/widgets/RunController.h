@@ -28,7 +28,9 @@
 
 #include <QObject>
 #include <QTimer>
+#include <functional>
 #include <memory>
+#include <string>
 #include <vector>
 
 #include "mtp/io/Setup.h"
@@ -38,6 +40,15 @@
 namespace mtp {
 
 class EStopState;
+
+/// How a RunController run is recorded: the provenance's kind and parameters, and a hook called on
+/// the GUI thread with the recorder and the run's summary just before the record closes (after its
+/// last tick was drained): a procedure stores its results there (setFinalParameters, onEvent).
+struct RunRecording {
+  std::string kind = "trajectory";
+  nlohmann::json parameters;
+  std::function<void(RunRecorder&, const RunSummary&)> beforeFinish;
+};
 
 /// Start / pause / resume / stop / e-stop / parameters / jog, and the 60 Hz drain of a RunSession.
 class RunController : public QObject {
@@ -77,11 +88,11 @@ class RunController : public QObject {
   /// Run file of the current or last run ("" before the first).
   const QString& lastRunFile() const { return runFile_; }
 
-  /// Creates, records and starts a session with `config` (its controller replaced by controller());
-  /// error (and nothing started) when the config is refused, the run file cannot be created, the
-  /// e-stop is latched or a run is active / connecting. With config.cameraSource: Ok means
-  /// connecting (see above); the run starts later, or cameraFailed() is emitted.
-  Status start(const RunConfig& config);
+  /// Creates, records (`recording`) and starts a session with `config` (its controller replaced by
+  /// controller()); error (and nothing started) when the config is refused, the run file cannot be
+  /// created, the e-stop is latched or a run is active / connecting. With config.cameraSource: Ok
+  /// means connecting (see above); the run starts later, or cameraFailed() is emitted.
+  Status start(const RunConfig& config, RunRecording recording = {});
   void pause();
   void resume();
   /// Stops the run; while connecting, cancels the start (no run, no cameraFailed()).
@@ -97,9 +108,19 @@ class RunController : public QObject {
   /// the loop validates them first: a refused set (its error names the gain) changes nothing.
   Status setController(const ControllerParams& params);
   const ControllerParams& controller() const { return controller_; }
-  /// Jog one axis (µm, rad for θ); refused while a run is running (not paused), without a
-  /// session that holds the stage (jogReady()) or while the e-stop is latched.
+  /// Jog one axis by `delta` (µm, rad for θ): the loop ramps its command to the new goal at the
+  /// jog limits (LoopCore::jog); refused while a run is running (not paused), without a session
+  /// that holds the stage (jogReady()) or while the e-stop is latched.
   Status jog(Axis axis, double delta);
+  /// Jogs `axis` to the commanded `position` (µm / rad from the run's start), refused as jog().
+  Status jogTo(Axis axis, double position);
+  /// The jog of `axis` brakes to a stop (no-op without a session).
+  void jogStop(Axis axis);
+  /// Jog speed and acceleration of `axis` for the session ("bad_jog" naming the value).
+  Status setJogLimits(Axis axis, const JogLimits& limits);
+  /// Jog commands sent to the session are not all taken yet, or an axis still moves (the drained
+  /// progress, ≤ 200 ms old).
+  bool jogBusy() const;
   /// True when jog() reaches the loop: a paused run or a hold run, no e-stop.
   bool jogReady() const;
   /// Starts a hold run with `base` (its path replaced by holdPath()), paused at once; refused as
@@ -148,12 +169,14 @@ class RunController : public QObject {
   struct PendingCamera;
   void finishRecording();
   /// Records and starts a created session (the common end of start() and of a camera's answer).
-  Status launch(std::unique_ptr<RunSession> session, const RunConfig& config);
+  Status launch(std::unique_ptr<RunSession> session, const RunConfig& config, RunRecording recording);
   /// Checks the connecting camera (drain timer); starts the run or reports the failure.
   void pollCamera();
   void cancelPending(const QString& why);
   /// The latch changed (from any window): e-stop / reset the session.
   void onEStopChanged(bool latched);
+  /// Ok when a jog reaches the loop (see jog()); else why not.
+  Status jogAllowed() const;
 
   Setup setup_;
   RunConfig profileConfig_;
@@ -163,6 +186,7 @@ class RunController : public QObject {
   std::unique_ptr<PendingCamera> pending_;
   std::unique_ptr<RunSession> session_;
   std::unique_ptr<RunRecorder> recorder_;
+  RunRecording recording_;  ///< of the recorded run (its beforeFinish hook)
   QString runDir_;
   QString runFile_;
   QTimer drainTimer_;
@@ -170,6 +194,7 @@ class RunController : public QObject {
   EStopState* eStopState_ = nullptr;
   bool endReported_ = true;
   bool holdRun_ = false;
+  std::uint64_t jogSent_ = 0;  ///< jog commands sent to the current session
   bool startingHold_ = false;  ///< start() called by startHold() (does not end the hold run)
   Pose2 lastDesired_;
   TargetSink* sink_ = nullptr;

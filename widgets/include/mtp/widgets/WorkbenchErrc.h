@@ -10,6 +10,7 @@ namespace mtp {
 enum class WorkbenchErrc {
   CameraConnecting = 1,
   EStopLatched,
+  JogRefused,
   JogTravel,
   NoProfileFile,
   NoSession,
@@ -29,6 +30,7 @@ struct ErrcTable<WorkbenchErrc> {
   static constexpr ErrcName<WorkbenchErrc> kNames[] = {
       {WorkbenchErrc::CameraConnecting, "camera_connecting"},
       {WorkbenchErrc::EStopLatched, "e_stop_latched"},
+      {WorkbenchErrc::JogRefused, "jog_refused"},
       {WorkbenchErrc::JogTravel, "jog_travel"},
       {WorkbenchErrc::NoProfileFile, "no_profile_file"},
       {WorkbenchErrc::NoSession, "no_session"},
