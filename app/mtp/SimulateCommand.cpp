@@ -9,7 +9,7 @@
 // written under a temporary name and appears only when complete.
 // --stage serial:PATH|udp:HOST:PORT (or the profile's hardware.stage): the stage is a StageLink
 // drive (a board, or `mtp stage-emulator`) and the loop runs on its frames (Pacing::Device); the
-// vision renders the simulated LCD where the device's encoders put the stage (StageLinkBench.h).
+// vision renders the simulated LCD where the device's encoders put the stage (runtime/StageLinkBench.h).
 // The summary then carries "link": {"frames", "late_replies", "crc_errors", "missed_max", …}.
 // SIGINT / SIGTERM: the run stops (drive to zero), the run file closes as stopped, the summary is
 // printed, exit status 128 + signal; a second signal aborts at once.
@@ -25,7 +25,6 @@
 #include "CliSupport.h"
 #include "CommandRegistry.h"
 #include "SignalStop.h"
-#include "StageLinkBench.h"
 #include "mtp/command/PathGenerators.h"
 #include "mtp/command/PathLoader.h"
 #include "mtp/io/AtomicOutputFile.h"
@@ -34,6 +33,7 @@
 #include "mtp/runtime/RunRecorder.h"
 #include "mtp/runtime/RunSession.h"
 #include "mtp/runtime/Simulation.h"
+#include "mtp/runtime/StageLinkBench.h"
 
 namespace mtp::cli {
 namespace {
@@ -195,7 +195,7 @@ Runner setup(CLI::App& sub) {
       cfg.cameraSource = o->camera;
       cfg.cameraExposureS = s.hardware.cameraExposureS;
     }
-    const std::string stage = !o->stage.empty() ? o->stage : s.hardware.stage;
+    const std::string stage = StageLinkBench::stageSpec(s, o->stage);
     if (!stage.empty()) {
       const std::string from = !o->stage.empty() ? "--stage" : "the profile's hardware.stage";
       if (visionOption->count() > 0 && o->vision != "render")
@@ -288,7 +288,7 @@ Runner setup(CLI::App& sub) {
         // at start(): locking a large process stalls its threads for tens of ms, which the device's
         // watchdog would see as missed replies).
         (void)mlockall(MCL_CURRENT | MCL_FUTURE);
-        auto b = StageLinkBench::open(s, cfg, stage);
+        auto b = StageLinkBench::openForRun(stage, s, cfg);
         if (!b.ok()) {
           const std::string& code = b.error().code;
           if (code == "stage_spec" || code == "stage_period") throw UsageError(b.error().message);

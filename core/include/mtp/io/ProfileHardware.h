@@ -4,8 +4,9 @@
 //                "camera_exposure_s": 0.002,
 //                "stage": "serial:/dev/ttyACM0" | "udp:HOST:PORT"}
 // Absent section, absent or null "camera" = the synthetic camera; absent or null "stage" = the
-// simulated stage (no run opens a stage driver from the profile yet). Only the syntax is checked
-// here (hw/CameraSource.h opens the camera at run start).
+// simulated stage. Only the syntax is checked here: hw/CameraSource.h opens the camera at run start;
+// the stage is opened by `mtp simulate` / `mtp calibrate` (runtime/StageLinkBench::stageSpec: a
+// --stage override, else this) and by the workbench (Hardware → Stage…, which also writes it).
 
 #include <nlohmann/json.hpp>
 #include <string>
