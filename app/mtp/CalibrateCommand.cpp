@@ -7,6 +7,14 @@
 // records the session (CalibrationRunFile, the wizards' code path): opened before anything moves,
 // closed with the result or with the failure / cancellation; --operator, --temperature-c and --notes
 // are stored in it ("conditions") for the calibration report's operator and environment fields.
+// --stage serial:PATH|udp:HOST:PORT (or, without --simulate, the profile's hardware.stage): the
+// stage is a StageLink drive (a board or `mtp stage-emulator`) paced by its own frames, the camera
+// the synthetic one rendering the simulated LCD where the device's encoders put the stage
+// (calib/StageLinkRig); --truth-inv-magnification / --truth-axis-offset-px set that camera's
+// optics, the physics (friction, motor) are the device's. The output then carries "stage" and
+// "link" (the link counters) instead of the plant's truth.
+#include <sys/mman.h>
+
 #include <cmath>
 #include <iostream>
 #include <optional>
@@ -18,6 +26,7 @@
 #include "mtp/calib/CalibrationRunFile.h"
 #include "mtp/calib/CalibrationRunner.h"
 #include "mtp/calib/SimulatedRig.h"
+#include "mtp/calib/StageLinkRig.h"
 #include "mtp/io/ProfileFile.h"
 
 namespace mtp::cli {
@@ -33,8 +42,10 @@ struct Args {
   std::string friction;
   int frames = 0;
   int repeats = 0;
+  int angles = 0;
   std::string axis = "x";
   std::string profile;
+  std::string stage;
   bool save = false;
   std::string runFile;
   bool overwrite = false;
@@ -76,9 +87,6 @@ int run(const Args& a) {
   const auto kinds = calibrationKinds();
   if (std::find(kinds.begin(), kinds.end(), kind) == kinds.end())
     throw UsageError("unknown calibration '" + a.kind + "' (magnification, friction, sysid, camera-target, coaxial)");
-  if (!a.simulate)
-    throw UsageError(
-        "only --simulate is supported here (calibrating hardware needs a stage driver and camera; use the wizards)");
   if (a.save && a.profile.empty()) throw UsageError("--save needs --profile P (the profile file to write)");
   if (a.truthInvM != 0 && !(a.truthInvM > 0 && std::isfinite(a.truthInvM)))
     throw UsageError("--truth-inv-magnification must be > 0");
@@ -92,26 +100,71 @@ int run(const Args& a) {
 
   if (!a.runFile.empty()) checkOutputFile("--run-file", a.runFile, a.overwrite, {{"--profile", a.profile}});
   const LoadedProfile profile = a.profile.empty() ? defaultProfile() : loadProfile(a.profile);
+  // --simulate keeps the simulated stage unless --stage names a drive; without it the profile's.
+  const std::string stage = a.simulate ? a.stage : StageLinkBench::stageSpec(profile.setup, a.stage);
+  if (!a.simulate && stage.empty())
+    throw UsageError(
+        "give --simulate (the built-in simulation) or a StageLink stage (--stage SPEC, or a profile with "
+        "hardware.stage)");
+  const std::string from = !a.stage.empty() ? "--stage" : "the profile's hardware.stage";
+  if (!stage.empty() && (a.truthBreakawayV != 0 || !a.friction.empty()))
+    throw UsageError(from +
+                     ": the stage's physics are the device's (--truth-breakaway-v and --friction are "
+                     "for the simulated stage)");
   SimulationTruth truth;
   truth.seed = a.seed;
   truth.invMagnification = a.truthInvM;
   if (a.truthBreakawayV > 0) truth.breakawayV = a.truthBreakawayV;
   // Friction: on for the friction calibration; off for identification unless asked (as `mtp sysid`).
   truth.friction = a.friction.empty() ? kind != "sysid" : a.friction == "on";
-  if (kind == "friction" && !truth.friction) throw UsageError("the friction calibration needs --friction on");
+  if (stage.empty() && kind == "friction" && !truth.friction)
+    throw UsageError("the friction calibration needs --friction on");
   if (a.truthAxisOffsetPx.size() == 2) truth.rotationAxisOffsetPx = {a.truthAxisOffsetPx[0], a.truthAxisOffsetPx[1]};
-  SimulatedRig sim(profile.setup, truth);
+  std::optional<SimulatedRig> sim;
+  std::unique_ptr<StageLinkRig> device;
+  if (stage.empty()) {
+    sim.emplace(profile.setup, truth);
+  } else {
+    // Memory locked before the device's session starts (a later lock stalls the process for tens
+    // of ms, which the device's watchdog would see); refused without the privilege.
+    (void)mlockall(MCL_CURRENT | MCL_FUTURE);
+    auto d = StageLinkDriver::open(stage);
+    if (!d.ok()) {
+      if (d.error().code == "stage_spec") throw UsageError(from + ": " + d.error().message);
+      printJsonLine({{"ok", false}, {"kind", kind}, {"error", d.error().code}, {"message", d.error().message}});
+      return 1;
+    }
+    device =
+        std::make_unique<StageLinkRig>(std::shared_ptr<StageLinkDriver>(std::move(d).value()), profile.setup, truth);
+  }
+  CalibrationRig& rig = sim ? sim->rig() : device->rig();
+  const bool simulated = stage.empty();
+  const std::string source = simulated ? "mtp calibrate --simulate" : "mtp calibrate --stage";
+  auto linkJson = [&device]() -> nlohmann::json {
+    if (!device) return nullptr;
+    const StageLinkDriver& d = device->driver();
+    const StageLinkCounters c = d.counters();
+    nlohmann::json j = {{"frames", c.frames},
+                        {"late_replies", c.lateReplies},
+                        {"crc_errors", c.crcErrors},
+                        {"missed_max", c.missedMax},
+                        {"seq_gaps", c.seqGaps},
+                        {"replies_sent", c.repliesSent},
+                        {"idle_watchdog_trips", c.idleWatchdogTrips}};
+    if (d.linkLost()) j["link_error"] = d.linkError();
+    return j;
+  };
 
   CalibrationSettings settings;
   settings.frames = a.frames;
   settings.repeats = a.repeats;
+  settings.angles = a.angles;
   settings.axis = a.axis == "x" ? 0 : 1;
-  auto procedure = makeCalibration(kind, sim.rig(), settings);
+  auto procedure = makeCalibration(kind, rig, settings);
   std::optional<CalibrationRunFile> runFile;
   if (!a.runFile.empty()) {
-    CalibrationRunInfo info{kind,        true,         "mtp calibrate --simulate",
-                            MTP_VERSION, MTP_GIT_HASH, calibrationSettingsJson(settings),
-                            a.conditions};
+    CalibrationRunInfo info{
+        kind, simulated, source, MTP_VERSION, MTP_GIT_HASH, calibrationSettingsJson(settings), a.conditions};
     info.settings["seed"] = a.seed;
     auto f = CalibrationRunFile::open(a.runFile, info, profile.setup, a.overwrite);
     if (!f) {
@@ -128,6 +181,7 @@ int run(const Args& a) {
       std::cerr << "\r" << static_cast<int>(p.fraction * 100) << " % " << p.phase << "        " << std::flush;
   };
   auto report = runCalibration(*procedure, std::stop_token{}, ro);
+  rig.stop();
   if (a.progress) std::cerr << "\n";
   if (runFile) {
     if (auto s = runFile->record(report); !s) {
@@ -139,29 +193,43 @@ int run(const Args& a) {
     nlohmann::json fail{
         {"ok", false}, {"kind", kind}, {"error", report.error().code}, {"message", report.error().message}};
     if (!a.runFile.empty()) fail["run_file"] = a.runFile;
+    if (device) {
+      fail["stage"] = device->driver().describe();
+      fail["link"] = linkJson();
+    }
     printJsonLine(fail);
     return 1;
   }
   nlohmann::json out = report->result;
   out["ok"] = true;
   out["kind"] = kind;
-  out["simulated"] = true;
+  out["simulated"] = simulated;
   out["seed"] = a.seed;
-  out["truth"] = {{"inv_magnification", sim.trueInvMagnification()},
-                  {"lcd_pitch_v_um", sim.truePitchVUm()},
-                  {"friction", truth.friction},
-                  {"breakaway_v", truth.breakawayV},
-                  {"rotation_axis_offset_px", {truth.rotationAxisOffsetPx.x(), truth.rotationAxisOffsetPx.y()}},
-                  {"arx",
-                   {{"a1", sim.stageParams().x.model.arx.a1},
-                    {"a2", sim.stageParams().x.model.arx.a2},
-                    {"b0", sim.stageParams().x.model.arx.b0}}}};
+  if (sim) {
+    out["truth"] = {{"inv_magnification", sim->trueInvMagnification()},
+                    {"lcd_pitch_v_um", sim->truePitchVUm()},
+                    {"friction", truth.friction},
+                    {"breakaway_v", truth.breakawayV},
+                    {"rotation_axis_offset_px", {truth.rotationAxisOffsetPx.x(), truth.rotationAxisOffsetPx.y()}},
+                    {"arx",
+                     {{"a1", sim->stageParams().x.model.arx.a1},
+                      {"a2", sim->stageParams().x.model.arx.a2},
+                      {"b0", sim->stageParams().x.model.arx.b0}}}};
+  } else {
+    // The camera's optics are simulated here; the stage is the device's.
+    SimulatedBench& optics = device->bench().simulation();
+    out["truth"] = {{"inv_magnification", optics.trueInvMagnification()},
+                    {"lcd_pitch_v_um", optics.truePitchVUm()},
+                    {"rotation_axis_offset_px", {truth.rotationAxisOffsetPx.x(), truth.rotationAxisOffsetPx.y()}}};
+    out["stage"] = device->driver().describe();
+    out["link"] = linkJson();
+  }
   out["summary"] = report->summary;
   if (profile.migration.migrated()) out["profile_migrated_from"] = profile.migration.fromVersion;
   if (!a.runFile.empty()) out["run_file"] = a.runFile;
   if (a.save) {
     nlohmann::json doc = toJson(profile.setup);
-    auto rec = acceptCalibration(doc, *report, "mtp calibrate --simulate", true);
+    auto rec = acceptCalibration(doc, *report, source, simulated);
     if (!rec) {
       printJsonLine({{"ok", false}, {"kind", kind}, {"error", rec.error().code}, {"message", rec.error().message}});
       return 1;
@@ -178,7 +246,12 @@ int run(const Args& a) {
 Runner setup(CLI::App& sub) {
   auto a = std::make_shared<Args>();
   sub.add_option("KIND", a->kind, "magnification | friction | sysid | camera-target | coaxial");
-  sub.add_flag("--simulate", a->simulate, "run on the built-in simulation (required here)");
+  sub.add_flag("--simulate", a->simulate,
+               "run on the built-in simulation (the stage too, unless --stage names a StageLink drive)");
+  sub.add_option("--stage", a->stage,
+                 "StageLink stage drive: serial:/dev/ttyACM0 | udp:HOST:PORT (e.g. `mtp stage-emulator`); "
+                 "default without --simulate: the profile's hardware.stage. Paced by the device, the synthetic "
+                 "camera rendering from its encoder positions");
   sub.add_option("--seed", a->seed, "seed of the simulated frames / initial state (default 1)")->check(seedValidator());
   sub.add_option("--truth-inv-magnification", a->truthInvM, "simulated true M⁻¹ (default: the profile's)");
   sub.add_option("--truth-breakaway-v", a->truthBreakawayV, "simulated static friction of X and Y, V (default 1.25)");
@@ -188,6 +261,7 @@ Runner setup(CLI::App& sub) {
   sub.add_option("--frames", a->frames, "magnification: frames for eq. 4.36 (default 50)")->check(integerAtLeast(1));
   sub.add_option("--repeats", a->repeats, "friction: ramps per axis and direction (default 5)")
       ->check(integerAtLeast(1));
+  sub.add_option("--angles", a->angles, "coaxial: camera angles over the turn (default 8)")->check(integerAtLeast(3));
   sub.add_option("--axis", a->axis, "sysid: axis x|y (default x)");
   sub.add_option("--profile", a->profile, "profile JSON to start from (and to write with --save)");
   sub.add_flag("--save", a->save, "write the result into --profile (date, id, figures; previous kept restorable)");

@@ -6,7 +6,9 @@
 //                   "udp:ADDR:PORT"}
 // It serves until SIGINT / SIGTERM, then prints the device's counters as a last JSON line (exit 0).
 // Fault injection: --drop-replies-after S, --delay-replies-ms D, --corrupt-ratio R,
-// --limit-switch-at UM. Exit status: 0 done, 1 the device could not be opened, 2 usage.
+// --limit-switch-at UM. Physics: the plant of `mtp simulate` (no friction) unless --friction on
+// (static friction --breakaway-v V on X and Y, as the calibrations' simulated bench).
+// Exit status: 0 done, 1 the device could not be opened, 2 usage.
 #include <sched.h>
 #include <sys/mman.h>
 
@@ -25,6 +27,8 @@ struct Options {
   std::string udp;
   StageEmulatorOptions device;
   std::uint64_t seed = 1;
+  std::string friction = "off";
+  double breakawayV = 1.25;
 };
 
 Runner setup(CLI::App& sub) {
@@ -48,13 +52,19 @@ Runner setup(CLI::App& sub) {
   sub.add_option("--watchdog-periods", o->device.missedReplyLimit, "N: drive zeroed on the N-th missed reply")
       ->check(CLI::Range(1, 255));
   sub.add_option("--seed", o->seed, "seed of the fault injection")->check(seedValidator());
+  sub.add_option("--friction", o->friction, "static friction on X and Y: on|off (default off, as `mtp simulate`)")
+      ->check(CLI::IsMember({"on", "off"}));
+  sub.add_option("--breakaway-v", o->breakawayV, "with --friction on: the breakaway voltage of X and Y, V")
+      ->check(CLI::Range(0.01, 12.0));
   // For tests of the host's refusal: the protocol version the INFO frame reports.
   sub.add_option("--protocol-version", o->device.protocolVersion)->check(CLI::Range(0, 65535))->group("");
   return [o] {
     if (!o->pty && o->udp.empty()) throw UsageError("give --pty or --udp ADDR:PORT");
     SignalStop signals;
     o->device.seed = o->seed;
-    const SimulationTruth truth = SimulationTruth::forRuns(o->seed, 1.0 / o->device.controlHz);
+    SimulationTruth truth = SimulationTruth::forRuns(o->seed, 1.0 / o->device.controlHz);
+    truth.friction = o->friction == "on";
+    truth.breakawayV = o->breakawayV;
     Result<std::unique_ptr<StageEmulator>> e = Error{"", ""};
     if (o->pty) {
       e = StageEmulator::openPty(truth, o->device);

@@ -34,10 +34,16 @@ Status CalibrationRig::drive(const std::array<double, 3>& volts) {
       bench_.stage->stop();
       return Status::fail("bad_voltage", "non-finite drive voltage: the stage was stopped");
     }
-  return bench_.stage->drive(volts);
+  // A device-clocked drive (hw/StageLinkDriver) answers the frame its read() returned last: read
+  // the newest first, so that a procedure that drives without reading still answers every period.
+  (void)bench_.stage->read();
+  Status s = bench_.stage->drive(volts);
+  if (s) driving_ = true;
+  return s;
 }
 
 void CalibrationRig::stop() {
+  driving_ = false;
   if (bench_.stage) bench_.stage->stop();
 }
 
@@ -65,6 +71,8 @@ Status CalibrationRig::setLayout(const TargetLayout& layout) {
 Result<CameraFrame> CalibrationRig::capture() {
   if (!bench_.camera)
     return Result<CameraFrame>::fail("no_camera", "this calibration needs a camera and the rig has none");
+  // Real time: the procedure's thread cannot answer the device while it captures and estimates.
+  if (pacing_ == RigPacing::RealTime && driving_) stop();
   return bench_.camera->capture(nowNs_);
 }
 

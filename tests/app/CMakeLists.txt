@@ -13,3 +13,9 @@ if(MTP_APP_TESTS AND MTP_WITH_ARAVIS)
            COMMAND app_tests --gtest_filter=GigeLoopback.MidExposureStaysWithin0p2msOfTheTruthWithA100ppmClock)
   set_tests_properties(app_gige_clock_drift_60s PROPERTIES LABELS slow TIMEOUT 180 ENVIRONMENT MTP_GIGE_DRIFT_TEST_S=60)
 endif()
+# The identification through `mtp stage-emulator` at its device's pace (about a minute): ctest -L slow.
+if(MTP_APP_TESTS)
+  add_test(NAME app_calibrate_sysid_stage
+           COMMAND app_tests --gtest_filter=CalibrateCommandStage.SysidThroughTheEmulatorIdentifiesTheDevicesPlant)
+  set_tests_properties(app_calibrate_sysid_stage PROPERTIES LABELS slow TIMEOUT 300 ENVIRONMENT MTP_SLOW_TESTS=1)
+endif()

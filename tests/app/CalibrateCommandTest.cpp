@@ -1,9 +1,12 @@
 // `mtp calibrate`: the headless calibrations on the simulated truth; --save writes a calibration
 // record into the profile and --restore brings the previous one back; usage errors exit 2.
+// With --stage: every kind through `mtp stage-emulator --pty` (the device's stage and clock, the
+// synthetic camera on its encoders), finding what the simulated bench finds.
 #include <gtest/gtest.h>
 
 #include <unistd.h>
 #include "CliRun.h"
+#include "StageEmulatorProcess.h"
 
 #include <array>
 #include <cstdio>
@@ -129,4 +132,89 @@ TEST(CalibrateCommand, RunFileRecordsTheSession) {
   EXPECT_NE(h.str().find("proposed_threshold_v"), std::string::npos) << "the result is in the run parameters";
   std::error_code ec;
   std::filesystem::remove_all(dir, ec);
+}
+
+namespace {
+
+// `mtp calibrate ARGS --stage DEVICE` through a fresh `mtp stage-emulator --pty EMULATOR_ARGS`. The
+// emulator's watchdog is lenient (50 periods): a loaded test machine stalls pty bytes for tens of
+// ms. `emulatorLast`: the emulator's counters after SIGTERM.
+Output calibrateThroughEmulator(const std::string& args, const std::string& emulatorArgs = "",
+                                nlohmann::json* emulatorLast = nullptr) {
+  cli_test::StageEmulatorProcess e("--pty --watchdog-periods 50 " + emulatorArgs);
+  if (e.stage().empty()) return Output{};
+  const Output o = runMtp("calibrate " + args + " --stage " + e.stage());
+  const Output end = e.terminate();
+  if (emulatorLast) *emulatorLast = end.last;
+  return o;
+}
+
+void expectThroughTheLink(const Output& o) {
+  ASSERT_TRUE(o.last.is_object()) << o.out;
+  EXPECT_FALSE(o.last.value("simulated", true)) << o.out;
+  EXPECT_NE(o.last.value("stage", "").find("StageLink device"), std::string::npos) << o.out;
+  ASSERT_TRUE(o.last.contains("link")) << o.out;
+  EXPECT_GT(o.last["link"].value("frames", 0), 100) << o.out;
+  EXPECT_FALSE(o.last["link"].contains("link_error")) << o.out;
+}
+
+}  // namespace
+
+TEST(CalibrateCommandStage, MagnificationThroughTheEmulatorFindsTheTruth) {
+  const Output o = calibrateThroughEmulator("magnification --seed 3 --frames 20 --truth-inv-magnification 7.9");
+  ASSERT_EQ(o.status, 0) << o.out;
+  expectThroughTheLink(o);
+  EXPECT_NEAR(o.last.at("inv_magnification").get<double>() / 7.9, 1.0, 1e-3) << o.out;
+  EXPECT_EQ(o.last.at("frames").get<int>(), 20);
+}
+
+TEST(CalibrateCommandStage, CameraTargetThroughTheEmulatorRecommendsWhatTheSimulationDoes) {
+  const Output sim = runMtp("calibrate camera-target --simulate");
+  ASSERT_EQ(sim.status, 0) << sim.out;
+  const Output o = calibrateThroughEmulator("camera-target");
+  ASSERT_EQ(o.status, 0) << o.out;
+  expectThroughTheLink(o);
+  EXPECT_EQ(o.last.at("recommended_polarity"), sim.last.at("recommended_polarity")) << o.out;
+}
+
+TEST(CalibrateCommandStage, FrictionThroughTheEmulatorFindsTheDevicesBreakaway) {
+  const Output o = calibrateThroughEmulator("friction --repeats 1", "--friction on --breakaway-v 0.3");
+  ASSERT_EQ(o.status, 0) << o.out;
+  expectThroughTheLink(o);
+  for (const char* k : {"x+", "x-", "y+", "y-"})
+    EXPECT_NEAR(o.last.at("threshold_v").at(k).get<double>() / 0.3, 1.0, 0.1) << k << ": " << o.out;
+}
+
+TEST(CalibrateCommandStage, CoaxialThroughTheEmulatorFindsTheAxisOffset) {
+  const Output o = calibrateThroughEmulator("coaxial --angles 4 --truth-axis-offset-px 4 -2.5");
+  ASSERT_EQ(o.status, 0) << o.out;
+  expectThroughTheLink(o);
+  EXPECT_NEAR(o.last.at("axis_offset_px")[0].get<double>(), 4.0, 0.1) << o.out;
+  EXPECT_NEAR(o.last.at("axis_offset_px")[1].get<double>(), -2.5, 0.1) << o.out;
+}
+
+// The dissertation's chirp and its validation record take about a minute of device time: `ctest -L
+// slow` (app_calibrate_sysid_stage) sets MTP_SLOW_TESTS=1.
+TEST(CalibrateCommandStage, SysidThroughTheEmulatorIdentifiesTheDevicesPlant) {
+  if (std::getenv("MTP_SLOW_TESTS") == nullptr) GTEST_SKIP() << "slow (a minute): ctest -L slow";
+  const Output sim = runMtp("calibrate sysid --simulate");
+  ASSERT_EQ(sim.status, 0) << sim.out;
+  const Output o = calibrateThroughEmulator("sysid");
+  ASSERT_EQ(o.status, 0) << o.out;
+  expectThroughTheLink(o);
+  // The poles are the motor's; the gain sees the link's one period of transport delay (§5).
+  for (const char* k : {"a1", "a2"})
+    EXPECT_NEAR(o.last.at(k).get<double>(), sim.last.at(k).get<double>(), 0.02 * std::abs(sim.last.at(k).get<double>()))
+        << k << ": " << o.out;
+  EXPECT_NEAR(o.last.at("b0").get<double>() / sim.last.at("b0").get<double>(), 1.0, 0.2) << o.out;
+  EXPECT_GT(o.last.at("fit_percent").get<double>(), 80.0) << o.out;
+}
+
+TEST(CalibrateCommandStage, RefusesSimulatedPhysicsAndNamesAMissingDevice) {
+  EXPECT_EQ(runMtp("calibrate friction --stage serial:/dev/pts/1 --truth-breakaway-v 1").status, 2);
+  EXPECT_EQ(runMtp("calibrate friction --stage serial:relative").status, 2);
+  const Output o = runMtp("calibrate magnification --stage serial:/nonexistent/ttyACM9");
+  EXPECT_EQ(o.status, 1) << o.out;
+  EXPECT_EQ(o.last.value("error", ""), "stage_open") << o.out;
+  EXPECT_NE(o.last.value("message", "").find("/nonexistent/ttyACM9"), std::string::npos) << o.out;
 }

@@ -15,6 +15,7 @@
 #include <thread>
 
 #include "CliRun.h"
+#include "StageEmulatorProcess.h"
 #include "mtp/hw/StageLinkDriver.h"
 #include "mtp/io/RunFileReader.h"
 
@@ -22,34 +23,7 @@ namespace {
 
 using cli_test::Output;
 
-// A running `mtp stage-emulator ARGS` and the first line it printed.
-struct Emulator {
-  cli_test::Background bg;
-  nlohmann::json first;
-  bool stopped = false;
-
-  explicit Emulator(const std::string& args) {
-    bg = cli_test::startMtp("stage-emulator " + args);
-    for (int i = 0; i < 500 && first.is_null(); ++i) {
-      std::this_thread::sleep_for(std::chrono::milliseconds(10));
-      std::ifstream in(bg.outFile);
-      std::string line;
-      if (std::getline(in, line) && !line.empty() && in.good()) first = nlohmann::json::parse(line, nullptr, false);
-    }
-  }
-  ~Emulator() {
-    if (!stopped && bg.pid > 0) {
-      kill(bg.pid, SIGKILL);
-      (void)bg.wait();
-    }
-  }
-  std::string stage() const { return first.is_object() ? first.value("stage", "") : ""; }
-  Output terminate(int sig = SIGTERM) {
-    kill(bg.pid, sig);
-    stopped = true;
-    return bg.wait();
-  }
-};
+using Emulator = cli_test::StageEmulatorProcess;
 
 std::filesystem::path freshDir(const std::string& name) {
   const auto d =

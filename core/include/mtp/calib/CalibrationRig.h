@@ -58,7 +58,8 @@ class CalibrationRig {
   std::int64_t nowNs() const { return nowNs_; }
 
   /// Sets drive voltages (clamped to the profile's saturation by the caller); refuses with
-  /// "estop" while the e-stop is latched (and stops the stage), "no_stage" without a stage.
+  /// "estop" while the e-stop is latched (and stops the stage), "no_stage" without a stage. Reads
+  /// the stage first (a device-clocked drive answers the newest frame read).
   Status drive(const std::array<double, 3>& volts);
   /// Drive 0 on every axis, immediately.
   void stop();
@@ -72,7 +73,9 @@ class CalibrationRig {
   const TargetLayout& layout() const { return layout_; }
   /// The hook that applies a layout change to the sink (the simulated rig / the target window).
   void setLayoutHook(std::function<Status(const TargetLayout&)> hook) { layoutHook_ = std::move(hook); }
-  /// Captures one frame at the current time.
+  /// Captures one frame at the current time. On a real-time rig (a device-clocked drive whose
+  /// watchdog expects an answer every period) it stops a driven stage first: the procedure's
+  /// thread does not answer the device while it captures and estimates; its next drive() resumes.
   Result<CameraFrame> capture();
 
   /// Latches the e-stop (any thread): the next drive() stops the stage.
@@ -92,6 +95,7 @@ class CalibrationRig {
   double periodS_;
   RigTravel travel_;
   std::int64_t nowNs_ = 0;
+  bool driving_ = false;  // a drive() since the last stop()
   std::uint64_t targetSequence_ = 0;
   TargetLayout layout_;
   std::function<Status(const TargetLayout&)> layoutHook_;
