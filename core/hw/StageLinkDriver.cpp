@@ -77,12 +77,19 @@ Result<std::unique_ptr<StageLinkDriver>> StageLinkDriver::open(std::unique_ptr<S
   std::unique_ptr<StageLinkDriver> d(new StageLinkDriver(std::move(transport), options));
   // A refused device is left idle: the destructor sends STOP.
   if (Status h = d->handshakeWithDevice(); !h.ok()) return h.error();
-  d->reader_ = std::jthread([p = d.get()](std::stop_token st) { p->readerThread(st); });
   // The reader is the loop's clock source: just below the control thread (RunSession asks 80),
-  // when the process may (no privilege: it stays a normal thread).
+  // when the process may (no privilege: it stays a normal thread). It waits at its gate until it
+  // has that priority: its first idle answers must not wait for a loaded machine's normal
+  // scheduling (the device's watchdog counts them).
+  d->reader_ = std::jthread([p = d.get()](std::stop_token st) {
+    p->readerGate_.wait(false);
+    p->readerThread(st);
+  });
   sched_param sp{};
   sp.sched_priority = 79;
   (void)pthread_setschedparam(d->reader_.native_handle(), SCHED_FIFO, &sp);
+  d->readerGate_ = true;
+  d->readerGate_.notify_all();
   return d;
 }
 
@@ -149,9 +156,10 @@ Status StageLinkDriver::handshakeWithDevice() {
         periodNs_ = static_cast<std::int64_t>(info.control_period_us) * 1000;
         haveInfo = true;
       } else if (frame.type == STAGELINK_TYPE_ENCODER && haveInfo && streaming) {
-        stagelink_encoder e;  // frames after the first one in the same read
+        stagelink_encoder e;  // frames after the first one in the same read: answered too
         stagelink_decode_encoder(frame.payload, &e);
         onEncoder(frame.seq, &e, monoNs());
+        sendDrive(frame.seq, {0, 0, 0}, 0);
       } else if (frame.type == STAGELINK_TYPE_ENCODER && haveInfo) {
         // The session's first sample: the time base, and the faults an earlier session left.
         streaming = true;
@@ -310,6 +318,12 @@ Status StageLinkDriver::drive(const std::array<double, 3>& volts) {
       return Status::fail("bad_drive", "drive voltage is not finite: the StageLink stage was stopped");
     }
   lastControlTxNs_ = monoNs();
+  if (eStopHeld_) {
+    // An e-stop was sent from another thread and the loop has not stopped yet: nothing but zero
+    // (and no CLEAR_FAULT) until its stop().
+    sendDrive(readSeq_, {0, 0, 0}, 0);
+    return Ok{};
+  }
   std::uint8_t f[STAGELINK_MAX_FRAME];
   bool clearIdleTrip = false;
   {
@@ -356,6 +370,7 @@ void StageLinkDriver::stop() {
   stopAnswered_ = true;
   stopSeq_ = readSeq_;
   controlDriving_ = false;
+  if (eStopHeld_.exchange(false)) selfEStop_ = true;  // eStopNow()'s FAULT_ESTOP is this host's
 }
 
 StageReadout StageLinkDriver::read() const {
@@ -378,9 +393,41 @@ StageReadout StageLinkDriver::read() const {
   if ((st & STAGELINK_ST_FAULT_WATCHDOG) && !idleTrip) r.faults |= bit(StageFault::Watchdog);
   if (st & STAGELINK_ST_ESTOP_IN) r.faults |= bit(StageFault::EStopInput);
   if (!(st & STAGELINK_ST_FAULT_ESTOP)) clearPending_ = false;
-  if ((st & STAGELINK_ST_FAULT_ESTOP) && !selfEStop_ && !clearPending_) r.faults |= bit(StageFault::EStopInput);
+  if ((st & STAGELINK_ST_FAULT_ESTOP) && !selfEStop_ && !eStopHeld_ && !clearPending_)
+    r.faults |= bit(StageFault::EStopInput);
   if (lost_) r.faults |= bit(StageFault::Link);
   return r;
+}
+
+void StageLinkDriver::eStopNow() {
+  std::uint16_t seq = 0;
+  {
+    std::lock_guard<PriorityInheritanceMutex> lock(mutex_);
+    seq = lastSeq_;  // the ESTOP flag acts whatever SEQ it answers
+  }
+  eStopHeld_ = true;
+  sendDrive(seq, {0, 0, 0}, STAGELINK_DRIVE_ESTOP);
+}
+
+void StageLinkDriver::clearFaults() {
+  std::uint16_t latched = 0;
+  {
+    std::lock_guard<PriorityInheritanceMutex> lock(mutex_);
+    latched = static_cast<std::uint16_t>(status_ & STAGELINK_ST_FAULT_MASK);
+    // Cleared as an idle trip is: not reported until a frame without it (onEncoder).
+    if (latched & STAGELINK_ST_FAULT_WATCHDOG) idleTrip_ = idleClearSent_ = true;
+  }
+  if (latched == 0) return;
+  std::uint8_t f[STAGELINK_MAX_FRAME];
+  stagelink_clear_fault c{latched};
+  {
+    std::lock_guard<PriorityInheritanceMutex> lock(sendMutex_);
+    sendFrame(f, stagelink_build_clear_fault(f, sizeof f, txSeq_++, &c));
+  }
+  if (latched & STAGELINK_ST_FAULT_ESTOP) {
+    selfEStop_ = false;
+    clearPending_ = true;  // FAULT_ESTOP is ours until a frame without it
+  }
 }
 
 std::string StageLinkDriver::describe() const {

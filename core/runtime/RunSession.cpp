@@ -35,6 +35,7 @@ struct RunSession::Impl {
   std::jthread vision;
   std::atomic<bool> running{false};
   std::atomic<bool> started{false};
+  std::atomic<bool> gate{false};  // opened by start() once the control thread's priority is set
 
   std::mutex cmdMutex;  // guards cmds (short critical sections only)
   std::vector<std::function<void(LoopCore&)>> cmds;
@@ -156,13 +157,21 @@ Status RunSession::start() {
     if (impl_->simulation) impl_->simulation->startAt(t0);
     core.setStartNs(t0);
   }
-  impl_->control = std::jthread([this](std::stop_token st) { controlThread(st); });
-  if (threadedVision) impl_->vision = std::jthread([this](std::stop_token st) { visionThread(st); });
+  // The control thread waits at its gate until it has its real-time priority: its first ticks must
+  // not run at normal priority while this thread creates the vision thread (on a device's clock,
+  // a few ms of a loaded machine's normal scheduling trip the device's watchdog).
+  impl_->control = std::jthread([this](std::stop_token st) {
+    impl_->gate.wait(false);
+    controlThread(st);
+  });
   if (threads) {
     sched_param sp{};
     sp.sched_priority = 80;
     impl_->realtimePriority = pthread_setschedparam(impl_->control.native_handle(), SCHED_FIFO, &sp) == 0;
   }
+  impl_->gate = true;
+  impl_->gate.notify_all();
+  if (threadedVision) impl_->vision = std::jthread([this](std::stop_token st) { visionThread(st); });
   return Ok{};
 }
 
@@ -185,11 +194,6 @@ void RunSession::controlThread(std::stop_token st) {
   };
   std::uint64_t n = 0;
   while (!st.stop_requested() && !core.done()) {
-    {
-      std::lock_guard<std::mutex> lock(m.cmdMutex);  // the safe point: between two ticks
-      for (auto& c : m.cmds) c(core);
-      m.cmds.clear();
-    }
     // An absolute wait for the tick's time (a simulated bench's clock also advances the plant to
     // it). A late wake-up skips the ticks it missed: they are counted, never replayed.
     const std::int64_t due = core.nowNs();
@@ -200,6 +204,13 @@ void RunSession::controlThread(std::stop_token st) {
         core.skipTicks(w.missed);
         (void)clock.waitUntil(core.nowNs(), core.periodNs());
       }
+    }
+    {
+      // The safe point, between two ticks, after the wait: a command posted while the loop waited
+      // (an e-stop) acts in the tick of the frame that ended the wait, not one period later.
+      std::lock_guard<std::mutex> lock(m.cmdMutex);
+      for (auto& c : m.cmds) c(core);
+      m.cmds.clear();
     }
     if (w.timedOut) core.linkLost();
     core.tick();

@@ -8,6 +8,7 @@
 #include <sys/ioctl.h>
 
 #include <functional>
+#include <thread>
 
 #include "StageLinkPeer.h"
 #include "mtp/hw/StageLinkDriver.h"
@@ -235,6 +236,47 @@ TEST(StageLinkDriver, AnEStopReachesTheDeviceOutputWithinTwoPeriods) {
     EXPECT_FALSE(s.has(StageFault::EStopInput));
     (void)d->drive({1.0, 0, 0});
   });
+  for (const auto& t : peer->log())
+    if (t.enabled && t.mv[0] == 1000) ++driven;
+  EXPECT_GT(driven, 30);
+}
+
+TEST(StageLinkDriver, AnEStopFromAnotherThreadZeroesAtOnceUntilTheLoopStops) {
+  auto peer = StageLinkPeer::pty();
+  ASSERT_TRUE(peer);
+  auto d = connect(*peer);
+  ASSERT_TRUE(d);
+  std::size_t sentAt = 0;
+  (void)runTicks(*d, 120, [&](int i, const StageReadout& s) {
+    if (i == 40) {
+      std::thread([&] { d->eStopNow(); }).join();  // the GUI's button
+      sentAt = peer->log().size();
+    }
+    // The loop goes on commanding for a while (it has not seen the e-stop yet), then stops.
+    if (i > 40) {
+      EXPECT_FALSE(s.has(StageFault::EStopInput)) << i << ": this host's own e-stop";
+    }
+    if (i < 80)
+      (void)d->drive({3.0, 0, 0});
+    else
+      d->stop();
+  });
+  ASSERT_GT(sentAt, 0u);
+  const auto log = peer->log();
+  // Zero from the first tick after the e-stop reached the device, through the loop's drive()s.
+  std::size_t firstEstop = 0;
+  for (std::size_t k = 0; k < log.size(); ++k)
+    if (log[k].status & STAGELINK_ST_FAULT_ESTOP) {
+      firstEstop = k;
+      break;
+    }
+  ASSERT_GT(firstEstop, 0u);
+  EXPECT_LE(firstEstop, sentAt + 2);
+  for (std::size_t k = firstEstop; k < log.size(); ++k) ASSERT_EQ(log[k].enabled, 0) << k;
+  EXPECT_EQ(peer->device().watchdog_trips, 0u) << "the held drive()s kept answering";
+  // After the loop's stop(), driving again clears this host's e-stop and resumes.
+  int driven = 0;
+  (void)runTicks(*d, 50, [&](int, const StageReadout&) { (void)d->drive({1.0, 0, 0}); });
   for (const auto& t : peer->log())
     if (t.enabled && t.mv[0] == 1000) ++driven;
   EXPECT_GT(driven, 30);

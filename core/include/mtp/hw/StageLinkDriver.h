@@ -122,6 +122,15 @@ class StageLinkDriver final : public StageDriver {
   std::array<double, 3> encoderAt(std::int64_t tNs) const;
   /// The newest ENCODER status word (STAGELINK_ST_* bits) and the device's output state.
   std::uint16_t deviceStatus() const;
+  /// Emergency stop from any thread (the workbench's e-stop button): a DRIVE with the ESTOP flag at
+  /// once, without waiting for the control thread's next tick; the device zeroes its output on
+  /// receipt. The FAULT_ESTOP it latches is this host's (not reported, cleared before the next
+  /// drive()); until the loop's own stop() follows, drive() sends zero, disabled commands.
+  void eStopNow();
+  /// Clears every fault the device has latched (its newest status): starting a run or a calibration
+  /// on a link that stays open (the workbench's) acknowledges them, as open() does. Control thread,
+  /// or any thread while no loop drives.
+  void clearFaults();
   /// True once the link is lost (no frame in time, or the device hung up); linkError() says why.
   bool linkLost() const { return lost_.load(); }
   std::string linkError() const;
@@ -176,7 +185,8 @@ class StageLinkDriver final : public StageDriver {
   bool driving_ = false;               // the last command was a drive() (stop() then sends the ESTOP flag)
   bool stopAnswered_ = false;          // stop() answered stopSeq_ with a zero DRIVE
   std::uint16_t stopSeq_ = 0;
-  bool selfEStop_ = false;  // this host latched FAULT_ESTOP and has not cleared it
+  std::atomic<bool> selfEStop_{false};  // this host latched FAULT_ESTOP and has not cleared it
+  std::atomic<bool> eStopHeld_{false};  // eStopNow() was sent (any thread); drive() commands zero until stop()
 
   // Both threads send (the reader answers for an idle host, see readerThread()).
   PriorityInheritanceMutex sendMutex_;
@@ -184,6 +194,7 @@ class StageLinkDriver final : public StageDriver {
   std::atomic<std::int64_t> lastControlTxNs_{0};  // host time of the control thread's last command
   std::atomic<bool> controlDriving_{false};       // its last command was a drive()
 
+  std::atomic<bool> readerGate_{false};  // opened by open() once the reader's priority is set
   std::jthread reader_;
 };
 
