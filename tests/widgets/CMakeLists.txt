@@ -3,7 +3,10 @@ set(CMAKE_AUTOMOC ON)
 file(GLOB MTP_WIDGET_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*Test.cpp)
 if(MTP_WIDGET_TESTS)
   mtp_add_gtest(NAME widgets_tests OWN_MAIN SOURCES ${MTP_WIDGET_TESTS} ${CMAKE_CURRENT_SOURCE_DIR}/QtTestMain.cpp
-                DEPS mtp_widgets Qt6::Test PROPERTIES ENVIRONMENT QT_QPA_PLATFORM=offscreen)
+                DEPS mtp_widgets Qt6::Test stagelink_device PROPERTIES ENVIRONMENT QT_QPA_PLATFORM=offscreen)
+  # The StageLink tests run `mtp stage-emulator` (MTP_CLI) as a child process.
+  target_compile_definitions(widgets_tests PRIVATE MTP_CLI="$<TARGET_FILE:mtp>")
+  add_dependencies(widgets_tests mtp)
 endif()
 
 # mtp-workbench answers --help and --version without a display (no DISPLAY, WAYLAND_DISPLAY or

@@ -159,7 +159,7 @@ TEST(WorkbenchCamera, AFileCameraShowsHardwareAndAMissingOneFallsBackToSimulatio
   ASSERT_FALSE(video.empty());
   w.setCameraSource(QString::fromStdString(video.string()));
   EXPECT_FALSE(w.statusWidget()->simulation());
-  EXPECT_TRUE(w.statusWidget()->text().startsWith("HARDWARE"));
+  EXPECT_TRUE(w.statusWidget()->text().startsWith("CAMERA HARDWARE"));
   ASSERT_TRUE(w.runPanel()->selectPath("line"));
   std::shared_ptr<const mtp::LiveFrame> frame;
   QObject::connect(w.controller(), &mtp::RunController::liveFrame,
@@ -173,7 +173,7 @@ TEST(WorkbenchCamera, AFileCameraShowsHardwareAndAMissingOneFallsBackToSimulatio
   ASSERT_TRUE(QTest::qWaitFor([&] { return frame != nullptr; }, 5000));
   EXPECT_NE(frame->source.find("VideoCapture"), std::string::npos);
   EXPECT_TRUE(frame->estimated) << frame->error;
-  EXPECT_TRUE(w.statusWidget()->text().startsWith("HARDWARE"));
+  EXPECT_TRUE(w.statusWidget()->text().startsWith("CAMERA HARDWARE"));
   w.controller()->stop();
   ASSERT_TRUE(QTest::qWaitFor([&] { return !w.controller()->active(); }, 5000));
   std::filesystem::remove(video);
@@ -258,7 +258,7 @@ TEST(WorkbenchCamera, AnUnreachableStreamNeverBlocksTheGuiThreadAndFallsBackWith
   EXPECT_TRUE(w.controller()->connecting());
   EXPECT_EQ(w.controller()->session(), nullptr);
   EXPECT_TRUE(state->text().contains("connecting")) << state->text().toStdString();
-  EXPECT_TRUE(w.statusWidget()->text().startsWith("HARDWARE"));
+  EXPECT_TRUE(w.statusWidget()->text().startsWith("CAMERA HARDWARE"));
   QTimer::singleShot(0, [&] {
     queuedRan = true;
     connectingWhenQueuedRan = w.controller()->connecting();

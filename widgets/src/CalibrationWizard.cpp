@@ -275,6 +275,19 @@ CalibrationWizard* CalibrationWizard::simulated(std::string kind, const Setup& s
   return w;
 }
 
+CalibrationWizard* CalibrationWizard::onStage(std::string kind, std::shared_ptr<StageLinkDriver> driver,
+                                              const Setup& setup, QString profilePath, CalibrationSettings settings,
+                                              QWidget* parent) {
+  driver->clearFaults();
+  const QString device = QString::fromStdString(driver->describe());
+  auto rig = std::make_unique<StageLinkRig>(std::move(driver), setup);
+  auto* w = new CalibrationWizard(std::move(kind), rig->rig(), toJson(setup), std::move(profilePath), settings, parent);
+  w->ownedStage_ = std::move(rig);
+  w->setWindowTitle(w->windowTitle() + tr(" (StageLink stage)"));
+  w->setToolTip(device);
+  return w;
+}
+
 CalibrationWizard::~CalibrationWizard() {
   worker_->cancel();
   worker_->waitIdle();

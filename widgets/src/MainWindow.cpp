@@ -16,6 +16,7 @@
 #include <QKeySequence>
 #include <QMenuBar>
 #include <QMessageBox>
+#include <QPointer>
 #include <QScreen>
 #include <QSettings>
 #include <QShortcut>
@@ -49,6 +50,8 @@
 #include "mtp/widgets/RunPanel.h"
 #include "mtp/widgets/RunStatusWidget.h"
 #include "mtp/widgets/ScreenChooser.h"
+#include "mtp/widgets/StageConnection.h"
+#include "mtp/widgets/StageDialog.h"
 #include "mtp/widgets/TargetWindow.h"
 #include "mtp/widgets/TargetWindowSink.h"
 #include "mtp/widgets/TimePlot.h"
@@ -85,6 +88,7 @@ MainWindow::MainWindow(QWidget* parent) : QMainWindow(parent) {
   setDockOptions(QMainWindow::AnimatedDocks | QMainWindow::AllowTabbedDocks);
 
   controller_ = new RunController(defaultProfile().setup, this);
+  stage_ = new StageConnection(this);
   profileName_ = tr("built-in default");
 
   // Centre: the four live plots.
@@ -174,6 +178,26 @@ MainWindow::MainWindow(QWidget* parent) : QMainWindow(parent) {
     updateModeBadge();
   });
   connect(controller_, &RunController::cameraFailed, this, &MainWindow::onCameraFailed);
+  // The StageLink stage (Hardware → Stage…, or the profile's hardware.stage) connects off the GUI
+  // thread; from then on runs, hold runs (jog) and calibration wizards go through it.
+  connect(stage_, &StageConnection::connected, this, [this](const QString& description) {
+    controller_->setStage(stage_->driver());
+    storeStageChoice(stage_->spec());
+    statusBar()->showMessage(tr("stage: %1 — runs, jog and calibrations use it").arg(description), 8000);
+    updateModeBadge();
+  });
+  connect(stage_, &StageConnection::failed, this, [this](const QString& spec, const QString& reason) {
+    controller_->setStage(nullptr);
+    statusBar()->showMessage(tr("stage %1 not connected: %2 — the simulated stage is used").arg(spec, reason), 15000);
+    updateModeBadge();
+  });
+  connect(stage_, &StageConnection::disconnected, this, [this] {
+    // A run on the stage ends (drive to zero) before the stage goes.
+    if (controller_->stage() && controller_->hasSession()) controller_->stop();
+    controller_->setStage(nullptr);
+    updateModeBadge();
+  });
+  connect(stage_, &StageConnection::stateChanged, this, [this] { updateModeBadge(); });
   connect(targetWindow_, &TargetWindow::screenLost, this, [this](const QString& lost, QScreen* fallback) {
     const QString m =
         fallback ? tr("target screen '%1' disappeared — target window moved to '%2'").arg(lost, fallback->name())
@@ -392,6 +416,7 @@ void MainWindow::buildMenus() {
   run->addAction(tr("Reset e-stop"), controller_, &RunController::resetEStop);
   QMenu* hardware = menuBar()->addMenu(tr("&Hardware"));
   hardware->addAction(tr("&Camera…"), this, [this] { openCameraDialog(); });
+  hardware->addAction(tr("&Stage…"), this, [this] { openStageDialog(); });
   QMenu* calib = menuBar()->addMenu(tr("&Calibration"));
   const std::pair<const char*, QString> kinds[] = {{"camera_target", tr("&Camera && target…")},
                                                    {"magnification", tr("&Magnification…")},
@@ -513,6 +538,7 @@ bool MainWindow::loadProfile(const QString& file, QString* error) {
     profilePath_ = file;
     QSettings().setValue("profile/path", QFileInfo(file).absoluteFilePath());  // the profile in use, next start
     setCameraSource(QString::fromStdString(hw.camera), hw.cameraExposureS);
+    applyStageChoice(QString::fromStdString(hw.stage));
     applySetup();
     return true;
   } catch (const ConfigError& e) {
@@ -570,8 +596,20 @@ CalibrationWizard* MainWindow::openCalibration(const std::string& kind) {
     }
     controller_->endHold();  // a hold run only keeps the position for jogging
   }
-  // On the built-in simulation (the only rig without hardware), on the profile in use.
-  auto* w = CalibrationWizard::simulated(kind, setup(), {}, profilePath_, {}, this);
+  if (stage_->state() == StageConnection::State::Connecting) {
+    QMessageBox::information(this, tr("Calibration"), tr("The stage is still connecting."));
+    return nullptr;
+  }
+  if (stageWizard_) {
+    QMessageBox::information(this, tr("Calibration"), tr("A calibration already uses the stage: close it first."));
+    return nullptr;
+  }
+  // On the StageLink stage when one is connected, else on the built-in simulation; on the profile
+  // in use.
+  CalibrationWizard* w = stage_->isConnected()
+                             ? CalibrationWizard::onStage(kind, stage_->driver(), setup(), profilePath_, {}, this)
+                             : CalibrationWizard::simulated(kind, setup(), {}, profilePath_, {}, this);
+  if (stage_->isConnected()) stageWizard_ = w;
   w->setAttribute(Qt::WA_DeleteOnClose);
   connect(w, &CalibrationWizard::calibrationAccepted, this, [this, w](const QString& id) {
     // Accept saved the profile (into its file, or where the operator chose for the built-in one):
@@ -635,11 +673,51 @@ void MainWindow::setCameraSource(const QString& source, double exposureS) {
 }
 
 void MainWindow::updateModeBadge() {
-  const bool hardware = !cameraSource_.isEmpty();
-  status_->setSimulation(!hardware);
+  const bool camera = !cameraSource_.isEmpty();
   const QString use = cameraConnecting_ ? tr("connecting…") : runOnHardware_ ? tr("in use") : tr("opened at run start");
-  status_->setModeDetail(hardware ? tr("camera: %1 (%2); stage: simulated").arg(cameraSource_, use)
-                                  : tr("synthetic camera and simulated XYθ stage"));
+  status_->setCameraMode(camera, camera ? tr("camera: %1 (%2)").arg(cameraSource_, use)
+                                        : tr("synthetic camera (rendering the simulated LCD)"));
+  const StageConnection::State st = stage_->state();
+  QString stage = tr("simulated XYθ stage");
+  if (st == StageConnection::State::Connecting) stage = tr("StageLink stage %1: connecting…").arg(stage_->spec());
+  if (st == StageConnection::State::Connected)
+    stage = tr("%1; the synthetic camera renders where its encoders put the stage")
+                .arg(QString::fromStdString(stage_->driver()->describe()));
+  status_->setStageMode(st == StageConnection::State::Connected, stage);
+}
+
+StageDialog* MainWindow::openStageDialog() {
+  auto* d = new StageDialog(stage_, this);
+  d->setAttribute(Qt::WA_DeleteOnClose);
+  // The operator's Disconnect: the simulated stage from now on, in the profile too.
+  connect(d, &StageDialog::stageReleased, this, [this] { storeStageChoice(QString()); });
+  if (stage_->spec().isEmpty() && !setup().hardware.stage.empty())
+    d->setSpecText(QString::fromStdString(setup().hardware.stage));
+  d->show();
+  return d;
+}
+
+void MainWindow::applyStageChoice(const QString& spec) {
+  if (spec == stage_->spec() && stage_->state() != StageConnection::State::Disconnected) return;
+  if (spec.isEmpty()) {
+    if (stage_->state() != StageConnection::State::Disconnected) stage_->disconnectFrom();
+    return;
+  }
+  stage_->connectTo(spec);
+}
+
+void MainWindow::storeStageChoice(const QString& spec) {
+  // The profile says which stage is used: the connected one from now on.
+  Setup s = setup();
+  if (s.hardware.stage == spec.toStdString()) return;
+  s.hardware.stage = spec.toStdString();
+  try {
+    controller_->setSetup(s);
+    if (!profilePath_.isEmpty()) saveProfile(std::filesystem::path(profilePath_.toStdString()), toJson(s));
+  } catch (const ConfigError& e) {
+    statusBar()->showMessage(tr("stage %1 not stored in the profile: %2").arg(spec, QString::fromUtf8(e.what())),
+                             15000);
+  }
 }
 
 CameraDialog* MainWindow::openCameraDialog() {
@@ -690,7 +768,15 @@ void MainWindow::beginRunView(const RunConfig& config) {
   activeWallS_ = 0;
 }
 
+Status MainWindow::stageBusy() const {
+  if (stage_->state() == StageConnection::State::Connecting)
+    return Status::fail("stage_connecting", "the StageLink stage is still connecting");
+  if (stageWizard_) return Status::fail("stage_busy", "a calibration wizard uses the stage: close it first");
+  return Ok{};
+}
+
 Status MainWindow::startHoldRun() {
+  if (Status b = stageBusy(); !b) return b;
   // The run panel's loop settings (vision, feedback, protocol, pacing) with the hold path; the
   // simulated camera (a hardware camera would make the jog wait for it).
   RunConfig config = runPanel_->config(controller_->profileConfig());
@@ -711,6 +797,11 @@ void MainWindow::updateJogEnabled() {
 }
 
 bool MainWindow::startRun(QString* error) {
+  if (Status b = stageBusy(); !b) {
+    if (error) *error = QString::fromStdString(b.error().message);
+    statusBar()->showMessage(tr("start refused: %1").arg(QString::fromStdString(b.error().message)), 10000);
+    return false;
+  }
   controller_->endHold();  // Start replaces a hold run (its last ticks drained before the plots clear)
   RunConfig config = runPanel_->config(controller_->profileConfig());
   config.predictor = parameters_->predictor();

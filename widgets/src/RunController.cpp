@@ -97,6 +97,7 @@ Status RunController::start(const RunConfig& configIn) {
   }
   RunConfig config = configIn;
   config.controller = controller_;
+  if (stage_) return startOnStage(config);
   const bool hardware = !config.cameraSource.empty();
   // Validated here, on the GUI thread (no device is touched): a refused config is refused at once.
   auto created = RunSession::create(setup_, config, hardware ? CameraOpening::Later : CameraOpening::Now);
@@ -129,6 +130,28 @@ Status RunController::start(const RunConfig& configIn) {
   emit connectingChanged(true, source);
   emit message(tr("connecting to camera %1 …").arg(source));
   return Ok{};
+}
+
+Status RunController::startOnStage(RunConfig config) {
+  if (!config.cameraSource.empty())
+    return Status::fail("bad_config",
+                        "a hardware camera with the StageLink stage is not supported yet: the synthetic camera "
+                        "renders where the device's encoders put the stage");
+  if (stage_->linkLost())
+    return Status::fail("stage_link",
+                        "the StageLink link is lost (" + stage_->linkError() + "): reconnect it (Hardware → Stage…)");
+  config.vision = VisionMode::Render;  // the camera sees the LCD where the encoders put the stage
+  config.pacing = Pacing::Device;
+  stageBench_.reset();
+  auto bench = StageLinkBench::forRun(stage_, setup_, config);
+  if (!bench) return bench.error();
+  auto created = RunSession::create(setup_, config, bench.value()->bench());
+  if (!created) return created.error();
+  stageBench_ = std::move(bench).value();
+  stage_->clearFaults();  // starting is the operator's acknowledgement, as connecting is
+  const Status s = launch(std::move(created).value(), config);
+  if (s) recordEvent("stage", stage_->describe());
+  return s;
 }
 
 Status RunController::launch(std::unique_ptr<RunSession> session, const RunConfig& config) {
@@ -286,6 +309,8 @@ void RunController::resetEStop() { eStopState_->reset(); }
 void RunController::onEStopChanged(bool latched) {
   if (latched) {
     cancelPending(tr("connection cancelled by the e-stop"));
+    // A StageLink device gets the e-stop now, not at the loop's next tick (the loop follows).
+    if (session_ && stageBench_ && session_->running()) stageBench_->driver().eStopNow();
     if (session_) session_->eStop();
     const QString source = eStopState_->source();
     if (recorder_)

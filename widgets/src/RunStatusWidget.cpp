@@ -22,20 +22,34 @@ RunStatusWidget::RunStatusWidget(QWidget* parent) : QWidget(parent) {
   vision_ = make("visionRateLabel", tr("vision feedback rate f_V.B."));
   ratio_ = make("ratioLabel", tr("f_T.P./f_V.B. (eq. 6.12: keep below 1)"));
   calibration_ = make("calibrationLabel", tr("active calibration"));
-  mode_ = make("modeBadge", tr("simulated stage and camera, or hardware"));
-  setSimulation(true);
+  mode_ = make("modeBadge", tr("synthetic camera, or a hardware one"));
+  stageMode_ = make("stageBadge", tr("simulated XYθ stage, or a StageLink drive"));
+  setCameraMode(false);
+  setStageMode(false);
   setCalibration(tr("default profile"));
   showProgress(RunProgress{});
 }
 
-void RunStatusWidget::setSimulation(bool simulation) {
-  simulation_ = simulation;
-  mode_->setText(simulation ? tr(" SIMULATION ") : tr(" HARDWARE "));
-  mode_->setStyleSheet(simulation ? "QLabel { background: #d98c00; color: black; font-weight: bold; }"
-                                  : "QLabel { background: #1f7a1f; color: white; font-weight: bold; }");
+namespace {
+
+void paintBadge(QLabel* l, const QString& what, bool hardware, const QString& detail) {
+  l->setText(QStringLiteral(" %1 %2 ").arg(what, hardware ? QObject::tr("HARDWARE") : QObject::tr("SIMULATION")));
+  l->setStyleSheet(hardware ? "QLabel { background: #1f7a1f; color: white; font-weight: bold; }"
+                            : "QLabel { background: #d98c00; color: black; font-weight: bold; }");
+  if (!detail.isEmpty()) l->setToolTip(detail);
 }
 
-void RunStatusWidget::setModeDetail(const QString& text) { mode_->setToolTip(text); }
+}  // namespace
+
+void RunStatusWidget::setCameraMode(bool hardware, const QString& detail) {
+  cameraHardware_ = hardware;
+  paintBadge(mode_, tr("CAMERA"), hardware, detail);
+}
+
+void RunStatusWidget::setStageMode(bool hardware, const QString& detail) {
+  stageHardware_ = hardware;
+  paintBadge(stageMode_, tr("STAGE"), hardware, detail);
+}
 
 void RunStatusWidget::setCalibration(const QString& text) { calibration_->setText(tr("cal: %1").arg(text)); }
 
@@ -71,8 +85,10 @@ void RunStatusWidget::showProgress(const RunProgress& p) {
 }
 
 QString RunStatusWidget::text() const {
-  return QStringList{mode_->text().trimmed(), state_->text(), control_->text(),    camera_->text(),
-                     vision_->text(),         ratio_->text(), calibration_->text()}
+  return QStringList{mode_->text().trimmed(), stageMode_->text().trimmed(),
+                     state_->text(),          control_->text(),
+                     camera_->text(),         vision_->text(),
+                     ratio_->text(),          calibration_->text()}
       .join("  |  ");
 }
 

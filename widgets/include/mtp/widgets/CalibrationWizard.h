@@ -11,7 +11,8 @@
 // (CalibrationRunFile, as `mtp calibrate --run-file`); the results page says where.
 // Open it from the main window: `auto* w = new MagnificationWizard(rig, profileDoc, profilePath,
 // this); w->setAttribute(Qt::WA_DeleteOnClose); w->show();` (or CalibrationWizard::simulated(...)
-// for the built-in simulation) and connect calibrationAccepted to reload the profile.
+// for the built-in simulation, CalibrationWizard::onStage(...) for a connected StageLink drive) and
+// connect calibrationAccepted to reload the profile.
 // E-stop: the wizard follows the application's EStopState (one latch for every window): its rig's
 // latch is engaged and reset with it (the preflight's "e-stop reset" check reads it and a running
 // measurement is cancelled, drive 0), Next is refused while it is latched, and the side panel
@@ -33,6 +34,7 @@
 #include "mtp/calib/CalibrationResults.h"
 #include "mtp/calib/CalibrationRig.h"
 #include "mtp/calib/SimulatedRig.h"
+#include "mtp/calib/StageLinkRig.h"
 #include "mtp/io/ProfileCalibration.h"
 
 class QDoubleSpinBox;
@@ -67,6 +69,12 @@ class CalibrationWizard : public QWizard {
   static CalibrationWizard* simulated(std::string kind, const Setup& setup, const SimulationTruth& truth = {},
                                       QString profilePath = {}, CalibrationSettings settings = {},
                                       QWidget* parent = nullptr);
+  /// A wizard on a connected StageLink drive (it owns a calib/StageLinkRig over it: the device's
+  /// stage and clock, the synthetic camera on its encoders); opening it acknowledges the faults the
+  /// device latched. The driver must not be driven by anything else while the wizard is open.
+  static CalibrationWizard* onStage(std::string kind, std::shared_ptr<StageLinkDriver> driver, const Setup& setup,
+                                    QString profilePath = {}, CalibrationSettings settings = {},
+                                    QWidget* parent = nullptr);
   ~CalibrationWizard() override;
 
   const std::string& kind() const { return kind_; }
@@ -85,6 +93,8 @@ class CalibrationWizard : public QWizard {
   CalibrationRig& rig() { return rig_; }
   /// The simulated bench when made by simulated(), else nullptr.
   SimulatedRig* simulation() { return ownedSim_.get(); }
+  /// The StageLink rig when made by onStage(), else nullptr.
+  StageLinkRig* stageRig() { return ownedStage_.get(); }
   /// True while the preflight or the measurement runs on the worker thread.
   bool busy() const;
   /// Blocks until the running job has finished and its result is shown (tests).
@@ -136,6 +146,7 @@ class CalibrationWizard : public QWizard {
   std::string kind_;
   CalibrationRig& rig_;
   std::unique_ptr<SimulatedRig> ownedSim_;
+  std::unique_ptr<StageLinkRig> ownedStage_;
   nlohmann::json profile_;
   QString profilePath_;
   std::function<QString()> saveAs_;

@@ -6,6 +6,7 @@
 
 #include <QImage>
 #include <QMainWindow>
+#include <QPointer>
 #include <QString>
 #include <cstdint>
 #include <functional>
@@ -37,6 +38,8 @@ class RunController;
 class RunPanel;
 class RunStatusWidget;
 class ScreenChooser;
+class StageConnection;
+class StageDialog;
 class TargetWindow;
 class TargetWindowSink;
 class TimePlot;
@@ -110,6 +113,13 @@ class MainWindow : public QMainWindow {
   void setCameraSource(const QString& source, double exposureS = 0.0);
   /// Opens the Hardware → Camera… dialog (non-modal; returns it).
   class CameraDialog* openCameraDialog();
+  /// The StageLink stage connection (Hardware → Stage…, or the profile's hardware.stage): while
+  /// connected, runs, hold runs (jog) and calibration wizards go through it.
+  StageConnection* stageConnection() const { return stage_; }
+  /// Opens the Hardware → Stage… dialog (non-modal; returns it). Its Connect stores the spec in the
+  /// profile's hardware.stage (saved into the profile's file when there is one); its Disconnect
+  /// clears it.
+  StageDialog* openStageDialog();
   /// File → Open run: reads `file` off the GUI thread (RunFileLoader) and shows it in the plots
   /// (showRecordedRun); a run file that cannot be read is reported in a message box.
   void openRun(const QString& file);
@@ -163,6 +173,12 @@ class MainWindow : public QMainWindow {
   /// taken with `target` shown: x = (x_target − x_offset) − x̄ (eq. 6.1, 6.3); θ as measured.
   Pose2 stagePositionOf(const TargetPlacement& target, const Pose2& relative) const;
   void updateModeBadge();
+  /// The profile's hardware.stage: connect to it (off the GUI thread), or disconnect for "".
+  void applyStageChoice(const QString& spec);
+  /// Stores `spec` as the profile's hardware.stage (and into its file when there is one).
+  void storeStageChoice(const QString& spec);
+  /// Why a run cannot start now on the stage (connecting, a wizard holds it), else Ok.
+  Status stageBusy() const;
   void onCameraFailed(const QString& source, const QString& reason);
   void showVisionMessage();
   /// The application's e-stop latch changed: run panel, status bar, window title, jog.
@@ -192,6 +208,8 @@ class MainWindow : public QMainWindow {
   TargetWindowSink* targetSink_ = nullptr;
   std::function<bool(const GainCheck&)> confirmGains_;
   QString cameraSource_;
+  StageConnection* stage_ = nullptr;
+  QPointer<class CalibrationWizard> stageWizard_;  ///< the open wizard on the StageLink stage
   double cameraExposureS_ = 0;
   bool settingsRestored_ = false;  ///< a saved geometry was restored
   bool runOnHardware_ = false;     ///< the current / last run captured from cameraSource_

@@ -21,6 +21,12 @@
 // whoever engages it (a wizard, F1 in any window) e-stops the session here; while it is latched
 // start() and jog() refuse.
 //
+// A StageLink stage (setStage(): the workbench's connected drive, StageConnection): every run —
+// hold runs for jogging included — then runs on the device's clock (Pacing::Device) with render
+// vision, its bench built by runtime/StageLinkBench over that drive (the synthetic camera renders
+// where the device's encoders put the stage); starting acknowledges the faults the device latched
+// (StageLinkDriver::clearFaults). A hardware camera together with it is refused for now.
+//
 // Jog needs a loop that holds the stage: a paused run, or — when nothing runs — a hold run
 // (startHold(): a recorded run whose path holds the start position, paused from its first tick, so
 // the loop accepts jogs; Start replaces it). Pauses, resumes and jogs are recorded in the run's
@@ -31,9 +37,11 @@
 #include <memory>
 #include <vector>
 
+#include "mtp/hw/StageLinkDriver.h"
 #include "mtp/io/Setup.h"
 #include "mtp/runtime/RunRecorder.h"
 #include "mtp/runtime/RunSession.h"
+#include "mtp/runtime/StageLinkBench.h"
 
 namespace mtp {
 
@@ -70,6 +78,13 @@ class RunController : public QObject {
   double cameraOpenTimeoutS() const { return cameraOpenTimeoutS_; }
   /// True while a start waits for its hardware camera.
   bool connecting() const { return pending_ != nullptr; }
+
+  /// The StageLink drive the next runs use (null = the simulated stage). A run in progress keeps the
+  /// drive it started on.
+  void setStage(std::shared_ptr<StageLinkDriver> driver) { stage_ = std::move(driver); }
+  const std::shared_ptr<StageLinkDriver>& stage() const { return stage_; }
+  /// The bench of the current / last run on the StageLink stage (null otherwise).
+  StageLinkBench* stageBench() const { return stageBench_.get(); }
 
   /// Folder every run is recorded into (a .mtprun per run; default: the app data folder's "runs").
   void setRunDirectory(const QString& dir) { runDir_ = dir; }
@@ -146,6 +161,8 @@ class RunController : public QObject {
  private:
   struct PendingCamera;
   void finishRecording();
+  /// start() on the StageLink stage (stage_): its bench, the device's clock, render vision.
+  Status startOnStage(RunConfig config);
   /// Records and starts a created session (the common end of start() and of a camera's answer).
   Status launch(std::unique_ptr<RunSession> session, const RunConfig& config);
   /// Checks the connecting camera (drain timer); starts the run or reports the failure.
@@ -160,6 +177,8 @@ class RunController : public QObject {
   ControllerParams controller_;
   double cameraOpenTimeoutS_;
   std::unique_ptr<PendingCamera> pending_;
+  std::shared_ptr<StageLinkDriver> stage_;
+  std::unique_ptr<StageLinkBench> stageBench_;  // the session's bench: outlives session_ (declared first)
   std::unique_ptr<RunSession> session_;
   std::unique_ptr<RunRecorder> recorder_;
   QString runDir_;

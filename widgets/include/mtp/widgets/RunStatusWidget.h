@@ -1,7 +1,7 @@
 #pragma once
-// Status-bar content: SIMULATION / HARDWARE badge, control rate and tick jitter, camera fps, vision
-// rate f_V.B., f_T.P./f_V.B. (eq. 6.12 wants it below 1), run state and the active calibration.
-// GUI thread.
+// Status-bar content: a SIMULATION / HARDWARE badge for the camera and one for the stage, control rate and tick jitter,
+// camera fps, vision rate f_V.B., f_T.P./f_V.B. (eq. 6.12 wants it below 1), run state and the active calibration. GUI
+// thread.
 
 #include <QWidget>
 
@@ -16,11 +16,14 @@ class RunStatusWidget : public QWidget {
   Q_OBJECT
  public:
   explicit RunStatusWidget(QWidget* parent = nullptr);
-  /// SIMULATION (amber) or HARDWARE (green: a real camera or stage is in use).
-  void setSimulation(bool simulation);
-  bool simulation() const { return simulation_; }
-  /// What is simulated and what is real (the badge's tooltip).
-  void setModeDetail(const QString& text);
+  /// The camera's badge: "CAMERA SIMULATION" (amber) or "CAMERA HARDWARE" (green); `detail` its tooltip.
+  void setCameraMode(bool hardware, const QString& detail = {});
+  /// The stage's badge: "STAGE SIMULATION" (amber) or "STAGE HARDWARE" (green); `detail` its tooltip.
+  void setStageMode(bool hardware, const QString& detail = {});
+  bool cameraHardware() const { return cameraHardware_; }
+  bool stageHardware() const { return stageHardware_; }
+  /// True when neither the camera nor the stage is hardware.
+  bool simulation() const { return !cameraHardware_ && !stageHardware_; }
   void setCalibration(const QString& text);
   void showProgress(const RunProgress& p);
   /// A hold run (started by a jog from idle, paused at once) reads "hold (jog)", not "paused".
@@ -31,14 +34,16 @@ class RunStatusWidget : public QWidget {
   QString text() const;
 
  private:
-  QLabel* mode_;
+  QLabel* mode_;       // the camera's badge ("modeBadge")
+  QLabel* stageMode_;  // the stage's ("stageBadge")
   QLabel* control_;
   QLabel* camera_;
   QLabel* vision_;
   QLabel* ratio_;
   QLabel* state_;
   QLabel* calibration_;
-  bool simulation_ = true;
+  bool cameraHardware_ = false;
+  bool stageHardware_ = false;
   bool eStopLatched_ = false;
   bool holdRun_ = false;
   RunProgress last_;

@@ -1,0 +1,278 @@
+// The workbench on a StageLink stage: Hardware → Stage… connects off the GUI thread to
+// `mtp stage-emulator --pty` (a child process), shows the handshake and the link counters, stores
+// the choice in the profile (hardware.stage) and turns the stage's badge to HARDWARE; a run, a jog
+// (hold run) and a calibration wizard then go through the device; the e-stop reaches the device's
+// drive output (measured against the firmware's device code on a pty, StageLinkPeer, in periods).
+#include <gtest/gtest.h>
+
+#include <QApplication>
+#include <QDir>
+#include <QPushButton>
+#include <QSignalSpy>
+#include <QStatusBar>
+#include <QTest>
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+
+#include "../app/StageEmulatorProcess.h"
+#include "../core/hw/StageLinkPeer.h"
+#include "WizardTestSupport.h"
+#include "mtp/io/ProfileFile.h"
+#include "mtp/io/RunFileReader.h"
+#include "mtp/widgets/CalibrationWizard.h"
+#include "mtp/widgets/MainWindow.h"
+#include "mtp/widgets/RunController.h"
+#include "mtp/widgets/RunPanel.h"
+#include "mtp/widgets/RunStatusWidget.h"
+#include "mtp/widgets/StageConnection.h"
+#include "mtp/widgets/StageDialog.h"
+
+using namespace mtp;
+
+namespace {
+
+std::filesystem::path testDir(const std::string& name) {
+  const auto d =
+      std::filesystem::temp_directory_path() / ("mtp-workbench-stage-" + std::to_string(::getpid()) + "-" + name);
+  std::filesystem::remove_all(d);
+  std::filesystem::create_directories(d);
+  return d;
+}
+
+std::filesystem::path profileCopy(const std::filesystem::path& dir) {
+  const auto p = dir / "profile.json";
+  std::filesystem::copy_file(std::filesystem::path(MTP_SOURCE_DIR) / "resources/profiles/default.json", p,
+                             std::filesystem::copy_options::overwrite_existing);
+  return p;
+}
+
+// A 0.6 s, 150 µm line then hold (short enough for a real-time test).
+std::filesystem::path shortPath(const std::filesystem::path& dir) {
+  const auto p = dir / "short.csv";
+  std::ofstream(p) << "t_s,x_um,y_um\n0,0,0\n0.6,150,0\n1.0,150,0\n";
+  return p;
+}
+
+void screenshot(QWidget& w, const std::string& name) {
+  const QByteArray dir = qgetenv("MTP_SCREENSHOT_DIR");
+  if (dir.isEmpty()) return;
+  QDir().mkpath(QString::fromUtf8(dir));
+  QApplication::processEvents();
+  w.grab().save(QString::fromUtf8(dir) + "/" + QString::fromStdString(name) + ".png");
+}
+
+bool connectStage(MainWindow& w, const std::string& spec) {
+  w.stageConnection()->connectTo(QString::fromStdString(spec));
+  return QTest::qWaitFor([&] { return w.stageConnection()->state() != StageConnection::State::Connecting; }, 8000) &&
+         w.stageConnection()->isConnected();
+}
+
+}  // namespace
+
+TEST(WorkbenchStage, DialogConnectsOffTheGuiThreadShowsTheLinkAndStoresTheChoice) {
+  cli_test::StageEmulatorProcess e("--pty --watchdog-periods 50");
+  ASSERT_FALSE(e.stage().empty());
+  const auto dir = testDir("dialog");
+  const auto profile = profileCopy(dir);
+  MainWindow w;
+  QString error;
+  ASSERT_TRUE(w.loadProfile(QString::fromStdString(profile.string()), &error)) << error.toStdString();
+  w.show();
+  EXPECT_FALSE(w.statusWidget()->stageHardware());
+  StageDialog* d = w.openStageDialog();
+  ASSERT_NE(d, nullptr);
+  d->setSpecText(QString::fromStdString(e.stage()));
+  d->findChild<QPushButton*>("stageConnect")->click();
+  // The click returned before the device answered: the GUI thread never waits for it.
+  EXPECT_EQ(w.stageConnection()->state(), StageConnection::State::Connecting);
+  EXPECT_TRUE(d->statusText().contains("connecting")) << d->statusText().toStdString();
+  ASSERT_TRUE(QTest::qWaitFor([&] { return w.stageConnection()->isConnected(); }, 8000))
+      << d->statusText().toStdString();
+  EXPECT_TRUE(d->handshakeText().contains("protocol version 1")) << d->handshakeText().toStdString();
+  EXPECT_TRUE(d->handshakeText().contains("0x5A6E0001")) << d->handshakeText().toStdString();
+  EXPECT_TRUE(d->handshakeText().contains("1000 µs")) << d->handshakeText().toStdString();
+  EXPECT_TRUE(d->handshakeText().contains("-12240")) << d->handshakeText().toStdString();
+  ASSERT_TRUE(QTest::qWaitFor([&] { return w.stageConnection()->driver()->counters().frames > 300; }, 5000));
+  QTest::qWait(2 * 1000 / StageDialog::kRefreshHz);
+  EXPECT_TRUE(d->countersText().contains("frames ")) << d->countersText().toStdString();
+  EXPECT_FALSE(d->countersText().startsWith("frames 0,")) << d->countersText().toStdString();
+  EXPECT_TRUE(d->countersText().contains("missed max")) << d->countersText().toStdString();
+  // The badges: the camera is the synthetic one, the stage the device.
+  EXPECT_TRUE(w.statusWidget()->stageHardware());
+  EXPECT_FALSE(w.statusWidget()->cameraHardware());
+  EXPECT_TRUE(w.statusWidget()->text().contains("STAGE HARDWARE")) << w.statusWidget()->text().toStdString();
+  EXPECT_TRUE(w.statusWidget()->text().contains("CAMERA SIMULATION")) << w.statusWidget()->text().toStdString();
+  // Stored in the profile's file: the next start connects to it again.
+  EXPECT_EQ(loadProfile(profile).setup.hardware.stage, e.stage());
+  d->resize(720, 360);
+  screenshot(*d, "stage-dialog-connected");
+  screenshot(*w.statusBar(), "status-bar-stage-hardware");
+
+  d->findChild<QPushButton*>("stageDisconnect")->click();
+  EXPECT_FALSE(w.stageConnection()->isConnected());
+  EXPECT_FALSE(w.statusWidget()->stageHardware());
+  EXPECT_TRUE(loadProfile(profile).setup.hardware.stage.empty());
+  std::filesystem::remove_all(dir);
+}
+
+TEST(WorkbenchStage, AMissingDeviceSaysWhyAndTheSimulatedStageStays) {
+  MainWindow w;
+  StageDialog* d = w.openStageDialog();
+  d->setSpecText("serial:/nonexistent/ttyACM7");
+  d->connectToSpec();
+  ASSERT_TRUE(
+      QTest::qWaitFor([&] { return w.stageConnection()->state() == StageConnection::State::Disconnected; }, 5000));
+  EXPECT_TRUE(d->statusText().contains("/nonexistent/ttyACM7")) << d->statusText().toStdString();
+  EXPECT_TRUE(w.statusBar()->currentMessage().contains("simulated stage"))
+      << w.statusBar()->currentMessage().toStdString();
+  EXPECT_FALSE(w.statusWidget()->stageHardware());
+  EXPECT_EQ(w.controller()->stage(), nullptr);
+}
+
+TEST(WorkbenchStage, AJogAndARunGoThroughTheEmulator) {
+  cli_test::StageEmulatorProcess e("--pty --watchdog-periods 50");
+  ASSERT_FALSE(e.stage().empty());
+  const auto dir = testDir("run");
+  MainWindow w;
+  w.controller()->setRunDirectory(QString::fromStdString((dir / "runs").string()));
+  w.show();
+  ASSERT_TRUE(connectStage(w, e.stage()));
+  // Jog from idle: a hold run on the device, the jog moves the stage the device measures.
+  Pose2 encoder;
+  std::size_t holdTicks = 0;
+  QObject::connect(w.controller(), &RunController::ticksDrained, [&](const std::vector<TickSample>& t) {
+    holdTicks += t.size();
+    if (!t.empty()) encoder = Pose2{t.back().encoder[0], t.back().encoder[1], t.back().encoder[2]};
+  });
+  ASSERT_TRUE(w.startHoldRun().ok());
+  ASSERT_TRUE(w.controller()->holdRun());
+  ASSERT_TRUE(QTest::qWaitFor([&] { return w.controller()->jogReady(); }, 3000));
+  // Wait until the hold has the stage still.
+  double start = 1e9;
+  ASSERT_TRUE(QTest::qWaitFor(
+      [&] {
+        const double before = encoder.x;
+        QTest::qWait(200);
+        const bool still = holdTicks > 100 && std::abs(encoder.x - before) < 1.0;
+        start = encoder.x;
+        return still;
+      },
+      8000));
+  ASSERT_TRUE(w.controller()->jog(Axis::X, 40.0).ok());
+  EXPECT_TRUE(QTest::qWaitFor([&] { return std::abs(encoder.x - start - 40.0) < 4.0; }, 5000))
+      << "encoder moved " << encoder.x - start << " µm of 40";
+  ASSERT_TRUE(w.controller()->jog(Axis::X, -40.0).ok());  // back: the run starts where the stage is
+  EXPECT_TRUE(QTest::qWaitFor([&] { return std::abs(encoder.x - start) < 4.0; }, 5000));
+  w.controller()->endHold();
+
+  ASSERT_TRUE(w.runPanel()->selectPath(QString::fromStdString(shortPath(dir).string())));
+  std::optional<RunSummary> ended;
+  QObject::connect(w.controller(), &RunController::runEnded, [&](const RunSummary& s) { ended = s; });
+  QString error;
+  ASSERT_TRUE(w.startRun(&error)) << error.toStdString();
+  EXPECT_EQ(w.controller()->runConfig().pacing, Pacing::Device);
+  EXPECT_EQ(w.controller()->runConfig().vision, VisionMode::Render);
+  ASSERT_TRUE(QTest::qWaitFor([&] { return ended.has_value(); }, 20000));
+  EXPECT_TRUE(ended->completed) << (ended->faults.empty() ? "" : toString(ended->faults[0]));
+  EXPECT_TRUE(ended->faults.empty());
+  EXPECT_LT(ended->maxDevUm, 10.0);
+  EXPECT_GT(ended->ticks, 900u);
+  {
+    auto reader = RunFileReader::open(w.controller()->lastRunFile().toStdString());
+    ASSERT_TRUE(reader.ok()) << reader.error().message;
+    auto events = reader->events();
+    ASSERT_TRUE(events.ok());
+    bool stageEvent = false;
+    for (const auto& ev : *events) stageEvent |= ev.kind == "stage";
+    EXPECT_TRUE(stageEvent) << "the run file names the device";
+  }
+
+  EXPECT_FALSE(w.controller()->stage()->linkLost());
+  std::filesystem::remove_all(dir);
+}
+
+TEST(WorkbenchStage, CalibrationWizardsRunOnTheStageAndHoldItWhileOpen) {
+  cli_test::StageEmulatorProcess e("--pty --watchdog-periods 50");
+  ASSERT_FALSE(e.stage().empty());
+  const auto dir = testDir("wizard");
+  MainWindow w;
+  ASSERT_TRUE(connectStage(w, e.stage()));
+  for (const std::string kind : {"camera_target", "magnification"}) {
+    CalibrationWizard* wiz = w.openCalibration(kind);
+    ASSERT_NE(wiz, nullptr) << kind;
+    ASSERT_NE(wiz->stageRig(), nullptr) << kind << ": on the StageLink stage";
+    EXPECT_EQ(wiz->simulation(), nullptr);
+    wiz->setRunDirectory(QString::fromStdString(dir.string()));
+    QString error;
+    EXPECT_FALSE(w.startRun(&error)) << kind << ": a run would drive the stage the wizard holds";
+    EXPECT_TRUE(error.contains("calibration")) << error.toStdString();
+    testing_support::settle(*wiz);
+    ASSERT_TRUE(testing_support::nextEnabled(*wiz)) << kind << ": preflight must pass";
+    wiz->next();
+    ASSERT_TRUE(QTest::qWaitFor(
+        [&] {
+          testing_support::settle(*wiz);
+          return wiz->stepState(CalibrationWizard::MeasurePage) != CalibrationStepState::Running;
+        },
+        30000));
+    ASSERT_EQ(wiz->stepState(CalibrationWizard::MeasurePage), CalibrationStepState::Done) << kind;
+    wiz->next();
+    testing_support::settle(*wiz);
+    ASSERT_TRUE(wiz->report().has_value()) << kind;
+    if (kind == "magnification") {
+      EXPECT_NEAR(wiz->report()->result.at("inv_magnification").get<double>() / w.setup().camera.invMagnification, 1.0,
+                  1e-3);
+    }
+    wiz->close();
+    QApplication::processEvents();
+  }
+  EXPECT_FALSE(w.stageConnection()->driver()->linkLost());
+  std::filesystem::remove_all(dir);
+}
+
+// GUI e-stop click → the device's drive output is zero, in device periods (the device code logs
+// every tick; its ESTOP flag zeroes the output on receipt). The figure is recorded, not asserted
+// (a wall-clock figure); that the e-stop reached the device is.
+TEST(WorkbenchStage, TheEStopReachesTheDeviceOutput) {
+  auto peer = test::StageLinkPeer::pty(1000, 1, 20);
+  ASSERT_TRUE(peer);
+  MainWindow w;
+  ASSERT_TRUE(connectStage(w, peer->spec()));
+  auto* eStop = w.runPanel()->findChild<QPushButton*>("eStopButton");
+  ASSERT_NE(eStop, nullptr);
+  std::vector<double> periods;
+  for (int i = 0; i < 5; ++i) {
+    ASSERT_TRUE(w.startHoldRun().ok());
+    ASSERT_TRUE(QTest::qWaitFor(
+        [&] {
+          const auto log = peer->log();
+          return log.size() > 50 && log.back().enabled && log[log.size() - 20].enabled;
+        },
+        5000))
+        << "the hold run drives the device";
+    const std::int64_t clickNs = test::peerNowNs();
+    eStop->click();
+    ASSERT_TRUE(QTest::qWaitFor(
+        [&] {
+          const auto log = peer->log();
+          return !log.empty() && log.back().hostNs > clickNs && !log.back().enabled;
+        },
+        2000));
+    const auto log = peer->log();
+    for (const auto& t : log)
+      if (t.hostNs > clickNs && !t.enabled) {
+        periods.push_back(std::ceil(static_cast<double>(t.hostNs - clickNs) / 1e6));
+        EXPECT_TRUE(t.status & STAGELINK_ST_FAULT_ESTOP) << "zeroed by the e-stop flag";
+        break;
+      }
+    w.controller()->resetEStop();
+    ASSERT_TRUE(QTest::qWaitFor([&] { return !w.controller()->active(); }, 3000));
+  }
+  ASSERT_EQ(periods.size(), 5u);
+  std::sort(periods.begin(), periods.end());
+  std::cout << "e-stop click → device output zero (periods, sorted):";
+  for (double p : periods) std::cout << ' ' << p;
+  std::cout << '\n';
+  ::testing::Test::RecordProperty("estop_periods_max", std::to_string(periods.back()));
+}
