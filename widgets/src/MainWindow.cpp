@@ -771,7 +771,7 @@ void MainWindow::beginRunView(const RunConfig& config) {
 Status MainWindow::stageBusy() const {
   if (stage_->state() == StageConnection::State::Connecting)
     return Status::fail("stage_connecting", "the StageLink stage is still connecting");
-  if (stageWizard_) return Status::fail("stage_busy", "a calibration wizard uses the stage: close it first");
+  if (stageWizard_) return Status::fail("stage_held", "a calibration wizard uses the stage: close it first");
   return Ok{};
 }
 
