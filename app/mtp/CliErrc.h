@@ -9,7 +9,6 @@ namespace mtp {
 /// Error codes of the `mtp` command line.
 enum class CliErrc {
   EmulatorOpen = 1,
-  StagePeriod,
 };
 
 template <>
@@ -17,7 +16,6 @@ struct ErrcTable<CliErrc> {
   static constexpr const char* kArea = "cli";
   static constexpr ErrcName<CliErrc> kNames[] = {
       {CliErrc::EmulatorOpen, "emulator_open"},
-      {CliErrc::StagePeriod, "stage_period"},
   };
 };
 

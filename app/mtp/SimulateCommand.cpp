@@ -9,7 +9,7 @@
 // written under a temporary name and appears only when complete.
 // --stage serial:PATH|udp:HOST:PORT (or the profile's hardware.stage): the stage is a StageLink
 // drive (a board, or `mtp stage-emulator`) and the loop runs on its frames (Pacing::Device); the
-// vision renders the simulated LCD where the device's encoders put the stage (StageLinkBench.h).
+// vision renders the simulated LCD where the device's encoders put the stage (runtime/StageLinkBench.h).
 // The summary then carries "link": {"frames", "late_replies", "crc_errors", "missed_max", …}.
 // SIGINT / SIGTERM: the run stops (drive to zero), the run file closes as stopped, the summary is
 // printed, exit status 128 + signal; a second signal aborts at once.
@@ -26,7 +26,6 @@
 #include "CliSupport.h"
 #include "CommandRegistry.h"
 #include "SignalStop.h"
-#include "StageLinkBench.h"
 #include "mtp/command/PathGenerators.h"
 #include "mtp/command/PathLoader.h"
 #include "mtp/hw/HwErrc.h"
@@ -36,7 +35,9 @@
 #include "mtp/runtime/RunConfigProfile.h"
 #include "mtp/runtime/RunRecorder.h"
 #include "mtp/runtime/RunSession.h"
+#include "mtp/runtime/RuntimeErrc.h"
 #include "mtp/runtime/Simulation.h"
+#include "mtp/runtime/StageLinkBench.h"
 
 namespace mtp::cli {
 namespace {
@@ -198,7 +199,7 @@ Runner setup(CLI::App& sub) {
       cfg.cameraSource = o->camera;
       cfg.cameraExposureS = s.hardware.cameraExposureS;
     }
-    const std::string stage = !o->stage.empty() ? o->stage : s.hardware.stage;
+    const std::string stage = StageLinkBench::stageSpec(s, o->stage);
     if (!stage.empty()) {
       const std::string from = !o->stage.empty() ? "--stage" : "the profile's hardware.stage";
       if (visionOption->count() > 0 && o->vision != "render")
@@ -291,10 +292,10 @@ Runner setup(CLI::App& sub) {
         // at start(): locking a large process stalls its threads for tens of ms, which the device's
         // watchdog would see as missed replies).
         (void)mlockall(MCL_CURRENT | MCL_FUTURE);
-        auto b = StageLinkBench::open(s, cfg, stage);
+        auto b = StageLinkBench::openForRun(stage, s, cfg);
         if (!b.ok()) {
           const std::error_code& code = b.error().code;
-          if (code == HwErrc::StageSpec || code == CliErrc::StagePeriod) throw UsageError(b.error().message);
+          if (code == HwErrc::StageSpec || code == RuntimeErrc::StagePeriod) throw UsageError(b.error().message);
           throw std::runtime_error(b.error().message);
         }
         stageBench = std::move(b).value();

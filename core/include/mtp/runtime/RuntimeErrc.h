@@ -11,6 +11,7 @@ enum class RuntimeErrc {
   AlreadyStarted = 1,
   BadConfig,
   CameraNone,
+  StagePeriod,
 };
 
 template <>
@@ -20,6 +21,7 @@ struct ErrcTable<RuntimeErrc> {
       {RuntimeErrc::AlreadyStarted, "already_started"},
       {RuntimeErrc::BadConfig, "bad_config"},
       {RuntimeErrc::CameraNone, "camera_none"},
+      {RuntimeErrc::StagePeriod, "stage_period"},
   };
 };
 

@@ -22,6 +22,9 @@ enum class WorkbenchErrc {
   RunActive,
   RunFile,
   RunFileEmpty,
+  StageConnecting,
+  StageHeld,
+  StageLink,
 };
 
 template <>
@@ -42,6 +45,9 @@ struct ErrcTable<WorkbenchErrc> {
       {WorkbenchErrc::RunActive, "run_active"},
       {WorkbenchErrc::RunFile, "run_file"},
       {WorkbenchErrc::RunFileEmpty, "run_file_empty"},
+      {WorkbenchErrc::StageConnecting, "stage_connecting"},
+      {WorkbenchErrc::StageHeld, "stage_held"},
+      {WorkbenchErrc::StageLink, "stage_link"},
   };
 };
 
