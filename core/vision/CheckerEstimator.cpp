@@ -283,74 +283,90 @@ Result<Eigen::Vector2d> refineEdges(const EstimatorConfig& cfg, const cv::Mat& i
   tin.pitchTolerance = opt.magnificationTolerance;
   tin.marginPx = 5.5 * pNom * (1 + opt.magnificationTolerance);
 
-  // (2) Pitch and blur (fall back to the nominal pitch).
-  tin.x0 = x0;
-  tin.tA = Eigen::Vector2d(std::cos(theta), std::sin(theta));
-  tin.pixelStep = 2;
-  const CheckerTexture tex0 = measureCheckerTexture(img, cfg.lcd, tin, true);
-  const bool haveTex = tex0.ok && tex0.pitchMeasured;
-  if (haveTex) tin.lcdXAlongA = tex0.lcdXAlongA;
-  const double pX = haveTex ? tex0.periodXPx : cfg.lcd.pitchHUm / s0,
-               pY = haveTex ? tex0.periodYPx : cfg.lcd.pitchVUm / s0;
-  const double blur = std::clamp(haveTex ? tex0.blurSigmaPx : 1.0, 0.5, opt.maxBlurSigmaPx);
-  // Band half-width h: the box's P/2, 3σκ and 1.5 σ of the blur. Narrower bands are less noisy
-  // (K's end lobes ≈ h/P carry the noise and the mura); 1.5 σ still keeps the truncation of the
-  // blurred, stripe-asymmetric transition below 0.005 px (noiseless frames, σ up to 2.5 px).
-  // The row edge's transition is symmetric about the edge (rows centred in their pitch, so the
-  // box-smoothed derivative p(y + P/2)/P is even about e): truncating it symmetrically leaves no
-  // bias, and there h = P/2 + 3σκ whatever the blur. Only when the texture fixed which line is
-  // the row edge, and not on clipped frames (bloom makes each half asymmetric; removeHalfStep
-  // needs the full transition). Own renders (held-out poses), unclipped frames, row-edge error
-  // seeds 21/22/23: 0.0111/0.0111/0.0102 → 0.0074/0.0074/0.0075 px RMS; seed 21 noiseless, blur
-  // on a 4× grid: 0.0037 → 0.0031 (the narrower band costs no bias).
-  const bool clipped = tex0.saturatedFraction > kClippedFraction;
-  constexpr double kSigmaK = 0.5;
-  // The stripe edge's band on such frames: + 0.25σ, its truncation bias (∝ b) taken out with
-  // the model's ρ (stripeShiftScale); seeds 21/22/23 all frames 0.0191/0.0238/0.0240 →
-  // 0.0183/0.0232/0.0235 px RMS, noiseless (4× blur grid) 0.0088 unchanged.
-  auto kernelFor = [&](double P, bool rowEdge) {
-    const double blurPart = haveTex && !clipped ? (rowEdge ? 0.0 : 0.25 * blur) : 1.5 * blur;
-    return cachedKernel(P, 0.5 * P + 3 * kSigmaK + blurPart, kSigmaK);
-  };
-  // Line A (along tA, normal tB) crosses LCD X when B is the stripe-direction edge, and vice versa.
-  const auto kerA = kernelFor(tin.lcdXAlongA ? pY : pX, tin.lcdXAlongA);
-  const auto kerB = kernelFor(tin.lcdXAlongA ? pX : pY, !tin.lcdXAlongA);
-  // Along each line, leave out the corner (the other edge crosses the band) and the reference
-  // dots the layout may draw within 5 LCD pixels of it (drawn even when the setup lists none).
-  const double exclusion = std::max(std::max(kerA->support(), kerB->support()) + 2, 5.5 * std::max(pX, pY));
-
-  // Clipped lit quadrants (`clipped`): the edge halves bloom apart (removeHalfStep).
-  // (3) Edge points and the joint fit, re-centred each pass.
-  constexpr double binA = 4.0, binB = 4.0;  // px along the line per edge point
+  // (2) Pitch and blur (fall back to the nominal pitch), (3) the edge fit; once more with the axes
+  // swapped when the texture about the fitted lines contradicts those of the coarse lines (the row
+  // harmonic's phase, CheckerTexture, is decisive only about lines within ~0.1 px).
+  CheckerTexture tex0;
+  bool haveTex = false, clipped = false;
+  double pX = 0, pY = 0, blur = 1, exclusion = 0;
+  std::shared_ptr<const CheckerEdgeKernel> kerA, kerB;
   std::vector<BinPoint> ptsA, ptsB;
   JointFit jf;
   int passes = 0;
   bool converged = false;
-  const int nPasses = std::max(1, opt.refinePasses);
-  for (int pass = 0; pass < nPasses; ++pass) {
-    passes = pass + 1;
-    const Eigen::Vector2d tA(std::cos(theta), std::sin(theta)), tB(-tA.y(), tA.x());
-    // The passes before the last only re-centre the bands on the lines (the kernel's estimate does
-    // not depend on where the band sits within ~0.1 px): every other pixel row is enough for them.
-    const int outerStep = pass + 1 < nPasses ? 4 : 1;
-    edgeBand(img, x0, tA, tB, *kerA, exclusion, binA, outerStep, ptsA);
-    edgeBand(img, x0, tB, -tA, *kerB, exclusion, binB, outerStep, ptsB);
-    if (clipped) removeHalfStep(ptsA), removeHalfStep(ptsB);
-    if (ptsA.size() < 6 || ptsB.size() < 6)
-      return Result<Eigen::Vector2d>::fail("one_line", "too little of one edge is visible for the fit");
-    jf = jointPerpendicularFit(ptsA, ptsB);
-    if (!jf.ok) return Result<Eigen::Vector2d>::fail("fit_failed", "edge fit is degenerate");
-    if (pass > 0 && !(jf.rms < 1.5))
-      return Result<Eigen::Vector2d>::fail("no_target", "no straight checker edges (edge points scatter " +
-                                                            std::to_string(jf.rms) + " px about the lines)");
-    theta += jf.sol[2];
-    const Eigen::Vector2d nA(-std::sin(theta), std::cos(theta)), nB(-std::cos(theta), -std::sin(theta));
-    x0 += jf.sol[0] * nA + jf.sol[1] * nB;
-    if (!insideImage(x0, img.cols, img.rows))
-      return Result<Eigen::Vector2d>::fail("intersection_outside", "the edges intersect outside the image");
-    // Settled: the last pass moved the lines by less than the band's insensitivity range (its
-    // move is then the full-resolution points' own scatter about the half-sampled ones).
-    converged = std::abs(jf.sol[2]) < 1e-3 && std::abs(jf.sol[0]) < 0.05 && std::abs(jf.sol[1]) < 0.05;
+  for (int attempt = 0; attempt < 2; ++attempt) {
+    tin.x0 = x0;
+    tin.tA = Eigen::Vector2d(std::cos(theta), std::sin(theta));
+    tin.pixelStep = 2;
+    tex0 = measureCheckerTexture(img, cfg.lcd, tin, true);
+    haveTex = tex0.ok && tex0.pitchMeasured;
+    if (haveTex) tin.lcdXAlongA = tex0.lcdXAlongA;
+    pX = haveTex ? tex0.periodXPx : cfg.lcd.pitchHUm / s0;
+    pY = haveTex ? tex0.periodYPx : cfg.lcd.pitchVUm / s0;
+    blur = std::clamp(haveTex ? tex0.blurSigmaPx : 1.0, 0.5, opt.maxBlurSigmaPx);
+    // Band half-width h: the box's P/2, 3σκ and 1.5 σ of the blur. Narrower bands are less noisy
+    // (K's end lobes ≈ h/P carry the noise and the mura); 1.5 σ still keeps the truncation of the
+    // blurred, stripe-asymmetric transition below 0.005 px (noiseless frames, σ up to 2.5 px).
+    // The row edge's transition is symmetric about the edge (rows centred in their pitch, so the
+    // box-smoothed derivative p(y + P/2)/P is even about e): truncating it symmetrically leaves no
+    // bias, and there h = P/2 + 3σκ whatever the blur. Only when the texture fixed which line is
+    // the row edge, and not on clipped frames (bloom makes each half asymmetric; removeHalfStep
+    // needs the full transition). Own renders (held-out poses), unclipped frames, row-edge error
+    // seeds 21/22/23: 0.0111/0.0111/0.0102 → 0.0074/0.0074/0.0075 px RMS; seed 21 noiseless, blur
+    // on a 4× grid: 0.0037 → 0.0031 (the narrower band costs no bias).
+    clipped = tex0.saturatedFraction > kClippedFraction;
+    constexpr double kSigmaK = 0.5;
+    // The stripe edge's band on such frames: + 0.25σ, its truncation bias (∝ b) taken out with
+    // the model's ρ (stripeShiftScale); seeds 21/22/23 all frames 0.0191/0.0238/0.0240 →
+    // 0.0183/0.0232/0.0235 px RMS, noiseless (4× blur grid) 0.0088 unchanged.
+    auto kernelFor = [&](double P, bool rowEdge) {
+      const double blurPart = haveTex && !clipped ? (rowEdge ? 0.0 : 0.25 * blur) : 1.5 * blur;
+      return cachedKernel(P, 0.5 * P + 3 * kSigmaK + blurPart, kSigmaK);
+    };
+    // Line A (along tA, normal tB) crosses LCD X when B is the stripe-direction edge, and vice versa.
+    kerA = kernelFor(tin.lcdXAlongA ? pY : pX, tin.lcdXAlongA);
+    kerB = kernelFor(tin.lcdXAlongA ? pX : pY, !tin.lcdXAlongA);
+    // Along each line, leave out the corner (the other edge crosses the band) and the reference
+    // dots the layout may draw within 5 LCD pixels of it (drawn even when the setup lists none).
+    exclusion = std::max(std::max(kerA->support(), kerB->support()) + 2, 5.5 * std::max(pX, pY));
+
+    // Clipped lit quadrants (`clipped`): the edge halves bloom apart (removeHalfStep).
+    // (3) Edge points and the joint fit, re-centred each pass.
+    constexpr double binA = 4.0, binB = 4.0;  // px along the line per edge point
+    passes = 0;
+    converged = false;
+    const int nPasses = std::max(1, opt.refinePasses);
+    for (int pass = 0; pass < nPasses; ++pass) {
+      passes = pass + 1;
+      const Eigen::Vector2d tA(std::cos(theta), std::sin(theta)), tB(-tA.y(), tA.x());
+      // The passes before the last only re-centre the bands on the lines (the kernel's estimate does
+      // not depend on where the band sits within ~0.1 px): every other pixel row is enough for them.
+      const int outerStep = pass + 1 < nPasses ? 4 : 1;
+      edgeBand(img, x0, tA, tB, *kerA, exclusion, binA, outerStep, ptsA);
+      edgeBand(img, x0, tB, -tA, *kerB, exclusion, binB, outerStep, ptsB);
+      if (clipped) removeHalfStep(ptsA), removeHalfStep(ptsB);
+      if (ptsA.size() < 6 || ptsB.size() < 6)
+        return Result<Eigen::Vector2d>::fail("one_line", "too little of one edge is visible for the fit");
+      jf = jointPerpendicularFit(ptsA, ptsB);
+      if (!jf.ok) return Result<Eigen::Vector2d>::fail("fit_failed", "edge fit is degenerate");
+      if (pass > 0 && !(jf.rms < 1.5))
+        return Result<Eigen::Vector2d>::fail("no_target", "no straight checker edges (edge points scatter " +
+                                                              std::to_string(jf.rms) + " px about the lines)");
+      theta += jf.sol[2];
+      const Eigen::Vector2d nA(-std::sin(theta), std::cos(theta)), nB(-std::cos(theta), -std::sin(theta));
+      x0 += jf.sol[0] * nA + jf.sol[1] * nB;
+      if (!insideImage(x0, img.cols, img.rows))
+        return Result<Eigen::Vector2d>::fail("intersection_outside", "the edges intersect outside the image");
+      // Settled: the last pass moved the lines by less than the band's insensitivity range (its
+      // move is then the full-resolution points' own scatter about the half-sampled ones).
+      converged = std::abs(jf.sol[2]) < 1e-3 && std::abs(jf.sol[0]) < 0.05 && std::abs(jf.sol[1]) < 0.05;
+    }
+    if (attempt > 0 || !haveTex) break;
+    tin.x0 = x0;
+    tin.tA = Eigen::Vector2d(std::cos(theta), std::sin(theta));
+    tin.knownUmPerPx = tex0.umPerPx;
+    if (!measureCheckerTexture(img, cfg.lcd, tin, true).axesContradicted) break;
+    tin.lcdXAlongA = !tin.lcdXAlongA;
   }
   // (4) Stripe-weight shift of the stripe-direction edge (moves the corner along LCD ±X).
   tin.x0 = x0;

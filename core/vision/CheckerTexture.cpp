@@ -174,9 +174,8 @@ CheckerTexture measureCheckerTexture(const cv::Mat& img, const LcdGeometry& lcd,
     return out;
   }
 
-  // Row pitch: the strongest harmonic within ± tolerance of the nominal (log-parabola refine). The
-  // rows' black matrix (|sinc(π f_r)| ≈ 0.17 of the mean) modulates more than the stripe weights do
-  // (|Σ w_k e^{−i2πk/3}|/Σw ≈ 0.1), so the stronger axis is LCD Y whatever the polarity.
+  // Row pitch: the strongest harmonic within ± tolerance of the nominal (log-parabola refine) on
+  // each axis; which axis is LCD Y is decided below.
   const bool known = in.knownUmPerPx > 0;
   const double f0 = (known ? in.knownUmPerPx : in.umPerPxNominal) / lcd.pitchVUm;
   auto peak = [&](const std::vector<Profile>& fine, double& fBest) {
@@ -205,11 +204,38 @@ CheckerTexture measureCheckerTexture(const cv::Mat& img, const LcdGeometry& lcd,
     }
     return std::abs(harmonic(prof, fBest).z);
   };
+  // Which axis is LCD Y: not the stronger harmonic (stripe weights 0.4–1.0 make the stripes' first
+  // harmonic up to twice the rows'), but its phase. The rows are symmetric about their centres and
+  // the corner is a row's top edge, so about the row line a₁ is real and negative (phase π) for
+  // either polarity and direction of nY; the stripes' a₁ ∝ Σ w_k e^{−i2π(k+½)/3} has the phase of
+  // the weights' asymmetry, π only when w₀ = w₂ < w₁ (then b = 0 and the choice does not move the
+  // corner). Candidates: harmonics of at least a quarter of the stronger one (the rows' |a₁|/m =
+  // |sinc(π f_r)| ≥ 0.17·H always is); of those, the one nearer phase π is the rows.
+  auto rowPhaseCost = [](std::complex<double> z) { return std::abs(std::arg(-z)); };
   double fY = 0, fAlt = 0;
   double magY = 0, magAlt = 0;
   magY = peak(profY, fY);
-  if (!known) magAlt = peak(profX, fAlt);
-  if (magAlt > magY) {
+  if (known) {
+    fAlt = in.knownUmPerPx / lcd.pitchHUm;
+    magAlt = std::abs(harmonic(profX, fAlt).z);
+  } else {
+    magAlt = peak(profX, fAlt);
+  }
+  const double magMax = std::max(magY, magAlt);
+  const bool yCandidate = magY >= 0.25 * magMax, altCandidate = magAlt >= 0.25 * magMax;
+  const double costY = rowPhaseCost(harmonic(profY, fY).z), costAlt = rowPhaseCost(harmonic(profX, fAlt).z);
+  out.rowPhaseCost = costY;
+  out.stripePhaseCost = costAlt;
+  // Decisive only when the other axis is nearer π by a margin (a coarse line ~0.2 px off turns
+  // the rows' phase by ~0.2 rad) and the lit windows are mostly unclipped (a flat clipped window's
+  // harmonics are noise); else the hint (the lit diagonal with the setup's polarity) stands.
+  constexpr double kPhaseMargin = 0.15;
+  const bool altIsRows =
+      magMax > 0 && out.saturatedFraction < 0.5 && altCandidate && (!yCandidate || costAlt + kPhaseMargin < costY);
+  if (known && altIsRows) {
+    // The fitted lines' texture says the axes are the other way round (CheckerEstimator refits).
+    out.axesContradicted = true;
+  } else if (!known && altIsRows) {
     // The hint had the axes the other way round (e.g. the other polarity).
     std::swap(profX, profY);
     std::swap(nX, nY);

@@ -50,16 +50,21 @@ struct CheckerTextureInput {
 /// What the texture gave; shiftPx is 0 when !ok.
 struct CheckerTexture {
   bool ok = false;
-  std::string why;                                ///< why no correction (when !ok)
-  bool pitchMeasured = false;                     ///< the row harmonic was found (umPerPx, periods, MTF valid)
-  double umPerPx = 0;                             ///< measured LCD µm per image px (row pitch / row period)
-  double periodXPx = 0;                           ///< LCD pitch H in the image, px
-  double periodYPx = 0;                           ///< LCD pitch V in the image, px
-  double mtfX = 0, mtfY = 0;                      ///< system MTF at 1/P along LCD X and Y
-  double blurSigmaPx = 0;                         ///< Gaussian PSF σ implied by mtfY, px
-  double darkDn = 0, litDn = 0;                   ///< mean levels of the dark and lit windows
-  double saturatedFraction = 0;                   ///< lit-window pixels at 255
-  bool lcdXAlongA = true;                         ///< the LCD X axis is along ±tA (from the texture)
+  std::string why;               ///< why no correction (when !ok)
+  bool pitchMeasured = false;    ///< the row harmonic was found (umPerPx, periods, MTF valid)
+  double umPerPx = 0;            ///< measured LCD µm per image px (row pitch / row period)
+  double periodXPx = 0;          ///< LCD pitch H in the image, px
+  double periodYPx = 0;          ///< LCD pitch V in the image, px
+  double mtfX = 0, mtfY = 0;     ///< system MTF at 1/P along LCD X and Y
+  double blurSigmaPx = 0;        ///< Gaussian PSF σ implied by mtfY, px
+  double darkDn = 0, litDn = 0;  ///< mean levels of the dark and lit windows
+  double saturatedFraction = 0;  ///< lit-window pixels at 255
+  bool lcdXAlongA = true;        ///< the LCD X axis is along ±tA (from the texture)
+  /// |phase − π| (rad) of the first harmonic about the line of the LCD-Y axis (rows: ≈ 0) and of
+  /// the LCD-X axis (stripes: the weights' asymmetry), see measureCheckerTexture.
+  double rowPhaseCost = 0, stripePhaseCost = 0;
+  /// With knownUmPerPx (the axes kept as hinted): the hinted LCD-X axis looks like the rows.
+  bool axesContradicted = false;
   double shiftPx = 0;                             ///< move the stripe-direction edge by this along its normal nX
   Eigen::Vector2d nX = Eigen::Vector2d::UnitX();  ///< that normal (±LCD X in the image)
 };
