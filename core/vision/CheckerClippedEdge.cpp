@@ -616,6 +616,7 @@ ClippedEdgeFit fitClippedStripeEdge(const cv::Mat& img, const ClippedEdgeInput& 
   // `lin` receives the linear parameters (D, α, β, γ) at the solution.
   // The Jacobian of the projected residuals by forward differences of 1e-4 in e and s, the
   // columns there taken to first order from their derivatives (the linear solve is redone).
+  Eigen::Matrix2d info = Eigen::Matrix2d::Zero();  // JᵀJ of (e, s) at the last iteration of solve
   auto solve = [&](double& e, double& s, const Eigen::Vector3d* ratios, Eigen::Vector4d& lin) {
     Eigen::VectorXd r0, r1, r2;
     Design cur, trial;
@@ -633,6 +634,7 @@ ClippedEdgeFit fitClippedStripeEdge(const cv::Mat& img, const ClippedEdgeInput& 
       J.col(0) = (r1 - r0) / he;
       J.col(1) = (r2 - r0) / hs;
       Eigen::Matrix2d A = J.transpose() * J;
+      info = A;
       const Eigen::Vector2d g = J.transpose() * r0;
       bool improved = false;
       Eigen::Vector2d step = Eigen::Vector2d::Zero();
@@ -693,6 +695,14 @@ ClippedEdgeFit fitClippedStripeEdge(const cv::Mat& img, const ClippedEdgeInput& 
   out.bins = static_cast<int>(bins.size());
   out.sigmaPx = s;
   out.offsetPx = e;
+  // σ of e: the Gauss–Newton covariance σ̂²·(JᵀJ)⁻¹_ee, σ̂² = Σw·r²/(bins − 6) (e, s, D, α, β, γ);
+  // the 1 px running mean makes 4 neighbouring bins share their noise, so the bins hold ~¼ of the
+  // independent data the unit-weight count assumes: × 4 when smoothed.
+  const double dof = static_cast<double>(bins.size()) - 6;
+  if (dof > 0 && std::abs(info.determinant()) > 0) {
+    const double v = (smoothed ? 4.0 : 1.0) * ss / dof * info.inverse()(0, 0);
+    out.offsetSigmaPx = v > 0 && std::isfinite(v) ? std::sqrt(v) : 0;
+  }
   // The halves' bloom difference stays well below 1 px (σ ≤ 3 px, stripe weights within 2×).
   if (!(std::abs(e) < 1) || !(s < in.maxSigmaPx + 0.5) || !(lin[1] > 0) || !(lin[3] > 0)) {
     out.why = "clipped stripe edge fit out of range";

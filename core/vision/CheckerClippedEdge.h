@@ -52,6 +52,7 @@ struct ClippedEdgeFit {
   bool ok = false;
   std::string why;
   double offsetPx = 0;           ///< the edge lies at x0 + offsetPx·n
+  double offsetSigmaPx = 0;      ///< σ of offsetPx from the fit's information and residuals, px
   double umPerPx = 0;            ///< LCD µm per image px from the row period along the edge (0: not measured)
   double sigmaPx = 0;            ///< fitted σ (optics and pixel aperture), px
   double rmsDn = 0;              ///< fit residual RMS of the bin means, DN

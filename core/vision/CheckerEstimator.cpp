@@ -398,7 +398,9 @@ Result<Eigen::Vector2d> refineEdges(const EstimatorConfig& cfg, const cv::Mat& i
   // (the clipped lit windows' harmonic can lock on a wrong peak: 287×240 renders −7 %, feet 0.05 %),
   // else from the lit windows' row texture (measured again about the fitted lines; not needed when
   // the clipped fit gave both the shift and M⁻¹).
-  if (cf.ok) x0 += cf.offsetPx * nStripe;
+  double shiftSigma = 0;
+  Eigen::Vector2d shiftNormal = Eigen::Vector2d::UnitX();
+  if (cf.ok) x0 += cf.offsetPx * nStripe, shiftSigma = cf.offsetSigmaPx, shiftNormal = nStripe;
   if (cf.ok && cf.umPerPx > 0) {
     pe.invMagnification = cf.umPerPx / cfg.camera.pixelUm;
   } else {
@@ -406,7 +408,7 @@ Result<Eigen::Vector2d> refineEdges(const EstimatorConfig& cfg, const cv::Mat& i
       tin.shiftScale =
           stripeShiftScale(tin.lcdXAlongA ? kerB : kerA, pX, cfg.lcd.stripeFill, std::sqrt(blur * blur + 1.0 / 12));
     const CheckerTexture tex = measureCheckerTexture(img, cfg.lcd, tin, false);
-    if (!cf.ok && tex.ok) x0 += tex.shiftPx * tex.nX;
+    if (!cf.ok && tex.ok) x0 += tex.shiftPx * tex.nX, shiftSigma = tex.shiftSigmaPx, shiftNormal = tex.nX;
     if (tex.pitchMeasured) pe.invMagnification = tex.umPerPx / cfg.camera.pixelUm;
   }
 
@@ -417,7 +419,10 @@ Result<Eigen::Vector2d> refineEdges(const EstimatorConfig& cfg, const cv::Mat& i
   pe.quality.residualRmsPx = jf.rms;
   pe.quality.newtonIterations = passes;
   pe.quality.converged = converged;
-  pe.covPx = poseCovariance(jointFitCovariance(ptsA, ptsB, jf.keepA, jf.keepB, jf.sol), theta);
+  pe.covPx = poseCovariance(jointFitCovariance(ptsA, ptsB, jf.keepA, jf.keepB, jf.sol, 0, clipped), theta);
+  // The stripe edge's correction is a measurement of its own, independent of the edges' noise: its
+  // variance along the stripe edge's normal (the clipped feet fit, else the texture's shift).
+  if (shiftSigma > 0) pe.covPx.topLeftCorner<2, 2>() += shiftSigma * shiftSigma * shiftNormal * shiftNormal.transpose();
   if (overlay) {
     const Eigen::Vector2d tA(std::cos(theta), std::sin(theta)), tB(-tA.y(), tA.x());
     overlay->line1 = {x0, tA};

@@ -296,6 +296,12 @@ CheckerTexture measureCheckerTexture(const cv::Mat& img, const LcdGeometry& lcd,
     return out;
   }
   out.shiftPx = e;
+  // σ of e from the texture's own noise (read noise, shot noise, the LCD's mura, PRNU): its level
+  // in the spectrum at 0.65 and 1.35 × fX (between the harmonics, ≥ 5 Hann bins off the peak on a
+  // 100 px window) stands for that at fX; Im(q) carries half of |z|², and e moves by β per Im(q).
+  double off2 = 0;
+  for (double k : {0.65, 1.35}) off2 += std::norm(harmonic(profX, k * fX).z) / (normX * normX);
+  out.shiftSigmaPx = in.shiftScale * beta * std::sqrt(0.25 * off2);
   out.ok = true;
   return out;
 }

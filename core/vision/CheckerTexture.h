@@ -65,6 +65,7 @@ struct CheckerTexture {
   double rowPhaseCost = 0, stripePhaseCost = 0;
   /// With knownUmPerPx (the axes kept as hinted): the hinted LCD-X axis looks like the rows.
   bool axesContradicted = false;
+  double shiftSigmaPx = 0;                        ///< σ of shiftPx from the texture's noise, px
   double shiftPx = 0;                             ///< move the stripe-direction edge by this along its normal nX
   Eigen::Vector2d nX = Eigen::Vector2d::UnitX();  ///< that normal (±LCD X in the image)
 };

@@ -278,12 +278,23 @@ inline double jointFitWeightCap(const std::vector<BinPoint>& ps) {
 /// but not the line. Fewer than 4 blocks: the points' own residuals. `minScale` floors σ̂_L².
 /// The along-line origin a = 0 is the current intersection, so Cov ĉ carries the correlation of
 /// the offsets with δ that an off-centre point distribution gives.
+/// `halfSteps`: each line's points had a step h_L·sign(a) fitted and removed (the checker's
+/// clipped edges, removeHalfStep). h_L is then a parameter of the same fit, strongly correlated
+/// with δ (Σ a·sign(a) = Σ|a|): the rows gain sign(a) columns, x_i = (1, 0, a_i, sign a_i, 0) on A
+/// and (0, 1, a_i, 0, sign a_i) on B, 2.5 parameters per line in σ_L², and the result is the
+/// (Δc_A, Δc_B, δ) block of the 5 × 5 sandwich.
 inline Eigen::Matrix3d jointFitCovariance(const std::vector<BinPoint>& ptsA, const std::vector<BinPoint>& ptsB,
                                           const std::vector<char>& keepA, const std::vector<char>& keepB,
-                                          const Eigen::Vector3d& sol, double minScale = 0) {
-  constexpr int kBlock = 6;
+                                          const Eigen::Vector3d& sol, double minScale = 0, bool halfSteps = false) {
+  using Matrix5d = Eigen::Matrix<double, 5, 5>;
+  using Vector5d = Eigen::Matrix<double, 5, 1>;
+  // Blocks of 24 px; 48 px on clipped edges (halfSteps): there each half's bloom follows the lit
+  // side's brightness next to the edge (the mura of the stripes and rows along it, the vignetting),
+  // which varies over longer stretches of the line than the texture beating the bins does.
+  const int kBlock = halfSteps ? 12 : 6;
   const double cap[2] = {jointFitWeightCap(ptsA), jointFitWeightCap(ptsB)};
   Eigen::Matrix3d n = Eigen::Matrix3d::Zero(), m = Eigen::Matrix3d::Zero();
+  Matrix5d n5 = Matrix5d::Zero(), m5 = Matrix5d::Zero();
   int count = 0;
   auto add = [&](const std::vector<BinPoint>& ps, const std::vector<char>& keep, int which) {
     double chi2 = 0, chi2Blocks = 0, sw = 0, swr = 0;
@@ -291,9 +302,16 @@ inline Eigen::Matrix3d jointFitCovariance(const std::vector<BinPoint>& ptsA, con
     bool side = false;
     // Σ w·x·xᵀ and Σ w²/ω·x·xᵀ of x = (1, 0, a) or (0, 1, a): per line Σ·1, Σ·a, Σ·a².
     double n0 = 0, n1 = 0, n2 = 0, m0 = 0, m1 = 0, m2 = 0;
+    Matrix5d mLine = Matrix5d::Zero();
     for (std::size_t i = 0; i < ps.size(); ++i) {
       if (!keep[i] || !(ps[i].w > 0)) continue;
       const double om = ps[i].w, w = std::min(om, cap[which]), a = ps[i].a, v = w * w / om;
+      if (halfSteps) {
+        Vector5d x = Vector5d::Zero();
+        x(which) = 1, x(2) = a, x(3 + which) = a < 0 ? -1 : 1;
+        n5 += w * x * x.transpose();
+        mLine += v * x * x.transpose();
+      }
       n0 += w;
       n1 += w * a;
       n2 += w * a * a;
@@ -318,9 +336,11 @@ inline Eigen::Matrix3d jointFitCovariance(const std::vector<BinPoint>& ptsA, con
     }
     count += kept;
     // Each line's offset and half the rotation come from its own points: 1.5 parameters per line.
+    const double par = halfSteps ? 2.5 : 1.5;
     const double s2 =
-        blocks >= 4 ? chi2Blocks / (blocks - 1.5) : (kept > 2 ? chi2 / (static_cast<double>(kept) - 1.5) : 0.0);
+        blocks >= 4 ? chi2Blocks / (blocks - par) : (kept > par + 1 ? chi2 / (static_cast<double>(kept) - par) : 0.0);
     const double sc = std::max(minScale, s2);
+    m5 += sc * mLine;
     n(which, which) += n0;
     n(which, 2) += n1;
     n(2, which) += n1;
@@ -333,6 +353,12 @@ inline Eigen::Matrix3d jointFitCovariance(const std::vector<BinPoint>& ptsA, con
   add(ptsA, keepA, 0);
   add(ptsB, keepB, 1);
   if (count <= 3) return Eigen::Matrix3d::Zero();
+  if (halfSteps) {
+    const Matrix5d ni5 = n5.inverse();
+    const Matrix5d c5 = ni5 * m5 * ni5;
+    const Eigen::Matrix3d c = c5.topLeftCorner<3, 3>();
+    return c.allFinite() ? Eigen::Matrix3d(0.5 * (c + c.transpose())) : Eigen::Matrix3d::Zero();
+  }
   const Eigen::Matrix3d ni = n.inverse();
   const Eigen::Matrix3d c = ni * m * ni;
   return c.allFinite() ? Eigen::Matrix3d(0.5 * (c + c.transpose())) : Eigen::Matrix3d::Zero();

@@ -36,6 +36,7 @@ struct CheckerDraw {
   double invMagnification = 0;
   std::array<double, 3> weights{};
   double blurPx = 0, gainDn = 0;
+  int stripe = 0;  ///< absolute LCD stripe whose left edge is the corner
   TargetPolarity polarity = TargetPolarity::WhiteOnBlack;
   bool ok = false;
 };
@@ -75,6 +76,7 @@ inline CheckerDraw drawHeldOutChecker(std::uint64_t seed, int index, const Check
   d.polarity = shot.layout.polarity =
       r.bothPolarities && u01(rng) < 0.3 ? TargetPolarity::BlackOnWhite : TargetPolarity::WhiteOnBlack;
   shot.placement = {static_cast<int>(900 + rng() % 1800), static_cast<int>(300 + rng() % 400)};
+  d.stripe = shot.placement.stripeIndex;
   shot.thetaRad = uni(-std::numbers::pi, std::numbers::pi);
   shot.offsetUPx = uni(-120, 120);
   shot.offsetVPx = uni(-80, 80);

@@ -13,6 +13,7 @@
 #include <random>
 #include <vector>
 
+#include "CheckerHeldOut.h"
 #include "mtp/geometry/Pose2.h"
 #include "mtp/optics/SyntheticCamera.h"
 #include "mtp/vision/CheckerEstimator.h"
@@ -136,6 +137,32 @@ int heldOutSize(int fallback) {
 
 TEST(PoseUncertainty, CrosshairZScoresAreCalibratedOnHeldOutFrames) {
   expectCalibrated(heldOutZScores(TargetPattern::Crosshair, 1812, heldOutSize(120)), "cross-hairs");
+}
+
+/// z-scores of the checker over `n` held-out frames of the set `seed` (CheckerHeldOut.h: random
+/// stripe weights, M⁻¹ ±10 %, dim to clipped, both polarities).
+ZScores checkerZScores(std::uint64_t seed, int n) {
+  ZScores z;
+  for (int i = 0; i < n; ++i) {
+    const testing::CheckerDraw d = testing::drawHeldOutChecker(seed, i);
+    auto r = CheckerEstimator(testing::heldOutCheckerConfig(d.polarity)).estimate(d.frame.gray);
+    if (!r.ok()) {
+      ADD_FAILURE() << "frame " << i << ": " << r.error().code << " " << r.error().message;
+      continue;
+    }
+    const double sx = std::sqrt(r->covPx(0, 0)), sy = std::sqrt(r->covPx(1, 1)), st = std::sqrt(r->covPx(2, 2));
+    EXPECT_TRUE(sx > 0 && sy > 0 && st > 0) << i;
+    if (!(sx > 0 && sy > 0 && st > 0)) continue;
+    z.x.push_back((r->xPx - d.frame.xPx) / sx);
+    z.y.push_back((r->yPx - d.frame.yPx) / sy);
+    z.theta.push_back(wrapPeriod(r->thetaRad - d.frame.thetaRad, kPi / 2) / st);
+  }
+  return z;
+}
+
+TEST(PoseUncertainty, CheckerZScoresAreCalibratedOnHeldOutFrames) {
+  const char* seed = std::getenv("MTP_UNCERTAINTY_SEED");
+  expectCalibrated(checkerZScores(seed ? std::strtoull(seed, nullptr, 10) : 1815, heldOutSize(100)), "checker");
 }
 
 /// Mean reported σ (x px, y px, θ rad) of `frames` noise draws of one pose.
