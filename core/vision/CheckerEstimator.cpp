@@ -361,7 +361,10 @@ Result<Eigen::Vector2d> refineEdges(const EstimatorConfig& cfg, const cv::Mat& i
       // move is then the full-resolution points' own scatter about the half-sampled ones).
       converged = std::abs(jf.sol[2]) < 1e-3 && std::abs(jf.sol[0]) < 0.05 && std::abs(jf.sol[1]) < 0.05;
     }
-    if (attempt > 0 || !haveTex) break;
+    // No check when it cannot contradict: clipped windows (the texture does not decide there) or
+    // a phase decision clear about the coarse lines (each phase within ~0.3 rad of its value).
+    if (attempt > 0 || !haveTex || tex0.saturatedFraction >= 0.5 || tex0.stripePhaseCost - tex0.rowPhaseCost > 0.6)
+      break;
     tin.x0 = x0;
     tin.tA = Eigen::Vector2d(std::cos(theta), std::sin(theta));
     tin.knownUmPerPx = tex0.umPerPx;

@@ -236,6 +236,7 @@ CheckerTexture measureCheckerTexture(const cv::Mat& img, const LcdGeometry& lcd,
     // The fitted lines' texture says the axes are the other way round (CheckerEstimator refits).
     out.axesContradicted = true;
   } else if (!known && altIsRows) {
+    std::swap(out.rowPhaseCost, out.stripePhaseCost);
     // The hint had the axes the other way round (e.g. the other polarity).
     std::swap(profX, profY);
     std::swap(nX, nY);
