@@ -125,6 +125,12 @@ Status recordStatsRun(const StatsArgs& a, const Setup& s, const std::vector<Fram
       r.quality = e.quality.converged ? 1.0 : 0.5;
       r.residual_px = e.quality.residualRmsPx;
       r.iterations = e.quality.newtonIterations;
+      if (e.covPx.diagonal().minCoeff() > 0) {
+        r.sigma_x_um = e.sigmaXUm;
+        r.sigma_y_um = e.sigmaYUm;
+        r.sigma_theta_rad = e.sigmaThetaRad;
+        r.cov_px = {e.covPx(0, 0), e.covPx(0, 1), e.covPx(0, 2), e.covPx(1, 1), e.covPx(1, 2), e.covPx(2, 2)};
+      }
     } else {
       r.error = frames[i].error;
     }

@@ -242,25 +242,32 @@ Result<std::vector<FrameRecord>> RunFileReader::frames() const {
 }
 
 Status RunFileReader::forEachFrame(const std::function<bool(const FrameRecord&)>& visit) const {
-  const bool ok = impl_->query(
-      "SELECT t_s, ready_t_s, ok, x_px, y_px, theta_rad, x_um, y_um, quality, residual_px, iterations, error"
-      " FROM frames ORDER BY seq",
-      [&](sqlite3_stmt* s) {
-        FrameRecord f;
-        f.t_s = columnReal(s, 0);
-        f.ready_t_s = columnReal(s, 1);
-        f.ok = sqlite3_column_int(s, 2) != 0;
-        f.x_px = columnReal(s, 3);
-        f.y_px = columnReal(s, 4);
-        f.theta_rad = columnReal(s, 5);
-        f.x_um = columnReal(s, 6);
-        f.y_um = columnReal(s, 7);
-        f.quality = columnReal(s, 8);
-        f.residual_px = columnReal(s, 9);
-        f.iterations = sqlite3_column_int(s, 10);
-        f.error = columnText(s, 11);
-        return visit(f);
-      });
+  // Schema versions 1 and 2 have no σ / covariance columns: those stay NaN ("not recorded").
+  const bool withSigma = impl_->summary.schema_version >= 3;
+  const std::string sql = std::string("SELECT ") + (withSigma ? runfile::kFrameColumns : runfile::kFrameColumnsV2) +
+                          " FROM frames ORDER BY seq";
+  const bool ok = impl_->query(sql.c_str(), [&](sqlite3_stmt* s) {
+    FrameRecord f;
+    f.t_s = columnReal(s, 0);
+    f.ready_t_s = columnReal(s, 1);
+    f.ok = sqlite3_column_int(s, 2) != 0;
+    f.x_px = columnReal(s, 3);
+    f.y_px = columnReal(s, 4);
+    f.theta_rad = columnReal(s, 5);
+    f.x_um = columnReal(s, 6);
+    f.y_um = columnReal(s, 7);
+    f.quality = columnReal(s, 8);
+    f.residual_px = columnReal(s, 9);
+    f.iterations = sqlite3_column_int(s, 10);
+    f.error = columnText(s, 11);
+    if (withSigma) {
+      f.sigma_x_um = columnReal(s, 12);
+      f.sigma_y_um = columnReal(s, 13);
+      f.sigma_theta_rad = columnReal(s, 14);
+      for (int k = 0; k < 6; ++k) f.cov_px[k] = columnReal(s, 15 + k);
+    }
+    return visit(f);
+  });
   if (!ok) return impl_->damaged("frames unreadable");
   return Ok{};
 }

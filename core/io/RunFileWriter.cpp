@@ -158,9 +158,8 @@ struct Batch {
 
 const std::string kInsertTick = std::string("INSERT INTO ticks(") + runfile::kTickColumns +
                                 ") VALUES (?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?)";
-constexpr const char* kInsertFrame =
-    "INSERT INTO frames(t_s, ready_t_s, ok, x_px, y_px, theta_rad, x_um, y_um, quality, residual_px,"
-    " iterations, error) VALUES (?,?,?,?,?,?,?,?,?,?,?,?)";
+const std::string kInsertFrame = std::string("INSERT INTO frames(") + runfile::kFrameColumns +
+                                 ") VALUES (?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?)";
 constexpr const char* kInsertTarget =
     "INSERT INTO targets(t_s, stripe_index, row_index, x_um, y_um, theta_rad, fine_x_um, fine_y_um,"
     " offset_code) VALUES (?,?,?,?,?,?,?,?,?)";
@@ -264,6 +263,10 @@ struct RunFileWriter::Impl {
       bindReal(s, 10, f.residual_px);
       sqlite3_bind_int(s, 11, f.iterations);
       sqlite3_bind_text(s, 12, f.error.c_str(), static_cast<int>(f.error.size()), SQLITE_TRANSIENT);
+      bindReal(s, 13, f.sigma_x_um);
+      bindReal(s, 14, f.sigma_y_um);
+      bindReal(s, 15, f.sigma_theta_rad);
+      for (int k = 0; k < 6; ++k) bindReal(s, 16 + k, f.cov_px[k]);
       ok = ok && step(s);
     }
     for (const auto& t : b.targets) {
@@ -511,7 +514,7 @@ Result<std::unique_ptr<RunFileWriter>> RunFileWriter::open(const std::filesystem
   if (!impl->exec("PRAGMA synchronous = NORMAL;", err))
     return R::fail("run_file_open", "cannot open run file " + name + ": " + err);
   impl->insTick = Statement(impl->db, kInsertTick.c_str());
-  impl->insFrame = Statement(impl->db, kInsertFrame);
+  impl->insFrame = Statement(impl->db, kInsertFrame.c_str());
   impl->insTarget = Statement(impl->db, kInsertTarget);
   impl->insEvent = Statement(impl->db, kInsertEvent);
   if (!impl->insTick.ok() || !impl->insFrame.ok() || !impl->insTarget.ok() || !impl->insEvent.ok()) {

@@ -54,7 +54,10 @@ bool TickRecord::operator==(const TickRecord& o) const {
 bool FrameRecord::operator==(const FrameRecord& o) const {
   return t_s == o.t_s && sameValue(ready_t_s, o.ready_t_s) && ok == o.ok && x_px == o.x_px && y_px == o.y_px &&
          theta_rad == o.theta_rad && x_um == o.x_um && y_um == o.y_um && sameValue(quality, o.quality) &&
-         sameValue(residual_px, o.residual_px) && iterations == o.iterations && error == o.error;
+         sameValue(residual_px, o.residual_px) && iterations == o.iterations && error == o.error &&
+         sameValue(sigma_x_um, o.sigma_x_um) && sameValue(sigma_y_um, o.sigma_y_um) &&
+         sameValue(sigma_theta_rad, o.sigma_theta_rad) &&
+         std::equal(cov_px.begin(), cov_px.end(), o.cov_px.begin(), [](double a, double b) { return sameValue(a, b); });
 }
 
 double predictorErrorRmsUm(const std::vector<TickRecord>& ticks) {

@@ -118,6 +118,11 @@ FrameRecord RunRecorder::toRecord(const FrameSample& f, std::int64_t t0Ns) {
   r.y_um = f.measured.y;
   r.theta_rad = f.measured.theta;
   r.quality = f.quality;
+  if (f.valid && f.sigmaXUm > 0 && f.sigmaYUm > 0 && f.sigmaThetaRad > 0) {
+    r.sigma_x_um = f.sigmaXUm;
+    r.sigma_y_um = f.sigmaYUm;
+    r.sigma_theta_rad = f.sigmaThetaRad;
+  }
   if (!f.valid) r.error = f.parityError ? "parity_error" : "estimate_failed";
   return r;
 }

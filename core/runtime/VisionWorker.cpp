@@ -88,6 +88,9 @@ void VisionWorker::Impl::render(const FrameJob& job, FrameSample& f, LiveFrame* 
     offset = {code->xUm, code->yUm};
   }
   f.measured = {est->xUm - offset.x(), est->yUm - offset.y(), wrapPi(est->thetaRad)};
+  f.sigmaXUm = est->sigmaXUm;
+  f.sigmaYUm = est->sigmaYUm;
+  f.sigmaThetaRad = est->sigmaThetaRad;
   f.valid = true;
 }
 

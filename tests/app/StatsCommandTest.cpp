@@ -14,6 +14,7 @@
 #include <vector>
 
 #include "CliRun.h"
+#include "mtp/io/RunFileReader.h"
 
 namespace {
 
@@ -136,6 +137,26 @@ TEST(StatsCommand, StaticSampleIsRecordedForRunInfoAndReport) {
   EXPECT_EQ(info.last["path"], "resolution-5");
   EXPECT_EQ(info.last["protocol"], "offline frames");
   EXPECT_FALSE(info.last["stop"].is_null());
+
+  // Every frame record carries the estimator's own σ and covariance (run-file schema 3): the RMS
+  // of the records' σ is the printed reported σ.
+  auto reader = mtp::RunFileReader::open(runFile);
+  ASSERT_TRUE(reader.ok()) << reader.error().message;
+  const auto records = reader->frames();
+  ASSERT_TRUE(records.ok()) << records.error().message;
+  ASSERT_EQ(records->size(), 5u);
+  double sx2 = 0, st2 = 0;
+  for (const mtp::FrameRecord& f : *records) {
+    ASSERT_TRUE(f.ok);
+    EXPECT_GT(f.sigma_x_um, 0);
+    EXPECT_GT(f.sigma_y_um, 0);
+    EXPECT_GT(f.cov_px[0], 0);
+    EXPECT_GT(f.cov_px[5], 0);
+    sx2 += f.sigma_x_um * f.sigma_x_um;
+    st2 += f.sigma_theta_rad * f.sigma_theta_rad;
+  }
+  EXPECT_NEAR(std::sqrt(sx2 / 5), r.last["x_um"]["reported_sigma"].get<double>(), 1e-12);
+  EXPECT_NEAR(std::sqrt(st2 / 5), r.last["theta_rad"]["reported_sigma"].get<double>(), 1e-15);
 
   // The per-frame estimates are the statistics' sample: σ of the CSV's x column is the printed σ.
   const std::string csv = dir / "frames.csv";

@@ -94,6 +94,12 @@ TEST(RunFile, RoundTripKeepsEveryRecordIdentical) {
     f.residual_px = 0.02;
     f.iterations = i % 17;
     f.error = f.ok ? "" : "no_crosshair";
+    if (f.ok && i % 3 != 0) {  // the estimator's σ and covariance; every third frame without (NaN)
+      f.sigma_x_um = 0.05 + 1e-3 * i;
+      f.sigma_y_um = 0.04 + 2e-3 * i;
+      f.sigma_theta_rad = 5e-6 * (1 + i);
+      f.cov_px = {1.8e-6 + 1e-8 * i, 2e-8, 1.1e-10, 1.7e-6, -3e-10 * i, 3.2e-11};
+    }
     frames.push_back(f);
   }
   targets.push_back(TargetRecord{0.0, 1920, 512, 188160.0, 150528.0, 0.0, 12.5, -3.25, -1});
@@ -133,6 +139,9 @@ TEST(RunFile, RoundTripKeepsEveryRecordIdentical) {
   EXPECT_TRUE(std::isnan((*r->ticks())[0].x.true_um));
   EXPECT_TRUE(std::isnan((*r->ticks())[0].y.predictor_error_um)) << "not recorded stays not recorded";
   EXPECT_DOUBLE_EQ((*r->ticks())[1].x.predictor_error_um, ticks[1].x.predictor_error_um);
+  EXPECT_DOUBLE_EQ((*r->frames())[1].sigma_y_um, frames[1].sigma_y_um);
+  EXPECT_DOUBLE_EQ((*r->frames())[2].cov_px[4], frames[2].cov_px[4]);
+  EXPECT_TRUE(std::isnan((*r->frames())[3].sigma_x_um)) << "no σ stays no σ";
   EXPECT_EQ(s.schema_version, RunFileWriter::kSchemaVersion);
   EXPECT_EQ(toJson(s)["status"], "aborted");
   EXPECT_EQ(toJson(s)["path"], "hysteresis.json");
@@ -151,6 +160,14 @@ TEST(RunFile, SchemaOneFileReadsThePredictorErrorAsNotRecorded) {
     ASSERT_TRUE(std::isfinite(t.x.desired_um));
   }
   EXPECT_TRUE(std::isnan(predictorErrorRmsUm(*ticks)));
+  // Nor the frames' σ and covariance (schema version 3): not recorded, never 0.
+  auto frames = r->frames();
+  ASSERT_TRUE(frames.ok()) << frames.error().message;
+  ASSERT_FALSE(frames->empty());
+  for (const FrameRecord& f : *frames) {
+    ASSERT_TRUE(std::isnan(f.sigma_x_um) && std::isnan(f.sigma_y_um) && std::isnan(f.sigma_theta_rad));
+    for (double c : f.cov_px) ASSERT_TRUE(std::isnan(c));
+  }
 }
 
 TEST(RunFile, ProducersOnSeveralThreadsLoseNothing) {

@@ -2,6 +2,7 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <filesystem>
 #include <fstream>
 #include <functional>
@@ -171,4 +172,21 @@ TEST(RunRecorder, RefusesAnExistingFileByDefault) {
   in >> content;
   EXPECT_EQ(content, "precious");
   std::filesystem::remove(file);
+}
+
+TEST(RunRecorder, FrameRecordCarriesTheEstimatorsSigmaOnlyWhenReported) {
+  FrameSample f;
+  f.exposureMidNs = 2'000'000;
+  f.valid = true;
+  f.measured = {12.5, -3.0, 0.01};
+  f.sigmaXUm = 0.06;
+  f.sigmaYUm = 0.05;
+  f.sigmaThetaRad = 4e-6;
+  const FrameRecord r = RunRecorder::toRecord(f, 0);
+  EXPECT_DOUBLE_EQ(r.sigma_x_um, 0.06);
+  EXPECT_DOUBLE_EQ(r.sigma_y_um, 0.05);
+  EXPECT_DOUBLE_EQ(r.sigma_theta_rad, 4e-6);
+  f.sigmaXUm = f.sigmaYUm = f.sigmaThetaRad = 0;  // the model vision reports none
+  const FrameRecord none = RunRecorder::toRecord(f, 0);
+  EXPECT_TRUE(std::isnan(none.sigma_x_um) && std::isnan(none.sigma_y_um) && std::isnan(none.sigma_theta_rad));
 }

@@ -1,5 +1,5 @@
 #pragma once
-// The .mtprun file format, schema version 2 (SQLite 3; PRAGMA application_id = 'MTPR',
+// The .mtprun file format, schema version 3 (SQLite 3; PRAGMA application_id = 'MTPR',
 // PRAGMA user_version = schema version; WAL while written, rollback-journal once finished).
 //
 //   run(id = 1, uuid, kind, protocol, path_name, program_version, git_hash, host, pid,
@@ -10,7 +10,10 @@
 //         x_predictor_error_um, y_predictor_error_um)
 //         — version 1 files lack the two predictor-error columns; they read as NaN (not recorded).
 //   frames(seq, t_s, ready_t_s, ok, x_px, y_px, theta_rad, x_um, y_um, quality, residual_px,
-//          iterations, error)
+//          iterations, error, sigma_x_um, sigma_y_um, sigma_theta_rad, cov_xx_px2, cov_xy_px2,
+//          cov_xt_px_rad, cov_yy_px2, cov_yt_px_rad, cov_tt_rad2)
+//         — the estimator's per-frame σ and covariance (FrameRecord); version 1 and 2 files lack
+//         those columns, they read as NaN (not recorded).
 //   targets(seq, t_s, stripe_index, row_index, x_um, y_um, theta_rad, fine_x_um, fine_y_um,
 //           offset_code)
 //   events(seq, t_s, kind, text)
@@ -24,7 +27,7 @@
 
 namespace mtp::runfile {
 
-/// DDL of schema version 2 (executed in the transaction that creates the file).
+/// DDL of schema version 3 (executed in the transaction that creates the file).
 inline constexpr const char* kSchemaSql = R"sql(
 CREATE TABLE run(
   id INTEGER PRIMARY KEY CHECK (id = 1), uuid TEXT NOT NULL, kind TEXT NOT NULL,
@@ -43,7 +46,8 @@ CREATE TABLE ticks(
 CREATE TABLE frames(
   seq INTEGER PRIMARY KEY, t_s REAL, ready_t_s REAL, ok INTEGER, x_px REAL, y_px REAL,
   theta_rad REAL, x_um REAL, y_um REAL, quality REAL, residual_px REAL, iterations INTEGER,
-  error TEXT);
+  error TEXT, sigma_x_um REAL, sigma_y_um REAL, sigma_theta_rad REAL, cov_xx_px2 REAL,
+  cov_xy_px2 REAL, cov_xt_px_rad REAL, cov_yy_px2 REAL, cov_yt_px_rad REAL, cov_tt_rad2 REAL);
 CREATE TABLE targets(
   seq INTEGER PRIMARY KEY, t_s REAL, stripe_index INTEGER, row_index INTEGER, x_um REAL,
   y_um REAL, theta_rad REAL, fine_x_um REAL, fine_y_um REAL, offset_code INTEGER);
@@ -62,6 +66,15 @@ inline constexpr const char* kTickColumns =
     "y_voltage_v, y_encoder_um, y_true_um, theta_measured_rad, theta_true_rad, quality"
     ", x_predictor_error_um, y_predictor_error_um";
 inline constexpr int kTickAxisColumns = 9;  ///< Per-axis columns, X block then Y block.
+
+/// Columns of `frames` in schema versions 1 and 2 (12).
+inline constexpr const char* kFrameColumnsV2 =
+    "t_s, ready_t_s, ok, x_px, y_px, theta_rad, x_um, y_um, quality, residual_px, iterations, error";
+/// Columns of `frames` in schema version 3: version 2's, then the σ and covariance (21).
+inline constexpr const char* kFrameColumns =
+    "t_s, ready_t_s, ok, x_px, y_px, theta_rad, x_um, y_um, quality, residual_px, iterations, error"
+    ", sigma_x_um, sigma_y_um, sigma_theta_rad, cov_xx_px2, cov_xy_px2, cov_xt_px_rad, cov_yy_px2, cov_yt_px_rad"
+    ", cov_tt_rad2";
 
 /// Binds a double; NaN becomes NULL (SQLite would do so silently; this makes it explicit).
 inline int bindReal(sqlite3_stmt* s, int i, double v) {

@@ -43,7 +43,7 @@ struct RunFileWriterOptions {
 class RunFileWriter {
  public:
   /// Schema version written into the file (PRAGMA user_version); readers refuse newer ones.
-  static constexpr int kSchemaVersion = 2;  ///< 2: ticks carry the predictor error ē
+  static constexpr int kSchemaVersion = 3;  ///< 2: ticks carry the predictor error ē; 3: frames their σ, cov
   /// SQLite application_id of .mtprun files ('MTPR').
   static constexpr int kApplicationId = 0x4D545052;
 

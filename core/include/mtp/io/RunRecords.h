@@ -4,6 +4,7 @@
 // depending on those layers. Times t_s are seconds on the run's monotonic clock
 // (steady_clock, DESIGN.md "Threads and time"), 0 at the start of the run.
 
+#include <array>
 #include <cmath>
 #include <cstdint>
 #include <limits>
@@ -95,11 +96,18 @@ struct FrameRecord {
   double ready_t_s = kRunNotAvailable;  ///< Estimate ready (processing delay = ready − t).
   bool ok = false;                      ///< Estimate valid; otherwise `error` says why.
   double x_px = 0, y_px = 0, theta_rad = 0;
-  double x_um = 0, y_um = 0;                    ///< Target position relative to the principal point.
-  double quality = kRunNotAvailable;            ///< Estimator quality in [0, 1].
-  double residual_px = kRunNotAvailable;        ///< Fit residual (RMS, px).
-  int iterations = 0;                           ///< Newton-Raphson iterations (eq. 4.29).
-  std::string error;                            ///< Error code when !ok.
+  double x_um = 0, y_um = 0;              ///< Target position relative to the principal point.
+  double quality = kRunNotAvailable;      ///< Estimator quality in [0, 1].
+  double residual_px = kRunNotAvailable;  ///< Fit residual (RMS, px).
+  int iterations = 0;                     ///< Newton-Raphson iterations (eq. 4.29).
+  std::string error;                      ///< Error code when !ok.
+  /// The estimator's own σ of x_um, y_um (LCD µm) and θ (rad) for this frame (PoseEstimate::sigma*);
+  /// NaN = not recorded (no per-frame covariance, or a run file of schema version ≤ 2).
+  double sigma_x_um = kRunNotAvailable, sigma_y_um = kRunNotAvailable, sigma_theta_rad = kRunNotAvailable;
+  /// Its covariance of (x_px, y_px, theta_rad) (PoseEstimate::covPx), upper triangle: xx, xy, xθ,
+  /// yy, yθ, θθ (px², px·rad, rad²); NaN = not recorded.
+  std::array<double, 6> cov_px{kRunNotAvailable, kRunNotAvailable, kRunNotAvailable,
+                               kRunNotAvailable, kRunNotAvailable, kRunNotAvailable};
   bool operator==(const FrameRecord& o) const;  ///< NaN == NaN.
 };
 

@@ -19,6 +19,8 @@ struct FrameSample {
   int codeX = -1;          ///< decoded offset code words (digital code; −1 = none)
   int codeY = -1;
   bool parityError = false;
+  /// The estimator's own σ of measured.x, .y (LCD µm) and .theta (rad); 0 = none reported.
+  double sigmaXUm = 0, sigmaYUm = 0, sigmaThetaRad = 0;
   bool operator==(const FrameSample&) const = default;
 };
 
