@@ -316,11 +316,11 @@ Result<Eigen::Vector2d> refineEdges(const EstimatorConfig& cfg, const cv::Mat& i
     // on a 4× grid: 0.0037 → 0.0031 (the narrower band costs no bias).
     clipped = tex0.saturatedFraction > kClippedFraction;
     constexpr double kSigmaK = 0.5;
-    // The stripe edge's band on such frames: + 0.25σ, its truncation bias (∝ b) taken out with
-    // the model's ρ (stripeShiftScale); seeds 21/22/23 all frames 0.0191/0.0238/0.0240 →
-    // 0.0183/0.0232/0.0235 px RMS, noiseless (4× blur grid) 0.0088 unchanged.
+    // The stripe edge keeps + 1.5σ: a band that cuts its blurred tails moves it by a multiple of
+    // b that the model's ρ (stripeShiftScale) gives only to first order in the stripe weights'
+    // asymmetry, off by up to 0.04 px under heavy blur for weights far from equal.
     auto kernelFor = [&](double P, bool rowEdge) {
-      const double blurPart = haveTex && !clipped ? (rowEdge ? 0.0 : 0.25 * blur) : 1.5 * blur;
+      const double blurPart = haveTex && !clipped && rowEdge ? 0.0 : 1.5 * blur;
       return cachedKernel(P, 0.5 * P + 3 * kSigmaK + blurPart, kSigmaK);
     };
     // Line A (along tA, normal tB) crosses LCD X when B is the stripe-direction edge, and vice versa.

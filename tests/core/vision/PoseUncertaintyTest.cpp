@@ -162,7 +162,7 @@ ZScores checkerZScores(std::uint64_t seed, int n) {
 
 TEST(PoseUncertainty, CheckerZScoresAreCalibratedOnHeldOutFrames) {
   const char* seed = std::getenv("MTP_UNCERTAINTY_SEED");
-  expectCalibrated(checkerZScores(seed ? std::strtoull(seed, nullptr, 10) : 1815, heldOutSize(100)), "checker");
+  expectCalibrated(checkerZScores(seed ? std::strtoull(seed, nullptr, 10) : 1815, heldOutSize(200)), "checker");
 }
 
 /// Mean reported σ (x px, y px, θ rad) of `frames` noise draws of one pose.
