@@ -122,6 +122,7 @@ struct AravisCamera::Impl {
   std::string vendor, model, serial;
 
   bool silent = false;  // the last grab got nothing: the camera may be gone
+  std::string lastError;
 
   ~Impl() {
     // Stopping a camera that no longer answers costs Aravis' GVCP retries per command (seconds):
@@ -143,8 +144,13 @@ struct AravisCamera::Impl {
       teardown();
   }
 
-  Error fail(const std::string& code, const std::string& what) const {
-    return Error{code, "camera '" + source + "': " + what};
+  /// One popped buffer as a frame or dropped-frame record, counted; the buffer goes back.
+  AravisFrame receive(ArvBuffer* buffer);
+
+  Error fail(const std::string& code, const std::string& what) {
+    Error e{code, "camera '" + source + "': " + what};
+    lastError = e.message;
+    return e;
   }
 };
 
@@ -355,7 +361,6 @@ Result<AravisFrame> AravisCamera::grab() {
   }
   const auto timeoutUs = static_cast<guint64>(std::max(0.001, m.settings.timeoutS) * 1e6);
   ArvBuffer* buffer = arv_stream_timeout_pop_buffer(m.stream, timeoutUs);
-  const std::int64_t realNow = clockNs(CLOCK_REALTIME), monoNow = clockNs(CLOCK_MONOTONIC);
   m.silent = buffer == nullptr;
   if (buffer == nullptr) {
     ++m.stats.timeouts;
@@ -363,6 +368,12 @@ Result<AravisFrame> AravisCamera::grab() {
     std::snprintf(limit, sizeof limit, "%.1f", m.settings.timeoutS);
     return m.fail("camera_timeout", std::string("sent no frame within ") + limit + " s");
   }
+  return m.receive(buffer);
+}
+
+AravisFrame AravisCamera::Impl::receive(ArvBuffer* buffer) {
+  Impl& m = *this;
+  const std::int64_t realNow = clockNs(CLOCK_REALTIME), monoNow = clockNs(CLOCK_MONOTONIC);
   AravisFrame f;
   const ArvBufferStatus status = arv_buffer_get_status(buffer);
   f.status = statusName(status);
@@ -423,18 +434,31 @@ Result<AravisFrame> AravisCamera::grab() {
 }
 
 Result<CameraFrame> AravisCamera::capture(std::int64_t /*exposureMidNs*/) {
-  // Dropped frames are skipped; the whole wait stays within one timeout.
-  const std::int64_t deadline = clockNs(CLOCK_MONOTONIC) + static_cast<std::int64_t>(impl_->settings.timeoutS * 1e9);
+  // Dropped frames are skipped; the whole wait stays within one timeout. With newestFrame, frames
+  // queued behind the first one (the vision thread was busy) replace it.
+  Impl& m = *impl_;
+  const std::int64_t deadline = clockNs(CLOCK_MONOTONIC) + static_cast<std::int64_t>(m.settings.timeoutS * 1e9);
   for (;;) {
     auto f = grab();
     if (!f.ok()) return f.error();
+    while (ArvBuffer* next = m.settings.newestFrame ? arv_stream_try_pop_buffer(m.stream) : nullptr) {
+      AravisFrame g = m.receive(next);
+      if (g.status != "ok") continue;
+      if (f->status == "ok") ++m.stats.skipped;
+      *f = std::move(g);
+    }
     if (f->status == "ok") {
       auto gray = scaleMonoToGray8(f->raw, f->bits);
-      if (!gray.ok()) return impl_->fail(gray.error().code, gray.error().message);
-      return CameraFrame{std::move(gray).value(), f->midExposureNs, impl_->index++};
+      if (!gray.ok()) return m.fail(gray.error().code, gray.error().message);
+      // The window the frame may have integrated light in: half the exposure, the clock mapping's
+      // error estimate, and the margin for what the configured fixed delay may miss.
+      const auto exposureNs = static_cast<std::int64_t>(std::llround(m.exposureUs * 1000.0));
+      return CameraFrame{
+          std::move(gray).value(), f->midExposureNs, m.index++,
+          exposureNs / 2 + std::max<std::int64_t>(0, f->timestampErrorNs) + m.settings.timestampMarginNs};
     }
     if (clockNs(CLOCK_MONOTONIC) > deadline)
-      return impl_->fail("camera_timeout", "sent only damaged frames (" + f->status + ") for the whole timeout");
+      return m.fail("camera_timeout", "sent only damaged frames (" + f->status + ") for the whole timeout");
   }
 }
 
@@ -472,6 +496,8 @@ Result<bool> AravisCamera::setIntegerFeature(const std::string& name, long long 
   if (err) return impl_->fail("camera_config", "refuses " + name + " = " + std::to_string(value) + ": " + take(err));
   return true;
 }
+
+std::string AravisCamera::lastError() const { return impl_->lastError; }
 
 const DeviceClockMapping& AravisCamera::clockMapping() const { return impl_->mapping; }
 std::string AravisCamera::pixelFormat() const { return impl_->pixelFormat; }

@@ -44,7 +44,10 @@ void fill(ArvBuffer* buffer, void* userData, guint32 exposureUs, guint32 /*gain*
   auto* data = static_cast<unsigned char*>(const_cast<void*>(arv_buffer_get_data(buffer, nullptr)));
   if (bits == 0 || w <= 0 || h <= 0 || data == nullptr) return;
   const std::uint64_t n = ctx->served.load(std::memory_order_relaxed);
-  const cv::Mat& src = ctx->source->frame(n);
+  // The exposure ended now: a rendered source draws the scene at its middle, t − E/2.
+  const std::int64_t now = monotonicNs();
+  const std::int64_t exposureNs = static_cast<std::int64_t>(exposureUs) * 1000;
+  const cv::Mat& src = ctx->source->frameAt(n, now - exposureNs / 2);
   cv::Mat dst(h, w, bits == 8 ? CV_8UC1 : CV_16UC1, data);
   dst.setTo(0);
   const cv::Rect roi = cv::Rect(x, y, w, h) & cv::Rect(0, 0, src.cols, src.rows);
@@ -65,9 +68,7 @@ void fill(ArvBuffer* buffer, void* userData, guint32 exposureUs, guint32 /*gain*
                                                                      : 0.0;
     g_object_set(ctx->gvCamera, "gvsp-lost-ratio", ratio, nullptr);
   }
-  // The exposure ended now; the timestamp marks its start on the camera's clock.
-  const std::int64_t now = monotonicNs();
-  const std::int64_t exposureNs = static_cast<std::int64_t>(exposureUs) * 1000;
+  // The timestamp marks the exposure's start on the camera's clock.
   const std::int64_t device = ctx->source->deviceNs(now - exposureNs);
   arv_buffer_set_timestamp(buffer, static_cast<guint64>(device));
   ctx->source->record(n, arv_buffer_get_frame_id(buffer), device, now - exposureNs / 2, fate);

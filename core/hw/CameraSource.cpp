@@ -16,7 +16,7 @@ Result<CameraSourceKind> classifyCameraSource(const std::string& source) {
     return Error{"camera_source", "camera source contains control characters"};
   if (source.rfind("aravis:", 0) == 0) {
     auto g = parseGenicamSource(source.substr(7));
-    if (!g.ok()) return g.error();
+    if (!g.ok()) return Error{g.error().code, "camera '" + source + "': " + g.error().message};
     return CameraSourceKind::Aravis;
   }
   if (source.rfind("gst:", 0) == 0) {
@@ -45,7 +45,7 @@ Result<std::unique_ptr<Camera>> openCamera(const std::string& source, double exp
   if (*kind == CameraSourceKind::Aravis) {
 #ifdef MTP_HAVE_ARAVIS
     auto g = parseGenicamSource(source.substr(7));
-    if (!g.ok()) return g.error();
+    if (!g.ok()) return Error{g.error().code, "camera '" + source + "': " + g.error().message};
     if (openTimeoutS > 0) g->settings.timeoutS = std::min(g->settings.timeoutS, openTimeoutS);
     auto a = AravisCamera::open(g->address, g->settings);
     if (!a.ok()) return a.error();

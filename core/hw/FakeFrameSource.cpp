@@ -69,6 +69,33 @@ Result<std::unique_ptr<FakeFrameSource>> FakeFrameSource::fromFrames(std::vector
   return std::unique_ptr<FakeFrameSource>(new FakeFrameSource(std::move(frames), pixelFormat, *bits, options));
 }
 
+Result<std::unique_ptr<FakeFrameSource>> FakeFrameSource::rendered(int width, int height,
+                                                                   const std::string& pixelFormat, Renderer render,
+                                                                   const Options& options) {
+  if (!render) return Error{"camera_format", "a rendered fake camera needs a renderer"};
+  if (width < 1 || height < 1 || width > 16384 || height > 16384)
+    return Error{"camera_format", "a rendered fake camera's frame must be 1–16384 px per side, not " +
+                                      std::to_string(width) + "×" + std::to_string(height)};
+  auto bits = monoFormatBits(pixelFormat);
+  if (!bits.ok()) return bits.error();
+  // One black frame: the buffer frameAt() draws into (and what is served before the first draw).
+  std::vector<cv::Mat> frames{cv::Mat::zeros(height, width, *bits == 8 ? CV_8UC1 : CV_16UC1)};
+  auto r = fromFrames(std::move(frames), pixelFormat, options);
+  if (!r.ok()) return r.error();
+  (*r)->render_ = std::move(render);
+  return r;
+}
+
+const cv::Mat& FakeFrameSource::frameAt(std::uint64_t n, std::int64_t midExposureNs) {
+  if (!render_) return frame(n);
+  cv::Mat& out = frames_.front();
+  const cv::Size size = out.size();
+  const int type = out.type();
+  render_(midExposureNs, out);
+  if (out.size() != size || out.type() != type || !out.isContinuous()) out = cv::Mat::zeros(size, type);
+  return out;
+}
+
 Result<std::unique_ptr<FakeFrameSource>> FakeFrameSource::fromFolder(const std::filesystem::path& folder,
                                                                      const std::string& pixelFormat,
                                                                      const Options& options) {

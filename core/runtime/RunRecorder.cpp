@@ -118,7 +118,10 @@ FrameRecord RunRecorder::toRecord(const FrameSample& f, std::int64_t t0Ns) {
   r.y_um = f.measured.y;
   r.theta_rad = f.measured.theta;
   r.quality = f.quality;
-  if (!f.valid) r.error = f.parityError ? "parity_error" : "estimate_failed";
+  if (!f.valid)
+    r.error = f.parityError             ? "parity_error"
+              : f.straddlesTargetChange ? "target_change_in_exposure"
+                                        : "estimate_failed";
   return r;
 }
 

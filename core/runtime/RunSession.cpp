@@ -292,6 +292,7 @@ std::shared_ptr<const LiveFrame> RunSession::latestFrame() const {
 
 std::string RunSession::cameraDescription() const { return impl_->cameraDescription; }
 bool RunSession::hardwareCamera() const { return impl_->hardwareCamera; }
+SimulatedBench* RunSession::simulatedBench() const { return impl_->simulation.get(); }
 bool RunSession::realtimePriority() const { return impl_->realtimePriority; }
 bool RunSession::memoryLocked() const { return impl_->memoryLocked; }
 

@@ -63,6 +63,7 @@ void VisionWorker::Impl::render(const FrameJob& job, FrameSample& f, LiveFrame* 
     return;
   }
   f.exposureMidNs = frame->exposureMidNs;  // a hardware camera stamps its own exposure
+  f.exposureHalfWindowNs = frame->exposureHalfWindowNs;
   // A device's buffer may be reused by the next capture: the view keeps its own copy.
   if (view) view->gray = frame->gray.clone();
   auto est = estimator->estimate(frame->gray, view ? &view->overlay : nullptr);

@@ -58,6 +58,7 @@ void SimulatedStage::startAt(std::int64_t t0Ns) {
   std::lock_guard<std::mutex> lock(historyMutex_);
   history_.clear();
   history_.push(timeNs_, stage_.truePose());
+  historyOriginNs_ = historyNewestNs_ = timeNs_;
 }
 
 void SimulatedStage::advance() {
@@ -72,12 +73,28 @@ void SimulatedStage::advance() {
   timeNs_ += periodNs_;
   std::lock_guard<std::mutex> lock(historyMutex_);
   history_.push(timeNs_, stage_.truePose());
+  historyNewestNs_ = timeNs_;
 }
 
 Pose2 SimulatedStage::truePoseAt(std::int64_t tNs) const {
   std::lock_guard<std::mutex> lock(historyMutex_);
   if (auto p = history_.at(tNs)) return *p;
   return history_.latest().value_or(Pose2{});
+}
+
+std::optional<Pose2> SimulatedStage::interpolatedTruePoseAt(std::int64_t tNs) const {
+  std::lock_guard<std::mutex> lock(historyMutex_);
+  if (history_.empty() || tNs > historyNewestNs_) return std::nullopt;
+  const std::optional<Pose2> a = history_.at(tNs);
+  if (!a) return history_.latest().value_or(Pose2{});
+  // Samples sit on the grid t_k = origin + k·T (advance() adds T each time): t_k ≤ tNs < t_k+1.
+  const std::int64_t k = (tNs - historyOriginNs_) / periodNs_;
+  const std::int64_t tk = historyOriginNs_ + k * periodNs_;
+  if (tk + periodNs_ > historyNewestNs_ || tNs == tk) return *a;
+  const std::optional<Pose2> b = history_.at(tk + periodNs_);
+  if (!b) return *a;
+  const double f = static_cast<double>(tNs - tk) / static_cast<double>(periodNs_);
+  return Pose2{a->x + f * (b->x - a->x), a->y + f * (b->y - a->y), a->theta + f * (b->theta - a->theta)};
 }
 
 std::array<double, 3> SimulatedStage::speed() const {

@@ -4,11 +4,13 @@
 #include <gtest/gtest.h>
 #include <unistd.h>
 
+#include <chrono>
 #include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
 #include <opencv2/core.hpp>
 #include <random>
+#include <thread>
 
 #include "mtp/hw/FakeFrameSource.h"
 #include "mtp/hw/MonoDepth.h"
@@ -195,6 +197,110 @@ TEST(AravisCamera, BadInputIsRefusedNamingTheSource) {
   ASSERT_FALSE(none.ok());
   EXPECT_EQ(none.error().code, "camera_open");
   EXPECT_NE(none.error().message.find("aravis:NoSuchCamera-42"), std::string::npos) << none.error().message;
+}
+
+// A rendered source whose frames carry, in their first 8 pixels, the mid-exposure time they were
+// drawn for and, in the next 4, the drawing's number.
+struct StampingRenderer {
+  std::int64_t drawn = 0;
+  void operator()(std::int64_t midNs, cv::Mat& out) {
+    ++drawn;
+    out.setTo(7);
+    for (int b = 0; b < 8; ++b) out.at<std::uint8_t>(0, b) = static_cast<std::uint8_t>(midNs >> (8 * b));
+    for (int b = 0; b < 4; ++b) out.at<std::uint8_t>(0, 8 + b) = static_cast<std::uint8_t>(drawn >> (8 * b));
+  }
+};
+std::int64_t stampedMid(const cv::Mat& m) {
+  std::uint64_t v = 0;
+  for (int b = 0; b < 8; ++b) v |= static_cast<std::uint64_t>(m.at<std::uint8_t>(0, b)) << (8 * b);
+  return static_cast<std::int64_t>(v);
+}
+std::int64_t stampedNumber(const cv::Mat& m) {
+  std::int64_t v = 0;
+  for (int b = 0; b < 4; ++b) v |= static_cast<std::int64_t>(m.at<std::uint8_t>(0, 8 + b)) << (8 * b);
+  return v;
+}
+
+TEST(AravisCamera, ARenderedSourceDrawsEachFrameAtTheMidExposureTheCameraStamps) {
+  auto renderer = std::make_shared<StampingRenderer>();
+  auto src =
+      FakeFrameSource::rendered(64, 48, "Mono8", [renderer](std::int64_t t, cv::Mat& out) { (*renderer)(t, out); }, {});
+  ASSERT_TRUE(src.ok()) << src.error().message;
+  EXPECT_TRUE((*src)->isRendered());
+  auto cam = AravisCamera::open(kFakeId, fakeSettings(**src));
+  ASSERT_TRUE(cam.ok()) << cam.error().message;
+  double maxErrNs = 0;
+  std::int64_t previous = 0;
+  for (int k = 0; k < 60; ++k) {
+    auto f = (*cam)->grab();
+    ASSERT_TRUE(f.ok()) << f.error().message;
+    ASSERT_EQ(f->status, "ok");
+    const std::int64_t drawnFor = stampedMid(f->raw);
+    EXPECT_GT(drawnFor, previous) << "frame " << k;
+    previous = drawnFor;
+    EXPECT_EQ(f->raw.at<std::uint8_t>(47, 63), 7);
+    // The clock mapping's mid-exposure is the time the scene was drawn for (after the envelope forms).
+    if (k >= 10) maxErrNs = std::max(maxErrNs, std::abs(static_cast<double>(f->midExposureNs - drawnFor)));
+  }
+  EXPECT_LE(maxErrNs, 0.5e6) << "ns";
+  // Bad sources are refused by name.
+  EXPECT_EQ(FakeFrameSource::rendered(0, 48, "Mono8", [](std::int64_t, cv::Mat&) {}, {}).error().code, "camera_format");
+  EXPECT_EQ(FakeFrameSource::rendered(64, 48, "Mono8", nullptr, {}).error().code, "camera_format");
+  EXPECT_EQ(FakeFrameSource::rendered(64, 48, "RGB8", [](std::int64_t, cv::Mat&) {}, {}).error().code, "camera_format");
+}
+
+TEST(AravisCamera, WithNewestFrameCaptureTakesTheLatestArrivalAndCountsThoseItPassedOver) {
+  auto renderer = std::make_shared<StampingRenderer>();
+  auto src =
+      FakeFrameSource::rendered(64, 48, "Mono8", [renderer](std::int64_t t, cv::Mat& out) { (*renderer)(t, out); }, {});
+  ASSERT_TRUE(src.ok()) << src.error().message;
+  auto s = fakeSettings(**src);
+  s.newestFrame = true;
+  s.buffers = 64;  // room for every frame that arrives while nobody captures
+  auto cam = AravisCamera::open(kFakeId, s);
+  ASSERT_TRUE(cam.ok()) << cam.error().message;
+  ASSERT_TRUE((*cam)->grab().ok());
+  std::this_thread::sleep_for(std::chrono::milliseconds(60));  // ≈ 12 frames at 200 Hz queue up
+  auto c = (*cam)->capture(0);
+  ASSERT_TRUE(c.ok()) << c.error().message;
+  const auto st = (*cam)->statistics();
+  EXPECT_GE(st.skipped, 1u);
+  // Nothing older was left behind: the next frame in the queue is the one drawn after it.
+  auto next = (*cam)->grab();
+  ASSERT_TRUE(next.ok()) << next.error().message;
+  ASSERT_EQ(next->status, "ok");
+  EXPECT_EQ(stampedNumber(next->raw), stampedNumber(c->gray) + 1);
+}
+
+TEST(AravisCamera, FramesInAnotherPixelFormatAreDroppedAndCaptureNamesTheSourceWithinItsTimeout) {
+  auto src = FakeFrameSource::fromFrames(randomFrames(1, 64, 48, 8, 1), "Mono8", {});
+  ASSERT_TRUE(src.ok());
+  auto s = fakeSettings(**src);
+  s.timeoutS = 0.5;
+  auto cam = AravisCamera::open(kFakeId, s);
+  ASSERT_TRUE(cam.ok()) << cam.error().message;
+  ASSERT_TRUE((*cam)->grab().ok());
+  // Behind the driver's back the camera switches to BayerRG8 (PFNC 0x01080009): frames of the
+  // same size in a format the estimators cannot read.
+  ASSERT_TRUE((*cam)->setIntegerFeature("PixelFormat", 0x01080009).ok());
+  int changed = 0;
+  for (int k = 0; k < 20; ++k) {
+    auto f = (*cam)->grab();
+    ASSERT_TRUE(f.ok()) << f.error().message;
+    if (f->status == "ok") continue;  // filled before the change
+    ++changed;
+    EXPECT_EQ(f->status, "format_changed");
+    EXPECT_TRUE(f->raw.empty());
+  }
+  EXPECT_GE(changed, 20 - s.buffers);
+  const auto t0 = std::chrono::steady_clock::now();
+  auto c = (*cam)->capture(0);
+  const double took = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  ASSERT_FALSE(c.ok());
+  EXPECT_EQ(c.error().code, "camera_timeout");
+  EXPECT_NE(c.error().message.find("aravis:Fake_1"), std::string::npos) << c.error().message;
+  EXPECT_NE(c.error().message.find("format_changed"), std::string::npos) << c.error().message;
+  EXPECT_LT(took, 5.0);  // a hang bound, not a speed figure: the timeout is 0.5 s
 }
 
 TEST(FakeFrameSource, RefusesFramesThatDoNotFitTheFormat) {

@@ -32,6 +32,25 @@ TEST(SimulatedStage, PlantIntegratesExactlyAtOne) {
   EXPECT_LT(ss.a(1, 1), 1.0);  // the velocity decays on its own: e^{−αΔt}
 }
 
+TEST(SimulatedStage, InterpolatesThePoseBetweenControlPeriodsAndNotBeyondThePlant) {
+  // A camera exposed between two control periods sees the stage between the two samples.
+  SimulatedBench b(defaultSetup(), runTruth());
+  b.startAt(5'000'000'000);
+  driveFor(b, {3.0, -2.0, 0.0}, 200);
+  const std::int64_t period = b.stage().periodNs();
+  const std::int64_t tk = b.stage().timeNs() - 3 * period;
+  const Pose2 a = b.stage().truePoseAt(tk), c = b.stage().truePoseAt(tk + period);
+  ASSERT_GT(std::abs(c.x - a.x), 0.5);  // moving, µm per period
+  const auto mid = b.stage().interpolatedTruePoseAt(tk + period / 4);
+  ASSERT_TRUE(mid.has_value());
+  EXPECT_NEAR(mid->x, a.x + 0.25 * (c.x - a.x), 1e-9);
+  EXPECT_NEAR(mid->y, a.y + 0.25 * (c.y - a.y), 1e-9);
+  // On a sample: that sample; the newest: the current pose; beyond it: not simulated yet.
+  EXPECT_EQ(b.stage().interpolatedTruePoseAt(tk)->x, a.x);
+  EXPECT_EQ(b.stage().interpolatedTruePoseAt(b.stage().timeNs())->x, b.stage().truePose().x);
+  EXPECT_FALSE(b.stage().interpolatedTruePoseAt(b.stage().timeNs() + 1).has_value());
+}
+
 TEST(SimulatedStage, BrakesOnItsBackEmfWithZeroVolts) {
   SimulatedBench b(defaultSetup(), runTruth());
   driveFor(b, {3.0, -3.0, 0.0}, 300);  // ≈ 1.3 mm/s per axis

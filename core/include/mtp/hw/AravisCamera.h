@@ -65,8 +65,15 @@ struct AravisCameraSettings {
   /// wire), ns; with the exposure (when the timestamp marks its start) it is DeviceClockMapping's L.
   std::int64_t readoutDelayNs = 0;
   std::int64_t clockWindowNs = 20'000'000'000;  ///< DeviceClockMapping window
-  double timeoutS = 2.0;                        ///< limit on each grab (and on the GVCP exchanges of open), s
-  int buffers = 8;                              ///< stream buffers
+  /// What the configured fixed delay (exposure, readoutDelayNs, transport) may miss of the true one
+  /// (e.g. the frame's transmission before Aravis stamps its arrival), ns: it widens the exposure
+  /// window of each frame (CameraFrame::exposureHalfWindowNs), not its time stamp.
+  std::int64_t timestampMarginNs = 2'000'000;
+  double timeoutS = 2.0;  ///< limit on each grab (and on the GVCP exchanges of open), s
+  int buffers = 8;        ///< stream buffers
+  /// capture() takes the newest complete frame that arrived, passing over older queued ones (a
+  /// closed loop wants the latest exposure, Fig 5.6); off: the next one in order.
+  bool newestFrame = false;
   /// Frame-size limits of the estimators (profile vision options: maxPixels, minSidePx).
   long long maxPixels = 50'000'000;
   int minSidePx = 32;
@@ -97,6 +104,7 @@ struct AravisStreamStats {
   std::uint64_t resentPackets = 0;   ///< GigE packets resent on request (Aravis)
   std::uint64_t underruns = 0;       ///< frames dropped for want of a free buffer (Aravis)
   std::uint64_t timeouts = 0;        ///< grabs that got no frame within timeoutS
+  std::uint64_t skipped = 0;         ///< complete frames capture() passed over for a newer one (newestFrame)
 };
 
 /// One camera as found by list().
@@ -121,8 +129,10 @@ class AravisCamera final : public Camera {
   /// The next frame or dropped-frame record (a software trigger is sent first in that mode).
   /// Error "camera_timeout" naming the source when nothing arrived within timeoutS.
   Result<AravisFrame> grab();
-  /// The next complete frame, as the estimators' 8-bit input, stamped with its mid-exposure time;
-  /// dropped frames are skipped (and counted). `exposureMidNs` is ignored.
+  /// The next complete frame (with settings.newestFrame the newest one that arrived, older
+  /// queued ones passed over and counted in `skipped`), as the estimators' 8-bit input, stamped
+  /// with its mid-exposure time; dropped frames are skipped (and counted). `exposureMidNs` is
+  /// ignored.
   Result<CameraFrame> capture(std::int64_t exposureMidNs) override;
   std::string describe() const override;
 
@@ -132,6 +142,8 @@ class AravisCamera final : public Camera {
   Result<bool> setIntegerFeature(const std::string& name, long long value);
 
   AravisStreamStats statistics() const;
+  /// The message of the last grab() / capture() that failed ("" when none did).
+  std::string lastError() const;
   const DeviceClockMapping& clockMapping() const;
   /// What the camera runs with: pixel format, region, exposure (µs), frame rate (Hz), gain.
   std::string pixelFormat() const;

@@ -17,6 +17,10 @@ struct CameraFrame {
   cv::Mat gray;
   std::int64_t exposureMidNs = 0;
   std::uint64_t index = 0;
+  /// Half-width of the time the frame may have integrated light around exposureMidNs, ns: half
+  /// the exposure plus the time stamp's uncertainty (a hardware camera's clock mapping); 0 for a
+  /// camera exposed at an exact instant (the synthetic camera).
+  std::int64_t exposureHalfWindowNs = 0;
 };
 
 /// Source of camera frames.

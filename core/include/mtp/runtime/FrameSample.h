@@ -19,6 +19,10 @@ struct FrameSample {
   int codeX = -1;          ///< decoded offset code words (digital code; −1 = none)
   int codeY = -1;
   bool parityError = false;
+  /// CameraFrame::exposureHalfWindowNs; VisionRole refuses a frame whose window holds a target
+  /// change (`straddlesTargetChange`): it may show either target, or both.
+  std::int64_t exposureHalfWindowNs = 0;
+  bool straddlesTargetChange = false;
   bool operator==(const FrameSample&) const = default;
 };
 

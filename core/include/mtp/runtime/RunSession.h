@@ -40,6 +40,7 @@ namespace mtp {
 
 class Camera;
 class LoopCore;
+class SimulatedBench;
 class TargetSink;
 
 /// Axis index for jog and per-axis arrays: 0 = X, 1 = Y, 2 = θ.
@@ -108,6 +109,10 @@ class RunSession {
   std::string cameraDescription() const;
   /// True when the vision role captures from a hardware camera (RunConfig::cameraSource).
   bool hardwareCamera() const;
+  /// The simulated bench the run drives (null on a hardware bench): a camera attached with
+  /// CameraOpening::Later may look at its stage and LCD (e.g. a fake GigE camera rendering them,
+  /// on its own thread: both are safe to read from any thread). Lives as long as the session.
+  SimulatedBench* simulatedBench() const;
   /// After start(): whether the control thread got SCHED_FIFO and the process's memory is locked
   /// (both need privileges; without them ticks may come late, which the run's events should say).
   bool realtimePriority() const;

@@ -4,7 +4,9 @@
 // (inline on a virtual clock, or through a queue to a vision thread), and delivers the
 // measurements whose ready time (exposure + latency) has come, each with the LCD shift that was
 // shown at its exposure, looked up by time in the target history (eq. 5.12 multi-rate: the loop
-// applies d̄ = x̄ − x̂(t_exposure)).
+// applies d̄ = x̄ − x̂(t_exposure)). A frame whose exposure window holds a target change is refused
+// (FrameSample::straddlesTargetChange): only hardware cameras have a window (exposure, time-stamp
+// uncertainty); the synthetic camera exposes at the tick, before the tick's target change.
 // A value-type block: expose()/deliver() never allocate (fixed queues and ring); not thread-safe
 // (the control thread; the queues are the only thing shared with the vision thread).
 
@@ -47,6 +49,16 @@ class VisionRole {
       }
       const ShownTarget at = history_.at(f.exposureMidNs).value_or(history_.latest().value_or(ShownTarget{}));
       f.target = at.placement;
+      // A frame whose exposure window (± its half-width w) holds a target change may show either
+      // target, or both: its shift is not known, and the frame is not used.
+      if (f.valid && f.exposureHalfWindowNs > 0) {
+        const auto before = history_.at(f.exposureMidNs - f.exposureHalfWindowNs);
+        const auto after = history_.at(f.exposureMidNs + f.exposureHalfWindowNs);
+        if (before && after && (before->shiftUm != after->shiftUm || !(before->placement == after->placement))) {
+          f.valid = false;
+          f.straddlesTargetChange = true;
+        }
+      }
       apply(f, at.shiftUm);
     }
   }

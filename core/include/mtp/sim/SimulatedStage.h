@@ -10,6 +10,7 @@
 
 #include <array>
 #include <mutex>
+#include <optional>
 #include <string>
 
 #include "mtp/base/TimedRing.h"
@@ -42,6 +43,10 @@ class SimulatedStage final : public StageDriver {
   /// True pose at time tNs (the newest sample at or before it; the current pose when tNs is before
   /// the kept history). Any thread.
   Pose2 truePoseAt(std::int64_t tNs) const;
+  /// True pose at time tNs, interpolated linearly between the two plant samples around it (a
+  /// camera exposed between two control periods); nullopt when the plant has not reached tNs yet.
+  /// Before the kept history: the current pose (as truePoseAt). Any thread.
+  std::optional<Pose2> interpolatedTruePoseAt(std::int64_t tNs) const;
   /// Axis speeds now (µm/s, µm/s, rad/s).
   std::array<double, 3> speed() const;
   const XYThetaStage& plant() const { return stage_; }
@@ -56,6 +61,8 @@ class SimulatedStage final : public StageDriver {
   std::int64_t periodNs_ = 1'000'000;
   mutable std::mutex historyMutex_;
   TimedRing<Pose2, 8192> history_;
+  std::int64_t historyOriginNs_ = 0;  // the sample grid: historyOriginNs_ + k·periodNs_ (guarded)
+  std::int64_t historyNewestNs_ = 0;  // the newest sample's time (guarded)
 };
 
 }  // namespace mtp
