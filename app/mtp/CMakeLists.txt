@@ -5,7 +5,7 @@ file(GLOB MTP_CLI_COMMANDS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*Comman
 if(NOT MTP_BUILD_GUI)
   list(FILTER MTP_CLI_COMMANDS EXCLUDE REGEX "/ReportCommand\\.cpp$")
 endif()
-add_executable(mtp main.cpp CommandRegistry.cpp CliSupport.cpp SignalStop.cpp StageEmulator.cpp StageLinkBench.cpp ${MTP_CLI_COMMANDS})
+add_executable(mtp main.cpp CommandRegistry.cpp CliSupport.cpp SignalStop.cpp StageEmulator.cpp StageLinkBench.cpp GigeCameraLink.cpp ${MTP_CLI_COMMANDS})
 target_include_directories(mtp PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_compile_definitions(mtp PRIVATE MTP_VERSION="${PROJECT_VERSION}" MTP_GIT_HASH="${MTP_GIT_HASH}")
 set(MTP_CLI_LIBS)

@@ -11,6 +11,10 @@
 // drive (a board, or `mtp stage-emulator`) and the loop runs on its frames (Pacing::Device); the
 // vision renders the simulated LCD where the device's encoders put the stage (StageLinkBench.h).
 // The summary then carries "link": {"frames", "late_replies", "crc_errors", "missed_max", …}.
+// --camera-transport gige: the simulated bench is watched by a fake GigE Vision camera in this
+// process on 127.0.0.1 and received by AravisCamera over real sockets (GigeCameraLink.h); the
+// summary says "camera_transport" and carries "camera_stream" (completed, failed, lost, missing
+// packets, …). --camera-fail-at T stops that camera at T (the run then faults vision_loss).
 // SIGINT / SIGTERM: the run stops (drive to zero), the run file closes as stopped, the summary is
 // printed, exit status 128 + signal; a second signal aborts at once.
 // Exit status: 0 done, 1 fault / write error / ticks lost before recording, 2 usage, 128+N signal.
@@ -24,6 +28,7 @@
 
 #include "CliSupport.h"
 #include "CommandRegistry.h"
+#include "GigeCameraLink.h"
 #include "SignalStop.h"
 #include "StageLinkBench.h"
 #include "mtp/command/PathGenerators.h"
@@ -57,6 +62,8 @@ struct Options {
   std::string camera;
   std::string stage;
   double estopAtS = -1;
+  std::string cameraTransport = "direct";
+  double cameraFailAtS = -1;
 };
 
 nlohmann::json linkJson(const StageLinkDriver& d) {
@@ -166,6 +173,15 @@ Runner setup(CLI::App& sub) {
                  "camera for the vision instead of the synthetic one: device index, stream URL, video file or "
                  "frame folder (render vision, implies --realtime; exposure from the profile's "
                  "hardware.camera_exposure_s; the stage stays simulated)");
+  sub.add_option("--camera-transport", o->cameraTransport,
+                 "direct (the synthetic camera hands its frames to the vision, default) | gige (a fake GigE Vision "
+                 "camera in this process renders the simulated bench on 127.0.0.1 and AravisCamera receives it over "
+                 "GVCP/GVSP: render vision, implies --realtime)")
+      ->check(CLI::IsMember({"direct", "gige"}));
+  sub.add_option("--camera-fail-at", o->cameraFailAtS,
+                 "with --camera-transport gige: the fake camera stops serving at this run time, s (fault injection: "
+                 "the camera gone mid-run)")
+      ->check(CLI::Range(0.0, 86400.0));
   sub.add_option("--stage", o->stage,
                  "StageLink stage drive instead of the simulated stage: serial:/dev/ttyACM0 | udp:HOST:PORT (e.g. "
                  "`mtp stage-emulator`); default: the profile's hardware.stage. Runs on the device's clock, render "
@@ -195,6 +211,22 @@ Runner setup(CLI::App& sub) {
       cfg.cameraSource = o->camera;
       cfg.cameraExposureS = s.hardware.cameraExposureS;
     }
+    const bool gigeTransport = o->cameraTransport == "gige";
+    if (o->cameraFailAtS >= 0 && !gigeTransport) throw UsageError("--camera-fail-at needs --camera-transport gige");
+    if (gigeTransport) {
+      if (!GigeCameraLink::available())
+        throw UsageError("--camera-transport gige: this build has no GenICam support (MTP_WITH_ARAVIS=OFF)");
+      if (!o->camera.empty())
+        throw UsageError("--camera-transport gige serves the simulated bench's camera; it does not apply to --camera");
+      if (visionOption->count() > 0 && o->vision != "render")
+        throw UsageError(
+            "--camera-transport gige needs --vision render (the real estimator on the received frames), "
+            "not '" +
+            o->vision + "'");
+      cfg.vision = VisionMode::Render;
+      cfg.pacing = Pacing::RealTime;  // the camera free-runs on the wall clock
+      cfg.cameraSource = "aravis:127.0.0.1";
+    }
     const std::string stage = !o->stage.empty() ? o->stage : s.hardware.stage;
     if (!stage.empty()) {
       const std::string from = !o->stage.empty() ? "--stage" : "the profile's hardware.stage";
@@ -203,8 +235,9 @@ Runner setup(CLI::App& sub) {
                          " needs --vision render (the camera renders where the device's encoders put the "
                          "stage), not '" +
                          o->vision + "'");
-      if (!o->camera.empty())
-        throw UsageError(from + " and --camera together are not supported: the camera would not see that stage");
+      if (!o->camera.empty() || gigeTransport)
+        throw UsageError(from + " and " + (gigeTransport ? "--camera-transport gige" : "--camera") +
+                         " together are not supported: the camera would not see that stage");
       if (cfg.geometricErrors)
         throw UsageError(from +
                          " with --geometric-errors on: the camera renders from the encoders, which cannot "
@@ -221,11 +254,17 @@ Runner setup(CLI::App& sub) {
       checkOutputFile("--out", o->out, o->overwrite,
                       {{"--profile", o->profile}, {"--path", o->path}, {"--camera", o->camera}});
       if (runFile) {
-        const nlohmann::json params = {
-            {"vision", o->vision},     {"vision_hz", o->visionHz},  {"latency_ms", o->latencyMs},
-            {"feedback", o->feedback}, {"predictor", o->predictor}, {"geometric_errors", o->geometric},
-            {"seed", o->seed},         {"target_hz", o->targetHz},  {"camera", o->camera},
-            {"stage", stage}};
+        const nlohmann::json params = {{"vision", o->vision},
+                                       {"vision_hz", o->visionHz},
+                                       {"latency_ms", o->latencyMs},
+                                       {"feedback", o->feedback},
+                                       {"predictor", o->predictor},
+                                       {"geometric_errors", o->geometric},
+                                       {"seed", o->seed},
+                                       {"target_hz", o->targetHz},
+                                       {"camera", o->camera},
+                                       {"stage", stage},
+                                       {"camera_transport", o->cameraTransport}};
         auto r = RunRecorder::open(o->out, s, cfg, MTP_VERSION, MTP_GIT_HASH, params, o->overwrite);
         if (!r.ok()) {
           const std::string& code = r.error().code;
@@ -265,7 +304,8 @@ Runner setup(CLI::App& sub) {
     auto mustStop = [&] { return signals.signal() != 0 || outputFailed(); };
 
     RunSummary summary;
-    nlohmann::json link;  // the StageLink counters (--stage)
+    nlohmann::json link;          // the StageLink counters (--stage)
+    nlohmann::json cameraStream;  // the GigE camera's stream statistics (--camera-transport gige)
     std::string cameraDescription;
     std::string visionError;    // the last reason a hardware camera's frame gave no measurement
     std::uint64_t dropped = 0;  // ticks the session could not hand over (full queue)
@@ -297,9 +337,25 @@ Runner setup(CLI::App& sub) {
         stageBench = std::move(b).value();
         if (recorder) recorder->onEvent("stage", stageBench->driver().describe());
       }
-      auto session = stageBench ? RunSession::create(s, cfg, stageBench->bench()) : RunSession::create(s, cfg);
+      // Declared before the session: the receiving camera (owned by the session) goes first, while
+      // the fake camera still answers it.
+      std::unique_ptr<GigeCameraLink> gige;
+      auto session = stageBench      ? RunSession::create(s, cfg, stageBench->bench())
+                     : gigeTransport ? RunSession::create(s, cfg, CameraOpening::Later)
+                                     : RunSession::create(s, cfg);
       if (!session.ok()) throw UsageError(session.error().message);
       RunSession& rs = **session;
+      if (gigeTransport) {
+        GigeCameraLink::Options go;
+        go.frameRateHz = cfg.visionHz;
+        if (s.hardware.cameraExposureS > 0) go.exposureUs = std::clamp(s.hardware.cameraExposureS * 1e6, 10.0, 1e5);
+        go.seed = cfg.seed;
+        auto g = GigeCameraLink::open(s, *rs.simulatedBench(), go);
+        if (!g.ok()) throw std::runtime_error(g.error().message);
+        gige = std::move(g).value();
+        if (Status a = rs.attachCamera(gige->takeCamera()); !a.ok()) throw std::runtime_error(a.error().message);
+        if (recorder) recorder->onEvent("camera", "GigE Vision over loopback: " + gige->source());
+      }
       // Nobody watches live frames here; on the device's clock their copies would only cost time.
       if (stageBench) rs.setLiveFrameRateHz(0);
       cameraDescription = rs.cameraDescription();
@@ -325,14 +381,19 @@ Runner setup(CLI::App& sub) {
       const auto started = std::chrono::steady_clock::now();
       bool eStopped = false;
       bool stopSent = false;
+      bool cameraFailed = false;
       while (rs.running()) {
         std::this_thread::sleep_for(std::chrono::milliseconds(20));
         drain();
         if (!cfg.cameraSource.empty()) {
-          if (auto live = rs.latestFrame(); live && !live->error.empty() && visionError.empty())
-            visionError = live->error;
+          if (auto live = rs.latestFrame(); live && !live->error.empty()) visionError = live->error;
         }
         const double el = std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
+        if (gige && o->cameraFailAtS >= 0 && el >= o->cameraFailAtS && !cameraFailed) {
+          gige->stopServing();
+          cameraFailed = true;
+          if (recorder) recorder->onEvent("camera", "the GigE camera stopped serving (--camera-fail-at)");
+        }
         if (o->estopAtS >= 0 && !eStopped && el >= o->estopAtS) {
           rs.eStop();
           eStopped = true;
@@ -345,6 +406,16 @@ Runner setup(CLI::App& sub) {
       rs.wait();
       drain();
       summary = rs.summary();
+      // The vision thread's last word (e.g. a camera that stopped answering after the run faulted).
+      if (!cfg.cameraSource.empty()) {
+        if (auto live = rs.latestFrame(); live && !live->error.empty()) visionError = live->error;
+      }
+      if (gige) {
+        cameraStream = gige->statistics();
+        if (visionError.empty() && cameraStream.contains("last_error"))
+          visionError = cameraStream["last_error"].get<std::string>();
+        gige->stopRendering();  // the session's bench goes before the fake camera
+      }
       if (stageBench) {
         link = linkJson(stageBench->driver());
         if (recorder && stageBench->driver().linkLost())
@@ -354,6 +425,8 @@ Runner setup(CLI::App& sub) {
     const int signal = signals.signal();
     nlohmann::json result = summaryJson(summary, cfg);
     if (!cfg.cameraSource.empty()) result["camera"] = cameraDescription;
+    result["camera_transport"] = o->cameraTransport;
+    if (!cameraStream.is_null()) result["camera_stream"] = cameraStream;
     if (!visionError.empty()) result["vision_error"] = visionError;
     result["ticks_dropped"] = dropped;
     if (!link.is_null()) result["link"] = link;

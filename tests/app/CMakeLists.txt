@@ -12,4 +12,8 @@ if(MTP_APP_TESTS AND MTP_WITH_ARAVIS)
   add_test(NAME app_gige_clock_drift_60s
            COMMAND app_tests --gtest_filter=GigeLoopback.MidExposureStaysWithin0p2msOfTheTruthWithA100ppmClock)
   set_tests_properties(app_gige_clock_drift_60s PROPERTIES LABELS slow TIMEOUT 180 ENVIRONMENT MTP_GIGE_DRIFT_TEST_S=60)
+  # The closed loop over GigE (`mtp simulate --camera-transport gige`) against the direct camera.
+  add_test(NAME app_gige_closed_loop
+           COMMAND app_tests --gtest_filter=SimulateGige.HysteresisAt60HzOverGigeStaysWithin5umAndWithin20PercentOfTheDirectCamera)
+  set_tests_properties(app_gige_closed_loop PROPERTIES LABELS slow TIMEOUT 120 ENVIRONMENT MTP_GIGE_LOOP_TEST=1)
 endif()
