@@ -21,29 +21,6 @@ namespace {
 namespace fs = std::filesystem;
 using cli_test::Output;
 
-fs::path uniqueDir(const std::string& name) {
-  static int calls = 0;
-  const auto d = fs::temp_directory_path() /
-                 ("mtp-simgige-" + std::to_string(::getpid()) + "-" + std::to_string(++calls) + "-" + name);
-  fs::remove_all(d);
-  fs::create_directories(d);
-  return d;
-}
-
-bool canUnshareNetwork() {
-  static const bool ok =
-      cli_test::runShell("unshare -n sh -c 'ip link set lo up' 2>/dev/null && echo yes").out == "yes\n";
-  return ok;
-}
-
-// `mtp ARGS` in a private network namespace with only lo up; stderr merged into out.
-Output runInNamespace(const std::string& args) {
-  const std::string script = "ip link set lo up && " + std::string(MTP_CLI) + " " + args + " 2>&1";
-  std::string quoted;
-  for (char c : script) quoted += c == '\'' ? std::string("'\\''") : std::string(1, c);
-  return cli_test::runShell("unshare -n sh -c '" + quoted + "'");
-}
-
 double secondsSince(std::chrono::steady_clock::time_point t0) {
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
 }
@@ -73,6 +50,29 @@ TEST(SimulateGige, UsageErrorsNameTheOption) {
 }
 
 #ifdef MTP_HAVE_ARAVIS
+
+fs::path uniqueDir(const std::string& name) {
+  static int calls = 0;
+  const auto d = fs::temp_directory_path() /
+                 ("mtp-simgige-" + std::to_string(::getpid()) + "-" + std::to_string(++calls) + "-" + name);
+  fs::remove_all(d);
+  fs::create_directories(d);
+  return d;
+}
+
+bool canUnshareNetwork() {
+  static const bool ok =
+      cli_test::runShell("unshare -n sh -c 'ip link set lo up' 2>/dev/null && echo yes").out == "yes\n";
+  return ok;
+}
+
+// `mtp ARGS` in a private network namespace with only lo up; stderr merged into out.
+Output runInNamespace(const std::string& args) {
+  const std::string script = "ip link set lo up && " + std::string(MTP_CLI) + " " + args + " 2>&1";
+  std::string quoted;
+  for (char c : script) quoted += c == '\'' ? std::string("'\\''") : std::string(1, c);
+  return cli_test::runShell("unshare -n sh -c '" + quoted + "'");
+}
 
 TEST(SimulateGige, HysteresisAt60HzOverGigeStaysWithin5umAndWithin20PercentOfTheDirectCamera) {
   if (!canUnshareNetwork()) GTEST_SKIP() << "needs root for a private network namespace (unshare -n)";
