@@ -8,13 +8,15 @@ namespace mtp {
 
 /// Error codes of the `mtp` command line.
 enum class CliErrc {
-  EmulatorOpen = 1,
+  CameraTransport = 1,
+  EmulatorOpen,
 };
 
 template <>
 struct ErrcTable<CliErrc> {
   static constexpr const char* kArea = "cli";
   static constexpr ErrcName<CliErrc> kNames[] = {
+      {CliErrc::CameraTransport, "camera_transport"},
       {CliErrc::EmulatorOpen, "emulator_open"},
   };
 };

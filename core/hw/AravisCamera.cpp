@@ -124,6 +124,7 @@ struct AravisCamera::Impl {
   std::string vendor, model, serial;
 
   bool silent = false;  // the last grab got nothing: the camera may be gone
+  std::string lastError;
 
   ~Impl() {
     // Stopping a camera that no longer answers costs Aravis' GVCP retries per command (seconds):
@@ -145,8 +146,13 @@ struct AravisCamera::Impl {
       teardown();
   }
 
-  Error fail(std::error_code code, const std::string& what) const {
-    return Error{code, "camera '" + source + "': " + what};
+  /// One popped buffer as a frame or dropped-frame record, counted; the buffer goes back.
+  AravisFrame receive(ArvBuffer* buffer);
+
+  Error fail(std::error_code code, const std::string& what) {
+    Error e{code, "camera '" + source + "': " + what};
+    lastError = e.message;
+    return e;
   }
 
   // The stages of open(): find the camera (no stream yet), set the features of `s` on it.
@@ -409,7 +415,6 @@ Result<AravisFrame> AravisCamera::grab() {
   }
   const auto timeoutUs = static_cast<guint64>(std::max(0.001, m.settings.timeoutS) * 1e6);
   ArvBuffer* buffer = arv_stream_timeout_pop_buffer(m.stream, timeoutUs);
-  const std::int64_t realNow = clockNs(CLOCK_REALTIME), monoNow = clockNs(CLOCK_MONOTONIC);
   m.silent = buffer == nullptr;
   if (buffer == nullptr) {
     ++m.stats.timeouts;
@@ -417,6 +422,12 @@ Result<AravisFrame> AravisCamera::grab() {
     std::snprintf(limit, sizeof limit, "%.1f", m.settings.timeoutS);
     return m.fail(HwErrc::CameraTimeout, std::string("sent no frame within ") + limit + " s");
   }
+  return m.receive(buffer);
+}
+
+AravisFrame AravisCamera::Impl::receive(ArvBuffer* buffer) {
+  Impl& m = *this;
+  const std::int64_t realNow = clockNs(CLOCK_REALTIME), monoNow = clockNs(CLOCK_MONOTONIC);
   AravisFrame f;
   const ArvBufferStatus status = arv_buffer_get_status(buffer);
   f.status = statusName(status);
@@ -477,18 +488,31 @@ Result<AravisFrame> AravisCamera::grab() {
 }
 
 Result<CameraFrame> AravisCamera::capture(std::int64_t /*exposureMidNs*/) {
-  // Dropped frames are skipped; the whole wait stays within one timeout.
-  const std::int64_t deadline = clockNs(CLOCK_MONOTONIC) + static_cast<std::int64_t>(impl_->settings.timeoutS * 1e9);
+  // Dropped frames are skipped; the whole wait stays within one timeout. With newestFrame, frames
+  // queued behind the first one (the vision thread was busy) replace it.
+  Impl& m = *impl_;
+  const std::int64_t deadline = clockNs(CLOCK_MONOTONIC) + static_cast<std::int64_t>(m.settings.timeoutS * 1e9);
   for (;;) {
     auto f = grab();
     if (!f.ok()) return f.error();
+    while (ArvBuffer* next = m.settings.newestFrame ? arv_stream_try_pop_buffer(m.stream) : nullptr) {
+      AravisFrame g = m.receive(next);
+      if (g.status != "ok") continue;
+      if (f->status == "ok") ++m.stats.skipped;
+      *f = std::move(g);
+    }
     if (f->status == "ok") {
       auto gray = scaleMonoToGray8(f->raw, f->bits);
-      if (!gray.ok()) return impl_->fail(gray.error().code, gray.error().message);
-      return CameraFrame{std::move(gray).value(), f->midExposureNs, impl_->index++};
+      if (!gray.ok()) return m.fail(gray.error().code, gray.error().message);
+      // The window the frame may have integrated light in: half the exposure, the clock mapping's
+      // error estimate, and the margin for what the configured fixed delay may miss.
+      const auto exposureNs = static_cast<std::int64_t>(std::llround(m.exposureUs * 1000.0));
+      return CameraFrame{
+          std::move(gray).value(), f->midExposureNs, m.index++,
+          exposureNs / 2 + std::max<std::int64_t>(0, f->timestampErrorNs) + m.settings.timestampMarginNs};
     }
     if (clockNs(CLOCK_MONOTONIC) > deadline)
-      return impl_->fail(HwErrc::CameraTimeout, "sent only damaged frames (" + f->status + ") for the whole timeout");
+      return m.fail(HwErrc::CameraTimeout, "sent only damaged frames (" + f->status + ") for the whole timeout");
   }
 }
 
@@ -637,6 +661,8 @@ GenicamFeatures AravisCamera::features() const {
   f.trigger.available = true;
   return f;
 }
+
+std::string AravisCamera::lastError() const { return impl_->lastError; }
 
 const DeviceClockMapping& AravisCamera::clockMapping() const { return impl_->mapping; }
 std::string AravisCamera::pixelFormat() const { return impl_->pixelFormat; }

@@ -123,7 +123,10 @@ FrameRecord RunRecorder::toRecord(const FrameSample& f, std::int64_t t0Ns) {
     r.sigma_y_um = f.sigmaYUm;
     r.sigma_theta_rad = f.sigmaThetaRad;
   }
-  if (!f.valid) r.error = f.parityError ? "parity_error" : "estimate_failed";
+  if (!f.valid)
+    r.error = f.parityError             ? "parity_error"
+              : f.straddlesTargetChange ? "target_change_in_exposure"
+                                        : "estimate_failed";
   return r;
 }
 

@@ -21,6 +21,10 @@ struct FrameSample {
   bool parityError = false;
   /// The estimator's own σ of measured.x, .y (LCD µm) and .theta (rad); 0 = none reported.
   double sigmaXUm = 0, sigmaYUm = 0, sigmaThetaRad = 0;
+  /// CameraFrame::exposureHalfWindowNs; VisionRole refuses a frame whose window holds a target
+  /// change (`straddlesTargetChange`): it may show either target, or both.
+  std::int64_t exposureHalfWindowNs = 0;
+  bool straddlesTargetChange = false;
   bool operator==(const FrameSample&) const = default;
 };
 
