@@ -156,13 +156,13 @@ struct AravisCamera::Impl {
   }
 
   // The stages of open(): find the camera (no stream yet), set the features of `s` on it.
-  std::optional<Error> check(const AravisCameraSettings& s) const;
+  std::optional<Error> check(const AravisCameraSettings& s);
   std::optional<Error> connect(const std::string& address);
   std::optional<Error> configure(const AravisCameraSettings& s);
 };
 
 // Settings that are refused before any camera is asked.
-std::optional<Error> AravisCamera::Impl::check(const AravisCameraSettings& s) const {
+std::optional<Error> AravisCamera::Impl::check(const AravisCameraSettings& s) {
   const bool roiAll = s.roiX && s.roiY && s.roiWidth && s.roiHeight;
   const bool roiAny = s.roiX || s.roiY || s.roiWidth || s.roiHeight;
   if (roiAny && !roiAll) return fail(HwErrc::CameraConfig, "a region of interest needs x, y, width and height");

@@ -117,7 +117,8 @@ TEST(SimulateGige, ACameraGoneMidRunFaultsVisionLossStopsTheStageAndTheRunFileSa
   const auto work = uniqueDir("gone");
   const auto runFile = work / "gone.mtprun";
   const auto t0 = std::chrono::steady_clock::now();
-  const Output o = runInNamespace("simulate --path hysteresis --camera-transport gige --camera-fail-at 2 --out '" +
+  // A slow path: the camera's loss, not a fast stage's blind travel near a refused frame, ends it.
+  const Output o = runInNamespace("simulate --path line --camera-transport gige --camera-fail-at 1 --out '" +
                                   runFile.string() + "'");
   const double took = secondsSince(t0);
   EXPECT_EQ(o.status, 1) << o.out;
@@ -125,8 +126,10 @@ TEST(SimulateGige, ACameraGoneMidRunFaultsVisionLossStopsTheStageAndTheRunFileSa
   EXPECT_FALSE(o.last.value("completed", true)) << o.last.dump();
   EXPECT_NE(o.last.at("faults").dump().find("vision_loss"), std::string::npos) << o.last.dump();
   EXPECT_EQ(o.last.value("state", ""), "faulted") << o.last.dump();
-  // The reason names the camera: no frame within the receiver's timeout.
-  EXPECT_NE(o.last.value("vision_error", "").find("aravis:127.0.0.1"), std::string::npos) << o.last.dump();
+  // The camera's own last error names it: no frame within the receiver's timeout.
+  ASSERT_TRUE(o.last.contains("camera_stream")) << o.last.dump();
+  EXPECT_NE(o.last.at("camera_stream").value("last_error", "").find("aravis:127.0.0.1"), std::string::npos)
+      << o.last.dump();
   // The run ended within the camera's timeout of the vision-loss limit, not the path's 10+ s.
   EXPECT_LT(took, 12.0) << o.out;
   EXPECT_LT(o.last.at("completion_s").get<double>(), 6.0) << o.last.dump();
