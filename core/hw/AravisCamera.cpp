@@ -155,6 +155,9 @@ struct AravisCamera::Impl {
     return e;
   }
 
+  /// check, connect and configure: the camera found and set up, no stream yet (open() and
+  /// openControl() go on from here).
+  static Result<std::unique_ptr<Impl>> connected(const std::string& address, const AravisCameraSettings& settings);
   // The stages of open(): find the camera (no stream yet), set the features of `s` on it.
   std::optional<Error> check(const AravisCameraSettings& s);
   std::optional<Error> connect(const std::string& address);
@@ -287,15 +290,23 @@ std::optional<Error> AravisCamera::Impl::configure(const AravisCameraSettings& s
   return std::nullopt;
 }
 
-Result<std::unique_ptr<AravisCamera>> AravisCamera::open(const std::string& address,
-                                                         const AravisCameraSettings& settings) {
+Result<std::unique_ptr<AravisCamera::Impl>> AravisCamera::Impl::connected(const std::string& address,
+                                                                          const AravisCameraSettings& settings) {
   auto impl = std::make_unique<Impl>();
   impl->source = "aravis:" + address;
   impl->settings = settings;
+  if (auto e = impl->check(settings)) return *e;
+  if (auto e = impl->connect(address)) return *e;
+  if (auto e = impl->configure(settings)) return *e;
+  return impl;
+}
+
+Result<std::unique_ptr<AravisCamera>> AravisCamera::open(const std::string& address,
+                                                         const AravisCameraSettings& settings) {
+  auto connected = Impl::connected(address, settings);
+  if (!connected) return connected.error();
+  std::unique_ptr<Impl> impl = std::move(connected).value();
   Impl& m = *impl;
-  if (auto e = m.check(settings)) return *e;
-  if (auto e = m.connect(address)) return *e;
-  if (auto e = m.configure(settings)) return *e;
   GError* err = nullptr;
   ArvDevice* device = arv_camera_get_device(m.camera);
 
@@ -388,13 +399,10 @@ Result<std::unique_ptr<AravisCamera>> AravisCamera::open(const std::string& addr
 
 Result<std::unique_ptr<AravisCamera>> AravisCamera::openControl(const std::string& address,
                                                                 const AravisCameraSettings& settings) {
-  auto impl = std::make_unique<Impl>();
-  impl->source = "aravis:" + address;
-  impl->settings = settings;
+  auto connected = Impl::connected(address, settings);
+  if (!connected) return connected.error();
+  std::unique_ptr<Impl> impl = std::move(connected).value();
   Impl& m = *impl;
-  if (auto e = m.check(settings)) return *e;
-  if (auto e = m.connect(address)) return *e;
-  if (auto e = m.configure(settings)) return *e;
   GError* err = nullptr;
   const char* pf = arv_camera_get_pixel_format_as_string(m.camera, &err);
   m.pixelFormat = pf != nullptr ? pf : "";

@@ -45,6 +45,22 @@ inline Output runShell(const std::string& cmd) {
 }
 
 /// `mtp ARGS REDIRECT`: by default stderr is merged into `out`; "2>/dev/null" keeps stdout only.
+/// A fresh, empty folder in the temporary directory: PREFIX-PID-N-NAME.
+inline std::filesystem::path freshTempDir(const std::string& prefix, const std::string& name) {
+  static std::atomic<int> calls{0};
+  const auto d = std::filesystem::temp_directory_path() /
+                 (prefix + "-" + std::to_string(::getpid()) + "-" + std::to_string(++calls) + "-" + name);
+  std::filesystem::remove_all(d);
+  std::filesystem::create_directories(d);
+  return d;
+}
+
+/// True when this process may make a private network namespace with its loopback up (root).
+inline bool canUnshareNetwork() {
+  static const bool ok = runShell("unshare -n sh -c 'ip link set lo up' 2>/dev/null && echo yes").out == "yes\n";
+  return ok;
+}
+
 inline Output runMtp(const std::string& args, const std::string& redirect = "2>&1") {
   return runShell(std::string(MTP_CLI) + " " + args + " " + redirect);
 }

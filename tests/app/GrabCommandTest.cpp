@@ -18,20 +18,9 @@ namespace {
 
 namespace fs = std::filesystem;
 
-fs::path uniqueDir(const std::string& name) {
-  static int calls = 0;
-  const auto d = fs::temp_directory_path() /
-                 ("mtp-grab-" + std::to_string(::getpid()) + "-" + std::to_string(++calls) + "-" + name);
-  fs::remove_all(d);
-  fs::create_directories(d);
-  return d;
-}
+fs::path uniqueDir(const std::string& name) { return cli_test::freshTempDir("mtp-grab", name); }
 
-bool canUnshareNetwork() {
-  static const bool ok =
-      cli_test::runShell("unshare -n sh -c 'ip link set lo up' 2>/dev/null && echo yes").out == "yes\n";
-  return ok;
-}
+using cli_test::canUnshareNetwork;
 
 std::vector<cv::Mat> writeFrames(const fs::path& dir, int n, int w, int h, int bits) {
   cv::RNG rng(99);

@@ -51,20 +51,9 @@ TEST(SimulateGige, UsageErrorsNameTheOption) {
 
 #ifdef MTP_HAVE_ARAVIS
 
-fs::path uniqueDir(const std::string& name) {
-  static int calls = 0;
-  const auto d = fs::temp_directory_path() /
-                 ("mtp-simgige-" + std::to_string(::getpid()) + "-" + std::to_string(++calls) + "-" + name);
-  fs::remove_all(d);
-  fs::create_directories(d);
-  return d;
-}
+fs::path uniqueDir(const std::string& name) { return cli_test::freshTempDir("mtp-simgige", name); }
 
-bool canUnshareNetwork() {
-  static const bool ok =
-      cli_test::runShell("unshare -n sh -c 'ip link set lo up' 2>/dev/null && echo yes").out == "yes\n";
-  return ok;
-}
+using cli_test::canUnshareNetwork;
 
 // `mtp ARGS` in a private network namespace with only lo up; stderr merged into out.
 Output runInNamespace(const std::string& args) {
