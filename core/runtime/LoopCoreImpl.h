@@ -91,7 +91,9 @@ struct LoopCore::Impl {
   HostSlotInput hostInput(const std::array<double, 3>& loopPosition) const;
   void fault(Fault f);
   void showTarget(std::int64_t t);
-  void applyFrame(const FrameSample& f, const Eigen::Vector2d& shiftAtExposure, std::int64_t t);
+  /// Applies a delivered frame; `after` (or null): what was shown after a target change inside
+  /// the frame's exposure window (VisionRole::deliver).
+  void applyFrame(const FrameSample& frame, Eigen::Vector2d shiftAtExposure, const ShownTarget* after, std::int64_t t);
   void applyPendingParams();
   /// Advances the jog one period (paused or idle with the drive on; otherwise it holds still);
   /// re-issues the target for the jogged command. Returns the jog velocity of X, Y, θ.

@@ -35,7 +35,26 @@ void LoopCore::Impl::showTarget(std::int64_t t) {
   stats.countTargetChange();
 }
 
-void LoopCore::Impl::applyFrame(const FrameSample& f, const Eigen::Vector2d& shiftAtExposure, std::int64_t t) {
+void LoopCore::Impl::applyFrame(const FrameSample& frame, Eigen::Vector2d shiftAtExposure, const ShownTarget* after,
+                                std::int64_t t) {
+  FrameSample f = frame;
+  if (f.valid && after != nullptr) {
+    // The exposure window holds a target change: keep the frame only when one of the two shifts
+    // puts the stage where the predictors say it was at the exposure.
+    std::optional<int> pick;
+    const auto px = ax[0].predictor().modelAt(f.exposureMidNs);
+    const auto py = ax[1].predictor().modelAt(f.exposureMidNs);
+    if (px.ok() && py.ok() && ax[0].predictor().hasMeasurement() && ax[1].predictor().hasMeasurement())
+      pick = pickShownShift({f.measured.x, f.measured.y},
+                            {*px + ax[0].predictor().correction(), *py + ax[1].predictor().correction()},
+                            shiftAtExposure, after->shiftUm);
+    if (!pick) {
+      f.valid = false;
+    } else if (*pick == 1) {
+      shiftAtExposure = after->shiftUm;
+      f.target = after->placement;
+    }
+  }
   stats.countDelivered(f.codeX >= 0, f.parityError);
   lastFrame = f;
   lastFrame.readyNs = t;
@@ -90,7 +109,9 @@ void LoopCore::Impl::step() {
 
   // 1. Vision (exposure before the host update: the frame sees the target shown up to now).
   if (vision.expose(t, timeS())) stats.countCapture();
-  vision.deliver(t, [&](const FrameSample& f, const Eigen::Vector2d& shift) { applyFrame(f, shift, t); });
+  vision.deliver(t, [&](const FrameSample& f, const Eigen::Vector2d& shift, const ShownTarget* after) {
+    applyFrame(f, shift, after, t);
+  });
   if (lastValidNs == t) encoderAtValid = {enc.encoder[0], enc.encoder[1]};
 
   // The loop's position estimate per axis (x̂_pos + d̄, or the held measurement).

@@ -15,6 +15,17 @@ VisionRole::VisionRole(const RunConfig& config, double dtS, std::unique_ptr<Visi
   exposurePeriodNs_ = std::max<std::int64_t>(1, static_cast<std::int64_t>(std::llround(periodS * 1e9)));
 }
 
+std::optional<int> pickShownShift(const Eigen::Vector2d& measuredUm, const Eigen::Vector2d& predictedUm,
+                                  const Eigen::Vector2d& before, const Eigen::Vector2d& after) {
+  const double jump = (after - before).norm();
+  if (!(jump > 0)) return std::nullopt;
+  const double dBefore = (before - measuredUm - predictedUm).norm();
+  const double dAfter = (after - measuredUm - predictedUm).norm();
+  if (dBefore < 0.25 * jump) return 0;  // then dAfter > 0.75 · jump (triangle inequality)
+  if (dAfter < 0.25 * jump) return 1;
+  return std::nullopt;
+}
+
 bool VisionRole::expose(std::int64_t tNs, double runTimeS) {
   if (!ideal_ && tNs < nextExposureNs_) return false;
   nextExposureNs_ = tNs + exposurePeriodNs_;

@@ -15,8 +15,8 @@ if(MTP_APP_TESTS AND MTP_WITH_ARAVIS)
   # The closed loop over GigE (`mtp simulate --camera-transport gige`) against the direct camera.
   add_test(NAME app_gige_closed_loop
            COMMAND app_tests --gtest_filter=SimulateGige.HysteresisAt60HzOverGigeStaysWithin5umAndWithin20PercentOfTheDirectCamera)
-  # Not in the default suite: 1-2 runs in 6 end on vision_loss (frames refused next to a target
-# change, issue #16); run it with `ctest -L unstable`.
+  # Not in the default suite: on a loaded machine a run can still end on vision_loss when the host
+# starves the camera or vision thread (issue #16); run it with `ctest -L unstable`.
 set_tests_properties(app_gige_closed_loop PROPERTIES LABELS "slow;unstable" TIMEOUT 120 ENVIRONMENT MTP_GIGE_LOOP_TEST=1)
 endif()
 # The identification through `mtp stage-emulator` at its device's pace (about a minute): ctest -L slow.

@@ -4,14 +4,17 @@
 // (inline on a virtual clock, or through a queue to a vision thread), and delivers the
 // measurements whose ready time (exposure + latency) has come, each with the LCD shift that was
 // shown at its exposure, looked up by time in the target history (eq. 5.12 multi-rate: the loop
-// applies d̄ = x̄ − x̂(t_exposure)). A frame whose exposure window holds a target change is refused
-// (FrameSample::straddlesTargetChange): only hardware cameras have a window (exposure, time-stamp
-// uncertainty); the synthetic camera exposes at the tick, before the tick's target change.
+// applies d̄ = x̄ − x̂(t_exposure)). A frame whose exposure window holds a target change
+// (FrameSample::straddlesTargetChange) is delivered with both candidate shifts: the loop keeps it
+// only when one of them puts the stage where the predictor says it was (pickShownShift). Only
+// hardware cameras have a window (exposure, time-stamp uncertainty); the synthetic camera exposes
+// at the tick, before the tick's target change.
 // A value-type block: expose()/deliver() never allocate (fixed queues and ring); not thread-safe
 // (the control thread; the queues are the only thing shared with the vision thread).
 
 #include <Eigen/Core>
 #include <memory>
+#include <optional>
 
 #include "mtp/base/TimedRing.h"
 #include "mtp/runtime/FrameSample.h"
@@ -27,6 +30,13 @@ struct ShownTarget {
   TargetPlacement placement;
 };
 
+/// For a frame whose exposure window holds a target change from shift `before` to `after` (LCD µm):
+/// 0 (before) or 1 (after), the one whose measured position (shift − x̄, eq. 6.1) lies within a
+/// quarter of the jump of the predictor's ŝ at the exposure (`predictedUm`); none when neither
+/// does (a frame showing both targets, or a predictor off by more than that) or the shifts agree.
+std::optional<int> pickShownShift(const Eigen::Vector2d& measuredUm, const Eigen::Vector2d& predictedUm,
+                                  const Eigen::Vector2d& before, const Eigen::Vector2d& after);
+
 /// Exposure scheduling, job hand-off and delivery of measurements.
 class VisionRole {
  public:
@@ -37,7 +47,9 @@ class VisionRole {
   bool expose(std::int64_t tNs, double runTimeS);
   /// Records that `shown` is on the LCD from tNs on.
   void targetShown(std::int64_t tNs, const ShownTarget& shown) { history_.push(tNs, shown); }
-  /// Delivers every measurement ready at tNs: apply(frame, shownAtExposure).
+  /// Delivers every measurement ready at tNs: apply(frame, shownAtExposure, other), `other` what
+  /// was shown after the change for a frame whose window holds one (frame.straddlesTargetChange;
+  /// shownAtExposure and frame.target are then from before it), else null.
   template <typename Apply>
   void deliver(std::int64_t tNs, Apply&& apply) {
     FrameSample f;
@@ -50,16 +62,24 @@ class VisionRole {
       const ShownTarget at = history_.at(f.exposureMidNs).value_or(history_.latest().value_or(ShownTarget{}));
       f.target = at.placement;
       // A frame whose exposure window (± its half-width w) holds a target change may show either
-      // target, or both: its shift is not known, and the frame is not used.
+      // target, or both: the loop decides by its predictor; a change of placement alone (same
+      // shift) cannot be told apart, and the frame is not used.
       if (f.valid && f.exposureHalfWindowNs > 0) {
         const auto before = history_.at(f.exposureMidNs - f.exposureHalfWindowNs);
         const auto after = history_.at(f.exposureMidNs + f.exposureHalfWindowNs);
-        if (before && after && (before->shiftUm != after->shiftUm || !(before->placement == after->placement))) {
+        if (before && after && before->shiftUm != after->shiftUm) {
+          f.straddlesTargetChange = true;
+          f.target = before->placement;
+          const ShownTarget other = *after;
+          apply(f, before->shiftUm, &other);
+          continue;
+        }
+        if (before && after && !(before->placement == after->placement)) {
           f.valid = false;
           f.straddlesTargetChange = true;
         }
       }
-      apply(f, at.shiftUm);
+      apply(f, at.shiftUm, static_cast<const ShownTarget*>(nullptr));
     }
   }
   /// Moves the time base by dNs (real-time start).
