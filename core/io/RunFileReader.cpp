@@ -59,6 +59,21 @@ RunFileReader::RunFileReader(RunFileReader&&) noexcept = default;
 RunFileReader& RunFileReader::operator=(RunFileReader&&) noexcept = default;
 RunFileReader::~RunFileReader() = default;
 
+namespace {
+
+// A foreign file is hostile input: no schema code runs on our behalf (defensive mode, untrusted
+// schema), and a statement may not grow without bound.
+void harden(sqlite3* db) {
+  sqlite3_busy_timeout(db, 2000);
+  sqlite3_db_config(db, SQLITE_DBCONFIG_DEFENSIVE, 1, nullptr);
+  sqlite3_db_config(db, SQLITE_DBCONFIG_TRUSTED_SCHEMA, 0, nullptr);
+  sqlite3_limit(db, SQLITE_LIMIT_SQL_LENGTH, 100000);
+  sqlite3_limit(db, SQLITE_LIMIT_EXPR_DEPTH, 100);
+  sqlite3_limit(db, SQLITE_LIMIT_COMPOUND_SELECT, 10);
+}
+
+}  // namespace
+
 Result<RunFileReader> RunFileReader::open(const std::filesystem::path& path) {
   using R = Result<RunFileReader>;
   const std::string name = "'" + path.string() + "'";
@@ -77,16 +92,25 @@ Result<RunFileReader> RunFileReader::open(const std::filesystem::path& path) {
   if (sqlite3_open_v2(path.c_str(), &impl->db, SQLITE_OPEN_READONLY | SQLITE_OPEN_NOMUTEX, nullptr) != SQLITE_OK) {
     return R::fail(IoErrc::RunFileNotSqlite, "cannot open run file " + name + ": " + sqlite3_errmsg(impl->db));
   }
-  sqlite3_busy_timeout(impl->db, 2000);
-  // A foreign file is hostile input: no schema code runs on our behalf (defensive mode, untrusted
-  // schema), and a statement may not grow without bound.
-  sqlite3_db_config(impl->db, SQLITE_DBCONFIG_DEFENSIVE, 1, nullptr);
-  sqlite3_db_config(impl->db, SQLITE_DBCONFIG_TRUSTED_SCHEMA, 0, nullptr);
-  sqlite3_limit(impl->db, SQLITE_LIMIT_SQL_LENGTH, 100000);
-  sqlite3_limit(impl->db, SQLITE_LIMIT_EXPR_DEPTH, 100);
-  sqlite3_limit(impl->db, SQLITE_LIMIT_COMPOUND_SELECT, 10);
+  harden(impl->db);
   std::int64_t appId = 0;
-  if (!impl->query("PRAGMA application_id", [&](sqlite3_stmt* s) { appId = sqlite3_column_int64(s, 0); })) {
+  auto readAppId = [&] {
+    return impl->query("PRAGMA application_id", [&](sqlite3_stmt* s) { appId = sqlite3_column_int64(s, 0); });
+  };
+  bool read = readAppId();
+  // A writer killed mid-commit leaves a WAL (or journal) that must be recovered before the file
+  // can be read, and a read-only connection may not recover it (SQLITE_READONLY_RECOVERY /
+  // _ROLLBACK). With no writer live, open it read-write once: SQLite keeps every committed
+  // transaction and drops the torn one, exactly what the next writer's open would do.
+  if (!read && !live && sqlite3_errcode(impl->db) == SQLITE_READONLY) {
+    sqlite3_close(impl->db);
+    impl->db = nullptr;
+    if (sqlite3_open_v2(path.c_str(), &impl->db, SQLITE_OPEN_READWRITE | SQLITE_OPEN_NOMUTEX, nullptr) != SQLITE_OK)
+      return R::fail(IoErrc::RunFileNotSqlite, "cannot open run file " + name + ": " + sqlite3_errmsg(impl->db));
+    harden(impl->db);
+    read = readAppId();
+  }
+  if (!read) {
     const int code = sqlite3_errcode(impl->db);
     if (code == SQLITE_NOTADB || code == SQLITE_CORRUPT) {
       return R::fail(IoErrc::RunFileNotSqlite,

@@ -221,7 +221,8 @@ TEST(JogPanel, HoldsStepsGoesToAndTakesTheDocumentedKeys) {
   QTest::keyPress(&jog, Qt::Key_Down);
   QTest::keyRelease(&jog, Qt::Key_Down);
   QTest::keyClick(&jog, Qt::Key_Space);
-  QTest::qWait(mtp::JogPanel::kReleaseDebounceMs + 40);
+  // Each release is debounced (kReleaseDebounceMs); a loaded machine runs the timers late.
+  EXPECT_TRUE(QTest::qWaitFor([&] { return releases.size() >= 4; }, 5000));
   ASSERT_EQ(holds.size(), 4u) << "one hold per key press, repeats ignored";
   EXPECT_EQ(holds[1], std::make_pair(mtp::Axis::X, -1));
   EXPECT_EQ(holds[2], std::make_pair(mtp::Axis::Theta, +1));
@@ -237,7 +238,7 @@ TEST(JogPanel, HoldsStepsGoesToAndTakesTheDocumentedKeys) {
   EXPECT_TRUE(jog.isHolding());
   EXPECT_EQ(holds.size(), 5u);
   QTest::keyRelease(&jog, Qt::Key_Right);
-  QTest::qWait(mtp::JogPanel::kReleaseDebounceMs + 40);
+  EXPECT_TRUE(QTest::qWaitFor([&] { return !jog.isHolding(); }, 5000));
   EXPECT_FALSE(jog.isHolding());
   EXPECT_EQ(releases.size(), 5u);
 
