@@ -14,13 +14,7 @@ namespace {
 
 using test::StageLinkPeer;
 
-std::shared_ptr<StageLinkDriver> connect(const StageLinkPeer& peer) {
-  StageLinkOptions o;
-  o.linkLossPeriods = 200;  // a loaded test machine must not look like a lost link
-  auto d = StageLinkDriver::open(peer.spec(), o);
-  EXPECT_TRUE(d.ok()) << (d.ok() ? "" : d.error().message);
-  return d.ok() ? std::shared_ptr<StageLinkDriver>(std::move(d).value()) : nullptr;
-}
+using test::connectDriver;
 
 int enabledTicks(const std::vector<StageLinkPeer::Tick>& log, std::size_t from) {
   int n = 0;
@@ -31,7 +25,7 @@ int enabledTicks(const std::vector<StageLinkPeer::Tick>& log, std::size_t from) 
 TEST(StageLinkRig, IsPacedByTheDeviceAndAnswersEveryFrameWithoutARead) {
   auto peer = StageLinkPeer::pty(2000, 1, 10);
   ASSERT_TRUE(peer);
-  auto driver = connect(*peer);
+  auto driver = connectDriver(*peer);
   ASSERT_TRUE(driver);
   StageLinkRig sl(driver, defaultProfile().setup);
   CalibrationRig& rig = sl.rig();
@@ -58,7 +52,7 @@ TEST(StageLinkRig, IsPacedByTheDeviceAndAnswersEveryFrameWithoutARead) {
 TEST(StageLinkRig, CaptureStopsADrivenStageAndTheCameraSeesTheEncoders) {
   auto peer = StageLinkPeer::pty(2000, 1, 10);
   ASSERT_TRUE(peer);
-  auto driver = connect(*peer);
+  auto driver = connectDriver(*peer);
   ASSERT_TRUE(driver);
   StageLinkRig sl(driver, defaultProfile().setup);
   CalibrationRig& rig = sl.rig();

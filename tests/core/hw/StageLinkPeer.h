@@ -16,10 +16,15 @@
 #include <atomic>
 #include <chrono>
 #include <cstring>
+#include <memory>
 #include <mutex>
 #include <string>
 #include <thread>
 #include <vector>
+
+#include <gtest/gtest.h>
+
+#include "mtp/hw/StageLinkDriver.h"
 
 extern "C" {
 #include "stagelink_device.h"
@@ -229,5 +234,15 @@ class StageLinkPeer {
   std::vector<Tick> log_;
   std::jthread thread_;
 };
+
+/// The real StageLinkDriver on `peer`, with a link-loss time a loaded test machine cannot reach;
+/// null (and a test failure) when it does not open.
+inline std::shared_ptr<StageLinkDriver> connectDriver(const StageLinkPeer& peer) {
+  StageLinkOptions o;
+  o.linkLossPeriods = 200;
+  auto d = StageLinkDriver::open(peer.spec(), o);
+  EXPECT_TRUE(d.ok()) << (d.ok() ? "" : d.error().message);
+  return d.ok() ? std::shared_ptr<StageLinkDriver>(std::move(d).value()) : nullptr;
+}
 
 }  // namespace mtp::test

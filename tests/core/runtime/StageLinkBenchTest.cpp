@@ -20,13 +20,7 @@ namespace {
 
 using test::StageLinkPeer;
 
-std::shared_ptr<StageLinkDriver> connect(const StageLinkPeer& peer) {
-  StageLinkOptions o;
-  o.linkLossPeriods = 200;  // a loaded test machine must not look like a lost link
-  auto d = StageLinkDriver::open(peer.spec(), o);
-  EXPECT_TRUE(d.ok()) << (d.ok() ? "" : d.error().message);
-  return d.ok() ? std::shared_ptr<StageLinkDriver>(std::move(d).value()) : nullptr;
-}
+using test::connectDriver;
 
 RunConfig deviceRun() {
   RunConfig c;
@@ -62,7 +56,7 @@ TEST(StageLinkBench, TheOverrideWinsOverTheProfilesStage) {
 TEST(StageLinkBench, ARunsBenchRefusesAnotherPeriodAndGeometricErrors) {
   auto peer = StageLinkPeer::pty(2000, 1, 10);
   ASSERT_TRUE(peer);
-  auto driver = connect(*peer);
+  auto driver = connectDriver(*peer);
   ASSERT_TRUE(driver);
   const mtp::Setup s = defaultProfile().setup;
   auto wrongPeriod = StageLinkBench::forRun(driver, s, deviceRun());
@@ -91,7 +85,7 @@ TEST(StageLinkBench, ARunsBenchRefusesAnotherPeriodAndGeometricErrors) {
 TEST(StageLinkBench, TheCameraSeesTheStageWhereTheEncodersPutIt) {
   auto peer = StageLinkPeer::pty(2000, 1, 10);
   ASSERT_TRUE(peer);
-  auto driver = connect(*peer);
+  auto driver = connectDriver(*peer);
   ASSERT_TRUE(driver);
   RunConfig c = deviceRun();
   c.controlHz = 500;
@@ -125,7 +119,7 @@ TEST(StageLinkBench, TheCameraSeesTheStageWhereTheEncodersPutIt) {
 TEST(StageLinkBench, TheControlThreadIsRealTimeFromItsFirstTick) {
   auto peer = StageLinkPeer::pty(1000, 1, 20);
   ASSERT_TRUE(peer);
-  auto driver = connect(*peer);
+  auto driver = connectDriver(*peer);
   ASSERT_TRUE(driver);
   const mtp::Setup s = defaultProfile().setup;
   RunConfig c = deviceRun();
