@@ -2,8 +2,13 @@
 
 #include <gtest/gtest.h>
 
+#include <qcustomplot.h>
+
+#include <QComboBox>
 #include <QLabel>
 #include <QTest>
+
+#include "mtp/widgets/TimePlot.h"
 
 TEST(MainWindow, OpensWithSimulationBadge) {
   mtp::MainWindow w;
@@ -12,4 +17,47 @@ TEST(MainWindow, OpensWithSimulationBadge) {
   auto* badge = w.findChild<QLabel*>("modeBadge");
   ASSERT_NE(badge, nullptr);
   EXPECT_TRUE(badge->text().contains("SIMULATION"));
+}
+
+TEST(MainWindow, DesiredVelocityIsDashedAndDrawnAboveTheActual) {
+  // "desired" was hidden under "actual": it is dashed and drawn after it (QCustomPlot paints a
+  // layer's graphs in the order they were added).
+  mtp::MainWindow w;
+  QCustomPlot* plot = w.velocityPlot()->plot();
+  ASSERT_EQ(plot->graphCount(), 4);
+  for (int axis = 0; axis < 2; ++axis) {
+    QCPGraph* actual = plot->graph(axis);
+    QCPGraph* desired = plot->graph(axis + 2);
+    EXPECT_TRUE(actual->name().contains("actual")) << actual->name().toStdString();
+    EXPECT_TRUE(desired->name().contains("desired")) << desired->name().toStdString();
+    EXPECT_EQ(actual->pen().style(), Qt::SolidLine);
+    EXPECT_EQ(desired->pen().style(), Qt::DashLine);
+    EXPECT_EQ(desired->pen().color(), actual->pen().color()) << "one colour per axis";
+    EXPECT_EQ(desired->layer(), actual->layer());
+    EXPECT_GT(desired->layer()->children().indexOf(desired), desired->layer()->children().indexOf(actual));
+  }
+}
+
+TEST(MainWindow, PredictorPlotShowsOneQuantityNamedOnItsAxis) {
+  // It overlaid d̄_x, d̄_y, ē_x and ē_y under a y label of "[µm]" alone.
+  mtp::MainWindow w;
+  mtp::TimePlot* p = w.predictorPlot();
+  QCustomPlot* plot = p->plot();
+  auto shown = [&] {
+    QStringList names;
+    for (int i = 0; i < plot->graphCount(); ++i)
+      if (p->seriesShown(i)) names << plot->graph(i)->name();
+    return names;
+  };
+  EXPECT_EQ(shown().size(), 2);
+  EXPECT_TRUE(shown().join(' ').contains(QString::fromUtf8("ē_x"))) << shown().join(' ').toStdString();
+  EXPECT_TRUE(plot->yAxis->label().startsWith(QString::fromUtf8("ē"))) << plot->yAxis->label().toStdString();
+  EXPECT_TRUE(plot->yAxis->label().endsWith("[µm]"));
+  auto* view = p->findChild<QComboBox*>("plotView");
+  ASSERT_NE(view, nullptr);
+  view->setCurrentIndex(1);
+  EXPECT_EQ(shown().size(), 2);
+  EXPECT_TRUE(shown().join(' ').contains(QString::fromUtf8("d̄_x"))) << shown().join(' ').toStdString();
+  EXPECT_TRUE(plot->yAxis->label().startsWith(QString::fromUtf8("d̄"))) << plot->yAxis->label().toStdString();
+  EXPECT_EQ(plot->legend->itemCount(), 2);
 }

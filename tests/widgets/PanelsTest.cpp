@@ -323,3 +323,37 @@ TEST(TimePlot, LegendCanBeHiddenFromThePlotMenu) {
   legend->trigger();
   EXPECT_TRUE(v.plot()->legend->visible());
 }
+
+TEST(TimePlot, AViewShowsItsSeriesUnderItsLabelAndScalesToThemAlone) {
+  mtp::TimePlot p("Predictor error", "d, e [um]");
+  const int small = p.addSeries("e_x", Qt::blue);
+  const int large = p.addSeries("d_x", Qt::red);
+  EXPECT_TRUE(p.seriesShown(small));
+  EXPECT_TRUE(p.seriesShown(large));  // no view: everything
+  const int eView = p.addView("e", "e [um]", {small});
+  EXPECT_EQ(p.findChild<QComboBox*>("plotView"), nullptr) << "one view needs no selector";
+  const int dView = p.addView("d", "d [um]", {large});
+  auto* box = p.findChild<QComboBox*>("plotView");
+  ASSERT_NE(box, nullptr);
+  EXPECT_EQ(box->count(), 2);
+  for (int i = 0; i < 50; ++i) {
+    p.append(small, i * 0.01, 0.001 * i);
+    p.append(large, i * 0.01, 1000.0 * i);  // keeps its samples while hidden
+  }
+  p.refresh();
+  EXPECT_EQ(p.view(), eView);
+  EXPECT_FALSE(p.seriesShown(large));
+  EXPECT_EQ(p.plot()->yAxis->label(), "e [um]");
+  EXPECT_LT(p.plot()->yAxis->range().upper, 1.0) << "the hidden series stays out of the y range";
+  EXPECT_EQ(p.plot()->legend->itemCount(), 1);
+  box->setCurrentIndex(dView);
+  EXPECT_EQ(p.view(), dView);
+  EXPECT_TRUE(p.seriesShown(large));
+  EXPECT_FALSE(p.seriesShown(small));
+  EXPECT_EQ(p.plot()->yAxis->label(), "d [um]");
+  EXPECT_GT(p.plot()->yAxis->range().upper, 40000.0);
+  p.setView(eView);
+  EXPECT_EQ(box->currentIndex(), eView);
+  p.setView(7);  // out of range: ignored
+  EXPECT_EQ(p.view(), eView);
+}

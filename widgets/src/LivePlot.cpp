@@ -60,16 +60,16 @@ LivePlot::LivePlot(const QString& title, QWidget* parent) : QWidget(parent), tit
   moreButton->setMenu(menu);
   connect(pauseButton_, &QToolButton::toggled, this, &LivePlot::setPaused);
 
-  auto* bar = new QHBoxLayout;
-  bar->setContentsMargins(0, 0, 0, 0);
-  bar->addWidget(titleLabel);
-  bar->addStretch(1);
-  bar->addWidget(pauseButton_);
-  bar->addWidget(moreButton);
+  bar_ = new QHBoxLayout;
+  bar_->setContentsMargins(0, 0, 0, 0);
+  bar_->addWidget(titleLabel);
+  bar_->addStretch(1);
+  bar_->addWidget(pauseButton_);
+  bar_->addWidget(moreButton);
   auto* layout = new QVBoxLayout(this);
   layout->setContentsMargins(2, 2, 2, 2);
   layout->setSpacing(1);
-  layout->addLayout(bar);
+  layout->addLayout(bar_);
   layout->addWidget(plot_, 1);
 }
 
@@ -78,6 +78,8 @@ void LivePlot::setPaused(bool paused) {
   if (pauseButton_->isChecked() != paused) pauseButton_->setChecked(paused);
   pauseButton_->setText(paused ? tr("Resume") : tr("Pause"));
 }
+
+void LivePlot::addToBar(QWidget* widget) { bar_->insertWidget(bar_->indexOf(pauseButton_), widget); }
 
 void LivePlot::setWindowS(double seconds) { windowS_ = seconds > 0 ? seconds : windowS_; }
 

@@ -105,14 +105,16 @@ MainWindow::MainWindow(QWidget* parent) : QMainWindow(parent) {
   velocityPlot_->addSeries(tr("v_y actual"), QColor(200, 40, 40));
   velocityPlot_->addSeries(tr("v_x desired"), QColor(20, 90, 220), true);
   velocityPlot_->addSeries(tr("v_y desired"), QColor(200, 40, 40), true);
-  predictorPlot_ = new TimePlot(tr("Predictor error (eq. 6.16–6.18)"), tr("[µm]"), centre);
+  predictorPlot_ = new TimePlot(tr("Predictor error"), tr("d̄, ē [µm]"), centre);
   predictorPlot_->setObjectName("predictorPlot");
-  predictorPlot_->addSeries(tr("d̄_x correction"), QColor(20, 90, 220));
-  predictorPlot_->addSeries(tr("d̄_y correction"), QColor(200, 40, 40));
-  // Solid, lighter pens for ē: a dashed pen over this noisy series cost ≈ 20 ms per replot (Qt
-  // strokes every dash), the plot's whole budget at 60 Hz; solid lines take ≈ 2 ms.
-  predictorPlot_->addSeries(tr("ē_x true (simulation)"), QColor(110, 190, 255));
-  predictorPlot_->addSeries(tr("ē_y true (simulation)"), QColor(255, 150, 120));
+  const int dX = predictorPlot_->addSeries(tr("d̄_x correction"), QColor(20, 90, 220));
+  const int dY = predictorPlot_->addSeries(tr("d̄_y correction"), QColor(200, 40, 40));
+  const int eX = predictorPlot_->addSeries(tr("ē_x true (simulation)"), QColor(20, 90, 220));
+  const int eY = predictorPlot_->addSeries(tr("ē_y true (simulation)"), QColor(200, 40, 40));
+  // One quantity at a time, x and y: ē = s − ŝ against the simulation's truth (eq. 6.16–6.18), or the
+  // predictor's correction d̄ (eq. 6.17), the only one a hardware run has.
+  trueErrorView_ = predictorPlot_->addView(tr("ē"), tr("ē = s − ŝ (eq. 6.16) [µm]"), {eX, eY});
+  correctionView_ = predictorPlot_->addView(tr("d̄"), tr("d̄ correction (eq. 6.17) [µm]"), {dX, dY});
   voltagePlot_ = new TimePlot(tr("Control voltage"), tr("u [V]"), centre);
   voltagePlot_->setObjectName("voltagePlot");
   voltagePlot_->addSeries(tr("u_x"), QColor(20, 90, 220));
@@ -503,6 +505,7 @@ void MainWindow::showRecordedRun(const RecordedRun& run) {
   for (const RecordedRun::Sample& s : run.samples) desired.emplace_back(s.desiredXUm, s.desiredYUm);
   pathPlot_->setDesiredPath(desired);
   const RecordedRun::Sample* prev = nullptr;
+  bool haveTrueError = false;
   for (const RecordedRun::Sample& s : run.samples) {
     pathPlot_->appendActual(s.tS, s.xUm, s.yUm);
     if (prev && s.tS > prev->tS) {
@@ -517,11 +520,13 @@ void MainWindow::showRecordedRun(const RecordedRun& run) {
     if (std::isfinite(s.predictorErrorXUm) && std::isfinite(s.predictorErrorYUm)) {
       predictorPlot_->append(2, s.tS, s.predictorErrorXUm);
       predictorPlot_->append(3, s.tS, s.predictorErrorYUm);
+      haveTrueError = true;
     }
     voltagePlot_->append(0, s.tS, s.voltageX);
     voltagePlot_->append(1, s.tS, s.voltageY);
     prev = &s;
   }
+  if (!haveTrueError) predictorPlot_->setView(correctionView_);
   refreshPlots();
   reviewedRun_ = run.file;
   statusBar()->showMessage(
@@ -782,6 +787,8 @@ void MainWindow::beginRunView(const RunConfig& config) {
     p->setWindowS(kPlotWindowS);
   runConfig_ = config;
   fallbackConfig_ = config;
+  // ē needs the simulation's truth through vision feedback: other runs show their correction d̄.
+  if (config.feedback != FeedbackSource::Vision) predictorPlot_->setView(correctionView_);
   displayLayout_ = setup().target;
   displayLayout_.offsetCode.enabled = config.protocol == CommandProtocol::DigitalCode;
   targetSink_->setDisplay(setup().lcd, displayLayout_);

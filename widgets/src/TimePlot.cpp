@@ -2,7 +2,9 @@
 
 #include <qcustomplot.h>
 
+#include <QComboBox>
 #include <QTextStream>
+#include <algorithm>
 #include <cmath>
 #include <map>
 
@@ -23,6 +25,49 @@ int TimePlot::addSeries(const QString& name, const QColor& color, bool dashed) {
   g->setPen(pen);
   graphs_.push_back(g);
   return int(graphs_.size()) - 1;
+}
+
+int TimePlot::addView(const QString& name, const QString& yLabel, const std::vector<int>& series) {
+  views_.push_back({name, yLabel, series});
+  const int index = int(views_.size()) - 1;
+  if (views_.size() == 2) {
+    viewBox_ = new QComboBox(this);
+    viewBox_->setObjectName("plotView");
+    viewBox_->setToolTip(tr("Which quantity the plot shows (its axis names it)"));
+    viewBox_->setSizeAdjustPolicy(QComboBox::AdjustToContents);
+    viewBox_->addItem(views_.front().name);
+    addToBar(viewBox_);
+    connect(viewBox_, &QComboBox::currentIndexChanged, this, &TimePlot::setView);
+  }
+  if (viewBox_) viewBox_->addItem(name);
+  if (index == 0) setView(0);
+  return index;
+}
+
+void TimePlot::setView(int index) {
+  if (index < 0 || index >= int(views_.size())) return;
+  view_ = index;
+  if (viewBox_ && viewBox_->currentIndex() != index) viewBox_->setCurrentIndex(index);
+  const View& v = views_[size_t(index)];
+  for (int i = 0; i < int(graphs_.size()); ++i) {
+    QCPGraph* g = graphs_[size_t(i)];
+    const bool shown = std::find(v.series.begin(), v.series.end(), i) != v.series.end();
+    g->setVisible(shown);
+    if (shown)
+      g->addToLegend();
+    else
+      g->removeFromLegend();
+  }
+  plot_->yAxis->setLabel(v.yLabel);
+  dirty_ = true;
+  if (paused_)
+    plot_->replot(QCustomPlot::rpQueuedReplot);  // the axes stay where the user put them
+  else
+    refresh();
+}
+
+bool TimePlot::seriesShown(int index) const {
+  return index >= 0 && index < int(graphs_.size()) && graphs_[size_t(index)]->visible();
 }
 
 void TimePlot::append(int index, double tS, double value) {
@@ -47,6 +92,7 @@ void TimePlot::refresh() {
   bool found = false;
   QCPRange y;
   for (QCPGraph* g : graphs_) {
+    if (!g->visible()) continue;
     bool ok = false;
     const QCPRange r = g->data()->valueRange(ok);
     if (!ok) continue;

@@ -10,6 +10,7 @@
 class QCustomPlot;
 class QToolButton;
 class QLabel;
+class QHBoxLayout;
 
 namespace mtp {
 
@@ -48,6 +49,9 @@ class LivePlot : public QWidget {
   const QString& title() const { return title_; }
 
  protected:
+  /// Puts `widget` in the title bar, left of Pause (a subclass's own control).
+  void addToBar(QWidget* widget);
+
   QCustomPlot* plot_;
   bool paused_ = false;
   double windowS_ = 30.0;
@@ -55,6 +59,7 @@ class LivePlot : public QWidget {
  private:
   void exportDialog();
   QToolButton* pauseButton_;
+  QHBoxLayout* bar_;
   QString title_;
 };
 

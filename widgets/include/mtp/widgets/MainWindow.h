@@ -203,6 +203,7 @@ class MainWindow : public QMainWindow {
   PathPlot* pathPlot_ = nullptr;
   TimePlot* velocityPlot_ = nullptr;
   TimePlot* predictorPlot_ = nullptr;
+  int trueErrorView_ = 0, correctionView_ = 1;  ///< predictorPlot_'s views
   TimePlot* voltagePlot_ = nullptr;
   CameraPanel* camera_ = nullptr;
   ImageView* targetPreview_ = nullptr;

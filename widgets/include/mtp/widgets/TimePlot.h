@@ -9,6 +9,7 @@
 #include "mtp/widgets/LivePlot.h"
 
 class QCPGraph;
+class QComboBox;
 
 namespace mtp {
 
@@ -27,6 +28,16 @@ class TimePlot : public LivePlot {
   /// Adds a series; returns its index for append().
   int addSeries(const QString& name, const QColor& color, bool dashed = false);
   int seriesCount() const { return int(graphs_.size()); }
+  /// A view shows only `series` (indices from addSeries) under its own y label `yLabel`; the other
+  /// series keep their samples but are hidden, out of the legend and out of the y range. The first
+  /// view added is shown; from the second on, a selector (objectName "plotView") sits in the title
+  /// bar. Returns the view's index. Without views every series is shown.
+  int addView(const QString& name, const QString& yLabel, const std::vector<int>& series);
+  /// Shows view `index` (ignored when out of range).
+  void setView(int index);
+  int view() const { return view_; }
+  /// Whether series `index` is drawn in the current view.
+  bool seriesShown(int index) const;
   /// Appends (t, value) to series `index`; t in s, non-decreasing per series. Dropped while paused.
   void append(int index, double tS, double value);
 
@@ -37,7 +48,14 @@ class TimePlot : public LivePlot {
   QString visibleCsv() const override;
 
  private:
+  struct View {
+    QString name, yLabel;
+    std::vector<int> series;
+  };
   std::vector<QCPGraph*> graphs_;
+  std::vector<View> views_;
+  int view_ = -1;
+  QComboBox* viewBox_ = nullptr;
   QString yUnit_;
   double latestT_ = 0;
   bool dirty_ = false;
