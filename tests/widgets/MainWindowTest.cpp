@@ -6,6 +6,10 @@
 
 #include <QComboBox>
 #include <QLabel>
+#include <QMap>
+#include <QMenu>
+#include <QMenuBar>
+#include <QRegularExpression>
 #include <QTest>
 
 #include "mtp/widgets/TimePlot.h"
@@ -60,4 +64,26 @@ TEST(MainWindow, PredictorPlotShowsOneQuantityNamedOnItsAxis) {
   EXPECT_TRUE(shown().join(' ').contains(QString::fromUtf8("d̄_x"))) << shown().join(' ').toStdString();
   EXPECT_TRUE(plot->yAxis->label().startsWith(QString::fromUtf8("d̄"))) << plot->yAxis->label().toStdString();
   EXPECT_EQ(plot->legend->itemCount(), 2);
+}
+
+TEST(MainWindow, EveryMenuMnemonicIsUnique) {
+  // "&Hardware" and "&Help" both took Alt+H: the first press opened Hardware, never Help.
+  mtp::MainWindow w;
+  auto mnemonic = [](const QString& text) {
+    const int at = text.indexOf(QRegularExpression("&[^&]"));
+    return at < 0 ? QChar() : text.at(at + 1).toLower();
+  };
+  auto checkUnique = [&](const QList<QAction*>& actions, const QString& where) {
+    QMap<QChar, QString> seen;
+    for (QAction* a : actions) {
+      const QChar m = mnemonic(a->text());
+      if (a->isSeparator() || m.isNull()) continue;
+      EXPECT_FALSE(seen.contains(m)) << where.toStdString() << ": '" << a->text().toStdString() << "' and '"
+                                     << seen.value(m).toStdString() << "' share Alt+" << QString(m).toStdString();
+      seen.insert(m, a->text());
+    }
+  };
+  checkUnique(w.menuBar()->actions(), "menu bar");
+  for (QAction* top : w.menuBar()->actions())
+    if (top->menu()) checkUnique(top->menu()->actions(), top->text());
 }

@@ -389,7 +389,7 @@ void MainWindow::buildMenus() {
         tr("MTP runs (*.mtprun)"));
     if (!run.isEmpty()) openRun(run);
   });
-  file->addAction(tr("Export &plots…"), this, &MainWindow::exportAllPlots);
+  file->addAction(tr("Export p&lots…"), this, &MainWindow::exportAllPlots);
   file->addAction(tr("Export &report…"), this, [this] {
     // A report of a recorded run (the last one by default): PDF, HTML or CSV by the file's suffix.
     const QString run = QFileDialog::getOpenFileName(
@@ -421,7 +421,7 @@ void MainWindow::buildMenus() {
   // The key is EStopShortcut's (application-wide, modal dialogs included); the menu shows it.
   run->addAction(tr("&E-stop") + QLatin1Char('\t') + EStopShortcut::keyText(), controller_, &RunController::eStop);
   run->addAction(tr("Reset e-stop"), controller_, &RunController::resetEStop);
-  QMenu* hardware = menuBar()->addMenu(tr("&Hardware"));
+  QMenu* hardware = menuBar()->addMenu(tr("Hard&ware"));  // Alt+H is Help
   hardware->addAction(tr("&Camera…"), this, [this] { openCameraDialog(); });
   hardware->addAction(tr("&Stage…"), this, [this] { openStageDialog(); });
   QMenu* calib = menuBar()->addMenu(tr("&Calibration"));
