@@ -38,13 +38,19 @@ find_package(SQLite3 REQUIRED)
 find_package(CLI11 REQUIRED)
 find_package(Threads REQUIRED)
 
-# Version and git hash reach the run files' provenance and `--version`.
-execute_process(COMMAND git rev-parse --short=12 HEAD
-                WORKING_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR}
-                OUTPUT_VARIABLE MTP_GIT_HASH OUTPUT_STRIP_TRAILING_WHITESPACE ERROR_QUIET)
-if(NOT MTP_GIT_HASH)
-  set(MTP_GIT_HASH "unknown")
-endif()
+# Version and git hash reach the run files' provenance, `--version` and About. The hash is taken
+# at every build (not at configure time): targets that need it include "mtp/GitHash.h" and link
+# mtp_git_hash_header.
+set(MTP_GENERATED_DIR ${CMAKE_BINARY_DIR}/generated)
+add_custom_target(mtp_git_hash
+  COMMAND ${CMAKE_COMMAND} -DSOURCE_DIR=${CMAKE_CURRENT_SOURCE_DIR} -DOUT=${MTP_GENERATED_DIR}/mtp/GitHash.h
+          -P ${CMAKE_CURRENT_SOURCE_DIR}/cmake/GitHash.cmake
+  BYPRODUCTS ${MTP_GENERATED_DIR}/mtp/GitHash.h
+  COMMENT "Git commit of the build"
+  VERBATIM)
+add_library(mtp_git_hash_header INTERFACE)
+target_include_directories(mtp_git_hash_header INTERFACE ${MTP_GENERATED_DIR})
+add_dependencies(mtp_git_hash_header mtp_git_hash)
 
 # core areas in dependency order: an area may use only the areas before it.
 set(MTP_CORE_AREAS base geometry target optics vision control sysid analysis command io hw sim runtime calib)

@@ -12,7 +12,8 @@ foreach(area IN LISTS MTP_CORE_AREAS)
 endforeach()
 target_link_libraries(mtp_widgets PUBLIC ${MTP_WIDGET_CORE_LIBS} Qt6::Widgets Qt6::PrintSupport Qt6::Svg
                                          QCustomPlotQt6::QCustomPlotQt6)
-target_compile_definitions(mtp_widgets PUBLIC MTP_VERSION="${PROJECT_VERSION}" MTP_GIT_HASH="${MTP_GIT_HASH}")
+target_compile_definitions(mtp_widgets PUBLIC MTP_VERSION="${PROJECT_VERSION}")
+target_link_libraries(mtp_widgets PUBLIC mtp_git_hash_header)
 qt_add_resources(mtp_widgets "mtp_resources" PREFIX "/" BASE ${PROJECT_SOURCE_DIR}/resources
                  FILES ${MTP_RESOURCE_FILES})
 mtp_target_defaults(mtp_widgets)

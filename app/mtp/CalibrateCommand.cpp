@@ -21,6 +21,7 @@
 
 #include "CliSupport.h"
 #include "CommandRegistry.h"
+#include "mtp/GitHash.h"
 #include "mtp/calib/CalibrationFactory.h"
 #include "mtp/calib/CalibrationProfile.h"
 #include "mtp/calib/CalibrationRunFile.h"

@@ -12,6 +12,7 @@
 // Exit status: 0 done, 1 fault or incomplete cycle, 2 usage.
 #include "CliSupport.h"
 #include "CommandRegistry.h"
+#include "mtp/GitHash.h"
 #include "mtp/io/RunFileWriter.h"
 #include "mtp/io/RunReport.h"
 #include "mtp/runtime/Iso2302Procedure.h"

@@ -31,6 +31,7 @@
 #include "CommandRegistry.h"
 #include "GigeCameraLink.h"
 #include "SignalStop.h"
+#include "mtp/GitHash.h"
 #include "mtp/command/PathGenerators.h"
 #include "mtp/command/PathLoader.h"
 #include "mtp/hw/HwErrc.h"

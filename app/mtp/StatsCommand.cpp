@@ -21,6 +21,7 @@
 
 #include "CliSupport.h"
 #include "CommandRegistry.h"
+#include "mtp/GitHash.h"
 #include "mtp/analysis/Statistics.h"
 #include "mtp/geometry/Pose2.h"
 #include "mtp/io/ProfileCalibration.h"

@@ -7,6 +7,7 @@
 
 #include "CliSupport.h"
 #include "CommandRegistry.h"
+#include "mtp/GitHash.h"
 #include "mtp/io/ConfigError.h"
 
 int main(int argc, char** argv) {

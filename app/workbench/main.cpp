@@ -18,6 +18,7 @@
 #include <string>
 
 #include <qcustomplot.h>
+#include "mtp/GitHash.h"
 #include "mtp/command/PathGenerators.h"
 #include "mtp/command/PathLoader.h"
 #include "mtp/widgets/MainWindow.h"

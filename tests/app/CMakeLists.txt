@@ -25,3 +25,11 @@ if(MTP_APP_TESTS)
            COMMAND app_tests --gtest_filter=CalibrateCommandStage.SysidThroughTheEmulatorIdentifiesTheDevicesPlant)
   set_tests_properties(app_calibrate_sysid_stage PROPERTIES LABELS slow TIMEOUT 300 ENVIRONMENT MTP_SLOW_TESTS=1)
 endif()
+# `mtp --version` and `mtp-workbench --version` name the commit the binaries were built from.
+add_test(NAME mtp_version_names_the_commit
+         COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/version-names-the-commit.sh $<TARGET_FILE:mtp> ${PROJECT_SOURCE_DIR})
+if(TARGET mtp-workbench)
+  add_test(NAME workbench_version_names_the_commit
+           COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/version-names-the-commit.sh $<TARGET_FILE:mtp-workbench>
+                   ${PROJECT_SOURCE_DIR})
+endif()

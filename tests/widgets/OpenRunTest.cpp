@@ -10,6 +10,7 @@
 #include <QTest>
 #include <cmath>
 
+#include "mtp/GitHash.h"
 #include "mtp/widgets/EStopState.h"
 #include "mtp/widgets/MainWindow.h"
 #include "mtp/widgets/PathPlot.h"

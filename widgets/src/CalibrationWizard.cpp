@@ -24,6 +24,7 @@
 #include <cmath>
 #include <functional>
 
+#include "mtp/GitHash.h"
 #include "mtp/calib/CalibrationProfile.h"
 #include "mtp/calib/CalibrationRunFile.h"
 #include "mtp/calib/CalibrationRunner.h"

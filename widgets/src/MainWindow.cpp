@@ -26,6 +26,7 @@
 #include <chrono>
 #include <cmath>
 
+#include "mtp/GitHash.h"
 #include "mtp/io/ConfigError.h"
 #include "mtp/io/ProfileCalibration.h"
 #include "mtp/io/ProfileFile.h"

@@ -11,6 +11,7 @@
 #include <algorithm>
 #include <cmath>
 
+#include "mtp/GitHash.h"
 #include "mtp/io/AtomicOutputFile.h"
 #include "mtp/io/IoErrc.h"
 #include "mtp/io/RunCsv.h"

@@ -9,6 +9,7 @@
 #include <system_error>
 #include <thread>
 
+#include "mtp/GitHash.h"
 #include "mtp/hw/CameraSource.h"
 #include "mtp/hw/HwErrc.h"
 #include "mtp/runtime/RunConfigProfile.h"
