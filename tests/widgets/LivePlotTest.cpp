@@ -3,9 +3,12 @@
 
 #include <qcustomplot.h>
 
+#include <QAction>
+#include <QApplication>
 #include <QFile>
 #include <QImage>
 #include <QTemporaryDir>
+#include <QTest>
 
 #include "mtp/widgets/TimePlot.h"
 
@@ -32,6 +35,7 @@ TEST(LivePlot, ExportsPngAtTheChosenSizeWithATitleAbove) {
   mtp::TimePlot plot("v", "µm/s");
   plot.resize(400, 300);
   fill(plot);
+  const int rows = plot.plot()->plotLayout()->rowCount();
   QTemporaryDir dir;
   ASSERT_TRUE(dir.isValid());
   QString error;
@@ -43,7 +47,7 @@ TEST(LivePlot, ExportsPngAtTheChosenSizeWithATitleAbove) {
   EXPECT_EQ(titled.size(), QSize(800, 500));
   // The title's glyphs sit in the top band, where the untitled export has only the frame.
   EXPECT_GT(darkPixelsOnTop(titled, 22), darkPixelsOnTop(plain, 22) + 30);
-  EXPECT_EQ(plot.plot()->plotLayout()->rowCount(), 1) << "the widget's layout is restored";
+  EXPECT_EQ(plot.plot()->plotLayout()->rowCount(), rows) << "the widget's layout is restored";
 }
 
 TEST(LivePlot, ExportsSvgAtTheChosenSizeWithItsTitle) {
@@ -72,4 +76,52 @@ TEST(LivePlot, RefusesAnUnusableSizeOrFormat) {
   EXPECT_TRUE(error.contains("16…10000")) << error.toStdString();
   EXPECT_FALSE(plot.exportTo(dir.filePath("v.gif"), &error));
   EXPECT_TRUE(error.contains(".svg"));
+}
+
+TEST(LivePlot, TheLegendSitsUnderTheDataAndHidingItGivesTheDataItsRow) {
+  // Legends sat inside the axis rect, on the data, in almost every plot.
+  mtp::TimePlot plot("v", "v [µm/s]");
+  plot.resize(400, 300);
+  for (const char* name : {"v_x actual", "v_y actual", "v_x desired", "v_y desired"}) plot.addSeries(name, Qt::blue);
+  fill(plot);
+  plot.plot()->replot();
+  const QRect data = plot.plot()->axisRect()->outerRect();
+  const QRect legend = plot.plot()->legend->outerRect();
+  EXPECT_TRUE(plot.plot()->legend->visible());
+  EXPECT_FALSE(data.intersects(legend)) << "legend on the data";
+  EXPECT_GE(legend.top(), data.bottom());
+  for (int i = 0; i < plot.plot()->graphCount(); ++i)
+    EXPECT_TRUE(plot.plot()->legend->hasItemWithPlottable(plot.plot()->graph(i))) << i;
+  plot.findChild<QAction*>("legendAction")->trigger();
+  plot.plot()->replot();
+  EXPECT_FALSE(plot.plot()->legend->visible());
+  EXPECT_GT(plot.plot()->axisRect()->outerRect().height(), data.height()) << "the data takes the legend's row";
+  plot.findChild<QAction*>("legendAction")->trigger();
+  plot.plot()->replot();
+  EXPECT_EQ(plot.plot()->axisRect()->outerRect(), data);
+}
+
+TEST(LivePlot, LegendEntriesAndTickLabelsFitThePlotsWidth) {
+  // At 1280 px the live plots are about 220 px wide: four legend entries in one row were cut and
+  // five x labels ran together.
+  mtp::TimePlot plot("v", "v [µm/s]");
+  for (const char* name : {"v_x actual", "v_y actual", "v_x desired", "v_y desired"}) plot.addSeries(name, Qt::blue);
+  plot.resize(900, 300);
+  plot.show();
+  ASSERT_TRUE(QTest::qWaitForWindowExposed(&plot));
+  plot.plot()->replot();
+  EXPECT_EQ(plot.plot()->legend->wrap(), 4) << "one row where it fits";
+  plot.resize(220, 300);
+  QApplication::processEvents();
+  plot.plot()->replot();
+  const int columns = plot.plot()->legend->wrap();
+  EXPECT_LT(columns, 4);
+  EXPECT_GE(columns, 1);
+  EXPECT_LE(plot.plot()->xAxis->ticker()->tickCount(), 3) << "x labels run together";
+  for (int i = 0; i < plot.plot()->legend->itemCount(); ++i) {
+    QCPAbstractLegendItem* item = plot.plot()->legend->item(i);
+    if (!item) continue;
+    EXPECT_GE(item->outerRect().width(), item->minimumOuterSizeHint().width()) << "entry " << i << " cut";
+    EXPECT_LE(item->outerRect().right(), plot.plot()->width()) << "entry " << i << " beyond the plot";
+  }
 }

@@ -63,7 +63,8 @@ TEST(MainWindow, PredictorPlotShowsOneQuantityNamedOnItsAxis) {
   EXPECT_EQ(shown().size(), 2);
   EXPECT_TRUE(shown().join(' ').contains(QString::fromUtf8("d̄_x"))) << shown().join(' ').toStdString();
   EXPECT_TRUE(plot->yAxis->label().startsWith(QString::fromUtf8("d̄"))) << plot->yAxis->label().toStdString();
-  EXPECT_EQ(plot->legend->itemCount(), 2);
+  for (int i = 0; i < plot->graphCount(); ++i)
+    EXPECT_EQ(plot->legend->hasItemWithPlottable(plot->graph(i)), p->seriesShown(i)) << i;
 }
 
 TEST(MainWindow, EveryMenuMnemonicIsUnique) {

@@ -9,6 +9,7 @@
 #include <QDoubleSpinBox>
 #include <QFile>
 #include <QKeyEvent>
+#include <QLabel>
 #include <QPushButton>
 #include <QSignalSpy>
 #include <QTemporaryDir>
@@ -17,6 +18,7 @@
 
 #include "mtp/command/PathGenerators.h"
 #include "mtp/widgets/JogPanel.h"
+#include "mtp/widgets/MainWindow.h"
 #include "mtp/widgets/ParametersPanel.h"
 #include "mtp/widgets/PathPlot.h"
 #include "mtp/widgets/RunPanel.h"
@@ -345,7 +347,8 @@ TEST(TimePlot, AViewShowsItsSeriesUnderItsLabelAndScalesToThemAlone) {
   EXPECT_FALSE(p.seriesShown(large));
   EXPECT_EQ(p.plot()->yAxis->label(), "e [um]");
   EXPECT_LT(p.plot()->yAxis->range().upper, 1.0) << "the hidden series stays out of the y range";
-  EXPECT_EQ(p.plot()->legend->itemCount(), 1);
+  EXPECT_FALSE(p.plot()->legend->hasItemWithPlottable(p.plot()->graph(large)));
+  EXPECT_TRUE(p.plot()->legend->hasItemWithPlottable(p.plot()->graph(small)));
   box->setCurrentIndex(dView);
   EXPECT_EQ(p.view(), dView);
   EXPECT_TRUE(p.seriesShown(large));
@@ -356,4 +359,26 @@ TEST(TimePlot, AViewShowsItsSeriesUnderItsLabelAndScalesToThemAlone) {
   EXPECT_EQ(box->currentIndex(), eView);
   p.setView(7);  // out of range: ignored
   EXPECT_EQ(p.view(), eView);
+}
+
+TEST(RunPanel, ShowsTheLastRunsSummaryInFull) {
+  // At 1280 px the status bar's room cut "run finished: max dev 2.94 µm, rms" before the rms.
+  mtp::RunPanel panel;
+  auto* label = panel.findChild<QLabel*>("lastRunLabel");
+  ASSERT_NE(label, nullptr);
+  EXPECT_TRUE(label->isHidden()) << "nothing before the first run";
+  mtp::RunSummary s;
+  s.finalState = mtp::RunState::Faulted;
+  s.maxDevUm = 2.934;
+  s.rmsDevUm = 0.751;
+  s.completionS = 4.19;
+  s.faults = {mtp::Fault::VisionLoss};
+  const QString text = mtp::MainWindow::runSummaryText(s);
+  EXPECT_EQ(text, QString::fromUtf8("faulted: max dev 2.93 µm, rms 0.75 µm, 4.2 s, faults: vision_loss"));
+  panel.setLastRun(text);
+  EXPECT_FALSE(label->isHidden());
+  EXPECT_TRUE(label->wordWrap());
+  EXPECT_TRUE(label->text().endsWith(text));
+  panel.setLastRun({});
+  EXPECT_TRUE(label->isHidden());
 }

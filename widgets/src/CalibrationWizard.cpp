@@ -34,6 +34,7 @@
 #include "mtp/widgets/CalibrationWorker.h"
 #include "mtp/widgets/EStopBanner.h"
 #include "mtp/widgets/EStopState.h"
+#include "mtp/widgets/PlotLegend.h"
 #include "mtp/widgets/ReportRenderer.h"
 #include "mtp/widgets/WorkbenchErrc.h"
 
@@ -113,7 +114,7 @@ QCustomPlot* makePlot(const CalibrationPlot& p) {
       c->setScatterStyle(QCPScatterStyle(QCPScatterStyle::ssDisc, col, col, 6));
     }
   }
-  plot->legend->setVisible(p.series.size() > 1);
+  placeLegendBelow(*plot, 3, p.series.size() > 1);
   plot->rescaleAxes();
   for (QCPAxis* ax : {plot->xAxis, plot->yAxis}) {
     if (ax->scaleType() == QCPAxis::stLogarithmic) continue;

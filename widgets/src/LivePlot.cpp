@@ -18,8 +18,15 @@
 #include <QTextStream>
 #include <QToolButton>
 #include <QVBoxLayout>
+#include <algorithm>
+
+#include "mtp/widgets/PlotLegend.h"
 
 namespace mtp {
+
+namespace {
+constexpr int kLegendColumns = 4;  ///< at most: one row for the plots' two to four series
+}  // namespace
 
 LivePlot::LivePlot(const QString& title, QWidget* parent) : QWidget(parent), title_(title) {
   plot_ = new QCustomPlot(this);
@@ -28,8 +35,8 @@ LivePlot::LivePlot(const QString& title, QWidget* parent) : QWidget(parent), tit
   // Live plots repaint 30×/s while a run streams in: fast polylines, no antialiasing of the data.
   plot_->setPlottingHints(QCP::phFastPolylines | QCP::phCacheLabels);
   plot_->setNotAntialiasedElements(QCP::aePlottables);
-  plot_->legend->setVisible(true);
   plot_->legend->setFont(QFont(font().family(), 8));
+  placeLegendBelow(*plot_, kLegendColumns);
   plot_->setMinimumSize(200, 140);
 
   auto* titleLabel = new QLabel(QStringLiteral("<b>%1</b>").arg(title), this);
@@ -48,13 +55,13 @@ LivePlot::LivePlot(const QString& title, QWidget* parent) : QWidget(parent), tit
     plot_->replot();
   });
   menu->addAction(tr("Export…"), this, &LivePlot::exportDialog);
-  // The legend sits inside the axis rect: it can be hidden when it covers the data.
+  // The legend sits under the axis rect; hidden, the data takes its row.
   QAction* legend = menu->addAction(tr("Legend"));
   legend->setObjectName("legendAction");
   legend->setCheckable(true);
   legend->setChecked(true);
   connect(legend, &QAction::toggled, this, [this](bool on) {
-    plot_->legend->setVisible(on);
+    setLegendShown(*plot_, on);
     plot_->replot();
   });
   moreButton->setMenu(menu);
@@ -77,6 +84,13 @@ void LivePlot::setPaused(bool paused) {
   paused_ = paused;
   if (pauseButton_->isChecked() != paused) pauseButton_->setChecked(paused);
   pauseButton_->setText(paused ? tr("Resume") : tr("Pause"));
+}
+
+void LivePlot::resizeEvent(QResizeEvent* event) {
+  QWidget::resizeEvent(event);
+  fitLegendColumns(*plot_, kLegendColumns);
+  // About one x tick label per 70 px: five labels of "1500" ran together in a 150 px axis.
+  plot_->xAxis->ticker()->setTickCount(std::clamp((plot_->width() - 60) / 70, 2, 6));
 }
 
 void LivePlot::addToBar(QWidget* widget) { bar_->insertWidget(bar_->indexOf(pauseButton_), widget); }

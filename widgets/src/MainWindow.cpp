@@ -1025,15 +1025,20 @@ void MainWindow::showEStop(bool latched) {
 void MainWindow::onRunEnded(const RunSummary& s) {
   lastSummary_ = s;
   updateJogEnabled();
+  const QString text = runSummaryText(s);
+  statusBar()->showMessage(tr("run %1").arg(text), 0);
+  runPanel_->setLastRun(text);
+}
+
+QString MainWindow::runSummaryText(const RunSummary& s) {
   QString faults;
   for (const Fault f : s.faults) faults += QString::fromStdString(toString(f)) + ' ';
-  statusBar()->showMessage(tr("run %1: max dev %2 µm, rms %3 µm, %4 s%5")
-                               .arg(QString::fromStdString(toString(s.finalState)))
-                               .arg(s.maxDevUm, 0, 'f', 2)
-                               .arg(s.rmsDevUm, 0, 'f', 2)
-                               .arg(s.completionS, 0, 'f', 1)
-                               .arg(faults.isEmpty() ? QString() : tr(", faults: %1").arg(faults.trimmed())),
-                           0);
+  return tr("%1: max dev %2 µm, rms %3 µm, %4 s%5")
+      .arg(QString::fromStdString(toString(s.finalState)))
+      .arg(s.maxDevUm, 0, 'f', 2)
+      .arg(s.rmsDevUm, 0, 'f', 2)
+      .arg(s.completionS, 0, 'f', 1)
+      .arg(faults.isEmpty() ? QString() : tr(", faults: %1").arg(faults.trimmed()));
 }
 
 double MainWindow::runRepaintRateHz() const { return activeWallS_ > 0 ? activeReplots_ / activeWallS_ : 0.0; }

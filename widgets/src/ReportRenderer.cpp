@@ -15,6 +15,7 @@
 #include "mtp/io/AtomicOutputFile.h"
 #include "mtp/io/IoErrc.h"
 #include "mtp/io/RunCsv.h"
+#include "mtp/widgets/PlotLegend.h"
 #include "mtp/widgets/ReportBuilder.h"
 #include "mtp/widgets/WorkbenchErrc.h"
 
@@ -117,10 +118,8 @@ void setupPlot(QCustomPlot& cp, const ReportPlot& p, int w, int h, double fontSc
     label->setFont(f);
     label->setColor(QColor(200, 0, 0));
   }
-  cp.legend->setVisible(any && p.series.size() > 1);
   cp.legend->setFont(f);
-  cp.legend->setBrush(QColor(255, 255, 255, 220));
-  cp.axisRect()->insetLayout()->setInsetAlignment(0, Qt::AlignTop | Qt::AlignRight);
+  placeLegendBelow(cp, 3, any && p.series.size() > 1);
   cp.replot();
   if (p.equal_axes) {
     cp.xAxis->setScaleRatio(cp.yAxis, 1.0);

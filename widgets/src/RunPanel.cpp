@@ -94,6 +94,11 @@ RunPanel::RunPanel(QWidget* parent) : QWidget(parent) {
   progress_->setFormat("%p %");
   eta_ = new QLabel(tr("idle"), this);
   eta_->setObjectName("etaLabel");
+  lastRun_ = new QLabel(this);
+  lastRun_->setObjectName("lastRunLabel");
+  lastRun_->setWordWrap(true);
+  lastRun_->setTextInteractionFlags(Qt::TextSelectableByMouse);
+  lastRun_->hide();
 
   connect(start_, &QPushButton::clicked, this, &RunPanel::startRequested);
   connect(pause_, &QPushButton::clicked, this, [this] {
@@ -130,6 +135,7 @@ RunPanel::RunPanel(QWidget* parent) : QWidget(parent) {
   layout->addLayout(buttons);
   layout->addWidget(progress_);
   layout->addWidget(eta_);
+  layout->addWidget(lastRun_);
   layout->addWidget(eStop_);
   layout->addWidget(resetEStop_);
   layout->addStretch(1);
@@ -237,6 +243,11 @@ void RunPanel::showProgress(const RunProgress& p) {
   if (active) text += tr(" — %1 s elapsed, ETA %2 s").arg(p.elapsedS, 0, 'f', 1).arg(p.etaS, 0, 'f', 1);
   for (const Fault f : p.faults) text += tr(" — fault: %1").arg(QString::fromStdString(toString(f)));
   eta_->setText(text);
+}
+
+void RunPanel::setLastRun(const QString& summary) {
+  lastRun_->setText(summary.isEmpty() ? QString() : tr("last run: %1").arg(summary));
+  lastRun_->setVisible(!summary.isEmpty());
 }
 
 void RunPanel::setEStopLatched(bool latched) {

@@ -14,7 +14,6 @@ TimePlot::TimePlot(const QString& title, const QString& yUnit, QWidget* parent)
     : LivePlot(title, parent), yUnit_(yUnit) {
   plot_->xAxis->setLabel(tr("t [s]"));
   plot_->yAxis->setLabel(yUnit);
-  plot_->axisRect()->insetLayout()->setInsetAlignment(0, Qt::AlignTop | Qt::AlignLeft);
 }
 
 int TimePlot::addSeries(const QString& name, const QColor& color, bool dashed) {

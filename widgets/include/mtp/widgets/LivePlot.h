@@ -11,6 +11,7 @@ class QCustomPlot;
 class QToolButton;
 class QLabel;
 class QHBoxLayout;
+class QResizeEvent;
 
 namespace mtp {
 
@@ -49,6 +50,7 @@ class LivePlot : public QWidget {
   const QString& title() const { return title_; }
 
  protected:
+  void resizeEvent(QResizeEvent* event) override;
   /// Puts `widget` in the title bar, left of Pause (a subclass's own control).
   void addToBar(QWidget* widget);
 

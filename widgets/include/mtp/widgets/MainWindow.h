@@ -136,6 +136,8 @@ class MainWindow : public QMainWindow {
   static QString keyboardShortcutsText();
   /// Help → About: name, version, git commit, Qt version.
   static QString aboutText();
+  /// One line for a finished run: state, max / rms deviation (µm), duration (s), faults.
+  static QString runSummaryText(const RunSummary& summary);
   /// Summary of the last finished run (empty before the first).
   const std::optional<RunSummary>& lastSummary() const { return lastSummary_; }
   /// Refreshes requested (one per drain).

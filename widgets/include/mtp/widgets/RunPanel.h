@@ -55,6 +55,9 @@ class RunPanel : public QWidget {
   void showProgress(const RunProgress& progress);
   /// Latched e-stop display (button text, reset enabled).
   void setEStopLatched(bool latched);
+  /// The last run's summary (MainWindow::runSummaryText), in full under the state line
+  /// (objectName "lastRunLabel"); the status bar's room for it is cut at 1280 px.
+  void setLastRun(const QString& summary);
 
  signals:
   void startRequested();
@@ -85,6 +88,7 @@ class RunPanel : public QWidget {
   QPushButton* resetEStop_;
   QProgressBar* progress_;
   QLabel* eta_;
+  QLabel* lastRun_;
   PathPlan path_;
   PathLimits limits_;
   bool limitsOk_ = false;
