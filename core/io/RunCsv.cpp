@@ -88,14 +88,20 @@ Result<long long> writeRunCsv(const RunFileReader& run, RunCsvTable table, std::
       break;
     }
     case RunCsvTable::Frames: {
+      // The estimator's σ and covariance last (empty where not recorded: schema ≤ 2, or a method
+      // without one), so the older columns keep their places.
       out << "t [s],ready_t [s],ok [bool],x [px],y [px],theta [rad],x [µm],y [µm],quality [1],residual [px],"
-             "iterations [count],error [code]\n";
+             "iterations [count],error [code],sigma_x [µm],sigma_y [µm],sigma_theta [rad],cov_xx [px²],"
+             "cov_xy [px²],cov_xtheta [px·rad],cov_yy [px²],cov_ytheta [px·rad],cov_thetatheta [rad²]\n";
       auto read = run.forEachFrame([&](const FrameRecord& f) {
         out << formatExact(f.t_s);
         num(f.ready_t_s);
         out << ',' << (f.ok ? 1 : 0);
         for (double v : {f.x_px, f.y_px, f.theta_rad, f.x_um, f.y_um, f.quality, f.residual_px}) num(v);
-        out << ',' << f.iterations << ',' << csvTextCell(f.error) << '\n';
+        out << ',' << f.iterations << ',' << csvTextCell(f.error);
+        for (double v : {f.sigma_x_um, f.sigma_y_um, f.sigma_theta_rad}) num(v);
+        for (double v : f.cov_px) num(v);
+        out << '\n';
         ++rows;
         return static_cast<bool>(out);
       });

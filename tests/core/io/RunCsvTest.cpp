@@ -133,6 +133,61 @@ TEST(RunCsv, TicksCarryThePredictorErrorOrAnEmptyCell) {
   fs::remove(path);
 }
 
+TEST(RunCsv, FramesCarryTheEstimatorsSigmaAndCovarianceOrEmptyCells) {
+  const fs::path path = fs::temp_directory_path() / ("mtp-runcsv-sigma-" + std::to_string(::getpid()) + ".mtprun");
+  fs::remove(path);
+  auto w = RunFileWriter::open(path, RunProvenance{});
+  ASSERT_TRUE(w.ok()) << w.error().message;
+  FrameRecord a;
+  a.t_s = 0.1;
+  a.ok = true;
+  a.sigma_x_um = 0.05;
+  a.sigma_y_um = 0.0625;
+  a.sigma_theta_rad = 2.5e-6;
+  a.cov_px = {1e-4, -2e-6, 3e-9, 1.5e-4, -4e-9, 6.25e-12};
+  FrameRecord b;  // no covariance recorded
+  b.t_s = 0.2;
+  b.ok = false;
+  b.error = "no_target";
+  (*w)->appendFrame(a);
+  (*w)->appendFrame(b);
+  ASSERT_TRUE((*w)->finish(RunStatus::Success).ok());
+  auto run = RunFileReader::open(path);
+  ASSERT_TRUE(run.ok());
+  std::ostringstream out;
+  ASSERT_TRUE(writeRunCsv(*run, RunCsvTable::Frames, out).ok());
+  std::istringstream in(out.str());
+  std::string header, first, second;
+  std::getline(in, header);
+  std::getline(in, first);
+  std::getline(in, second);
+  auto cells = [](const std::string& line) {
+    std::vector<std::string> c;
+    std::stringstream ss(line);
+    std::string x;
+    while (std::getline(ss, x, ',')) c.push_back(x);
+    if (!line.empty() && line.back() == ',') c.emplace_back();
+    return c;
+  };
+  const auto h = cells(header), r1 = cells(first), r2 = cells(second);
+  ASSERT_EQ(r1.size(), h.size());
+  ASSERT_EQ(r2.size(), h.size());
+  auto at = [&](const std::vector<std::string>& row, const std::string& name) {
+    const auto i = std::find(h.begin(), h.end(), name) - h.begin();
+    EXPECT_LT(i, static_cast<long>(h.size())) << name;
+    return i < static_cast<long>(h.size()) ? row.at(static_cast<std::size_t>(i)) : std::string("?");
+  };
+  EXPECT_EQ(h.at(11), "error [code]") << "the older columns keep their places";
+  EXPECT_EQ(at(r1, "sigma_x [µm]"), "0.05");
+  EXPECT_EQ(at(r1, "sigma_y [µm]"), "0.0625");
+  EXPECT_EQ(at(r1, "sigma_theta [rad]"), "2.5e-06");
+  EXPECT_EQ(at(r1, "cov_xy [px²]"), "-2e-06");
+  EXPECT_EQ(at(r1, "cov_thetatheta [rad²]"), "6.25e-12");
+  EXPECT_EQ(at(r2, "sigma_x [µm]"), "") << "not recorded: empty, never 0";
+  EXPECT_EQ(at(r2, "cov_xx [px²]"), "");
+  fs::remove(path);
+}
+
 TEST(RunCsv, AFailedStreamIsAnError) {
   auto run = fixture("resolution.mtprun");
   std::ostringstream out;
