@@ -1,6 +1,7 @@
 // LoopCore::Impl: one control tick composed of the blocks (see LoopCore.h for the order).
 #include <algorithm>
 #include <cmath>
+#include <limits>
 
 #include "LoopCoreImpl.h"
 
@@ -205,7 +206,8 @@ void LoopCore::Impl::step() {
   const Pose2 truth =
       simulation ? simulation->stage().truePose() : Pose2{enc.encoder[0], enc.encoder[1], enc.encoder[2]};
   // Predictor error (eq. 6.16–6.18): ideal feedback x̄ (true, minus the offset) vs ŝ.
-  std::array<double, 2> predictorError{0, 0};
+  std::array<double, 2> predictorError{std::numeric_limits<double>::quiet_NaN(),
+                                       std::numeric_limits<double>::quiet_NaN()};  // no truth: not computed
   if (visionFb && simulation) {
     const Eigen::Vector2d trueBar = host.targetUm() - host.offsetUm() - Eigen::Vector2d(truth.x, truth.y);
     predictorError = {trueBar.x() - fb[0], trueBar.y() - fb[1]};

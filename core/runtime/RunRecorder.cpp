@@ -1,5 +1,7 @@
 #include "mtp/runtime/RunRecorder.h"
 
+#include <cmath>
+
 #include "mtp/io/ProfileCalibration.h"
 #include "mtp/target/TargetRasterizer.h"
 
@@ -176,7 +178,9 @@ nlohmann::json RunRecorder::summaryRecord(const RunSummary& s, bool predictorErr
   for (Fault f : s.faults) faults.push_back(toString(f));
   return {{"max_dev_um", s.maxDevUm},
           {"rms_dev_um", s.rmsDevUm},
-          {"predictor_error_rms_um", predictorErrorComputed ? nlohmann::json(s.predictorErrorRmsUm) : nlohmann::json()},
+          {"predictor_error_rms_um", predictorErrorComputed && std::isfinite(s.predictorErrorRmsUm)
+                                         ? nlohmann::json(s.predictorErrorRmsUm)
+                                         : nlohmann::json()},
           {"completion_s", s.completionS},
           {"completed", s.completed},
           {"f_tp_hz", s.fTpHz},

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 
 namespace mtp {
 namespace {
@@ -73,7 +74,8 @@ void RunStatistics::fill(RunSummary& s, double elapsedS, double completionS) con
   s.rmsDevUm = devN_ ? std::sqrt(sumDev2_ / static_cast<double>(devN_)) : 0.0;
   s.fTpHz = static_cast<double>(targetChanges_) / std::max(completionS, 1e-9);
   s.fVbHz = static_cast<double>(framesDelivered_) / std::max(elapsedS, 1e-9);
-  s.predictorErrorRmsUm = peN_ ? std::sqrt(sumPe2_ / static_cast<double>(peN_)) : 0.0;
+  s.predictorErrorRmsUm =
+      peN_ ? std::sqrt(sumPe2_ / static_cast<double>(peN_)) : std::numeric_limits<double>::quiet_NaN();
   s.velocityStops = velocityStops_;
   s.frames = framesDelivered_;
   s.codesDecoded = codes_;

@@ -789,7 +789,8 @@ void MainWindow::beginRunView(const RunConfig& config) {
   runConfig_ = config;
   fallbackConfig_ = config;
   // ē needs the simulation's truth through vision feedback: other runs show their correction d̄.
-  if (config.feedback != FeedbackSource::Vision) predictorPlot_->setView(correctionView_);
+  if (config.feedback != FeedbackSource::Vision || stage_->state() == StageConnection::State::Connected)
+    predictorPlot_->setView(correctionView_);
   displayLayout_ = setup().target;
   displayLayout_.offsetCode.enabled = config.protocol == CommandProtocol::DigitalCode;
   targetSink_->setDisplay(setup().lcd, displayLayout_);
@@ -911,7 +912,6 @@ void MainWindow::onTicks(const std::vector<TickSample>& ticks) {
     startPlacement_ = startTarget(setup().lcd);
     firstTargetUm_ = targetReferenceUm(setup().lcd, setup().target.pattern, startPlacement_);
   }
-  const Eigen::Vector2d ref0 = *firstTargetUm_;
   const Eigen::Vector2d ref = targetReferenceUm(setup().lcd, setup().target.pattern, ticks.back().target);
   for (const TickSample& t : ticks) {
     if (haveLastPlotted_ && t.tNs - lastPlotted_.tNs < kPlotStepNs) continue;
@@ -926,12 +926,10 @@ void MainWindow::onTicks(const std::vector<TickSample>& ticks) {
     }
     predictorPlot_->append(0, tS, t.correction.x);
     predictorPlot_->append(1, tS, t.correction.y);
-    if (runConfig_.feedback == FeedbackSource::Vision) {
-      // eq. 6.16–6.18: ē = s − ŝ, with the true relative position s = x̄ = x_target − x_stage (eq. 6.1,
-      // minus the code offset for the digital-code protocol) from the simulation's truth.
-      const Eigen::Vector2d target = targetReferenceUm(setup().lcd, setup().target.pattern, t.target) - ref0;
-      const double ex = target.x() - t.target.codeOffsetXUm - t.truth.x - t.feedback.x;
-      const double ey = target.y() - t.target.codeOffsetYUm - t.truth.y - t.feedback.y;
+    // ē = s − ŝ (eq. 6.16–6.18) as the loop computed it (the run statistics and the report use the
+    // same); NaN where the run has no truth (encoder feedback, a hardware stage).
+    if (std::isfinite(t.predictorErrorUm[0]) && std::isfinite(t.predictorErrorUm[1])) {
+      const double ex = t.predictorErrorUm[0], ey = t.predictorErrorUm[1];
       predictorPlot_->append(2, tS, ex);
       predictorPlot_->append(3, tS, ey);
       eSum2_ += ex * ex + ey * ey;

@@ -48,6 +48,25 @@ TEST(ClosedLoop, IdealVisionFollowsHysteresisWithinThreeMicrons) {
   EXPECT_LT(s.predictorErrorRmsUm, 1e-6);  // ideal feedback: ŝ = x̄
 }
 
+TEST(ClosedLoop, WithoutATruthToCompareThePredictorErrorIsNotComputedNeverZero) {
+  // Encoder feedback (as a hardware stage, where there is no truth): ē read 0 µm, a perfect
+  // predictor, in every tick, the summary and the run file.
+  RunConfig c = config(VisionMode::Model, 60, 0.0167, linePath(300, 200, 1500));
+  c.feedback = FeedbackSource::Encoder;
+  std::vector<TickSample> ticks;
+  SimulationObservers obs;
+  obs.tick = [&](const TickSample& t) { ticks.push_back(t); };
+  auto r = runSimulation(defaultSetup(), c, obs);
+  ASSERT_TRUE(r.ok()) << r.error().message;
+  ASSERT_FALSE(ticks.empty());
+  EXPECT_TRUE(std::all_of(ticks.begin(), ticks.end(), [](const TickSample& t) {
+    return std::isnan(t.predictorErrorUm[0]) && std::isnan(t.predictorErrorUm[1]);
+  }));
+  EXPECT_TRUE(std::isnan(r->predictorErrorRmsUm));
+  c.feedback = FeedbackSource::Vision;
+  EXPECT_TRUE(std::isfinite(run(c).predictorErrorRmsUm));
+}
+
 TEST(ClosedLoop, SixtyHertzModelVisionStaysWithinFiveMicrons) {
   const RunSummary s = run(config(VisionMode::Model, 60, 0.0167));
   EXPECT_TRUE(s.completed);

@@ -2,6 +2,7 @@
 // Result of a finished run (the JSON summary of `mtp simulate`).
 
 #include <cstdint>
+#include <limits>
 #include <vector>
 
 #include "mtp/runtime/RunState.h"
@@ -15,11 +16,13 @@ struct RunSummary {
   double rmsDevUm = 0;
   double completionS = 0;  ///< run time until the path end was reached and settled
   bool completed = false;
-  double fTpHz = 0;                ///< measured target update rate
-  double fVbHz = 0;                ///< measured vision feedback rate
-  double predictorErrorRmsUm = 0;  ///< RMS of ē = x̄ − (x̂ + d̄) (eq. 6.16–6.18), planar, µm
-  int velocityStops = 0;           ///< times the stage stopped (speed < 5 % of the plan's mean speed)
-                                   ///< where the plan moves (> 20 % of its mean speed), Fig 6.16 (b)
+  double fTpHz = 0;  ///< measured target update rate
+  double fVbHz = 0;  ///< measured vision feedback rate
+  /// RMS of ē = x̄ − (x̂ + d̄) (eq. 6.16–6.18), planar, µm; NaN when the run had no truth to
+  /// compute it (encoder feedback, a hardware stage or camera)
+  double predictorErrorRmsUm = std::numeric_limits<double>::quiet_NaN();
+  int velocityStops = 0;  ///< times the stage stopped (speed < 5 % of the plan's mean speed)
+                          ///< where the plan moves (> 20 % of its mean speed), Fig 6.16 (b)
   std::vector<Fault> faults;
   RunState finalState = RunState::Idle;
   std::uint64_t ticks = 0;         ///< control ticks executed (missed ones: missedTicks)

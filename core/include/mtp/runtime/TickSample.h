@@ -4,6 +4,7 @@
 
 #include <array>
 #include <cstdint>
+#include <limits>
 
 #include "mtp/geometry/Pose2.h"
 #include "mtp/target/TargetLayout.h"
@@ -24,8 +25,10 @@ struct TickSample {
   std::array<double, 3> encoder{0, 0, 0};  ///< encoder-derived axis positions, µm / rad
   TargetPlacement target;                  ///< target shown on the LCD
   double quality = 0;                      ///< quality of the latest estimate (0 = none, 1 = good)
-  /// ē = x̄_ideal − ŝ of eq. 6.16–6.18 (LCD axes, µm); simulated bench with vision feedback only, else 0
-  std::array<double, 2> predictorErrorUm{0, 0};
+  /// ē = x̄_ideal − ŝ of eq. 6.16–6.18 (LCD axes, µm); simulated bench with vision feedback only,
+  /// else NaN (no truth to compare with: never a 0 that reads as a perfect predictor)
+  std::array<double, 2> predictorErrorUm{std::numeric_limits<double>::quiet_NaN(),
+                                         std::numeric_limits<double>::quiet_NaN()};
   std::uint32_t faults = 0;  ///< faults of the run so far (bit i = Fault(i)); ticks go on after a fault
   bool operator==(const TickSample&) const = default;
 };
