@@ -117,7 +117,7 @@ enum class PixelLikelihood {
 // magFactor: M⁻¹ over the nominal. X and Y along the LCD axes at any θ; xStripe / yRow assume θ ≈ 0.
 inline SixSigma sixSigmaBound(double theta, const RenderSettings& base, TargetPlacement placement, double du = 0,
                               double dv = 0, PixelLikelihood likelihood = PixelLikelihood::QuantizedClipped,
-                              double magFactor = 1) {
+                              double magFactor = 1, bool withDots = true) {
   auto expected = [&](double t, double u, double v, RenderSettings rs, double dm = 1) {
     rs.keepExpected = true;
     CameraModel cam;
@@ -125,6 +125,7 @@ inline SixSigma sixSigmaBound(double theta, const RenderSettings& base, TargetPl
     SyntheticCamera camera(cam, rs);
     TargetShot shot;
     shot.placement = placement;
+    if (!withDots) shot.layout.referenceElements.clear();
     shot.thetaRad = t;
     shot.offsetUPx = du + u;
     shot.offsetVPx = dv + v;

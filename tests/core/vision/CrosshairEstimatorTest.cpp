@@ -285,6 +285,8 @@ TEST(CrosshairEstimator, StaticResolutionSixSigmaOverHundredFrames) {
   };
   const SixSigma bound = sixSigmaBound(theta, rs, {1921, 512});
   const SixSigma gaussian = sixSigmaBound(theta, rs, {1921, 512}, 0, 0, PixelLikelihood::Gaussian);
+  const SixSigma lines = sixSigmaBound(theta, rs, {1921, 512}, 0, 0, PixelLikelihood::QuantizedClipped, 1, false);
+  std::cout << "bound of the lines alone (no dots): x " << lines.x << " µm, y " << lines.y << " µm\n";
   const char* names[3] = {"model profile (default)", "matched profile        ", "band centroid          "};
   for (int m = 0; m < 3; ++m)
     std::cout << "static 6σ, " << names[m] << ": x " << sixSd(xs[m]) << " µm, y " << sixSd(ys[m]) << " µm, θ "
@@ -302,6 +304,12 @@ TEST(CrosshairEstimator, StaticResolutionSixSigmaOverHundredFrames) {
   EXPECT_GE(bound.x, 0.97 * gaussian.x);
   EXPECT_GE(bound.y, 0.97 * gaussian.y);
   EXPECT_LT(bound.x, 0.3);
+  // The reference dots move with the pose: they carry ~2 % of the bound (0.2903 / 0.2592 µm
+  // without them), which an estimator of the lines alone cannot reach.
+  EXPECT_LT(bound.x, lines.x);
+  EXPECT_LT(bound.y, lines.y);
+  EXPECT_LT(lines.x, 1.03 * bound.x);
+  EXPECT_LT(lines.y, 1.03 * bound.y);
   EXPECT_LT(bound.x, bound.xStripe);
   EXPECT_LT(bound.y, bound.yRow);
   const double limitX[3] = {1.15, 1.15, 1.22}, limitY[3] = {1.25, 1.25, 1.25};

@@ -26,13 +26,20 @@ struct PhaseFigures {
   SixSigma bound;                    ///< at this pose, or the nearest pose that has one
 };
 
-// Poses θ × offsets u = v = k/steps px from the principal point (stripe 301, row 100: lit stripe
+// Every k/steps px of one pixel.
+std::vector<double> phaseSteps(int steps) {
+  std::vector<double> out;
+  for (int k = 0; k < steps; ++k) out.push_back(static_cast<double>(k) / steps);
+  return out;
+}
+
+// Poses θ × offsets u = v (px) from the principal point (stripe 301, row 100: lit stripe
 // green), in the series conditions; `frames` noisy frames of each (noisyFrame on one render).
 // The bound is computed where boundAt(θ index, k) says so and otherwise taken from the previous
 // pose that has one (it costs 12 renders).
 template <typename BoundAt>
-std::vector<PhaseFigures> sweepPhases(const EstimatorConfig& cfg, const std::vector<double>& thetas, int steps,
-                                      int frames, BoundAt&& boundAt) {
+std::vector<PhaseFigures> sweepPhases(const EstimatorConfig& cfg, const std::vector<double>& thetas,
+                                      const std::vector<double>& offsets, int frames, BoundAt&& boundAt) {
   const RenderSettings rs = seriesConditions();
   RenderSettings rsE = rs;
   rsE.keepExpected = true;
@@ -42,10 +49,10 @@ std::vector<PhaseFigures> sweepPhases(const EstimatorConfig& cfg, const std::vec
   std::vector<PhaseFigures> out;
   for (std::size_t it = 0; it < thetas.size(); ++it) {
     SixSigma bound;
-    for (int k = 0; k < steps; ++k) {
+    for (int k = 0; k < static_cast<int>(offsets.size()); ++k) {
       PhaseFigures p;
       p.theta = thetas[it];
-      p.offset = static_cast<double>(k) / steps;
+      p.offset = offsets[k];
       TargetShot shot;
       shot.placement = placement;
       shot.thetaRad = p.theta;
@@ -112,13 +119,42 @@ SweepCheck summarise(const std::vector<PhaseFigures>& ps) {
   return c;
 }
 
+// The goal at every pose: 6σ ≤ 1.2 × the bound there, |bias| ≤ 0.002 px, each up to the
+// scatter of `frames` frames: a standard deviation from n frames has a relative standard error of
+// 1/√(2(n − 1)) and the mean one of sd/√n; 3 of each (one pose in ~700 beyond by chance).
+void expectEveryPoseNearTheBound(const std::vector<PhaseFigures>& ps, int frames) {
+  const double s = CameraModel{}.umPerPx(), rse = 1 / std::sqrt(2.0 * (frames - 1));
+  for (const PhaseFigures& p : ps) {
+    EXPECT_LE(6 * s * p.sdX / p.bound.x, 1.2 * (1 + 3 * rse)) << "θ " << p.theta << " offset " << p.offset;
+    EXPECT_LE(6 * s * p.sdY / p.bound.y, 1.2 * (1 + 3 * rse)) << "θ " << p.theta << " offset " << p.offset;
+    EXPECT_LE(std::abs(p.biasX), 0.002 + 3 * p.sdX / std::sqrt(frames)) << "θ " << p.theta << " offset " << p.offset;
+    EXPECT_LE(std::abs(p.biasY), 0.002 + 3 * p.sdY / std::sqrt(frames)) << "θ " << p.theta << " offset " << p.offset;
+  }
+}
+
+TEST(CrosshairPhaseSweep, RestPoseAndQuarterPixelsPerPose) {
+  // The servo's rest pose (offset 0: the LCD-Y line centred on a pixel boundary at θ = 0) and the
+  // quarter pixels, θ = 0 and 0.01 rad, each pose its own bound, MTP_PHASE_POSE_FRAMES frames
+  // (default 100: 6σ within 1.2 × (1 + 3 × 7.1 %) of the bound).
+  const char* fr = std::getenv("MTP_PHASE_POSE_FRAMES");
+  const int frames = fr ? std::max(3, std::atoi(fr)) : 100;
+  const auto ps = sweepPhases(EstimatorConfig{}, {0.0, 0.01}, {0.0, 0.25, 0.5, 0.75}, frames,
+                              [](std::size_t, int) { return true; });
+  ASSERT_EQ(ps.size(), 8u);
+  const SweepCheck c = summarise(ps);
+  expectEveryPoseNearTheBound(ps, frames);
+  // 800 frames pooled: ±2.5 %.
+  EXPECT_LE(c.pooledRatioX, 1.2);
+  EXPECT_LE(c.pooledRatioY, 1.2);
+}
+
 TEST(CrosshairPhaseSweep, EverySubPixelPhaseIsUnbiasedAndNearTheBound) {
   // θ = 0 and ±0.01 rad, u = v offsets 0, 0.05 … 0.95 px (at θ = 0 the LCD-Y line's X depends on
   // u alone and the LCD-X line's Y on v alone: the diagonal visits every phase of both), 12 frames
   // each; bounds at θ = 0 every quarter pixel (0.270–0.303 µm in X there) and once per other θ.
   // Before the profile fit, the band centroid here: 6σ_X 1.45 µm at offset 0.25 (bimodal: the
   // band's edge pixels enter and leave with the noise), bias ±0.026 px at offsets 0.12 / 0.88.
-  const auto ps = sweepPhases(EstimatorConfig{}, {0.0, 0.01, -0.01}, 20, 12,
+  const auto ps = sweepPhases(EstimatorConfig{}, {0.0, 0.01, -0.01}, phaseSteps(20), 12,
                               [](std::size_t it, int k) { return it == 0 && k % 5 == 0; });
   ASSERT_EQ(ps.size(), 60u);
   const SweepCheck c = summarise(ps);
@@ -147,9 +183,9 @@ TEST(CrosshairPhaseSweep, FullSweepWhenAsked) {
   EstimatorConfig cfg;
   if (std::getenv("MTP_PHASE_SWEEP_CENTROID")) cfg.options.modelProfile = false;
   if (std::getenv("MTP_PHASE_SWEEP_MATCHED")) cfg.options.matchedProfile = true;
-  const auto ps = sweepPhases(cfg, {0.0, 0.01, -0.01}, 20, frames, [](std::size_t, int) { return true; });
+  const auto ps = sweepPhases(cfg, {0.0, 0.01, -0.01}, phaseSteps(20), frames, [](std::size_t, int) { return true; });
   const SweepCheck c = summarise(ps);
-  EXPECT_LE(c.worstBias, 0.002);
+  expectEveryPoseNearTheBound(ps, frames);
   EXPECT_LE(c.pooledRatioX, 1.2);
   EXPECT_LE(c.pooledRatioY, 1.2);
 }
