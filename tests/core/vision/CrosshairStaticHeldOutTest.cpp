@@ -48,6 +48,7 @@ std::vector<StaticPose> heldOutStaticPoses(std::uint32_t seed, int n) {
 struct StaticFigures {
   double sdX = 0, sdY = 0;  ///< px along LCD X / Y
   double biasX = 0, biasY = 0;
+  double kurtX = 0, kurtY = 0;  ///< excess kurtosis of the errors (0 for a normal sample: no outlier frames)
   SixSigma bound;
 };
 
@@ -70,6 +71,7 @@ StaticFigures measurePose(const StaticPose& p, const EstimatorConfig& cfg, int f
   if (!f.ok()) return out;
   CrosshairEstimator est(cfg);
   double sx = 0, sy = 0, qx = 0, qy = 0;
+  std::vector<Eigen::Vector2d> errs;
   int n = 0;
   for (int i = 0; i < frames; ++i) {
     const auto r = est.estimate(noisyFrame(f->expectedDn, rs, seed0 + i));
@@ -80,6 +82,7 @@ StaticFigures measurePose(const StaticPose& p, const EstimatorConfig& cfg, int f
     sy += e.y();
     qx += e.x() * e.x();
     qy += e.y() * e.y();
+    errs.push_back(e);
     ++n;
   }
   if (n < 3) return out;
@@ -87,6 +90,13 @@ StaticFigures measurePose(const StaticPose& p, const EstimatorConfig& cfg, int f
   out.biasY = sy / n;
   out.sdX = std::sqrt(std::max(0.0, (qx - sx * sx / n) / (n - 1)));
   out.sdY = std::sqrt(std::max(0.0, (qy - sy * sy / n) / (n - 1)));
+  double m4x = 0, m4y = 0;
+  for (const Eigen::Vector2d& e : errs) {
+    m4x += std::pow(e.x() - out.biasX, 4) / n;
+    m4y += std::pow(e.y() - out.biasY, 4) / n;
+  }
+  out.kurtX = out.sdX > 0 ? m4x / std::pow(out.sdX, 4) - 3 : 0;
+  out.kurtY = out.sdY > 0 ? m4y / std::pow(out.sdY, 4) - 3 : 0;
   out.bound = sixSigmaBound(p.theta, rs, p.placement, p.du, p.dv, PixelLikelihood::QuantizedClipped, p.magFactor);
   return out;
 }
@@ -105,9 +115,9 @@ PooledRatio runSet(std::uint32_t seed, int poses, int frames, const EstimatorCon
     const double s = CameraModel{}.umPerPx() * p.magFactor;
     std::printf(
         "seed %u pose %zu: θ %+.3f stripe %d M⁻¹ ×%.3f blur %.2f: 6σ x %.3f y %.3f µm, bound %.3f %.3f "
-        "(%.2f× %.2f×), bias %+.4f %+.4f px\n",
+        "(%.2f× %.2f×), bias %+.4f %+.4f px, excess kurtosis %+.1f %+.1f\n",
         seed, i, p.theta, p.placement.stripeIndex % 3, p.magFactor, p.blurPx, 6 * s * f.sdX, 6 * s * f.sdY, f.bound.x,
-        f.bound.y, 6 * s * f.sdX / f.bound.x, 6 * s * f.sdY / f.bound.y, f.biasX, f.biasY);
+        f.bound.y, 6 * s * f.sdX / f.bound.x, 6 * s * f.sdY / f.bound.y, f.biasX, f.biasY, f.kurtX, f.kurtY);
     vx += f.sdX * f.sdX;
     vy += f.sdY * f.sdY;
     bx += std::pow(f.bound.x / (6 * s), 2);
