@@ -55,6 +55,7 @@ struct StaticFigures {
 StaticFigures measurePose(const StaticPose& p, const EstimatorConfig& cfg, int frames, std::uint64_t seed0) {
   RenderSettings rs = seriesConditions();
   rs.psfSigmaPx = p.blurPx;
+  if (const char* g = std::getenv("MTP_STATIC_HELD_OUT_GAIN")) rs.gainDn = std::atof(g);  // exposure, DN
   RenderSettings rsE = rs;
   rsE.keepExpected = true;
   CameraModel cam;
