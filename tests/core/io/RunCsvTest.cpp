@@ -22,6 +22,26 @@ RunFileReader fixture(const std::string& name) {
   return std::move(*r);
 }
 
+// The CSV table `table` of the run file at `path`, split into cells (a trailing comma is an
+// empty last cell); the header first.
+std::vector<std::vector<std::string>> csvRows(const fs::path& path, RunCsvTable table) {
+  std::vector<std::vector<std::string>> rows;
+  auto run = RunFileReader::open(path);
+  EXPECT_TRUE(run.ok());
+  if (!run.ok()) return rows;
+  std::ostringstream out;
+  EXPECT_TRUE(writeRunCsv(*run, table, out).ok());
+  std::istringstream in(out.str());
+  for (std::string line; std::getline(in, line);) {
+    std::vector<std::string> c;
+    std::stringstream ss(line);
+    for (std::string x; std::getline(ss, x, ',');) c.push_back(x);
+    if (!line.empty() && line.back() == ',') c.emplace_back();
+    rows.push_back(std::move(c));
+  }
+  return rows;
+}
+
 }  // namespace
 
 TEST(RunCsv, NumbersAreCLocale) {
@@ -104,24 +124,9 @@ TEST(RunCsv, TicksCarryThePredictorErrorOrAnEmptyCell) {
   (*w)->appendTick(a);
   (*w)->appendTick(b);
   ASSERT_TRUE((*w)->finish(RunStatus::Success).ok());
-  auto run = RunFileReader::open(path);
-  ASSERT_TRUE(run.ok());
-  std::ostringstream out;
-  ASSERT_TRUE(writeRunCsv(*run, RunCsvTable::Ticks, out).ok());
-  std::istringstream in(out.str());
-  std::string header, first, second;
-  std::getline(in, header);
-  std::getline(in, first);
-  std::getline(in, second);
-  auto cells = [](const std::string& line) {
-    std::vector<std::string> c;
-    std::stringstream ss(line);
-    std::string x;
-    while (std::getline(ss, x, ',')) c.push_back(x);
-    if (!line.empty() && line.back() == ',') c.emplace_back();
-    return c;
-  };
-  const auto h = cells(header), r1 = cells(first), r2 = cells(second);
+  const auto rows = csvRows(path, RunCsvTable::Ticks);
+  ASSERT_EQ(rows.size(), 3u);
+  const auto &h = rows[0], &r1 = rows[1], &r2 = rows[2];
   const auto ix = std::find(h.begin(), h.end(), "x_predictor_error [µm]") - h.begin();
   const auto iy = std::find(h.begin(), h.end(), "y_predictor_error [µm]") - h.begin();
   ASSERT_LT(ix, static_cast<long>(h.size()));
@@ -152,24 +157,9 @@ TEST(RunCsv, FramesCarryTheEstimatorsSigmaAndCovarianceOrEmptyCells) {
   (*w)->appendFrame(a);
   (*w)->appendFrame(b);
   ASSERT_TRUE((*w)->finish(RunStatus::Success).ok());
-  auto run = RunFileReader::open(path);
-  ASSERT_TRUE(run.ok());
-  std::ostringstream out;
-  ASSERT_TRUE(writeRunCsv(*run, RunCsvTable::Frames, out).ok());
-  std::istringstream in(out.str());
-  std::string header, first, second;
-  std::getline(in, header);
-  std::getline(in, first);
-  std::getline(in, second);
-  auto cells = [](const std::string& line) {
-    std::vector<std::string> c;
-    std::stringstream ss(line);
-    std::string x;
-    while (std::getline(ss, x, ',')) c.push_back(x);
-    if (!line.empty() && line.back() == ',') c.emplace_back();
-    return c;
-  };
-  const auto h = cells(header), r1 = cells(first), r2 = cells(second);
+  const auto rows = csvRows(path, RunCsvTable::Frames);
+  ASSERT_EQ(rows.size(), 3u);
+  const auto &h = rows[0], &r1 = rows[1], &r2 = rows[2];
   ASSERT_EQ(r1.size(), h.size());
   ASSERT_EQ(r2.size(), h.size());
   auto at = [&](const std::vector<std::string>& row, const std::string& name) {
