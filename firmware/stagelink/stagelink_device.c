@@ -152,7 +152,13 @@ static void handle_drive(stagelink_device* dev, const stagelink_frame* f) {
   stagelink_decode_drive(f->payload, &d);
   /* E-stop is honoured in any state and whatever the sequence. */
   if (d.flags & STAGELINK_DRIVE_ESTOP) {
+    const int latched = (dev->faults & STAGELINK_ST_FAULT_ESTOP) != 0;
     latch_fault(dev, STAGELINK_ST_FAULT_ESTOP);
+    ++dev->estops;
+    if (!latched) { /* this frame zeroed the output: record when */
+      dev->estop_time_us = (dev->hal && dev->hal->time_us) ? dev->hal->time_us(dev->hal->ctx) : 0u;
+      dev->estop_period_seq = dev->last_sent_seq;
+    }
     return;
   }
   if (dev->state != STAGELINK_STATE_STREAMING || !dev->sent_any) {

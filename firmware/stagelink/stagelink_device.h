@@ -68,6 +68,13 @@ typedef struct stagelink_device {
   uint32_t unexpected_frames; /* valid frames the device does not take in its state */
   uint32_t refused_hellos;    /* HELLO with another protocol version */
   uint32_t watchdog_trips;
+
+  /* The device's own record of the e-stop DRIVE (ESTOP flag) that latched FAULT_ESTOP last, taken
+   * when it zeroed the output: on receipt of the frame's last byte, not at the next tick. ESTOP
+   * frames that arrive while FAULT_ESTOP is latched are counted but leave the record alone. */
+  uint32_t estops;           /* DRIVE frames with the ESTOP flag received */
+  uint32_t estop_time_us;    /* hal->time_us at that receipt (0 when the HAL has no time_us) */
+  uint16_t estop_period_seq; /* last_sent_seq at that receipt: the period the output was zeroed in */
 } stagelink_device;
 
 /* info: the board's description (protocol_version is forced to STAGELINK_PROTOCOL_VERSION). hal must

@@ -14,6 +14,7 @@
 #include <chrono>
 #include <thread>
 
+#include "../core/hw/PrivateNetwork.h"
 #include "CliRun.h"
 #include "StageEmulatorProcess.h"
 #include "mtp/hw/StageLinkDriver.h"
@@ -42,26 +43,6 @@ std::filesystem::path shortPath(const std::filesystem::path& dir) {
 
 Output simulate(const std::string& stage, const std::string& extra) {
   return cli_test::runMtpSplit("simulate --stage " + stage + " --vision render --vision-hz 60 " + extra);
-}
-
-bool enterPrivateNetwork(std::string& why) {
-  if (geteuid() != 0) {
-    why = "needs root for a private network namespace (unshare CLONE_NEWNET)";
-    return false;
-  }
-  if (unshare(CLONE_NEWNET) != 0) {
-    why = std::string("unshare(CLONE_NEWNET): ") + std::strerror(errno);
-    return false;
-  }
-  const int s = ::socket(AF_INET, SOCK_DGRAM, 0);
-  ifreq ifr{};
-  std::strncpy(ifr.ifr_name, "lo", IFNAMSIZ - 1);
-  bool up = s >= 0 && ioctl(s, SIOCGIFFLAGS, &ifr) == 0;
-  ifr.ifr_flags |= IFF_UP;
-  up = up && ioctl(s, SIOCSIFFLAGS, &ifr) == 0;
-  if (s >= 0) ::close(s);
-  if (!up) why = "cannot bring up lo in the private namespace";
-  return up;
 }
 
 TEST(StageEmulatorCommand, PtyPrintsItsDeviceFirstAndServesUntilSigterm) {
@@ -217,7 +198,7 @@ TEST(StageEmulatorCommand, CorruptFramesAreCountedAndTheRunCompletes) {
 
 TEST(StageEmulatorCommand, UdpRunsThroughTheLoopbackOfAPrivateNamespace) {
   std::string why;
-  if (!enterPrivateNetwork(why)) GTEST_SKIP() << why;
+  if (!mtp::test::enterPrivateNetwork(why)) GTEST_SKIP() << why;
   const auto dir = freshDir("udp");
   Emulator e("--udp 127.0.0.1:0 --watchdog-periods 50");
   ASSERT_EQ(e.stage().rfind("udp:127.0.0.1:", 0), 0u) << e.first.dump();

@@ -440,10 +440,20 @@ TEST_F(StageLinkDevice, EstopFlagZeroesAtOnceAndLatches) {
   tick();
   ASSERT_EQ(board.mv[1], 4000);
   const int writesBefore = board.writes;
+  EXPECT_EQ(dev.estops, 0u);
+  board.time_us += 370;  // inside the period: the record has the receipt's time, not the tick's
   send(drive(last_seq, -4000, 4000, 100, STAGELINK_DRIVE_ENABLE | STAGELINK_DRIVE_ESTOP));
   EXPECT_GT(board.writes, writesBefore) << "zeroed on receipt, not at the next tick";
   EXPECT_EQ(board.mv, (std::array<int16_t, 3>{0, 0, 0}));
   EXPECT_EQ(board.enable, 0);
+  EXPECT_EQ(dev.estops, 1u);
+  EXPECT_EQ(dev.estop_time_us, board.time_us);
+  EXPECT_EQ(dev.estop_period_seq, last_seq);
+  const uint32_t zeroedUs = board.time_us;
+  board.time_us += 200;  // a second ESTOP while latched: counted, the record keeps the zeroing
+  send(drive(last_seq, 0, 0, 0, STAGELINK_DRIVE_ESTOP));
+  EXPECT_EQ(dev.estops, 2u);
+  EXPECT_EQ(dev.estop_time_us, zeroedUs);
   send(drive(last_seq, -4000, 4000, 100));
   stagelink_encoder e = tick();
   EXPECT_TRUE(e.status & STAGELINK_ST_FAULT_ESTOP);

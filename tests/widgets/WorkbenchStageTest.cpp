@@ -16,6 +16,7 @@
 #include <fstream>
 
 #include "../app/StageEmulatorProcess.h"
+#include "../core/hw/PrivateNetwork.h"
 #include "../core/hw/StageLinkPeer.h"
 #include "WizardTestSupport.h"
 #include "mtp/io/ProfileFile.h"
@@ -231,48 +232,88 @@ TEST(WorkbenchStage, CalibrationWizardsRunOnTheStageAndHoldItWhileOpen) {
   std::filesystem::remove_all(dir);
 }
 
-// GUI e-stop click → the device's drive output is zero, in device periods (the device code logs
-// every tick; its ESTOP flag zeroes the output on receipt). The figure is recorded, not asserted
-// (a wall-clock figure); that the e-stop reached the device is.
-TEST(WorkbenchStage, TheEStopReachesTheDeviceOutput) {
-  auto peer = test::StageLinkPeer::pty(1000, 1, 20);
-  ASSERT_TRUE(peer);
+namespace {
+
+// GUI e-stop click → the device's drive output is zero, from the device's own record: the firmware
+// stamps (HAL time_us) the receipt of the ESTOP frame that zeroed its output, and the click's host
+// time is put on that device clock (StageLinkPeer::deviceUs). Contract: within 2 periods, every
+// trial. MTP_ESTOP_TRIALS sets the number of trials (default 12); the sorted figures are printed.
+std::vector<std::int64_t> eStopTrials(test::StageLinkPeer& peer) {
+  std::vector<std::int64_t> us;
   MainWindow w;
-  ASSERT_TRUE(connectStage(w, peer->spec()));
+  if (!connectStage(w, peer.spec())) {
+    ADD_FAILURE() << "cannot connect to " << peer.spec();
+    return us;
+  }
   auto* eStop = w.runPanel()->findChild<QPushButton*>("eStopButton");
-  ASSERT_NE(eStop, nullptr);
-  std::vector<double> periods;
-  for (int i = 0; i < 5; ++i) {
-    ASSERT_TRUE(w.startHoldRun().ok());
-    ASSERT_TRUE(QTest::qWaitFor(
-        [&] {
-          const auto log = peer->log();
-          return log.size() > 50 && log.back().enabled && log[log.size() - 20].enabled;
-        },
-        5000))
-        << "the hold run drives the device";
+  if (eStop == nullptr) {
+    ADD_FAILURE() << "no e-stop button";
+    return us;
+  }
+  const QByteArray env = qgetenv("MTP_ESTOP_TRIALS");
+  const int trials = env.isEmpty() ? 12 : std::max(1, env.toInt());
+  for (int i = 0; i < trials; ++i) {
+    if (!w.startHoldRun().ok()) {
+      ADD_FAILURE() << "trial " << i << ": the hold run does not start";
+      break;
+    }
+    if (!QTest::qWaitFor(
+            [&] {
+              const auto log = peer.log();
+              return log.size() > 50 && log.back().enabled && log[log.size() - 20].enabled;
+            },
+            5000)) {
+      ADD_FAILURE() << "trial " << i << ": the hold run does not drive the device";
+      break;
+    }
+    const std::uint32_t before = peer.device().estops;
     const std::int64_t clickNs = test::peerNowNs();
     eStop->click();
-    ASSERT_TRUE(QTest::qWaitFor(
-        [&] {
-          const auto log = peer->log();
-          return !log.empty() && log.back().hostNs > clickNs && !log.back().enabled;
-        },
-        2000));
-    const auto log = peer->log();
-    for (const auto& t : log)
-      if (t.hostNs > clickNs && !t.enabled) {
-        periods.push_back(std::ceil(static_cast<double>(t.hostNs - clickNs) / 1e6));
-        EXPECT_TRUE(t.status & STAGELINK_ST_FAULT_ESTOP) << "zeroed by the e-stop flag";
-        break;
-      }
+    if (!QTest::qWaitFor([&] { return peer.device().estops > before; }, 2000)) {
+      ADD_FAILURE() << "trial " << i << ": no ESTOP frame reached the device";
+      break;
+    }
+    const stagelink_device d = peer.device();
+    EXPECT_EQ(d.output_enabled, 0);
+    EXPECT_TRUE(d.faults & STAGELINK_ST_FAULT_ESTOP);
+    us.push_back(static_cast<std::int64_t>(d.estop_time_us) - peer.deviceUs(clickNs));
     w.controller()->resetEStop();
-    ASSERT_TRUE(QTest::qWaitFor([&] { return !w.controller()->active(); }, 3000));
+    if (!QTest::qWaitFor([&] { return !w.controller()->active(); }, 3000)) {
+      ADD_FAILURE() << "trial " << i << ": the run does not end after the e-stop";
+      break;
+    }
   }
-  ASSERT_EQ(periods.size(), 5u);
-  std::sort(periods.begin(), periods.end());
-  std::cout << "e-stop click → device output zero (periods, sorted):";
-  for (double p : periods) std::cout << ' ' << p;
+  EXPECT_FALSE(w.stageConnection()->driver()->linkLost());
+  std::sort(us.begin(), us.end());
+  std::cout << "e-stop click → device output zero on " << peer.spec() << " (µs of device time, sorted, "
+            << (peer.realtime() ? "device SCHED_FIFO" : "device at normal priority") << "):";
+  for (std::int64_t u : us) std::cout << ' ' << u;
   std::cout << '\n';
-  ::testing::Test::RecordProperty("estop_periods_max", std::to_string(periods.back()));
+  return us;
+}
+
+void expectWithinTwoPeriods(const std::vector<std::int64_t>& us, const test::StageLinkPeer& peer) {
+  ASSERT_FALSE(us.empty());
+  const std::int64_t contract = 2 * static_cast<std::int64_t>(peer.periodUs());
+  for (std::size_t i = 0; i < us.size(); ++i) {
+    EXPECT_GE(us[i], 0) << "zeroed before the click: the clocks are not one";
+    EXPECT_LE(us[i], contract) << "trial (sorted) " << i << ": " << us[i] << " µs > 2 periods";
+  }
+  ::testing::Test::RecordProperty("estop_us_max", std::to_string(us.back()));
+}
+
+}  // namespace
+
+TEST(WorkbenchStage, TheEStopReachesTheDeviceOutputWithinTwoPeriodsOverAPty) {
+  auto peer = test::StageLinkPeer::pty(1000, 1, 20);
+  ASSERT_TRUE(peer);
+  expectWithinTwoPeriods(eStopTrials(*peer), *peer);
+}
+
+TEST(WorkbenchStage, TheEStopReachesTheDeviceOutputWithinTwoPeriodsOverUdp) {
+  std::string why;
+  if (!test::enterPrivateNetwork(why)) GTEST_SKIP() << why;
+  auto peer = test::StageLinkPeer::udp(1000, 20);
+  ASSERT_TRUE(peer);
+  expectWithinTwoPeriods(eStopTrials(*peer), *peer);
 }

@@ -10,6 +10,7 @@
 #include <functional>
 #include <thread>
 
+#include "PrivateNetwork.h"
 #include "StageLinkPeer.h"
 #include "mtp/hw/HwErrc.h"
 #include "mtp/hw/StageLinkDriver.h"
@@ -363,29 +364,9 @@ TEST(StageLinkDriver, BadSpecsAndDevicesAreRefusedByName) {
   EXPECT_EQ(u.error().code, HwErrc::StageSpec);
 }
 
-// UDP opens sockets: only in a private network namespace with its own loopback (root).
-bool enterPrivateNetwork(std::string& why) {
-  if (geteuid() != 0) {
-    why = "needs root for a private network namespace (unshare CLONE_NEWNET)";
-    return false;
-  }
-  if (unshare(CLONE_NEWNET) != 0) {
-    why = std::string("unshare(CLONE_NEWNET) failed: ") + std::strerror(errno);
-    return false;
-  }
-  const int s = ::socket(AF_INET, SOCK_DGRAM, 0);
-  ifreq ifr{};
-  std::strncpy(ifr.ifr_name, "lo", IFNAMSIZ - 1);
-  const bool up = s >= 0 && ioctl(s, SIOCGIFFLAGS, &ifr) == 0 && ((ifr.ifr_flags |= IFF_UP), true) &&
-                  ioctl(s, SIOCSIFFLAGS, &ifr) == 0;
-  if (s >= 0) ::close(s);
-  if (!up) why = "cannot bring up lo in the private namespace";
-  return up;
-}
-
 TEST(StageLinkDriverUdp, HandshakeTicksAndCountersOverLoopback) {
   std::string why;
-  if (!enterPrivateNetwork(why)) GTEST_SKIP() << why;
+  if (!test::enterPrivateNetwork(why)) GTEST_SKIP() << why;
   auto peer = StageLinkPeer::udp();
   ASSERT_TRUE(peer);
   auto d = connect(*peer);
@@ -402,7 +383,7 @@ TEST(StageLinkDriverUdp, HandshakeTicksAndCountersOverLoopback) {
 
 TEST(StageLinkDriverUdp, LostRepliesAreAWatchdogFaultOverUdpToo) {
   std::string why;
-  if (!enterPrivateNetwork(why)) GTEST_SKIP() << why;
+  if (!test::enterPrivateNetwork(why)) GTEST_SKIP() << why;
   auto peer = StageLinkPeer::udp(2000, 3);
   ASSERT_TRUE(peer);
   auto d = connect(*peer);
@@ -419,7 +400,7 @@ TEST(StageLinkDriverUdp, LostRepliesAreAWatchdogFaultOverUdpToo) {
 
 TEST(StageLinkDriverUdp, NoDeviceOnThePortIsRefused) {
   std::string why;
-  if (!enterPrivateNetwork(why)) GTEST_SKIP() << why;
+  if (!test::enterPrivateNetwork(why)) GTEST_SKIP() << why;
   StageLinkOptions o;
   o.handshakeTimeoutS = 0.3;
   auto d = StageLinkDriver::open("udp:127.0.0.1:9", o);

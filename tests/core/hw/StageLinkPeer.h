@@ -5,6 +5,10 @@
 // moves an axis by mv / 100 counts) and switches the test flips: inputs, lost host bytes, skipped
 // or corrupted ENCODER frames, a paused clock, an unplugged pty. Every tick is logged (what the
 // device output and reported) for the assertions.
+// The device clock (HAL time_us, ENCODER device_time_us) is the host's steady clock since the
+// peer started, in µs: deviceUs(hostNs) maps a host time onto it exactly. Like a board's own CPU
+// (and `mtp stage-emulator`), the peer's thread runs SCHED_FIFO (priority 70, below the host's
+// reader and control threads) when the process may; otherwise at normal priority.
 #include <arpa/inet.h>
 #include <fcntl.h>
 #include <poll.h>
@@ -12,6 +16,9 @@
 #include <sys/socket.h>
 #include <termios.h>
 #include <unistd.h>
+
+#include <pthread.h>
+#include <sched.h>
 
 #include <atomic>
 #include <chrono>
@@ -109,11 +116,19 @@ class StageLinkPeer {
     std::lock_guard<std::mutex> l(mutex_);
     return dev_;
   }
+  /// The device clock (µs, as time_us and device_time_us) at host steady-clock time hostNs.
+  std::int64_t deviceUs(std::int64_t hostNs) const { return (hostNs - t0_) / 1000; }
+  std::uint32_t periodUs() const { return periodUs_; }
+  /// The peer's thread got SCHED_FIFO.
+  bool realtime() const { return realtime_.load(); }
 
  private:
   StageLinkPeer(std::uint32_t periodUs, int version, int watchdog) : periodUs_(periodUs) {
     hal_.ctx = this;
     hal_.write_drive = nullptr;
+    hal_.time_us = [](void* c) {
+      return static_cast<std::uint32_t>(static_cast<StageLinkPeer*>(c)->deviceUs(peerNowNs()));
+    };
     hal_.transmit = [](void* c, const std::uint8_t* b, std::size_t n) { static_cast<StageLinkPeer*>(c)->send(b, n); };
     stagelink_info info{};
     info.device_id = 0xC0FFEE01;
@@ -131,6 +146,7 @@ class StageLinkPeer {
     dev_.info.protocol_version = static_cast<std::uint16_t>(version);
   }
   void start() {
+    t0_ = peerNowNs();
     thread_ = std::jthread([this](std::stop_token st) { run(st); });
   }
   // Called under mutex_ (from tick / rx).
@@ -155,8 +171,11 @@ class StageLinkPeer {
     }
   }
   void run(std::stop_token st) {
+    sched_param sp{};
+    sp.sched_priority = 70;
+    realtime_ = pthread_setschedparam(pthread_self(), SCHED_FIFO, &sp) == 0;
     const std::int64_t period = static_cast<std::int64_t>(periodUs_) * 1000;
-    const std::int64_t t0 = peerNowNs();
+    const std::int64_t t0 = t0_;
     std::int64_t k = 0;
     std::uint8_t buf[512];
     while (!st.stop_requested()) {
@@ -221,6 +240,8 @@ class StageLinkPeer {
   }
 
   std::uint32_t periodUs_;
+  std::int64_t t0_ = 0;  // host steady-clock ns of device time 0
+  std::atomic<bool> realtime_{false};
   stagelink_hal hal_{};
   stagelink_device dev_{};
   std::array<std::int32_t, 3> plant_{0, 0, 0};
