@@ -82,7 +82,9 @@ nlohmann::json linkJson(const StageLinkDriver& d) {
                       {"device_crc_errors", c.deviceCrcErrors},
                       {"replies_sent", c.repliesSent},
                       {"send_errors", c.sendErrors},
-                      {"idle_watchdog_trips", c.idleWatchdogTrips}};
+                      {"idle_watchdog_trips", c.idleWatchdogTrips},
+                      {"reply_max_us", c.replyMaxUs},
+                      {"replies_over_period", c.repliesOverPeriod}};
   // Host monotonic ns (steady_clock) of the first frame with a watchdog trip: compare with the
   // emulator's drop_started_ns.
   if (c.watchdogSeenNs != 0) j["watchdog_seen_ns"] = c.watchdogSeenNs;

@@ -10,6 +10,7 @@
 #include <termios.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cerrno>
 #include <chrono>
 #include <cmath>
@@ -173,13 +174,20 @@ std::uint8_t StageEmulator::inputs() const {
 }
 
 void StageEmulator::receive(std::int64_t untilNs) {
-  std::uint8_t buf[1024];
   while (true) {
     const std::int64_t now = monoNs();
+    if (now >= untilNs) {
+      // The tick is due (or this process woke late): first take what the host has sent meanwhile,
+      // as a board's UART interrupt would have, so that a reply that arrived in time is not
+      // counted missed because the emulator was not scheduled.
+      while (readAvailable()) {
+      }
+      deliver(monoNs());
+      return;
+    }
     deliver(now);
     std::int64_t wake = untilNs;
     if (!inbound_.empty()) wake = std::min(wake, inbound_.front().releaseNs);
-    if (now >= untilNs) return;
     const std::int64_t dt = std::max<std::int64_t>(0, wake - now);
     const timespec ts{static_cast<time_t>(dt / 1'000'000'000), static_cast<long>(dt % 1'000'000'000)};
     pollfd p{fd_, POLLIN, 0};
@@ -193,29 +201,35 @@ void StageEmulator::receive(std::int64_t untilNs) {
       }
       continue;
     }
-    ssize_t n;
-    if (udp_) {
-      sockaddr_storage from{};
-      socklen_t len = sizeof from;
-      n = ::recvfrom(fd_, buf, sizeof buf, 0, reinterpret_cast<sockaddr*>(&from), &len);
-      if (n <= 0) continue;
-      const auto* f = reinterpret_cast<const std::uint8_t*>(&from);
-      const std::vector<std::uint8_t> addr(f, f + len);
-      const std::int64_t t = monoNs();
-      if (!peer_.empty() && addr != peer_ && t - peerSeenNs_ < 1'000'000'000) continue;  // another host
-      peer_ = addr;
-      peerSeenNs_ = t;
-    } else {
-      n = ::read(fd_, buf, sizeof buf);
-      if (n <= 0) continue;
-    }
-    std::vector<std::uint8_t> bytes(buf, buf + n);
-    if (o_.corruptRatio > 0 && std::uniform_real_distribution<double>(0, 1)(rng_) < o_.corruptRatio) {
-      bytes[rng_() % bytes.size()] ^= static_cast<std::uint8_t>(1u << (rng_() % 8));
-      ++corrupted_;
-    }
-    inbound_.push_back({monoNs() + static_cast<std::int64_t>(o_.delayRepliesMs * 1e6), std::move(bytes)});
+    (void)readAvailable();
   }
+}
+
+bool StageEmulator::readAvailable() {
+  std::uint8_t buf[1024];
+  ssize_t n;
+  if (udp_) {
+    sockaddr_storage from{};
+    socklen_t len = sizeof from;
+    n = ::recvfrom(fd_, buf, sizeof buf, 0, reinterpret_cast<sockaddr*>(&from), &len);
+    if (n <= 0) return false;
+    const auto* f = reinterpret_cast<const std::uint8_t*>(&from);
+    const std::vector<std::uint8_t> addr(f, f + len);
+    const std::int64_t t = monoNs();
+    if (!peer_.empty() && addr != peer_ && t - peerSeenNs_ < 1'000'000'000) return true;  // another host: ignored
+    peer_ = addr;
+    peerSeenNs_ = t;
+  } else {
+    n = ::read(fd_, buf, sizeof buf);  // non-blocking
+    if (n <= 0) return false;
+  }
+  std::vector<std::uint8_t> bytes(buf, buf + n);
+  if (o_.corruptRatio > 0 && std::uniform_real_distribution<double>(0, 1)(rng_) < o_.corruptRatio) {
+    bytes[rng_() % bytes.size()] ^= static_cast<std::uint8_t>(1u << (rng_() % 8));
+    ++corrupted_;
+  }
+  inbound_.push_back({monoNs() + static_cast<std::int64_t>(o_.delayRepliesMs * 1e6), std::move(bytes)});
+  return true;
 }
 
 void StageEmulator::deliver(std::int64_t nowNs) {
@@ -227,7 +241,18 @@ void StageEmulator::deliver(std::int64_t nowNs) {
         if (droppedBytes_++ == 0) dropStartedNs_ = nowNs;
         continue;
       }
-      if (stagelink_device_rx_byte(&dev_, b) == STAGELINK_TYPE_HELLO && sessionStartNs_ < 0) sessionStartNs_ = nowNs;
+      const bool hadDrive = dev_.have_drive != 0;
+      const std::uint16_t hadSeq = dev_.drive.answered_seq;
+      const std::uint8_t type = stagelink_device_rx_byte(&dev_, b);
+      if (type == STAGELINK_TYPE_HELLO && sessionStartNs_ < 0) sessionStartNs_ = nowNs;
+      // A DRIVE accepted (it replaced the held command): its round trip from the ENCODER it answers.
+      if (type == STAGELINK_TYPE_DRIVE && dev_.have_drive && (!hadDrive || dev_.drive.answered_seq != hadSeq)) {
+        const std::int64_t rt = monoNs() - sentNs_[dev_.drive.answered_seq % sentNs_.size()];
+        timing_.roundTripMaxUs = std::max<std::int64_t>(timing_.roundTripMaxUs, rt / 1000);
+        timing_.roundTrips += 1;
+        if (rt > periodNs_) timing_.roundTripsOver1Period += 1;
+        if (rt > 2 * periodNs_) timing_.roundTripsOver2Periods += 1;
+      }
     }
     inbound_.pop_front();
   }
@@ -235,6 +260,7 @@ void StageEmulator::deliver(std::int64_t nowNs) {
 
 void StageEmulator::serve(const std::function<bool()>& stopRequested) {
   const std::int64_t period = static_cast<std::int64_t>(std::llround(1e9 / o_.controlHz));
+  periodNs_ = period;
   const std::int64_t t0 = monoNs();
   std::int64_t k = 0;
   while (!stopRequested()) {
@@ -243,6 +269,7 @@ void StageEmulator::serve(const std::function<bool()>& stopRequested) {
     // A late wake-up (the emulator is a process on a loaded PC, not a timer): the plant still
     // integrates every period with the held output, the device ticks once, at the newest period.
     const std::int64_t now = monoNs();
+    const std::int64_t lateNs = now - tk;  // past the scheduled tick
     std::int64_t kNow = k;
     if (now - t0 >= (k + 1) * period) kNow = (now - t0) / period;
     for (std::int64_t j = k; j <= kNow; ++j)
@@ -254,7 +281,10 @@ void StageEmulator::serve(const std::function<bool()>& stopRequested) {
     for (std::size_t a = 0; a < 3; ++a) s.counts[a] = static_cast<std::int32_t>(counts[a]);
     s.inputs = inputs();
     const std::uint32_t trips = dev_.watchdog_trips;
+    timing_.tickLateMaxUs = std::max<std::int64_t>(timing_.tickLateMaxUs, lateNs / 1000);
+    if (lateNs > period / 2) timing_.ticksLateOverHalfPeriod += 1;
     stagelink_device_tick(&dev_, &s);
+    if (dev_.state == STAGELINK_STATE_STREAMING) sentNs_[dev_.last_sent_seq % sentNs_.size()] = monoNs();
     if (dev_.watchdog_trips != trips && watchdogTrippedNs_ == 0) watchdogTrippedNs_ = monoNs();
     ++k;
   }

@@ -18,6 +18,7 @@
 // UDP: one host at a time (datagrams from another address are ignored while the current host has
 // sent something within the last second). Thread: serve() runs on the caller's thread.
 
+#include <array>
 #include <atomic>
 #include <cstdint>
 #include <deque>
@@ -71,10 +72,24 @@ class StageEmulator {
   std::int64_t dropStartedNs() const { return dropStartedNs_; }
   std::int64_t watchdogTrippedNs() const { return watchdogTrippedNs_; }
 
+  /// Link timing as this device sees it (its own clock): the round trip from sending ENCODER k to
+  /// accepting the DRIVE that answers k, and how late the process woke for its ticks (a board's
+  /// timer is never late; a process on a loaded PC can be).
+  struct Timing {
+    std::int64_t roundTripMaxUs = 0;
+    std::uint64_t roundTrips = 0;
+    std::uint64_t roundTripsOver1Period = 0;  ///< accepted after the next tick (a late reply)
+    std::uint64_t roundTripsOver2Periods = 0;
+    std::int64_t tickLateMaxUs = 0;
+    std::uint64_t ticksLateOverHalfPeriod = 0;
+  };
+  const Timing& timing() const { return timing_; }
+
  private:
   StageEmulator(const SimulationTruth& truth, const StageEmulatorOptions& o);
   void initDevice();
   void receive(std::int64_t untilNs);
+  bool readAvailable();  // one non-blocking read into inbound_; false when nothing was there
   void deliver(std::int64_t nowNs);
   void transmit(const std::uint8_t* bytes, std::size_t n);
   void writeDrive(const std::int16_t mv[3], int enable);
@@ -105,6 +120,9 @@ class StageEmulator {
   std::uint64_t corrupted_ = 0;
   std::int64_t dropStartedNs_ = 0;
   std::int64_t watchdogTrippedNs_ = 0;
+  std::array<std::int64_t, 64> sentNs_{};  // send time of ENCODER seq, indexed seq % 64
+  std::int64_t periodNs_ = 1'000'000;
+  Timing timing_;
 };
 
 }  // namespace mtp::cli

@@ -80,10 +80,11 @@ Runner setup(CLI::App& sub) {
       return 1;
     }
     StageEmulator& em = **e;
-    // A board's timer does not stall: get as close as the process may (SCHED_FIFO below the
-    // host's control thread, memory locked); without the privilege it runs as a normal process.
+    // A board's timer does not stall: get as close as the process may (SCHED_FIFO above the
+    // host's reader (79) and control (80) threads: the device is the clock they answer, and its
+    // period's work is a few µs; memory locked); without the privilege it runs as a normal process.
     sched_param sp{};
-    sp.sched_priority = 70;
+    sp.sched_priority = 85;
     const bool realtime = sched_setscheduler(0, SCHED_FIFO, &sp) == 0;
     const bool locked = mlockall(MCL_CURRENT | MCL_FUTURE) == 0;
     printJsonLine({{"device", em.devicePath()},
@@ -103,7 +104,13 @@ Runner setup(CLI::App& sub) {
                    {"corrupted_frames", em.corruptedFrames()},
                    {"dropped_bytes", em.droppedBytes()},
                    {"drop_started_ns", em.dropStartedNs()},
-                   {"watchdog_tripped_ns", em.watchdogTrippedNs()}});
+                   {"watchdog_tripped_ns", em.watchdogTrippedNs()},
+                   {"round_trip_max_us", em.timing().roundTripMaxUs},
+                   {"round_trips", em.timing().roundTrips},
+                   {"round_trips_over_1_period", em.timing().roundTripsOver1Period},
+                   {"round_trips_over_2_periods", em.timing().roundTripsOver2Periods},
+                   {"tick_late_max_us", em.timing().tickLateMaxUs},
+                   {"ticks_late_over_half_period", em.timing().ticksLateOverHalfPeriod}});
     return 0;
   };
 }

@@ -355,6 +355,10 @@ Status StageLinkDriver::drive(const std::array<double, 3>& volts) {
   stopAnswered_ = false;
   sendDrive(readSeq_, mv, STAGELINK_DRIVE_ENABLE);
   driving_ = true;
+  const std::int64_t replyNs = monoNs() - readRxNs_;
+  std::lock_guard<PriorityInheritanceMutex> lock(mutex_);
+  counters_.replyMaxUs = std::max<std::int64_t>(counters_.replyMaxUs, replyNs / 1000);
+  if (replyNs >= periodNs_) counters_.repliesOverPeriod += 1;
   return Ok{};
 }
 
@@ -385,6 +389,7 @@ StageReadout StageLinkDriver::read() const {
     st = status_;
     idleTrip = idleTrip_;
     readSeq_ = lastSeq_;
+    readRxNs_ = lastRxNs_;
   }
   StageReadout r;
   for (std::size_t a = 0; a < 3; ++a) r.encoder[a] = counts[a] * unitPerCount_[a];

@@ -79,9 +79,18 @@ TEST(StageEmulatorCommand, ARunThroughThePtyCompletesAndReportsTheLink) {
   EXPECT_EQ(link.value("crc_errors", -1), 0);
   EXPECT_LT(o.last.value("max_dev_um", 1e9), 10.0) << o.out;
   EXPECT_GT(o.last.value("frames", 0), 30) << "the vision saw the stage";
+  // The host's share of the round trip, and the round trip as the device timed it.
+  EXPECT_GT(link.value("reply_max_us", -1), -1) << o.out;
+  EXPECT_LE(link.value("replies_over_period", 1u << 30), link.value("replies_sent", 0u)) << o.out;
   auto r = mtp::RunFileReader::open(run);
   ASSERT_TRUE(r.ok()) << r.error().message;
   EXPECT_EQ(r->summary().status, mtp::RunStatus::Success);
+  const Output dev = e.terminate();
+  EXPECT_GT(dev.last.value("round_trips", 0), 1000) << dev.out;
+  EXPECT_GT(dev.last.value("round_trip_max_us", 0), 0) << dev.out;
+  EXPECT_LE(dev.last.value("round_trips_over_2_periods", 1u << 30), dev.last.value("round_trips_over_1_period", 0u))
+      << dev.out;
+  EXPECT_TRUE(dev.last.contains("tick_late_max_us")) << dev.out;
 }
 
 TEST(StageEmulatorCommand, LostRepliesEndTheRunWithStageLinkAndAnIntactRunFile) {

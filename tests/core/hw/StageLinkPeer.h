@@ -183,19 +183,22 @@ class StageLinkPeer {
       // Receive until the tick is due.
       while (true) {
         const std::int64_t now = peerNowNs();
-        if (now >= due) break;
+        // Due (or woken late): still take what the host sent meanwhile, as a UART interrupt would
+        // have, before ticking.
+        const bool tickDue = now >= due;
         int fd;
         {
           std::lock_guard<std::mutex> l(mutex_);
           fd = fd_;
         }
         if (fd < 0) {
-          std::this_thread::sleep_for(std::chrono::nanoseconds(due - now));
+          if (!tickDue) std::this_thread::sleep_for(std::chrono::nanoseconds(due - now));
           break;
         }
         pollfd p{fd, POLLIN, 0};
-        const timespec ts{0, static_cast<long>(due - now)};
+        const timespec ts{0, tickDue ? 0L : static_cast<long>(due - now)};
         if (ppoll(&p, 1, &ts, nullptr) <= 0 || !(p.revents & POLLIN)) {
+          if (tickDue) break;
           if (p.revents & POLLHUP) std::this_thread::sleep_for(std::chrono::nanoseconds(due - now));
           continue;
         }

@@ -90,6 +90,10 @@ struct StageLinkCounters {
   int missedMax = 0;                    ///< largest run of periods without a reply the device reported
   std::int64_t watchdogSeenNs = 0;      ///< host time of the first frame showing a trip while driving (0: none)
   std::uint64_t idleWatchdogTrips = 0;  ///< watchdog trips while the loop was not driving (cleared)
+  /// Host reply time: from the receipt of the ENCODER a drive() answers to its DRIVE's write, µs
+  /// (the host's share of the round trip; the rest is the transport's and the device's).
+  std::int64_t replyMaxUs = 0;
+  std::uint64_t repliesOverPeriod = 0;  ///< drive()s written a period or more after that receipt
 };
 
 /// StageLink drive + its device clock.
@@ -181,6 +185,7 @@ class StageLinkDriver final : public StageDriver {
 
   // Control thread only.
   mutable std::uint16_t readSeq_ = 0;  // SEQ of the frame read() returned (answered by drive())
+  mutable std::int64_t readRxNs_ = 0;  // host time that frame was received
   mutable bool clearPending_ = false;  // CLEAR_FAULT sent, no frame without FAULT_ESTOP seen yet
   bool driving_ = false;               // the last command was a drive() (stop() then sends the ESTOP flag)
   bool stopAnswered_ = false;          // stop() answered stopSeq_ with a zero DRIVE
