@@ -29,6 +29,8 @@ std::unique_ptr<CalibrationProcedure> makeCalibration(const std::string& kind, C
   if (kind == "sysid") {
     SysidOptions o;
     o.axis = s.axis;
+    if (s.chirpScale > 0)
+      for (ChirpSegment& seg : o.chirp.segments) seg.durationS *= s.chirpScale;
     return std::make_unique<SysidCalibration>(rig, o);
   }
   if (kind == "coaxial") {

@@ -18,6 +18,9 @@ struct CalibrationSettings {
   int axis = 0;            ///< sysid: 0 = X, 1 = Y
   int angles = 0;          ///< coaxial: camera angles (default 8)
   bool crossCheck = true;  ///< magnification: stepped-target cross-check
+  /// sysid: every chirp segment's duration × this, the held-out record's with it (0 or 1: the
+  /// dissertation's 30 s chirp; a short excitation for quick checks).
+  double chirpScale = 0;
   bool operator==(const CalibrationSettings&) const = default;
 };
 
