@@ -9,7 +9,9 @@
 // written under a temporary name and appears only when complete.
 // --stage serial:PATH|udp:HOST:PORT (or the profile's hardware.stage): the stage is a StageLink
 // drive (a board, or `mtp stage-emulator`) and the loop runs on its frames (Pacing::Device); the
-// vision renders the simulated LCD where the device's encoders put the stage (runtime/StageLinkBench.h).
+// vision renders the simulated LCD where the device's encoders put the stage (runtime/StageLinkBench.h);
+// with --camera SOURCE too, that camera watches the device's stage instead (its frames on the host
+// clock, the device's samples mapped onto it).
 // The summary then carries "link": {"frames", "late_replies", "crc_errors", "missed_max", …}.
 // --camera-transport gige: the simulated bench is watched by a fake GigE Vision camera in this
 // process on 127.0.0.1 and received by AravisCamera over real sockets (GigeCameraLink.h); the
@@ -33,6 +35,7 @@
 #include "SignalStop.h"
 #include "mtp/command/PathGenerators.h"
 #include "mtp/command/PathLoader.h"
+#include "mtp/hw/CameraSource.h"
 #include "mtp/hw/HwErrc.h"
 #include "mtp/io/AtomicOutputFile.h"
 #include "mtp/io/IoErrc.h"
@@ -241,15 +244,18 @@ Runner setup(CLI::App& sub) {
                          " needs --vision render (the camera renders where the device's encoders put the "
                          "stage), not '" +
                          o->vision + "'");
-      if (!o->camera.empty() || gigeTransport)
-        throw UsageError(from + " and " + (gigeTransport ? "--camera-transport gige" : "--camera") +
-                         " together are not supported: the camera would not see that stage");
+      if (gigeTransport)
+        throw UsageError(from +
+                         " and --camera-transport gige together are not supported: the GigE camera renders the "
+                         "simulated bench's stage, not the device's (a real camera: --camera SRC)");
       if (cfg.geometricErrors)
         throw UsageError(from +
                          " with --geometric-errors on: the camera renders from the encoders, which cannot "
                          "see the simulated geometric errors");
       cfg.vision = VisionMode::Render;
       cfg.pacing = Pacing::Device;
+      // A hardware camera comes with the StageLink bench (below), not from the run's config.
+      cfg.cameraSource.clear();
     }
 
     // Time series output: a run file through RunRecorder, or a CSV.
@@ -342,6 +348,14 @@ Runner setup(CLI::App& sub) {
         }
         stageBench = std::move(b).value();
         if (recorder) recorder->onEvent("stage", stageBench->driver().describe());
+        if (!o->camera.empty()) {
+          // The hardware camera watches the device's stage: its frames on the host clock, the
+          // device's samples mapped onto it (runtime/StageLinkBench.h).
+          auto cam = openCamera(o->camera, s.hardware.cameraExposureS);
+          if (!cam.ok()) throw UsageError(cam.error().message);
+          stageBench->attachCamera(std::move(cam).value());
+          if (recorder) recorder->onEvent("camera", stageBench->bench().camera->describe());
+        }
       }
       // Declared before the session: the receiving camera (owned by the session) goes first, while
       // the fake camera still answers it.
@@ -391,7 +405,7 @@ Runner setup(CLI::App& sub) {
       while (rs.running()) {
         std::this_thread::sleep_for(std::chrono::milliseconds(20));
         drain();
-        if (!cfg.cameraSource.empty()) {
+        if (!cfg.cameraSource.empty() || !o->camera.empty()) {
           if (auto live = rs.latestFrame(); live && !live->error.empty()) visionError = live->error;
         }
         const double el = std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
@@ -413,7 +427,7 @@ Runner setup(CLI::App& sub) {
       drain();
       summary = rs.summary();
       // The vision thread's last word (e.g. a camera that stopped answering after the run faulted).
-      if (!cfg.cameraSource.empty()) {
+      if (!cfg.cameraSource.empty() || !o->camera.empty()) {
         if (auto live = rs.latestFrame(); live && !live->error.empty()) visionError = live->error;
       }
       if (gige) {
@@ -430,7 +444,7 @@ Runner setup(CLI::App& sub) {
     }
     const int signal = signals.signal();
     nlohmann::json result = summaryJson(summary, cfg);
-    if (!cfg.cameraSource.empty()) result["camera"] = cameraDescription;
+    if (!cfg.cameraSource.empty() || !o->camera.empty()) result["camera"] = cameraDescription;
     result["camera_transport"] = o->cameraTransport;
     if (!cameraStream.is_null()) result["camera_stream"] = cameraStream;
     if (!visionError.empty()) result["vision_error"] = visionError;

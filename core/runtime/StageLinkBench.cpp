@@ -61,6 +61,9 @@ Result<std::unique_ptr<StageLinkBench>> StageLinkBench::openForRun(const std::st
   return forRun(std::shared_ptr<StageLinkDriver>(std::move(d).value()), setup, config);
 }
 
-Bench StageLinkBench::bench() { return Bench{driver_.get(), camera_.get(), &sim_->lcd(), &driver_->clock()}; }
+Bench StageLinkBench::bench() {
+  Camera* camera = hardwareCamera_ ? hardwareCamera_.get() : static_cast<Camera*>(camera_.get());
+  return Bench{driver_.get(), camera, &sim_->lcd(), &driver_->clock()};
+}
 
 }  // namespace mtp

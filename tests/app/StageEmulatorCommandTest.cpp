@@ -1,7 +1,8 @@
 // `mtp stage-emulator` driven by the real StageLinkDriver and by `mtp simulate --stage`: the pty
 // and UDP contracts (first line, SIGTERM), closed-loop runs through the link, the watchdog, limit
 // switches, corrupt frames, an unplugged device (run file intact), a second host, a version
-// mismatch. UDP runs in a private network namespace (root), else it is skipped.
+// mismatch, a hardware camera (a recording) with the device. UDP runs in a private network namespace
+// (root), else it is skipped.
 #include <fcntl.h>
 #include <gtest/gtest.h>
 #include <net/if.h>
@@ -15,6 +16,7 @@
 #include <thread>
 
 #include "../core/hw/PrivateNetwork.h"
+#include "../core/runtime/StartSceneVideo.h"
 #include "CliRun.h"
 #include "StageEmulatorProcess.h"
 #include "mtp/hw/StageLinkDriver.h"
@@ -149,6 +151,44 @@ TEST(StageEmulatorCommand, AnUnpluggedDeviceIsACleanStageLinkFault) {
   auto ticks = r->ticks();
   ASSERT_TRUE(ticks.ok());
   EXPECT_EQ(static_cast<std::int64_t>(ticks->size()), r->summary().samples);
+}
+
+// A hardware camera with the StageLink stage: a recording of the start scene (target under the
+// principal point) watches the device's stage, which the loop holds at the start; the frames are
+// stamped on the host clock, the device's samples mapped onto it.
+TEST(StageEmulatorCommand, AHardwareCameraAndTheDeviceRunTogether) {
+  const mtp::Setup setup = mtp::defaultSetup();
+  const auto video = mtp::testing_support::writeStartSceneVideo(setup, 60, "stage");
+  ASSERT_FALSE(video.empty()) << "no MJPEG writer";
+  const auto hold = std::filesystem::path(video).replace_extension(".csv");
+  std::ofstream(hold) << "t_s,x_um,y_um\n0,0,0\n0.4,0,0\n";
+  Emulator e("--pty --watchdog-periods 50");
+  ASSERT_FALSE(e.stage().empty());
+  const Output o = cli_test::runMtpSplit("simulate --stage " + e.stage() + " --camera " + video.string() + " --path " +
+                                         hold.string());
+  ASSERT_EQ(o.status, 0) << o.err << o.out;
+  EXPECT_TRUE(o.last.value("completed", false)) << o.out;
+  EXPECT_TRUE(o.last["faults"].empty()) << o.out;
+  EXPECT_NE(o.last.value("camera", "").find(video.string()), std::string::npos)
+      << "the recording, not the synthetic camera: " << o.out;
+  EXPECT_GE(o.last.value("frames", 0), 10) << o.out;
+  EXPECT_LT(o.last.value("max_dev_um", 1e9), 10.0) << "held at the start: " << o.out;
+  ASSERT_TRUE(o.last.contains("link")) << o.out;
+  EXPECT_GT(o.last["link"].value("frames", 0), 300) << "the loop ran on the device's frames: " << o.out;
+#ifdef MTP_HAVE_ARAVIS
+  // The GigE fake camera renders the simulated stage, not the device's: refused, saying so.
+  const Output g =
+      cli_test::runMtpSplit("simulate --stage " + e.stage() + " --camera-transport gige --path " + hold.string());
+  EXPECT_EQ(g.status, 2) << g.out;
+  EXPECT_NE(g.err.find("not the device's"), std::string::npos) << g.err;
+#endif
+  // A camera that does not open: a usage error naming it.
+  const Output bad =
+      cli_test::runMtpSplit("simulate --stage " + e.stage() + " --camera /no/such/clip.avi --path " + hold.string());
+  EXPECT_EQ(bad.status, 2) << bad.out;
+  EXPECT_NE(bad.err.find("/no/such/clip.avi"), std::string::npos) << bad.err;
+  std::filesystem::remove(video);
+  std::filesystem::remove(hold);
 }
 
 TEST(StageEmulatorCommand, ASecondHostAndAnotherVersionAreRefusedByName) {

@@ -18,6 +18,7 @@
 #include "../app/StageEmulatorProcess.h"
 #include "../core/hw/PrivateNetwork.h"
 #include "../core/hw/StageLinkPeer.h"
+#include "../core/runtime/StartSceneVideo.h"
 #include "WizardTestSupport.h"
 #include "mtp/io/ProfileFile.h"
 #include "mtp/io/RunFileReader.h"
@@ -229,6 +230,44 @@ TEST(WorkbenchStage, CalibrationWizardsRunOnTheStageAndHoldItWhileOpen) {
     QApplication::processEvents();
   }
   EXPECT_FALSE(w.stageConnection()->driver()->linkLost());
+  std::filesystem::remove_all(dir);
+}
+
+// A hardware camera (a recording of the start scene) together with the device: the camera opens off
+// the GUI thread, the run goes through the device on its frames and the camera's, both badges say
+// HARDWARE, and the stage is held at the start.
+TEST(WorkbenchStage, AHardwareCameraAndTheDeviceRunTogether) {
+  cli_test::StageEmulatorProcess e("--pty --watchdog-periods 50");
+  ASSERT_FALSE(e.stage().empty());
+  const auto dir = testDir("camera");
+  MainWindow w;
+  w.controller()->setRunDirectory(QString::fromStdString((dir / "runs").string()));
+  w.show();
+  ASSERT_TRUE(connectStage(w, e.stage()));
+  const auto video = testing_support::writeStartSceneVideo(w.setup(), 60, "stage-gui");
+  ASSERT_FALSE(video.empty()) << "no MJPEG writer";
+  w.setCameraSource(QString::fromStdString(video.string()));
+  const auto hold = dir / "hold.csv";
+  std::ofstream(hold) << "t_s,x_um,y_um\n0,0,0\n0.4,0,0\n";
+  ASSERT_TRUE(w.runPanel()->selectPath(QString::fromStdString(hold.string())));
+  std::optional<RunSummary> ended;
+  QObject::connect(w.controller(), &RunController::runEnded, [&](const RunSummary& s) { ended = s; });
+  QString error;
+  ASSERT_TRUE(w.startRun(&error)) << error.toStdString();
+  ASSERT_TRUE(QTest::qWaitFor([&] { return !w.controller()->connecting(); }, 5000));
+  ASSERT_NE(w.controller()->session(), nullptr) << "the run started once the camera answered";
+  EXPECT_TRUE(w.controller()->session()->hardwareCamera());
+  EXPECT_NE(w.controller()->session()->cameraDescription().find("VideoCapture"), std::string::npos)
+      << w.controller()->session()->cameraDescription();
+  EXPECT_EQ(w.controller()->runConfig().pacing, Pacing::Device);
+  EXPECT_TRUE(w.statusWidget()->stageHardware());
+  EXPECT_TRUE(w.statusWidget()->cameraHardware());
+  ASSERT_TRUE(QTest::qWaitFor([&] { return ended.has_value(); }, 10000));
+  EXPECT_TRUE(ended->completed) << (ended->faults.empty() ? "" : toString(ended->faults[0]));
+  EXPECT_GE(ended->frames, 10u);
+  EXPECT_LT(ended->maxDevUm, 10.0);
+  EXPECT_FALSE(w.stageConnection()->driver()->linkLost());
+  std::filesystem::remove(video);
   std::filesystem::remove_all(dir);
 }
 

@@ -33,7 +33,8 @@ struct RunController::PendingCamera {
     Error error;
   };
   std::shared_ptr<Result> result = std::make_shared<Result>();
-  std::unique_ptr<RunSession> session;  // created (validated), not started
+  std::unique_ptr<RunSession> session;         // created (validated), not started; null on the StageLink stage
+  std::unique_ptr<StageLinkBench> stageBench;  // the StageLink stage's bench, waiting for the camera
   RunConfig config;
   RunRecording recording;
   QString source;
@@ -115,6 +116,11 @@ Status RunController::start(const RunConfig& configIn, RunRecording recording) {
   pending->session = std::move(created).value();
   pending->config = config;
   pending->recording = std::move(recording);
+  return openCameraFor(std::move(pending));
+}
+
+Status RunController::openCameraFor(std::unique_ptr<PendingCamera> pending) {
+  const RunConfig& config = pending->config;
   pending->source = QString::fromStdString(config.cameraSource);
   pending->deadline =
       std::chrono::steady_clock::now() + std::chrono::duration_cast<std::chrono::steady_clock::duration>(
@@ -141,10 +147,6 @@ Status RunController::start(const RunConfig& configIn, RunRecording recording) {
 }
 
 Status RunController::startOnStage(RunConfig config, RunRecording recording) {
-  if (!config.cameraSource.empty())
-    return Status::fail(RuntimeErrc::BadConfig,
-                        "a hardware camera with the StageLink stage is not supported yet: the synthetic camera "
-                        "renders where the device's encoders put the stage");
   if (stage_->linkLost())
     return Status::fail(WorkbenchErrc::StageLink,
                         "the StageLink link is lost (" + stage_->linkError() + "): reconnect it (Hardware → Stage…)");
@@ -153,6 +155,16 @@ Status RunController::startOnStage(RunConfig config, RunRecording recording) {
   stageBench_.reset();
   auto bench = StageLinkBench::forRun(stage_, setup_, config);
   if (!bench) return bench.error();
+  if (!config.cameraSource.empty()) {
+    // A hardware camera watches the device's stage: opened off the GUI thread as for the simulated
+    // stage, then attached to this bench (its frames on the host clock, the device's samples mapped
+    // onto it: runtime/StageLinkBench.h); pollCamera() creates and launches the session.
+    auto pending = std::make_unique<PendingCamera>();
+    pending->stageBench = std::move(bench).value();
+    pending->config = config;
+    pending->recording = std::move(recording);
+    return openCameraFor(std::move(pending));
+  }
   auto created = RunSession::create(setup_, config, bench.value()->bench());
   if (!created) return created.error();
   stageBench_ = std::move(bench).value();
@@ -222,6 +234,33 @@ void RunController::pollCamera() {
     return;
   }
   const QString description = QString::fromStdString(camera->describe());
+  if (p->stageBench) {
+    // The StageLink stage: the bench brings the camera (the session's config names none).
+    p->config.controller = controller_;
+    p->stageBench->attachCamera(std::move(camera));
+    RunConfig config = p->config;
+    config.cameraSource.clear();
+    Status s = Ok{};
+    if (stage_ == nullptr || stage_->linkLost())
+      s = Status::fail(WorkbenchErrc::StageLink, "the StageLink link was lost while the camera connected");
+    if (s) {
+      auto created = RunSession::create(setup_, config, p->stageBench->bench());
+      if (!created) s = created.error();
+      if (s) {
+        stageBench_ = std::move(p->stageBench);
+        stage_->clearFaults();
+        s = launch(std::move(created).value(), p->config, std::move(p->recording));
+        if (s) recordEvent("stage", stage_->describe());
+        if (s) recordEvent("camera", description.toStdString());
+      }
+    }
+    if (!s) {
+      emit message(tr("start refused: %1").arg(QString::fromStdString(s.error().message)));
+      return;
+    }
+    emit cameraConnected(description);
+    return;
+  }
   if (!(p->config.controller == controller_)) {  // parameters applied while connecting
     p->config.controller = controller_;
     if (Status s = p->session->setController(controller_); !s)

@@ -11,6 +11,12 @@
 // The driver is shared: the workbench keeps one connected (Hardware → Stage…) across runs, jogs
 // and calibrations; each of them builds its own bench over it. The simulated part (plant unused)
 // holds the LCD and the optics' truth.
+// A hardware camera (attachCamera: `mtp simulate --stage SPEC --camera SRC`) replaces the synthetic
+// one. Its frames are stamped on the host's monotonic clock; the device's samples are put on that
+// clock by StageLinkDriver (host ns = device µs · 1000 + an offset fixed at the session's first
+// frame: its receipt time minus its device time). So a frame and the ticks around it share one time
+// base, late by the first frame's transport latency (tens of µs on a pty or UDP, up to a USB frame)
+// and apart by the device crystal's drift against the PC's (50 ppm: 3 ms per minute of run).
 // Thread: built on the caller's thread; the run's / calibration's threads use bench().
 
 #include <memory>
@@ -45,6 +51,10 @@ class StageLinkBench {
   static Result<std::unique_ptr<StageLinkBench>> openForRun(const std::string& spec, const Setup& setup,
                                                             const RunConfig& config);
 
+  /// A hardware camera (not null) instead of the synthetic one, for every later bench(); the LCD
+  /// stays the target sink.
+  void attachCamera(std::unique_ptr<Camera> camera) { hardwareCamera_ = std::move(camera); }
+  bool hasHardwareCamera() const { return hardwareCamera_ != nullptr; }
   Bench bench();
   StageLinkDriver& driver() { return *driver_; }
   const std::shared_ptr<StageLinkDriver>& sharedDriver() const { return driver_; }
@@ -56,6 +66,7 @@ class StageLinkBench {
   std::unique_ptr<SimulatedBench> sim_;
   std::shared_ptr<StageLinkDriver> driver_;
   std::unique_ptr<SimulatedCamera> camera_;
+  std::unique_ptr<Camera> hardwareCamera_;
 };
 
 }  // namespace mtp

@@ -185,6 +185,8 @@ class RunController : public QObject {
   void finishRecording();
   /// start() on the StageLink stage (stage_): its bench, the device's clock, render vision.
   Status startOnStage(RunConfig config, RunRecording recording);
+  /// Opens pending->config.cameraSource on a worker thread; pollCamera() takes the answer.
+  Status openCameraFor(std::unique_ptr<PendingCamera> pending);
   /// Records and starts a created session (the common end of start() and of a camera's answer).
   Status launch(std::unique_ptr<RunSession> session, const RunConfig& config, RunRecording recording);
   /// Checks the connecting camera (drain timer); starts the run or reports the failure.
