@@ -7,6 +7,11 @@ if(MTP_WIDGET_TESTS)
   # The StageLink tests run `mtp stage-emulator` (MTP_CLI) as a child process.
   target_compile_definitions(widgets_tests PRIVATE MTP_CLI="$<TARGET_FILE:mtp>")
   add_dependencies(widgets_tests mtp)
+  # The e-stop over a pty, alone: other tests' real-time threads delay the pty's kernel worker.
+  add_test(NAME widgets_estop_pty
+           COMMAND widgets_tests --gtest_filter=WorkbenchStage.TheEStopReachesTheDeviceOutputWithinTwoPeriodsOverAPty)
+  set_tests_properties(widgets_estop_pty PROPERTIES RUN_SERIAL TRUE TIMEOUT 120
+                       ENVIRONMENT "QT_QPA_PLATFORM=offscreen;MTP_SERIAL_TESTS=1")
 endif()
 
 # mtp-workbench answers --help and --version without a display (no DISPLAY, WAYLAND_DISPLAY or

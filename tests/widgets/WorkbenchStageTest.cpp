@@ -12,6 +12,7 @@
 #include <QStatusBar>
 #include <QTest>
 #include <cmath>
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 
@@ -64,8 +65,8 @@ void screenshot(QWidget& w, const std::string& name) {
   w.grab().save(QString::fromUtf8(dir) + "/" + QString::fromStdString(name) + ".png");
 }
 
-bool connectStage(MainWindow& w, const std::string& spec) {
-  w.stageConnection()->connectTo(QString::fromStdString(spec));
+bool connectStage(MainWindow& w, const std::string& spec, const StageLinkOptions& options = {}) {
+  w.stageConnection()->connectTo(QString::fromStdString(spec), options);
   return QTest::qWaitFor([&] { return w.stageConnection()->state() != StageConnection::State::Connecting; }, 8000) &&
          w.stageConnection()->isConnected();
 }
@@ -280,7 +281,11 @@ namespace {
 std::vector<std::int64_t> eStopTrials(test::StageLinkPeer& peer) {
   std::vector<std::int64_t> us;
   MainWindow w;
-  if (!connectStage(w, peer.spec())) {
+  // Link loss is not what is measured: a loaded machine running other real-time tests beside this
+  // one can leave the pty silent for 50 ms (the default), so the link is given 500 periods.
+  StageLinkOptions tolerant;
+  tolerant.linkLossPeriods = 500;
+  if (!connectStage(w, peer.spec(), tolerant)) {
     ADD_FAILURE() << "cannot connect to " << peer.spec();
     return us;
   }
@@ -343,7 +348,12 @@ void expectWithinTwoPeriods(const std::vector<std::int64_t>& us, const test::Sta
 
 }  // namespace
 
+// Run serially (ctest: widgets_estop_pty, RUN_SERIAL, sets MTP_SERIAL_TESTS=1): the pty's bytes
+// are moved by a kernel worker at normal priority, which other test processes' real-time loops on
+// a 2-core machine delay by several ms (measured up to 16 ms beside the other WorkbenchStage tests;
+// UDP stays under 0.2 ms there). A board on USB or a UART does not go through that worker.
 TEST(WorkbenchStage, TheEStopReachesTheDeviceOutputWithinTwoPeriodsOverAPty) {
+  if (std::getenv("MTP_SERIAL_TESTS") == nullptr) GTEST_SKIP() << "runs serially: ctest -R widgets_estop_pty";
   auto peer = test::StageLinkPeer::pty(1000, 1, 20);
   ASSERT_TRUE(peer);
   expectWithinTwoPeriods(eStopTrials(*peer), *peer);
