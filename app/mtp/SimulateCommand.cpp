@@ -9,7 +9,9 @@
 // written under a temporary name and appears only when complete.
 // --stage serial:PATH|udp:HOST:PORT (or the profile's hardware.stage): the stage is a StageLink
 // drive (a board, or `mtp stage-emulator`) and the loop runs on its frames (Pacing::Device); the
-// vision renders the simulated LCD where the device's encoders put the stage (runtime/StageLinkBench.h).
+// vision renders the simulated LCD where the device's encoders put the stage (runtime/StageLinkBench.h);
+// with --camera SOURCE too, that camera watches the device's stage instead (its frames on the host
+// clock, the device's samples mapped onto it).
 // The summary then carries "link": {"frames", "late_replies", "crc_errors", "missed_max", …}.
 // --camera-transport gige: the simulated bench is watched by a fake GigE Vision camera in this
 // process on 127.0.0.1 and received by AravisCamera over real sockets (GigeCameraLink.h); the
@@ -34,6 +36,7 @@
 #include "mtp/GitHash.h"
 #include "mtp/command/PathGenerators.h"
 #include "mtp/command/PathLoader.h"
+#include "mtp/hw/CameraSource.h"
 #include "mtp/hw/HwErrc.h"
 #include "mtp/io/AtomicOutputFile.h"
 #include "mtp/io/IoErrc.h"
@@ -83,7 +86,9 @@ nlohmann::json linkJson(const StageLinkDriver& d) {
                       {"device_crc_errors", c.deviceCrcErrors},
                       {"replies_sent", c.repliesSent},
                       {"send_errors", c.sendErrors},
-                      {"idle_watchdog_trips", c.idleWatchdogTrips}};
+                      {"idle_watchdog_trips", c.idleWatchdogTrips},
+                      {"reply_max_us", c.replyMaxUs},
+                      {"replies_over_period", c.repliesOverPeriod}};
   // Host monotonic ns (steady_clock) of the first frame with a watchdog trip: compare with the
   // emulator's drop_started_ns.
   if (c.watchdogSeenNs != 0) j["watchdog_seen_ns"] = c.watchdogSeenNs;
@@ -240,15 +245,18 @@ Runner setup(CLI::App& sub) {
                          " needs --vision render (the camera renders where the device's encoders put the "
                          "stage), not '" +
                          o->vision + "'");
-      if (!o->camera.empty() || gigeTransport)
-        throw UsageError(from + " and " + (gigeTransport ? "--camera-transport gige" : "--camera") +
-                         " together are not supported: the camera would not see that stage");
+      if (gigeTransport)
+        throw UsageError(from +
+                         " and --camera-transport gige together are not supported: the GigE camera renders the "
+                         "simulated bench's stage, not the device's (a real camera: --camera SRC)");
       if (cfg.geometricErrors)
         throw UsageError(from +
                          " with --geometric-errors on: the camera renders from the encoders, which cannot "
                          "see the simulated geometric errors");
       cfg.vision = VisionMode::Render;
       cfg.pacing = Pacing::Device;
+      // A hardware camera comes with the StageLink bench (below), not from the run's config.
+      cfg.cameraSource.clear();
     }
 
     // Time series output: a run file through RunRecorder, or a CSV.
@@ -341,6 +349,14 @@ Runner setup(CLI::App& sub) {
         }
         stageBench = std::move(b).value();
         if (recorder) recorder->onEvent("stage", stageBench->driver().describe());
+        if (!o->camera.empty()) {
+          // The hardware camera watches the device's stage: its frames on the host clock, the
+          // device's samples mapped onto it (runtime/StageLinkBench.h).
+          auto cam = openCamera(o->camera, s.hardware.cameraExposureS);
+          if (!cam.ok()) throw UsageError(cam.error().message);
+          stageBench->attachCamera(std::move(cam).value());
+          if (recorder) recorder->onEvent("camera", stageBench->bench().camera->describe());
+        }
       }
       // Declared before the session: the receiving camera (owned by the session) goes first, while
       // the fake camera still answers it.
@@ -390,7 +406,7 @@ Runner setup(CLI::App& sub) {
       while (rs.running()) {
         std::this_thread::sleep_for(std::chrono::milliseconds(20));
         drain();
-        if (!cfg.cameraSource.empty()) {
+        if (!cfg.cameraSource.empty() || !o->camera.empty()) {
           if (auto live = rs.latestFrame(); live && !live->error.empty()) visionError = live->error;
         }
         const double el = std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
@@ -412,7 +428,7 @@ Runner setup(CLI::App& sub) {
       drain();
       summary = rs.summary();
       // The vision thread's last word (e.g. a camera that stopped answering after the run faulted).
-      if (!cfg.cameraSource.empty()) {
+      if (!cfg.cameraSource.empty() || !o->camera.empty()) {
         if (auto live = rs.latestFrame(); live && !live->error.empty()) visionError = live->error;
       }
       if (gige) {
@@ -429,7 +445,7 @@ Runner setup(CLI::App& sub) {
     }
     const int signal = signals.signal();
     nlohmann::json result = summaryJson(summary, cfg);
-    if (!cfg.cameraSource.empty()) result["camera"] = cameraDescription;
+    if (!cfg.cameraSource.empty() || !o->camera.empty()) result["camera"] = cameraDescription;
     result["camera_transport"] = o->cameraTransport;
     if (!cameraStream.is_null()) result["camera_stream"] = cameraStream;
     if (!visionError.empty()) result["vision_error"] = visionError;

@@ -1,7 +1,8 @@
 // `mtp stage-emulator` driven by the real StageLinkDriver and by `mtp simulate --stage`: the pty
 // and UDP contracts (first line, SIGTERM), closed-loop runs through the link, the watchdog, limit
 // switches, corrupt frames, an unplugged device (run file intact), a second host, a version
-// mismatch. UDP runs in a private network namespace (root), else it is skipped.
+// mismatch, a hardware camera (a recording) with the device. UDP runs in a private network namespace
+// (root), else it is skipped.
 #include <fcntl.h>
 #include <gtest/gtest.h>
 #include <net/if.h>
@@ -14,6 +15,8 @@
 #include <chrono>
 #include <thread>
 
+#include "../core/hw/PrivateNetwork.h"
+#include "../core/runtime/StartSceneVideo.h"
 #include "CliRun.h"
 #include "StageEmulatorProcess.h"
 #include "mtp/hw/StageLinkDriver.h"
@@ -42,26 +45,6 @@ std::filesystem::path shortPath(const std::filesystem::path& dir) {
 
 Output simulate(const std::string& stage, const std::string& extra) {
   return cli_test::runMtpSplit("simulate --stage " + stage + " --vision render --vision-hz 60 " + extra);
-}
-
-bool enterPrivateNetwork(std::string& why) {
-  if (geteuid() != 0) {
-    why = "needs root for a private network namespace (unshare CLONE_NEWNET)";
-    return false;
-  }
-  if (unshare(CLONE_NEWNET) != 0) {
-    why = std::string("unshare(CLONE_NEWNET): ") + std::strerror(errno);
-    return false;
-  }
-  const int s = ::socket(AF_INET, SOCK_DGRAM, 0);
-  ifreq ifr{};
-  std::strncpy(ifr.ifr_name, "lo", IFNAMSIZ - 1);
-  bool up = s >= 0 && ioctl(s, SIOCGIFFLAGS, &ifr) == 0;
-  ifr.ifr_flags |= IFF_UP;
-  up = up && ioctl(s, SIOCSIFFLAGS, &ifr) == 0;
-  if (s >= 0) ::close(s);
-  if (!up) why = "cannot bring up lo in the private namespace";
-  return up;
 }
 
 TEST(StageEmulatorCommand, PtyPrintsItsDeviceFirstAndServesUntilSigterm) {
@@ -98,9 +81,18 @@ TEST(StageEmulatorCommand, ARunThroughThePtyCompletesAndReportsTheLink) {
   EXPECT_EQ(link.value("crc_errors", -1), 0);
   EXPECT_LT(o.last.value("max_dev_um", 1e9), 10.0) << o.out;
   EXPECT_GT(o.last.value("frames", 0), 30) << "the vision saw the stage";
+  // The host's share of the round trip, and the round trip as the device timed it.
+  EXPECT_GT(link.value("reply_max_us", -1), -1) << o.out;
+  EXPECT_LE(link.value("replies_over_period", 1u << 30), link.value("replies_sent", 0u)) << o.out;
   auto r = mtp::RunFileReader::open(run);
   ASSERT_TRUE(r.ok()) << r.error().message;
   EXPECT_EQ(r->summary().status, mtp::RunStatus::Success);
+  const Output dev = e.terminate();
+  EXPECT_GT(dev.last.value("round_trips", 0), 1000) << dev.out;
+  EXPECT_GT(dev.last.value("round_trip_max_us", 0), 0) << dev.out;
+  EXPECT_LE(dev.last.value("round_trips_over_2_periods", 1u << 30), dev.last.value("round_trips_over_1_period", 0u))
+      << dev.out;
+  EXPECT_TRUE(dev.last.contains("tick_late_max_us")) << dev.out;
 }
 
 TEST(StageEmulatorCommand, LostRepliesEndTheRunWithStageLinkAndAnIntactRunFile) {
@@ -161,6 +153,44 @@ TEST(StageEmulatorCommand, AnUnpluggedDeviceIsACleanStageLinkFault) {
   EXPECT_EQ(static_cast<std::int64_t>(ticks->size()), r->summary().samples);
 }
 
+// A hardware camera with the StageLink stage: a recording of the start scene (target under the
+// principal point) watches the device's stage, which the loop holds at the start; the frames are
+// stamped on the host clock, the device's samples mapped onto it.
+TEST(StageEmulatorCommand, AHardwareCameraAndTheDeviceRunTogether) {
+  const mtp::Setup setup = mtp::defaultSetup();
+  const auto video = mtp::testing_support::writeStartSceneVideo(setup, 60, "stage");
+  ASSERT_FALSE(video.empty()) << "no MJPEG writer";
+  const auto hold = std::filesystem::path(video).replace_extension(".csv");
+  std::ofstream(hold) << "t_s,x_um,y_um\n0,0,0\n0.4,0,0\n";
+  Emulator e("--pty --watchdog-periods 50");
+  ASSERT_FALSE(e.stage().empty());
+  const Output o = cli_test::runMtpSplit("simulate --stage " + e.stage() + " --camera " + video.string() + " --path " +
+                                         hold.string());
+  ASSERT_EQ(o.status, 0) << o.err << o.out;
+  EXPECT_TRUE(o.last.value("completed", false)) << o.out;
+  EXPECT_TRUE(o.last["faults"].empty()) << o.out;
+  EXPECT_NE(o.last.value("camera", "").find(video.string()), std::string::npos)
+      << "the recording, not the synthetic camera: " << o.out;
+  EXPECT_GE(o.last.value("frames", 0), 10) << o.out;
+  EXPECT_LT(o.last.value("max_dev_um", 1e9), 10.0) << "held at the start: " << o.out;
+  ASSERT_TRUE(o.last.contains("link")) << o.out;
+  EXPECT_GT(o.last["link"].value("frames", 0), 300) << "the loop ran on the device's frames: " << o.out;
+#ifdef MTP_HAVE_ARAVIS
+  // The GigE fake camera renders the simulated stage, not the device's: refused, saying so.
+  const Output g =
+      cli_test::runMtpSplit("simulate --stage " + e.stage() + " --camera-transport gige --path " + hold.string());
+  EXPECT_EQ(g.status, 2) << g.out;
+  EXPECT_NE(g.err.find("not the device's"), std::string::npos) << g.err;
+#endif
+  // A camera that does not open: a usage error naming it.
+  const Output bad =
+      cli_test::runMtpSplit("simulate --stage " + e.stage() + " --camera /no/such/clip.avi --path " + hold.string());
+  EXPECT_EQ(bad.status, 2) << bad.out;
+  EXPECT_NE(bad.err.find("/no/such/clip.avi"), std::string::npos) << bad.err;
+  std::filesystem::remove(video);
+  std::filesystem::remove(hold);
+}
+
 TEST(StageEmulatorCommand, ASecondHostAndAnotherVersionAreRefusedByName) {
   Emulator e("--pty");
   ASSERT_FALSE(e.stage().empty());
@@ -217,7 +247,7 @@ TEST(StageEmulatorCommand, CorruptFramesAreCountedAndTheRunCompletes) {
 
 TEST(StageEmulatorCommand, UdpRunsThroughTheLoopbackOfAPrivateNamespace) {
   std::string why;
-  if (!enterPrivateNetwork(why)) GTEST_SKIP() << why;
+  if (!mtp::test::enterPrivateNetwork(why)) GTEST_SKIP() << why;
   const auto dir = freshDir("udp");
   Emulator e("--udp 127.0.0.1:0 --watchdog-periods 50");
   ASSERT_EQ(e.stage().rfind("udp:127.0.0.1:", 0), 0u) << e.first.dump();

@@ -12,11 +12,14 @@
 #include <QStatusBar>
 #include <QTest>
 #include <cmath>
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 
 #include "../app/StageEmulatorProcess.h"
+#include "../core/hw/PrivateNetwork.h"
 #include "../core/hw/StageLinkPeer.h"
+#include "../core/runtime/StartSceneVideo.h"
 #include "WizardTestSupport.h"
 #include "mtp/io/ProfileFile.h"
 #include "mtp/io/RunFileReader.h"
@@ -62,8 +65,8 @@ void screenshot(QWidget& w, const std::string& name) {
   w.grab().save(QString::fromUtf8(dir) + "/" + QString::fromStdString(name) + ".png");
 }
 
-bool connectStage(MainWindow& w, const std::string& spec) {
-  w.stageConnection()->connectTo(QString::fromStdString(spec));
+bool connectStage(MainWindow& w, const std::string& spec, const StageLinkOptions& options = {}) {
+  w.stageConnection()->connectTo(QString::fromStdString(spec), options);
   return QTest::qWaitFor([&] { return w.stageConnection()->state() != StageConnection::State::Connecting; }, 8000) &&
          w.stageConnection()->isConnected();
 }
@@ -231,48 +234,135 @@ TEST(WorkbenchStage, CalibrationWizardsRunOnTheStageAndHoldItWhileOpen) {
   std::filesystem::remove_all(dir);
 }
 
-// GUI e-stop click → the device's drive output is zero, in device periods (the device code logs
-// every tick; its ESTOP flag zeroes the output on receipt). The figure is recorded, not asserted
-// (a wall-clock figure); that the e-stop reached the device is.
-TEST(WorkbenchStage, TheEStopReachesTheDeviceOutput) {
-  auto peer = test::StageLinkPeer::pty(1000, 1, 20);
-  ASSERT_TRUE(peer);
+// A hardware camera (a recording of the start scene) together with the device: the camera opens off
+// the GUI thread, the run goes through the device on its frames and the camera's, both badges say
+// HARDWARE, and the stage is held at the start.
+TEST(WorkbenchStage, AHardwareCameraAndTheDeviceRunTogether) {
+  cli_test::StageEmulatorProcess e("--pty --watchdog-periods 50");
+  ASSERT_FALSE(e.stage().empty());
+  const auto dir = testDir("camera");
   MainWindow w;
-  ASSERT_TRUE(connectStage(w, peer->spec()));
+  w.controller()->setRunDirectory(QString::fromStdString((dir / "runs").string()));
+  w.show();
+  ASSERT_TRUE(connectStage(w, e.stage()));
+  const auto video = testing_support::writeStartSceneVideo(w.setup(), 60, "stage-gui");
+  ASSERT_FALSE(video.empty()) << "no MJPEG writer";
+  w.setCameraSource(QString::fromStdString(video.string()));
+  const auto hold = dir / "hold.csv";
+  std::ofstream(hold) << "t_s,x_um,y_um\n0,0,0\n0.4,0,0\n";
+  ASSERT_TRUE(w.runPanel()->selectPath(QString::fromStdString(hold.string())));
+  std::optional<RunSummary> ended;
+  QObject::connect(w.controller(), &RunController::runEnded, [&](const RunSummary& s) { ended = s; });
+  QString error;
+  ASSERT_TRUE(w.startRun(&error)) << error.toStdString();
+  ASSERT_TRUE(QTest::qWaitFor([&] { return !w.controller()->connecting(); }, 5000));
+  ASSERT_NE(w.controller()->session(), nullptr) << "the run started once the camera answered";
+  EXPECT_TRUE(w.controller()->session()->hardwareCamera());
+  EXPECT_NE(w.controller()->session()->cameraDescription().find("VideoCapture"), std::string::npos)
+      << w.controller()->session()->cameraDescription();
+  EXPECT_EQ(w.controller()->runConfig().pacing, Pacing::Device);
+  EXPECT_TRUE(w.statusWidget()->stageHardware());
+  EXPECT_TRUE(w.statusWidget()->cameraHardware());
+  ASSERT_TRUE(QTest::qWaitFor([&] { return ended.has_value(); }, 10000));
+  EXPECT_TRUE(ended->completed) << (ended->faults.empty() ? "" : toString(ended->faults[0]));
+  EXPECT_GE(ended->frames, 10u);
+  EXPECT_LT(ended->maxDevUm, 10.0);
+  EXPECT_FALSE(w.stageConnection()->driver()->linkLost());
+  std::filesystem::remove(video);
+  std::filesystem::remove_all(dir);
+}
+
+namespace {
+
+// GUI e-stop click → the device's drive output is zero, from the device's own record: the firmware
+// stamps (HAL time_us) the receipt of the ESTOP frame that zeroed its output, and the click's host
+// time is put on that device clock (StageLinkPeer::deviceUs). Contract: within 2 periods, every
+// trial. MTP_ESTOP_TRIALS sets the number of trials (default 12); the sorted figures are printed.
+std::vector<std::int64_t> eStopTrials(test::StageLinkPeer& peer) {
+  std::vector<std::int64_t> us;
+  MainWindow w;
+  // Link loss is not what is measured: a loaded machine running other real-time tests beside this
+  // one can leave the pty silent for 50 ms (the default), so the link is given 500 periods.
+  StageLinkOptions tolerant;
+  tolerant.linkLossPeriods = 500;
+  if (!connectStage(w, peer.spec(), tolerant)) {
+    ADD_FAILURE() << "cannot connect to " << peer.spec();
+    return us;
+  }
   auto* eStop = w.runPanel()->findChild<QPushButton*>("eStopButton");
-  ASSERT_NE(eStop, nullptr);
-  std::vector<double> periods;
-  for (int i = 0; i < 5; ++i) {
-    ASSERT_TRUE(w.startHoldRun().ok());
-    ASSERT_TRUE(QTest::qWaitFor(
-        [&] {
-          const auto log = peer->log();
-          return log.size() > 50 && log.back().enabled && log[log.size() - 20].enabled;
-        },
-        5000))
-        << "the hold run drives the device";
+  if (eStop == nullptr) {
+    ADD_FAILURE() << "no e-stop button";
+    return us;
+  }
+  const QByteArray env = qgetenv("MTP_ESTOP_TRIALS");
+  const int trials = env.isEmpty() ? 12 : std::max(1, env.toInt());
+  for (int i = 0; i < trials; ++i) {
+    if (!w.startHoldRun().ok()) {
+      ADD_FAILURE() << "trial " << i << ": the hold run does not start";
+      break;
+    }
+    if (!QTest::qWaitFor(
+            [&] {
+              const auto log = peer.log();
+              return log.size() > 50 && log.back().enabled && log[log.size() - 20].enabled;
+            },
+            5000)) {
+      ADD_FAILURE() << "trial " << i << ": the hold run does not drive the device";
+      break;
+    }
+    const std::uint32_t before = peer.device().estops;
     const std::int64_t clickNs = test::peerNowNs();
     eStop->click();
-    ASSERT_TRUE(QTest::qWaitFor(
-        [&] {
-          const auto log = peer->log();
-          return !log.empty() && log.back().hostNs > clickNs && !log.back().enabled;
-        },
-        2000));
-    const auto log = peer->log();
-    for (const auto& t : log)
-      if (t.hostNs > clickNs && !t.enabled) {
-        periods.push_back(std::ceil(static_cast<double>(t.hostNs - clickNs) / 1e6));
-        EXPECT_TRUE(t.status & STAGELINK_ST_FAULT_ESTOP) << "zeroed by the e-stop flag";
-        break;
-      }
+    if (!QTest::qWaitFor([&] { return peer.device().estops > before; }, 2000)) {
+      ADD_FAILURE() << "trial " << i << ": no ESTOP frame reached the device";
+      break;
+    }
+    const stagelink_device d = peer.device();
+    EXPECT_EQ(d.output_enabled, 0);
+    EXPECT_TRUE(d.faults & STAGELINK_ST_FAULT_ESTOP);
+    us.push_back(static_cast<std::int64_t>(d.estop_time_us) - peer.deviceUs(clickNs));
     w.controller()->resetEStop();
-    ASSERT_TRUE(QTest::qWaitFor([&] { return !w.controller()->active(); }, 3000));
+    if (!QTest::qWaitFor([&] { return !w.controller()->active(); }, 3000)) {
+      ADD_FAILURE() << "trial " << i << ": the run does not end after the e-stop";
+      break;
+    }
   }
-  ASSERT_EQ(periods.size(), 5u);
-  std::sort(periods.begin(), periods.end());
-  std::cout << "e-stop click → device output zero (periods, sorted):";
-  for (double p : periods) std::cout << ' ' << p;
+  EXPECT_FALSE(w.stageConnection()->driver()->linkLost());
+  std::sort(us.begin(), us.end());
+  std::cout << "e-stop click → device output zero on " << peer.spec() << " (µs of device time, sorted, "
+            << (peer.realtime() ? "device SCHED_FIFO" : "device at normal priority") << "):";
+  for (std::int64_t u : us) std::cout << ' ' << u;
   std::cout << '\n';
-  ::testing::Test::RecordProperty("estop_periods_max", std::to_string(periods.back()));
+  return us;
+}
+
+void expectWithinTwoPeriods(const std::vector<std::int64_t>& us, const test::StageLinkPeer& peer) {
+  ASSERT_FALSE(us.empty());
+  const std::int64_t contract = 2 * static_cast<std::int64_t>(peer.periodUs());
+  for (std::size_t i = 0; i < us.size(); ++i) {
+    EXPECT_GE(us[i], 0) << "zeroed before the click: the clocks are not one";
+    EXPECT_LE(us[i], contract) << "trial (sorted) " << i << ": " << us[i] << " µs > 2 periods";
+  }
+  ::testing::Test::RecordProperty("estop_us_max", std::to_string(us.back()));
+}
+
+}  // namespace
+
+// Run serially (ctest: widgets_estop_pty, RUN_SERIAL, sets MTP_SERIAL_TESTS=1): the pty's bytes
+// are moved by a kernel worker at normal priority, which other test processes' real-time loops on
+// a 2-core machine delay by several ms (measured up to 16 ms beside the other WorkbenchStage tests;
+// UDP stays under 0.2 ms there). A board on USB or a UART does not go through that worker.
+TEST(WorkbenchStage, TheEStopReachesTheDeviceOutputWithinTwoPeriodsOverAPty) {
+  if (std::getenv("MTP_SERIAL_TESTS") == nullptr) GTEST_SKIP() << "runs serially: ctest -R widgets_estop_pty";
+  auto peer = test::StageLinkPeer::pty(1000, 1, 20);
+  ASSERT_TRUE(peer);
+  expectWithinTwoPeriods(eStopTrials(*peer), *peer);
+}
+
+TEST(WorkbenchStage, TheEStopReachesTheDeviceOutputWithinTwoPeriodsOverUdp) {
+  std::string why;
+  if (!test::enterPrivateNetwork(why)) GTEST_SKIP() << why;
+  auto peer = test::StageLinkPeer::udp(1000, 20);
+  ASSERT_TRUE(peer);
+  expectWithinTwoPeriods(eStopTrials(*peer), *peer);
 }
