@@ -20,7 +20,7 @@ constexpr const char* kPoseHelp = R"(POSE.json keys (all optional unless marked;
   stripe_index (required)  vertical line = absolute stripe from the LCD's left edge (column = div 3,
                            stripe = mod 3); checker: the corner lies on that stripe's left edge
   row_index (required)     horizontal line = that LCD row; checker: the corner lies on its top edge
-  pattern                  "crosshair" | "checker" (default: the setup's target.pattern)
+  pattern                  "crosshair" | "checker" | "grid" (default: the setup's target.pattern)
   theta_rad                angle of the LCD +X axis in the image, from +u towards +v (0)
   offset_u_px, offset_v_px reference point lands at image centre + offset (0, 0)
   camera_T_um              [x, y]: instead of the offsets, fix the camera: this LCD point (um)
@@ -89,8 +89,8 @@ Runner setup(CLI::App& sub) {
 
     TargetShot shot;
     shot.layout = s.target;
-    const std::string pattern = p.choice("pattern", {"crosshair", "checker"}, toString(s.target.pattern));
-    shot.layout.pattern = pattern == "crosshair" ? TargetPattern::Crosshair : TargetPattern::Checker;
+    const std::string pattern = p.choice("pattern", {"crosshair", "checker", "grid"}, toString(s.target.pattern));
+    shot.layout.pattern = *targetPatternFromName(pattern);
     const std::string pol = p.choice("polarity", {"white_on_black", "black_on_white"}, toString(s.target.polarity));
     shot.layout.polarity = pol == "white_on_black" ? TargetPolarity::WhiteOnBlack : TargetPolarity::BlackOnWhite;
     if (!p.boolean("ref_elements", true)) shot.layout.referenceElements.clear();

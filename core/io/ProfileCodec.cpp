@@ -100,8 +100,7 @@ void decodeOptical(const JsonFields& root, Setup& s) {
   s.camera.invMagnification = optics.inRange("inv_magnification", 1e-3, 1e3);
 
   const JsonFields target = root.object("target");
-  s.target.pattern = target.choice("pattern", {"crosshair", "checker"}) == "crosshair" ? TargetPattern::Crosshair
-                                                                                       : TargetPattern::Checker;
+  s.target.pattern = *targetPatternFromName(target.choice("pattern", {"crosshair", "checker", "grid"}));
   s.target.polarity =
       target.choice("polarity", {"white_on_black", "black_on_white"}, "white_on_black") == "white_on_black"
           ? TargetPolarity::WhiteOnBlack

@@ -1,6 +1,7 @@
 #include "mtp/target/TargetRasterizer.h"
 #include "mtp/target/TargetErrc.h"
 
+#include <array>
 #include <string>
 
 namespace mtp {
@@ -19,6 +20,27 @@ void setPixel(cv::Mat& rgb, int col, int row, int level) {
   if (col < 0 || row < 0 || col >= rgb.cols || row >= rgb.rows) return;
   const auto l = static_cast<uchar>(level);
   rgb.ptr<cv::Vec3b>(row)[col] = cv::Vec3b(l, l, l);
+}
+
+/// The grid of docs/grid-target.md: with s0 = stripeIndex, r0 = rowIndex and N = kGridPeriodPixels,
+/// stripe s of every row is lit when s ≡ s0 (mod 3N) (vertical lines), every stripe of row r when
+/// r ≡ r0 (mod N) (horizontal lines); the locator fills the cells (i, j) = (0, 0), (1, 0), (0, 1):
+/// the stripes s0 + 3N·i < s < s0 + 3N·(i + 1) of the rows r0 + N·j + 1 … r0 + N·j + N − 1.
+void drawGrid(cv::Mat& img, const LcdGeometry& lcd, const TargetPlacement& p, int line, int locator) {
+  constexpr int N = kGridPeriodPixels, NS = 3 * kGridPeriodPixels;
+  const int nStripes = 3 * lcd.columns;
+  const int s0 = p.stripeIndex % NS, r0 = p.rowIndex % N;
+  for (int r = 0; r < lcd.rows; ++r) {
+    if (r % N == r0) {
+      img.row(r).setTo(cv::Scalar::all(line));
+      continue;
+    }
+    for (int s = s0; s < nStripes; s += NS) setStripe(img, lcd, s / 3, r, s % 3, line);
+  }
+  for (const auto& [i, j] : {std::array<int, 2>{0, 0}, {1, 0}, {0, 1}})
+    for (int r = p.rowIndex + N * j + 1; r < p.rowIndex + N * (j + 1); ++r)
+      for (int s = p.stripeIndex + NS * i + 1; s < p.stripeIndex + NS * (i + 1); ++s)
+        if (s < nStripes) setStripe(img, lcd, s / 3, r, s % 3, locator);
 }
 
 }  // namespace
@@ -65,6 +87,8 @@ Result<LcdImage> rasterizeTarget(const LcdGeometry& lcd, const TargetLayout& lay
           setStripe(img, lcd, col0 + c.dx, row0 + c.dy, c.stripe, layout.offsetCode.intensity);
       }
     }
+  } else if (layout.pattern == TargetPattern::Grid) {
+    drawGrid(img, lcd, p, layout.lineIntensity, layout.dotIntensity);
   } else {
     const int lit = layout.lineIntensity;
     // Stripe-exact quadrants: stripes < stripeIndex above row0, stripes ≥ stripeIndex from row0 on.

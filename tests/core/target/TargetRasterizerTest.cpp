@@ -138,3 +138,39 @@ TEST(TargetRasterizer, DrawsTheOffsetCodeCellsWhenEnabled) {
   layout.offsetCode.enabled = true;
   EXPECT_EQ(rasterizeTarget(lcd, layout, {61, 20, 200.0, 0.0}).error().code, TargetErrc::OffsetOutOfRange);
 }
+
+// docs/grid-target.md's rule, stripe by stripe: lines at s ≡ s0 (mod 9) and r ≡ r0 (mod 3), the
+// locator's cells (0, 0), (1, 0), (0, 1) filled between their lines at dot_intensity.
+TEST(TargetRasterizer, GridLitStripesFollowTheDocumentedRule) {
+  LcdGeometry lcd = smallLcd();
+  lcd.columns = 24;
+  lcd.rows = 18;
+  TargetLayout layout;
+  layout.pattern = TargetPattern::Grid;
+  layout.lineIntensity = 200;
+  layout.dotIntensity = 150;
+  layout.backgroundIntensity = 10;
+  const int s0 = 22, r0 = 7;  // column 7, green stripe
+  const auto img = rasterizeTarget(lcd, layout, {s0, r0});
+  ASSERT_TRUE(img.ok());
+  auto locator = [&](int s, int r) {
+    for (const auto& [i, j] : {std::pair{0, 0}, {1, 0}, {0, 1}})
+      if (s > s0 + 9 * i && s < s0 + 9 * (i + 1) && r > r0 + 3 * j && r < r0 + 3 * (j + 1)) return true;
+    return false;
+  };
+  int lit = 0, loc = 0;
+  for (int r = 0; r < lcd.rows; ++r)
+    for (int s = 0; s < 3 * lcd.columns; ++s) {
+      const bool line = (s - s0) % 9 == 0 || (r - r0) % 3 == 0;
+      const int expect = line ? 200 : locator(s, r) ? 150 : 10;
+      lit += line, loc += expect == 150;
+      ASSERT_EQ(img->stripeLevel(s / 3, r, s % 3), expect) << "stripe " << s << " row " << r;
+    }
+  EXPECT_EQ(loc, 3 * 8 * 2);
+  EXPECT_GT(lit, 0);
+  EXPECT_DOUBLE_EQ(img->refXUm, 22.5 * 98.0);
+  EXPECT_DOUBLE_EQ(img->refYUm, 7.5 * 294.0);
+  EXPECT_EQ(targetPatternFromName("grid"), TargetPattern::Grid);
+  EXPECT_EQ(toString(TargetPattern::Grid), "grid");
+  EXPECT_FALSE(targetPatternFromName("Grid").has_value());
+}

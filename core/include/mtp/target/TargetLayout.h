@@ -3,6 +3,7 @@
 // cross-hairs layout). Placement (where it is on the LCD) is separate: TargetPlacement.
 
 #include <array>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -10,7 +11,7 @@
 
 namespace mtp {
 
-enum class TargetPattern { Crosshair, Checker };
+enum class TargetPattern { Crosshair, Checker, Grid };
 /// Table 4.1: white target on black background, or black on white.
 enum class TargetPolarity { WhiteOnBlack, BlackOnWhite };
 
@@ -18,7 +19,10 @@ enum class TargetPolarity { WhiteOnBlack, BlackOnWhite };
 /// Cross-hairs: vertical line = one lit stripe column over the whole LCD height, horizontal line =
 /// one lit pixel row over the whole width, dots = single lit pixels. Checker (2×2): the top-left
 /// and bottom-right quadrants are lit up to the LCD edges; its reference dots (if any) are drawn
-/// inverted with respect to the quadrant they fall in.
+/// inverted with respect to the quadrant they fall in. Grid (docs/grid-target.md): lines every
+/// kGridPeriodPixels LCD pixels in both axes — one lit stripe column every 3·kGridPeriodPixels stripes
+/// and one lit pixel row every kGridPeriodPixels rows, over the whole LCD — plus an L of three filled
+/// cells beside the reference intersection (the locator, at dotIntensity); no dots, no offset code.
 struct TargetLayout {
   TargetPattern pattern = TargetPattern::Crosshair;
   TargetPolarity polarity = TargetPolarity::WhiteOnBlack;
@@ -32,9 +36,13 @@ struct TargetLayout {
   bool operator==(const TargetLayout&) const = default;
 };
 
+/// Period of the grid pattern's lines, LCD pixels, in both axes.
+inline constexpr int kGridPeriodPixels = 3;
+
 /// Where the target sits on the LCD: the vertical line is absolute stripe `stripeIndex`
 /// (column = stripeIndex / 3, stripe = stripeIndex % 3), the horizontal line is LCD row `rowIndex`.
 /// For the checker the corner lies on the left edge of that stripe and the top edge of that row.
+/// For the grid they are the reference vertical and horizontal lines (the locator's corner).
 struct TargetPlacement {
   int stripeIndex = 0;
   int rowIndex = 0;
@@ -45,6 +53,8 @@ struct TargetPlacement {
 };
 
 std::string toString(TargetPattern p);
+/// "crosshair" / "checker" / "grid" → the pattern; std::nullopt for any other name.
+std::optional<TargetPattern> targetPatternFromName(const std::string& name);
 std::string toString(TargetPolarity p);
 
 }  // namespace mtp
