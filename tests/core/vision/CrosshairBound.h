@@ -115,15 +115,17 @@ enum class PixelLikelihood {
 // inverse). They cost X about 1 %: the row's R/G/B pattern carries X in its second harmonic
 // against its first whatever the weights. (du, dv): the shot's offset from the principal point, px;
 // magFactor: M⁻¹ over the nominal. X and Y along the LCD axes at any θ; xStripe / yRow assume θ ≈ 0.
+// layout: the target drawn (default the cross-hairs; the machinery is pattern-agnostic, e.g. the grid).
 inline SixSigma sixSigmaBound(double theta, const RenderSettings& base, TargetPlacement placement, double du = 0,
                               double dv = 0, PixelLikelihood likelihood = PixelLikelihood::QuantizedClipped,
-                              double magFactor = 1, bool withDots = true) {
+                              double magFactor = 1, bool withDots = true, const TargetLayout& layout = {}) {
   auto expected = [&](double t, double u, double v, RenderSettings rs, double dm = 1) {
     rs.keepExpected = true;
     CameraModel cam;
     cam.invMagnification *= magFactor * dm;
     SyntheticCamera camera(cam, rs);
     TargetShot shot;
+    shot.layout = layout;
     shot.placement = placement;
     if (!withDots) shot.layout.referenceElements.clear();
     shot.thetaRad = t;

@@ -4,8 +4,8 @@
 
 namespace mtp {
 
-/// Which estimator runs: Method 1 (cross-hairs) or Method 2 (checker).
-enum class EstimatorMethod { Crosshair, Checker };
+/// Which estimator runs: Method 1 (cross-hairs), Method 2 (checker) or the dense grid (GridEstimator).
+enum class EstimatorMethod { Crosshair, Checker, Grid };
 
 /// Options of CrosshairEstimator / CheckerEstimator (units: image px unless named).
 struct EstimatorOptions {

@@ -7,10 +7,11 @@
 #include "mtp/base/Result.h"
 #include "mtp/vision/CheckerEstimator.h"
 #include "mtp/vision/CrosshairEstimator.h"
+#include "mtp/vision/GridEstimator.h"
 
 namespace mtp {
 
-/// Dispatches to CrosshairEstimator or CheckerEstimator after toGray8 conversion.
+/// Dispatches to CrosshairEstimator, CheckerEstimator or GridEstimator after toGray8 conversion.
 class PoseEstimator {
  public:
   explicit PoseEstimator(const EstimatorConfig& config);
@@ -21,6 +22,7 @@ class PoseEstimator {
  private:
   CrosshairEstimator crosshair_;
   CheckerEstimator checker_;
+  GridEstimator grid_;
 };
 
 }  // namespace mtp

@@ -8,7 +8,8 @@ namespace mtp {
 
 /// Error codes of frame input and the pose estimators.
 enum class VisionErrc {
-  BadFormat = 1,
+  AmbiguousPeriod = 1,
+  BadFormat,
   BadLayout,
   BadProfile,
   BadSetup,
@@ -30,6 +31,7 @@ template <>
 struct ErrcTable<VisionErrc> {
   static constexpr const char* kArea = "vision";
   static constexpr ErrcName<VisionErrc> kNames[] = {
+      {VisionErrc::AmbiguousPeriod, "ambiguous_period"},
       {VisionErrc::BadFormat, "bad_format"},
       {VisionErrc::BadLayout, "bad_layout"},
       {VisionErrc::BadProfile, "bad_profile"},
