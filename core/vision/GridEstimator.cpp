@@ -40,6 +40,7 @@ struct Lattice {
   Eigen::Vector2d pbar = Eigen::Vector2d::Zero();
   Eigen::Vector2d phase(const Eigen::Vector2d& p) const { return G * (p - pbar) + c; }
   Eigen::Vector2d point(const Eigen::Vector2d& phi) const { return pbar + G.inverse() * (phi - c); }
+  Eigen::Vector2d point(const Eigen::Vector2d& phi, const Eigen::Matrix2d& Gi) const { return pbar + Gi * (phi - c); }
 };
 
 /// A fold's Fourier series (a0 + Σ Re(C_n·e^{2πi·n·φ})) and the symmetric phase offset δ found in it.
@@ -151,51 +152,62 @@ FoldFit fitFold(const double* w, const double* wi, const double* wp, const doubl
   std::vector<int> sym, freeN;
   for (int n = 1; n <= kOrder; ++n) (skip3 && n % 3 == 0 ? freeN : sym).push_back(n);
   const int nq = 1 + static_cast<int>(sym.size()) + 2 * static_cast<int>(freeN.size()) + 1;
-  Eigen::VectorXd q = Eigen::VectorXd::Zero(nq);
+  Eigen::Matrix<double, Eigen::Dynamic, 1, 0, 2 * kOrder + 2, 1> q =
+      Eigen::Matrix<double, Eigen::Dynamic, 1, 0, 2 * kOrder + 2, 1>::Zero(nq);
   q[0] = f.a0;
   for (std::size_t k = 0; k < sym.size(); ++k)
     q[1 + k] = std::real(f.C[sym[k]] * std::polar(1.0, 2 * kPi * sym[k] * delta));
   for (std::size_t k = 0; k < freeN.size(); ++k)
     q[1 + sym.size() + 2 * k] = f.C[freeN[k]].real(), q[2 + sym.size() + 2 * k] = -f.C[freeN[k]].imag();
   q[nq - 1] = delta;
-  Eigen::MatrixXd JtJ(nq, nq);
-  Eigen::VectorXd Jtr(nq), j(nq);
+  using Vec = Eigen::Matrix<double, Eigen::Dynamic, 1, 0, 2 * kOrder + 2, 1>;
+  using Mat = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, 0, 2 * kOrder + 2, 2 * kOrder + 2>;
+  Mat JtJ(nq, nq);
+  Vec Jtr(nq), j(nq), qv = q;
+  std::array<std::complex<double>, kOrder + 1> zs{}, zf{};
   for (int it = 0; it < 4; ++it) {
     JtJ.setZero(), Jtr.setZero();
-    const double d = q[nq - 1];
+    const double d = qv[nq - 1];
     for (int b = 0; b < kBins; ++b) {
       if (!(ib[b] > 0)) continue;
       const double phi = wp[b] / w[b];
-      double model = q[0], dd = 0;
+      const std::complex<double> z = std::polar(1.0, 2 * kPi * (phi - d)), z0 = std::polar(1.0, 2 * kPi * phi);
+      zs[0] = zf[0] = 1;
+      for (int n = 1; n <= kOrder; ++n) zs[n] = zs[n - 1] * z, zf[n] = zf[n - 1] * z0;
+      double model = qv[0], dd = 0;
       j[0] = 1;
       for (std::size_t k = 0; k < sym.size(); ++k) {
-        const double a = 2 * kPi * sym[k] * (phi - d);
-        j[1 + k] = std::cos(a);
-        model += q[1 + k] * j[1 + k];
-        dd += q[1 + k] * 2 * kPi * sym[k] * std::sin(a);
+        const int n = sym[k];
+        j[1 + k] = zs[n].real();
+        model += qv[1 + k] * zs[n].real();
+        dd += qv[1 + k] * 2 * kPi * n * zs[n].imag();
       }
       for (std::size_t k = 0; k < freeN.size(); ++k) {
-        const double a = 2 * kPi * freeN[k] * phi;
-        j[1 + sym.size() + 2 * k] = std::cos(a), j[2 + sym.size() + 2 * k] = std::sin(a);
-        model += q[1 + sym.size() + 2 * k] * std::cos(a) + q[2 + sym.size() + 2 * k] * std::sin(a);
+        const int n = freeN[k];
+        j[1 + sym.size() + 2 * k] = zf[n].real(), j[2 + sym.size() + 2 * k] = zf[n].imag();
+        model += qv[1 + sym.size() + 2 * k] * zf[n].real() + qv[2 + sym.size() + 2 * k] * zf[n].imag();
       }
       j[nq - 1] = dd;
       const double r = wi[b] / w[b] - model, ww = ib[b] * norm;
-      JtJ.selfadjointView<Eigen::Lower>().rankUpdate(j, ww);
-      Jtr += ww * r * j;
+      for (int a = 0; a < nq; ++a) {
+        const double wa = ww * j[a];
+        Jtr[a] += wa * r;
+        for (int c = 0; c <= a; ++c) JtJ(a, c) += wa * j[c];
+      }
     }
-    JtJ = JtJ.selfadjointView<Eigen::Lower>();
-    const Eigen::LDLT<Eigen::MatrixXd> l(JtJ);
+    JtJ.triangularView<Eigen::StrictlyUpper>() = JtJ.transpose();
+    const Eigen::LDLT<Mat> l(JtJ);
     if (l.info() != Eigen::Success) return f;
-    const Eigen::VectorXd step = l.solve(Jtr);
+    const Vec step = l.solve(Jtr);
     if (!step.allFinite() || std::abs(step[nq - 1]) > 0.05) return f;
-    q += step;
+    qv += step;
   }
-  const Eigen::LDLT<Eigen::MatrixXd> l(JtJ);
+  q = qv;
+  const Eigen::LDLT<Mat> l(JtJ);
   // The bins' variances are modelled (σ_bg² + κ·level per pixel), so δ's variance is the inverse
   // information itself; χ² also holds the fixed roughness of which pixels land in which bin.
   f.delta = q[nq - 1];
-  f.var = norm * l.solve(Eigen::VectorXd::Unit(nq, nq - 1))[nq - 1];
+  f.var = norm * l.solve(Vec::Unit(nq, nq - 1))[nq - 1];
   f.ok = std::isfinite(f.delta) && f.var > 0;
   (void)chi;
   return f;
@@ -409,12 +421,14 @@ Result<PoseEstimate> GridEstimator::estimate(const cv::Mat& img, EstimateOverlay
   for (int pass = 0; pass < kMaxPasses && !converged; ++pass) {
     ++passes;
     folds_.assign(foldSize * 2 * tileCount, 0.0);
-    const Eigen::Vector2d step = L.G.col(0);
-    for (int v = 0; v < H; ++v) {
+    // The first pass (coarse lattice, before the locator) takes every second pixel and row.
+    const int stride = located ? 1 : 2;
+    const Eigen::Vector2d step = stride * L.G.col(0);
+    for (int v = 0; v < H; v += stride) {
       const std::uint8_t* row = img.ptr<std::uint8_t>(v);
       Eigen::Vector2d phi = L.phase(Eigen::Vector2d(0, v));
       double* rowFolds = folds_.data() + static_cast<std::size_t>(tileOfV[v]) * kTiles * 2 * foldSize;
-      for (int u = 0; u < W; ++u, phi += step) {
+      for (int u = 0; u < W; u += stride, phi += step) {
         if (located && phi.x() > kMaskLo && phi.x() < kMaskHi && phi.y() > kMaskLo && phi.y() < kMaskHi) continue;
         const double fx = phi.x() - std::floor(phi.x()), fy = phi.y() - std::floor(phi.y());
         const int bxi = std::min(static_cast<int>(fx * kBins), kBins - 1);
@@ -454,6 +468,8 @@ Result<PoseEstimate> GridEstimator::estimate(const cv::Mat& img, EstimateOverlay
     const double reach = 0.5 * std::hypot(W, H);
     const double change =
         std::abs(fitX.d[0]) + std::abs(fitY.d[0]) + reach * (fitX.d.tail<2>().norm() + fitY.d.tail<2>().norm());
+    // A fold with a lattice off by ε cycles is smeared by ≈ ε/kTiles within a tile (second order in
+    // δ); the tiles' regression takes the drift itself.
     if (located && change < 1e-4) converged = true;
 
     // Weights for the next pass: the modulation one family leaves at the other's phase over the
@@ -503,7 +519,7 @@ Result<PoseEstimate> GridEstimator::estimate(const cv::Mat& img, EstimateOverlay
           continue;
         double sum = 0;
         for (int b = -2; b <= 2; ++b)
-          for (int a = -2; a <= 2; ++a) sum += sampleAt(img, L.point({i + 0.5 + 0.1 * a, j + 0.5 + 0.1 * b}));
+          for (int a = -2; a <= 2; ++a) sum += sampleAt(img, L.point({i + 0.5 + 0.1 * a, j + 0.5 + 0.1 * b}, Gi));
         cells.push_back({i, j, sum / 25});
       }
     if (cells.size() < 4)

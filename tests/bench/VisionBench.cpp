@@ -1,4 +1,4 @@
-// Estimator speed on one core, 640×480 (issue 3): Method 1 and Method 2 against the floor of one
+// Estimator speed on one core, 640×480 (issue 3): Method 1, Method 2 and the grid against the floor of one
 // cv::threshold pass over the same frame. Frames come from SyntheticCamera (default photometry).
 #include <benchmark/benchmark.h>
 
@@ -7,6 +7,7 @@
 #include "mtp/optics/SyntheticCamera.h"
 #include "mtp/vision/CheckerEstimator.h"
 #include "mtp/vision/CrosshairEstimator.h"
+#include "mtp/vision/GridEstimator.h"
 
 namespace {
 
@@ -16,6 +17,7 @@ cv::Mat renderFrame(mtp::TargetPattern pattern, int width = 640, int height = 48
   cam.height = height;
   mtp::RenderSettings rs;
   rs.psfSigmaPx = 0.9;
+  if (pattern == mtp::TargetPattern::Grid) rs.gainDn = 300;  // the rows unclipped
   mtp::SyntheticCamera camera(cam, rs);
   mtp::TargetShot shot;
   shot.layout.pattern = pattern;
@@ -115,6 +117,20 @@ void BM_CheckerEstimate640x480(benchmark::State& state) {
   }
 }
 BENCHMARK(BM_CheckerEstimate640x480)->Arg(0)->Arg(1)->ArgName("dissertation")->Unit(benchmark::kMicrosecond);
+
+void BM_GridEstimate640x480(benchmark::State& state) {
+  const cv::Mat frame = renderFrame(mtp::TargetPattern::Grid);
+  mtp::EstimatorConfig cfg;
+  cfg.layout.pattern = mtp::TargetPattern::Grid;
+  cfg.options.method = mtp::EstimatorMethod::Grid;
+  mtp::GridEstimator est(cfg);
+  for (auto _ : state) {
+    auto r = est.estimate(frame);
+    benchmark::DoNotOptimize(r);
+    if (!r.ok()) state.SkipWithError(r.error().message.c_str());
+  }
+}
+BENCHMARK(BM_GridEstimate640x480)->Unit(benchmark::kMicrosecond);
 
 void BM_ThresholdPass640x480(benchmark::State& state) {
   const cv::Mat frame = renderFrame(mtp::TargetPattern::Crosshair);

@@ -10,16 +10,17 @@
 //  2. Phase folding: every pixel p has the lattice phases φ = G·(p − p̄) + c (cycles; G's rows are
 //     the two frequency vectors). On each of 4×4 tiles the pixels are folded into 128 phase bins per
 //     axis (weighted means of level and phase), and a Fourier series of order 12 is fitted to the
-//     bins by weighted least squares. A line family's profile is symmetric about its line centre
-//     (a single stripe along X, a row along Y, whatever the stripe weights), so its harmonics are
-//     C_n = a_n·e^{−2πi·n·δ} with real a_n: δ (the tile's phase offset) is the weighted fit of the
-//     harmonics' phases (weights 1/var(arg C_n) from the series fit's covariance). Along X the
-//     harmonics n ≡ 0 (mod 3) are left out: the rows' own R/G/B structure repeats every LCD pixel.
+//     bins. A line family's profile is symmetric about its line centre (a single stripe along X, a
+//     row along Y, whatever the stripe weights), so its harmonics are C_n = a_n·e^{−2πi·n·δ} with
+//     real a_n: δ (the tile's phase offset) is the maximum-likelihood fit of that symmetric series
+//     to the bins (started from the harmonics' phases). Along X the harmonics n ≡ 0 (mod 3) are
+//     fitted free: the rows' own R/G/B structure repeats every LCD pixel.
 //     The X fold weighs a pixel by the vertical lines' modulation left at its φy over its variance
 //     (σ_bg² + κ·level), the Y fold likewise: weights that depend only on the other phase keep
 //     every bin's mean unbiased.
 //  3. The tiles' offsets δ_t = Δc + ΔG·(p_t − p̄) (weighted least squares) correct c and G; passes
-//     repeat until the correction is below 1e-4 cycles over the frame (at most 4).
+//     repeat until the correction is below 2e-3 cycles over the frame (at most 4; the first one,
+//     for the coarse lattice, on every second pixel and row).
 //  4. Locator: after the first pass, the mean level at the centres of the cells in the frame; the
 //     three cells that stand out form the L; with the mirror flag it fixes which lattice axis is
 //     LCD X, both signs and the integer period. The locator's 2×2 cells are left out of later passes.
