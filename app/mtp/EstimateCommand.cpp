@@ -1,4 +1,4 @@
-// `mtp estimate [--method crosshair|checker] [--setup SETUP.json] [--dissertation] [--matched] IMAGE...`:
+// `mtp estimate [--method crosshair|checker|grid] [--setup SETUP.json] [--dissertation] [--matched] IMAGE...`:
 // one JSON object per image (JSON Lines, input order), issue 3's contract.
 #include <chrono>
 #include <filesystem>
@@ -40,8 +40,9 @@ nlohmann::json qualityJson(const EstimateQuality& q) {
 Runner setup(CLI::App& sub) {
   auto a = std::make_shared<EstimateArgs>();
   sub.add_option("--setup", a->setup, "setup or profile JSON (default: built-in default setup)");
-  sub.add_option("--method", a->method, "crosshair (Method 1) or checker (Method 2); default: the setup's pattern")
-      ->check(CLI::IsMember({"crosshair", "checker"}));
+  sub.add_option("--method", a->method,
+                 "crosshair (Method 1), checker (Method 2) or grid (the dense target); default: the setup's pattern")
+      ->check(CLI::IsMember({"crosshair", "checker", "grid"}));
   sub.add_flag("--dissertation", a->dissertation, "run the dissertation's method literally (for comparison)");
   sub.add_flag("--no-dots", a->noDots, "do not measure the reference dots");
   sub.add_flag("--matched", a->matched, "Method 1: matched (ML) line profile instead of the band centroid");
@@ -49,8 +50,12 @@ Runner setup(CLI::App& sub) {
   return [a] {
     const Setup s = setupOrDefault(a->setup);
     EstimatorConfig cfg{s.camera, s.lcd, s.target, {}};
-    const bool checker = a->method.empty() ? s.target.pattern == TargetPattern::Checker : a->method == "checker";
-    cfg.options.method = checker ? EstimatorMethod::Checker : EstimatorMethod::Crosshair;
+    const TargetPattern pattern = a->method.empty() ? s.target.pattern : *targetPatternFromName(a->method);
+    cfg.options.method = pattern == TargetPattern::Checker ? EstimatorMethod::Checker
+                         : pattern == TargetPattern::Grid  ? EstimatorMethod::Grid
+                                                           : EstimatorMethod::Crosshair;
+    // The grid estimator reads the grid: a setup drawn with another pattern is told it is one.
+    if (pattern == TargetPattern::Grid) cfg.layout.pattern = TargetPattern::Grid;
     cfg.options.dissertationMethod = a->dissertation;
     cfg.options.measureDots = !a->noDots;
     if (a->matched) cfg.options.matchedProfile = true;

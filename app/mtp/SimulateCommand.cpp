@@ -66,6 +66,7 @@ struct Options {
   std::string threading = "lifo";
   std::string camera;
   std::string stage;
+  std::string target;
   double estopAtS = -1;
   std::string cameraTransport = "direct";
   double cameraFailAtS = -1;
@@ -165,6 +166,8 @@ Runner setup(CLI::App& sub) {
   sub.add_option("--predictor", o->predictor, "on|off")->check(CLI::IsMember({"on", "off"}));
   sub.add_option("--vision-threads", o->threading, "lifo (one thread, latest frame) | fifo (pool, every frame)")
       ->check(CLI::IsMember({"lifo", "fifo"}));
+  sub.add_option("--target", o->target, "crosshair|grid: the target shown and estimated (default: the profile's)")
+      ->check(CLI::IsMember({"crosshair", "grid"}));
   sub.add_option("--seed", o->seed, "random seed")->check(seedValidator());
   sub.add_flag("--realtime", o->realtime, "pace with the wall clock (real threads)");
   sub.add_option("--estop-at", o->estopAtS,
@@ -193,7 +196,8 @@ Runner setup(CLI::App& sub) {
                  "vision from its encoder positions");
   return [o, visionOption] {
     SignalStop signals;  // first: every thread started below inherits the blocked signals
-    const Setup s = setupOrDefault(o->profile);
+    Setup s = setupOrDefault(o->profile);
+    if (!o->target.empty()) s.target.pattern = *targetPatternFromName(o->target);
     RunConfig cfg = applyProfile(s);
     cfg.path = resolvePath(o->path, cfg.safety.path);
     cfg.protocol = o->protocol == "hybrid" ? CommandProtocol::Hybrid : CommandProtocol::DigitalCode;

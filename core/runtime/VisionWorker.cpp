@@ -5,8 +5,8 @@
 #include "mtp/hw/Camera.h"
 #include "mtp/sim/ModelSensor.h"
 #include "mtp/target/TargetErrc.h"
-#include "mtp/vision/CrosshairEstimator.h"
 #include "mtp/vision/OffsetCodeReader.h"
+#include "mtp/vision/PoseEstimator.h"
 
 namespace mtp {
 
@@ -15,7 +15,7 @@ struct VisionWorker::Impl {
   int width = 0, height = 0;  // the profile's camera frame, px
   Camera* camera = nullptr;
   const ModelSensor* sensor = nullptr;
-  std::unique_ptr<CrosshairEstimator> estimator;
+  std::unique_ptr<PoseEstimator> estimator;
   std::unique_ptr<OffsetCodeReader> reader;
 
   void render(const FrameJob& job, FrameSample& f, LiveFrame* view);
@@ -31,7 +31,10 @@ VisionWorker::VisionWorker(const Setup& setup, const RunConfig& config, Camera* 
   if (config.vision == VisionMode::Render) {
     TargetLayout layout = setup.target;
     layout.offsetCode.enabled = config.protocol == CommandProtocol::DigitalCode;
-    impl_->estimator = std::make_unique<CrosshairEstimator>(EstimatorConfig{setup.camera, setup.lcd, layout, {}});
+    EstimatorConfig ec{setup.camera, setup.lcd, layout, {}};
+    // The grid is read by its own estimator; every other target by the cross-hairs'.
+    ec.options.method = layout.pattern == TargetPattern::Grid ? EstimatorMethod::Grid : EstimatorMethod::Crosshair;
+    impl_->estimator = std::make_unique<PoseEstimator>(ec);
     impl_->reader = std::make_unique<OffsetCodeReader>(setup.camera, setup.lcd, layout.offsetCode);
   }
 }
