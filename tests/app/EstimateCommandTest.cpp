@@ -3,6 +3,7 @@
 
 #include "CliRun.h"
 
+#include <unistd.h>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
@@ -102,6 +103,37 @@ TEST(EstimateCommand, CheckerMethodAndUsageErrors) {
   EXPECT_EQ(run("estimate").status, 2);
   EXPECT_EQ(run("estimate --method circle x.png").status, 2);
   EXPECT_EQ(run("estimate --setup /nonexistent.json x.png").status, 2);
+}
+
+// The grid end to end: `mtp render` draws it from a pose's "pattern": "grid", `mtp estimate
+// --method grid` finds the reference intersection the render's truth names, with its covariance.
+TEST(EstimateCommand, GridMethodReadsARenderedGrid) {
+  const auto dir = std::filesystem::temp_directory_path() / ("mtp-estimate-grid-" + std::to_string(getpid()));
+  std::filesystem::create_directories(dir);
+  std::ofstream(dir / "p.json") << nlohmann::json{{"pattern", "grid"},    {"stripe_index", 1921},
+                                                  {"row_index", 512},     {"theta_rad", -0.4},
+                                                  {"offset_u_px", 12.25}, {"offset_v_px", -6.5},
+                                                  {"gain_dn", 260},       {"seed", 4}}
+                                       .dump();
+  ASSERT_EQ(
+      cli_test::runMtp("render --pose " + (dir / "p.json").string() + " --out " + (dir / "g.png").string()).status, 0);
+  std::ifstream tin(dir / "g.json");
+  const nlohmann::json truth = nlohmann::json::parse(tin);
+  const auto v = lines(run("estimate --method grid " + (dir / "g.png").string()).out);
+  ASSERT_EQ(v.size(), 1u);
+  ASSERT_TRUE(v[0]["ok"].get<bool>()) << v[0].dump();
+  EXPECT_NEAR(v[0]["x_px"].get<double>(), truth["x_px"].get<double>(), 0.01);
+  EXPECT_NEAR(v[0]["y_px"].get<double>(), truth["y_px"].get<double>(), 0.01);
+  EXPECT_NEAR(v[0]["theta_rad"].get<double>(), -0.4, 1e-4);
+  EXPECT_TRUE(v[0]["theta_absolute"].get<bool>());
+  expectUncertainty(v[0], 5.6, 319.5, 239.5);
+  // A cross-hairs frame is no grid: refused, never a wrong ok.
+  const auto c = lines(run("estimate --method grid " + (kData / "crosshair/crosshair_003.png").string()).out);
+  if (std::filesystem::exists(kData)) {
+    ASSERT_EQ(c.size(), 1u);
+    EXPECT_FALSE(c[0]["ok"].get<bool>()) << c[0].dump();
+  }
+  std::filesystem::remove_all(dir);
 }
 
 }  // namespace
