@@ -238,6 +238,20 @@ TEST(ClosedLoopRender, RenderedFramesAndRealEstimatorKeepFiveMicrons) {
   EXPECT_LE(s.maxDevUm, 5.0);
 }
 
+// The dense grid in the loop (issue 18 item 5): the LCD shows it, the camera renders it and the
+// vision thread reads it with GridEstimator; the same line path as above, tighter.
+TEST(ClosedLoopRender, GridTargetIsShownRenderedAndEstimated) {
+  mtp::Setup setup = defaultSetup();
+  setup.target.pattern = TargetPattern::Grid;
+  const RunConfig c = config(VisionMode::Render, 60, 0.0167, linePath(300, 150, 1500));
+  auto r = runSimulation(setup, c);
+  ASSERT_TRUE(r.ok()) << r.error().message;
+  EXPECT_TRUE(r->completed);
+  EXPECT_TRUE(r->faults.empty());
+  EXPECT_GT(r->frames, 10u);
+  EXPECT_LE(r->maxDevUm, 3.0);
+}
+
 TEST(ClosedLoopRender, DigitalCodeIsDecodedFromRenderedFrames) {
   RunConfig c = config(VisionMode::Render, 60, 0.0167, linePath(400, 300, 800));
   c.protocol = CommandProtocol::DigitalCode;
