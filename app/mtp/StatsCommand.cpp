@@ -1,4 +1,4 @@
-// `mtp stats [--setup S] [--method crosshair|checker] [--series x|y --per-step N [--step-um D]] IMAGE...`
+// `mtp stats [--setup S] [--method crosshair|checker|grid] [--series x|y --per-step N [--step-um D]] IMAGE...`
 // The statistics of chapter 4 over a set of frames, one JSON object on stdout:
 //  - static sample (default): mean, σ and the 6σ resolution of x, y (LCD µm) and θ (rad)
 //    (Table 4.5) and the normal-probability-plot correlation of each (Fig 4.15);
@@ -177,8 +177,8 @@ nlohmann::json describeJson(const std::vector<double>& v) {
 Runner setup(CLI::App& sub) {
   auto a = std::make_shared<StatsArgs>();
   sub.add_option("--setup", a->setup, "setup or profile JSON (default: built-in default setup)");
-  sub.add_option("--method", a->method, "crosshair or checker (default: the setup's pattern)")
-      ->check(CLI::IsMember({"crosshair", "checker"}));
+  sub.add_option("--method", a->method, "crosshair, checker or grid (default: the setup's pattern)")
+      ->check(CLI::IsMember({"crosshair", "checker", "grid"}));
   sub.add_option("--series", a->series, "displacement series along LCD x or y")->check(CLI::IsMember({"x", "y"}));
   sub.add_option("--per-step", a->perStep, "frames per step of the series (input order)")->check(CLI::PositiveNumber);
   sub.add_option("--step-um", a->stepUm, "known step, LCD µm (default: one stripe H/3 for x, one row V for y)")
@@ -197,8 +197,11 @@ Runner setup(CLI::App& sub) {
       throw UsageError("--series needs at least two steps of --per-step frames");
     const Setup s = setupOrDefault(a->setup);
     EstimatorConfig cfg{s.camera, s.lcd, s.target, {}};
-    const bool checker = a->method.empty() ? s.target.pattern == TargetPattern::Checker : a->method == "checker";
-    cfg.options.method = checker ? EstimatorMethod::Checker : EstimatorMethod::Crosshair;
+    const TargetPattern pattern = a->method.empty() ? s.target.pattern : *targetPatternFromName(a->method);
+    cfg.options.method = pattern == TargetPattern::Checker ? EstimatorMethod::Checker
+                         : pattern == TargetPattern::Grid  ? EstimatorMethod::Grid
+                                                           : EstimatorMethod::Crosshair;
+    if (pattern == TargetPattern::Grid) cfg.layout.pattern = TargetPattern::Grid;
     PoseEstimator estimator(cfg);
     std::vector<Frame> frames;
     nlohmann::json failed = nlohmann::json::array();
