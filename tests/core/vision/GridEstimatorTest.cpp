@@ -160,8 +160,9 @@ TEST(GridEstimator, HeldOutPosesStayOnTheReferenceWithoutAPeriodSlip) {
     const double err = std::hypot(e.x, e.y);
     if (verbose)
       std::cout << "frame " << i << " θ " << d.frame.thetaRad << " M^-1 " << d.invMagnification << " blur " << d.blurPx
-                << (d.polarity == TargetPolarity::BlackOnWhite ? " bow" : "") << ": err X " << e.x << " Y " << e.y
-                << " px, θ " << e.theta << " rad\n";
+                << (d.polarity == TargetPolarity::BlackOnWhite ? " bow" : "")
+                << " at 255: " << cv::countNonZero(d.frame.gray == 255) << " px, σ " << std::sqrt(r->covPx(0, 0))
+                << " px: err X " << e.x << " Y " << e.y << " px, θ " << e.theta << " rad\n";
     EXPECT_LT(err, 0.01) << "frame " << i << " is " << err << " px off (a period is ≈ 20 px)";
     EXPECT_LT(std::abs(e.theta), 1e-4) << "frame " << i;
     EXPECT_NEAR(r->invMagnification / d.invMagnification, 1.0, 1e-4) << "frame " << i;
