@@ -45,21 +45,21 @@ struct GigeCameraLink::Impl {
   std::unique_ptr<AravisCamera> owned;  // until takeCamera()
   AravisCamera* receiver = nullptr;
   std::uint64_t servedAtStop = 0;
+  static constexpr int kServePriority = 60;
+  bool raised = false;  // the fake camera's thread runs at kServePriority (its own thread only)
 
   // FakeFrameSource::Renderer, on the fake camera's thread (see the header).
   void render(const SimulatedStage& stage, std::int64_t midNs, cv::Mat& out) {
     // The fake camera stands for a device with its own processor: on a loaded host its thread
-    // draws and reads out at real-time priority (below the control thread's 80), so that it keeps
-    // its frame rate, and sends at normal priority, so that the receiver's thread is not held off
-    // while it sends. Refused without the privilege (then frames may be skipped, and counted).
-    sched_param rt{};
-    rt.sched_priority = 60;
-    const bool raised = pthread_setschedparam(pthread_self(), SCHED_FIFO, &rt) == 0;
-    renderAt(stage, midNs, out);
-    if (raised) {
-      const sched_param normal{};
-      (void)pthread_setschedparam(pthread_self(), SCHED_OTHER, &normal);
+    // draws, reads out and sends at real-time priority (below the receiver's stream thread, 65,
+    // which takes the packets as they come, and the control thread's 80), so that it keeps its
+    // frame rate. Refused without the privilege (then frames may be skipped, and counted).
+    if (!raised) {
+      sched_param rt{};
+      rt.sched_priority = kServePriority;
+      raised = pthread_setschedparam(pthread_self(), SCHED_FIFO, &rt) == 0;
     }
+    renderAt(stage, midNs, out);
   }
 
   void renderAt(const SimulatedStage& stage, std::int64_t midNs, cv::Mat& out) {
@@ -178,11 +178,13 @@ nlohmann::json GigeCameraLink::statistics() const {
   j["completed"] = s.completed;
   j["failed"] = s.failed;
   j["lost"] = s.lost;
+  j["unbuffered"] = s.unbuffered;
   j["missing_packets"] = s.missingPackets;
   j["resent_packets"] = s.resentPackets;
   j["underruns"] = s.underruns;
   j["timeouts"] = s.timeouts;
   j["skipped"] = s.skipped;
+  j["stream_realtime"] = m.receiver->streamRealtime();
   j["transport_delay_us"] = static_cast<double>(m.receiver->transportDelayNs()) * 1e-3;
   if (const std::string e = m.receiver->lastError(); !e.empty()) j["last_error"] = e;
   return j;

@@ -64,9 +64,9 @@ class GigeCameraLink {
   void stopRendering();
   /// Stops the fake camera (it no longer answers GVCP nor streams).
   void stopServing();
-  /// {"transport": "gige", "address", "served", "completed", "failed", "lost", "missing_packets",
-  /// "resent_packets", "underruns", "timeouts", "skipped", "transport_delay_us", "last_error" (when a frame failed)}.
-  /// Call while the camera lives (before the session that owns it is destroyed).
+  /// {"transport": "gige", "address", "served", "completed", "failed", "lost", "unbuffered", "missing_packets",
+  /// "resent_packets", "underruns", "timeouts", "skipped", "stream_realtime", "transport_delay_us", "last_error" (when
+  /// a frame failed)}. Call while the camera lives (before the session that owns it is destroyed).
   nlohmann::json statistics() const;
 
  private:

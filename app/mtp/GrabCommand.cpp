@@ -135,6 +135,7 @@ int run(const GrabOptions& o) {
     summary["completed"] = s.completed;
     summary["failed"] = s.failed;
     summary["lost"] = s.lost;
+    summary["unbuffered"] = s.unbuffered;
     summary["missing_packets"] = s.missingPackets;
     summary["resent_packets"] = s.resentPackets;
     summary["underruns"] = s.underruns;

@@ -6,8 +6,12 @@
 #include <sys/socket.h>
 #include <unistd.h>
 
+#include <pthread.h>
+#include <sched.h>
+
 #include <algorithm>
 #include <array>
+#include <atomic>
 #include <cmath>
 #include <cstdio>
 #include <ctime>
@@ -97,6 +101,22 @@ std::mutex& interfaceMutex() {
   return m;
 }
 
+// Aravis' stream callback (ARV_STREAM_CALLBACK_TYPE_INIT runs once on the stream thread, before
+// it receives): raises the thread to SCHED_FIFO at StreamPriority::priority.
+struct StreamPriority {
+  int priority = 0;
+  std::atomic<bool>* granted = nullptr;
+};
+
+void onStreamEvent(void* data, ArvStreamCallbackType type, ArvBuffer* /*buffer*/) {
+  if (type != ARV_STREAM_CALLBACK_TYPE_INIT) return;
+  auto* p = static_cast<StreamPriority*>(data);
+  if (p->priority <= 0) return;
+  sched_param sp{};
+  sp.sched_priority = std::min(p->priority, sched_get_priority_max(SCHED_FIFO));
+  p->granted->store(pthread_setschedparam(pthread_self(), SCHED_FIFO, &sp) == 0, std::memory_order_release);
+}
+
 }  // namespace
 
 struct AravisCamera::Impl {
@@ -118,10 +138,19 @@ struct AravisCamera::Impl {
   std::uint64_t lastFrameId = 0;
   std::array<std::uint64_t, 64> recentLost{};  // ids counted lost lately (ring), to undo on a late arrival
   std::size_t recentLostNext = 0;
+  std::uint64_t underrunsAccounted = 0;  // Aravis' underrun count at the last gap put down to them
+
+  std::uint64_t streamUnderruns() const {
+    guint64 completed = 0, failures = 0, underruns = 0;
+    if (stream != nullptr) arv_stream_get_statistics(stream, &completed, &failures, &underruns);
+    return underruns;
+  }
   std::int64_t transportDelayNs = 0;
   std::uint64_t index = 0;
   std::unique_ptr<aravis_detail::FillContext> fill;
   std::string vendor, model, serial;
+  std::atomic<bool> streamRealtime{false};  // written by Aravis' stream thread at its start
+  StreamPriority streamPriority;            // the stream callback's data (lives as long as the stream)
 
   bool silent = false;  // the last grab got nothing: the camera may be gone
   std::string lastError;
@@ -367,7 +396,8 @@ Result<std::unique_ptr<AravisCamera>> AravisCamera::open(const std::string& addr
   }
   if (m.isGv && !settings.packetSocket)
     arv_camera_gv_set_stream_options(m.camera, ARV_GV_STREAM_OPTION_PACKET_SOCKET_DISABLED);
-  m.stream = arv_camera_create_stream(m.camera, nullptr, nullptr, &err);
+  m.streamPriority = {settings.streamPriority, &m.streamRealtime};
+  m.stream = arv_camera_create_stream(m.camera, &onStreamEvent, &m.streamPriority, &err);
   if (m.stream == nullptr) return m.fail(HwErrc::CameraOpen, "cannot open its stream: " + take(err));
   if (ARV_IS_GV_STREAM(m.stream)) {
     g_object_set(m.stream, "packet-resend",
@@ -446,10 +476,19 @@ AravisFrame AravisCamera::Impl::receive(ArvBuffer* buffer) {
   if (f.frameId != 0) {  // 0: no id (invalid in GigE Vision)
     const std::int64_t step = m.haveFrameId ? frameIdStep(m.lastFrameId, f.frameId) : 1;
     if (step > 1) {
+      // A gap while Aravis counted underruns (packets that found no free buffer) since the last
+      // gap: those frames were dropped on the host, for want of a consumer, not lost in
+      // transport; they never arrive late.
+      const std::uint64_t underruns = m.streamUnderruns();
       f.lostBefore = static_cast<std::uint64_t>(step - 1);
-      for (std::uint64_t k = 1; k <= f.lostBefore && k <= m.recentLost.size(); ++k)
-        m.recentLost[m.recentLostNext++ % m.recentLost.size()] = f.frameId - k;
-      m.stats.lost += f.lostBefore;
+      if (underruns > m.underrunsAccounted) {
+        m.underrunsAccounted = underruns;
+        m.stats.unbuffered += f.lostBefore;
+      } else {
+        for (std::uint64_t k = 1; k <= f.lostBefore && k <= m.recentLost.size(); ++k)
+          m.recentLost[m.recentLostNext++ % m.recentLost.size()] = f.frameId - k;
+        m.stats.lost += f.lostBefore;
+      }
     } else if (step < 0) {
       // An older frame completing late: it was counted lost when its successor came.
       for (auto& id : m.recentLost)
@@ -500,6 +539,12 @@ Result<CameraFrame> AravisCamera::capture(std::int64_t /*exposureMidNs*/) {
   // queued behind the first one (the vision thread was busy) replace it.
   Impl& m = *impl_;
   const std::int64_t deadline = clockNs(CLOCK_MONOTONIC) + static_cast<std::int64_t>(m.settings.timeoutS * 1e9);
+  if (m.index == 0 && m.settings.newestFrame) {
+    // The first capture: what queued before (the consumer was not yet there) is stale.
+    while (ArvBuffer* old = arv_stream_try_pop_buffer(m.stream)) {
+      if (m.receive(old).status == "ok") ++m.stats.skipped;
+    }
+  }
   for (;;) {
     auto f = grab();
     if (!f.ok()) return f.error();
@@ -677,6 +722,7 @@ std::string AravisCamera::pixelFormat() const { return impl_->pixelFormat; }
 int AravisCamera::width() const { return impl_->width; }
 int AravisCamera::height() const { return impl_->height; }
 double AravisCamera::exposureUs() const { return impl_->exposureUs; }
+bool AravisCamera::streamRealtime() const { return impl_->streamRealtime.load(std::memory_order_acquire); }
 std::int64_t AravisCamera::transportDelayNs() const { return impl_->transportDelayNs; }
 
 std::vector<AravisDeviceInfo> AravisCamera::list(const GenicamSearch& search) {

@@ -121,7 +121,10 @@ void LoopCore::Impl::step() {
   // 2. Jog (paused / idle): the ramped offsets advance one period. Host at f_T.P.
   const std::array<double, 3> jogVel = stepJog(t, loopPos);
   const bool running = state == RunState::Running;
-  if (running && t >= nextSlotNs) {
+  // A free-running hardware camera: a target change inside one of its exposure windows makes that
+  // frame ambiguous (the predictor decides, or it is lost). The slot waits until the window has
+  // passed (at most its width); the slots keep their f_T.P. grid.
+  if (running && t >= nextSlotNs && !vision.inExposureWindow(t)) {
     if (host.slot(t, hostInput(loopPos), pathT)) showTarget(t);
     nextSlotNs += slotPeriodNs;
   }

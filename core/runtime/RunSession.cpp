@@ -46,6 +46,7 @@ struct RunSession::Impl {
   RunSummary summary;
   std::atomic<bool> realtimePriority{false};  // written by start(), read by the control thread
   std::atomic<bool> memoryLocked{false};
+  std::atomic<bool> visionRealtimePriority{false};  // written by start()
 
   // Latest frame for viewers: the vision thread swaps a new pointer in under liveMutex (try_lock:
   // it never waits; readers hold the lock only for a pointer copy).
@@ -159,15 +160,19 @@ Status RunSession::start() {
     // Once per process (locking a large process takes a while): before the time base is taken.
     static const bool locked = mlockall(MCL_CURRENT | MCL_FUTURE) == 0;
     impl_->memoryLocked = locked;
-    const std::int64_t t0 = impl_->simulation ? monoNs() : impl_->bench.clock->nowNs();
-    if (impl_->simulation) impl_->simulation->startAt(t0);
-    core.setStartNs(t0);
   }
   // The control thread waits at its gate until it has its real-time priority: its first ticks must
   // not run at normal priority while this thread creates the vision thread (on a device's clock,
-  // a few ms of a loaded machine's normal scheduling trip the device's watchdog).
-  impl_->control = std::jthread([this](std::stop_token st) {
+  // a few ms of a loaded machine's normal scheduling trip the device's watchdog). It takes the
+  // time base itself, past the gate: this (normal-priority) thread may be held off between
+  // creating it and opening the gate, which must not count as missed ticks.
+  impl_->control = std::jthread([this, threads](std::stop_token st) {
     impl_->gate.wait(false);
+    if (threads) {
+      const std::int64_t t0 = impl_->simulation ? monoNs() : impl_->bench.clock->nowNs();
+      if (impl_->simulation) impl_->simulation->startAt(t0);
+      impl_->core->setStartNs(t0);
+    }
     controlThread(st);
   });
   if (threads) {
@@ -177,7 +182,17 @@ Status RunSession::start() {
   }
   impl_->gate = true;
   impl_->gate.notify_all();
-  if (threadedVision) impl_->vision = std::jthread([this](std::stop_token st) { visionThread(st); });
+  if (threadedVision) {
+    impl_->vision = std::jthread([this](std::stop_token st) { visionThread(st); });
+    if (threads) {
+      // The vision role at real-time priority below the control thread's (a loaded host's normal
+      // threads must not hold a frame back for longer than the vision-loss rule allows); it waits
+      // on the camera or sleeps between jobs, so it takes only what its frames need.
+      sched_param vp{};
+      vp.sched_priority = kVisionPriority;
+      impl_->visionRealtimePriority = pthread_setschedparam(impl_->vision.native_handle(), SCHED_FIFO, &vp) == 0;
+    }
+  }
   return Ok{};
 }
 
@@ -327,6 +342,7 @@ bool RunSession::hardwareCamera() const { return impl_->hardwareCamera; }
 SimulatedBench* RunSession::simulatedBench() const { return impl_->simulation.get(); }
 bool RunSession::realtimePriority() const { return impl_->realtimePriority; }
 bool RunSession::memoryLocked() const { return impl_->memoryLocked; }
+bool RunSession::visionRealtimePriority() const { return impl_->visionRealtimePriority; }
 
 void RunSession::wait() {
   if (impl_->control.joinable()) impl_->control.join();

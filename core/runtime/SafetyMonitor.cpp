@@ -82,7 +82,9 @@ SafetyRules SafetyRules::forRun(const RunConfig& config, const PathPlan& relativ
       const PathPoint &a = relative.points[i - 1], &b = relative.points[i];
       peakUmS = std::max(peakUmS, std::hypot(b.xUm - a.xUm, b.yUm - a.yUm) / (b.tS - a.tS));
     }
-    rules.visionLossUm = std::max(config.safety.visionLossUm, peakUmS * (2.0 / config.visionHz + config.latencyS));
+    const double tail = config.cameraSource.empty() ? 0.0 : kHardwareCameraTailS;
+    rules.visionLossUm =
+        std::max(config.safety.visionLossUm, peakUmS * (2.0 / config.visionHz + config.latencyS + tail));
   }
   return rules;
 }

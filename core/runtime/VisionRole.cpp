@@ -40,6 +40,29 @@ bool VisionRole::expose(std::int64_t tNs, double runTimeS) {
   return true;
 }
 
+void VisionRole::observeExposure(std::int64_t midNs, std::int64_t halfWindowNs) {
+  gridHalfWindowNs_ = halfWindowNs;
+  if (gridMidNs_ > 0 && midNs > gridMidNs_) {
+    const double d = static_cast<double>(midNs - gridMidNs_);
+    if (gridPeriodNs_ <= 0 || d < 0.75 * gridPeriodNs_) {
+      gridPeriodNs_ = d;  // a shorter spacing: the previous one was a multiple of the period
+    } else {
+      const double k = std::max(1.0, std::round(d / gridPeriodNs_));
+      gridPeriodNs_ += (d / k - gridPeriodNs_) / 8.0;  // eq. VR-1
+    }
+  }
+  gridMidNs_ = std::max(gridMidNs_, midNs);
+}
+
+bool VisionRole::inExposureWindow(std::int64_t tNs) const {
+  const double p = gridPeriodNs_;
+  const double w = static_cast<double>(gridHalfWindowNs_);
+  if (!(p > 0) || 2.0 * w > 0.8 * p) return false;
+  double phase = std::fmod(static_cast<double>(tNs - gridMidNs_), p);
+  if (phase < 0) phase += p;
+  return std::min(phase, p - phase) <= w;
+}
+
 void VisionRole::Pending::push(const FrameSample& f) {
   if (size == kCapacity) {
     ++dropped;

@@ -91,11 +91,15 @@ TEST(SimulateGige, HysteresisAt60HzOverGigeStaysWithin5umAndWithin20PercentOfThe
   EXPECT_EQ(st.value("transport", ""), "gige");
   EXPECT_GT(st.at("completed").get<std::uint64_t>(), 30u * g.at("completion_s").get<double>()) << st.dump();
   EXPECT_GE(st.at("served").get<std::uint64_t>(), st.at("completed").get<std::uint64_t>()) << st.dump();
-  // Loopback loses little: at most one frame in twenty damaged or lost (a frame straddling the
-  // start, when nobody took the stream's buffers yet, arrives incomplete).
+  // Loopback loses little: at most one frame in twenty damaged or lost in transport (a frame
+  // straddling the start, when nobody took the stream's buffers yet, arrives incomplete; the
+  // frames the camera sent while the run was being set up found no free buffer: "unbuffered").
   EXPECT_LE(20 * (st.at("failed").get<std::uint64_t>() + st.at("lost").get<std::uint64_t>()),
             st.at("completed").get<std::uint64_t>())
       << st.dump();
+  // The receiving threads ran at real-time priority (the namespace tests run as root).
+  EXPECT_TRUE(st.value("stream_realtime", false)) << st.dump();
+  EXPECT_TRUE(g.value("realtime_priority", false)) << g.dump();
   std::cout << "[ GigE loop ] hysteresis, 60 Hz render vision: max dev direct " << dMax << " µm, GigE " << gMax
             << " µm (rms " << d.at("rms_dev_um") << " / " << g.at("rms_dev_um") << "), f_vb " << d.at("f_vb_hz")
             << " / " << g.at("f_vb_hz") << " Hz; stream " << st.dump() << "\n";

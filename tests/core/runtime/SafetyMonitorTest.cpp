@@ -1,4 +1,5 @@
-// SafetyMonitor's rule table on hand-made inputs: the blind-travel rule of vision loss.
+// SafetyMonitor's rule table on hand-made inputs: the blind-travel rule of vision loss, and its
+// distance for a run (SafetyRules::forRun).
 #include "mtp/runtime/SafetyMonitor.h"
 
 #include <gtest/gtest.h>
@@ -35,6 +36,23 @@ TEST(SafetyMonitor, BlindTravelOverTheDistanceIsVisionLoss) {
   in = driving();
   in.blindTravelUm = 1e6;
   EXPECT_EQ(SafetyMonitor(off).check(in), 0u);
+}
+
+TEST(SafetyMonitor, AHardwareCameraTravelsBlindForItsDeliveryTailToo) {
+  RunConfig c;
+  c.vision = VisionMode::Render;
+  c.visionHz = 60;
+  c.latencyS = 0.0167;
+  c.safety.visionLossUm = 100;
+  PathPlan fast{"fast", {{0, 0, 0, 0}, {1, 10'000, 0, 0}}};  // 10 mm/s
+  const double direct = SafetyRules::forRun(c, fast).visionLossUm;
+  EXPECT_NEAR(direct, 10'000 * (2.0 / 60 + 0.0167), 1e-6);
+  c.cameraSource = "aravis:127.0.0.1";
+  const double hardware = SafetyRules::forRun(c, fast).visionLossUm;
+  EXPECT_NEAR(hardware - direct, 10'000 * SafetyRules::kHardwareCameraTailS, 1e-6);
+  // A slow path keeps the profile's floor either way.
+  PathPlan slow{"slow", {{0, 0, 0, 0}, {1, 100, 0, 0}}};
+  EXPECT_EQ(SafetyRules::forRun(c, slow).visionLossUm, 100);
 }
 
 }  // namespace

@@ -23,7 +23,8 @@
 // The fixed delay L is the exposure (timestamp at its start), the configured readout delay and,
 // over GigE, half the shortest GVCP round trip measured at open (the network and both stacks).
 //
-// Threads: Aravis receives in its own stream thread; the object is used by one thread.
+// Threads: Aravis receives in its own stream thread (at SCHED_FIFO settings.streamPriority when
+// permitted); the object is used by one thread.
 
 #include <cstdint>
 #include <memory>
@@ -73,6 +74,12 @@ struct AravisCameraSettings {
   std::int64_t timestampMarginNs = 2'000'000;
   double timeoutS = 2.0;  ///< limit on each grab (and on the GVCP exchanges of open), s
   int buffers = 8;        ///< stream buffers
+  /// SCHED_FIFO priority of Aravis' stream thread (the one that receives the packets and
+  /// completes the buffers), so that a loaded host does not starve it into losing frames: below
+  /// the control thread (80) and the drive's reader (79), above the vision thread (50). Refused
+  /// without the privilege (streamRealtime() says so; the thread then runs at normal priority);
+  /// 0 leaves the thread at normal priority.
+  int streamPriority = 65;
   /// capture() takes the newest complete frame that arrived, passing over older queued ones (a
   /// closed loop wants the latest exposure, Fig 5.6); off: the next one in order.
   bool newestFrame = false;
@@ -104,10 +111,12 @@ struct AravisFrame {
 struct AravisStreamStats {
   std::uint64_t completed = 0;       ///< frames handed on
   std::uint64_t failed = 0;          ///< frames received incomplete or with an error status
-  std::uint64_t lost = 0;            ///< frames never seen (frame-id gaps)
+  std::uint64_t lost = 0;            ///< frames never seen (frame-id gaps), lost in transport
+  std::uint64_t unbuffered = 0;      ///< frames never seen because no stream buffer was free (the
+                                     ///< host did not take frames: Aravis counted underruns)
   std::uint64_t missingPackets = 0;  ///< GigE packets missing (Aravis)
   std::uint64_t resentPackets = 0;   ///< GigE packets resent on request (Aravis)
-  std::uint64_t underruns = 0;       ///< frames dropped for want of a free buffer (Aravis)
+  std::uint64_t underruns = 0;       ///< Aravis' underruns: packets that found no free buffer
   std::uint64_t timeouts = 0;        ///< grabs that got no frame within timeoutS
   std::uint64_t skipped = 0;         ///< complete frames capture() passed over for a newer one (newestFrame)
 };
@@ -147,7 +156,8 @@ class AravisCamera final : public Camera {
   /// Error HwErrc::CameraTimeout naming the source when nothing arrived within timeoutS.
   Result<AravisFrame> grab();
   /// The next complete frame (with settings.newestFrame the newest one that arrived, older
-  /// queued ones passed over and counted in `skipped`), as the estimators' 8-bit input, stamped
+  /// queued ones passed over and counted in `skipped`; the first capture passes over all that
+  /// queued before it), as the estimators' 8-bit input, stamped
   /// with its mid-exposure time; dropped frames are skipped (and counted). `exposureMidNs` is
   /// ignored.
   Result<CameraFrame> capture(std::int64_t exposureMidNs) override;
@@ -171,6 +181,9 @@ class AravisCamera final : public Camera {
   int width() const;
   int height() const;
   double exposureUs() const;
+  /// Whether Aravis' stream thread got its SCHED_FIFO priority (settings.streamPriority); false
+  /// before the thread started, without the privilege, or with streamPriority 0.
+  bool streamRealtime() const;
   /// GigE: half the shortest of 16 GVCP register-read round trips at open, ns (0 otherwise); part
   /// of DeviceClockMapping's fixed delay L with the exposure and readoutDelayNs.
   std::int64_t transportDelayNs() const;

@@ -4,7 +4,8 @@
 // monotonic clock, SCHED_FIFO, mlockall and 1 µs timer slack when permitted; a late wake-up skips
 // the ticks it missed — counted in the summary, never replayed — and too many in a row fault the
 // run as "overrun"),
-// a vision std::jthread (camera → estimator, LIFO latest frame), and the host/display role that
+// a vision std::jthread (camera → estimator, LIFO latest frame; SCHED_FIFO below the control
+// thread when permitted), and the host/display role that
 // updates the target at f_T.P. and announces when it is shown. All public methods are thread-safe and
 // non-blocking (commands are queued and applied by the control thread at the next tick boundary,
 // the safe point); the GUI drains ticks() / frames() at 30–60 Hz and polls latestFrame().
@@ -125,6 +126,10 @@ class RunSession {
   /// (both need privileges; without them ticks may come late, which the run's events should say).
   bool realtimePriority() const;
   bool memoryLocked() const;
+  /// After start(): whether the vision thread got SCHED_FIFO at kVisionPriority (below the control
+  /// thread's 80 and a drive reader's 79); false without the privilege or without a vision thread.
+  bool visionRealtimePriority() const;
+  static constexpr int kVisionPriority = 50;
 
   /// Consumer side for the GUI (one consumer thread).
   SpscQueue<TickSample>& ticks() { return ticks_; }

@@ -36,9 +36,15 @@ struct SafetyRules {
   std::uint64_t maxMissedTicks = 0;  ///< consecutive missed periods that fault (0 = off)
   double visionLossUm = 0;           ///< effective blind-travel distance, µm, 0 = off
 
+  /// What a hardware camera's frame may come later than its nominal latency on a loaded host and
+  /// still be a working camera, s: GigE Vision frames arrive 2–5 ms late with tails to 17 ms
+  /// (issue #16), and a free-running camera's exposures are not aligned with the loop's.
+  static constexpr double kHardwareCameraTailS = 0.017;
+
   /// The rules of a run on `relative` (its path from the start): the vision-loss time is never
   /// below three vision periods + latency + 0.1 s, and the blind-travel distance never below what
-  /// the path's fastest segment covers in two vision periods + latency.
+  /// the path's fastest segment covers in two vision periods + latency (+ kHardwareCameraTailS
+  /// with a hardware camera, RunConfig::cameraSource).
   static SafetyRules forRun(const RunConfig& config, const PathPlan& relative);
 };
 

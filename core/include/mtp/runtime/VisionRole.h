@@ -59,6 +59,7 @@ class VisionRole {
       } else if (!results_.tryPop(f)) {
         break;
       }
+      if (f.exposureHalfWindowNs > 0) observeExposure(f.exposureMidNs, f.exposureHalfWindowNs);
       const ShownTarget at = history_.at(f.exposureMidNs).value_or(history_.latest().value_or(ShownTarget{}));
       f.target = at.placement;
       // A frame whose exposure window (± its half-width w) holds a target change may show either
@@ -82,6 +83,13 @@ class VisionRole {
       apply(f, at.shiftUm, static_cast<const ShownTarget*>(nullptr));
     }
   }
+  /// Whether a target shown at tNs would fall in the exposure window of a frame a free-running
+  /// hardware camera is expected to take (frames with exposureHalfWindowNs > 0): the windows
+  /// t_k = m + k·P ± w are predicted from the latest delivered frame's mid-exposure m and window w
+  /// and the camera's period P, the shortest spacing of delivered frames refined by their
+  /// multiples (eq. VR-1: P ← P + (Δ/round(Δ/P) − P)/8). False until two such frames came, and
+  /// when the windows cover most of the period (waiting would not find a gap).
+  bool inExposureWindow(std::int64_t tNs) const;
   /// Moves the time base by dNs (real-time start).
   void shiftTime(std::int64_t dNs) { nextExposureNs_ += dNs; }
 
@@ -102,6 +110,8 @@ class VisionRole {
     bool peekReady(std::int64_t tNs, FrameSample& out);
   };
 
+  void observeExposure(std::int64_t midNs, std::int64_t halfWindowNs);
+
   RunConfig config_;
   bool ideal_;
   double latencyS_;
@@ -109,6 +119,9 @@ class VisionRole {
   std::int64_t exposurePeriodNs_;
   std::int64_t nextExposureNs_ = 0;
   std::uint64_t frameIndex_ = 0;
+  // The hardware camera's exposure grid (inExposureWindow): latest mid-exposure, window, period.
+  std::int64_t gridMidNs_ = 0, gridHalfWindowNs_ = 0;
+  double gridPeriodNs_ = 0;
   std::unique_ptr<VisionWorker> worker_;
   Pending pending_;
   SpscQueue<FrameJob> jobs_{256};
