@@ -4,10 +4,12 @@
 // DIR/frames.jsonl, one line per frame received or known lost: index, frame_id,
 // device_timestamp, host_arrival_ns, mid_exposure_ns (host monotonic), timestamp_error_ns,
 // status ("ok", "lost", "missing_packets", "timeout", "size_mismatch", …) and file.
-// `mtp grab --list` lists the GenICam cameras Aravis finds (GigE discovery broadcasts).
+// `mtp grab --list [--interfaces gige,usb3,fake]` lists the GenICam cameras Aravis finds (GigE
+// discovery broadcasts; `fake` is Aravis' in-process test camera, which needs no network).
 #include <filesystem>
 #include <fstream>
 #include <opencv2/imgcodecs.hpp>
+#include <vector>
 
 #include "CliSupport.h"
 #include "CommandRegistry.h"
@@ -27,6 +29,7 @@ struct GrabOptions {
   double timeoutS = kCameraOpenTimeoutS;
   double exposureS = 0;
   bool overwrite = false, list = false;
+  std::vector<std::string> interfaces;  ///< --list: which of Aravis' interfaces (empty: gige, usb3)
 };
 
 nlohmann::json nullIfZero(std::int64_t v) { return v == 0 ? nlohmann::json() : nlohmann::json(v); }
@@ -62,9 +65,21 @@ std::string writeFrame(const std::filesystem::path& dir, std::uint64_t saved, co
   return name;
 }
 
-int listCameras() {
+int listCameras(const std::vector<std::string>& interfaces) {
 #ifdef MTP_HAVE_ARAVIS
-  for (const auto& d : AravisCamera::list())
+  GenicamSearch search{.gigeVision = false, .usb3Vision = false, .fake = false};
+  const std::vector<std::string> asked = interfaces.empty() ? std::vector<std::string>{"gige", "usb3"} : interfaces;
+  for (const std::string& i : asked) {
+    if (i == "gige")
+      search.gigeVision = true;
+    else if (i == "usb3")
+      search.usb3Vision = true;
+    else if (i == "fake")
+      search.fake = true;
+    else
+      throw UsageError("--interfaces: '" + i + "' is not one of gige, usb3, fake");
+  }
+  for (const auto& d : AravisCamera::list(search))
     printJsonLine({{"id", d.id},
                    {"vendor", d.vendor},
                    {"model", d.model},
@@ -74,12 +89,14 @@ int listCameras() {
                    {"source", "aravis:" + (d.protocol == "GigEVision" && !d.address.empty() ? d.address : d.id)}});
   return 0;
 #else
+  (void)interfaces;
   throw UsageError("this build has no GenICam support (MTP_WITH_ARAVIS)");
 #endif
 }
 
 int run(const GrabOptions& o) {
-  if (o.list) return listCameras();
+  if (o.list) return listCameras(o.interfaces);
+  if (!o.interfaces.empty()) throw UsageError("--interfaces applies to --list");
   if (o.camera.empty() || o.out.empty() || o.frames <= 0)
     throw UsageError("--camera, --frames and --out are required (or --list)");
   auto kind = classifyCameraSource(o.camera);
@@ -177,6 +194,10 @@ Runner setup(CLI::App& sub) {
       ->check(nonNegativeNumber("s"));
   sub.add_flag("--overwrite", o->overwrite, "replace the frames of a non-empty --out folder");
   sub.add_flag("--list", o->list, "list the GenICam cameras Aravis finds (GigE discovery broadcasts) and exit");
+  sub.add_option("--interfaces", o->interfaces,
+                 "with --list: the Aravis interfaces to ask, of gige (a broadcast), usb3, fake (Aravis' in-process "
+                 "test camera: no network); default gige,usb3")
+      ->delimiter(',');
   return [o] { return run(*o); };
 }
 

@@ -23,6 +23,7 @@
 #include "mtp/hw/FakeFrameSource.h"
 #include "mtp/hw/HwErrc.h"
 #include "mtp/hw/MonoDepth.h"
+#include "mtp/hw/MonoUnpack.h"
 
 namespace mtp {
 namespace {
@@ -175,6 +176,12 @@ struct AravisCamera::Impl {
       teardown();
   }
 
+  /// Bytes of a w × h frame in the camera's pixel format (packed: MonoUnpack.h).
+  std::size_t frameBytes(int w, int h) const {
+    if (isPackedMono(pixelFormat)) return packedMonoBytes(w, h, bits);
+    return static_cast<std::size_t>(w) * static_cast<std::size_t>(h) * (bits > 8 ? 2 : 1);
+  }
+
   /// One popped buffer as a frame or dropped-frame record, counted; the buffer goes back.
   AravisFrame receive(ArvBuffer* buffer);
 
@@ -199,7 +206,7 @@ std::optional<Error> AravisCamera::Impl::check(const AravisCameraSettings& s) {
   const bool roiAny = s.roiX || s.roiY || s.roiWidth || s.roiHeight;
   if (roiAny && !roiAll) return fail(HwErrc::CameraConfig, "a region of interest needs x, y, width and height");
   if (!s.pixelFormat.empty()) {
-    auto b = monoFormatBits(s.pixelFormat);
+    auto b = cameraMonoBits(s.pixelFormat);
     if (!b.ok()) return fail(HwErrc::CameraFormat, b.error().message);
   }
   return std::nullopt;
@@ -343,7 +350,7 @@ Result<std::unique_ptr<AravisCamera>> AravisCamera::open(const std::string& addr
   const char* pf = arv_camera_get_pixel_format_as_string(m.camera, &err);
   if (err || pf == nullptr) return m.fail(HwErrc::CameraFormat, "has no readable PixelFormat: " + take(err));
   m.pixelFormat = pf;
-  auto bits = monoFormatBits(m.pixelFormat);
+  auto bits = cameraMonoBits(m.pixelFormat);
   if (!bits.ok())
     return m.fail(HwErrc::CameraFormat, "sends " + m.pixelFormat + ", not Mono8/10/12/16 (set the pixel format)");
   m.bits = *bits;
@@ -406,7 +413,7 @@ Result<std::unique_ptr<AravisCamera>> AravisCamera::open(const std::string& addr
   }
   m.payload = arv_camera_get_payload(m.camera, &err);
   if (err || m.payload == 0) return m.fail(HwErrc::CameraOpen, "reports no payload size: " + take(err));
-  const std::size_t needed = static_cast<std::size_t>(w) * h * (m.bits > 8 ? 2 : 1);
+  const std::size_t needed = m.frameBytes(w, h);
   if (ARV_IS_GV_STREAM(m.stream)) {
     // A frame comes in a burst (at once over loopback, at wire speed on a link); the kernel books
     // each datagram at about twice its size. Unset: eight frames, within [1, 64] MiB (the kernel
@@ -507,15 +514,23 @@ AravisFrame AravisCamera::Impl::receive(ArvBuffer* buffer) {
     const auto format = static_cast<std::uint32_t>(arv_buffer_get_image_pixel_format(buffer));
     std::size_t size = 0;
     const void* data = arv_buffer_get_image_data(buffer, &size);
-    const std::size_t needed = static_cast<std::size_t>(w) * h * (m.bits > 8 ? 2 : 1);
+    const std::size_t needed = m.frameBytes(w, h);
     // Aravis' in-process Fake stream does not report the size a fill callback wrote (0); its
     // buffer is ours, m.payload bytes, and Aravis checked it holds the frame before filling it.
     if (m.isFake && size == 0 && needed <= m.payload) size = needed;
-    if (format != aravis_detail::monoPixelFormatCode(m.pixelFormat))
+    if (format != monoPfncCode(m.pixelFormat))
       f.status = "format_changed";
     else if (w != m.width || h != m.height || size < needed || data == nullptr)
       f.status = "size_mismatch";
-    else {
+    else if (isPackedMono(m.pixelFormat)) {
+      auto unpacked = unpackMono(static_cast<const std::uint8_t*>(data), size, w, h, m.bits);
+      if (unpacked.ok()) {
+        f.raw = std::move(unpacked).value();
+        f.bits = m.bits;
+      } else {
+        f.status = "size_mismatch";
+      }
+    } else {
       const cv::Mat view(h, w, m.bits > 8 ? CV_16UC1 : CV_8UC1, const_cast<void*>(data));
       f.raw = view.clone();
       f.bits = m.bits;

@@ -8,6 +8,7 @@
 
 #include "mtp/hw/HwErrc.h"
 #include "mtp/hw/MonoDepth.h"
+#include "mtp/hw/MonoUnpack.h"
 
 namespace mtp {
 namespace {
@@ -94,7 +95,7 @@ Result<GenicamSource> parseGenicamSource(const std::string& text) {
     long long i = 0;
     double d = 0;
     if (key == "pixel_format") {
-      auto b = monoFormatBits(value);
+      auto b = cameraMonoBits(value);
       if (!b.ok()) return bad(b.error().message);
       s.pixelFormat = value;
     } else if (key == "roi") {

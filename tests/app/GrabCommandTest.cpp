@@ -211,5 +211,21 @@ TEST(GigeLoopback, AnUnknownCameraIsNamedWithinTheTimeout) {
   fs::remove_all(work);
 }
 
+TEST(GrabList, TheFakeInterfaceListsAravisTestCameraWithoutTheNetwork) {
+  // Only Aravis' in-process Fake interface: no discovery broadcast, no socket, no root needed.
+  const cli_test::Output o = cli_test::runMtp("grab --list --interfaces fake");
+  ASSERT_EQ(o.status, 0) << o.out;
+  ASSERT_TRUE(o.last.is_object()) << o.out;
+  EXPECT_EQ(o.last.value("protocol", ""), "Fake") << o.out;
+  EXPECT_EQ(o.last.value("source", "").rfind("aravis:", 0), 0u) << o.out;
+  EXPECT_EQ(o.out.find("GigEVision"), std::string::npos) << o.out;
+  const cli_test::Output bad = cli_test::runMtp("grab --list --interfaces fake,firewire");
+  EXPECT_EQ(bad.status, 2) << bad.out;
+  EXPECT_NE(bad.out.find("firewire"), std::string::npos) << bad.out;
+  const cli_test::Output notList = cli_test::runMtp("grab --interfaces fake --camera aravis:x --frames 1 --out /tmp/x");
+  EXPECT_EQ(notList.status, 2) << notList.out;
+  EXPECT_NE(notList.out.find("--interfaces applies to --list"), std::string::npos) << notList.out;
+}
+
 }  // namespace
 #endif  // MTP_HAVE_ARAVIS

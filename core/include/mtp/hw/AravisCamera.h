@@ -10,7 +10,8 @@
 // broadcast) included: only on the user's request. openControl() opens a camera for its features
 // only (the Camera dialog): no stream, no acquisition; features() reads them with their limits.
 //
-// Frames. Mono8, Mono10, Mono12, Mono16 (unpacked) are taken; grab() returns the frame as sent
+// Frames. Mono8, Mono10, Mono12, Mono16 and the packed Mono10p, Mono12p (unpacked to 16-bit
+// words, MonoUnpack.h) are taken; grab() returns the frame as sent
 // (8- or 16-bit), capture() the estimators' 8-bit input (MonoDepth.h, eq. MD-1). A lost frame
 // (a gap in the frame ids), an incomplete or failed one (missing packets, timeout, size
 // mismatch) is dropped and counted in statistics(), never handed on.
@@ -49,7 +50,7 @@ enum class TriggerMode {
 
 /// What to set on the camera at open (unset: the camera's own value).
 struct AravisCameraSettings {
-  std::string pixelFormat;                             ///< "" keeps the camera's; else Mono8/10/12/16
+  std::string pixelFormat;                             ///< "" keeps the camera's; else Mono8/10/12/16, Mono10p/12p
   std::optional<int> roiX, roiY, roiWidth, roiHeight;  ///< region of interest, px (all four or none)
   std::optional<double> exposureUs;                    ///< exposure time, µs
   std::optional<double> gain;                          ///< analog gain, the camera's unit (dB or raw)
