@@ -12,8 +12,9 @@ Result<int> cameraMonoBits(const std::string& pixelFormat) {
   if (pixelFormat == "Mono12p") return 12;
   auto bits = monoFormatBits(pixelFormat);
   if (bits.ok()) return bits;
-  return Error{HwErrc::CameraFormat, "pixel format '" + pixelFormat +
-                                         "' is not one of Mono8, Mono10, Mono12, Mono16, Mono10p, Mono12p (monochrome)"};
+  return Error{
+      HwErrc::CameraFormat,
+      "pixel format '" + pixelFormat + "' is not one of Mono8, Mono10, Mono12, Mono16, Mono10p, Mono12p (monochrome)"};
 }
 
 std::uint32_t monoPfncCode(const std::string& pixelFormat) {
