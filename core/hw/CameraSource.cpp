@@ -49,6 +49,8 @@ Result<std::unique_ptr<Camera>> openCamera(const std::string& source, double exp
     auto g = parseGenicamSource(source.substr(7));
     if (!g.ok()) return Error{g.error().code, "camera '" + source + "': " + g.error().message};
     if (openTimeoutS > 0) g->settings.timeoutS = std::min(g->settings.timeoutS, openTimeoutS);
+    // A closed loop wants the latest exposure (Fig 5.6), not the oldest queued one.
+    g->settings.newestFrame = g->newest.value_or(true);
     auto a = AravisCamera::open(g->address, g->settings);
     if (!a.ok()) return a.error();
     return std::unique_ptr<Camera>(std::move(a).value());

@@ -69,6 +69,7 @@ std::string formatGenicamSource(const GenicamSource& g) {
   if (s.timeoutS != d.timeoutS) kv.push_back("timeout_s=" + number(s.timeoutS));
   if (s.buffers != d.buffers) kv.push_back("buffers=" + std::to_string(s.buffers));
   if (s.fakeInterface) kv.push_back("fake=1");
+  if (g.newest) kv.push_back(std::string("newest=") + (*g.newest ? "1" : "0"));
   std::string out = g.address;
   for (std::size_t i = 0; i < kv.size(); ++i) out += (i == 0 ? "?" : "&") + kv[i];
   return out;
@@ -155,6 +156,10 @@ Result<GenicamSource> parseGenicamSource(const std::string& text) {
     } else if (key == "fake") {
       if (value != "0" && value != "1") return bad("expected 0 or 1");
       s.fakeInterface = value == "1";
+    } else if (key == "newest") {
+      if (value != "0" && value != "1") return bad("expected 0 or 1");
+      g.newest = value == "1";
+      s.newestFrame = *g.newest;
     } else if (key == "buffers") {
       if (!toLong(value, i) || i < 2 || i > 256) return bad("expected 2..256");
       s.buffers = static_cast<int>(i);

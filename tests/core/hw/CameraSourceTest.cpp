@@ -8,10 +8,12 @@
 #include <sys/socket.h>
 #include <unistd.h>
 
+#include <chrono>
 #include <filesystem>
 #include <fstream>
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/videoio.hpp>
+#include <thread>
 
 namespace mtp {
 namespace {
@@ -161,7 +163,42 @@ TEST(CameraSource, AGstreamerPipelineOpensOrFailsNamingItWithinTheTimeout) {
   EXPECT_NE(slow.error().message.find("identity"), std::string::npos) << slow.error().message;
 }
 
+TEST(CameraSource, NewestIsKeptOnlyWhenGivenAndRoundTrips) {
+  auto unset = parseGenicamSource("cam");
+  ASSERT_TRUE(unset.ok());
+  EXPECT_FALSE(unset->newest.has_value()) << "unset: the opener decides";
+  for (const bool v : {false, true}) {
+    auto g = parseGenicamSource(std::string("cam?newest=") + (v ? "1" : "0"));
+    ASSERT_TRUE(g.ok()) << g.error().message;
+    ASSERT_TRUE(g->newest.has_value());
+    EXPECT_EQ(*g->newest, v);
+    EXPECT_EQ(g->settings.newestFrame, v);
+    EXPECT_EQ(formatGenicamSource(*g), std::string("cam?newest=") + (v ? "1" : "0"));
+  }
+  auto bad = parseGenicamSource("cam?newest=yes");
+  ASSERT_FALSE(bad.ok());
+  EXPECT_NE(bad.error().message.find("newest"), std::string::npos) << bad.error().message;
+}
+
 #ifdef MTP_HAVE_ARAVIS
+TEST(CameraSource, ARunsGenicamCameraTakesTheNewestFrameUnlessTheSourceSaysOtherwise) {
+  // openCamera opens the loop's and the previews' camera: the latest exposure (Fig 5.6), not the
+  // oldest queued one; `newest=0` asks for every frame in order. Aravis' own Fake camera at 200 Hz:
+  // 300 ms between two captures queue many frames.
+  for (const auto& [source, newest] : {std::pair<std::string, bool>{"aravis:Fake_1?fake=1&fps=200", true},
+                                       {"aravis:Fake_1?fake=1&fps=200&newest=0", false}}) {
+    auto c = openCamera(source, 0.0, 2.0);
+    ASSERT_TRUE(c.ok()) << source << ": " << c.error().message;
+    auto* a = dynamic_cast<AravisCamera*>(c->get());
+    ASSERT_NE(a, nullptr) << source;
+    ASSERT_TRUE((*c)->capture(0).ok()) << source;
+    std::this_thread::sleep_for(std::chrono::milliseconds(300));
+    auto f = (*c)->capture(1);
+    ASSERT_TRUE(f.ok()) << source << ": " << f.error().message;
+    EXPECT_EQ(a->statistics().skipped > 0, newest) << source << ": skipped " << a->statistics().skipped;
+  }
+}
+
 TEST(CameraSource, AnUnknownGenicamCameraIsNamed) {
   auto c = openCamera("aravis:NoSuchCamera-7", 0.0, 1.0);
   ASSERT_FALSE(c.ok());

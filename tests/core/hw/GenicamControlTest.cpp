@@ -50,7 +50,7 @@ TEST(GenicamSource, FormattedSettingsReadBackAsThemselves) {
   EXPECT_EQ(back->settings.readoutDelayNs, 12'500);
   EXPECT_TRUE(back->settings.fakeInterface);
   // Defaults are left out.
-  EXPECT_EQ(formatGenicamSource(GenicamSource{"192.168.1.20", {}}), "192.168.1.20");
+  EXPECT_EQ(formatGenicamSource(GenicamSource{"192.168.1.20", {}, {}}), "192.168.1.20");
   auto fake = parseGenicamSource("Fake_1?fake=2");
   ASSERT_FALSE(fake.ok());
   EXPECT_NE(fake.error().message.find("fake"), std::string::npos);

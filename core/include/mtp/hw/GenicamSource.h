@@ -8,8 +8,12 @@
 //   trigger=free|software|LINE (e.g. Line0)    packet_size=BYTES   socket_buffer=BYTES
 //   resend=0|1   packet_socket=0|1   timestamp=start|end (what the camera's timestamp marks)   readout_us=R
 //   timeout_s=T   buffers=N   fake=0|1 (also ask Aravis' in-process Fake camera: no hardware)
+//   newest=0|1 (capture the newest complete frame, passing over older queued ones; unset, the
+//   opener decides: openCamera, for the loop and the previews, takes the newest; mtp grab records
+//   every frame in order)
 // Syntax only: nothing is opened, no Aravis needed.
 
+#include <optional>
 #include <string>
 
 #include "mtp/base/Result.h"
@@ -21,6 +25,7 @@ namespace mtp {
 struct GenicamSource {
   std::string address;
   AravisCameraSettings settings;
+  std::optional<bool> newest;  ///< newest=0|1 as given (also in settings.newestFrame); unset: not given
 };
 
 /// Parses `text` (the source without "aravis:"); error HwErrc::CameraSource naming the key or value.
