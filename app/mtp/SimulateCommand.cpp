@@ -120,6 +120,7 @@ nlohmann::json summaryJson(const RunSummary& s, const RunConfig& cfg) {
   for (Fault f : s.faults) faults.push_back(toString(f));
   nlohmann::json j = {{"max_dev_um", s.maxDevUm},
                       {"rms_dev_um", s.rmsDevUm},
+                      {"settle_dev_um", s.settleDevUm},
                       {"completion_s", s.completionS},
                       {"completed", s.completed},
                       {"f_tp_hz", s.fTpHz},

@@ -178,6 +178,7 @@ nlohmann::json RunRecorder::summaryRecord(const RunSummary& s, bool predictorErr
   for (Fault f : s.faults) faults.push_back(toString(f));
   return {{"max_dev_um", s.maxDevUm},
           {"rms_dev_um", s.rmsDevUm},
+          {"settle_dev_um", s.settleDevUm},
           {"predictor_error_rms_um", predictorErrorComputed && std::isfinite(s.predictorErrorRmsUm)
                                          ? nlohmann::json(s.predictorErrorRmsUm)
                                          : nlohmann::json()},

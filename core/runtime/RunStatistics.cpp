@@ -19,10 +19,12 @@ RunStatistics::RunStatistics(const PathPlan* path, double dtS) : path_(path), dt
 void RunStatistics::addTick(std::int64_t tNs, const Pose2& pose, const Pose2& jog, double pathT, bool running,
                             bool finished) {
   const double devUm = path_->distanceNearUm(pose.x - jog.x, pose.y - jog.y, pathT, kDeviationWindowS);
-  if (!finished) {
+  if (!finished && pathT < path_->durationS()) {
     maxDev_ = std::max(maxDev_, devUm);
     sumDev2_ += devUm * devUm;
     ++devN_;
+  } else if (!finished) {
+    settleDev_ = std::max(settleDev_, devUm);
   }
   const double vx = havePrev_ ? (pose.x - prev_.x) / dtS_ : 0.0;
   const double vy = havePrev_ ? (pose.y - prev_.y) / dtS_ : 0.0;
@@ -71,6 +73,7 @@ void RunStatistics::noteEStop(std::int64_t tNs, const Pose2& pose) {
 
 void RunStatistics::fill(RunSummary& s, double elapsedS, double completionS) const {
   s.maxDevUm = maxDev_;
+  s.settleDevUm = settleDev_;
   s.rmsDevUm = devN_ ? std::sqrt(sumDev2_ / static_cast<double>(devN_)) : 0.0;
   s.fTpHz = static_cast<double>(targetChanges_) / std::max(completionS, 1e-9);
   s.fVbHz = static_cast<double>(framesDelivered_) / std::max(elapsedS, 1e-9);

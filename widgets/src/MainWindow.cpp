@@ -1031,12 +1031,14 @@ void MainWindow::onRunEnded(const RunSummary& s) {
 QString MainWindow::runSummaryText(const RunSummary& s) {
   QString faults;
   for (const Fault f : s.faults) faults += QString::fromStdString(toString(f)) + ' ';
-  return tr("%1: max dev %2 µm, rms %3 µm, %4 s%5")
+  const QString settle =
+      s.settleDevUm >= 0.005 ? tr(", settling past the end %1 µm").arg(s.settleDevUm, 0, 'f', 2) : QString();
+  return tr("%1: max dev %2 µm, rms %3 µm, %4 s%5%6")
       .arg(QString::fromStdString(toString(s.finalState)))
       .arg(s.maxDevUm, 0, 'f', 2)
       .arg(s.rmsDevUm, 0, 'f', 2)
       .arg(s.completionS, 0, 'f', 1)
-      .arg(faults.isEmpty() ? QString() : tr(", faults: %1").arg(faults.trimmed()));
+      .arg(settle, faults.isEmpty() ? QString() : tr(", faults: %1").arg(faults.trimmed()));
 }
 
 double MainWindow::runRepaintRateHz() const { return activeWallS_ > 0 ? activeReplots_ / activeWallS_ : 0.0; }

@@ -367,6 +367,9 @@ Result<std::vector<ReportSection>> trajectorySections(const RunFileReader& run) 
   if (haveStats) {
     stats.rows = {{"path deviation, max (run statistics)", fx(statMax, 2), "µm"},
                   {"path deviation, RMS (run statistics)", fx(statRms, 2), "µm"}};
+    const double settle = statistic(runStats, "settle_dev_um");
+    if (std::isfinite(settle))
+      stats.rows.push_back({"deviation after the path's end, while settling, max", fx(settle, 2), "µm"});
   } else {
     stats.rows = {
         {"path deviation, max (from the recorded commands; no run statistics in the file)",

@@ -23,7 +23,8 @@ class RunStatistics {
   RunStatistics(const PathPlan* path, double dtS);
 
   /// One tick: the stage `pose` (truth or encoders), path progress τ, whether the path is in
-  /// progress and running, and whether the run is over (deviation no longer counted).
+  /// progress and running, and whether the run is over (deviation no longer counted). Deviation
+  /// with τ at or past the path's duration is the settling deviation (RunSummary::settleDevUm).
   void addTick(std::int64_t tNs, const Pose2& pose, const Pose2& jog, double pathT, bool running, bool finished);
   /// ē of one tick (x̄_ideal − ŝ per axis, µm).
   void addPredictorError(double exUm, double eyUm);
@@ -47,6 +48,7 @@ class RunStatistics {
   double dtS_;
   double meanPathSpeed_ = 0;
   double maxDev_ = 0, sumDev2_ = 0;
+  double settleDev_ = 0;  ///< after the path's end, until finished
   std::uint64_t devN_ = 0;
   double sumPe2_ = 0;
   std::uint64_t peN_ = 0;

@@ -12,8 +12,13 @@ namespace mtp {
 /// Figures of merit of one run. Deviations: distance of the *true* stage position (geometric errors
 /// included) from the desired path polyline, µm.
 struct RunSummary {
+  /// Over the path (path time < its duration), until the run finished or faulted.
   double maxDevUm = 0;
   double rmsDevUm = 0;
+  /// Largest deviation after the path's end while the run settled (|error| < 1 µm or the settle
+  /// time): a path that ends at speed overshoots its end point. Apart from maxDevUm, which would
+  /// otherwise depend on whether one tick's error crossed the settle threshold.
+  double settleDevUm = 0;
   double completionS = 0;  ///< run time until the path end was reached and settled
   bool completed = false;
   double fTpHz = 0;  ///< measured target update rate
