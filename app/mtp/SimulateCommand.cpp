@@ -116,27 +116,14 @@ PathPlan resolvePath(const std::string& p, const PathLimits& limits) {
 }
 
 nlohmann::json summaryJson(const RunSummary& s, const RunConfig& cfg) {
-  nlohmann::json faults = nlohmann::json::array();
-  for (Fault f : s.faults) faults.push_back(toString(f));
-  nlohmann::json j = {{"max_dev_um", s.maxDevUm},
-                      {"rms_dev_um", s.rmsDevUm},
-                      {"settle_dev_um", s.settleDevUm},
-                      {"completion_s", s.completionS},
-                      {"completed", s.completed},
-                      {"f_tp_hz", s.fTpHz},
-                      {"f_vb_hz", s.fVbHz},
-                      {"predictor_error_rms_um", s.predictorErrorRmsUm},
-                      {"velocity_stops", s.velocityStops},
-                      {"faults", faults},
-                      {"state", toString(s.finalState)},
-                      {"ticks", s.ticks},
-                      {"frames", s.frames},
-                      {"protocol", toString(cfg.protocol)},
-                      {"vision", toString(cfg.vision)},
-                      {"feedback", toString(cfg.feedback)},
-                      {"predictor", cfg.predictor},
-                      {"geometric_errors", cfg.geometricErrors},
-                      {"seed", cfg.seed}};
+  // The run file's summary record (one definition of the figures), plus the run's configuration.
+  nlohmann::json j = RunRecorder::summaryRecord(s, cfg.feedback == FeedbackSource::Vision);
+  j.update({{"protocol", toString(cfg.protocol)},
+            {"vision", toString(cfg.vision)},
+            {"feedback", toString(cfg.feedback)},
+            {"predictor", cfg.predictor},
+            {"geometric_errors", cfg.geometricErrors},
+            {"seed", cfg.seed}});
   if (cfg.protocol == CommandProtocol::DigitalCode) {
     j["codes_decoded"] = s.codesDecoded;
     j["parity_errors"] = s.parityErrors;
